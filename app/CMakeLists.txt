@@ -1,0 +1,5 @@
+add_executable(semvtr
+  main.cpp
+)
+target_link_libraries(semvtr PRIVATE semvtr_core)
+semvtr_options(semvtr)

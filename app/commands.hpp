@@ -1,0 +1,14 @@
+#pragma once
+// The semvtr subcommands. Each takes its own arguments (after the subcommand name) and returns
+// the process exit code; each prints its own --help.
+
+#include <string>
+#include <vector>
+
+namespace semvtr::app {
+
+using Args = std::vector<std::string>;
+
+int run_config(const Args& args);  // print or check a configuration profile
+
+}  // namespace semvtr::app

@@ -1,0 +1,16 @@
+#pragma once
+// The 80 COCO object classes, the vocabulary of the scene descriptors.
+
+#include <optional>
+#include <string_view>
+
+namespace semvtr {
+
+constexpr int kCocoClassCount = 80;
+
+// Name of COCO class `id` (0..79), e.g. 0 = "person", 56 = "chair"; empty when out of range.
+std::string_view coco_class_name(int id);
+// Id of a COCO class name ("potted plant", "tv", ...), or empty when it is not a COCO class.
+std::optional<int> coco_class_id(std::string_view name);
+
+}  // namespace semvtr

@@ -1,0 +1,101 @@
+#pragma once
+// Every tunable constant of semvtr, with its default, its unit and why it is there.
+// Loaded from and saved to JSON; two named profiles: "paper" (the authors' values) and
+// "default" (ours, tuned by experiment).
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace semvtr {
+
+// Which detections a scene descriptor keeps.
+struct FilterConfig {
+  float min_confidence = 0.55f;  // detector confidence, 0..1 (paper: 0.55)
+  // Classes that move by themselves and so make poor landmarks.
+  std::vector<std::string> ignore_classes = {"person", "cat", "dog", "bird", "horse", "sheep",
+                                             "cow", "elephant", "bear", "zebra", "giraffe"};
+};
+
+enum class SceneScore {
+  one_to_one,  // sum over a one-to-one same-class matching / larger object count (method.md)
+  best_match,  // authors' code: each current object's best same-class score / current count
+};
+
+struct SimilarityConfig {
+  float alpha = 4.0f;  // boxes are scaled by alpha about their centres before the Dice overlap
+  SceneScore scene_score = SceneScore::one_to_one;
+};
+
+// SeqSLAM-like sequence matching with a temporality prior.
+struct MatcherConfig {
+  int window = 10;                 // observations kept (paper text: 10, authors' code: 5)
+  double velocity_min = 0.5;       // keyframes per observation, slowest line searched
+  double velocity_max = 2.0;       // keyframes per observation, fastest line searched
+  double velocity_step = 0.125;    // keyframes per observation
+  double min_score = 0.2;          // best line score (0..1) needed to be localized
+  double min_margin = 1.15;        // best / best outside the exclusion radius needed to be localized
+  int exclusion_radius = 15;       // keyframes around the best end index ignored for the margin
+  // Temporality prior S_t = S_s * (1 + beta * g(i)) / (1 + beta), g a Gaussian bump of peak 1.
+  double prior_beta_ahead = 1.0;   // gain ahead of the prior centre
+  double prior_beta_behind = 1.0;  // gain behind it (authors: 2 ahead, 1 behind)
+  double prior_sigma = 8.0;        // keyframes, the bump's standard deviation
+  double prior_lead = 1.0;         // keyframes the bump is centred ahead of the mean match
+  int prior_history = 5;           // matched indices averaged for the prior centre
+  int prior_min_matches = 4;       // matches needed before the prior is applied
+  // Once localized, search a window around the prior first.
+  bool local_search = true;
+  int local_radius = 40;           // keyframes either side of the prior centre
+  double local_collapse = 0.5;     // fall back to global when local best < this * last best
+};
+
+// Funnel lane + virtual funnel lane heading controller (Chen & Birchfield 2009, extended).
+// Image x is normalised: u / width - 0.5, so the centre is 0 and the edges are +-0.5.
+// Commands are Bebop PCMD fractions (-1..1) of the vehicle's max speed / yaw rate.
+struct ControllerConfig {
+  double gain = 12.0;              // yaw command per normalised image offset (paper: 12)
+  int compare_window = 30;         // keyframes from the matched one compared with the view (W_f)
+  int lookahead_window = 70;       // keyframes of the virtual funnel lane (W_v)
+  double funnel_weight = 0.55;     // a in theta = a * funnel + (1 - a) * virtual
+  double yaw_deadband = 0.05;      // |theta| below this flies forward, above it yaws
+  double forward_speed = 0.25;     // forward command while on course
+  double max_yaw = 0.6;            // clamp of the yaw command
+  double search_yaw = -0.15;       // yaw command while not localized (rotate on the spot)
+  bool decouple = true;            // yaw or forward, never both (the paper's Bebop flew badly)
+  bool altitude_control = false;   // vertical term from matched boxes' vertical offsets
+  double altitude_gain = 1.0;      // vertical command per normalised image offset
+};
+
+// Mission logic: teaching, end of route, losing localization.
+struct MissionConfig {
+  double keyframe_interval_s = 0.18;  // teach: one keyframe this often (paper: 290 in ~52 s)
+  int min_objects_per_keyframe = 1;   // teach: scenes with fewer objects are skipped
+  int end_keyframes = 3;              // the route ends when one of the last N keyframes ...
+  int end_confirm_frames = 5;         // ... is matched this many consecutive frames
+  double lost_timeout_s = 3.0;        // repeating and not localized this long: hover and search
+  double search_timeout_s = 60.0;     // relocalizing this long without success: abort to hover
+};
+
+struct Config {
+  std::string profile = "default";
+  FilterConfig filter;
+  SimilarityConfig similarity;
+  MatcherConfig matcher;
+  ControllerConfig controller;
+  MissionConfig mission;
+
+  // A named profile: "default" or "paper". Throws std::invalid_argument for another name.
+  static Config named(std::string_view profile);
+};
+
+// JSON: every section and key optional (missing keys keep the profile's value); an unknown key
+// or a wrong type throws std::invalid_argument naming the key path, e.g. "matcher.window".
+nlohmann::json to_json(const Config& config);
+// Starts from the profile named by json["profile"] (default "default") and applies the rest.
+Config config_from_json(const nlohmann::json& json);
+// Applies `patch` on top of `base` with the same rules.
+Config apply_config_patch(const Config& base, const nlohmann::json& patch);
+
+}  // namespace semvtr

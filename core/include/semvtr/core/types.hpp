@@ -1,0 +1,88 @@
+#pragma once
+// The values semvtr remembers and compares: detections, scenes, keyframes, routes.
+// Image coordinates are pixels, origin top-left, u right, v down.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace semvtr {
+
+// An axis-aligned image box in pixels; x1 <= x2 and y1 <= y2 for a valid box.
+struct Box {
+  float x1 = 0, y1 = 0, x2 = 0, y2 = 0;
+
+  float width() const { return x2 - x1; }
+  float height() const { return y2 - y1; }
+  float area() const { return width() > 0 && height() > 0 ? width() * height() : 0.0f; }
+  float center_x() const { return 0.5f * (x1 + x2); }
+  float center_y() const { return 0.5f * (y1 + y2); }
+  // The box scaled by `factor` about its centre.
+  Box scaled(float factor) const;
+  bool operator==(const Box&) const = default;
+};
+
+// Area of the intersection of two boxes (0 when they do not overlap).
+float intersection_area(const Box& a, const Box& b);
+
+// One object reported by a detector: COCO class id (0..79, see coco.hpp) and name.
+struct Detection {
+  int class_id = -1;
+  std::string class_name;
+  Box box;
+  float confidence = 0;
+  bool operator==(const Detection&) const = default;
+};
+
+// The detections kept for one frame: the scene descriptor.
+struct Scene {
+  std::vector<Detection> objects;
+  bool operator==(const Scene&) const = default;
+};
+
+// World pose of the body when known (simulator ground truth or external tracking).
+// x east, y north, z up, metres; yaw counter-clockwise from +x, radians.
+struct Pose {
+  double x = 0, y = 0, z = 0, yaw = 0;
+  bool operator==(const Pose&) const = default;
+};
+
+// Strong index into a route's keyframes.
+struct KeyframeIndex {
+  std::int32_t value = 0;
+  auto operator<=>(const KeyframeIndex&) const = default;
+};
+
+struct Keyframe {
+  Scene scene;
+  double timestamp_s = 0;          // seconds since the start of teaching
+  std::optional<Pose> T_world_body; // pose when known, else empty
+  bool operator==(const Keyframe&) const = default;
+};
+
+struct CameraSize {
+  int width_px = 0, height_px = 0;
+  bool operator==(const CameraSize&) const = default;
+};
+
+// A taught route: ordered keyframes, the camera they were seen with, metadata.
+struct Route {
+  std::string name;
+  CameraSize camera;
+  std::vector<Keyframe> keyframes;
+  bool operator==(const Route&) const = default;
+
+  std::size_t size() const { return keyframes.size(); }
+  const Keyframe& at(KeyframeIndex i) const { return keyframes.at(static_cast<std::size_t>(i.value)); }
+};
+
+// Like the Bebop's PCMD: fractions -1..1 of the vehicle's maximum forward / lateral (left
+// positive) / vertical (up positive) speed and yaw rate (counter-clockwise positive).
+struct VelocityCommand {
+  double forward = 0, lateral = 0, vertical = 0, yaw_rate = 0;
+  static VelocityCommand hover() { return {}; }
+  bool operator==(const VelocityCommand&) const = default;
+};
+
+}  // namespace semvtr

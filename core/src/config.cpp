@@ -1,0 +1,215 @@
+#include "semvtr/core/config.hpp"
+
+#include <set>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+namespace semvtr {
+namespace {
+
+using nlohmann::json;
+
+// Each section lists its fields once; saving and loading both walk this list.
+template <class Fn> void visit(FilterConfig& c, Fn&& f) {
+  f("min_confidence", c.min_confidence);
+  f("ignore_classes", c.ignore_classes);
+}
+template <class Fn> void visit(SimilarityConfig& c, Fn&& f) {
+  f("alpha", c.alpha);
+  f("scene_score", c.scene_score);
+}
+template <class Fn> void visit(MatcherConfig& c, Fn&& f) {
+  f("window", c.window);
+  f("velocity_min", c.velocity_min);
+  f("velocity_max", c.velocity_max);
+  f("velocity_step", c.velocity_step);
+  f("min_score", c.min_score);
+  f("min_margin", c.min_margin);
+  f("exclusion_radius", c.exclusion_radius);
+  f("prior_beta_ahead", c.prior_beta_ahead);
+  f("prior_beta_behind", c.prior_beta_behind);
+  f("prior_sigma", c.prior_sigma);
+  f("prior_lead", c.prior_lead);
+  f("prior_history", c.prior_history);
+  f("prior_min_matches", c.prior_min_matches);
+  f("local_search", c.local_search);
+  f("local_radius", c.local_radius);
+  f("local_collapse", c.local_collapse);
+}
+template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
+  f("gain", c.gain);
+  f("compare_window", c.compare_window);
+  f("lookahead_window", c.lookahead_window);
+  f("funnel_weight", c.funnel_weight);
+  f("yaw_deadband", c.yaw_deadband);
+  f("forward_speed", c.forward_speed);
+  f("max_yaw", c.max_yaw);
+  f("search_yaw", c.search_yaw);
+  f("decouple", c.decouple);
+  f("altitude_control", c.altitude_control);
+  f("altitude_gain", c.altitude_gain);
+}
+template <class Fn> void visit(MissionConfig& c, Fn&& f) {
+  f("keyframe_interval_s", c.keyframe_interval_s);
+  f("min_objects_per_keyframe", c.min_objects_per_keyframe);
+  f("end_keyframes", c.end_keyframes);
+  f("end_confirm_frames", c.end_confirm_frames);
+  f("lost_timeout_s", c.lost_timeout_s);
+  f("search_timeout_s", c.search_timeout_s);
+}
+template <class Fn> void visit_sections(Config& c, Fn&& f) {
+  f("filter", c.filter);
+  f("similarity", c.similarity);
+  f("matcher", c.matcher);
+  f("controller", c.controller);
+  f("mission", c.mission);
+}
+
+json value_to_json(const SceneScore& s) {
+  return s == SceneScore::one_to_one ? "one_to_one" : "best_match";
+}
+template <class T> json value_to_json(const T& v) { return v; }
+
+[[noreturn]] void bad(const std::string& path, const std::string& what) {
+  throw std::invalid_argument("configuration key '" + path + "': " + what);
+}
+
+void read_value(const json& j, const std::string& path, SceneScore& out) {
+  if (j == "one_to_one") out = SceneScore::one_to_one;
+  else if (j == "best_match") out = SceneScore::best_match;
+  else bad(path, "expected \"one_to_one\" or \"best_match\", got " + j.dump());
+}
+void read_value(const json& j, const std::string& path, bool& out) {
+  if (!j.is_boolean()) bad(path, "expected true or false, got " + j.dump());
+  out = j.get<bool>();
+}
+void read_value(const json& j, const std::string& path, int& out) {
+  if (!j.is_number_integer()) bad(path, "expected an integer, got " + j.dump());
+  out = j.get<int>();
+}
+template <class T>
+  requires std::is_floating_point_v<T>
+void read_value(const json& j, const std::string& path, T& out) {
+  if (!j.is_number()) bad(path, "expected a number, got " + j.dump());
+  out = j.get<T>();
+}
+void read_value(const json& j, const std::string& path, std::vector<std::string>& out) {
+  if (!j.is_array()) bad(path, "expected an array of strings, got " + j.dump());
+  std::vector<std::string> v;
+  for (const auto& e : j) {
+    if (!e.is_string()) bad(path, "expected an array of strings, got " + j.dump());
+    v.push_back(e.get<std::string>());
+  }
+  out = std::move(v);
+}
+
+template <class Section>
+void read_section(const json& j, const std::string& name, Section& section) {
+  if (!j.is_object()) bad(name, "expected an object, got " + j.dump());
+  std::set<std::string> known;
+  visit(section, [&](const char* key, auto& field) {
+    known.insert(key);
+    if (auto it = j.find(key); it != j.end()) read_value(*it, name + "." + key, field);
+  });
+  for (const auto& [key, _] : j.items())
+    if (!known.count(key)) bad(name + "." + key, "unknown key");
+}
+
+void check_ranges(const Config& c) {
+  const auto need = [](bool ok, const char* path, const char* what) {
+    if (!ok) bad(path, what);
+  };
+  need(c.filter.min_confidence >= 0 && c.filter.min_confidence <= 1, "filter.min_confidence",
+       "must be within 0..1");
+  need(c.similarity.alpha > 0, "similarity.alpha", "must be > 0");
+  need(c.matcher.window >= 1 && c.matcher.window <= 200, "matcher.window", "must be 1..200");
+  need(c.matcher.velocity_step > 0, "matcher.velocity_step", "must be > 0");
+  need(c.matcher.velocity_max >= c.matcher.velocity_min, "matcher.velocity_max",
+       "must be >= velocity_min");
+  need(c.matcher.prior_sigma > 0, "matcher.prior_sigma", "must be > 0");
+  need(c.matcher.prior_history >= 1, "matcher.prior_history", "must be >= 1");
+  need(c.matcher.local_radius >= 1, "matcher.local_radius", "must be >= 1");
+  need(c.matcher.exclusion_radius >= 0, "matcher.exclusion_radius", "must be >= 0");
+  need(c.controller.compare_window >= 1, "controller.compare_window", "must be >= 1");
+  need(c.controller.lookahead_window >= 1, "controller.lookahead_window", "must be >= 1");
+  need(c.controller.funnel_weight >= 0 && c.controller.funnel_weight <= 1,
+       "controller.funnel_weight", "must be within 0..1");
+  need(c.controller.forward_speed >= 0 && c.controller.forward_speed <= 1,
+       "controller.forward_speed", "must be within 0..1");
+  need(c.mission.keyframe_interval_s > 0, "mission.keyframe_interval_s", "must be > 0");
+  need(c.mission.end_keyframes >= 1, "mission.end_keyframes", "must be >= 1");
+  need(c.mission.end_confirm_frames >= 1, "mission.end_confirm_frames", "must be >= 1");
+}
+
+Config paper_profile() {
+  Config c;
+  c.profile = "paper";
+  c.similarity.scene_score = SceneScore::best_match;
+  c.matcher.window = 5;
+  c.matcher.velocity_min = -2.0;
+  c.matcher.velocity_max = 4.0;
+  c.matcher.velocity_step = 0.25;
+  c.matcher.min_score = 0.2;
+  c.matcher.min_margin = 1.0;  // the authors only thresholded the best score
+  c.matcher.prior_beta_ahead = 2.0;
+  c.matcher.prior_beta_behind = 1.0;
+  c.matcher.prior_sigma = 4.47;  // variance 20 keyframes^2
+  c.matcher.prior_lead = 1.0;
+  c.matcher.local_search = false;
+  c.controller.gain = 7.0;
+  c.controller.funnel_weight = 0.55;
+  c.controller.yaw_deadband = 0.05;
+  c.controller.forward_speed = 0.07;
+  c.controller.search_yaw = -0.01;
+  c.mission.end_keyframes = 1;
+  c.mission.end_confirm_frames = 1;  // the authors stopped on the first match of the last keyframe
+  return c;
+}
+
+}  // namespace
+
+Config Config::named(std::string_view profile) {
+  if (profile == "default") return Config{};
+  if (profile == "paper") return paper_profile();
+  throw std::invalid_argument("unknown configuration profile '" + std::string(profile) +
+                              "' (known: default, paper)");
+}
+
+json to_json(const Config& config) {
+  Config c = config;
+  json out = json::object();
+  out["profile"] = c.profile;
+  visit_sections(c, [&](const char* name, auto& section) {
+    json s = json::object();
+    visit(section, [&](const char* key, auto& field) { s[key] = value_to_json(field); });
+    out[name] = std::move(s);
+  });
+  return out;
+}
+
+Config apply_config_patch(const Config& base, const json& patch) {
+  if (!patch.is_object()) bad("", "the configuration must be a JSON object, got " + patch.dump());
+  Config c = base;
+  std::set<std::string> known = {"profile"};
+  visit_sections(c, [&](const char* name, auto& section) {
+    known.insert(name);
+    if (auto it = patch.find(name); it != patch.end()) read_section(*it, name, section);
+  });
+  for (const auto& [key, _] : patch.items())
+    if (!known.count(key)) bad(key, "unknown key");
+  check_ranges(c);
+  return c;
+}
+
+Config config_from_json(const json& j) {
+  if (!j.is_object()) bad("", "the configuration must be a JSON object, got " + j.dump());
+  std::string profile = "default";
+  if (auto it = j.find("profile"); it != j.end()) {
+    if (!it->is_string()) bad("profile", "expected a string, got " + it->dump());
+    profile = it->get<std::string>();
+  }
+  return apply_config_patch(Config::named(profile), j);
+}
+
+}  // namespace semvtr

@@ -1,0 +1,1 @@
+# detector: the library target is defined here once it has sources.

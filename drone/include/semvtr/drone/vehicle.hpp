@@ -1,0 +1,59 @@
+#pragma once
+// The one vehicle interface that the server and the experiment runner drive, the same for the
+// simulator and the real Bebop 2.
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "semvtr/core/types.hpp"
+
+namespace semvtr {
+
+// The Bebop's own flying-state names.
+enum class FlyingState { landed, takingoff, hovering, flying, landing, emergency };
+std::string_view to_string(FlyingState state);
+
+struct Telemetry {
+  double battery_percent = 100;
+  FlyingState flying_state = FlyingState::landed;
+  double altitude_m = 0;
+  double roll_rad = 0, pitch_rad = 0, yaw_rad = 0;  // attitude
+  double speed_x_mps = 0, speed_y_mps = 0, speed_z_mps = 0;  // world-frame velocity when known
+  bool link_ok = true;          // false once the vehicle stopped answering
+  std::vector<std::string> alerts;  // e.g. "low_battery", "cut_out", "too_much_angle"
+};
+
+// One camera frame with what came with it.
+struct Frame {
+  double timestamp_s = 0;                           // vehicle clock, seconds
+  cv::Mat image;                                    // BGR; empty when the source has none
+  std::optional<std::vector<Detection>> detections; // present when the source already has them
+  Telemetry telemetry;
+  std::optional<Pose> T_world_body;                 // ground truth when there is one (simulator)
+};
+
+class Vehicle {
+ public:
+  virtual ~Vehicle() = default;
+
+  virtual void takeoff() = 0;
+  virtual void land() = 0;
+  // Cuts the motors at once. Must get through whatever else is happening.
+  virtual void emergency() = 0;
+  // The latest command wins; a vehicle hovers when commands stop arriving (see its docs).
+  virtual void command(const VelocityCommand& command) = 0;
+
+  // The next frame, waiting at most `timeout`; empty on timeout or when the vehicle closed.
+  virtual std::optional<Frame> next_frame(std::chrono::milliseconds timeout) = 0;
+  virtual Telemetry telemetry() const = 0;
+  virtual CameraSize camera() const = 0;
+  // A short human name: "simulator (sfu-arena)", "Bebop 2 at 192.168.42.1".
+  virtual std::string describe() const = 0;
+};
+
+}  // namespace semvtr

@@ -1,0 +1,1 @@
+# server: the library target is defined here once it has sources.

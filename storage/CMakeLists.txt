@@ -1,0 +1,1 @@
+# storage: the library target is defined here once it has sources.

@@ -1,0 +1,19 @@
+# One Catch2 main, compiled once, shared by every test program.
+add_library(semvtr_catch_main OBJECT catch_main.cpp)
+target_link_libraries(semvtr_catch_main PUBLIC Catch2::Catch2)
+
+# semvtr_test(NAME SOURCES... LIBS lib...): a test program whose cases ctest runs one by one.
+function(semvtr_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:semvtr_catch_main>)
+  target_link_libraries(${name} PRIVATE Catch2::Catch2 ${T_LIBS})
+  target_compile_definitions(${name} PRIVATE
+    SEMVTR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    SEMVTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  semvtr_options(${name})
+  catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+endfunction()
+
+semvtr_test(core_tests
+  SOURCES core/config_test.cpp
+  LIBS semvtr_core)
