@@ -1,0 +1,67 @@
+#pragma once
+// Funnel lane + virtual funnel lane heading controller (method.md, "Funnel-lane control").
+// Image x is normalised to u / width - 0.5. theta > 0 means "turn right" (clockwise), so the
+// yaw-rate command (counter-clockwise positive) is -theta.
+
+#include <memory>
+#include <vector>
+
+#include "semvtr/core/config.hpp"
+#include "semvtr/core/similarity.hpp"
+#include "semvtr/core/types.hpp"
+
+namespace semvtr {
+
+// The funnel response of one landmark: c now, d in the keyframe (normalised image x).
+// gain * min(c, phi) if c > 0 and c > d; gain * max(c, phi) if c < 0 and c < d; else 0,
+// with phi = (c - d) / sqrt(2).
+double funnel_landmark(double c, double d, double gain);
+// Mean of the left-edge, centre and right-edge responses of one matched object.
+double funnel_object(const Box& now, const Box& taught, double image_width, double gain);
+
+// Why the controller turned: one matched object's share.
+struct ObjectContribution {
+  int current = -1;       // index in the current scene
+  int keyframe = -1;      // the keyframe it was compared with (the matched one)
+  int taught = -1;        // index in that keyframe's scene
+  double theta = 0;       // its funnel response
+  double vertical = 0;    // its normalised vertical offset (now - taught), down positive
+};
+
+struct ControlOutput {
+  VelocityCommand command;
+  double theta_funnel = 0;   // funnel term over the compare window
+  double theta_virtual = 0;  // virtual funnel term over the look-ahead window
+  double theta_total = 0;    // a * funnel + (1 - a) * virtual
+  double vertical_error = 0; // mean normalised vertical offset of matched objects
+  int funnel_keyframes = 0;  // keyframes in the compare window that had a match
+  bool localized = false;
+  std::vector<ObjectContribution> explanation;  // for the matched keyframe
+};
+
+class FunnelController {
+ public:
+  // Precomputes the taught path's own turning (the virtual lane) once per route.
+  FunnelController(std::shared_ptr<const Route> route, ControllerConfig controller,
+                   SimilarityConfig similarity);
+
+  // The command for the current (filtered) scene, localized at keyframe `matched`.
+  ControlOutput control(const Scene& current, KeyframeIndex matched) const;
+  // Not localized: rotate on the spot, never fly forward blind.
+  ControlOutput search() const;
+
+  double virtual_theta(KeyframeIndex matched) const;  // theta_virtual alone
+  // theta_image(current, keyframe i): mean funnel response of the objects matched with i;
+  // `matched_objects` receives how many matched (0: the value is 0 and carries no information).
+  double image_theta(const Scene& current, KeyframeIndex i, int* matched_objects = nullptr,
+                     std::vector<ObjectContribution>* explanation = nullptr) const;
+
+ private:
+  std::shared_ptr<const Route> route_;
+  ControllerConfig config_;
+  SimilarityConfig similarity_;
+  std::vector<double> virtual_prefix_;  // prefix sums of theta_image(kf_i, kf_i+1)
+  std::vector<int> virtual_count_;      // prefix counts of steps that had matches
+};
+
+}  // namespace semvtr

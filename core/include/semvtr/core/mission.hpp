@@ -1,0 +1,116 @@
+#pragma once
+// The mission state machine: idle, teaching, relocalizing, repeating, finished, aborted.
+// Pure: the caller feeds it each frame's time, detections and (when known) pose, and sends the
+// command it returns to the vehicle. It never waits and never talks to hardware.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "semvtr/core/config.hpp"
+#include "semvtr/core/funnel_controller.hpp"
+#include "semvtr/core/sequence_matcher.hpp"
+#include "semvtr/core/similarity.hpp"
+#include "semvtr/core/types.hpp"
+
+namespace semvtr {
+
+enum class MissionState { idle, teaching, relocalizing, repeating, finished, aborted };
+std::string_view to_string(MissionState state);
+
+// Turns a stream of frames into keyframes: one every keyframe_interval_s, scenes with too few
+// objects skipped, detections filtered.
+class TeachRecorder {
+ public:
+  TeachRecorder(std::string name, CameraSize camera, const Config& config);
+  // A keyframe when this frame makes one (the caller stores it), else empty.
+  std::optional<Keyframe> observe(double t_s, const std::vector<Detection>& detections,
+                                  const std::optional<Pose>& T_world_body);
+  const Route& route() const { return route_; }
+  Route take_route() { return std::move(route_); }
+
+ private:
+  Config config_;
+  Route route_;
+  std::optional<double> start_s_, last_keyframe_s_;
+};
+
+// What one repeat step decided and why, for the vehicle, the log and the operator.
+struct RepeatStep {
+  MissionState state = MissionState::relocalizing;
+  VelocityCommand command;
+  Scene scene;                          // the filtered scene of this frame
+  std::optional<MatchResult> match;     // set on frames that were observations
+  std::optional<KeyframeIndex> keyframe;// current best keyframe (held between observations)
+  bool localized = false;
+  ControlOutput control;
+  std::string event;                    // "localized", "lost", "finished", ... when it changed
+};
+
+// Relocalizes and repeats one route.
+class Repeater {
+ public:
+  Repeater(std::shared_ptr<const Route> route, const Config& config);
+  RepeatStep observe(double t_s, const std::vector<Detection>& detections);
+
+  MissionState state() const { return state_; }
+  const SequenceMatcher& matcher() const { return matcher_; }
+  const Route& route() const { return *route_; }
+  // Share of the route behind the current keyframe, 0..1.
+  double progress() const;
+
+ private:
+  RepeatStep finish(RepeatStep step, std::string event);
+  bool end_confirmed(const MatchResult& match);
+
+  std::shared_ptr<const Route> route_;
+  Config config_;
+  SequenceMatcher matcher_;
+  FunnelController controller_;
+  MissionState state_ = MissionState::relocalizing;
+  std::optional<double> start_s_, last_observation_s_, last_localized_s_;
+  std::optional<KeyframeIndex> keyframe_;
+  std::optional<double> velocity_;
+  int end_streak_ = 0;
+  int last_end_index_ = -1;
+};
+
+// The whole mission: commands in, commands to the vehicle out.
+class Mission {
+ public:
+  explicit Mission(Config config = {});
+
+  void start_teach(std::string name, CameraSize camera);
+  // Ends teaching and hands over the route (the caller saves it). Throws if not teaching.
+  Route finish_teach();
+  void start_repeat(std::shared_ptr<const Route> route);
+  void start_repeat(std::shared_ptr<const Route> route, const Config& config);
+  // Abort to hover from any active state.
+  void stop(std::string reason = "stopped by the operator");
+
+  struct Step {
+    MissionState state = MissionState::idle;
+    VelocityCommand command;          // hover unless repeating
+    std::optional<Keyframe> keyframe; // teaching: a keyframe recorded by this frame
+    std::optional<RepeatStep> repeat; // repeating: what the repeater decided
+  };
+  Step observe(double t_s, const std::vector<Detection>& detections,
+               const std::optional<Pose>& T_world_body = std::nullopt);
+
+  MissionState state() const { return state_; }
+  const std::string& reason() const { return reason_; }  // why it finished or aborted
+  const Config& config() const { return config_; }
+  const Repeater* repeater() const { return repeater_.get(); }
+  const TeachRecorder* recorder() const { return recorder_.get(); }
+
+ private:
+  Config config_;
+  MissionState state_ = MissionState::idle;
+  std::string reason_;
+  std::unique_ptr<TeachRecorder> recorder_;
+  std::unique_ptr<Repeater> repeater_;
+};
+
+}  // namespace semvtr

@@ -1,0 +1,82 @@
+#pragma once
+// SeqSLAM-like relocalization over a taught route with a temporality prior (method.md).
+//
+// The matcher keeps the score columns D[i][t] = S_I(keyframe i, observation t) of the last N
+// observations, sparse (only keyframes that share a class with the observation can score), and
+// adds one column per observation without recomputing older ones. Each line through (i, now)
+// with slope v keyframes per observation is scored by the mean of D along it; the best line
+// gives the position (its end) and the speed (its slope). Once localized, a window around the
+// prior is searched first, falling back to a global search when the local score collapses.
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "semvtr/core/config.hpp"
+#include "semvtr/core/types.hpp"
+
+namespace semvtr {
+
+struct MatchResult {
+  bool localized = false;
+  KeyframeIndex index;         // end of the best line: where the newest observation is
+  double velocity = 0;         // slope of the best line, keyframes per observation
+  double score = 0;            // best line score after the prior, 0..1
+  double sequence_score = 0;   // the same line before the prior
+  double margin = 0;           // score / best score outside the exclusion radius (inf if none)
+  bool prior_applied = false;
+  bool local = false;          // found by the local search around the prior
+  int observations = 0;        // observations in the window (<= N)
+};
+
+// The prior as the operator sees it: a Gaussian bump centred on `center`.
+struct PriorBand {
+  bool active = false;
+  double center = 0, sigma = 0;
+};
+
+// The score-matrix window for the heatmap: rows are keyframes [first, first + rows), columns
+// the observations oldest to newest; values row-major, 0..1. Rows may be binned (`bin`
+// keyframes per row, max taken) to fit a requested size.
+struct HeatmapWindow {
+  int first_keyframe = 0;
+  int rows = 0, cols = 0;
+  int bin = 1;
+  std::vector<float> values;
+  std::optional<MatchResult> best;
+  PriorBand prior;
+};
+
+class SequenceMatcher {
+ public:
+  SequenceMatcher(std::shared_ptr<const Route> route, MatcherConfig matcher,
+                  SimilarityConfig similarity);
+  ~SequenceMatcher();
+  SequenceMatcher(SequenceMatcher&&) noexcept;
+  SequenceMatcher& operator=(SequenceMatcher&&) noexcept;
+
+  // Adds one observation (a filtered scene) and searches. Returns the best line, localized or
+  // not; before the window has min(N, 2) observations it is never localized.
+  MatchResult add_observation(const Scene& scene);
+  // Forgets observations and the prior (e.g. after a kidnap is detected or a new repeat).
+  void reset();
+
+  std::optional<MatchResult> last() const;
+  PriorBand prior() const;
+  // The matrix window around the last match (or the whole route if not localized), binned to
+  // at most `max_rows` rows.
+  HeatmapWindow heatmap(int max_rows = 120) const;
+  const Route& route() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The authors' method done the obvious way: every keyframe scored for every observation in the
+// window, every line summed. The baseline for benchmarks and the reference for tests.
+MatchResult brute_force_match(const Route& route, const std::vector<Scene>& window,
+                              const MatcherConfig& matcher, const SimilarityConfig& similarity,
+                              const PriorBand& prior = {});
+
+}  // namespace semvtr

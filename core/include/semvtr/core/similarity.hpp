@@ -1,0 +1,40 @@
+#pragma once
+// How alike two objects and two scenes are (method.md, "Similarity").
+
+#include <vector>
+
+#include "semvtr/core/config.hpp"
+#include "semvtr/core/types.hpp"
+
+namespace semvtr {
+
+// Dice overlap of the two boxes after scaling each by `alpha` about its centre:
+// 2 |A ∩ B| / (|A| + |B|); 1 for identical boxes, 0 when the grown boxes do not touch.
+float box_similarity(const Box& a, const Box& b, float alpha);
+// box_similarity for objects of the same class; 0 for different classes.
+float object_similarity(const Detection& a, const Detection& b, float alpha);
+
+// One matched pair: index into the current scene, index into the taught scene, its score.
+struct ObjectMatch {
+  int current = -1;
+  int taught = -1;
+  float score = 0;
+  bool operator==(const ObjectMatch&) const = default;
+};
+
+struct SceneMatch {
+  float score = 0;                  // S_I in 0..1
+  std::vector<ObjectMatch> pairs;   // the pairs that made the score (score > 0)
+};
+
+// S_I of `current` against `taught` with the pairs behind it. one_to_one: optimal one-to-one
+// matching of same-class objects, summed, divided by the larger object count. best_match (the
+// authors' code): each current object's best same-class score, divided by the current count.
+// Two empty scenes score 0.
+SceneMatch match_scenes(const Scene& current, const Scene& taught, const SimilarityConfig& config);
+float scene_similarity(const Scene& current, const Scene& taught, const SimilarityConfig& config);
+
+// The detections a scene descriptor keeps: confidence >= threshold, class not ignored.
+Scene filter_detections(const std::vector<Detection>& detections, const FilterConfig& config);
+
+}  // namespace semvtr
