@@ -9,6 +9,8 @@ PKGS=(
   nlohmann-json3-dev
   catch2
   libbenchmark-dev
+  unzip python3-onnx python3-numpy python3-flatbuffers  # scripts/setup-models.sh
+  darknet  # its photos in /usr/share/darknet/data/ are the detector tests' images
 )
 missing=()
 for p in "${PKGS[@]}"; do

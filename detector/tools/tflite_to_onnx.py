@@ -1,0 +1,218 @@
+#!/usr/bin/python3
+"""Converts a uint8-quantized TFLite SSD (MobileNet V2 family) into a float ONNX graph.
+
+The ONNX graph stops before TFLite_Detection_PostProcess: it outputs the raw box encodings
+`boxes` [1, N, 4] (ty, tx, th, tw per anchor) and the sigmoid class scores `scores`
+[1, N, C + 1] (column 0 background). Feature maps are NCHW; the input `image` is
+[1, 3, H, W] RGB scaled to [-1, 1]. The post-processing op's anchors (y, x, h, w normalised)
+are written as CSV beside the model so that the C++ anchor generator can be checked against them.
+
+Usage: tflite_to_onnx.py MODEL.tflite OUT.onnx [--anchors OUT.csv]
+"""
+
+import argparse
+import sys
+
+import numpy as np
+import onnx
+from onnx import TensorProto, helper, numpy_helper
+
+import tflite_schema as tfl
+
+# Opset 10: OpenCV 4.6 reads Clip bounds only as attributes (opset 11 made them inputs).
+OPSET = 10
+
+
+def dequantize(tensor, data):
+    """Float values of a quantized constant (per-tensor or per-axis scale and zero point)."""
+    q = tensor.quantization()
+    if tensor.type() == 0 or q is None or len(q.scale()) == 0:
+        return data.astype(np.float32)
+    scale, zero = q.scale().astype(np.float32), q.zero_point().astype(np.float32)
+    if len(scale) > 1:  # per-axis: broadcast along the quantized dimension
+        shape = [1] * data.ndim
+        shape[q.quantized_dimension()] = -1
+        scale, zero = scale.reshape(shape), zero.reshape(shape)
+    return ((data.astype(np.float32) - zero) * scale).astype(np.float32)
+
+
+def quantized_range(tensor):
+    """The real interval a quantized activation can represent: the implied fused activation."""
+    q = tensor.quantization()
+    lo, hi = {3: (0, 255), 9: (-128, 127)}[tensor.type()]
+    s, z = float(q.scale()[0]), float(q.zero_point()[0])
+    return s * (lo - z), s * (hi - z)
+
+
+def same_pads(in_hw, kernel_hw, stride_hw, dilation_hw):
+    """TensorFlow SAME padding as explicit ONNX pads [top, left, bottom, right]."""
+    begin, end = [], []
+    for size, k, s, d in zip(in_hw, kernel_hw, stride_hw, dilation_hw):
+        out = -(-size // s)
+        total = max((out - 1) * s + (k - 1) * d + 1 - size, 0)
+        begin.append(total // 2)
+        end.append(total - total // 2)
+    return begin + end
+
+
+class Converter:
+    def __init__(self, model):
+        self.model = model
+        self.graph = model.subgraphs()[0]
+        self.tensors = self.graph.tensors()
+        self.buffers = model.buffers()
+        self.codes = model.operator_codes()
+        self.nodes, self.initializers = [], []
+        self.names = {}    # TFLite tensor index -> ONNX value name
+        self.nchw = set()  # TFLite tensor indices held as NCHW in ONNX
+        self.outputs = []
+        self.anchors = None
+
+    # --- helpers -------------------------------------------------------------------------
+    def constant(self, name, array):
+        self.initializers.append(numpy_helper.from_array(np.ascontiguousarray(array), name))
+        return name
+
+    def node(self, op, inputs, output, **attrs):
+        self.nodes.append(helper.make_node(op, inputs, [output], name=output, **attrs))
+        return output
+
+    def weights(self, index):
+        t = self.tensors[index]
+        return dequantize(t, tfl.tensor_data(self.buffers, t))
+
+    def clip_to_range(self, value, index):
+        lo, hi = quantized_range(self.tensors[index])
+        name = self.tensors[index].name()
+        return self.node("Clip", [value], name + "/clip", min=lo, max=hi)
+
+    def as_nhwc(self, index):
+        """ONNX name of tensor `index` laid out as TFLite holds it."""
+        name = self.names[index]
+        if index in self.nchw:
+            return self.node("Transpose", [name], name + "/nhwc", perm=[0, 2, 3, 1])
+        return name
+
+    # --- operators -----------------------------------------------------------------------
+    def conv(self, op, depthwise):
+        x, w, b = op.inputs()
+        (y,) = op.outputs()
+        opt = op.options()
+        if depthwise:  # [1, kh, kw, C*m] -> [C*m, 1, kh, kw]
+            weight = self.weights(w).transpose(3, 0, 1, 2)
+            fields = dict(stride_w=1, stride_h=2, dil_w=5, dil_h=6)
+        else:  # OHWI -> OIHW
+            weight = self.weights(w).transpose(0, 3, 1, 2)
+            fields = dict(stride_w=1, stride_h=2, dil_w=4, dil_h=5)
+        stride = [opt.int(fields["stride_h"], 1), opt.int(fields["stride_w"], 1)]
+        dilation = [opt.int(fields["dil_h"], 1), opt.int(fields["dil_w"], 1)]
+        kernel = list(weight.shape[2:])
+        in_hw = self.tensors[x].shape()[1:3]
+        pads = same_pads(in_hw, kernel, stride, dilation) if opt.byte(0) == 0 else [0, 0, 0, 0]
+        group = self.tensors[x].shape()[3] if depthwise else 1
+        name = self.tensors[y].name()
+        inputs = [self.names[x], self.constant(name + "/W", weight),
+                  self.constant(name + "/B", self.weights(b))]
+        conv = self.node("Conv", inputs, name + "/conv", kernel_shape=kernel, strides=stride,
+                         dilations=dilation, pads=pads, group=group)
+        self.names[y] = self.clip_to_range(conv, y)
+        self.nchw.add(y)
+
+    def add(self, op):
+        a, b = op.inputs()
+        (y,) = op.outputs()
+        total = self.node("Add", [self.names[a], self.names[b]], self.tensors[y].name() + "/add")
+        self.names[y] = self.clip_to_range(total, y)
+        if a in self.nchw:
+            self.nchw.add(y)
+
+    def reshape(self, op):
+        x = op.inputs()[0]
+        (y,) = op.outputs()
+        name = self.tensors[y].name()
+        shape = self.constant(name + "/shape", np.array(self.tensors[y].shape(), np.int64))
+        self.names[y] = self.node("Reshape", [self.as_nhwc(x), shape], name + "/reshape")
+
+    def concat(self, op):
+        (y,) = op.outputs()
+        inputs, axis = op.inputs(), op.options().int(0)
+        if all(i in self.nchw for i in inputs):  # feature maps stay NCHW: remap the NHWC axis
+            axis = [0, 2, 3, 1][axis % 4]
+            names = [self.names[i] for i in inputs]
+            self.nchw.add(y)
+        else:
+            names = [self.as_nhwc(i) for i in inputs]
+        self.names[y] = self.node("Concat", names, self.tensors[y].name() + "/concat", axis=axis)
+
+    def logistic(self, op):
+        (x,), (y,) = op.inputs(), op.outputs()
+        self.names[y] = self.node("Sigmoid", [self.names[x]], self.tensors[y].name() + "/sigmoid")
+        if x in self.nchw:
+            self.nchw.add(y)
+
+    def postprocess(self, op):
+        boxes, scores, anchors = op.inputs()
+        self.outputs = [(self.node("Identity", [self.as_nhwc(boxes)], "boxes"), boxes),
+                        (self.node("Identity", [self.as_nhwc(scores)], "scores"), scores)]
+        self.anchors = self.weights(anchors)
+        self.options = op.custom_options()
+
+    def run(self):
+        (inp,) = self.graph.inputs()
+        n, h, w, c = self.tensors[inp].shape()
+        self.names[inp] = "image"
+        self.nchw.add(inp)
+        for op in self.graph.operators():
+            code = self.codes[op.opcode_index()]
+            kind = tfl.BUILTIN_NAMES.get(code.builtin_code(), str(code.builtin_code()))
+            if kind == "CONV_2D":
+                self.conv(op, depthwise=False)
+            elif kind == "DEPTHWISE_CONV_2D":
+                self.conv(op, depthwise=True)
+            elif kind == "ADD":
+                self.add(op)
+            elif kind == "RESHAPE":
+                self.reshape(op)
+            elif kind == "CONCATENATION":
+                self.concat(op)
+            elif kind == "LOGISTIC":
+                self.logistic(op)
+            elif kind == "CUSTOM" and code.custom_code() == "TFLite_Detection_PostProcess":
+                self.postprocess(op)
+            else:
+                raise SystemExit(f"tflite_to_onnx: unsupported operator {kind} "
+                                 f"{code.custom_code()}")
+        if not self.outputs:
+            raise SystemExit("tflite_to_onnx: no TFLite_Detection_PostProcess op: not an SSD")
+        graph = helper.make_graph(
+            self.nodes, "ssd", [helper.make_tensor_value_info("image", TensorProto.FLOAT,
+                                                              [n, c, h, w])],
+            [helper.make_tensor_value_info(name, TensorProto.FLOAT, self.tensors[i].shape())
+             for name, i in self.outputs],
+            self.initializers)
+        model = helper.make_model(graph, producer_name="semvtr tflite_to_onnx",
+                                  opset_imports=[helper.make_opsetid("", OPSET)])
+        onnx.checker.check_model(model)
+        return model
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("tflite")
+    parser.add_argument("onnx")
+    parser.add_argument("--anchors", help="write the post-processing anchors (y,x,h,w) as CSV")
+    args = parser.parse_args(argv)
+    converter = Converter(tfl.load_model(args.tflite))
+    model = converter.run()
+    onnx.save(model, args.onnx)
+    if args.anchors:
+        np.savetxt(args.anchors, converter.anchors, fmt="%.6f", delimiter=",",
+                   header="y_center,x_center,height,width (normalised)", comments="")
+    o = converter.options
+    print(f"tflite_to_onnx: wrote {args.onnx}: {len(converter.nodes)} nodes, "
+          f"{len(converter.anchors)} anchors, scales y/x/h/w "
+          f"{o.get('y_scale')}/{o.get('x_scale')}/{o.get('h_scale')}/{o.get('w_scale')}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
