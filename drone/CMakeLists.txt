@@ -1,6 +1,23 @@
+# Worlds compiled into the library, so that the product needs no world file at run time: each
+# drone/worlds/<name>.json becomes a raw string literal in a generated source.
+set(SEMVTR_BUILTIN_WORLDS sfu-arena)
+set(SEMVTR_BUILTIN_WORLD_ENTRIES "")
+foreach(world IN LISTS SEMVTR_BUILTIN_WORLDS)
+  set(world_file ${CMAKE_CURRENT_SOURCE_DIR}/worlds/${world}.json)
+  file(READ ${world_file} world_text)
+  string(APPEND SEMVTR_BUILTIN_WORLD_ENTRIES
+    "    {\"${world}\", R\"semvtr_world(${world_text})semvtr_world\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${world_file})
+endforeach()
+configure_file(src/builtin_worlds.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_worlds.cpp @ONLY)
+
 add_library(semvtr_drone
   src/vehicle.cpp
+  src/world.cpp
+  src/builtin_world.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/builtin_worlds.cpp
 )
 target_include_directories(semvtr_drone PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(semvtr_drone PUBLIC semvtr_core opencv_core)
+target_include_directories(semvtr_drone PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(semvtr_drone PUBLIC semvtr_core opencv_core PRIVATE opencv_imgproc Threads::Threads)
 semvtr_options(semvtr_drone)

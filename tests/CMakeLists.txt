@@ -17,3 +17,7 @@ endfunction()
 semvtr_test(core_tests
   SOURCES core/config_test.cpp
   LIBS semvtr_core)
+
+semvtr_test(sim_tests
+  SOURCES sim/world_test.cpp
+  LIBS semvtr_drone nlohmann_json::nlohmann_json)

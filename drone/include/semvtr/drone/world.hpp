@@ -1,0 +1,132 @@
+#pragma once
+// A simulated place, as described by a world file (`semvtr-world/1`, shared/docs/world-format.md):
+// the arena, opaque walls, detectable objects, the camera, the detector's behaviour, the vehicle,
+// the taught route and how repeat trials start.
+//
+// Frame and units: x east, y north, z up, metres. Yaw in degrees in the file and in these structs,
+// counter-clockwise from +x (90 faces north). Image coordinates: pixels, origin top-left.
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace semvtr {
+
+struct Point2 {
+  double x = 0, y = 0;
+  bool operator==(const Point2&) const = default;
+};
+
+struct Point3 {
+  double x = 0, y = 0, z = 0;
+  bool operator==(const Point3&) const = default;
+};
+
+// The flyable floor area; leaving it (or rising above the ceiling) fails a trial.
+struct Arena {
+  Point2 min, max;
+  double ceiling_m = 3.0;
+};
+
+// An opaque vertical segment standing on the floor; blocks sight and flight.
+struct Wall {
+  std::string id;  // optional in the file; "walls[i]" when absent
+  Point2 from, to;
+  double height_m = 0;
+};
+
+// A detectable object: a box standing at `position` (centre of its base), turned by `yaw_deg`.
+struct WorldObject {
+  std::string id;          // unique within the world
+  std::string class_name;  // a COCO class name (file key `class`)
+  int class_id = -1;       // its COCO id, from coco_class_id
+  Point3 position;         // x, y of the base centre, z of the base
+  Point3 size;             // x: width along its own x, y: depth along its own y, z: height
+  double yaw_deg = 0;
+  double detectability = 1;  // 0..1, how reliably this object is detected at all
+};
+
+// Pinhole camera with square pixels, on the body origin, pitched about the body's left axis.
+struct CameraModel {
+  int width_px = 856, height_px = 480;
+  double hfov_deg = 80;
+  double pitch_deg = 0;  // negative looks down
+  double fps = 30;
+};
+
+struct Confusion {
+  std::string from, to;  // COCO class names
+  double p = 0;          // probability that `from` is reported as `to`
+};
+
+struct DetectorModel {
+  double rate_hz = 15;
+  double recall = 1;
+  double min_box_px = 0;
+  double min_visible_fraction = 0;
+  double bbox_sigma = 0;  // edge noise, fraction of the box width (left, right) or height
+  double confidence_mean = 0.8, confidence_sigma = 0;  // file: confidence.mean, confidence.sigma
+  double false_positives_per_frame = 0;
+  std::vector<Confusion> confusions;           // optional in the file
+  std::map<std::string, double> class_recall;  // optional; a class not listed has 1
+
+  double class_recall_of(const std::string& class_name) const;
+};
+
+struct VehicleModel {
+  double max_speed_mps = 1;
+  double max_yaw_rate_dps = 100;
+  double response_time_s = 0.25;  // first-order lag of velocity and yaw-rate commands
+  double drift_sigma_mps = 0;     // unmodelled motion (air currents), see simulator.hpp
+  double radius_m = 0.25;         // for collisions
+};
+
+// The route a pilot teaches: waypoints flown in order, facing along the path, corners rounded.
+struct TeachSpec {
+  std::vector<Point2> path;  // at least 2 waypoints
+  double altitude_m = 1.5;
+  double speed_mps = 0.2;
+  double corner_radius_m = 0;
+};
+
+// How repeat trials start and when they count as a success.
+struct RepeatSpec {
+  double start_radius_m = 0;          // starts uniform in this disc around the first waypoint
+  std::vector<double> altitudes_m;    // one of these at random, at least one
+  bool random_heading = true;         // else facing along the first segment
+  double success_radius_m = 0.5;      // route declared finished within this of the last waypoint
+  double time_limit_factor = 4;       // a trial fails after this many times the teach duration
+};
+
+struct World {
+  std::string format;  // "semvtr-world/1"
+  std::string name, description;
+  std::string source;  // where it was loaded from ("builtin:sfu-arena", a path, ...)
+  Arena arena;
+  std::vector<Wall> walls;
+  std::vector<WorldObject> objects;
+  CameraModel camera;
+  DetectorModel detector;
+  VehicleModel vehicle;
+  TeachSpec teach;
+  RepeatSpec repeat;
+};
+
+// Reads a world from parsed JSON. Unknown keys are ignored. A missing required key, a wrong type,
+// an out-of-range value or a class that is not a COCO name throws std::invalid_argument naming
+// `source` and the key path, e.g. "sfu-arena.json: objects[3].size: expected an array of 3 numbers".
+World parse_world(const nlohmann::json& json, std::string source);
+// Reads a world file; errors (cannot open, not JSON, invalid) throw std::invalid_argument naming
+// the path.
+World load_world(const std::string& path);
+
+// Worlds compiled into the product, so that no file is needed at run time.
+std::vector<std::string> builtin_world_names();
+// Throws std::invalid_argument for a name not in builtin_world_names().
+World builtin_world(const std::string& name);
+// The paper's arena ("sfu-arena").
+World default_world();
+
+}  // namespace semvtr

@@ -1,0 +1,24 @@
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "detail/builtin_worlds.hpp"
+#include "semvtr/drone/world.hpp"
+
+namespace semvtr {
+
+std::vector<std::string> builtin_world_names() {
+  std::vector<std::string> names;
+  for (const auto& w : detail::builtin_world_texts()) names.emplace_back(w.name);
+  return names;
+}
+
+World builtin_world(const std::string& name) {
+  for (const auto& w : detail::builtin_world_texts())
+    if (w.name == name) return parse_world(nlohmann::json::parse(w.json), "builtin:" + name);
+  throw std::invalid_argument("no built-in world named \"" + name + "\"");
+}
+
+World default_world() { return builtin_world("sfu-arena"); }
+
+}  // namespace semvtr
