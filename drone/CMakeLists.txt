@@ -21,3 +21,19 @@ target_include_directories(semvtr_drone PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_include_directories(semvtr_drone PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(semvtr_drone PUBLIC semvtr_core opencv_core PRIVATE opencv_imgproc Threads::Threads)
 semvtr_options(semvtr_drone)
+
+# The Bebop 2 driver and the fake Bebop (ARSDK3 over UDP, video as RTP/H.264): a target of its
+# own so that the simulator builds without Boost.Asio or FFmpeg.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SEMVTR_FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavutil libswscale)
+add_library(semvtr_bebop
+  src/bebop/frame.cpp
+  src/bebop/command.cpp
+  src/bebop/messages.cpp
+  src/bebop/events.cpp
+  src/bebop/network.cpp
+)
+target_link_libraries(semvtr_bebop PUBLIC semvtr_drone
+  PRIVATE Boost::headers Threads::Threads nlohmann_json::nlohmann_json opencv_imgproc
+  PkgConfig::SEMVTR_FFMPEG)
+semvtr_options(semvtr_bebop)

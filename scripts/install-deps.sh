@@ -5,6 +5,7 @@ PKGS=(
   build-essential cmake ninja-build ccache pkg-config
   libboost-dev libboost-system-dev
   libopencv-dev
+  libavcodec-dev libavutil-dev libswscale-dev
   libeigen3-dev
   nlohmann-json3-dev
   catch2

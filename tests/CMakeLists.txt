@@ -21,3 +21,7 @@ semvtr_test(core_tests
 semvtr_test(sim_tests
   SOURCES sim/world_test.cpp
   LIBS semvtr_drone nlohmann_json::nlohmann_json)
+
+semvtr_test(bebop_tests
+  SOURCES bebop/protocol_test.cpp bebop/xml_ids_test.cpp
+  LIBS semvtr_bebop Boost::headers)
