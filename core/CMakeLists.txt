@@ -2,7 +2,14 @@ add_library(semvtr_core
   src/types.cpp
   src/coco.cpp
   src/config.cpp
+  src/assignment.cpp
+  src/similarity.cpp
+  src/scene_index.cpp
+  src/line_search.cpp
+  src/sequence_matcher.cpp
+  src/funnel_controller.cpp
+  src/mission.cpp
 )
-target_include_directories(semvtr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(semvtr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(semvtr_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 semvtr_options(semvtr_core)

@@ -15,13 +15,25 @@ function(semvtr_test name)
 endfunction()
 
 semvtr_test(core_tests
-  SOURCES core/config_test.cpp
+  SOURCES core/config_test.cpp core/similarity_test.cpp core/sequence_matcher_test.cpp
+          core/funnel_controller_test.cpp core/mission_test.cpp
   LIBS semvtr_core)
 
 semvtr_test(sim_tests
-  SOURCES sim/world_test.cpp
+  SOURCES sim/world_test.cpp sim/simulator_test.cpp
   LIBS semvtr_drone nlohmann_json::nlohmann_json)
 
 semvtr_test(bebop_tests
   SOURCES bebop/protocol_test.cpp bebop/xml_ids_test.cpp
   LIBS semvtr_bebop Boost::headers)
+
+semvtr_test(storage_tests
+  SOURCES storage/store_fixtures.cpp storage/keyframe_codec_test.cpp storage/route_store_test.cpp
+          storage/recovery_test.cpp
+  LIBS semvtr_storage)
+
+semvtr_test(detector_tests
+  SOURCES detector/decode_test.cpp detector/config_test.cpp detector/yolo_test.cpp
+          detector/ssd_photos_test.cpp
+  LIBS semvtr_detector opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
+target_include_directories(detector_tests PRIVATE ${PROJECT_SOURCE_DIR}/detector/src)

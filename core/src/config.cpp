@@ -31,6 +31,7 @@ template <class Fn> void visit(MatcherConfig& c, Fn&& f) {
   f("prior_beta_behind", c.prior_beta_behind);
   f("prior_sigma", c.prior_sigma);
   f("prior_lead", c.prior_lead);
+  f("prior_predict", c.prior_predict);
   f("prior_history", c.prior_history);
   f("prior_min_matches", c.prior_min_matches);
   f("local_search", c.local_search);
@@ -55,6 +56,7 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("min_objects_per_keyframe", c.min_objects_per_keyframe);
   f("end_keyframes", c.end_keyframes);
   f("end_confirm_frames", c.end_confirm_frames);
+  f("end_approach_keyframes", c.end_approach_keyframes);
   f("lost_timeout_s", c.lost_timeout_s);
   f("search_timeout_s", c.search_timeout_s);
 }
@@ -156,6 +158,7 @@ Config paper_profile() {
   c.matcher.prior_beta_behind = 1.0;
   c.matcher.prior_sigma = 4.47;  // variance 20 keyframes^2
   c.matcher.prior_lead = 1.0;
+  c.matcher.prior_predict = false;
   c.matcher.local_search = false;
   c.controller.gain = 7.0;
   c.controller.funnel_weight = 0.55;
@@ -164,6 +167,7 @@ Config paper_profile() {
   c.controller.search_yaw = -0.01;
   c.mission.end_keyframes = 1;
   c.mission.end_confirm_frames = 1;  // the authors stopped on the first match of the last keyframe
+  c.mission.end_approach_keyframes = 1 << 30;
   return c;
 }
 

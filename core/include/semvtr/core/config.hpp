@@ -43,6 +43,9 @@ struct MatcherConfig {
   double prior_beta_behind = 1.0;  // gain behind it (authors: 2 ahead, 1 behind)
   double prior_sigma = 8.0;        // keyframes, the bump's standard deviation
   double prior_lead = 1.0;         // keyframes the bump is centred ahead of the mean match
+  // Ours: centre the bump where the velocity estimate puts the next observation, not on the
+  // (lagging) mean of the last matches.
+  bool prior_predict = true;
   int prior_history = 5;           // matched indices averaged for the prior centre
   int prior_min_matches = 4;       // matches needed before the prior is applied
   // Once localized, search a window around the prior first.
@@ -72,9 +75,12 @@ struct ControllerConfig {
 struct MissionConfig {
   double keyframe_interval_s = 0.18;  // teach: one keyframe this often (paper: 290 in ~52 s)
   int min_objects_per_keyframe = 1;   // teach: scenes with fewer objects are skipped
-  int end_keyframes = 3;              // the route ends when one of the last N keyframes ...
-  int end_confirm_frames = 5;         // ... is matched this many consecutive frames
-  double lost_timeout_s = 3.0;        // repeating and not localized this long: hover and search
+  int end_keyframes = 3;             // the route ends when one of the last N keyframes ...
+  int end_confirm_frames = 5;         // ... is matched this many consecutive observations
+  // The end zone counts only when reached from a match at most this many keyframes before it,
+  // so a jump to a look-alike of the end does not finish the route.
+  int end_approach_keyframes = 25;
+  double lost_timeout_s = 1.0;        // repeating, not localized this long: stop and search
   double search_timeout_s = 60.0;     // relocalizing this long without success: abort to hover
 };
 

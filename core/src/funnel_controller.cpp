@@ -1,0 +1,127 @@
+#include "semvtr/core/funnel_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace semvtr {
+
+double funnel_landmark(double c, double d, double gain) {
+  const double phi = (c - d) / std::sqrt(2.0);
+  if (c > 0 && c > d) return gain * std::min(c, phi);
+  if (c < 0 && c < d) return gain * std::max(c, phi);
+  return 0.0;
+}
+
+double funnel_object(const Box& now, const Box& taught, double image_width, double gain) {
+  const auto x = [image_width](double u) { return u / image_width - 0.5; };
+  return (funnel_landmark(x(now.x1), x(taught.x1), gain) +
+          funnel_landmark(x(now.center_x()), x(taught.center_x()), gain) +
+          funnel_landmark(x(now.x2), x(taught.x2), gain)) /
+         3.0;
+}
+
+namespace {
+
+double image_width(const Route& route) {
+  return route.camera.width_px > 0 ? route.camera.width_px : 1.0;
+}
+double image_height(const Route& route) {
+  return route.camera.height_px > 0 ? route.camera.height_px : 1.0;
+}
+
+// theta_image(a, b): mean funnel response of the objects of `a` matched with those of `b`.
+double scene_theta(const Scene& a, const Scene& b, const Route& route, const ControllerConfig& cc,
+                   const SimilarityConfig& sc, int keyframe, int* matched,
+                   std::vector<ObjectContribution>* explanation) {
+  const SceneMatch m = match_scenes(a, b, sc);
+  double sum = 0;
+  const double w = image_width(route), h = image_height(route);
+  for (const auto& p : m.pairs) {
+    const Box& now = a.objects[static_cast<std::size_t>(p.current)].box;
+    const Box& taught = b.objects[static_cast<std::size_t>(p.taught)].box;
+    const double theta = funnel_object(now, taught, w, cc.gain);
+    sum += theta;
+    if (explanation)
+      explanation->push_back({p.current, keyframe, p.taught, theta,
+                              (now.center_y() - taught.center_y()) / h});
+  }
+  if (matched) *matched = static_cast<int>(m.pairs.size());
+  return m.pairs.empty() ? 0.0 : sum / static_cast<double>(m.pairs.size());
+}
+
+}  // namespace
+
+FunnelController::FunnelController(std::shared_ptr<const Route> route, ControllerConfig controller,
+                                   SimilarityConfig similarity)
+    : route_(std::move(route)), config_(controller), similarity_(similarity) {
+  const auto& kf = route_->keyframes;
+  virtual_prefix_.assign(kf.size() + 1, 0.0);
+  virtual_count_.assign(kf.size() + 1, 0);
+  for (std::size_t i = 0; i + 1 < kf.size(); ++i) {
+    int matched = 0;
+    const double t = scene_theta(kf[i].scene, kf[i + 1].scene, *route_, config_, similarity_,
+                                 static_cast<int>(i), &matched, nullptr);
+    virtual_prefix_[i + 1] = virtual_prefix_[i] + t;
+    virtual_count_[i + 1] = virtual_count_[i] + (matched > 0 ? 1 : 0);
+  }
+}
+
+double FunnelController::image_theta(const Scene& current, KeyframeIndex i, int* matched_objects,
+                                     std::vector<ObjectContribution>* explanation) const {
+  return scene_theta(current, route_->at(i).scene, *route_, config_, similarity_, i.value,
+                     matched_objects, explanation);
+}
+
+double FunnelController::virtual_theta(KeyframeIndex matched) const {
+  const int n = static_cast<int>(route_->size());
+  const int a = std::clamp(matched.value, 0, std::max(0, n - 1));
+  const int b = std::clamp(matched.value + config_.lookahead_window, 0, std::max(0, n - 1));
+  const int steps = virtual_count_[static_cast<std::size_t>(b)] - virtual_count_[static_cast<std::size_t>(a)];
+  if (steps <= 0) return 0.0;
+  return (virtual_prefix_[static_cast<std::size_t>(b)] - virtual_prefix_[static_cast<std::size_t>(a)]) / steps;
+}
+
+ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matched) const {
+  ControlOutput out;
+  out.localized = true;
+  const int n = static_cast<int>(route_->size());
+  double sum = 0, vertical = 0;
+  int vertical_count = 0;
+  for (int i = matched.value; i < std::min(n, matched.value + config_.compare_window); ++i) {
+    int m = 0;
+    auto* explain = i == matched.value ? &out.explanation : nullptr;
+    const double t = image_theta(current, KeyframeIndex{i}, &m, explain);
+    if (m == 0) continue;
+    sum += t;
+    ++out.funnel_keyframes;
+  }
+  for (const auto& e : out.explanation) vertical += e.vertical, ++vertical_count;
+  out.theta_funnel = out.funnel_keyframes > 0 ? sum / out.funnel_keyframes : 0.0;
+  out.theta_virtual = virtual_theta(matched);
+  const double a = out.funnel_keyframes > 0 ? config_.funnel_weight : 0.0;
+  out.theta_total = a * out.theta_funnel + (1.0 - a) * out.theta_virtual;
+  out.vertical_error = vertical_count > 0 ? vertical / vertical_count : 0.0;
+
+  const double yaw = std::clamp(-out.theta_total, -config_.max_yaw, config_.max_yaw);
+  const bool on_course = std::abs(out.theta_total) < config_.yaw_deadband;
+  if (config_.decouple) {
+    out.command.forward = on_course ? config_.forward_speed : 0.0;
+    out.command.yaw_rate = on_course ? 0.0 : yaw;
+  } else {
+    // Coupled: slow down in proportion to the heading error, always correct it.
+    const double slow = std::clamp(1.0 - std::abs(out.theta_total) / std::max(1e-9, config_.max_yaw), 0.0, 1.0);
+    out.command.forward = config_.forward_speed * slow;
+    out.command.yaw_rate = yaw;
+  }
+  if (config_.altitude_control && vertical_count > 0)
+    out.command.vertical = std::clamp(-config_.altitude_gain * out.vertical_error, -0.5, 0.5);
+  return out;
+}
+
+ControlOutput FunnelController::search() const {
+  ControlOutput out;
+  out.command.yaw_rate = config_.search_yaw;
+  return out;
+}
+
+}  // namespace semvtr

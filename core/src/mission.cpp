@@ -1,0 +1,197 @@
+#include "semvtr/core/mission.hpp"
+
+#include <stdexcept>
+
+namespace semvtr {
+
+std::string_view to_string(MissionState state) {
+  switch (state) {
+    case MissionState::idle: return "idle";
+    case MissionState::teaching: return "teaching";
+    case MissionState::relocalizing: return "relocalizing";
+    case MissionState::repeating: return "repeating";
+    case MissionState::finished: return "finished";
+    case MissionState::aborted: return "aborted";
+  }
+  return "unknown";
+}
+
+// ---------------------------------------------------------------------------------------------
+TeachRecorder::TeachRecorder(std::string name, CameraSize camera, const Config& config)
+    : config_(config) {
+  route_.name = std::move(name);
+  route_.camera = camera;
+}
+
+std::optional<Keyframe> TeachRecorder::observe(double t_s, const std::vector<Detection>& detections,
+                                               const std::optional<Pose>& T_world_body) {
+  if (!start_s_) start_s_ = t_s;
+  if (last_keyframe_s_ && t_s - *last_keyframe_s_ < config_.mission.keyframe_interval_s - 1e-9)
+    return std::nullopt;
+  Scene scene = filter_detections(detections, config_.filter);
+  if (static_cast<int>(scene.objects.size()) < config_.mission.min_objects_per_keyframe)
+    return std::nullopt;
+  last_keyframe_s_ = t_s;
+  Keyframe kf{std::move(scene), t_s - *start_s_, T_world_body};
+  route_.keyframes.push_back(kf);
+  return kf;
+}
+
+// ---------------------------------------------------------------------------------------------
+Repeater::Repeater(std::shared_ptr<const Route> route, const Config& config)
+    : route_(std::move(route)), config_(config),
+      matcher_(route_, config.matcher, config.similarity),
+      controller_(route_, config.controller, config.similarity) {
+  if (route_->keyframes.empty()) throw std::invalid_argument("cannot repeat a route with no keyframes");
+}
+
+double Repeater::progress() const {
+  if (!keyframe_ || route_->size() < 2) return state_ == MissionState::finished ? 1.0 : 0.0;
+  if (state_ == MissionState::finished) return 1.0;
+  return static_cast<double>(keyframe_->value) / static_cast<double>(route_->size() - 1);
+}
+
+// The end counts only after several consecutive observations in the end zone, never going
+// back, reached from just before it (not by a jump to a look-alike place).
+bool Repeater::end_confirmed(const MatchResult& match) {
+  const int n = static_cast<int>(route_->size());
+  const int zone = n - config_.mission.end_keyframes;
+  const int i = match.index.value;
+  if (!match.localized || i < zone) {
+    end_streak_ = 0;
+    last_end_index_ = -1;
+    return false;
+  }
+  if (end_streak_ == 0) {
+    const bool approached = keyframe_ && keyframe_->value >= zone - config_.mission.end_approach_keyframes;
+    if (!approached) return false;
+  } else if (i < last_end_index_) {
+    end_streak_ = 0;
+    last_end_index_ = -1;
+    return false;
+  }
+  ++end_streak_;
+  last_end_index_ = i;
+  return end_streak_ >= config_.mission.end_confirm_frames;
+}
+
+RepeatStep Repeater::finish(RepeatStep step, std::string event) {
+  state_ = MissionState::finished;
+  step.state = state_;
+  step.command = VelocityCommand::hover();
+  step.event = std::move(event);
+  return step;
+}
+
+RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detections) {
+  RepeatStep step;
+  step.scene = filter_detections(detections, config_.filter);
+  if (!start_s_) start_s_ = t_s;
+  if (state_ == MissionState::finished || state_ == MissionState::aborted) {
+    step.state = state_;
+    step.keyframe = keyframe_;
+    return step;
+  }
+  const bool observe_now =
+      !last_observation_s_ || t_s - *last_observation_s_ >= config_.mission.keyframe_interval_s - 1e-9;
+  if (observe_now) {
+    last_observation_s_ = t_s;
+    MatchResult m = matcher_.add_observation(step.scene);
+    step.match = m;
+    const bool end = end_confirmed(m);
+    if (m.localized) {
+      keyframe_ = m.index;
+      velocity_ = m.velocity;
+      last_localized_s_ = t_s;
+      if (state_ == MissionState::relocalizing) {
+        state_ = MissionState::repeating;
+        step.event = "localized";
+      }
+    }
+    if (end) {
+      step.keyframe = keyframe_;
+      step.localized = true;
+      return finish(std::move(step), "finished");
+    }
+  }
+  // Localized, or lost only briefly: keep following what the camera sees against the last match.
+  const bool localized =
+      last_localized_s_ && keyframe_ && t_s - *last_localized_s_ <= config_.mission.lost_timeout_s;
+  if (!localized && state_ == MissionState::repeating) {
+    state_ = MissionState::relocalizing;
+    step.event = "lost";
+  }
+  if (!localized && t_s - (last_localized_s_ ? *last_localized_s_ : *start_s_) > config_.mission.search_timeout_s) {
+    state_ = MissionState::aborted;
+    step.state = state_;
+    step.event = "not localized for " + std::to_string(config_.mission.search_timeout_s) + " s";
+    return step;
+  }
+  step.localized = localized;
+  step.keyframe = keyframe_;
+  step.control = localized ? controller_.control(step.scene, *keyframe_) : controller_.search();
+  step.command = step.control.command;
+  step.state = state_;
+  return step;
+}
+
+// ---------------------------------------------------------------------------------------------
+Mission::Mission(Config config) : config_(std::move(config)) {}
+
+void Mission::start_teach(std::string name, CameraSize camera) {
+  if (state_ == MissionState::teaching || state_ == MissionState::relocalizing ||
+      state_ == MissionState::repeating)
+    throw std::logic_error("cannot teach: the mission is " + std::string(to_string(state_)));
+  repeater_.reset();
+  recorder_ = std::make_unique<TeachRecorder>(std::move(name), camera, config_);
+  state_ = MissionState::teaching;
+  reason_.clear();
+}
+
+Route Mission::finish_teach() {
+  if (state_ != MissionState::teaching || !recorder_) throw std::logic_error("not teaching");
+  Route route = recorder_->take_route();
+  recorder_.reset();
+  state_ = MissionState::idle;
+  reason_ = "teaching finished";
+  return route;
+}
+
+void Mission::start_repeat(std::shared_ptr<const Route> route) { start_repeat(std::move(route), config_); }
+
+void Mission::start_repeat(std::shared_ptr<const Route> route, const Config& config) {
+  if (state_ == MissionState::teaching || state_ == MissionState::relocalizing ||
+      state_ == MissionState::repeating)
+    throw std::logic_error("cannot repeat: the mission is " + std::string(to_string(state_)));
+  repeater_ = std::make_unique<Repeater>(std::move(route), config);
+  recorder_.reset();
+  state_ = MissionState::relocalizing;
+  reason_.clear();
+}
+
+void Mission::stop(std::string reason) {
+  if (state_ == MissionState::idle || state_ == MissionState::finished || state_ == MissionState::aborted)
+    return;
+  recorder_.reset();
+  state_ = MissionState::aborted;
+  reason_ = std::move(reason);
+}
+
+Mission::Step Mission::observe(double t_s, const std::vector<Detection>& detections,
+                               const std::optional<Pose>& T_world_body) {
+  Step step;
+  if (state_ == MissionState::teaching && recorder_) {
+    step.keyframe = recorder_->observe(t_s, detections, T_world_body);
+  } else if ((state_ == MissionState::relocalizing || state_ == MissionState::repeating) && repeater_) {
+    RepeatStep r = repeater_->observe(t_s, detections);
+    state_ = r.state;
+    if (state_ == MissionState::finished) reason_ = "route finished";
+    if (state_ == MissionState::aborted) reason_ = r.event;
+    step.command = r.command;
+    step.repeat = std::move(r);
+  }
+  step.state = state_;
+  return step;
+}
+
+}  // namespace semvtr

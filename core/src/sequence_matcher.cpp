@@ -1,0 +1,171 @@
+#include "semvtr/core/sequence_matcher.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <numeric>
+
+#include "detail/line_search.hpp"
+#include "detail/scene_index.hpp"
+#include "semvtr/core/similarity.hpp"
+
+namespace semvtr {
+
+using detail::SparseColumn;
+
+struct SequenceMatcher::Impl {
+  std::shared_ptr<const Route> route;
+  MatcherConfig config;
+  SimilarityConfig similarity;
+  detail::SceneIndex index;
+  detail::LineSearch search;
+  struct Observation {
+    Scene scene;
+    SparseColumn column;
+  };
+  std::deque<Observation> window;  // oldest first
+  std::deque<int> history;         // last matched indices (localized only)
+  std::optional<MatchResult> last;
+  int misses = 0;
+
+  Impl(std::shared_ptr<const Route> r, MatcherConfig m, SimilarityConfig s)
+      : route(std::move(r)), config(m), similarity(s), index(*route, s),
+        search(static_cast<int>(route->size()), m) {}
+
+  int size() const { return static_cast<int>(route->size()); }
+
+  PriorBand prior() const {
+    PriorBand band;
+    if (static_cast<int>(history.size()) < std::max(1, config.prior_min_matches)) return band;
+    const double mean =
+        std::accumulate(history.begin(), history.end(), 0.0) / static_cast<double>(history.size());
+    const double v = last ? last->velocity : 0.0;
+    band.active = true;
+    band.center = config.prior_predict
+                      ? mean + v * (static_cast<double>(history.size()) + 1.0) / 2.0
+                      : mean + config.prior_lead;
+    band.sigma = config.prior_sigma;
+    return band;
+  }
+
+  // Makes every column cover what a search over ends [lo, hi) reads.
+  void cover(int lo, int hi) {
+    const int n = static_cast<int>(window.size());
+    for (int age = 0; age < n; ++age) {
+      auto& obs = window[static_cast<std::size_t>(n - 1 - age)];
+      const auto [need_lo, need_hi] = search.rows_read(lo, hi, age);
+      const int a = std::clamp(need_lo, 0, size()), b = std::clamp(need_hi, 0, size());
+      if (a >= b || obs.column.covers(a, b)) continue;
+      const int new_lo = obs.column.hi > obs.column.lo ? std::min(a, obs.column.lo) : a;
+      const int new_hi = obs.column.hi > obs.column.lo ? std::max(b, obs.column.hi) : b;
+      obs.column = index.score(obs.scene, new_lo, new_hi);
+    }
+  }
+
+  MatchResult run(int lo, int hi, const PriorBand& band, bool local) {
+    cover(lo, hi);
+    std::vector<const SparseColumn*> columns;
+    for (const auto& o : window) columns.push_back(&o.column);
+    MatchResult r = search.best(columns, lo, hi, band);
+    r.local = local;
+    r.observations = static_cast<int>(window.size());
+    r.localized = r.observations >= config.window && r.score >= config.min_score &&
+                  r.margin >= config.min_margin;
+    return r;
+  }
+
+  MatchResult add(const Scene& scene) {
+    const PriorBand band = prior();
+    const bool local = band.active && config.local_search && last && last->localized;
+    int lo = 0, hi = size();
+    if (local) {
+      lo = std::max(0, static_cast<int>(std::floor(band.center)) - config.local_radius);
+      hi = std::min(size(), static_cast<int>(std::ceil(band.center)) + config.local_radius + 1);
+    }
+    // Score the new observation only where this search reads it; older columns stay as they are.
+    window.push_back({scene, index.score(scene, lo, hi)});
+    while (static_cast<int>(window.size()) > config.window) window.pop_front();
+
+    MatchResult r = run(lo, hi, band, local);
+    if (local && (!r.localized || r.score < config.local_collapse * last->score))
+      r = run(0, size(), band, false);
+
+    if (r.localized) {
+      misses = 0;
+      history.push_back(r.index.value);
+      while (static_cast<int>(history.size()) > config.prior_history) history.pop_front();
+    } else if (++misses >= config.window) {
+      history.clear();  // lost for a whole window: the prior no longer means anything
+    }
+    last = r;
+    return r;
+  }
+
+  HeatmapWindow heatmap(int max_rows) const {
+    HeatmapWindow h;
+    h.best = last;
+    h.prior = prior();
+    h.cols = static_cast<int>(window.size());
+    int first = 0, end = size();
+    if (last && last->localized) {
+      first = std::max(0, last->index.value - 60);
+      end = std::min(size(), last->index.value + 60);
+    }
+    h.first_keyframe = first;
+    h.bin = std::max(1, (end - first + max_rows - 1) / std::max(1, max_rows));
+    h.rows = (end - first + h.bin - 1) / h.bin;
+    h.values.assign(static_cast<std::size_t>(h.rows * h.cols), 0.0f);
+    for (int c = 0; c < h.cols; ++c) {
+      const auto& col = window[static_cast<std::size_t>(c)].column;
+      auto it = std::lower_bound(col.index.begin(), col.index.end(), first);
+      for (; it != col.index.end() && *it < end; ++it) {
+        const auto r = static_cast<std::size_t>((*it - first) / h.bin);
+        float& cell = h.values[r * static_cast<std::size_t>(h.cols) + static_cast<std::size_t>(c)];
+        cell = std::max(cell, col.score[static_cast<std::size_t>(it - col.index.begin())]);
+      }
+    }
+    return h;
+  }
+};
+
+SequenceMatcher::SequenceMatcher(std::shared_ptr<const Route> route, MatcherConfig matcher,
+                                 SimilarityConfig similarity)
+    : impl_(std::make_unique<Impl>(std::move(route), matcher, similarity)) {}
+SequenceMatcher::~SequenceMatcher() = default;
+SequenceMatcher::SequenceMatcher(SequenceMatcher&&) noexcept = default;
+SequenceMatcher& SequenceMatcher::operator=(SequenceMatcher&&) noexcept = default;
+
+MatchResult SequenceMatcher::add_observation(const Scene& scene) { return impl_->add(scene); }
+
+void SequenceMatcher::reset() {
+  impl_->window.clear();
+  impl_->history.clear();
+  impl_->last.reset();
+  impl_->misses = 0;
+}
+
+std::optional<MatchResult> SequenceMatcher::last() const { return impl_->last; }
+PriorBand SequenceMatcher::prior() const { return impl_->prior(); }
+HeatmapWindow SequenceMatcher::heatmap(int max_rows) const { return impl_->heatmap(max_rows); }
+const Route& SequenceMatcher::route() const { return *impl_->route; }
+
+MatchResult brute_force_match(const Route& route, const std::vector<Scene>& window,
+                              const MatcherConfig& matcher, const SimilarityConfig& similarity,
+                              const PriorBand& prior) {
+  const int n = static_cast<int>(route.size());
+  std::vector<SparseColumn> dense;
+  for (const auto& scene : window) {
+    SparseColumn col;
+    col.lo = 0, col.hi = n;
+    for (int k = 0; k < n; ++k) {
+      const float s = scene_similarity(scene, route.keyframes[static_cast<std::size_t>(k)].scene,
+                                       similarity);
+      if (s > 0) col.index.push_back(k), col.score.push_back(s);
+    }
+    dense.push_back(std::move(col));
+  }
+  return detail::brute_force_lines(dense, n, matcher, prior);
+}
+
+}  // namespace semvtr

@@ -1,0 +1,94 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <memory>
+
+#include "semvtr/core/funnel_controller.hpp"
+
+using namespace semvtr;
+
+namespace {
+
+Detection obj(float cx, float w = 40, int cls = 56) {
+  return {cls, "chair", {cx - w / 2, 200, cx + w / 2, 260}, 0.9f};
+}
+
+// A route of identical keyframes with one object at `cx` on a 1000 px wide image.
+std::shared_ptr<const Route> still_route(float cx, int keyframes = 40) {
+  Route r;
+  r.camera = {1000, 500};
+  for (int i = 0; i < keyframes; ++i) r.keyframes.push_back({Scene{{obj(cx)}}, i * 0.2, {}});
+  return std::make_shared<const Route>(r);
+}
+
+ControllerConfig cfg() { return ControllerConfig{}; }  // gain 12, as in the paper
+
+}  // namespace
+
+TEST_CASE("funnel landmark: the paper's cases by hand", "[funnel]") {
+  // c = 0.3 > d = 0.1 > 0: phi = 0.2 / sqrt(2) = 0.1414, min(c, phi) = 0.1414.
+  CHECK(funnel_landmark(0.3, 0.1, 1.0) == Approx(0.2 / std::sqrt(2.0)));
+  // c = -0.3 < d = -0.1: phi = -0.1414, max(c, phi) = -0.1414.
+  CHECK(funnel_landmark(-0.3, -0.1, 1.0) == Approx(-0.2 / std::sqrt(2.0)));
+  // c just right of centre, far from d: limited by c itself.
+  CHECK(funnel_landmark(0.05, -0.4, 2.0) == Approx(0.1));
+  // Inside the funnel: no correction.
+  CHECK(funnel_landmark(0.1, 0.3, 1.0) == 0.0);
+  CHECK(funnel_landmark(-0.1, -0.3, 1.0) == 0.0);
+}
+
+TEST_CASE("an object right of where the keyframe has it turns the drone right", "[funnel]") {
+  // Taught at u = 700 (x = 0.2); now at u = 800 (x = 0.3): turn right = clockwise = yaw < 0.
+  FunnelController fc(still_route(700), cfg(), SimilarityConfig{});
+  const ControlOutput out = fc.control(Scene{{obj(800)}}, KeyframeIndex{0});
+  CHECK(out.theta_funnel > 0);
+  CHECK(out.command.yaw_rate < 0);
+  CHECK(out.command.forward == 0.0);  // decoupled: yaw only
+  REQUIRE(out.explanation.size() == 1);
+  CHECK(out.explanation[0].theta > 0);
+}
+
+TEST_CASE("an object left of where the keyframe has it turns the drone left", "[funnel]") {
+  FunnelController fc(still_route(300), cfg(), SimilarityConfig{});
+  const ControlOutput out = fc.control(Scene{{obj(200)}}, KeyframeIndex{0});
+  CHECK(out.theta_funnel < 0);
+  CHECK(out.command.yaw_rate > 0);
+}
+
+TEST_CASE("inside the funnel the drone flies straight on", "[funnel]") {
+  // Taught at 800 (x = 0.3), now at 700 (x = 0.2): it will drift outwards as we approach.
+  FunnelController fc(still_route(800), cfg(), SimilarityConfig{});
+  const ControlOutput out = fc.control(Scene{{obj(700)}}, KeyframeIndex{0});
+  CHECK(out.theta_funnel == 0.0);
+  CHECK(out.command.yaw_rate == 0.0);
+  CHECK(out.command.forward == Approx(cfg().forward_speed));
+}
+
+TEST_CASE("the virtual funnel anticipates a turn the taught path makes ahead", "[funnel]") {
+  // The taught path turns right: objects slide left through the keyframes.
+  Route r;
+  r.camera = {1000, 500};
+  for (int i = 0; i < 60; ++i) r.keyframes.push_back({Scene{{obj(900.0f - 10.0f * i)}}, i * 0.2, {}});
+  FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{});
+  // Keyframe i (x = 0.4 - 0.01 i) vs i + 1: c > d > 0 while right of centre: theta > 0.
+  CHECK(fc.virtual_theta(KeyframeIndex{0}) > 0);
+}
+
+TEST_CASE("the altitude term descends when objects sit lower than taught", "[funnel]") {
+  ControllerConfig c = cfg();
+  c.altitude_control = true;
+  FunnelController fc(still_route(500), c, SimilarityConfig{});
+  Detection lower = obj(500);
+  lower.box.y1 += 50, lower.box.y2 += 50;  // 50 px lower on a 500 px high image: +0.1
+  const ControlOutput out = fc.control(Scene{{lower}}, KeyframeIndex{0});
+  CHECK(out.theta_total == 0.0);
+  CHECK(out.vertical_error == Approx(0.1));
+  CHECK(out.command.vertical == Approx(-0.1));
+}
+
+TEST_CASE("not localized: rotate on the spot, never forward", "[funnel]") {
+  FunnelController fc(still_route(500), cfg(), SimilarityConfig{});
+  const ControlOutput out = fc.search();
+  CHECK(out.command.forward == 0.0);
+  CHECK(out.command.yaw_rate == cfg().search_yaw);
+}

@@ -1,0 +1,112 @@
+#include <catch2/catch.hpp>
+
+#include "semvtr/core/mission.hpp"
+#include "synthetic.hpp"
+
+using namespace semvtr;
+
+namespace {
+
+std::vector<Detection> objects(const Scene& s) { return s.objects; }
+
+Config fast_config() {
+  Config c;
+  c.mission.keyframe_interval_s = 0.2;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("teaching records one keyframe per interval and skips empty scenes", "[mission]") {
+  TeachRecorder rec("r", {856, 480}, fast_config());
+  std::vector<Detection> one = {{56, "chair", {0, 0, 10, 10}, 0.9f}};
+  int made = 0;
+  for (int f = 0; f < 30; ++f)  // 30 frames at 15 Hz = 2 s
+    if (rec.observe(f / 15.0, f == 3 ? std::vector<Detection>{} : one, std::nullopt)) ++made;
+  CHECK(made == 10);
+  CHECK(rec.route().keyframes.front().timestamp_s == 0.0);
+}
+
+TEST_CASE("a mission repeats a corridor to its end and finishes there", "[mission]") {
+  const auto corridor = test::make_corridor(120, 17);
+  auto route = std::make_shared<const Route>(corridor.teach(120));
+  Mission m(fast_config());
+  m.start_repeat(route);
+  std::mt19937_64 rng(5);
+  double s = 10;
+  bool localized_seen = false;
+  for (int f = 0; f < 300 && m.state() != MissionState::finished; ++f) {
+    const auto step = m.observe(f * 0.2, objects(corridor.observe(s, rng, 2.0, 0.9)));
+    localized_seen = localized_seen || step.state == MissionState::repeating;
+    s = std::min(s + 1.0, 119.0);
+  }
+  CHECK(localized_seen);
+  REQUIRE(m.state() == MissionState::finished);
+  CHECK(m.repeater()->progress() == 1.0);
+  CHECK(m.observe(100.0, {}).command == VelocityCommand::hover());
+}
+
+TEST_CASE("a jump straight to a look-alike of the end does not finish the route", "[mission]") {
+  const auto corridor = test::make_corridor(120, 17);
+  auto route = std::make_shared<const Route>(corridor.teach(120));
+  Config c = fast_config();
+  c.matcher.local_search = false;
+  Mission m(c);
+  m.start_repeat(route);
+  std::mt19937_64 rng(5);
+  // Localized at 30..50, then the view is suddenly that of the end.
+  int f = 0;
+  for (; f < 20; ++f) m.observe(f * 0.2, objects(corridor.observe(30 + f, rng, 1.0)));
+  REQUIRE(m.state() == MissionState::repeating);
+  for (int k = 0; k < 6; ++k, ++f) m.observe(f * 0.2, objects(corridor.observe(119, rng, 1.0)));
+  CHECK(m.state() != MissionState::finished);
+}
+
+TEST_CASE("stop aborts to hover", "[mission]") {
+  const auto corridor = test::make_corridor(60, 2);
+  Mission m(fast_config());
+  m.start_repeat(std::make_shared<const Route>(corridor.teach(60)));
+  m.stop();
+  CHECK(m.state() == MissionState::aborted);
+  CHECK(m.reason() == "stopped by the operator");
+  CHECK(m.observe(1.0, {}).command == VelocityCommand::hover());
+}
+
+TEST_CASE("relocalizing rotates on the spot and gives up after the search timeout", "[mission]") {
+  const auto corridor = test::make_corridor(60, 2);
+  Config c = fast_config();
+  c.mission.search_timeout_s = 5.0;
+  Mission m(c);
+  m.start_repeat(std::make_shared<const Route>(corridor.teach(60)));
+  auto step = m.observe(0.0, {});
+  CHECK(step.command.forward == 0.0);
+  CHECK(step.command.yaw_rate == c.controller.search_yaw);
+  for (int f = 1; f <= 30; ++f) step = m.observe(f * 0.2, {});
+  CHECK(m.state() == MissionState::aborted);
+  CHECK(step.command == VelocityCommand::hover());
+}
+
+TEST_CASE("a lost localization stops forward flight once the grace time is over", "[mission]") {
+  const auto corridor = test::make_corridor(200, 23);
+  Config c = fast_config();
+  Mission m(c);
+  m.start_repeat(std::make_shared<const Route>(corridor.teach(200)));
+  std::mt19937_64 rng(1);
+  int f = 0;
+  for (; f < 15; ++f) m.observe(f * 0.2, objects(corridor.observe(20 + f, rng, 1.0)));
+  REQUIRE(m.state() == MissionState::repeating);
+  // Nothing seen for a whole window (2 s) plus the grace time (1 s) and one more second.
+  Mission::Step step;
+  for (int k = 0; k < 20; ++k, ++f) step = m.observe(f * 0.2, {});
+  CHECK(m.state() == MissionState::relocalizing);
+  CHECK(step.command.forward == 0.0);
+}
+
+TEST_CASE("teach and repeat cannot start while another mission runs", "[mission]") {
+  Mission m;
+  m.start_teach("a", {856, 480});
+  CHECK_THROWS(m.start_teach("b", {856, 480}));
+  const Route r = m.finish_teach();
+  CHECK(r.name == "a");
+  CHECK(m.state() == MissionState::idle);
+}

@@ -1,0 +1,163 @@
+#include <catch2/catch.hpp>
+
+#include <memory>
+
+#include "semvtr/core/sequence_matcher.hpp"
+#include "semvtr/core/similarity.hpp"
+#include "synthetic.hpp"
+
+using namespace semvtr;
+
+namespace {
+
+MatcherConfig config() {
+  MatcherConfig m;
+  m.window = 10;
+  return m;
+}
+
+// Flies the corridor from `start` at `speed` keyframes per observation and returns the result.
+MatchResult fly(SequenceMatcher& matcher, const test::Corridor& c, double start, double speed,
+                int observations, std::mt19937_64& rng) {
+  MatchResult r;
+  for (int t = 0; t < observations; ++t) r = matcher.add_observation(c.observe(start + speed * t, rng, 2.0, 0.9));
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("the matcher recovers the true keyframe within 2 and the velocity", "[matcher]") {
+  const auto corridor = test::make_corridor(290, 7);
+  auto route = std::make_shared<const Route>(corridor.teach(290));
+  for (double speed : {0.5, 1.0, 1.5}) {
+    SequenceMatcher matcher(route, config(), SimilarityConfig{});
+    std::mt19937_64 rng(11);
+    const double start = 100.0;
+    const MatchResult r = fly(matcher, corridor, start, speed, 12, rng);
+    const double truth = start + speed * 11;
+    INFO("speed " << speed);
+    CHECK(r.localized);
+    CHECK(std::abs(r.index.value - truth) <= 2.0);
+    CHECK(r.velocity == Approx(speed).margin(0.25));
+  }
+}
+
+TEST_CASE("the matcher is not localized before its window is full", "[matcher]") {
+  const auto corridor = test::make_corridor(100, 3);
+  auto route = std::make_shared<const Route>(corridor.teach(100));
+  SequenceMatcher matcher(route, config(), SimilarityConfig{});
+  std::mt19937_64 rng(1);
+  for (int t = 0; t < 9; ++t) CHECK_FALSE(matcher.add_observation(corridor.observe(20 + t, rng)).localized);
+  CHECK(matcher.add_observation(corridor.observe(29, rng)).localized);
+}
+
+TEST_CASE("the fast search agrees with the brute-force reference", "[matcher]") {
+  const auto corridor = test::make_corridor(200, 5);
+  auto route = std::make_shared<const Route>(corridor.teach(200));
+  MatcherConfig m = config();
+  m.local_search = false;
+  m.prior_min_matches = 1000;  // no prior: both search the same thing
+  SequenceMatcher matcher(route, m, SimilarityConfig{});
+  std::mt19937_64 rng(2);
+  std::vector<Scene> window;
+  for (int t = 0; t < 14; ++t) {
+    Scene s = corridor.observe(50 + 0.8 * t, rng, 3.0, 0.85);
+    window.push_back(s);
+    if (window.size() > 10) window.erase(window.begin());
+    const MatchResult fast = matcher.add_observation(s);
+    const MatchResult ref = brute_force_match(*route, window, m, SimilarityConfig{});
+    CHECK(fast.index.value == ref.index.value);
+    CHECK(fast.velocity == Approx(ref.velocity));
+    CHECK(fast.score == Approx(ref.score).epsilon(1e-4));
+    CHECK(fast.margin == Approx(ref.margin).epsilon(1e-4));
+  }
+}
+
+TEST_CASE("the prior holds the right place against a look-alike taught elsewhere", "[matcher]") {
+  // The stretch 40..70 is copied to 200..230: without memory both are equally good.
+  auto corridor = test::make_corridor(300, 9);
+  std::vector<test::Landmark> copy;
+  for (const auto& l : corridor.landmarks)
+    if (l.position >= 40 && l.position < 70 + corridor.view) copy.push_back(l);
+  std::erase_if(corridor.landmarks, [](const test::Landmark& l) { return l.position >= 200 && l.position < 242; });
+  for (auto l : copy) l.position += 160, corridor.landmarks.push_back(l);
+  auto route = std::make_shared<const Route>(corridor.teach(300));
+
+  MatcherConfig m = config();
+  SequenceMatcher matcher(route, m, SimilarityConfig{});
+  std::mt19937_64 rng(4);
+  // Localize well before the look-alike, then fly into it.
+  MatchResult r = fly(matcher, corridor, 20, 1.0, 20, rng);
+  REQUIRE(r.localized);
+  for (int t = 0; t < 25; ++t) {
+    const double truth = 40 + t;
+    r = matcher.add_observation(corridor.observe(truth, rng, 2.0, 0.9));
+    INFO("t " << t << " truth " << truth << " matched " << r.index.value);
+    CHECK(std::abs(r.index.value - truth) <= 3.0);
+  }
+  CHECK(matcher.prior().active);
+}
+
+TEST_CASE("without a prior the look-alike is ambiguous and the margin says so", "[matcher]") {
+  auto corridor = test::make_corridor(300, 9);
+  std::vector<test::Landmark> copy;
+  for (const auto& l : corridor.landmarks)
+    if (l.position >= 40 && l.position < 70 + corridor.view) copy.push_back(l);
+  std::erase_if(corridor.landmarks, [](const test::Landmark& l) { return l.position >= 200 && l.position < 242; });
+  for (auto l : copy) l.position += 160, corridor.landmarks.push_back(l);
+  auto route = std::make_shared<const Route>(corridor.teach(300));
+  SequenceMatcher matcher(route, config(), SimilarityConfig{});
+  std::mt19937_64 rng(4);
+  const MatchResult r = fly(matcher, corridor, 50, 1.0, 10, rng);
+  CHECK(r.margin < 1.15);  // the copy 160 keyframes away scores about as well
+  CHECK_FALSE(r.localized);
+}
+
+TEST_CASE("the matcher relocalizes after a kidnap", "[matcher]") {
+  const auto corridor = test::make_corridor(290, 21);
+  auto route = std::make_shared<const Route>(corridor.teach(290));
+  SequenceMatcher matcher(route, config(), SimilarityConfig{});
+  std::mt19937_64 rng(8);
+  MatchResult r = fly(matcher, corridor, 30, 1.0, 15, rng);
+  REQUIRE(r.localized);
+  REQUIRE(std::abs(r.index.value - 44) <= 2);
+  // Carried to 200 and flown on: the local search collapses, the global one finds the new place.
+  bool back = false;
+  for (int t = 0; t < 30 && !back; ++t) {
+    r = matcher.add_observation(corridor.observe(200 + t, rng, 2.0, 0.9));
+    back = r.localized && std::abs(r.index.value - (200 + t)) <= 2;
+  }
+  CHECK(back);
+}
+
+TEST_CASE("local tracking scores only a window of the route", "[matcher]") {
+  const auto corridor = test::make_corridor(2000, 13);
+  auto route = std::make_shared<const Route>(corridor.teach(2000));
+  SequenceMatcher matcher(route, config(), SimilarityConfig{});
+  std::mt19937_64 rng(3);
+  MatchResult r = fly(matcher, corridor, 900, 1.0, 20, rng);
+  REQUIRE(r.localized);
+  CHECK(r.local);
+  CHECK(std::abs(r.index.value - 919) <= 2);
+}
+
+TEST_CASE("the heatmap window holds the score columns", "[matcher]") {
+  const auto corridor = test::make_corridor(100, 3);
+  auto route = std::make_shared<const Route>(corridor.teach(100));
+  SequenceMatcher matcher(route, config(), SimilarityConfig{});
+  std::mt19937_64 rng(1);
+  Scene newest;
+  for (int t = 0; t < 10; ++t) matcher.add_observation(newest = corridor.observe(30 + t, rng, 2.0));
+  const HeatmapWindow h = matcher.heatmap(200);
+  CHECK(h.cols == 10);
+  CHECK(h.bin == 1);
+  REQUIRE(h.rows > 0);
+  // The newest observation (last column) is at keyframe 39: its cell is the exact scene score.
+  const int row = 39 - h.first_keyframe;
+  REQUIRE(row >= 0);
+  REQUIRE(row < h.rows);
+  CHECK(h.values[static_cast<std::size_t>(row * h.cols + 9)] ==
+        Approx(scene_similarity(newest, route->keyframes[39].scene, SimilarityConfig{})));
+  REQUIRE(h.best);
+  CHECK(h.best->index.value == Approx(39).margin(2));
+}

@@ -1,0 +1,94 @@
+#include <catch2/catch.hpp>
+
+#include "semvtr/core/similarity.hpp"
+
+using namespace semvtr;
+
+namespace {
+Detection det(int cls, float x1, float y1, float x2, float y2, float conf = 0.9f) {
+  return {cls, "c" + std::to_string(cls), {x1, y1, x2, y2}, conf};
+}
+}  // namespace
+
+TEST_CASE("identical boxes score 1", "[similarity]") {
+  CHECK(box_similarity({10, 10, 30, 50}, {10, 10, 30, 50}, 4.0f) == Approx(1.0f));
+}
+
+TEST_CASE("grown boxes that do not touch score 0", "[similarity]") {
+  // 10 px boxes grown x4 span 40 px; centres 100 px apart never touch.
+  CHECK(box_similarity({0, 0, 10, 10}, {100, 0, 110, 10}, 4.0f) == 0.0f);
+}
+
+TEST_CASE("box similarity is the Dice overlap of the grown boxes", "[similarity]") {
+  // Unit-height strips: [0,10] and [5,15] grown x2 about centres: [-5,15] and [0,20] (height 2).
+  // Intersection 15 x 2 = 30, areas 40 + 40: Dice = 60 / 80 = 0.75.
+  CHECK(box_similarity({0, 0, 10, 1}, {5, 0, 15, 1}, 2.0f) == Approx(0.75f));
+}
+
+TEST_CASE("box similarity is symmetric", "[similarity]") {
+  const Box a{3, 4, 20, 30}, b{10, 2, 40, 25};
+  CHECK(box_similarity(a, b, 4.0f) == Approx(box_similarity(b, a, 4.0f)));
+}
+
+TEST_CASE("scaling both boxes about the origin keeps the score", "[similarity]") {
+  const Box a{3, 4, 20, 30}, b{10, 2, 40, 25};
+  const Box a2{6, 8, 40, 60}, b2{20, 4, 80, 50};
+  CHECK(box_similarity(a, b, 4.0f) == Approx(box_similarity(a2, b2, 4.0f)));
+}
+
+TEST_CASE("a larger alpha makes distant boxes more alike", "[similarity]") {
+  const Box a{0, 0, 10, 10}, b{15, 0, 25, 10};
+  CHECK(box_similarity(a, b, 1.0f) == 0.0f);
+  CHECK(box_similarity(a, b, 4.0f) > box_similarity(a, b, 2.0f));
+}
+
+TEST_CASE("objects of different classes score 0", "[similarity]") {
+  CHECK(object_similarity(det(1, 0, 0, 10, 10), det(2, 0, 0, 10, 10), 4.0f) == 0.0f);
+}
+
+TEST_CASE("identical scenes score 1 and empty scenes 0", "[similarity]") {
+  const SimilarityConfig cfg;
+  Scene s{{det(1, 0, 0, 10, 10), det(2, 50, 50, 70, 80)}};
+  CHECK(scene_similarity(s, s, cfg) == Approx(1.0f));
+  CHECK(scene_similarity(Scene{}, Scene{}, cfg) == 0.0f);
+  CHECK(scene_similarity(s, Scene{}, cfg) == 0.0f);
+}
+
+TEST_CASE("a missing object lowers the one-to-one score by the larger count", "[similarity]") {
+  const SimilarityConfig cfg;
+  Scene taught{{det(1, 0, 0, 10, 10), det(2, 100, 100, 120, 130)}};
+  Scene current{{det(1, 0, 0, 10, 10)}};
+  CHECK(scene_similarity(current, taught, cfg) == Approx(0.5f));
+  CHECK(scene_similarity(taught, current, cfg) == Approx(0.5f));
+}
+
+TEST_CASE("one-to-one matching does not let two objects use the same taught one", "[similarity]") {
+  SimilarityConfig one;
+  SimilarityConfig best;
+  best.scene_score = SceneScore::best_match;
+  Scene taught{{det(5, 0, 0, 10, 10)}};
+  Scene current{{det(5, 0, 0, 10, 10), det(5, 0, 0, 10, 10)}};
+  CHECK(scene_similarity(current, taught, one) == Approx(0.5f));   // 1 pair / 2 objects
+  CHECK(scene_similarity(current, taught, best) == Approx(1.0f));  // authors: both score 1
+}
+
+TEST_CASE("the optimal assignment beats greedy on a crossing pair", "[similarity]") {
+  // Greedy takes (c0, t0) = best single pair and leaves c1 with nothing; optimal pairs across.
+  const SimilarityConfig cfg{1.0f, SceneScore::one_to_one};
+  Scene taught{{det(3, 0, 0, 10, 10), det(3, 8, 0, 18, 10)}};
+  Scene current{{det(3, 4, 0, 14, 10), det(3, -6, 0, 4, 10)}};
+  const SceneMatch m = match_scenes(current, taught, cfg);
+  REQUIRE(m.pairs.size() == 2);
+  // c0 [4,14] vs t1 [8,18]: 6/10; c1 [-6,4] vs t0 [0,10]: 4/10; sum 1.0 over 2 objects.
+  CHECK(m.score == Approx(0.5f));
+}
+
+TEST_CASE("the filter keeps confident detections of classes not ignored", "[similarity]") {
+  FilterConfig f;
+  std::vector<Detection> d = {{56, "chair", {0, 0, 1, 1}, 0.9f},
+                              {0, "person", {0, 0, 1, 1}, 0.99f},
+                              {56, "chair", {0, 0, 1, 1}, 0.5f}};
+  const Scene s = filter_detections(d, f);
+  REQUIRE(s.objects.size() == 1);
+  CHECK(s.objects[0].class_name == "chair");
+}
