@@ -1,1 +1,14 @@
-# detector: the library target is defined here once it has sources.
+# Object detectors through OpenCV DNN. Only opencv_detector.cpp includes the DNN header.
+add_library(semvtr_detector
+  src/detector_config.cpp
+  src/labels.cpp
+  src/decode.cpp
+  src/opencv_detector.cpp
+)
+target_include_directories(semvtr_detector
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(semvtr_detector
+  PUBLIC semvtr_core opencv_core
+  PRIVATE opencv_dnn opencv_imgproc Threads::Threads)
+semvtr_options(semvtr_detector)

@@ -1,0 +1,66 @@
+#pragma once
+// Object detectors: a camera frame in, COCO detections out.
+//
+// Two kinds run through OpenCV DNN on the CPU (or CUDA when OpenCV has it and the config asks):
+//   ssd_onnx      SSD MobileNet V2 COCO as converted by scripts/setup-models.sh (the default);
+//   yolo_darknet  Darknet YOLO v2 / v3 / v4-tiny, .cfg + .weights that users bring.
+// Boxes are pixels of the frame given to detect(), origin top-left, clipped to the frame.
+// Classes map to COCO ids (coco.hpp) by name; a label that is not a COCO class is dropped.
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+#include <opencv2/core/mat.hpp>
+
+#include "semvtr/core/types.hpp"
+
+namespace semvtr {
+
+enum class DetectorKind {
+  ssd_onnx,      // "ssd_onnx": raw SSD outputs `boxes` [1,N,4] + `scores` [1,N,C+1]
+  yolo_darknet,  // "yolo_darknet": cv::dnn::readNetFromDarknet(config_path, model_path)
+};
+
+struct DetectorConfig {
+  DetectorKind kind = DetectorKind::ssd_onnx;
+  std::string model_path = "models/ssd_mobilenet_v2_coco.onnx";  // .onnx or Darknet .weights
+  std::string config_path;                       // Darknet .cfg (yolo_darknet only)
+  std::string labels_path = "models/coco_labels.txt";  // lines "name" (id = line) or "id name"
+  int input_width = 300;                         // network input, pixels (the SSD graph: 300)
+  int input_height = 300;
+  float confidence_threshold = 0.4f;             // 0..1, weaker detections are dropped
+  float nms_iou = 0.5f;                          // same-class boxes overlapping more are merged
+  int max_detections = 100;                      // per frame, strongest first
+  std::vector<std::string> ignore_classes;       // COCO names never reported
+  bool cuda = false;                             // OpenCV's CUDA backend (falls back to CPU)
+};
+
+// A model or labels file that is missing or unreadable, or a configuration that cannot work;
+// the message says what to do (e.g. which command fetches the model).
+class DetectorError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Detector {
+ public:
+  virtual ~Detector() = default;
+  // Objects in an 8-bit BGR frame of any size, strongest first. Not thread-safe: one caller.
+  virtual std::vector<Detection> detect(const cv::Mat& bgr) = 0;
+  // What runs, e.g. "ssd_onnx models/ssd_mobilenet_v2_coco.onnx 300x300 cpu".
+  virtual std::string describe() const = 0;
+};
+
+// Loads the model. Throws DetectorError when a file is missing or the network does not load.
+std::unique_ptr<Detector> make_detector(const DetectorConfig& config);
+
+// JSON: every key optional (missing keys keep the defaults above); "kind" is "ssd_onnx" or
+// "yolo_darknet"; an unknown key or a wrong type throws std::invalid_argument naming the key,
+// e.g. "detector.nms_iou".
+nlohmann::json to_json(const DetectorConfig& config);
+DetectorConfig detector_config_from_json(const nlohmann::json& json);
+
+}  // namespace semvtr

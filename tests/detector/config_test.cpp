@@ -1,0 +1,57 @@
+// DetectorConfig from JSON, and what a user is told when a model file is missing.
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "semvtr/detector/detector.hpp"
+
+using namespace semvtr;
+using nlohmann::json;
+
+TEST_CASE("DetectorConfig survives a JSON round trip") {
+  DetectorConfig c;
+  c.kind = DetectorKind::yolo_darknet;
+  c.config_path = "yolov4-tiny.cfg";
+  c.nms_iou = 0.3f;
+  c.ignore_classes = {"person"};
+  const DetectorConfig back = detector_config_from_json(to_json(c));
+  CHECK(back.kind == DetectorKind::yolo_darknet);
+  CHECK(back.config_path == "yolov4-tiny.cfg");
+  CHECK(back.nms_iou == 0.3f);
+  CHECK(back.ignore_classes == std::vector<std::string>{"person"});
+}
+
+TEST_CASE("missing JSON keys keep the documented defaults") {
+  const DetectorConfig c = detector_config_from_json(json{{"confidence_threshold", 0.6}});
+  CHECK(c.kind == DetectorKind::ssd_onnx);
+  CHECK(c.model_path == "models/ssd_mobilenet_v2_coco.onnx");
+  CHECK(c.input_width == 300);
+  CHECK(c.confidence_threshold == 0.6f);
+}
+
+TEST_CASE("an unknown key, a wrong type or a bad value names the key") {
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"nms", 0.5}}),
+                    Catch::Contains("detector.nms"));
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"kind", "rcnn"}}),
+                    Catch::Contains("detector.kind"));
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"input_width", "300"}}),
+                    Catch::Contains("detector.input_width"));
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"nms_iou", 0}}),
+                    Catch::Contains("detector.nms_iou"));
+}
+
+TEST_CASE("a missing SSD model says which command fetches it") {
+  DetectorConfig c;
+  c.model_path = "/nonexistent/ssd.onnx";
+  CHECK_THROWS_AS(make_detector(c), DetectorError);
+  CHECK_THROWS_WITH(make_detector(c), Catch::Contains("bash scripts/setup-models.sh") &&
+                                          Catch::Contains("/nonexistent/ssd.onnx"));
+}
+
+TEST_CASE("missing Darknet files say that YOLO weights are brought by the user") {
+  DetectorConfig c;
+  c.kind = DetectorKind::yolo_darknet;
+  c.config_path = "/nonexistent/yolo.cfg";
+  CHECK_THROWS_WITH(make_detector(c), Catch::Contains("/nonexistent/yolo.cfg") &&
+                                          Catch::Contains("detector.config_path"));
+}
