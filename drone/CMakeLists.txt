@@ -15,6 +15,10 @@ add_library(semvtr_drone
   src/vehicle.cpp
   src/world.cpp
   src/builtin_world.cpp
+  src/geometry.cpp
+  src/simulator.cpp
+  src/sim_detector.cpp
+  src/render.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_worlds.cpp
 )
 target_include_directories(semvtr_drone PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
