@@ -4,11 +4,12 @@ add_library(semvtr_detector
   src/labels.cpp
   src/decode.cpp
   src/opencv_detector.cpp
+  src/async_detector.cpp
 )
 target_include_directories(semvtr_detector
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(semvtr_detector
-  PUBLIC semvtr_core opencv_core
-  PRIVATE opencv_dnn opencv_imgproc Threads::Threads)
+  PUBLIC semvtr_core opencv_core Threads::Threads
+  PRIVATE opencv_dnn opencv_imgproc)
 semvtr_options(semvtr_detector)
