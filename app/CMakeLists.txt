@@ -1,5 +1,7 @@
 add_executable(semvtr
   main.cpp
+  detect_command.cpp
 )
 target_link_libraries(semvtr PRIVATE semvtr_core)
+target_link_libraries(semvtr PRIVATE semvtr_detector opencv_imgcodecs)
 semvtr_options(semvtr)

@@ -10,5 +10,6 @@ namespace semvtr::app {
 using Args = std::vector<std::string>;
 
 int run_config(const Args& args);  // print or check a configuration profile
+int run_detect(const Args& args);  // run the object detector on image files
 
 }  // namespace semvtr::app

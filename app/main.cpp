@@ -37,6 +37,7 @@ struct Command {
 
 const Command kCommands[] = {
     {"config", "print a configuration profile as JSON", run_config},
+    {"detect", "print the objects the detector finds in images", run_detect},
 };
 
 void usage(std::ostream& out) {

@@ -20,7 +20,7 @@ void require_file(const std::string& path, const std::string& what, const std::s
 void require_model_files(const DetectorConfig& c) {
   if (c.kind == DetectorKind::ssd_onnx) {
     require_file(c.model_path, "detector model", "run `bash scripts/setup-models.sh` to fetch "
-                 "and convert it, or set detector.model_path");
+                 "and convert it, or give its path (detector.model_path, --model)");
     return;
   }
   const std::string remedy = "YOLO weights are not shipped; bring a Darknet .cfg and .weights "
