@@ -19,6 +19,8 @@ add_library(semvtr_drone
   src/simulator.cpp
   src/sim_detector.cpp
   src/render.cpp
+  src/teach_path.cpp
+  src/repeat_start.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_worlds.cpp
 )
 target_include_directories(semvtr_drone PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
