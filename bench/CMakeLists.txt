@@ -1,1 +1,6 @@
 # benchmarks are added per component
+
+add_executable(detector_bench detector_bench.cpp)
+target_link_libraries(detector_bench PRIVATE semvtr_detector opencv_imgcodecs benchmark::benchmark)
+target_compile_definitions(detector_bench PRIVATE SEMVTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+semvtr_options(detector_bench)

@@ -1,0 +1,151 @@
+// Detector speed: frames per second and per-frame latency of each model and input size on a
+// real 768x576 photo, the whole detect() call (resize, network, decoding, NMS).
+// SSD MobileNet V2 needs `bash scripts/setup-models.sh`; the YOLO network is YOLOv3-tiny
+// shaped with random weights (speed does not depend on the weights).
+
+#include <array>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include <benchmark/benchmark.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "semvtr/detector/detector.hpp"
+
+namespace {
+
+using namespace semvtr;
+
+const std::string kSource = SEMVTR_SOURCE_DIR;
+const std::filesystem::path kWork = std::filesystem::temp_directory_path() / "semvtr-detector-bench";
+
+cv::Mat photo() {
+  static const cv::Mat m = cv::imread("/usr/share/darknet/data/dog.jpg");
+  return m;
+}
+
+// A Darknet network written layer by layer: the .cfg text and each conv layer's shape.
+struct DarknetNet {
+  std::ostringstream cfg;
+  std::vector<std::array<int, 4>> convs;  // filters, inputs, kernel, batch_normalize
+  std::vector<int> channels;              // output channels of each layer, for routes
+
+  void conv(int filters, int kernel, int stride = 1, bool linear = false) {
+    const int in = channels.empty() ? 3 : channels.back();
+    cfg << "[convolutional]\n" << (linear ? "" : "batch_normalize=1\n") << "filters=" << filters
+        << "\nsize=" << kernel << "\nstride=" << stride << "\npad=1\nactivation="
+        << (linear ? "linear" : "leaky") << "\n\n";
+    convs.push_back({filters, in, kernel, linear ? 0 : 1});
+    channels.push_back(filters);
+  }
+  void maxpool(int stride) {
+    cfg << "[maxpool]\nsize=2\nstride=" << stride << "\n\n";
+    channels.push_back(channels.back());
+  }
+  void yolo(const char* mask) {
+    cfg << "[yolo]\nmask=" << mask << "\nanchors=10,14, 23,27, 37,58, 81,82, 135,169, 344,319\n"
+        << "classes=80\nnum=6\n\n";
+    channels.push_back(channels.back());
+  }
+  void route(const std::vector<int>& layers) {  // absolute layer indices
+    cfg << "[route]\nlayers=";
+    int c = 0;
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+      cfg << (i ? "," : "") << layers[i];
+      c += channels[static_cast<std::size_t>(layers[i])];
+    }
+    cfg << "\n\n";
+    channels.push_back(c);
+  }
+  void upsample() {
+    cfg << "[upsample]\nstride=2\n\n";
+    channels.push_back(channels.back());
+  }
+
+  // Writes NAME.cfg and NAME.weights (random) and returns a config that loads them.
+  DetectorConfig write(const std::string& name, int size) {
+    std::filesystem::create_directories(kWork);
+    const auto base = kWork / name;
+    std::ofstream(base.string() + ".cfg")
+        << "[net]\nwidth=" << size << "\nheight=" << size << "\nchannels=3\n\n" << cfg.str();
+    std::ofstream w(base.string() + ".weights", std::ios::binary);
+    const std::int32_t version[3] = {0, 2, 0};
+    const std::uint64_t seen = 0;
+    w.write(reinterpret_cast<const char*>(version), sizeof version);
+    w.write(reinterpret_cast<const char*>(&seen), sizeof seen);
+    std::mt19937 rng(1);
+    std::normal_distribution<float> normal(0.0f, 0.05f);
+    for (const auto& [filters, in, kernel, bn] : convs) {
+      // Biases (and batch-norm scales, means, variances): ones keep the variances positive.
+      std::vector<float> v(static_cast<std::size_t>(filters) * (bn ? 4 : 1), 1.0f);
+      std::vector<float> weights(static_cast<std::size_t>(filters * in * kernel * kernel));
+      for (auto& x : weights) x = normal(rng);
+      w.write(reinterpret_cast<const char*>(v.data()), std::streamsize(v.size() * 4));
+      w.write(reinterpret_cast<const char*>(weights.data()), std::streamsize(weights.size() * 4));
+    }
+    DetectorConfig c;
+    c.kind = DetectorKind::yolo_darknet;
+    c.config_path = base.string() + ".cfg";
+    c.model_path = base.string() + ".weights";
+    c.labels_path = "/usr/share/darknet/data/coco.names";
+    c.input_width = c.input_height = size;
+    return c;
+  }
+};
+
+DetectorConfig yolov3_tiny(int size) {
+  DarknetNet n;
+  for (int f : {16, 32, 64, 128, 256}) {
+    n.conv(f, 3);
+    n.maxpool(2);
+  }
+  n.conv(512, 3);                       // 10
+  n.maxpool(1);
+  n.conv(1024, 3);
+  n.conv(256, 1);                       // 13
+  n.conv(512, 3);
+  n.conv(255, 1, 1, true);
+  n.yolo("3,4,5");                      // 16
+  n.route({13});
+  n.conv(128, 1);
+  n.upsample();
+  n.route({19, 8});
+  n.conv(256, 3);
+  n.conv(255, 1, 1, true);
+  n.yolo("0,1,2");
+  return n.write("yolov3-tiny-" + std::to_string(size), size);
+}
+
+void run(benchmark::State& state, const DetectorConfig& config) {
+  const cv::Mat frame = photo();
+  if (frame.empty()) return state.SkipWithError("/usr/share/darknet/data/dog.jpg is missing");
+  std::unique_ptr<Detector> detector;
+  try {
+    detector = make_detector(config);
+  } catch (const DetectorError& e) {
+    return state.SkipWithError(e.what());
+  }
+  detector->detect(frame);  // warm-up: the first run allocates
+  for (auto _ : state) benchmark::DoNotOptimize(detector->detect(frame));
+  state.SetItemsProcessed(state.iterations());  // items/s = frames/s
+  state.SetLabel(detector->describe());
+}
+
+void BM_SsdMobileNetV2(benchmark::State& state) {
+  DetectorConfig c;
+  c.model_path = kSource + "/models/ssd_mobilenet_v2_coco.onnx";
+  c.labels_path = kSource + "/models/coco_labels.txt";
+  run(state, c);
+}
+BENCHMARK(BM_SsdMobileNetV2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_YoloV3Tiny(benchmark::State& state) {
+  run(state, yolov3_tiny(static_cast<int>(state.range(0))));
+}
+BENCHMARK(BM_YoloV3Tiny)->Arg(224)->Arg(320)->Arg(416)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
