@@ -1,1 +1,16 @@
-# storage: the library target is defined here once it has sources.
+# The flat-file route store: manifests (JSON) and append-only keyframe records.
+add_library(semvtr_storage
+  src/keyframe_codec.cpp
+  src/route_id.cpp
+  src/route_store.cpp
+  src/detail/file_io.cpp
+  src/detail/file_route_writer.cpp
+  src/detail/keyframe_file.cpp
+  src/detail/manifest_json.cpp
+  src/detail/route_layout.cpp
+)
+target_include_directories(semvtr_storage
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(semvtr_storage PUBLIC semvtr_core nlohmann_json::nlohmann_json)
+semvtr_options(semvtr_storage)

@@ -1,63 +1,76 @@
 #pragma once
 // Flat-file route store: one folder per route under a data directory.
 //
-//   DATA/routes/<id>/manifest.json    format version, name, created time, keyframe count,
-//                                     camera size, the configuration used (atomic updates)
+//   DATA/routes/<id>/manifest.json    format, format version, id, name, created time, keyframe
+//                                     count, complete flag, camera size, the configuration used,
+//                                     free metadata (updated atomically: temp, fsync, rename)
 //   DATA/routes/<id>/keyframes.bin    append-only records, each with a length and a CRC32
+//                                     (format in keyframe_codec.hpp)
 //   DATA/routes/<id>/thumbs/<k>.jpg   optional JPEG thumbnail per keyframe
 //
 // A crash mid-write loses at most the record being written; loading a torn file keeps every
 // whole record and reports the torn tail. Errors name the file and what is wrong.
+// Routes appear and disappear atomically: create/save build the folder under a hidden name and
+// rename it into place; remove renames it away before deleting it.
+// A RouteStore holds no state beyond its path: one per process or many, all see the same files.
 
 #include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "semvtr/core/types.hpp"
+#include "semvtr/storage/keyframe_codec.hpp"
+#include "semvtr/storage/store_error.hpp"
 
 namespace semvtr {
 
+inline constexpr std::size_t kMaxRouteIdLength = 64;
+
 // A route id: 1..64 characters of [A-Za-z0-9_.-], not starting with '.'.
 bool is_valid_route_id(const std::string& id);
-
-// Thrown for a bad route id, a missing route, or a corrupt or foreign file.
-struct StoreError : std::runtime_error {
-  enum class Kind { bad_id, not_found, already_exists, corrupt, io };
-  StoreError(Kind kind, const std::string& message) : std::runtime_error(message), kind(kind) {}
-  Kind kind;
-};
 
 struct RouteManifest {
   int format_version = 1;
   std::string id;
   std::string name;                // display name, free text (rename changes only this)
-  std::string created_utc;         // ISO 8601
+  std::string created_utc;         // ISO 8601, UTC, milliseconds: "2026-12-12T15:02:52.123Z"
   std::int64_t keyframe_count = 0;
+  bool complete = false;           // false until RouteWriter::finish (or save) wrote it
   CameraSize camera;
   nlohmann::json config = nlohmann::json::object();  // the configuration taught with
   nlohmann::json metadata = nlohmann::json::object(); // free: world name, path length, ...
 };
 
 struct LoadedRoute {
-  RouteManifest manifest;
+  RouteManifest manifest;          // keyframe_count corrected to the records actually loaded
   Route route;
-  // Set when the keyframe file ended in a torn or corrupt record: what was dropped and why.
+  // Set when the keyframe file ended in a torn or corrupt record: what was dropped and why,
+  // e.g. "DATA/routes/x/keyframes.bin: record 3 at byte 409 is truncated (...); 20 bytes dropped".
   std::optional<std::string> torn_tail;
+  std::int64_t torn_offset = -1;   // byte offset in keyframes.bin of the first dropped byte
+  // Non-fatal findings, e.g. the manifest's keyframe count differs from the records (the
+  // records are trusted) or the route was never finished (teach interrupted).
+  std::vector<std::string> warnings;
 };
 
-// Appends keyframes to a route being taught. Each append is written and flushed at once.
+// Appends keyframes to a route being taught. Each append is written and flushed (fdatasync) at
+// once. Destroyed without finish(), the route stays loadable with every appended keyframe and
+// manifest.complete == false.
 class RouteWriter {
  public:
   virtual ~RouteWriter() = default;
+  // Writes the thumbnail (if any, must start with the JPEG SOI marker FF D8) and then the record.
+  // Throws std::invalid_argument for a keyframe encode_keyframe rejects or bytes that are not a
+  // JPEG, StoreError(io) when the write fails (the file is cut back to its last whole record).
   virtual void append(const Keyframe& keyframe, const std::vector<std::uint8_t>& jpeg_thumbnail = {}) = 0;
   virtual std::int64_t count() const = 0;
-  // Writes the final manifest (keyframe count, metadata) atomically.
+  // Writes the final manifest (keyframe count, complete, metadata merged in) atomically, keeping
+  // a name changed by rename() meanwhile. Throws StoreError(not_found) if the route was removed.
   virtual RouteManifest finish(const nlohmann::json& metadata = nlohmann::json::object()) = 0;
 };
 
@@ -66,33 +79,36 @@ class RouteStore {
   // Creates DATA/routes if missing. Throws StoreError(io) when the directory cannot be used.
   explicit RouteStore(std::filesystem::path data_dir);
 
-  std::vector<RouteManifest> list() const;  // sorted by creation time; corrupt entries skipped
+  // Sorted by creation time, then id. Entries whose manifest is missing or corrupt are skipped;
+  // when `problems` is given, one message per skipped entry is appended to it.
+  std::vector<RouteManifest> list(std::vector<std::string>* problems = nullptr) const;
   bool exists(const std::string& id) const;
+  // Throws bad_id, not_found, corrupt (manifest or keyframe file header unusable) or io.
+  // A damaged keyframe file tail is not an error: see LoadedRoute::torn_tail.
   LoadedRoute load(const std::string& id) const;
   RouteManifest manifest(const std::string& id) const;
-  // Starts a new route; throws already_exists if the id is taken.
+  // Starts a new route; throws already_exists if the id is taken. `config` must be an object.
   std::unique_ptr<RouteWriter> create(const std::string& id, const std::string& name,
                                       CameraSize camera, const nlohmann::json& config);
-  // Saves a whole route at once (e.g. built offline).
+  // Saves a whole route at once (e.g. built offline); the manifest name is route.name.
   RouteManifest save(const std::string& id, const Route& route, const nlohmann::json& config,
                      const nlohmann::json& metadata = nlohmann::json::object());
   RouteManifest rename(const std::string& id, const std::string& new_name);
   void remove(const std::string& id);
-  // The JPEG thumbnail of keyframe k, if one was stored.
+  // The JPEG thumbnail of keyframe k, if one was stored. Throws not_found for a missing route.
   std::optional<std::vector<std::uint8_t>> thumbnail(const std::string& id, std::int64_t k) const;
   // A fresh unique id derived from a display name ("Lab loop 2" -> "lab-loop-2", "-2"...).
+  // Not a reservation: create() still throws already_exists if another caller took it first.
   std::string make_id(const std::string& name) const;
 
   const std::filesystem::path& data_dir() const { return data_dir_; }
 
  private:
+  std::filesystem::path routes_dir() const;
+  std::filesystem::path route_dir(const std::string& id) const;  // validates the id
+  std::filesystem::path existing_route_dir(const std::string& id) const;  // + not_found
+
   std::filesystem::path data_dir_;
 };
-
-// The on-disk keyframe record codec (exposed for tests and benchmarks).
-std::vector<std::uint8_t> encode_keyframe(const Keyframe& keyframe);
-// Throws StoreError(corrupt) with a message saying what is wrong.
-Keyframe decode_keyframe(const std::uint8_t* data, std::size_t size);
-std::uint32_t crc32(const std::uint8_t* data, std::size_t size);
 
 }  // namespace semvtr

@@ -1,0 +1,83 @@
+// Route store speed: the keyframe codec, CRC32, loading a long route, one durable append.
+
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <random>
+#include <string>
+
+#include "semvtr/storage/route_store.hpp"
+
+namespace {
+
+using namespace semvtr;
+namespace fs = std::filesystem;
+
+Keyframe sample_keyframe(int seed, int objects) {
+  Keyframe k;
+  k.timestamp_s = 0.18 * seed;
+  k.T_world_body = Pose{0.1 * seed, 0.2, 1.2, 0.01 * seed};
+  for (int i = 0; i < objects; ++i)
+    k.scene.objects.push_back(Detection{(seed + 11 * i) % 80, "", Box{12.3f * i, 40.7f, 200.1f + i, 300.9f}, 0.8f});
+  return k;
+}
+
+// A data directory for one benchmark run, deleted afterwards.
+class ScratchDir {
+ public:
+  ScratchDir() : path_(fs::temp_directory_path() / ("semvtr-storage-bench-" + std::to_string(std::random_device{}()))) {}
+  ~ScratchDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+void BM_EncodeKeyframe8(benchmark::State& state) {
+  const Keyframe k = sample_keyframe(1, 8);
+  for (auto _ : state) benchmark::DoNotOptimize(encode_record(k));
+}
+BENCHMARK(BM_EncodeKeyframe8);
+
+void BM_DecodeKeyframe8(benchmark::State& state) {
+  const std::vector<std::uint8_t> payload = encode_keyframe(sample_keyframe(1, 8));
+  for (auto _ : state) benchmark::DoNotOptimize(decode_keyframe(payload.data(), payload.size()));
+}
+BENCHMARK(BM_DecodeKeyframe8);
+
+void BM_Crc32(benchmark::State& state) {
+  const std::vector<std::uint8_t> bytes(static_cast<std::size_t>(state.range(0)), 0xA5);
+  for (auto _ : state) benchmark::DoNotOptimize(crc32(bytes.data(), bytes.size()));
+  state.SetBytesProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_Crc32)->Arg(131)->Arg(1 << 20);
+
+void BM_LoadRoute(benchmark::State& state) {
+  ScratchDir dir;
+  RouteStore store(dir.path());
+  Route route;
+  route.camera = {856, 480};
+  for (int i = 0; i < state.range(0); ++i) route.keyframes.push_back(sample_keyframe(i, 8));
+  store.save("long", route, nlohmann::json::object());
+  for (auto _ : state) benchmark::DoNotOptimize(store.load("long"));
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+  state.counters["file_bytes"] = static_cast<double>(fs::file_size(dir.path() / "routes/long/keyframes.bin"));
+}
+BENCHMARK(BM_LoadRoute)->Arg(290)->Arg(10'000)->Unit(benchmark::kMillisecond);
+
+// One teach-time append: encode, write, fdatasync. Dominated by the file system.
+void BM_AppendDurable(benchmark::State& state) {
+  ScratchDir dir;
+  RouteStore store(dir.path());
+  auto writer = store.create("teach", "teach", {856, 480}, nlohmann::json::object());
+  const Keyframe k = sample_keyframe(3, 8);
+  for (auto _ : state) writer->append(k);
+}
+BENCHMARK(BM_AppendDurable)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,153 @@
+#include "detail/file_io.hpp"
+
+#include <fcntl.h>
+#include <stdio.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <random>
+
+#include "semvtr/storage/store_error.hpp"
+
+namespace semvtr::detail {
+namespace {
+
+void write_fd_all(int fd, const std::uint8_t* data, std::size_t size, const fs::path& path) {
+  while (size > 0) {
+    const ssize_t n = ::write(fd, data, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw_io(path, "write");
+    data += n;
+    size -= static_cast<std::size_t>(n);
+  }
+}
+
+void write_atomic_bytes(const fs::path& path, const std::uint8_t* data, std::size_t size) {
+  const fs::path temp = path.parent_path() / hidden_unique_name(path.filename().string());
+  try {
+    File file = File::create_new(temp);
+    file.append_all(std::vector<std::uint8_t>(data, data + size), 0);
+    file.sync();
+  } catch (const StoreError&) {
+    ::unlink(temp.c_str());
+    throw;
+  }
+  if (::rename(temp.c_str(), path.c_str()) != 0) {
+    const int saved = errno;
+    ::unlink(temp.c_str());
+    errno = saved;
+    throw_io(path, "rename a temporary file onto");
+  }
+  fsync_dir(path.parent_path());
+}
+
+}  // namespace
+
+void throw_io(const fs::path& path, const std::string& action) {
+  throw StoreError(StoreError::Kind::io, path.string() + ": cannot " + action + ": " + std::strerror(errno));
+}
+
+File File::create_new(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) throw_io(path, "create");
+  return File(fd, path);
+}
+
+File File::open_append(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd < 0) throw_io(path, "open for appending");
+  return File(fd, path);
+}
+
+File::File(File&& other) noexcept : fd_(other.fd_), path_(std::move(other.path_)) { other.fd_ = -1; }
+
+File& File::operator=(File&& other) noexcept {
+  if (this != &other) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = other.fd_;
+    path_ = std::move(other.path_);
+    other.fd_ = -1;
+  }
+  return *this;
+}
+
+File::~File() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void File::append_all(const std::vector<std::uint8_t>& bytes, std::uint64_t size_before) {
+  try {
+    write_fd_all(fd_, bytes.data(), bytes.size(), path_);
+  } catch (const StoreError&) {
+    const int saved = errno;
+    // A partial record would hide every later one from the loader: cut it off.
+    if (::ftruncate(fd_, static_cast<off_t>(size_before)) != 0) {}
+    errno = saved;
+    throw;
+  }
+}
+
+void File::sync() {
+  if (::fdatasync(fd_) != 0) throw_io(path_, "flush (fdatasync)");
+}
+
+void write_file_atomic(const fs::path& path, const std::string& bytes) {
+  write_atomic_bytes(path, reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+}
+
+void write_file_atomic(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
+  write_atomic_bytes(path, bytes.data(), bytes.size());
+}
+
+void fsync_dir(const fs::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) throw_io(dir, "open directory");
+  const int rc = ::fsync(fd);
+  const int saved = errno;
+  ::close(fd);
+  errno = saved;
+  if (rc != 0) throw_io(dir, "fsync directory");
+}
+
+std::vector<std::uint8_t> read_file(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0 && errno == ENOENT) throw StoreError(StoreError::Kind::not_found, path.string() + ": file is missing");
+  if (fd < 0) throw_io(path, "open");
+  std::vector<std::uint8_t> bytes;
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && st.st_size > 0) bytes.reserve(static_cast<std::size_t>(st.st_size));
+  std::uint8_t buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int saved = errno;
+      ::close(fd);
+      errno = saved;
+      throw_io(path, "read");
+    }
+    if (n == 0) break;
+    bytes.insert(bytes.end(), buffer, buffer + n);
+  }
+  ::close(fd);
+  return bytes;
+}
+
+bool rename_no_replace(const fs::path& from, const fs::path& to) {
+  if (::renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), RENAME_NOREPLACE) == 0) return true;
+  if (errno == EEXIST) return false;
+  throw_io(to, "rename " + from.string() + " to");
+}
+
+std::string hidden_unique_name(const std::string& tag) {
+  std::random_device random;
+  const std::uint64_t r = (std::uint64_t{random()} << 32) ^ random();
+  char suffix[40];
+  std::snprintf(suffix, sizeof suffix, "-%ld-%016llx", static_cast<long>(::getpid()),
+                static_cast<unsigned long long>(r));
+  return "." + tag + suffix;
+}
+
+}  // namespace semvtr::detail

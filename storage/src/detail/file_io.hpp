@@ -1,0 +1,48 @@
+#pragma once
+// POSIX file helpers with the durability the store promises; every failure is StoreError(io)
+// naming the path and the operating system's reason.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace semvtr::detail {
+
+namespace fs = std::filesystem;
+
+[[noreturn]] void throw_io(const fs::path& path, const std::string& action);  // uses errno
+
+// An open file descriptor, closed on destruction.
+class File {
+ public:
+  static File create_new(const fs::path& path);     // for appending; fails if it exists
+  static File open_append(const fs::path& path);
+  File(File&& other) noexcept;
+  File& operator=(File&& other) noexcept;
+  ~File();
+
+  // Writes all bytes; on failure cuts the file back to `size_before` and throws.
+  void append_all(const std::vector<std::uint8_t>& bytes, std::uint64_t size_before);
+  void sync();  // fdatasync
+  const fs::path& path() const { return path_; }
+
+ private:
+  File(int fd, fs::path path) : fd_(fd), path_(std::move(path)) {}
+  int fd_ = -1;
+  fs::path path_;
+};
+
+// Writes `bytes` to `path` atomically: temp file beside it, fsync, rename, fsync the directory.
+void write_file_atomic(const fs::path& path, const std::string& bytes);
+void write_file_atomic(const fs::path& path, const std::vector<std::uint8_t>& bytes);
+void fsync_dir(const fs::path& dir);
+// The whole file; throws StoreError(not_found) when it does not exist, (io) when unreadable.
+std::vector<std::uint8_t> read_file(const fs::path& path);
+// rename(2) that fails with EEXIST instead of replacing an existing target (renameat2 NOREPLACE).
+// Returns false when the target exists.
+bool rename_no_replace(const fs::path& from, const fs::path& to);
+// A name no other caller in this or another process picks: ".<tag>-<pid>-<counter>-<random>".
+std::string hidden_unique_name(const std::string& tag);
+
+}  // namespace semvtr::detail

@@ -1,0 +1,225 @@
+// Damaged files: torn keyframe files, flipped bits, foreign headers, corrupt manifests.
+
+#include <catch2/catch.hpp>
+
+#include "semvtr/storage/route_store.hpp"
+#include "store_fixtures.hpp"
+
+using namespace semvtr;
+using semvtr::test::grid_keyframe;
+using semvtr::test::read_bytes;
+using semvtr::test::TempDir;
+using semvtr::test::write_bytes;
+using semvtr::test::write_text;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A store with route "r" of keyframes with 0, 3 and 1 objects; remembers where records start.
+struct SmallRoute {
+  TempDir dir;
+  RouteStore store{dir.path()};
+  std::vector<std::size_t> record_starts;  // plus the file size at the end
+  std::vector<std::uint8_t> bytes;
+  fs::path file = dir.path() / "routes/r/keyframes.bin";
+  fs::path manifest = dir.path() / "routes/r/manifest.json";
+
+  SmallRoute() {
+    Route route;
+    route.camera = {640, 480};
+    std::size_t offset = kKeyframeFileHeaderSize;
+    for (int objects : {0, 3, 1}) {
+      route.keyframes.push_back(grid_keyframe(objects, objects));
+      record_starts.push_back(offset);
+      offset += encode_record(route.keyframes.back()).size();
+    }
+    record_starts.push_back(offset);
+    store.save("r", route, nlohmann::json::object());
+    bytes = read_bytes(file);
+  }
+  // How many records lie wholly within the first `length` bytes.
+  std::size_t whole_records(std::size_t length) const {
+    std::size_t n = 0;
+    while (n + 1 < record_starts.size() && record_starts[n + 1] <= length) ++n;
+    return n;
+  }
+};
+
+StoreError load_error(const RouteStore& store, const std::string& id) {
+  try {
+    store.load(id);
+  } catch (const StoreError& e) {
+    return e;
+  }
+  FAIL("load did not throw");
+  return StoreError(StoreError::Kind::io, "");
+}
+
+}  // namespace
+
+TEST_CASE("a keyframe file truncated at any offset keeps every whole record", "[storage][recovery]") {
+  SmallRoute r;
+  REQUIRE(r.bytes.size() == r.record_starts.back());
+  for (std::size_t length = 0; length < r.bytes.size(); ++length) {
+    INFO("truncated to " << length << " bytes");
+    write_bytes(r.file, std::vector<std::uint8_t>(r.bytes.begin(), r.bytes.begin() + static_cast<std::ptrdiff_t>(length)));
+    const LoadedRoute loaded = r.store.load("r");
+    const std::size_t whole = r.whole_records(length);
+    CHECK(loaded.route.keyframes.size() == whole);
+    const bool on_boundary = length >= kKeyframeFileHeaderSize && length == r.record_starts[whole];
+    CHECK(loaded.torn_tail.has_value() == !on_boundary);
+    const std::int64_t expected_offset = length < kKeyframeFileHeaderSize ? 0 : static_cast<std::int64_t>(r.record_starts[whole]);
+    CHECK(loaded.torn_offset == (on_boundary ? -1 : expected_offset));
+    if (loaded.torn_tail) CHECK_THAT(*loaded.torn_tail, Catch::Contains("keyframes.bin"));
+  }
+}
+
+TEST_CASE("the torn tail message names the record, its offset and what was dropped", "[storage][recovery]") {
+  SmallRoute r;
+  write_bytes(r.file, std::vector<std::uint8_t>(r.bytes.begin(), r.bytes.end() - 3));
+  const LoadedRoute loaded = r.store.load("r");
+  REQUIRE(loaded.torn_tail.has_value());
+  const std::string at = "record 2 at byte " + std::to_string(r.record_starts[2]);
+  CHECK_THAT(*loaded.torn_tail, Catch::Contains(at) && Catch::Contains("truncated") && Catch::Contains("2 keyframes kept"));
+}
+
+TEST_CASE("garbage after the last record is reported as a torn tail at its offset", "[storage][recovery]") {
+  SmallRoute r;
+  for (const std::vector<std::uint8_t>& garbage : {std::vector<std::uint8_t>{0xDE, 0xAD, 0xBE},
+                                                  std::vector<std::uint8_t>(64, 0x00),
+                                                  std::vector<std::uint8_t>(300, 0xFF)}) {
+    std::vector<std::uint8_t> bytes = r.bytes;
+    bytes.insert(bytes.end(), garbage.begin(), garbage.end());
+    write_bytes(r.file, bytes);
+    const LoadedRoute loaded = r.store.load("r");
+    CHECK(loaded.route.keyframes.size() == 3);
+    CHECK(loaded.torn_offset == static_cast<std::int64_t>(r.bytes.size()));
+    CHECK(loaded.torn_tail.has_value());
+  }
+}
+
+TEST_CASE("a whole last record with a wrong CRC is dropped and reported", "[storage][recovery]") {
+  SmallRoute r;
+  std::vector<std::uint8_t> bytes = r.bytes;
+  bytes[r.record_starts[2] + 4] ^= 0x01;  // the stored CRC
+  write_bytes(r.file, bytes);
+  const LoadedRoute loaded = r.store.load("r");
+  CHECK(loaded.route.keyframes.size() == 2);
+  CHECK(loaded.torn_offset == static_cast<std::int64_t>(r.record_starts[2]));
+  CHECK_THAT(loaded.torn_tail.value_or(""), Catch::Contains("CRC"));
+}
+
+TEST_CASE("any flipped bit in a record drops that record and those after it", "[storage][recovery]") {
+  SmallRoute r;
+  for (std::size_t byte = kKeyframeFileHeaderSize; byte < r.bytes.size(); ++byte) {
+    for (int bit = 0; bit < 8; ++bit) {
+      INFO("byte " << byte << " bit " << bit);
+      std::vector<std::uint8_t> bytes = r.bytes;
+      bytes[byte] ^= static_cast<std::uint8_t>(1 << bit);
+      write_bytes(r.file, bytes);
+      const LoadedRoute loaded = r.store.load("r");
+      const std::size_t hit = r.whole_records(byte);  // the record holding the flipped byte
+      CHECK(loaded.route.keyframes.size() == hit);
+      CHECK(loaded.torn_offset == static_cast<std::int64_t>(r.record_starts[hit]));
+    }
+  }
+}
+
+TEST_CASE("a CRC mismatch in the middle keeps the records before it", "[storage][recovery]") {
+  SmallRoute r;
+  std::vector<std::uint8_t> bytes = r.bytes;
+  bytes[r.record_starts[1] + kRecordHeaderSize + 2] ^= 0x40;  // inside record 1's timestamp
+  write_bytes(r.file, bytes);
+  const LoadedRoute loaded = r.store.load("r");
+  CHECK(loaded.route.keyframes.size() == 1);
+  CHECK(loaded.torn_offset == static_cast<std::int64_t>(r.record_starts[1]));
+  CHECK_THAT(loaded.torn_tail.value_or(""), Catch::Contains("CRC") && Catch::Contains("record 1"));
+}
+
+TEST_CASE("a foreign keyframe file is corrupt, naming the file", "[storage][recovery]") {
+  SmallRoute r;
+  write_text(r.file, "PK\x03\x04 this is a zip file, not keyframes");
+  const StoreError e = load_error(r.store, "r");
+  CHECK(e.kind == StoreError::Kind::corrupt);
+  CHECK_THAT(e.what(), Catch::Contains("keyframes.bin") && Catch::Contains("not a semvtr keyframe file"));
+}
+
+TEST_CASE("a keyframe file of a newer version is refused", "[storage][recovery]") {
+  SmallRoute r;
+  std::vector<std::uint8_t> bytes = r.bytes;
+  bytes[8] = 2;
+  write_bytes(r.file, bytes);
+  const StoreError e = load_error(r.store, "r");
+  CHECK(e.kind == StoreError::Kind::corrupt);
+  CHECK_THAT(e.what(), Catch::Contains("version 2"));
+}
+
+TEST_CASE("a missing keyframe file is corrupt", "[storage][recovery]") {
+  SmallRoute r;
+  fs::remove(r.file);
+  const StoreError e = load_error(r.store, "r");
+  CHECK(e.kind == StoreError::Kind::corrupt);
+  CHECK_THAT(e.what(), Catch::Contains("keyframes.bin") && Catch::Contains("missing"));
+}
+
+TEST_CASE("a corrupt or foreign manifest is corrupt, naming the file and the problem", "[storage][recovery]") {
+  SmallRoute r;
+  const nlohmann::json good = nlohmann::json::parse(read_bytes(r.manifest));
+  auto without = [&](const std::string& key) {
+    nlohmann::json j = good;
+    j.erase(key);
+    return j.dump();
+  };
+  auto with = [&](const std::string& key, const nlohmann::json& value) {
+    nlohmann::json j = good;
+    j[key] = value;
+    return j.dump();
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"", "not valid JSON"},
+      {"{\"format\": \"semvtr-route\",", "not valid JSON"},
+      {"[1, 2, 3]", "not an object"},
+      {"{\"name\": \"someone else's file\"}", "not a route manifest"},
+      {with("format", "other-app"), "not a route manifest"},
+      {with("format_version", 2), "format_version 2 is not supported"},
+      {with("format_version", "1"), "format_version"},
+      {without("name"), "missing key \"name\""},
+      {without("keyframe_count"), "missing key \"keyframe_count\""},
+      {without("camera"), "missing key \"camera\""},
+      {without("created_utc"), "missing key \"created_utc\""},
+      {without("complete"), "missing key \"complete\""},
+      {with("camera", {{"width_px", 640}}), "missing key \"camera.height_px\""},
+      {with("camera", {{"width_px", -1}, {"height_px", 480}}), "camera.width_px"},
+      {with("keyframe_count", "three"), "\"keyframe_count\" has the wrong type"},
+      {with("keyframe_count", -3), "keyframe_count"},
+      {with("config", "paper"), "\"config\" must be an object"},
+  };
+  for (const auto& [text, problem] : cases) {
+    INFO("manifest: " << text);
+    write_text(r.manifest, text);
+    const StoreError e = load_error(r.store, "r");
+    CHECK(e.kind == StoreError::Kind::corrupt);
+    CHECK_THAT(e.what(), Catch::Contains("routes/r/manifest.json") && Catch::Contains(problem));
+    CHECK_THROWS_AS(r.store.manifest("r"), StoreError);
+  }
+}
+
+TEST_CASE("a route folder without a manifest is corrupt", "[storage][recovery]") {
+  SmallRoute r;
+  fs::remove(r.manifest);
+  const StoreError e = load_error(r.store, "r");
+  CHECK(e.kind == StoreError::Kind::corrupt);
+  CHECK_THAT(e.what(), Catch::Contains("manifest.json") && Catch::Contains("missing"));
+}
+
+TEST_CASE("finishing a teach repairs a manifest damaged meanwhile", "[storage][recovery]") {
+  TempDir dir;
+  RouteStore store(dir.path());
+  auto writer = store.create("t", "name", {640, 480}, nlohmann::json::object());
+  writer->append(grid_keyframe(0, 2));
+  write_text(dir.path() / "routes/t/manifest.json", "garbage");
+  writer->finish();
+  const LoadedRoute loaded = store.load("t");
+  CHECK(loaded.manifest.name == "name");
+  CHECK(loaded.route.keyframes.size() == 1);
+}
