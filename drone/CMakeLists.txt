@@ -21,6 +21,7 @@ add_library(semvtr_drone
   src/render.cpp
   src/teach_path.cpp
   src/repeat_start.cpp
+  src/simulated_drone.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_worlds.cpp
 )
 target_include_directories(semvtr_drone PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

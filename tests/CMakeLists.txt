@@ -21,6 +21,7 @@ semvtr_test(core_tests
 
 semvtr_test(sim_tests
   SOURCES sim/world_test.cpp sim/simulator_test.cpp sim/teach_path_test.cpp
+          sim/simulated_drone_test.cpp
   LIBS semvtr_drone nlohmann_json::nlohmann_json)
 
 semvtr_test(bebop_tests

@@ -1,0 +1,108 @@
+#include <cmath>
+#include <numbers>
+#include <thread>
+
+#include <catch2/catch.hpp>
+
+#include "semvtr/drone/simulated_drone.hpp"
+
+using namespace semvtr;
+using namespace std::chrono_literals;
+
+namespace {
+
+SimulatedDroneOptions fast(double time_scale, bool images = false) {
+  SimulatedDroneOptions o;
+  o.time_scale = time_scale;
+  o.render_images = images;
+  return o;
+}
+
+// Waits (wall clock, bounded) until `done` holds.
+template <class Pred> bool eventually(Pred done, std::chrono::milliseconds limit = 10s) {
+  const auto until = std::chrono::steady_clock::now() + limit;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(5ms);
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("a running simulated drone delivers frames one detector period apart", "[simulated_drone]") {
+  SimulatedDrone drone(default_world(), fast(4, true));
+  CHECK(drone.describe() == "simulator (sfu-arena)");
+  CHECK(drone.camera() == CameraSize{856, 480});
+  drone.reset({2.5, 3.0, 1.5, std::numbers::pi / 2});
+  drone.start();
+  std::vector<Frame> frames;
+  for (int i = 0; i < 4; ++i) {
+    auto f = drone.next_frame(1s);
+    REQUIRE(f);
+    frames.push_back(std::move(*f));
+  }
+  for (std::size_t i = 1; i < frames.size(); ++i) {
+    const double gap = frames[i].timestamp_s - frames[i - 1].timestamp_s;
+    CHECK(std::fmod(gap + 1e-9, 1.0 / 15) < 1e-6);  // whole periods (latest-wins may skip one)
+    CHECK(gap > 0);
+  }
+  CHECK(frames[0].detections.has_value());
+  CHECK(frames[0].image.cols == 856);
+  REQUIRE(frames[0].T_world_body);
+  CHECK(frames[0].T_world_body->y == Approx(3.0).margin(0.05));
+  drone.stop();
+}
+
+TEST_CASE("next_frame waits at most its timeout and returns at once after stop", "[simulated_drone]") {
+  SimulatedDrone drone(default_world(), fast(1));
+  CHECK_FALSE(drone.next_frame(20ms));  // not started: nothing comes
+  drone.start();
+  CHECK(drone.next_frame(1s));
+  drone.stop();
+  CHECK_FALSE(drone.running());
+  const auto t0 = std::chrono::steady_clock::now();
+  CHECK_FALSE(drone.next_frame(5s));
+  CHECK(std::chrono::steady_clock::now() - t0 < 1s);
+}
+
+TEST_CASE("a command holds for command_timeout, then the drone hovers", "[simulated_drone]") {
+  SimulatedDrone drone(default_world(), fast(1));
+  drone.reset({2.0, 3.0, 1.5, 0.0});
+  drone.start();
+  drone.command({0.3, 0, 0, 0});
+  std::this_thread::sleep_for(300ms);
+  CHECK(drone.telemetry().speed_x_mps > 0.15);
+  CHECK(drone.telemetry().flying_state == FlyingState::flying);
+  CHECK(eventually([&] { return drone.telemetry().flying_state == FlyingState::hovering; }, 3s));
+  CHECK(std::hypot(drone.telemetry().speed_x_mps, drone.telemetry().speed_y_mps) < 0.1);
+  drone.stop();
+}
+
+TEST_CASE("emergency takes effect at once while the drone runs", "[simulated_drone]") {
+  SimulatedDrone drone(default_world(), fast(1, true));
+  drone.reset({2.0, 3.0, 1.5, 0.0});
+  drone.start();
+  drone.command({0.5, 0, 0, 0});
+  REQUIRE(drone.next_frame(1s));
+  drone.emergency();
+  CHECK(drone.telemetry().flying_state == FlyingState::emergency);
+  CHECK(drone.ground_truth().z == 0);
+}
+
+TEST_CASE("the autopilot flies the teach path inside the running drone", "[simulated_drone]") {
+  SimulatedDrone drone(default_world(), fast(40));
+  drone.start();
+  drone.start_autopilot();
+  CHECK(drone.autopilot_active());
+  drone.command({0, 1, 0, 0});  // ignored while the autopilot flies
+  REQUIRE(eventually([&] { return !drone.autopilot_active(); }, 20s));
+  drone.stop();
+  CHECK_FALSE(drone.failure());
+  const Pose end = drone.ground_truth();
+  CHECK(end.x == Approx(7.5).margin(0.06));
+  CHECK(end.y == Approx(2.4).margin(0.06));
+  REQUIRE(drone.autopilot_progress_m());
+  CHECK(*drone.autopilot_progress_m() == Approx(TeachPath(drone.world().teach).length_m()).margin(0.05));
+  CHECK(drone.time_s() == Approx(TeachAutopilot(drone.world()).duration_s()).epsilon(0.1));
+}
