@@ -27,6 +27,7 @@ template <class Fn> void visit(MatcherConfig& c, Fn&& f) {
   f("min_score", c.min_score);
   f("min_margin", c.min_margin);
   f("exclusion_radius", c.exclusion_radius);
+  f("cell_floor", c.cell_floor);
   f("prior_beta_ahead", c.prior_beta_ahead);
   f("prior_beta_behind", c.prior_beta_behind);
   f("prior_sigma", c.prior_sigma);
@@ -126,6 +127,7 @@ void check_ranges(const Config& c) {
        "must be within 0..1");
   need(c.similarity.alpha > 0, "similarity.alpha", "must be > 0");
   need(c.matcher.window >= 1 && c.matcher.window <= 200, "matcher.window", "must be 1..200");
+  need(c.matcher.cell_floor >= 0 && c.matcher.cell_floor < 1, "matcher.cell_floor", "must be within 0..1");
   need(c.matcher.velocity_step > 0, "matcher.velocity_step", "must be > 0");
   need(c.matcher.velocity_max >= c.matcher.velocity_min, "matcher.velocity_max",
        "must be >= velocity_min");
@@ -154,6 +156,7 @@ Config paper_profile() {
   c.matcher.velocity_step = 0.25;
   c.matcher.min_score = 0.2;
   c.matcher.min_margin = 1.0;  // the authors only thresholded the best score
+  c.matcher.cell_floor = 0.0;
   c.matcher.prior_beta_ahead = 2.0;
   c.matcher.prior_beta_behind = 1.0;
   c.matcher.prior_sigma = 4.47;  // variance 20 keyframes^2

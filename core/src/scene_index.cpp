@@ -12,8 +12,8 @@ float SparseColumn::at(int k) const {
   return score[static_cast<std::size_t>(it - index.begin())];
 }
 
-SceneIndex::SceneIndex(const Route& route, SimilarityConfig similarity)
-    : route_(&route), similarity_(similarity), keyframes_(static_cast<int>(route.size())) {
+SceneIndex::SceneIndex(const Route& route, SimilarityConfig similarity, double floor)
+    : route_(&route), similarity_(similarity), floor_(static_cast<float>(floor)), keyframes_(static_cast<int>(route.size())) {
   by_class_.resize(80);
   object_count_.resize(static_cast<std::size_t>(keyframes_));
   for (int k = 0; k < keyframes_; ++k) {
@@ -86,20 +86,30 @@ SparseColumn SceneIndex::score(const Scene& scene, int lo, int hi) const {
       used_[k] |= bit;
     }
   }
-  std::sort(touched.begin(), touched.end());
+  // Postings are visited by keyframe per object, not overall: restore the order.
+  if (touched.size() * 16 > static_cast<std::size_t>(out.hi - out.lo)) {
+    touched.clear();
+    for (int k = out.lo; k < out.hi; ++k)
+      if (stamp_[static_cast<std::size_t>(k)] == generation_) touched.push_back(k);
+  } else {
+    std::sort(touched.begin(), touched.end());
+  }
   out.index.reserve(touched.size());
   out.score.reserve(touched.size());
   for (std::int32_t kk : touched) {
     const auto k = static_cast<std::size_t>(kk);
     float s;
+    const float bound = sum_[k] / static_cast<float>(std::max(current_count, object_count_[k]));
     if (!one_to_one) {
       s = sum_[k] / static_cast<float>(current_count);
+    } else if (bound < floor_) {
+      continue;  // the row maxima bound the exact score from above: it cannot reach the floor
     } else if (conflict_[k]) {
       s = scene_similarity(scene, route_->keyframes[k].scene, similarity_);
     } else {
-      s = sum_[k] / static_cast<float>(std::max(current_count, object_count_[k]));
+      s = bound;
     }
-    if (s > 0) out.index.push_back(kk), out.score.push_back(s);
+    if (s > 0 && s >= floor_) out.index.push_back(kk), out.score.push_back(s);
   }
   return out;
 }

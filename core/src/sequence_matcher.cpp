@@ -30,7 +30,7 @@ struct SequenceMatcher::Impl {
   int misses = 0;
 
   Impl(std::shared_ptr<const Route> r, MatcherConfig m, SimilarityConfig s)
-      : route(std::move(r)), config(m), similarity(s), index(*route, s),
+      : route(std::move(r)), config(m), similarity(s), index(*route, s, m.cell_floor),
         search(static_cast<int>(route->size()), m) {}
 
   int size() const { return static_cast<int>(route->size()); }
@@ -49,6 +49,11 @@ struct SequenceMatcher::Impl {
     return band;
   }
 
+  // Rows a column may be read at while it stays in the window and the search follows the route.
+  int pad() const {
+    return static_cast<int>(std::ceil((config.velocity_max - config.velocity_min) * config.window)) + 2;
+  }
+
   // Makes every column cover what a search over ends [lo, hi) reads.
   void cover(int lo, int hi) {
     const int n = static_cast<int>(window.size());
@@ -57,8 +62,8 @@ struct SequenceMatcher::Impl {
       const auto [need_lo, need_hi] = search.rows_read(lo, hi, age);
       const int a = std::clamp(need_lo, 0, size()), b = std::clamp(need_hi, 0, size());
       if (a >= b || obs.column.covers(a, b)) continue;
-      const int new_lo = obs.column.hi > obs.column.lo ? std::min(a, obs.column.lo) : a;
-      const int new_hi = obs.column.hi > obs.column.lo ? std::max(b, obs.column.hi) : b;
+      const int new_lo = std::max(0, (obs.column.hi > obs.column.lo ? std::min(a, obs.column.lo) : a) - pad());
+      const int new_hi = std::min(size(), (obs.column.hi > obs.column.lo ? std::max(b, obs.column.hi) : b) + pad());
       obs.column = index.score(obs.scene, new_lo, new_hi);
     }
   }
@@ -84,7 +89,8 @@ struct SequenceMatcher::Impl {
       hi = std::min(size(), static_cast<int>(std::ceil(band.center)) + config.local_radius + 1);
     }
     // Score the new observation only where this search reads it; older columns stay as they are.
-    window.push_back({scene, index.score(scene, lo, hi)});
+    const auto [row_lo, row_hi] = search.rows_read(lo, hi, 0);
+    window.push_back({scene, index.score(scene, row_lo - pad(), row_hi + pad())});
     while (static_cast<int>(window.size()) > config.window) window.pop_front();
 
     MatchResult r = run(lo, hi, band, local);
@@ -161,7 +167,7 @@ MatchResult brute_force_match(const Route& route, const std::vector<Scene>& wind
     for (int k = 0; k < n; ++k) {
       const float s = scene_similarity(scene, route.keyframes[static_cast<std::size_t>(k)].scene,
                                        similarity);
-      if (s > 0) col.index.push_back(k), col.score.push_back(s);
+      if (s > 0 && s >= static_cast<float>(matcher.cell_floor)) col.index.push_back(k), col.score.push_back(s);
     }
     dense.push_back(std::move(col));
   }

@@ -81,6 +81,7 @@ TEST_CASE("the prior holds the right place against a look-alike taught elsewhere
     if (l.position >= 40 && l.position < 70 + corridor.view) copy.push_back(l);
   std::erase_if(corridor.landmarks, [](const test::Landmark& l) { return l.position >= 200 && l.position < 242; });
   for (auto l : copy) l.position += 160, corridor.landmarks.push_back(l);
+  corridor.sort();
   auto route = std::make_shared<const Route>(corridor.teach(300));
 
   MatcherConfig m = config();
@@ -105,6 +106,7 @@ TEST_CASE("without a prior the look-alike is ambiguous and the margin says so", 
     if (l.position >= 40 && l.position < 70 + corridor.view) copy.push_back(l);
   std::erase_if(corridor.landmarks, [](const test::Landmark& l) { return l.position >= 200 && l.position < 242; });
   for (auto l : copy) l.position += 160, corridor.landmarks.push_back(l);
+  corridor.sort();
   auto route = std::make_shared<const Route>(corridor.teach(300));
   SequenceMatcher matcher(route, config(), SimilarityConfig{});
   std::mt19937_64 rng(4);

@@ -2,6 +2,7 @@
 // A synthetic corridor for matcher and mission tests: landmarks along a line, seen by a camera
 // that looks down the corridor from position s (in keyframe units).
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -29,7 +30,11 @@ struct Corridor {
     std::normal_distribution<double> n(0, 1);
     std::uniform_real_distribution<double> u(0, 1);
     const double f = 400;
-    for (const auto& l : landmarks) {
+    // Landmarks are sorted by position (see sort()): only those in view are visited.
+    auto first = std::lower_bound(landmarks.begin(), landmarks.end(), s + 0.5,
+                                  [](const Landmark& l, double p) { return l.position < p; });
+    for (auto it = first; it != landmarks.end() && it->position <= s + view; ++it) {
+      const Landmark& l = *it;
       const double d = l.position - s;
       if (d < 0.5 || d > view) continue;
       if (recall < 1 && u(rng) > recall) continue;
@@ -42,6 +47,11 @@ struct Corridor {
       scene.objects.push_back({l.class_id, std::string(coco_class_name(l.class_id)), b, 0.9f});
     }
     return scene;
+  }
+
+  void sort() {
+    std::sort(landmarks.begin(), landmarks.end(),
+              [](const Landmark& a, const Landmark& b) { return a.position < b.position; });
   }
 
   Route teach(int keyframes, double step = 1.0) const {

@@ -21,7 +21,8 @@ struct SparseColumn {
 
 class SceneIndex {
  public:
-  SceneIndex(const Route& route, SimilarityConfig similarity);
+  // Scores below `floor` are dropped from columns.
+  SceneIndex(const Route& route, SimilarityConfig similarity, double floor);
   // Scores `scene` against keyframes [lo, hi) (clamped to the route).
   SparseColumn score(const Scene& scene, int lo, int hi) const;
   int size() const { return keyframes_; }
@@ -35,6 +36,7 @@ class SceneIndex {
   };
   const Route* route_;
   SimilarityConfig similarity_;
+  float floor_ = 0;
   int keyframes_ = 0;
   std::vector<std::vector<Posting>> by_class_;  // COCO class id -> postings by keyframe
   std::vector<int> object_count_;

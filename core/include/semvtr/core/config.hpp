@@ -38,6 +38,9 @@ struct MatcherConfig {
   double min_score = 0.2;          // best line score (0..1) needed to be localized
   double min_margin = 1.15;        // best / best outside the exclusion radius needed to be localized
   int exclusion_radius = 15;       // keyframes around the best end index ignored for the margin
+  // Scores below this carry no evidence (a tenth of the objects lining up) and are not kept, so
+  // score columns stay sparse on long routes. 0 keeps every non-zero score (the authors).
+  double cell_floor = 0.1;
   // Temporality prior S_t = S_s * (1 + beta * g(i)) / (1 + beta), g a Gaussian bump of peak 1.
   double prior_beta_ahead = 1.0;   // gain ahead of the prior centre
   double prior_beta_behind = 1.0;  // gain behind it (authors: 2 ahead, 1 behind)

@@ -1,0 +1,100 @@
+// One SequenceMatcher update (score column + line search) at routes of 290, 10,000 and 100,000
+// keyframes, global and local, against the obvious dense baseline of the authors' method.
+// Run: build/default/bench/matcher_bench --benchmark_min_time=0.2
+
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+#include <random>
+
+#include "detail/line_search.hpp"
+#include "semvtr/core/sequence_matcher.hpp"
+#include "semvtr/core/similarity.hpp"
+#include "synthetic.hpp"
+
+using namespace semvtr;
+
+namespace {
+
+struct Fixture {
+  test::Corridor corridor;
+  std::shared_ptr<const Route> route;
+  std::vector<Scene> observations;  // a flight down the corridor from its middle
+};
+
+// 50 classes: a long route through varied places (a route of one class list would be worse).
+const Fixture& fixture(int keyframes) {
+  static std::map<int, Fixture> cache;
+  auto it = cache.find(keyframes);
+  if (it != cache.end()) return it->second;
+  Fixture f;
+  f.corridor = test::make_corridor(keyframes, 42, 50);
+  f.route = std::make_shared<const Route>(f.corridor.teach(keyframes));
+  std::mt19937_64 rng(7);
+  const double start = keyframes / 2.0;
+  for (int t = 0; t < 64; ++t)
+    f.observations.push_back(f.corridor.observe(std::fmod(start + 0.9 * t, keyframes - 1.0), rng, 2.0, 0.9));
+  return cache.emplace(keyframes, std::move(f)).first->second;
+}
+
+void BM_Global(benchmark::State& state) {
+  const Fixture& f = fixture(static_cast<int>(state.range(0)));
+  MatcherConfig m;  // default: window 10
+  m.local_search = false;
+  SequenceMatcher matcher(f.route, m, SimilarityConfig{});
+  std::size_t t = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(matcher.add_observation(f.observations[t++ % f.observations.size()]));
+  }
+}
+
+void BM_Local(benchmark::State& state) {
+  const Fixture& f = fixture(static_cast<int>(state.range(0)));
+  MatcherConfig m;
+  SequenceMatcher matcher(f.route, m, SimilarityConfig{});
+  std::size_t t = 0;
+  for (; t < 20; ++t) matcher.add_observation(f.observations[t]);  // localize first
+  if (!matcher.last() || !matcher.last()->localized) state.SkipWithError("did not localize");
+  // Keep flying on: every update stays local (the corridor is flown at the taught pace).
+  for (auto _ : state) {
+    const auto r = matcher.add_observation(f.observations[t % f.observations.size()]);
+    if (++t % f.observations.size() == 0) {
+      state.PauseTiming();
+      matcher.reset();
+      for (t = 0; t < 20; ++t) matcher.add_observation(f.observations[t]);
+      state.ResumeTiming();
+    }
+    benchmark::DoNotOptimize(r);
+  }
+}
+
+// The authors' method done the straightforward way: window 5, slopes -2..4 step 0.25, best-match
+// scene score against every keyframe for the new observation, every line summed.
+void BM_BruteForce(benchmark::State& state) {
+  const Fixture& f = fixture(static_cast<int>(state.range(0)));
+  MatcherConfig m = Config::named("paper").matcher;
+  SimilarityConfig s = Config::named("paper").similarity;
+  const int n = static_cast<int>(f.route->size());
+  std::vector<detail::SparseColumn> window;
+  std::size_t t = 0;
+  for (auto _ : state) {
+    detail::SparseColumn col;
+    col.lo = 0, col.hi = n;
+    const Scene& obs = f.observations[t++ % f.observations.size()];
+    for (int k = 0; k < n; ++k) {
+      const float v = scene_similarity(obs, f.route->keyframes[static_cast<std::size_t>(k)].scene, s);
+      if (v > 0) col.index.push_back(k), col.score.push_back(v);
+    }
+    window.push_back(std::move(col));
+    if (static_cast<int>(window.size()) > m.window) window.erase(window.begin());
+    benchmark::DoNotOptimize(detail::brute_force_lines(window, n, m, PriorBand{}));
+  }
+}
+
+}  // namespace
+
+BENCHMARK(BM_Global)->Arg(290)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Local)->Arg(290)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BruteForce)->Arg(290)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
