@@ -124,7 +124,8 @@ std::vector<RouteManifest> RouteStore::list(std::vector<std::string>* problems) 
     if (id.front() == '.') continue;  // our staging and trash folders
     try {
       if (!is_valid_route_id(id)) throw StoreError(Kind::bad_id, it->path().string() + ": not a valid route id");
-      if (!it->is_directory()) throw StoreError(Kind::corrupt, it->path().string() + ": not a route folder");
+      std::error_code type_ec;
+      if (!it->is_directory(type_ec)) throw StoreError(Kind::corrupt, it->path().string() + ": not a route folder");
       out.push_back(manifest_of(it->path(), id));
     } catch (const StoreError& e) {
       if (problems) problems->push_back(e.what());

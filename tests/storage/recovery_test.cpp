@@ -2,6 +2,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <sys/resource.h>
+
+#include <csignal>
+
 #include "semvtr/storage/route_store.hpp"
 #include "store_fixtures.hpp"
 
@@ -106,7 +110,7 @@ TEST_CASE("a whole last record with a wrong CRC is dropped and reported", "[stor
   const LoadedRoute loaded = r.store.load("r");
   CHECK(loaded.route.keyframes.size() == 2);
   CHECK(loaded.torn_offset == static_cast<std::int64_t>(r.record_starts[2]));
-  CHECK_THAT(loaded.torn_tail.value_or(""), Catch::Contains("CRC"));
+  CHECK_THAT(loaded.torn_tail.value_or(""), Catch::Contains("CRC") && !Catch::Contains("middle"));
 }
 
 TEST_CASE("any flipped bit in a record drops that record and those after it", "[storage][recovery]") {
@@ -133,7 +137,8 @@ TEST_CASE("a CRC mismatch in the middle keeps the records before it", "[storage]
   const LoadedRoute loaded = r.store.load("r");
   CHECK(loaded.route.keyframes.size() == 1);
   CHECK(loaded.torn_offset == static_cast<std::int64_t>(r.record_starts[1]));
-  CHECK_THAT(loaded.torn_tail.value_or(""), Catch::Contains("CRC") && Catch::Contains("record 1"));
+  CHECK_THAT(loaded.torn_tail.value_or(""),
+             Catch::Contains("CRC") && Catch::Contains("record 1") && Catch::Contains("middle of the file"));
 }
 
 TEST_CASE("a foreign keyframe file is corrupt, naming the file", "[storage][recovery]") {
@@ -222,4 +227,35 @@ TEST_CASE("finishing a teach repairs a manifest damaged meanwhile", "[storage][r
   const LoadedRoute loaded = store.load("t");
   CHECK(loaded.manifest.name == "name");
   CHECK(loaded.route.keyframes.size() == 1);
+}
+
+TEST_CASE("a write that fails part-way is cut back so later appends stay loadable", "[storage][recovery]") {
+  TempDir dir;
+  RouteStore store(dir.path());
+  auto writer = store.create("t", "t", {640, 480}, nlohmann::json::object());
+  writer->append(grid_keyframe(0, 8));
+  const fs::path file = dir.path() / "routes/t/keyframes.bin";
+  const auto size = fs::file_size(file);
+  // Let the next record get only 50 bytes onto disk, as when the disk fills up.
+  rlimit saved{};
+  REQUIRE(getrlimit(RLIMIT_FSIZE, &saved) == 0);
+  const auto previous_handler = std::signal(SIGXFSZ, SIG_IGN);
+  rlimit tight = saved;
+  tight.rlim_cur = static_cast<rlim_t>(size + 50);
+  REQUIRE(setrlimit(RLIMIT_FSIZE, &tight) == 0);
+  StoreError::Kind kind = StoreError::Kind::corrupt;
+  try {
+    writer->append(grid_keyframe(1, 8));
+  } catch (const StoreError& e) {
+    kind = e.kind;
+  }
+  setrlimit(RLIMIT_FSIZE, &saved);
+  std::signal(SIGXFSZ, previous_handler);
+  CHECK(kind == StoreError::Kind::io);
+  CHECK(writer->count() == 1);
+  CHECK(fs::file_size(file) == size);
+  writer->append(grid_keyframe(2, 8));
+  const LoadedRoute loaded = store.load("t");
+  CHECK(loaded.route.keyframes.size() == 2);
+  CHECK_FALSE(loaded.torn_tail.has_value());
 }

@@ -61,13 +61,16 @@ File File::open_append(const fs::path& path) {
   return File(fd, path);
 }
 
-File::File(File&& other) noexcept : fd_(other.fd_), path_(std::move(other.path_)) { other.fd_ = -1; }
+File::File(File&& other) noexcept : fd_(other.fd_), path_(std::move(other.path_)), damaged_(other.damaged_) {
+  other.fd_ = -1;
+}
 
 File& File::operator=(File&& other) noexcept {
   if (this != &other) {
     if (fd_ >= 0) ::close(fd_);
     fd_ = other.fd_;
     path_ = std::move(other.path_);
+    damaged_ = other.damaged_;
     other.fd_ = -1;
   }
   return *this;
@@ -78,12 +81,15 @@ File::~File() {
 }
 
 void File::append_all(const std::vector<std::uint8_t>& bytes, std::uint64_t size_before) {
+  if (damaged_)
+    throw StoreError(StoreError::Kind::io, path_.string() + ": an earlier failed write left a partial record; "
+                                           "finish this route and teach again");
   try {
     write_fd_all(fd_, bytes.data(), bytes.size(), path_);
   } catch (const StoreError&) {
     const int saved = errno;
     // A partial record would hide every later one from the loader: cut it off.
-    if (::ftruncate(fd_, static_cast<off_t>(size_before)) != 0) {}
+    damaged_ = ::ftruncate(fd_, static_cast<off_t>(size_before)) != 0;
     errno = saved;
     throw;
   }

@@ -22,7 +22,8 @@ class File {
   File& operator=(File&& other) noexcept;
   ~File();
 
-  // Writes all bytes; on failure cuts the file back to `size_before` and throws.
+  // Writes all bytes; on failure cuts the file back to `size_before` and throws. If even that
+  // fails, every later call throws too.
   void append_all(const std::vector<std::uint8_t>& bytes, std::uint64_t size_before);
   void sync();  // fdatasync
   const fs::path& path() const { return path_; }
@@ -31,6 +32,7 @@ class File {
   File(int fd, fs::path path) : fd_(fd), path_(std::move(path)) {}
   int fd_ = -1;
   fs::path path_;
+  bool damaged_ = false;  // a failed write could not be cut back: appending more would hide it
 };
 
 // Writes `bytes` to `path` atomically: temp file beside it, fsync, rename, fsync the directory.

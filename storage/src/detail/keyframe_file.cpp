@@ -30,7 +30,8 @@ bool check_header(const std::vector<std::uint8_t>& bytes, const std::string& fil
   return true;
 }
 
-// Why the record at `offset` cannot be used, or empty when it decodes into `out`.
+// Why the record at `offset` cannot be used, or empty when it decodes into `out`. `record_size`
+// is the size its header claims once that is known to fit in the file.
 std::string try_record(const std::vector<std::uint8_t>& bytes, std::size_t offset, Keyframe& out,
                        std::size_t& record_size) {
   const std::size_t left = bytes.size() - offset;
@@ -41,6 +42,7 @@ std::string try_record(const std::vector<std::uint8_t>& bytes, std::size_t offse
   if (left - kRecordHeaderSize < length)
     return "is truncated (" + std::to_string(length) + "-byte payload, " +
            std::to_string(left - kRecordHeaderSize) + " bytes present)";
+  record_size = kRecordHeaderSize + length;
   const std::uint8_t* payload = bytes.data() + offset + kRecordHeaderSize;
   if (crc32(payload, length) != get_u32(bytes.data() + offset + 4)) return "fails its CRC check";
   try {
@@ -48,7 +50,6 @@ std::string try_record(const std::vector<std::uint8_t>& bytes, std::size_t offse
   } catch (const StoreError& e) {
     return std::string("does not decode (") + e.what() + ")";
   }
-  record_size = kRecordHeaderSize + length;
   return {};
 }
 
@@ -68,11 +69,13 @@ KeyframeScan scan_keyframe_file(const std::vector<std::uint8_t>& bytes, const st
     std::size_t record_size = 0;
     const std::string problem = try_record(bytes, offset, keyframe, record_size);
     if (!problem.empty()) {
+      // A bad record with whole bytes after it is damage inside the file, not a torn write.
+      const bool mid_file = record_size > 0 && offset + record_size < bytes.size();
       scan.torn_offset = static_cast<std::int64_t>(offset);
       scan.torn_tail = file_name + ": record " + std::to_string(scan.keyframes.size()) + " at byte " +
-                       std::to_string(offset) + " " + problem + "; " + std::to_string(bytes.size() - offset) +
-                       " bytes from there on dropped, " + std::to_string(scan.keyframes.size()) +
-                       " keyframes kept";
+                       std::to_string(offset) + " " + problem + (mid_file ? " in the middle of the file" : "") +
+                       "; " + std::to_string(bytes.size() - offset) + " bytes from there on dropped, " +
+                       std::to_string(scan.keyframes.size()) + " keyframes kept";
       break;
     }
     scan.keyframes.push_back(std::move(keyframe));

@@ -12,7 +12,10 @@
 // whole record and reports the torn tail. Errors name the file and what is wrong.
 // Routes appear and disappear atomically: create/save build the folder under a hidden name and
 // rename it into place; remove renames it away before deleting it.
-// A RouteStore holds no state beyond its path: one per process or many, all see the same files.
+// A RouteStore holds no state beyond its path: one per process or many, all see the same files,
+// and its methods may be called from several threads. A RouteWriter belongs to one thread.
+// Every method taking an id throws StoreError(bad_id) for an id is_valid_route_id rejects,
+// before touching the file system.
 
 #include <cstdint>
 #include <filesystem>
