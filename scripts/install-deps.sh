@@ -12,6 +12,7 @@ PKGS=(
   libbenchmark-dev
   unzip python3-onnx python3-numpy python3-flatbuffers  # scripts/setup-models.sh
   darknet  # its photos in /usr/share/darknet/data/ are the detector tests' images
+  nodejs npm chromium chromium-driver  # tests/web: the browser console's tests
 )
 missing=()
 for p in "${PKGS[@]}"; do

@@ -6,6 +6,7 @@ cd "$(dirname "$0")/.."
 preset="${1:-default}"
 bash scripts/install-deps.sh
 bash scripts/setup-models.sh
+bash tests/web/setup.sh
 cmake --preset "$preset"
 cmake --build --preset "$preset"
 ctest --preset "$preset" --timeout 600

@@ -38,3 +38,14 @@ semvtr_test(detector_tests
           detector/ssd_photos_test.cpp detector/async_detector_test.cpp
   LIBS semvtr_detector opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
 target_include_directories(detector_tests PRIVATE ${PROJECT_SOURCE_DIR}/detector/src)
+
+# The browser console's tests (tests/web/run.mjs, npm packages from tests/web/setup.sh): against
+# the mock server, and end to end against `semvtr serve` in the simulator. Only where node and
+# chromium are installed; exit code 77 means skipped.
+find_program(SEMVTR_NODE node)
+find_program(SEMVTR_CHROMIUM chromium)
+if(SEMVTR_NODE AND SEMVTR_CHROMIUM)
+  add_test(NAME web_console
+    COMMAND ${SEMVTR_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web/run.mjs $<TARGET_FILE:semvtr>)
+  set_tests_properties(web_console PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1200 RUN_SERIAL TRUE)
+endif()

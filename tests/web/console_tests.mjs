@@ -1,0 +1,246 @@
+// The console's behaviours in a real browser, against a target server (the mock or a real
+// `semvtr serve`): each test is one behaviour and can fail.
+import { launch, openPage, pixelStats, waitFor, assert } from './lib.mjs';
+
+const missionState = (page) => page.textContent('#chip-mission');
+const sentOf = (page, type) => page.sent.filter((m) => m.type === type);
+
+async function operatorPage(ctx) {
+  const page = await openPage(ctx.browser, ctx.target.operatorUrl);
+  await waitFor('the stream to connect', async () => (await page.textContent('#chip-link')) === 'online');
+  await waitFor('the operator role', async () => (await page.textContent('#chip-role')) === 'operator');
+  return page;
+}
+
+async function status(ctx) {
+  const res = await fetch(`${ctx.target.base}/api/status`, { headers: { Authorization: `Bearer ${ctx.target.tokens.operator}` } });
+  return res.json();
+}
+
+async function screenshot(ctx, page, name) {
+  if (!ctx.screenshots) return;
+  await page.screenshot({ path: `${ctx.screenshots}/${name}.png` });
+}
+
+export function defineTests(h, { mock }) {
+  h.test('the page loads with no console errors and connects as operator', async (ctx) => {
+    const page = await operatorPage(ctx);
+    assert(!(await page.isVisible('#banner')), 'the disconnected banner is still shown');
+    assert(new URL(page.url()).search === '', `the token stayed in the address bar: ${page.url()}`);
+    await page.waitForTimeout(1500);
+    assert(page.errors.length === 0, `console errors: ${page.errors.join('; ')}`);
+    ctx.page = page;
+  });
+
+  h.test('the camera image is not blank and the map shows the world', async (ctx) => {
+    const page = ctx.page;
+    const cam = await waitFor('a camera frame', async () => {
+      const s = await pixelStats(page, '#camera-img');
+      return s.width > 0 && s.colours > 8 && s.spread > 30 ? s : null;
+    });
+    assert(cam.colours > 8, `camera looks blank: ${JSON.stringify(cam)}`);
+    assert(!(await page.isVisible('#camera-empty')), '"no video" is still shown over the camera');
+    const map = await pixelStats(page, '#map-canvas');
+    assert(map.colours > 10, `map looks blank: ${JSON.stringify(map)}`);
+  });
+
+  h.test('teaching with the autopilot from the page records a route', async (ctx) => {
+    const page = ctx.page;
+    const st = await status(ctx);
+    if (st.drone.flying_state === 'emergency' || st.drone.flying_state === 'landed') {
+      await page.click('#btn-takeoff');
+      await waitFor('take-off', async () => ['hovering', 'flying'].includes((await status(ctx)).drone.flying_state), { timeout: 60000 });
+    }
+    await page.fill('#teach-name', 'Browser loop');
+    await page.selectOption('#teach-pilot', 'autopilot');
+    await page.click('#btn-teach');
+    await waitFor('teaching', async () => (await missionState(page)).startsWith('teaching'), { timeout: 30000 });
+    await page.waitForTimeout(2000);
+    await screenshot(ctx, page, 'teaching');
+    await waitFor('the autopilot to finish the path', async () => !(await missionState(page)).startsWith('teaching'), { timeout: 240000, interval: 500 });
+    const row = await waitFor('the route in the library', async () => {
+      const rows = await page.$$eval('#routes-body tr[data-route]', (trs) => trs.map((tr) => ({ id: tr.dataset.route, name: tr.cells[0].textContent, kf: Number(tr.cells[1].textContent) })));
+      return rows.find((r) => r.name === 'Browser loop');
+    });
+    assert(row.kf > 5, `the taught route has ${row.kf} keyframes`);
+    ctx.routeId = row.id;
+  });
+
+  h.test('repeating that route from the page reaches finished, with heatmap and match', async (ctx) => {
+    const page = ctx.page;
+    await waitFor('the route in the picker', async () => (await page.$$eval('#repeat-route option', (os) => os.map((o) => o.value))).includes(ctx.routeId));
+    await page.selectOption('#repeat-route', ctx.routeId);
+    await page.click('#btn-repeat');
+    await waitFor('relocalizing or repeating', async () => /relocalizing|repeating/.test(await missionState(page)), { timeout: 30000 });
+    const heat = await waitFor('a heatmap', async () => {
+      const s = await pixelStats(page, '#heatmap-canvas');
+      return s.colours > 20 ? s : null;
+    }, { timeout: 60000 });
+    assert(heat.colours > 20, 'heatmap is blank');
+    await waitFor('repeating', async () => /repeating|finished/.test(await missionState(page)), { timeout: 120000, interval: 500 });
+    await page.waitForTimeout(3000);
+    await screenshot(ctx, page, 'repeating');
+    const label = await page.textContent('#heatmap-label');
+    assert(/keyframe \d+ of \d+/.test(label), `heatmap label: ${label}`);
+    await waitFor('finished', async () => (await missionState(page)).startsWith('finished'), { timeout: 300000, interval: 500 });
+    const progress = await page.textContent('#progress-text');
+    assert(/finished|100 %|of/.test(progress), `progress says ${progress}`);
+    await screenshot(ctx, page, 'finished');
+    assert(page.errors.length === 0, `console errors: ${page.errors.join('; ')}`);
+  });
+
+  h.test('the route library opens a route and scrubs its keyframes', async (ctx) => {
+    const page = ctx.page;
+    await page.click(`#routes-body tr[data-route="${ctx.routeId}"] button:has-text("open")`);
+    await waitFor('the keyframe strip', async () => (await page.$$('#rd-strip img')).length > 3);
+    const n = await page.getAttribute('#rd-slider', 'max');
+    await page.fill('#rd-slider', String(Math.floor(Number(n) / 2)));
+    await page.dispatchEvent('#rd-slider', 'input');
+    const info = await page.textContent('#rd-info');
+    assert(info.includes(`keyframe ${Math.floor(Number(n) / 2)}`), `info: ${info}`);
+    await page.waitForTimeout(800);
+    const thumb = await pixelStats(page, '#rd-canvas');
+    assert(thumb.colours > 8, `keyframe view blank: ${JSON.stringify(thumb)}`);
+    await page.locator('#route-detail').scrollIntoViewIfNeeded();
+    await screenshot(ctx, page, 'route-library');
+    await page.evaluate(() => window.scrollTo(0, 0));
+  });
+
+  h.test('observer mode hides every control and the server refuses an observer', async (ctx) => {
+    const obs = await launch();
+    try {
+      const page = await openPage(obs, ctx.target.observerUrl);
+      await waitFor('the observer role', async () => (await page.textContent('#chip-role')) === 'observer');
+      await waitFor('the stream', async () => (await page.textContent('#chip-link')) === 'online');
+      const visible = await page.$$eval('.ctl', (els) => els.filter((e) => e.offsetParent !== null || e.getClientRects().length).map((e) => e.id || e.textContent));
+      assert(visible.length === 0, `controls visible to an observer: ${visible.join(', ')}`);
+      const enabled = await page.$$eval('.ctl', (els) => els.filter((e) => 'disabled' in e && !e.disabled).length);
+      assert(enabled === 0, `${enabled} controls enabled for an observer`);
+      await page.keyboard.press('Space');
+      await page.keyboard.press('Escape');
+      await page.keyboard.down('KeyW');
+      await page.waitForTimeout(300);
+      await page.keyboard.up('KeyW');
+      assert(sentOf(page, 'emergency').length === 0 && sentOf(page, 'stick').length === 0, 'an observer page sent control messages');
+      // The page's own origin and cookie, as a curious observer would try from the console.
+      const refused = await page.evaluate(async () => {
+        const http = await fetch('/api/drone/takeoff', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: '{}' });
+        const ws = new WebSocket(`ws://${location.host}/api/stream`);
+        const reply = await new Promise((resolve) => {
+          const t = setTimeout(() => resolve('no reply'), 5000);
+          ws.onmessage = (ev) => {
+            const m = JSON.parse(ev.data);
+            if (m.type === 'hello') ws.send(JSON.stringify({ type: 'stick', forward: 0.5 }));
+            if (m.type === 'error') { clearTimeout(t); resolve(m.code); }
+          };
+        });
+        ws.close();
+        return { http: http.status, ws: reply };
+      });
+      assert(refused.http === 403, `POST takeoff as observer answered ${refused.http}`);
+      assert(refused.ws === 'forbidden', `stick as observer answered ${refused.ws}`);
+      await page.waitForTimeout(500);
+      await screenshot(ctx, page, 'observer');
+      assert(page.errors.filter((e) => !/403|Forbidden/.test(e)).length === 0, `console errors: ${page.errors.join('; ')}`);
+    } finally {
+      await obs.close();
+    }
+  });
+
+  if (mock) {
+    h.test('manual keys send deadman sticks and releasing sends hover', async (ctx) => {
+      const page = ctx.page;
+      await page.keyboard.down('KeyW');
+      await page.keyboard.down('KeyQ');
+      await waitFor('input shown as keyboard', async () => (await page.textContent('#input-active')) === 'keyboard');
+      const before = sentOf(page, 'stick').length;
+      await page.waitForTimeout(600);
+      const held = sentOf(page, 'stick').slice(before);
+      assert(held.length >= 4, `only ${held.length} sticks in 600 ms while held`);
+      assert(held.every((s) => s.forward > 0 && s.yaw_rate > 0), `wrong sticks ${JSON.stringify(held[0])}`);
+      await page.keyboard.up('KeyW');
+      await page.keyboard.up('KeyQ');
+      await page.waitForTimeout(300);
+      const last = sentOf(page, 'stick').at(-1);
+      assert(last.forward === 0 && last.yaw_rate === 0 && last.lateral === 0 && last.vertical === 0, `release sent ${JSON.stringify(last)}`);
+      const n = sentOf(page, 'stick').length;
+      await page.waitForTimeout(400);
+      assert(sentOf(page, 'stick').length === n, 'sticks kept coming after release');
+      assert((await page.textContent('#input-active')).startsWith('none'), 'input still shown active');
+      // losing focus while a key is held means hover
+      await page.keyboard.down('KeyD');
+      await page.waitForTimeout(200);
+      await page.evaluate(() => window.dispatchEvent(new Event('blur')));
+      await page.waitForTimeout(200);
+      const afterBlur = sentOf(page, 'stick').at(-1);
+      assert(afterBlur.lateral === 0, `blur left the stick at ${JSON.stringify(afterBlur)}`);
+      await page.keyboard.up('KeyD');
+    });
+
+    h.test('Space typed in the route name is a space, not an emergency', async (ctx) => {
+      const page = ctx.page;
+      const before = sentOf(page, 'emergency').length;
+      await page.click('#teach-name');
+      await page.keyboard.type('a b');
+      assert((await page.inputValue('#teach-name')) === 'a b', 'the space did not type');
+      assert(sentOf(page, 'emergency').length === before, 'typing a space sent an emergency');
+      await page.fill('#teach-name', '');
+      await page.click('h2 >> text=Controls');
+    });
+
+    h.test('the page is usable at tablet width', async (ctx) => {
+      const page = ctx.page;
+      await page.setViewportSize({ width: 820, height: 1180 });
+      await page.waitForTimeout(500);
+      const m = await page.evaluate(() => ({ sw: document.documentElement.scrollWidth, w: innerWidth,
+        e: document.getElementById('btn-emergency').getBoundingClientRect().toJSON() }));
+      assert(m.sw <= m.w, `horizontal overflow: ${m.sw} > ${m.w}`);
+      assert(m.e.top >= 0 && m.e.bottom <= 1180 && m.e.width >= 120, `emergency button not visible: ${JSON.stringify(m.e)}`);
+      await screenshot(ctx, page, 'tablet');
+      await page.evaluate(() => window.scrollTo(0, 2000));
+      const e2 = await page.evaluate(() => document.getElementById('btn-emergency').getBoundingClientRect().top);
+      assert(e2 >= 0 && e2 < 200, `emergency button scrolled away (top ${e2})`);
+      await page.evaluate(() => window.scrollTo(0, 0));
+      await page.setViewportSize({ width: 1440, height: 900 });
+    });
+  }
+
+  h.test('the emergency key sends the emergency command', async (ctx) => {
+    const page = ctx.page;
+    const st = await status(ctx);
+    if (st.drone.flying_state === 'landed') {
+      await page.click('#btn-takeoff');
+      await waitFor('take-off', async () => ['hovering', 'flying'].includes((await status(ctx)).drone.flying_state), { timeout: 60000 });
+    }
+    await page.focus('#btn-takeoff');  // Space must not press a focused button instead
+    await page.keyboard.press('Space');
+    await waitFor('an emergency on the stream', async () => sentOf(page, 'emergency').length >= 1, { timeout: 5000 });
+    await waitFor('the drone in emergency', async () => (await status(ctx)).drone.flying_state === 'emergency', { timeout: 10000 });
+    await waitFor('the page to show it', async () => (await page.textContent('#chip-flying')) === 'emergency', { timeout: 5000 });
+    if (mock) {
+      assert(ctx.target.received().some((r) => r.path === '/api/drone/emergency'), 'no POST /api/drone/emergency');
+      assert(!ctx.target.received().some((r) => r.path === '/api/drone/takeoff' && r.at > Date.now() - 2000), 'Space pressed the focused take-off button');
+      const n = sentOf(page, 'emergency').length;
+      await page.keyboard.press('Escape');
+      await waitFor('a second emergency (Escape)', async () => sentOf(page, 'emergency').length > n, { timeout: 5000 });
+    }
+  });
+
+  h.test('the page shows it is disconnected and recovers after a server restart', async (ctx) => {
+    const page = ctx.page;
+    await ctx.target.stop();
+    await waitFor('the disconnected banner', async () => page.isVisible('#banner'), { timeout: 15000 });
+    assert((await page.textContent('#chip-link')) === 'offline', 'link chip not offline');
+    await screenshot(ctx, page, 'disconnected');
+    await ctx.target.start();
+    await waitFor('the banner to go', async () => !(await page.isVisible('#banner')), { timeout: 30000 });
+    await waitFor('online again', async () => (await page.textContent('#chip-link')) === 'online');
+    await waitFor('video again', async () => {
+      const s = await pixelStats(page, '#camera-img');
+      return s.colours > 8 && !(await page.isVisible('#camera-empty'));
+    }, { timeout: 20000 });
+    await waitFor('the route library again', async () => (await page.$$('#routes-body tr[data-route]')).length > 0);
+    const errors = page.errors.filter((e) => !/ERR_CONNECTION_REFUSED|WebSocket|Failed to load resource|net::/.test(e));
+    assert(errors.length === 0, `console errors besides the outage: ${errors.join('; ')}`);
+  });
+}

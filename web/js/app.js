@@ -1,0 +1,159 @@
+// The console: wires the protocol's events to the views. Only protocol.js talks to the server.
+import { Connection } from './protocol.js';
+import { $ } from './util.js';
+import { CameraView } from './views/camera.js';
+import { MatchView } from './views/match.js';
+import { HeatmapView } from './views/heatmap.js';
+import { MapView } from './views/map.js';
+import { StatusView } from './views/status.js';
+import { ControlsView } from './views/controls.js';
+import { ManualView } from './views/manual.js';
+import { RoutesView } from './views/routes.js';
+import { LogView } from './views/log.js';
+
+const conn = new Connection();
+const log = new LogView();
+const camera = new CameraView(conn);
+const match = new MatchView(conn, $('camera-img'));
+const heatmap = new HeatmapView();
+const map = new MapView();
+const status = new StatusView();
+const controls = new ControlsView(conn, log);
+const manual = new ManualView(conn, (source) => emergency(source));
+const routes = new RoutesView(conn, log, {
+  onRepeat: (id) => { controls.selectRoute(id); $('repeat-form').requestSubmit(); },
+  onOpen: (route) => { if (!mission.route || mission.state === 'idle') map.setRoute(route); },
+});
+
+let role = null;
+let mission = { state: null, route: null, count: null };
+window.semvtrConsole = { conn };  // for debugging from the browser's console
+
+function setRole(r) {
+  if (r === role) return;
+  role = r;
+  const observer = r !== 'operator';
+  document.body.classList.toggle('observer', observer);
+  $('observer-note').hidden = !observer;
+  $('chip-role').textContent = r || '—';
+  $('chip-role').className = `chip ${observer ? 'warn' : 'ok'}`;
+  for (const e of document.querySelectorAll('.ctl')) if (observer) e.disabled = true;
+  manual.setEnabled(!observer);
+  controls.update();
+  routes.render();
+}
+
+async function emergency(source) {
+  const b = $('btn-emergency');
+  b.classList.add('flash');
+  setTimeout(() => b.classList.remove('flash'), 400);
+  log.add('error', `EMERGENCY (${source})`);
+  try {
+    const st = await conn.emergency();
+    onState(st);
+  } catch (e) {
+    log.add('error', `emergency over HTTP: ${e.message}${conn.connected ? ' (sent on the stream too)' : ''}`);
+  }
+}
+$('btn-emergency').addEventListener('click', () => emergency('button'));
+
+function onState(st) {
+  if (!st || !st.mission) return;
+  status.onState(st);
+  controls.onState(st);
+  if (st.camera) { camera.setCamera(st.camera); match.setCamera(st.camera); }
+  const m = st.mission;
+  const changed = m.state !== mission.state || m.route?.id !== mission.route?.id;
+  if (changed) onMissionChange(mission, m);
+  if (m.state === 'teaching' && m.route && m.route.keyframe_count !== mission.count && m.route.keyframe_count % 25 === 0) routes.refresh();
+  mission = { state: m.state, route: m.route, count: m.route?.keyframe_count ?? null };
+  routes.setActive(['teaching', 'relocalizing', 'repeating'].includes(m.state) ? m.route?.id : null);
+}
+
+function onMissionChange(before, m) {
+  if (before.state !== null) log.add('info', `mission ${before.state ?? '—'} → ${m.state}${m.reason ? ` (${m.reason})` : ''}`);
+  if (m.state === 'teaching' || (m.state === 'relocalizing' && before.state !== 'relocalizing')) map.resetTrail();
+  if (m.state === 'teaching') { map.setRoute(null); match.clear(); heatmap.clear(); }
+  if (m.state === 'idle') { match.clear(); heatmap.clear(); }
+  if ((m.state === 'relocalizing' || m.state === 'repeating') && m.route?.id) {
+    conn.route(m.route.id).then((r) => map.setRoute(r)).catch(() => {});
+  }
+  routes.refresh().then((list) => { if (list) controls.setRoutes(list); });
+}
+
+async function refreshAll() {
+  try {
+    const who = await conn.whoami();
+    setRole(who.role);
+  } catch (e) {
+    if (e.status === 401) showBanner('No or unknown token.', 'Open the URL that `semvtr serve` printed (it ends in ?token=…).');
+    return;
+  }
+  try { onState(await conn.status()); } catch (e) { log.add('warn', `status: ${e.message}`); }
+  const list = await routes.refresh();
+  if (list) controls.setRoutes(list);
+  try {
+    map.setWorld(await conn.world());
+  } catch (e) {
+    map.setMissing(e.status === 404 ? 'no map: not a simulator' : `no map: ${e.message}`);
+  }
+}
+
+function showBanner(title, detail) {
+  $('banner').hidden = false;
+  $('banner').querySelector('strong').textContent = title;
+  $('banner-detail').textContent = detail;
+}
+
+conn.on('open', () => {
+  $('banner').hidden = true;
+  $('chip-link').textContent = 'online';
+  $('chip-link').className = 'chip ok';
+  document.body.classList.remove('booting');
+  camera.play();
+  refreshAll();
+  controls.update();
+});
+conn.on('close', () => {
+  showBanner('Disconnected from the server.', 'Reconnecting…');
+  $('chip-link').textContent = 'offline';
+  $('chip-link').className = 'chip bad';
+  camera.stopVideo();
+  manual.releaseAll();
+  controls.update();
+  log.add('warn', 'stream closed; reconnecting');
+});
+conn.on('retry', ({ attempt, delay_ms }) => {
+  if (attempt > 1 || !$('banner').hidden) {
+    showBanner('Disconnected from the server.', `Reconnecting in ${(delay_ms / 1000).toFixed(1)} s (attempt ${attempt})…`);
+  }
+});
+conn.on('hello', (h) => {
+  setRole(h.role);
+  camera.setCamera(h.camera);
+  match.setCamera(h.camera);
+  $('t-drone').textContent = h.drone || '—';
+  log.add('info', `connected to semvtr ${h.version ?? ''} (${h.drone ?? 'drone'}) as ${h.role}`);
+});
+conn.on('state', onState);
+conn.on('telemetry', (t) => status.onTelemetry(t));
+conn.on('control', (c) => status.onControl(c));
+conn.on('detections', (d) => camera.onDetections(d));
+conn.on('match', (m) => match.onMatch(m));
+conn.on('heatmap', (h) => heatmap.onHeatmap(h));
+conn.on('pose', (p) => map.onPose(p));
+conn.on('log', (l) => {
+  log.add(l.level, l.message, l.t);
+  if (/saved|deleted|renamed/i.test(l.message)) routes.refresh().then((list) => list && controls.setRoutes(list));
+});
+let lastError = 0;
+conn.on('error', (e) => {
+  if (Date.now() - lastError < 1000) return;  // a held stick can be refused ten times a second
+  lastError = Date.now();
+  log.add('warn', `server: ${e.code}: ${e.message}`);
+});
+$('btn-routes-refresh').addEventListener('click', () => routes.refresh().then((list) => list && controls.setRoutes(list)));
+
+showBanner('Connecting to the server…', '');
+refreshAll();
+conn.connect();

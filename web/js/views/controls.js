@@ -1,0 +1,88 @@
+// Mission and drone controls. The server is the judge of what is allowed; the buttons only
+// reflect the state so the obvious mistakes are not offered.
+import { $, el } from '../util.js';
+import { isActive } from './status.js';
+
+export class ControlsView {
+  constructor(conn, log) {
+    this.conn = conn;
+    this.log = log;
+    this.msg = $('control-msg');
+    this.status = null;
+    this.routes = [];
+    this.bind('btn-takeoff', () => conn.takeoff(), 'take off');
+    this.bind('btn-land', () => conn.land(), 'land');
+    this.bind('btn-stop', () => conn.stop(), 'stop');
+    this.bind('btn-teach-stop', () => conn.teachStop(), 'stop teaching');
+    $('teach-form').addEventListener('submit', (ev) => {
+      ev.preventDefault();
+      const name = $('teach-name').value.trim();
+      const pilot = $('teach-pilot').value;
+      if (!name) { this.say('error', 'name the route first'); return; }
+      this.run('teach', () => conn.teach(name, pilot), () => { $('teach-name').value = ''; });
+    });
+    $('repeat-form').addEventListener('submit', (ev) => {
+      ev.preventDefault();
+      const id = $('repeat-route').value;
+      if (!id) { this.say('error', 'pick a route to repeat'); return; }
+      this.run('repeat', () => conn.repeat(id));
+    });
+  }
+
+  bind(id, action, what) { $(id).addEventListener('click', () => this.run(what, action)); }
+
+  async run(what, action, onOk) {
+    this.say('', `${what}…`);
+    try {
+      const res = await action();
+      this.say('', `${what}: ok`);
+      if (onOk) onOk(res);
+      const st = res && res.mission ? res : res && res.status;
+      if (st) this.dispatchState(st);
+    } catch (e) {
+      this.say('error', `${what}: ${e.message}`);
+      this.log.add('error', `${what} refused: ${e.message}`);
+    }
+  }
+
+  dispatchState(st) { if (this.onStatus) this.onStatus(st); }
+
+  say(kind, text) {
+    this.msg.textContent = text;
+    this.msg.className = `msg ${kind}`;
+  }
+
+  setRoutes(routes) {
+    this.routes = routes;
+    const sel = $('repeat-route');
+    const keep = sel.value;
+    sel.replaceChildren();
+    if (!routes.length) sel.append(el('option', { value: '' }, '— no routes —'));
+    for (const r of [...routes].reverse()) sel.append(el('option', { value: r.id }, `${r.name} (${r.keyframe_count} kf)`));
+    if (routes.some((r) => r.id === keep)) sel.value = keep;
+    this.update();
+  }
+
+  selectRoute(id) { $('repeat-route').value = id; this.update(); }
+
+  onState(st) { this.status = st; this.update(); }
+
+  update() {
+    const st = this.status;
+    const online = this.conn.connected;
+    const state = st?.mission?.state ?? 'idle';
+    const fs = st?.drone?.flying_state ?? 'landed';
+    const active = isActive(state);
+    const airborne = ['takingoff', 'hovering', 'flying'].includes(fs);
+    const observer = document.body.classList.contains('observer');
+    const set = (id, on) => { $(id).disabled = observer || !(online && on); };
+    set('btn-takeoff', !active && (fs === 'landed' || fs === 'emergency'));
+    set('btn-land', !active && airborne);
+    set('btn-stop', true);
+    set('btn-teach', !active);
+    set('btn-teach-stop', state === 'teaching');
+    set('btn-repeat', !active && this.routes.length > 0);
+    for (const id of ['teach-name', 'teach-pilot', 'repeat-route', 'btn-emergency']) $(id).disabled = observer;
+    $('teach-pilot').querySelector('option[value=autopilot]').disabled = st ? !st.drone?.simulator : false;
+  }
+}

@@ -1,0 +1,102 @@
+// Mission state, telemetry, the controller's command and the progress along the route.
+import { $, fmt, fmtDuration } from '../util.js';
+
+const ACTIVE = new Set(['teaching', 'relocalizing', 'repeating']);
+
+export class StatusView {
+  constructor() {
+    this.status = null;
+  }
+
+  onState(st) {
+    this.status = st;
+    const m = st.mission || {}, d = st.drone || {};
+    const chip = $('chip-mission');
+    chip.textContent = m.state + (m.pilot && m.pilot !== 'none' ? ` · ${m.pilot}` : '');
+    chip.className = `chip state-${m.state}`;
+    $('t-mission').textContent = m.state + (m.reason ? ` — ${m.reason}` : '');
+    $('t-route').textContent = m.route ? `${m.route.name} (${m.route.keyframe_count} kf)` : '—';
+    $('t-drone').textContent = d.description || '—';
+    setLocalized(m);
+    this.onTelemetry(d);
+    this.progress(m);
+  }
+
+  onTelemetry(t) {
+    if (!t || t.flying_state === undefined) return;
+    const fs = t.flying_state;
+    $('t-flying').textContent = fs;
+    $('t-flying').className = fs === 'emergency' ? 'bad' : fs === 'landed' ? '' : 'good';
+    const chip = $('chip-flying');
+    chip.textContent = fs;
+    chip.className = `chip ${fs === 'emergency' ? 'bad' : fs === 'landed' ? '' : 'ok'}`;
+    const b = t.battery_percent;
+    $('t-battery').textContent = fmt(b, 0, ' %');
+    $('t-battery').className = b < 20 ? 'bad' : b < 40 ? 'warn' : '';
+    $('t-altitude').textContent = fmt(t.altitude_m, 2, ' m');
+    $('t-link').textContent = t.link_ok ? 'ok' : 'LOST';
+    $('t-link').className = t.link_ok ? 'good' : 'bad';
+    if (t.alerts && t.alerts.length) $('t-link').textContent += ` · ${t.alerts.join(', ')}`;
+  }
+
+  onControl(c) {
+    $('c-source').textContent = c.source;
+    $('c-source').className = `chip small ${c.source === 'mission' ? 'ok' : c.source === 'hover' ? '' : 'warn'}`;
+    const cmd = c.command || {};
+    bar('c-forward', cmd.forward); bar('c-lateral', cmd.lateral);
+    bar('c-vertical', cmd.vertical); bar('c-yaw', cmd.yaw_rate);
+    const mission = c.source === 'mission';
+    $('c-funnel').textContent = mission ? fmt(c.theta_funnel, 3) : '—';
+    $('c-virtual').textContent = mission ? fmt(c.theta_virtual, 3) : '—';
+    $('c-total').textContent = mission ? fmt(c.theta_total, 3) : '—';
+    $('c-fkf').textContent = mission ? String(c.funnel_keyframes ?? '—') : '—';
+  }
+
+  progress(m) {
+    const n = m.route?.keyframe_count ?? 0;
+    const k = m.keyframe;
+    const p = m.progress;
+    const fill = $('progress-fill');
+    if (m.state === 'teaching') {
+      fill.style.width = '100%';
+      fill.style.opacity = '0.25';
+      $('progress-text').textContent = `teaching · ${n} keyframes recorded`;
+      $('p-keyframe').textContent = String(n);
+      $('p-share').textContent = '—';
+      $('p-eta').textContent = '—';
+    } else {
+      fill.style.opacity = '1';
+      const share = p ?? (m.state === 'finished' ? 1 : 0);
+      fill.style.width = `${Math.round(share * 1000) / 10}%`;
+      $('progress-text').textContent = k !== null && k !== undefined
+        ? `keyframe ${k + 1} of ${n} · ${Math.round(share * 100)} %`
+        : (m.state === 'relocalizing' ? 'relocalizing…' : m.state === 'finished' ? `finished · ${n} keyframes` : '—');
+      $('p-keyframe').textContent = k !== null && k !== undefined ? `${k + 1} / ${n}` : '—';
+      $('p-share').textContent = p !== null && p !== undefined ? `${Math.round(p * 100)} %` : '—';
+      const eta = m.state === 'repeating' && p > 0.02 && m.elapsed_s ? (m.elapsed_s * (1 - p)) / p : null;
+      $('p-eta').textContent = m.state === 'finished' ? '0 s' : fmtDuration(eta);
+    }
+    $('p-elapsed').textContent = ACTIVE.has(m.state) || m.elapsed_s ? fmtDuration(m.elapsed_s) : '—';
+  }
+}
+
+function setLocalized(m) {
+  const e = $('t-localized');
+  if (m.state === 'relocalizing' || m.state === 'repeating') {
+    e.textContent = m.localized ? `yes · kf ${m.keyframe} · ${fmt(m.score, 2)}` : 'no';
+    e.className = m.localized ? 'good' : 'warn';
+  } else {
+    e.textContent = '—';
+    e.className = '';
+  }
+}
+
+function bar(id, v) {
+  const x = Math.max(-1, Math.min(1, Number(v) || 0));
+  const i = $(id);
+  i.style.left = x >= 0 ? '50%' : `${50 + x * 50}%`;
+  i.style.width = `${Math.abs(x) * 50}%`;
+  $(`${id}-v`).textContent = x.toFixed(2);
+}
+
+export function isActive(state) { return ACTIVE.has(state); }
