@@ -39,7 +39,15 @@ add_library(semvtr_bebop
   src/bebop/messages.cpp
   src/bebop/events.cpp
   src/bebop/network.cpp
+  src/bebop/handshake.cpp
+  src/bebop/bebop_config.cpp
+  src/bebop/bebop_link.cpp
+  src/bebop/rtp.cpp
+  src/bebop/video_receiver.cpp
+  src/bebop/detail/h264_codec.cpp
+  src/bebop/fake_bebop.cpp
 )
+target_include_directories(semvtr_bebop PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(semvtr_bebop PUBLIC semvtr_drone
   PRIVATE Boost::headers Threads::Threads nlohmann_json::nlohmann_json opencv_imgproc
   PkgConfig::SEMVTR_FFMPEG)

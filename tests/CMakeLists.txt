@@ -25,7 +25,7 @@ semvtr_test(sim_tests
   LIBS semvtr_drone nlohmann_json::nlohmann_json)
 
 semvtr_test(bebop_tests
-  SOURCES bebop/protocol_test.cpp bebop/xml_ids_test.cpp
+  SOURCES bebop/protocol_test.cpp bebop/xml_ids_test.cpp bebop/link_test.cpp
   LIBS semvtr_bebop Boost::headers)
 
 semvtr_test(storage_tests

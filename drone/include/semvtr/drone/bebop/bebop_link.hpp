@@ -1,0 +1,104 @@
+#pragma once
+// A Parrot Bebop 2 over its own protocol (ARSDK3), without any Parrot library: the handshake on
+// TCP 44444, commands and events over UDP, video as RTP/H.264 decoded with libavcodec.
+// See docs/bebop.md for connecting a real drone and what happens on faults.
+//
+// Threads: connect() starts one I/O thread (commands, events, the 25 ms PCMD loop) and, with
+// video, one decoding thread; close() or the destructor stops them. Every public member is
+// safe to call from any thread.
+//
+// Safety: a command older than command_fresh_ms is replaced by hover; emergency() goes out on
+// its own buffer ahead of everything else and is retried until the drone acknowledges it; when
+// nothing has been received for link_timeout_ms the telemetry says link_ok = false and
+// link_lost() latches true, so a mission can abort (the drone itself hovers without a link).
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "semvtr/drone/bebop/events.hpp"
+#include "semvtr/drone/bebop/handshake.hpp"
+#include "semvtr/drone/bebop/network.hpp"
+#include "semvtr/drone/vehicle.hpp"
+
+namespace semvtr::bebop {
+
+struct BebopConfig {
+  std::string address = "192.168.42.1";  // the Bebop's own Wi-Fi access point
+  int discovery_port = kDefaultDiscoveryPort;  // TCP handshake
+  int d2c_port = 43210;        // UDP port we listen on for the drone; 0 = any free port
+  bool video = true;           // ask for and decode the RTP/H.264 stream
+  int video_port = 55004;      // RTP port we listen on (RTCP is the next one); 0 = any free
+  std::string controller_name = "semvtr";
+  int handshake_timeout_ms = 5000;  // connect, send, reply (libARDiscovery: 5 s per step)
+  int pcmd_interval_ms = 25;        // Parrot's controllers send PCMD every 25 ms
+  int command_fresh_ms = 500;       // a command older than this is replaced by hover
+  int link_timeout_ms = 2000;       // nothing received this long: link lost (ARNetworkAL: 5 s)
+  int ack_timeout_ms = 150;         // resend an unacknowledged command after this long
+  int ack_retries = 5;              // resends before a command is dropped (AllStates: forever)
+  int ping_interval_ms = 500;       // our pings, for the round-trip time
+  double max_tilt_deg = 10;           // sent on connect; PCMD roll/pitch are percent of it
+  double max_vertical_speed_mps = 1;  // sent on connect; PCMD gaz is percent of it
+  double max_rotation_speed_dps = 90; // sent on connect; PCMD yaw is percent of it
+  double camera_tilt_deg = 0;         // virtual camera, sent on connect (negative looks down)
+  double camera_pan_deg = 0;
+  double low_battery_percent = 20;    // at or below: the "low_battery" alert
+  int camera_width_px = 856, camera_height_px = 480;  // until the first decoded frame says
+};
+
+// Every key optional (missing keys keep the defaults); an unknown key or a wrong type throws
+// std::invalid_argument naming the key, e.g. "bebop.link_timeout_ms".
+BebopConfig bebop_config_from_json(const nlohmann::json& json);
+nlohmann::json to_json(const BebopConfig& config);
+
+class BebopLink final : public Vehicle {
+ public:
+  explicit BebopLink(BebopConfig config);  // no I/O until connect()
+  ~BebopLink() override;
+  BebopLink(const BebopLink&) = delete;
+  BebopLink& operator=(const BebopLink&) = delete;
+
+  // Handshake, UDP channels, then the start-up sequence (date and time, AllSettings,
+  // AllStates, the speed limits, camera orientation, video). Throws BebopError saying what
+  // failed: unreachable, no reply in time, refused (with the drone's reason), bad reply.
+  void connect();
+  // Sends a last hover, stops the threads and closes the sockets. Idempotent.
+  void close();
+  // Waits until the drone has answered AllSettings and AllStates.
+  bool wait_ready(std::chrono::milliseconds timeout);
+
+  // Vehicle
+  void takeoff() override;
+  void land() override;
+  void emergency() override;
+  void command(const VelocityCommand& command) override;
+  // The latest decoded picture (latest wins); without video, a telemetry-only frame each time
+  // navdata arrives.
+  std::optional<Frame> next_frame(std::chrono::milliseconds timeout) override;
+  Telemetry telemetry() const override;
+  CameraSize camera() const override;
+  std::string describe() const override;  // "Bebop 2 at 192.168.42.1"
+
+  void flat_trim();
+  void set_max_tilt(double degrees);
+  void set_max_vertical_speed(double mps);
+  void set_max_rotation_speed(double dps);
+  // Absolute virtual-camera angles (the drone saturates them to its limits).
+  void set_camera_orientation(double tilt_deg, double pan_deg);
+  void set_video(bool on);
+
+  // True once the link was lost since connect() (stays true: the mission must abort).
+  bool link_lost() const;
+  DroneState state() const;
+  NetworkStats network_stats() const;
+  std::uint64_t frames_decoded() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace semvtr::bebop

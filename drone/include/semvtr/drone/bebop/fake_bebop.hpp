@@ -1,0 +1,89 @@
+#pragma once
+// A process-local stand-in for a Bebop 2 on 127.0.0.1 only: it answers the handshake, acks,
+// pings, applies PCMD to a Simulator, sends telemetry events as the real drone does (fact sheet
+// §17), streams the simulator's camera view as RTP/H.264, and misbehaves on request so the
+// driver's fault handling can be tested. `semvtr fake-bebop` runs one.
+//
+// Threads: start() starts one I/O thread and, with video, one encoding thread; stop() or the
+// destructor ends them. Members are safe to call from any thread.
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "semvtr/core/types.hpp"
+#include "semvtr/drone/bebop/messages.hpp"
+#include "semvtr/drone/vehicle.hpp"
+#include "semvtr/drone/world.hpp"
+
+namespace semvtr::bebop {
+
+struct FakeBebopOptions {
+  World world = default_world();
+  std::uint64_t seed = 1;
+  int port = kFakeDefaultPort;  // TCP handshake port on 127.0.0.1; 0 = any free port
+  // Faults, each 0..1, drawn per datagram (seeded, so a test replays).
+  double drop_share = 0;       // datagrams lost, in both directions
+  double duplicate_share = 0;  // sent datagrams sent twice
+  double reorder_share = 0;    // sent datagrams held back and sent after the next one
+  int refuse_status = 0;       // handshake status: 0 accepts, e.g. -3999 "already connected"
+  int navdata_interval_ms = 200;  // the Bebop's states update at 5 Hz
+  int ping_interval_ms = 500;
+  int pcmd_hold_ms = 250;         // the last PCMD is applied this long, then hover
+  int session_timeout_ms = 5000;  // nothing from the controller this long: session over
+  int step_interval_ms = 20;      // simulator step
+  bool video = true;              // stream when the controller asks for it
+  int video_fps = 30;
+  int ack_timeout_ms = 150, ack_retries = 5;
+
+  static constexpr int kFakeDefaultPort = 44444;
+};
+
+struct FakeBebopStats {
+  int handshakes = 0, refusals = 0, sessions_ended = 0;
+  int takeoffs = 0, landings = 0, emergencies = 0, flat_trims = 0;
+  int all_settings = 0, all_states = 0;
+  std::uint64_t pcmds = 0;          // PCMD commands received
+  std::uint64_t nonzero_pcmds = 0;  // of which not hover
+  std::uint64_t pongs_received = 0, pings_received = 0;
+  std::uint64_t duplicates_dropped = 0;  // retransmitted commands the fake saw twice
+  std::uint64_t datagrams_dropped = 0;   // by drop_share or silence
+  std::uint64_t video_frames_sent = 0;
+  std::optional<Pcmd> last_pcmd;
+  std::optional<float> max_tilt_deg, max_vertical_speed_mps, max_rotation_speed_dps;
+  std::optional<float> camera_tilt_deg;
+  std::string current_date, current_time;
+  bool video_enabled = false;
+  bool connected = false;
+};
+
+class FakeBebop {
+ public:
+  explicit FakeBebop(FakeBebopOptions options);  // binds nothing until start()
+  ~FakeBebop();
+  FakeBebop(const FakeBebop&) = delete;
+  FakeBebop& operator=(const FakeBebop&) = delete;
+
+  void start();  // binds 127.0.0.1 (throws std::runtime_error when it cannot) and starts
+  void stop();   // idempotent
+  int port() const;  // the handshake port actually bound
+
+  // Faults that tests switch while running.
+  void set_silent(bool silent);  // neither sends nor reads anything while true
+  void set_drop_share(double share);
+  void set_refuse_status(int status);
+  void set_battery(double percent);  // overrides the simulated battery from now on
+  void raise_alert(AlertCode alert);
+
+  FakeBebopStats stats() const;
+  Pose pose() const;  // ground truth
+  FlyingState flying_state() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace semvtr::bebop

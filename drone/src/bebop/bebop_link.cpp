@@ -1,0 +1,431 @@
+#include "semvtr/drone/bebop/bebop_link.hpp"
+
+#include <array>
+#include <condition_variable>
+#include <ctime>
+#include <mutex>
+#include <thread>
+
+#include <boost/asio.hpp>
+
+#include "bebop/detail/video_receiver.hpp"
+#include "semvtr/drone/bebop/messages.hpp"
+
+namespace semvtr::bebop {
+namespace {
+
+namespace asio = boost::asio;
+using asio::ip::tcp;
+using asio::ip::udp;
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+std::string local_time(const char* format) {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  std::array<char, 64> text{};
+  std::strftime(text.data(), text.size(), format, &tm);
+  return text.data();
+}
+
+// Runs the io_context until `done` or the deadline; on timeout closes `socket` and throws.
+template <class Socket>
+void run_until(asio::io_context& io, Socket& socket, const bool& done, Clock::time_point deadline,
+               const std::string& what) {
+  io.restart();
+  while (!done && io.run_one_until(deadline) > 0) {
+  }
+  if (done) return;
+  boost::system::error_code ignored;
+  socket.close(ignored);
+  io.restart();
+  io.run();
+  throw BebopError(what);
+}
+
+}  // namespace
+
+struct BebopLink::Impl {
+  explicit Impl(BebopConfig c)
+      : config(std::move(c)),
+        net(controller_outputs(milliseconds(config.ack_timeout_ms), config.ack_retries)) {}
+
+  // --- connection ---------------------------------------------------------------------------
+  std::string where() const {
+    return config.address + ":" + std::to_string(config.discovery_port);
+  }
+  HandshakeReply handshake();
+  void start_up_sequence();
+
+  // --- I/O thread only ----------------------------------------------------------------------
+  void do_receive();
+  void on_receive(std::size_t bytes);
+  void on_event(const NetFrame& frame);
+  void do_tick();
+  void do_pcmd();
+  void flush();
+  void send(std::uint8_t buffer, Bytes payload, bool retry_forever = false) {
+    net.send(buffer, std::move(payload), retry_forever);
+    flush();
+  }
+  // From any thread: queue a message through the I/O thread.
+  void post(std::uint8_t buffer, Bytes payload, bool retry_forever = false) {
+    asio::post(io, [this, buffer, p = std::move(payload), retry_forever]() mutable {
+      send(buffer, std::move(p), retry_forever);
+    });
+  }
+  void on_picture(cv::Mat picture, double timestamp_s);
+  Telemetry telemetry_locked() const;
+
+  BebopConfig config;
+  asio::io_context io;
+  udp::socket socket{io};
+  udp::endpoint drone;
+  udp::endpoint sender;
+  asio::steady_timer tick{io}, pcmd_timer{io};
+  std::thread thread;
+  NetworkEndpoint net;
+  std::array<std::uint8_t, 65536> rx{};
+  Clock::time_point connected_at, last_ping;
+  Bytes camera_message;
+  int camera_repeats = 0;  // libARController repeats an orientation for 10 PCMD cycles
+  std::unique_ptr<detail::VideoReceiver> video;
+  bool connected = false;
+
+  mutable std::mutex mu;  // guards everything below
+  std::condition_variable frame_ready;
+  DroneState state;
+  VelocityCommand command = VelocityCommand::hover();
+  Clock::time_point command_at{};
+  bool link_ok = true, link_lost = false;
+  NetworkStats stats;
+  std::optional<Frame> frame;  // latest, not yet taken
+  std::uint64_t frames_decoded = 0;
+  CameraSize camera{0, 0};
+  bool closed = false;
+};
+
+HandshakeReply BebopLink::Impl::handshake() {
+  asio::io_context tcp_io;
+  tcp::socket tcp_socket(tcp_io);
+  const auto deadline = Clock::now() + milliseconds(config.handshake_timeout_ms);
+  boost::system::error_code ec;
+  const auto address = asio::ip::make_address(config.address, ec);
+  if (ec) throw BebopError("'" + config.address + "' is not an IP address");
+  const tcp::endpoint target(address, static_cast<unsigned short>(config.discovery_port));
+
+  bool done = false;
+  tcp_socket.async_connect(target, [&](boost::system::error_code e) { ec = e, done = true; });
+  run_until(tcp_io, tcp_socket, done, deadline,
+            "no answer from the Bebop at " + where() +
+                " (timed out); is this computer on the Bebop's Wi-Fi?");
+  if (ec)
+    throw BebopError("cannot reach the Bebop at " + where() + ": " + ec.message() +
+                     "; is this computer on the Bebop's Wi-Fi and the drone switched on?");
+
+  // Our UDP sockets listen on the address that reached the drone: the drone answers there.
+  const auto local = tcp_socket.local_endpoint().address();
+  if (socket.is_open()) socket.close(ec);  // from an earlier, failed attempt
+  socket.open(local.is_v4() ? udp::v4() : udp::v6());
+  socket.bind(udp::endpoint(local, static_cast<unsigned short>(config.d2c_port)), ec);
+  if (ec)
+    throw BebopError("cannot listen on UDP port " + std::to_string(config.d2c_port) + ": " +
+                     ec.message());
+  HandshakeRequest request;
+  request.d2c_port = socket.local_endpoint().port();
+  request.controller_name = config.controller_name;
+  if (config.video) {
+    video = std::make_unique<detail::VideoReceiver>(
+        local, config.video_port,
+        [this](cv::Mat picture, double t) { on_picture(std::move(picture), t); });
+    request.video_stream_port = video->rtp_port();
+    request.video_control_port = video->rtp_port() + 1;
+  }
+
+  const std::string text = encode_request(request);
+  done = false;
+  asio::async_write(tcp_socket, asio::buffer(text),
+                    [&](boost::system::error_code e, std::size_t) { ec = e, done = true; });
+  run_until(tcp_io, tcp_socket, done, deadline, "timed out sending the handshake to " + where());
+  if (ec) throw BebopError("sending the handshake to " + where() + " failed: " + ec.message());
+
+  std::string reply;
+  std::array<char, 512> chunk{};
+  for (;;) {
+    done = false;
+    std::size_t got = 0;
+    tcp_socket.async_read_some(asio::buffer(chunk), [&](boost::system::error_code e, std::size_t n) {
+      ec = e, got = n, done = true;
+    });
+    run_until(tcp_io, tcp_socket, done, deadline,
+              "the Bebop at " + where() + " did not answer the handshake in time");
+    reply.append(chunk.data(), got);
+    if (reply.find('\0') != reply.npos || ec == asio::error::eof) break;
+    if (ec) throw BebopError("reading the handshake reply from " + where() + " failed: " + ec.message());
+    if (reply.size() > 65536) throw BebopError("the handshake reply from " + where() + " is too long");
+  }
+  if (reply.empty())
+    throw BebopError("the Bebop at " + where() + " closed the connection without a reply");
+  const HandshakeReply r = decode_reply(reply);
+  if (r.status != 0)
+    throw BebopError("the Bebop at " + where() + " refused the connection: " +
+                     describe_status(r.status));
+  drone = udp::endpoint(tcp_socket.remote_endpoint().address(), static_cast<unsigned short>(r.c2d_port));
+  return r;
+}
+
+void BebopLink::Impl::start_up_sequence() {
+  using namespace buffer_id;
+  // libARController's order: date, time, all settings, all states (the last two retry forever).
+  net.send(c2d_ack, msg::current_date(local_time("%Y-%m-%d")));
+  net.send(c2d_ack, msg::current_time(local_time("T%H%M%S%z")));
+  net.send(c2d_ack, msg::all_settings(), true);
+  net.send(c2d_ack, msg::all_states(), true);
+  net.send(c2d_ack, msg::max_tilt(static_cast<float>(config.max_tilt_deg)));
+  net.send(c2d_ack, msg::max_vertical_speed(static_cast<float>(config.max_vertical_speed_mps)));
+  net.send(c2d_ack, msg::max_rotation_speed(static_cast<float>(config.max_rotation_speed_dps)));
+  if (config.video) net.send(c2d_ack, msg::video_stream_mode(0));  // low latency
+  net.send(c2d_ack, msg::video_enable(config.video));
+  camera_message = msg::camera_orientation_v2(static_cast<float>(config.camera_tilt_deg),
+                                              static_cast<float>(config.camera_pan_deg));
+  camera_repeats = 10;
+}
+
+void BebopLink::Impl::flush() {
+  for (const Bytes& d : net.flush(Clock::now())) {
+    boost::system::error_code ec;
+    socket.send_to(asio::buffer(d), drone, 0, ec);  // a lost datagram is the protocol's business
+  }
+}
+
+void BebopLink::Impl::do_receive() {
+  socket.async_receive_from(asio::buffer(rx), sender,
+                            [this](boost::system::error_code ec, std::size_t n) {
+                              if (ec == asio::error::operation_aborted) return;
+                              if (!ec) on_receive(n);
+                              do_receive();
+                            });
+}
+
+void BebopLink::Impl::on_receive(std::size_t bytes) {
+  if (sender.address() != drone.address()) return;  // only the drone we shook hands with
+  const auto frames = net.receive(std::span(rx.data(), bytes), Clock::now());
+  for (const auto& f : frames) on_event(f);
+  flush();  // acks and pongs at once
+}
+
+void BebopLink::Impl::on_event(const NetFrame& f) {
+  bool navdata = f.buffer == buffer_id::d2c_navdata;
+  std::lock_guard lock(mu);
+  try {
+    apply_event(f.payload, state);
+  } catch (const DecodeError&) {
+    return;  // a malformed event changes nothing
+  }
+  if (navdata && !config.video) {
+    Frame fr;
+    fr.timestamp_s = std::chrono::duration<double>(Clock::now() - connected_at).count();
+    fr.telemetry = state.telemetry;
+    frame = std::move(fr);
+    frame_ready.notify_all();
+  }
+}
+
+void BebopLink::Impl::do_tick() {
+  const auto now = Clock::now();
+  if (now - last_ping >= milliseconds(config.ping_interval_ms)) {
+    net.ping(now);
+    last_ping = now;
+  }
+  flush();  // retransmissions
+  const auto last = net.last_receive().value_or(connected_at);
+  const bool ok = now - last < milliseconds(config.link_timeout_ms);
+  {
+    std::lock_guard lock(mu);
+    link_ok = ok;
+    if (!ok) link_lost = true;
+    stats = net.stats();
+  }
+  tick.expires_after(milliseconds(10));
+  tick.async_wait([this](boost::system::error_code ec) {
+    if (!ec) do_tick();
+  });
+}
+
+void BebopLink::Impl::do_pcmd() {
+  Pcmd p;
+  {
+    std::lock_guard lock(mu);
+    if (Clock::now() - command_at < milliseconds(config.command_fresh_ms)) p = to_pcmd(command);
+  }
+  net.send(buffer_id::c2d_non_ack, msg::pcmd(p));
+  if (camera_repeats > 0) {
+    --camera_repeats;
+    net.send(buffer_id::c2d_non_ack, camera_message);
+  }
+  flush();
+  pcmd_timer.expires_at(pcmd_timer.expiry() + milliseconds(config.pcmd_interval_ms));
+  pcmd_timer.async_wait([this](boost::system::error_code ec) {
+    if (!ec) do_pcmd();
+  });
+}
+
+void BebopLink::Impl::on_picture(cv::Mat picture, double timestamp_s) {
+  std::lock_guard lock(mu);
+  Frame fr;
+  fr.timestamp_s = timestamp_s;
+  fr.image = std::move(picture);
+  fr.telemetry = state.telemetry;
+  camera = {fr.image.cols, fr.image.rows};
+  ++frames_decoded;
+  frame = std::move(fr);
+  frame_ready.notify_all();
+}
+
+BebopLink::BebopLink(BebopConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {}
+
+BebopLink::~BebopLink() { close(); }
+
+void BebopLink::connect() {
+  Impl& m = *impl_;
+  if (m.connected) throw BebopError("already connected to " + m.where());
+  m.handshake();
+  m.connected = true;
+  m.connected_at = m.last_ping = Clock::now();
+  m.start_up_sequence();
+  m.do_receive();
+  m.tick.expires_after(milliseconds(0));
+  m.tick.async_wait([&m](boost::system::error_code ec) {
+    if (!ec) m.do_tick();
+  });
+  m.pcmd_timer.expires_after(milliseconds(m.config.pcmd_interval_ms));
+  m.pcmd_timer.async_wait([&m](boost::system::error_code ec) {
+    if (!ec) m.do_pcmd();
+  });
+  m.thread = std::thread([&m] { m.io.run(); });
+  if (m.video) m.video->start();
+}
+
+void BebopLink::close() {
+  Impl& m = *impl_;
+  if (!m.connected) return;
+  m.connected = false;
+  if (m.video) m.video->stop();
+  asio::post(m.io, [&m] {
+    m.net.send(buffer_id::c2d_non_ack, msg::pcmd({}));  // a last hover
+    m.flush();
+    m.tick.cancel();
+    m.pcmd_timer.cancel();
+    boost::system::error_code ignored;
+    m.socket.close(ignored);
+    m.io.stop();  // a timer that fired before its cancel would otherwise re-arm
+  });
+  m.thread.join();
+  std::lock_guard lock(m.mu);
+  m.closed = true;
+  m.frame_ready.notify_all();
+}
+
+bool BebopLink::wait_ready(std::chrono::milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline) {
+    {
+      std::lock_guard lock(impl_->mu);
+      if (impl_->state.all_settings_received && impl_->state.all_states_received) return true;
+    }
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  return false;
+}
+
+void BebopLink::takeoff() { impl_->post(buffer_id::c2d_ack, msg::take_off()); }
+void BebopLink::land() {
+  command(VelocityCommand::hover());  // positive gaz would cancel the landing
+  impl_->post(buffer_id::c2d_ack, msg::landing());
+}
+void BebopLink::emergency() {
+  command(VelocityCommand::hover());
+  impl_->post(buffer_id::c2d_emergency, msg::emergency(), true);
+}
+void BebopLink::flat_trim() { impl_->post(buffer_id::c2d_ack, msg::flat_trim()); }
+
+void BebopLink::command(const VelocityCommand& c) {
+  std::lock_guard lock(impl_->mu);
+  impl_->command = c;
+  impl_->command_at = Clock::now();
+}
+
+void BebopLink::set_max_tilt(double degrees) {
+  impl_->post(buffer_id::c2d_ack, msg::max_tilt(static_cast<float>(degrees)));
+}
+void BebopLink::set_max_vertical_speed(double mps) {
+  impl_->post(buffer_id::c2d_ack, msg::max_vertical_speed(static_cast<float>(mps)));
+}
+void BebopLink::set_max_rotation_speed(double dps) {
+  impl_->post(buffer_id::c2d_ack, msg::max_rotation_speed(static_cast<float>(dps)));
+}
+void BebopLink::set_camera_orientation(double tilt_deg, double pan_deg) {
+  Bytes m = msg::camera_orientation_v2(static_cast<float>(tilt_deg), static_cast<float>(pan_deg));
+  asio::post(impl_->io, [this, m = std::move(m)]() mutable {
+    impl_->camera_message = std::move(m);
+    impl_->camera_repeats = 10;
+  });
+}
+void BebopLink::set_video(bool on) { impl_->post(buffer_id::c2d_ack, msg::video_enable(on)); }
+
+std::optional<Frame> BebopLink::next_frame(std::chrono::milliseconds timeout) {
+  std::unique_lock lock(impl_->mu);
+  impl_->frame_ready.wait_for(lock, timeout, [&] { return impl_->frame || impl_->closed; });
+  std::optional<Frame> out = std::move(impl_->frame);
+  impl_->frame.reset();
+  if (out) out->telemetry = impl_->telemetry_locked();
+  return out;
+}
+
+Telemetry BebopLink::Impl::telemetry_locked() const {
+  Telemetry t = state.telemetry;
+  t.link_ok = link_ok;
+  t.alerts.clear();
+  if (state.alert != AlertCode::none) t.alerts.emplace_back(alert_name(state.alert));
+  // Every battery alert, and a low reading, also says "low_battery": the mission lands on it.
+  const bool low = is_battery_alert(state.alert) || t.battery_percent <= config.low_battery_percent;
+  if (low && state.alert != AlertCode::low_battery) t.alerts.emplace_back("low_battery");
+  if (!link_ok) t.alerts.emplace_back("link_lost");
+  return t;
+}
+
+Telemetry BebopLink::telemetry() const {
+  std::lock_guard lock(impl_->mu);
+  return impl_->telemetry_locked();
+}
+
+CameraSize BebopLink::camera() const {
+  std::lock_guard lock(impl_->mu);
+  if (impl_->camera.width_px > 0) return impl_->camera;
+  return {impl_->config.camera_width_px, impl_->config.camera_height_px};
+}
+
+std::string BebopLink::describe() const { return "Bebop 2 at " + impl_->config.address; }
+
+bool BebopLink::link_lost() const {
+  std::lock_guard lock(impl_->mu);
+  return impl_->link_lost;
+}
+
+DroneState BebopLink::state() const {
+  std::lock_guard lock(impl_->mu);
+  return impl_->state;
+}
+
+NetworkStats BebopLink::network_stats() const {
+  std::lock_guard lock(impl_->mu);
+  return impl_->stats;
+}
+
+std::uint64_t BebopLink::frames_decoded() const {
+  std::lock_guard lock(impl_->mu);
+  return impl_->frames_decoded;
+}
+
+}  // namespace semvtr::bebop

@@ -1,0 +1,488 @@
+#include "semvtr/drone/bebop/fake_bebop.hpp"
+
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <numbers>
+#include <random>
+#include <thread>
+
+#include <boost/asio.hpp>
+
+#include "bebop/detail/h264_codec.hpp"
+#include "semvtr/drone/bebop/handshake.hpp"
+#include "semvtr/drone/bebop/events.hpp"
+#include "semvtr/drone/bebop/network.hpp"
+#include "semvtr/drone/bebop/rtp.hpp"
+#include "semvtr/drone/simulator.hpp"
+
+namespace semvtr::bebop {
+namespace {
+
+namespace asio = boost::asio;
+using asio::ip::tcp;
+using asio::ip::udp;
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+// The ranges pyparrot enforces for a Bebop 2 (fact sheet §15): the fake reports them as its own.
+constexpr SettingRange kTiltRange{10, 5, 30}, kVerticalRange{1, 0.5f, 2.5f},
+    kRotationRange{90, 10, 200};
+
+FlyingStateCode to_code(FlyingState s) {
+  switch (s) {
+    case FlyingState::landed: return FlyingStateCode::landed;
+    case FlyingState::takingoff: return FlyingStateCode::takingoff;
+    case FlyingState::hovering: return FlyingStateCode::hovering;
+    case FlyingState::flying: return FlyingStateCode::flying;
+    case FlyingState::landing: return FlyingStateCode::landing;
+    case FlyingState::emergency: return FlyingStateCode::emergency;
+  }
+  return FlyingStateCode::emergency;
+}
+
+float clamp_to(const SettingRange& r, float v) { return std::min(std::max(v, r.min), r.max); }
+
+struct Session {
+  udp::endpoint d2c;
+  std::optional<udp::endpoint> video;
+  NetworkEndpoint net;
+  Clock::time_point last_heard;
+};
+
+}  // namespace
+
+struct FakeBebop::Impl {
+  explicit Impl(FakeBebopOptions o) : options(std::move(o)), sim(options.world, options.seed), rng(options.seed) {}
+
+  // I/O thread
+  void do_accept();
+  void on_handshake(std::shared_ptr<tcp::socket> s, std::shared_ptr<std::string> text);
+  void read_request(std::shared_ptr<tcp::socket> s, std::shared_ptr<std::string> text);
+  void do_receive();
+  void on_datagram(std::size_t n);
+  void on_command(const NetFrame& f);
+  void reply_settings();
+  void reply_states();
+  void do_step();
+  void send_navdata();
+  void do_tick();
+  void event(Bytes payload) { session->net.send(buffer_id::d2c_event, std::move(payload)); }
+  void navdata(Bytes payload) { session->net.send(buffer_id::d2c_navdata, std::move(payload)); }
+  void flush();
+  void transmit(const Bytes& datagram);
+  double battery() const { return battery_override.value_or(sim.telemetry().battery_percent); }
+  std::uint8_t battery_byte() const {
+    return static_cast<std::uint8_t>(std::lround(std::clamp(battery(), 0.0, 100.0)));
+  }
+  bool chance(double p) { return p > 0 && std::uniform_real_distribution<>(0, 1)(rng) < p; }
+  template <class Fn> void every(asio::steady_timer& t, int ms, Fn fn);
+  // video thread
+  void video_loop();
+
+  FakeBebopOptions options;
+  asio::io_context io;
+  tcp::acceptor acceptor{io};
+  udp::socket c2d{io}, video_socket{io};
+  udp::endpoint sender;
+  std::array<std::uint8_t, 65536> rx{};
+  asio::steady_timer tick{io}, step_timer{io}, navdata_timer{io}, ping_timer{io};
+  std::thread thread, video_thread;
+  std::atomic<bool> running{false};
+  std::optional<Bytes> held;  // a datagram held back for reordering
+
+  mutable std::mutex mu;  // guards everything below (the video thread renders the simulator)
+  Simulator sim;
+  std::mt19937_64 rng;
+  std::optional<Session> session;
+  FakeBebopStats stats;
+  Clock::time_point pcmd_at{};
+  bool silent = false;
+  std::optional<double> battery_override;
+  AlertCode alert = AlertCode::none;
+  FlyingState reported_state = FlyingState::landed;
+  SettingRange tilt = kTiltRange, vertical = kVerticalRange, rotation = kRotationRange;
+};
+
+template <class Fn> void FakeBebop::Impl::every(asio::steady_timer& t, int ms, Fn fn) {
+  t.expires_after(milliseconds(ms));
+  t.async_wait([this, &t, ms, fn](boost::system::error_code ec) {
+    if (ec) return;
+    {
+      std::lock_guard lock(mu);
+      fn();
+    }
+    every(t, ms, fn);
+  });
+}
+
+void FakeBebop::Impl::do_accept() {
+  auto s = std::make_shared<tcp::socket>(io);
+  acceptor.async_accept(*s, [this, s](boost::system::error_code ec) {
+    if (ec == asio::error::operation_aborted) return;
+    if (!ec && s->remote_endpoint().address().is_loopback())  // loopback only, always
+      read_request(s, std::make_shared<std::string>());
+    do_accept();
+  });
+}
+
+void FakeBebop::Impl::read_request(std::shared_ptr<tcp::socket> s, std::shared_ptr<std::string> text) {
+  auto chunk = std::make_shared<std::array<char, 512>>();
+  s->async_read_some(asio::buffer(*chunk), [this, s, text, chunk](boost::system::error_code ec, std::size_t n) {
+    text->append(chunk->data(), n);
+    // The request is complete once it parses (with or without a trailing NUL).
+    bool complete = false;
+    try {
+      decode_request(*text);
+      complete = true;
+    } catch (const BebopError&) {
+    }
+    if (complete || ec) return on_handshake(s, text);
+    if (text->size() > 4096) return;  // not a handshake: drop the connection
+    read_request(s, text);
+  });
+}
+
+void FakeBebop::Impl::on_handshake(std::shared_ptr<tcp::socket> s, std::shared_ptr<std::string> text) {
+  HandshakeReply reply;
+  std::optional<HandshakeRequest> request;
+  try {
+    request = decode_request(*text);
+  } catch (const BebopError&) {
+    return;  // the real drone just closes on garbage
+  }
+  {
+    std::lock_guard lock(mu);
+    reply.status = options.refuse_status != 0 ? options.refuse_status : session ? -3999 : 0;
+    if (reply.status != 0) {
+      ++stats.refusals;
+    } else {
+      ++stats.handshakes;
+      stats.connected = true;
+      const auto peer = s->remote_endpoint().address();
+      session.emplace(Session{udp::endpoint(peer, static_cast<unsigned short>(request->d2c_port)),
+                              std::nullopt,
+                              NetworkEndpoint(drone_outputs(milliseconds(options.ack_timeout_ms),
+                                                            options.ack_retries)),
+                              Clock::now()});
+      reply.c2d_port = c2d.local_endpoint().port();
+      if (request->video_stream_port && options.video) {
+        session->video = udp::endpoint(peer, static_cast<unsigned short>(*request->video_stream_port));
+        reply.video_server_stream_port = video_socket.local_endpoint().port();
+        reply.video_server_control_port = *reply.video_server_stream_port + 1;
+      }
+    }
+  }
+  auto out = std::make_shared<std::string>(encode_reply(reply));
+  asio::async_write(*s, asio::buffer(*out), [s, out](boost::system::error_code, std::size_t) {
+    boost::system::error_code ignored;
+    s->shutdown(tcp::socket::shutdown_both, ignored);
+  });
+}
+
+void FakeBebop::Impl::do_receive() {
+  c2d.async_receive_from(asio::buffer(rx), sender, [this](boost::system::error_code ec, std::size_t n) {
+    if (ec == asio::error::operation_aborted) return;
+    if (!ec) {
+      std::lock_guard lock(mu);
+      on_datagram(n);
+    }
+    do_receive();
+  });
+}
+
+void FakeBebop::Impl::on_datagram(std::size_t n) {
+  if (!session || sender.address() != session->d2c.address()) return;
+  if (silent || chance(options.drop_share)) {
+    ++stats.datagrams_dropped;
+    return;
+  }
+  const auto now = Clock::now();
+  session->last_heard = now;
+  for (const auto& f : session->net.receive(std::span(rx.data(), n), now)) on_command(f);
+  stats.pongs_received = session->net.stats().pongs_received;
+  stats.pings_received = session->net.stats().pings_received;
+  stats.duplicates_dropped = session->net.stats().duplicates_dropped;
+  flush();
+}
+
+void FakeBebop::Impl::on_command(const NetFrame& f) {
+  auto reader = CommandReader::open(f.payload);
+  if (!reader) return;
+  CommandReader& r = *reader;
+  const CommandId id = r.id();
+  try {
+    if (id == ids::pcmd) {
+      Pcmd p;
+      p.flag = r.u8();
+      p.roll = r.i8();
+      p.pitch = r.i8();
+      p.yaw = r.i8();
+      p.gaz = r.i8();
+      p.timestamp_and_seq = r.u32();
+      ++stats.pcmds;
+      if (!(p == Pcmd{})) ++stats.nonzero_pcmds;
+      stats.last_pcmd = p;
+      pcmd_at = Clock::now();
+    } else if (id == ids::take_off) {
+      ++stats.takeoffs;
+      if (sim.flying_state() == FlyingState::landed) sim.takeoff();
+    } else if (id == ids::landing) {
+      ++stats.landings;
+      sim.land();
+    } else if (id == ids::emergency) {
+      ++stats.emergencies;
+      sim.emergency();
+    } else if (id == ids::flat_trim) {
+      ++stats.flat_trims;
+      event(CommandWriter(ids::flat_trim_changed).take());
+    } else if (id == ids::max_tilt) {
+      tilt.current = clamp_to(tilt, r.f32());
+      stats.max_tilt_deg = tilt.current;
+      event(msg::setting_changed(ids::max_tilt_changed, tilt.current, tilt.min, tilt.max));
+    } else if (id == ids::max_vertical_speed) {
+      vertical.current = clamp_to(vertical, r.f32());
+      stats.max_vertical_speed_mps = vertical.current;
+      event(msg::setting_changed(ids::max_vertical_speed_changed, vertical.current, vertical.min, vertical.max));
+    } else if (id == ids::max_rotation_speed) {
+      rotation.current = clamp_to(rotation, r.f32());
+      stats.max_rotation_speed_dps = rotation.current;
+      event(msg::setting_changed(ids::max_rotation_speed_changed, rotation.current, rotation.min, rotation.max));
+    } else if (id == ids::video_enable) {
+      stats.video_enabled = r.u8() != 0;
+      event(msg::video_enable_changed(stats.video_enabled ? VideoStateCode::enabled : VideoStateCode::disabled));
+    } else if (id == ids::camera_orientation_v2) {
+      stats.camera_tilt_deg = r.f32();
+    } else if (id == ids::current_date) {
+      stats.current_date = r.string();
+    } else if (id == ids::current_time) {
+      stats.current_time = r.string();
+    } else if (id == ids::all_settings) {
+      ++stats.all_settings;
+      reply_settings();
+    } else if (id == ids::all_states) {
+      ++stats.all_states;
+      reply_states();
+    }
+  } catch (const DecodeError&) {
+    // a short command is ignored, like the real drone does
+  }
+}
+
+void FakeBebop::Impl::reply_settings() {
+  event(msg::setting_changed(ids::max_tilt_changed, tilt.current, tilt.min, tilt.max));
+  event(msg::setting_changed(ids::max_vertical_speed_changed, vertical.current, vertical.min, vertical.max));
+  event(msg::setting_changed(ids::max_rotation_speed_changed, rotation.current, rotation.min, rotation.max));
+  event(msg::product_version_changed("4.7.1-fake", "HW_05"));
+  event(msg::camera_settings_changed(static_cast<float>(options.world.camera.hfov_deg), 35, -35, 17, -83));
+  event(msg::all_settings_changed());
+}
+
+void FakeBebop::Impl::reply_states() {
+  navdata(msg::battery_state_changed(battery_byte()));
+  event(msg::flying_state_changed(to_code(sim.flying_state())));
+  event(msg::alert_state_changed(alert));
+  event(msg::video_enable_changed(stats.video_enabled ? VideoStateCode::enabled : VideoStateCode::disabled));
+  event(msg::all_states_changed());
+}
+
+void FakeBebop::Impl::do_step() {
+  const bool fresh = Clock::now() - pcmd_at < milliseconds(options.pcmd_hold_ms);
+  const VelocityCommand c = fresh && stats.last_pcmd ? to_velocity(*stats.last_pcmd) : VelocityCommand::hover();
+  sim.step(c, options.step_interval_ms / 1000.0);
+  if (!session) return;
+  if (sim.flying_state() != reported_state) {
+    reported_state = sim.flying_state();
+    event(msg::flying_state_changed(to_code(reported_state)));
+  }
+  const double level = battery();
+  const AlertCode battery_alert = level <= 10 ? AlertCode::critical_battery
+                                  : level <= 20 ? AlertCode::low_battery
+                                                  : AlertCode::none;
+  if (battery_alert != AlertCode::none && battery_alert != alert) {
+    alert = battery_alert;
+    event(msg::alert_state_changed(alert));
+  }
+  flush();
+}
+
+void FakeBebop::Impl::send_navdata() {
+  if (!session) return;
+  const Pose p = sim.pose();
+  const Telemetry t = sim.telemetry();
+  navdata(msg::battery_state_changed(battery_byte()));
+  const double bebop_yaw = std::remainder(std::numbers::pi / 2 - p.yaw, 2 * std::numbers::pi);
+  navdata(msg::attitude_changed(static_cast<float>(t.roll_rad), static_cast<float>(t.pitch_rad),
+                                static_cast<float>(bebop_yaw)));
+  navdata(msg::speed_changed(static_cast<float>(t.speed_y_mps), static_cast<float>(t.speed_x_mps),
+                             static_cast<float>(-t.speed_z_mps)));
+  navdata(msg::altitude_changed(p.z));
+  navdata(msg::position_changed(500, 500, 500));  // no GPS fix indoors
+  flush();
+}
+
+void FakeBebop::Impl::do_tick() {
+  if (!session) return;
+  if (Clock::now() - session->last_heard > milliseconds(options.session_timeout_ms)) {
+    session.reset();  // like the real drone: the controller must shake hands again
+    stats.connected = false;
+    stats.video_enabled = false;
+    ++stats.sessions_ended;
+    return;
+  }
+  flush();
+}
+
+void FakeBebop::Impl::flush() {
+  if (!session) return;
+  for (const Bytes& d : session->net.flush(Clock::now())) transmit(d);
+}
+
+void FakeBebop::Impl::transmit(const Bytes& d) {
+  if (silent || chance(options.drop_share)) {
+    ++stats.datagrams_dropped;
+    return;
+  }
+  boost::system::error_code ignored;
+  const auto send = [&](const Bytes& b) { c2d.send_to(asio::buffer(b), session->d2c, 0, ignored); };
+  if (!held && chance(options.reorder_share)) {
+    held = d;
+    return;
+  }
+  send(d);
+  if (held) {
+    send(*held);
+    held.reset();
+  }
+  if (chance(options.duplicate_share)) send(d);
+}
+
+void FakeBebop::Impl::video_loop() {
+  std::unique_ptr<detail::H264Encoder> encoder;
+  std::uint16_t seq = 0;
+  std::uint32_t frame_index = 0;
+  const auto period = std::chrono::microseconds(1'000'000 / std::max(1, options.video_fps));
+  auto next = Clock::now();
+  while (running) {
+    next += period;
+    std::this_thread::sleep_until(next);
+    std::optional<udp::endpoint> target;
+    cv::Mat picture;
+    {
+      std::lock_guard lock(mu);
+      if (!session || !session->video || !stats.video_enabled || silent) continue;
+      target = session->video;
+      picture = sim.render();
+    }
+    if (picture.empty()) continue;
+    if (!encoder)
+      encoder = std::make_unique<detail::H264Encoder>(picture.cols & ~1, picture.rows & ~1,
+                                                      options.video_fps, options.video_fps);
+    const Bytes unit = encoder->encode(picture);
+    const auto timestamp = static_cast<std::uint32_t>(std::uint64_t{frame_index++} * kRtpClockHz /
+                                                      static_cast<std::uint32_t>(options.video_fps));
+    for (const Bytes& packet : packetize_h264(unit, seq, timestamp, kBebopSsrc)) {
+      boost::system::error_code ignored;
+      video_socket.send_to(asio::buffer(packet), *target, 0, ignored);
+    }
+    std::lock_guard lock(mu);
+    ++stats.video_frames_sent;
+  }
+}
+
+FakeBebop::FakeBebop(FakeBebopOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {}
+
+FakeBebop::~FakeBebop() { stop(); }
+
+void FakeBebop::start() {
+  Impl& m = *impl_;
+  if (m.running) return;
+  const auto loopback = asio::ip::make_address("127.0.0.1");
+  try {
+    m.acceptor.open(tcp::v4());
+    m.acceptor.set_option(tcp::acceptor::reuse_address(true));
+    m.acceptor.bind(tcp::endpoint(loopback, static_cast<unsigned short>(m.options.port)));
+    m.acceptor.listen();
+    m.c2d.open(udp::v4());
+    m.c2d.bind(udp::endpoint(loopback, 0));
+    m.video_socket.open(udp::v4());
+    m.video_socket.bind(udp::endpoint(loopback, 0));
+    m.video_socket.set_option(asio::socket_base::send_buffer_size(4 << 20));
+  } catch (const boost::system::system_error& e) {
+    throw std::runtime_error("fake Bebop: cannot listen on 127.0.0.1:" +
+                             std::to_string(m.options.port) + ": " + e.code().message());
+  }
+  m.running = true;
+  m.do_accept();
+  m.do_receive();
+  m.every(m.tick, 10, [&m] { m.do_tick(); });
+  m.every(m.step_timer, m.options.step_interval_ms, [&m] { m.do_step(); });
+  m.every(m.navdata_timer, m.options.navdata_interval_ms, [&m] { m.send_navdata(); });
+  m.every(m.ping_timer, m.options.ping_interval_ms, [&m] {
+    if (m.session) m.session->net.ping(Clock::now());
+  });
+  m.thread = std::thread([&m] { m.io.run(); });
+  if (m.options.video) m.video_thread = std::thread([&m] { m.video_loop(); });
+}
+
+void FakeBebop::stop() {
+  Impl& m = *impl_;
+  if (!m.running.exchange(false)) return;
+  if (m.video_thread.joinable()) m.video_thread.join();
+  asio::post(m.io, [&m] {
+    boost::system::error_code ignored;
+    m.acceptor.close(ignored);
+    m.c2d.close(ignored);
+    m.video_socket.close(ignored);
+    m.tick.cancel();
+    m.step_timer.cancel();
+    m.navdata_timer.cancel();
+    m.ping_timer.cancel();
+    m.io.stop();  // a timer that fired before its cancel would otherwise re-arm
+  });
+  m.thread.join();
+}
+
+int FakeBebop::port() const { return impl_->acceptor.local_endpoint().port(); }
+
+void FakeBebop::set_silent(bool silent) {
+  std::lock_guard lock(impl_->mu);
+  impl_->silent = silent;
+}
+void FakeBebop::set_drop_share(double share) {
+  std::lock_guard lock(impl_->mu);
+  impl_->options.drop_share = share;
+}
+void FakeBebop::set_refuse_status(int status) {
+  std::lock_guard lock(impl_->mu);
+  impl_->options.refuse_status = status;
+}
+void FakeBebop::set_battery(double percent) {
+  std::lock_guard lock(impl_->mu);
+  impl_->battery_override = percent;
+}
+void FakeBebop::raise_alert(AlertCode alert) {
+  asio::post(impl_->io, [this, alert] {
+    std::lock_guard lock(impl_->mu);
+    impl_->alert = alert;
+    if (!impl_->session) return;
+    impl_->event(msg::alert_state_changed(alert));
+    impl_->flush();
+  });
+}
+
+FakeBebopStats FakeBebop::stats() const {
+  std::lock_guard lock(impl_->mu);
+  return impl_->stats;
+}
+Pose FakeBebop::pose() const {
+  std::lock_guard lock(impl_->mu);
+  return impl_->sim.pose();
+}
+FlyingState FakeBebop::flying_state() const {
+  std::lock_guard lock(impl_->mu);
+  return impl_->sim.flying_state();
+}
+
+}  // namespace semvtr::bebop

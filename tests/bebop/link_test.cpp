@@ -1,0 +1,231 @@
+// The driver against the fake Bebop on loopback: handshake, acks under loss, keep-alive,
+// failsafes, flight.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+#include "loopback.hpp"
+
+using namespace semvtr;
+using namespace semvtr::bebop;
+using namespace semvtr::bebop::testing;
+using namespace std::chrono_literals;
+
+namespace {
+
+bool has_alert(const Telemetry& t, const std::string& a) {
+  return std::find(t.alerts.begin(), t.alerts.end(), a) != t.alerts.end();
+}
+
+}  // namespace
+
+TEST_CASE("the handshake succeeds and the start-up sequence reaches the drone", "[bebop][link]") {
+  FakeBebop fake(fake_options());
+  fake.start();
+  BebopConfig config = link_config(fake);
+  config.max_tilt_deg = 12;
+  config.max_vertical_speed_mps = 0.8;
+  config.max_rotation_speed_dps = 60;
+  BebopLink link(config);
+  link.connect();
+  REQUIRE(link.wait_ready(3s));
+  REQUIRE(eventually([&] { return fake.stats().max_rotation_speed_dps.has_value(); }, 2s));
+  const FakeBebopStats s = fake.stats();
+  CHECK(s.handshakes == 1);
+  CHECK(s.all_settings == 1);
+  CHECK(s.all_states == 1);
+  CHECK(s.current_date.size() == 10);  // 2024-05-01
+  CHECK(s.current_time.front() == 'T');
+  CHECK(*s.max_tilt_deg == Approx(12));
+  CHECK(*s.max_vertical_speed_mps == Approx(0.8));
+  CHECK(*s.max_rotation_speed_dps == Approx(60));
+  const DroneState d = link.state();
+  REQUIRE(d.max_tilt_deg.has_value());
+  CHECK(d.max_tilt_deg->max == Approx(30));
+  CHECK(d.software_version == "4.7.1-fake");
+  CHECK(link.describe() == "Bebop 2 at 127.0.0.1");
+}
+
+TEST_CASE("a refused handshake is reported with the drone's reason", "[bebop][link]") {
+  FakeBebopOptions o = fake_options();
+  o.refuse_status = -3999;
+  FakeBebop fake(o);
+  fake.start();
+  BebopLink link(link_config(fake));
+  try {
+    link.connect();
+    FAIL("connect() accepted a refusal");
+  } catch (const BebopError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("refused") && Catch::Contains("another controller"));
+  }
+  CHECK(fake.stats().refusals == 1);
+}
+
+TEST_CASE("a second controller is refused while one is connected", "[bebop][link]") {
+  FakeBebop fake(fake_options());
+  fake.start();
+  BebopLink first(link_config(fake));
+  first.connect();
+  BebopLink second(link_config(fake));
+  CHECK_THROWS_WITH(second.connect(), Catch::Contains("-3999"));
+}
+
+TEST_CASE("an unreachable drone is reported as such", "[bebop][link]") {
+  int port = 0;
+  {
+    FakeBebop gone(fake_options());
+    gone.start();
+    port = gone.port();
+  }
+  BebopConfig c;
+  c.address = "127.0.0.1";
+  c.discovery_port = port;
+  c.d2c_port = 0;
+  c.video = false;
+  BebopLink link(c);
+  CHECK_THROWS_WITH(link.connect(), Catch::Contains("cannot reach the Bebop at 127.0.0.1"));
+}
+
+TEST_CASE("commands get through 20% loss each way, retransmitted and delivered once", "[bebop][link]") {
+  FakeBebopOptions o = fake_options();
+  o.drop_share = 0.2;
+  FakeBebop fake(o);
+  fake.start();
+  BebopLink link(link_config(fake));
+  link.connect();
+  REQUIRE(link.wait_ready(10s));  // AllSettings/AllStates retry until answered
+  link.takeoff();
+  for (int i = 0; i < 10; ++i) link.set_max_tilt(5 + i);
+  REQUIRE(eventually([&] { return fake.stats().max_tilt_deg == 14.0f; }, 10s));
+  const FakeBebopStats s = fake.stats();
+  CHECK(s.takeoffs == 1);  // retransmissions of it were recognised as duplicates
+  CHECK(link.network_stats().retransmissions > 0);
+  CHECK(s.datagrams_dropped > 0);
+  CHECK(eventually([&] { return link.state().max_tilt_deg && link.state().max_tilt_deg->current == 14.0f; }, 5s));
+}
+
+TEST_CASE("pings are answered with pongs both ways", "[bebop][link]") {
+  FakeBebop fake(fake_options());
+  fake.start();
+  BebopLink link(link_config(fake));
+  link.connect();
+  CHECK(eventually([&] { return fake.stats().pongs_received >= 2; }, 3s));
+  CHECK(eventually([&] { return link.network_stats().pongs_received >= 2; }, 3s));
+  CHECK(link.network_stats().pings_received >= 2);
+  CHECK(link.network_stats().last_round_trip.has_value());
+}
+
+TEST_CASE("a silent drone makes link_ok false within the configured time", "[bebop][link][failsafe]") {
+  FakeBebop fake(fake_options());
+  fake.start();
+  BebopConfig c = link_config(fake);
+  c.link_timeout_ms = 400;
+  BebopLink link(c);
+  link.connect();
+  REQUIRE(link.wait_ready(3s));
+  CHECK(link.telemetry().link_ok);
+  fake.set_silent(true);
+  const auto silent_at = std::chrono::steady_clock::now();
+  REQUIRE(eventually([&] { return !link.telemetry().link_ok; }, 2s));
+  const auto after = std::chrono::steady_clock::now() - silent_at;
+  CHECK(after >= 350ms);               // not before the timeout (less one tick)
+  CHECK(after <= 400ms + 300ms);       // and soon after it
+  CHECK(link.link_lost());
+  CHECK(has_alert(link.telemetry(), "link_lost"));
+  fake.set_silent(false);
+  CHECK(eventually([&] { return link.telemetry().link_ok; }, 2s));
+  CHECK(link.link_lost());  // latched for the mission
+}
+
+TEST_CASE("take-off produces flying-state events that reach the telemetry", "[bebop][link][flight]") {
+  FakeBebop fake(fake_options());
+  fake.start();
+  BebopLink link(link_config(fake));
+  link.connect();
+  REQUIRE(link.wait_ready(3s));
+  CHECK(link.telemetry().flying_state == FlyingState::landed);
+  link.takeoff();
+  CHECK(eventually([&] { return link.telemetry().flying_state == FlyingState::takingoff; }, 2s));
+  REQUIRE(eventually([&] { return link.telemetry().flying_state == FlyingState::hovering; }, 6s));
+  CHECK(eventually([&] { return std::abs(link.telemetry().altitude_m - fake.pose().z) < 0.05; }, 2s));
+  CHECK(link.telemetry().altitude_m == Approx(1.0).margin(0.1));
+
+  const Pose start = fake.pose();
+  for (int i = 0; i < 40; ++i) {  // 1 s of forward flight, commands refreshed like a mission
+    link.command({0.5, 0, 0, 0});
+    std::this_thread::sleep_for(25ms);
+  }
+  const Pose moved = fake.pose();
+  const double along = (moved.x - start.x) * std::cos(start.yaw) + (moved.y - start.y) * std::sin(start.yaw);
+  CHECK(along > 0.1);
+  CHECK(fake.stats().last_pcmd->pitch == 50);
+
+  link.land();
+  CHECK(eventually([&] { return link.telemetry().flying_state == FlyingState::landed; }, 6s));
+}
+
+TEST_CASE("a stale command is replaced by hover", "[bebop][link][failsafe]") {
+  FakeBebop fake(fake_options());
+  fake.start();
+  BebopConfig c = link_config(fake);
+  c.command_fresh_ms = 200;
+  BebopLink link(c);
+  link.connect();
+  link.command({0.3, 0, 0, 0});
+  REQUIRE(eventually([&] { auto p = fake.stats().last_pcmd; return p && p->pitch == 30; }, 1s));
+  CHECK(eventually([&] { auto p = fake.stats().last_pcmd; return p && *p == Pcmd{}; }, 1s));
+  CHECK(fake.stats().pcmds > 5);  // sent on the timer, not only when commanded
+}
+
+TEST_CASE("emergency gets through heavy loss", "[bebop][link][failsafe]") {
+  FakeBebopOptions o = fake_options();
+  FakeBebop fake(o);
+  fake.start();
+  BebopLink link(link_config(fake));
+  link.connect();
+  REQUIRE(link.wait_ready(3s));
+  link.takeoff();
+  REQUIRE(eventually([&] { return fake.flying_state() == FlyingState::hovering; }, 6s));
+  fake.set_drop_share(0.6);
+  link.emergency();
+  CHECK(eventually([&] { return fake.flying_state() == FlyingState::emergency; }, 5s));
+  CHECK(fake.stats().emergencies == 1);
+}
+
+TEST_CASE("a low battery raises the low_battery alert", "[bebop][link][failsafe]") {
+  FakeBebop fake(fake_options());
+  fake.start();
+  BebopLink link(link_config(fake));
+  link.connect();
+  REQUIRE(link.wait_ready(3s));
+  CHECK_FALSE(has_alert(link.telemetry(), "low_battery"));
+  fake.set_battery(15);
+  REQUIRE(eventually([&] { return has_alert(link.telemetry(), "low_battery"); }, 2s));
+  CHECK(link.state().alert == AlertCode::low_battery);
+  CHECK(eventually([&] { return link.telemetry().battery_percent == 15; }, 2s));
+}
+
+TEST_CASE("a drone alert such as cut_out is surfaced by name", "[bebop][link][failsafe]") {
+  FakeBebop fake(fake_options());
+  fake.start();
+  BebopLink link(link_config(fake));
+  link.connect();
+  REQUIRE(link.wait_ready(3s));
+  fake.raise_alert(AlertCode::cut_out);
+  CHECK(eventually([&] { return has_alert(link.telemetry(), "cut_out"); }, 2s));
+}
+
+TEST_CASE("the configuration reads from JSON and names bad keys", "[bebop][config]") {
+  const BebopConfig c = bebop_config_from_json(nlohmann::json{{"link_timeout_ms", 1500}, {"video", false}});
+  CHECK(c.link_timeout_ms == 1500);
+  CHECK_FALSE(c.video);
+  CHECK(c.address == "192.168.42.1");
+  CHECK(bebop_config_from_json(to_json(c)).link_timeout_ms == 1500);
+  CHECK_THROWS_WITH(bebop_config_from_json(nlohmann::json{{"link_timeout", 1}}),
+                    Catch::Contains("bebop.link_timeout") && Catch::Contains("unknown key"));
+  CHECK_THROWS_WITH(bebop_config_from_json(nlohmann::json{{"max_tilt_deg", "ten"}}),
+                    Catch::Contains("bebop.max_tilt_deg"));
+  CHECK_THROWS_WITH(bebop_config_from_json(nlohmann::json{{"max_tilt_deg", 90}}),
+                    Catch::Contains("0..35"));
+}

@@ -1,0 +1,42 @@
+#pragma once
+// A fake Bebop and a driver talking to it over 127.0.0.1, for the link tests.
+
+#include <chrono>
+#include <thread>
+
+#include "semvtr/drone/bebop/bebop_link.hpp"
+#include "semvtr/drone/bebop/fake_bebop.hpp"
+
+namespace semvtr::bebop::testing {
+
+inline FakeBebopOptions fake_options() {
+  FakeBebopOptions o;
+  o.port = 0;  // any free loopback port
+  o.video = false;
+  o.world.camera.width_px = 160;  // small pictures keep the video tests cheap
+  o.world.camera.height_px = 96;
+  return o;
+}
+
+inline BebopConfig link_config(const FakeBebop& fake) {
+  BebopConfig c;
+  c.address = "127.0.0.1";  // never the real drone's address in a test
+  c.discovery_port = fake.port();
+  c.d2c_port = 0;
+  c.video_port = 0;
+  c.video = false;
+  c.handshake_timeout_ms = 2000;
+  return c;
+}
+
+// Polls `done` every 10 ms until it holds or `timeout` passes.
+template <class Pred> bool eventually(Pred done, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+}  // namespace semvtr::bebop::testing
