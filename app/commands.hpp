@@ -11,5 +11,6 @@ using Args = std::vector<std::string>;
 
 int run_config(const Args& args);  // print or check a configuration profile
 int run_detect(const Args& args);  // run the object detector on image files
+int run_fake_bebop(const Args& args);  // a fake Bebop 2 on loopback
 
 }  // namespace semvtr::app

@@ -38,6 +38,7 @@ struct Command {
 const Command kCommands[] = {
     {"config", "print a configuration profile as JSON", run_config},
     {"detect", "print the objects the detector finds in images", run_detect},
+    {"fake-bebop", "a fake Bebop 2 on 127.0.0.1 flying the simulator (tests)", run_fake_bebop},
 };
 
 void usage(std::ostream& out) {

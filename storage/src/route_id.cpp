@@ -9,6 +9,7 @@ namespace semvtr {
 
 bool is_valid_route_id(const std::string& id) {
   if (id.empty() || id.size() > kMaxRouteIdLength || id.front() == '.') return false;
+  if (id.find("..") != std::string::npos) return false;
   return std::all_of(id.begin(), id.end(), [](char c) {
     const auto u = static_cast<unsigned char>(c);
     return (u < 0x80 && std::isalnum(u)) || c == '_' || c == '-' || c == '.';

@@ -2,7 +2,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <functional>
 #include <set>
+#include <tuple>
 
 #include "semvtr/storage/route_store.hpp"
 #include "store_fixtures.hpp"
@@ -90,6 +93,31 @@ TEST_CASE("a saved route loads back with its manifest", "[storage]") {
   CHECK(store.manifest("offline").keyframe_count == 7);
 }
 
+TEST_CASE("the manifest on disk carries the documented keys", "[storage]") {
+  TempDir dir;
+  RouteStore store(dir.path());
+  auto writer = store.create("m", "Lab loop", kCamera, {{"profile", "paper"}});
+  writer->append(grid_keyframe(0, 1));
+  const RouteManifest done = writer->finish({{"world", "arena"}});
+  const nlohmann::json j = nlohmann::json::parse(read_bytes(dir.path() / "routes/m/manifest.json"));
+  const nlohmann::json expected = {{"format", "semvtr-route"},
+                                   {"format_version", 1},
+                                   {"id", "m"},
+                                   {"name", "Lab loop"},
+                                   {"created_utc", done.created_utc},
+                                   {"keyframe_count", 1},
+                                   {"complete", true},
+                                   {"camera", {{"width_px", 856}, {"height_px", 480}}},
+                                   {"config", {{"profile", "paper"}}},
+                                   {"metadata", {{"world", "arena"}}}};
+  CHECK(j == expected);
+  // ISO 8601 UTC with milliseconds, e.g. 2026-12-12T15:02:52.123Z
+  REQUIRE(done.created_utc.size() == 24);
+  CHECK(done.created_utc[10] == 'T');
+  CHECK(done.created_utc[19] == '.');
+  CHECK(done.created_utc.back() == 'Z');
+}
+
 TEST_CASE("a keyframe of 8 objects takes at most 160 bytes on disk", "[storage]") {
   TempDir dir;
   RouteStore store(dir.path());
@@ -148,9 +176,11 @@ TEST_CASE("a keyframe count mismatch is reported and the records are trusted", "
 
 TEST_CASE("route ids follow the rules", "[storage][id]") {
   CHECK(is_valid_route_id("lab-loop_2.v1"));
+  CHECK(is_valid_route_id("a.b-"));
   CHECK(is_valid_route_id(std::string(64, 'a')));
   const std::vector<std::string> bad_ids = {"", "..", ".", ".hidden", "a/b", "/abs", "a\\b", "sp ace",
-                                           "caf\xc3\xa9", std::string(65, 'a'), std::string("nul\0x", 5)};
+                                           "caf\xc3\xa9", std::string(65, 'a'), std::string("nul\0x", 5),
+                                           "a..b", "x.."};
   for (const std::string& bad : bad_ids)
     CHECK_FALSE(is_valid_route_id(bad));
 }
@@ -183,6 +213,7 @@ TEST_CASE("a bad id error says what is wrong with it", "[storage][id]") {
   CHECK_THAT(error_message([&] { store.load(""); }), Catch::Contains("empty"));
   CHECK_THAT(error_message([&] { store.load(std::string(65, 'x')); }), Catch::Contains("64"));
   CHECK_THAT(error_message([&] { store.load(".hidden"); }), Catch::Contains("'.'"));
+  CHECK_THAT(error_message([&] { store.load("a..b"); }), Catch::Contains("\"..\""));
 }
 
 TEST_CASE("a missing route is not_found and a taken id is already_exists", "[storage]") {
@@ -240,7 +271,12 @@ TEST_CASE("list skips and reports corrupt entries", "[storage]") {
   const std::vector<RouteManifest> all = store.list(&problems);
   REQUIRE(all.size() == 1);
   CHECK(all[0].id == "good");
-  CHECK(problems.size() == 4);
+  REQUIRE(problems.size() == 4);
+  std::sort(problems.begin(), problems.end());
+  CHECK_THAT(problems[0], Catch::Contains("routes/bad name") && Catch::Contains("not a valid route id"));
+  CHECK_THAT(problems[1], Catch::Contains("routes/broken/manifest.json") && Catch::Contains("not valid JSON"));
+  CHECK_THAT(problems[2], Catch::Contains("routes/empty/manifest.json") && Catch::Contains("missing"));
+  CHECK_THAT(problems[3], Catch::Contains("routes/stray.txt") && Catch::Contains("not a route folder"));
   CHECK(store.list().size() == 1);  // without a problem list too
 }
 

@@ -15,6 +15,7 @@ void check_route_id(const std::string& id) {
   if (id.empty()) why = "it is empty";
   else if (id.size() > kMaxRouteIdLength) why = "it is longer than 64 characters";
   else if (id.front() == '.') why = "it starts with '.'";
+  else if (id.find("..") != std::string::npos) why = "it contains \"..\"";
   else if (id.find('/') != std::string::npos || id.find('\\') != std::string::npos) why = "it contains a slash";
   else why = "it contains a character outside A-Z a-z 0-9 _ . -";
   std::string shown = id.substr(0, 80);

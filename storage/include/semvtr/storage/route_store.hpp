@@ -34,7 +34,7 @@ namespace semvtr {
 
 inline constexpr std::size_t kMaxRouteIdLength = 64;
 
-// A route id: 1..64 characters of [A-Za-z0-9_.-], not starting with '.'.
+// A route id: 1..64 characters of [A-Za-z0-9_.-], not starting with '.', without "..".
 bool is_valid_route_id(const std::string& id);
 
 struct RouteManifest {
