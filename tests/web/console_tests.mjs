@@ -72,6 +72,9 @@ export function defineTests(h, { mock }) {
     await page.selectOption('#repeat-route', ctx.routeId);
     await page.click('#btn-repeat');
     await waitFor('relocalizing or repeating', async () => /relocalizing|repeating/.test(await missionState(page)), { timeout: 30000 });
+    if (mock) {  // the mock relocalizes for 2 s before its first match
+      await waitFor('"no match" before the first match', async () => (await page.textContent('#match-label')) === 'no match', { timeout: 5000, interval: 100 });
+    }
     const heat = await waitFor('a heatmap', async () => {
       const s = await pixelStats(page, '#heatmap-canvas');
       return s.colours > 20 ? s : null;
@@ -82,6 +85,7 @@ export function defineTests(h, { mock }) {
     await screenshot(ctx, page, 'repeating');
     const label = await page.textContent('#heatmap-label');
     assert(/keyframe \d+ of \d+/.test(label), `heatmap label: ${label}`);
+    await waitFor('a match with its keyframe', async () => /keyframe \d+ · score/.test(await page.textContent('#match-label')), { timeout: 60000 });
     await waitFor('finished', async () => (await missionState(page)).startsWith('finished'), { timeout: 300000, interval: 500 });
     const progress = await page.textContent('#progress-text');
     assert(/finished|100 %|of/.test(progress), `progress says ${progress}`);
@@ -175,6 +179,52 @@ export function defineTests(h, { mock }) {
       const afterBlur = sentOf(page, 'stick').at(-1);
       assert(afterBlur.lateral === 0, `blur left the stick at ${JSON.stringify(afterBlur)}`);
       await page.keyboard.up('KeyD');
+    });
+
+    h.test('a gamepad flies too and is shown as the active input', async (ctx) => {
+      const page = ctx.page;
+      await page.evaluate(() => {
+        const pad = { index: 0, id: 'Test pad (fake)', connected: true, axes: [0, 0, 0, -0.8], buttons: Array.from({ length: 16 }, () => ({ pressed: false, value: 0 })) };
+        window.fakePad = pad;
+        navigator.getGamepads = () => [window.fakePad];
+        const ev = new Event('gamepadconnected');
+        ev.gamepad = pad;
+        window.dispatchEvent(ev);
+      });
+      await waitFor('input shown as gamepad', async () => (await page.textContent('#input-active')) === 'gamepad');
+      await page.waitForTimeout(300);
+      const last = sentOf(page, 'stick').at(-1);
+      assert(Math.abs(last.forward - 0.8) < 1e-6, `right stick up sent ${JSON.stringify(last)}`);
+      assert((await page.textContent('#gamepad-name')).includes('Test pad'), 'gamepad name not shown');
+      await page.evaluate(() => { window.fakePad.axes = [0, 0.05, 0, 0]; });  // inside the dead zone
+      await waitFor('hover on release', async () => (await page.textContent('#input-active')).startsWith('none'));
+      await page.waitForTimeout(200);
+      const rel = sentOf(page, 'stick').at(-1);
+      assert(rel.forward === 0 && rel.vertical === 0, `release sent ${JSON.stringify(rel)}`);
+      await page.evaluate(() => { navigator.getGamepads = () => []; window.dispatchEvent(new Event('gamepaddisconnected')); });
+    });
+
+    h.test('a route can be renamed, and deleted only after confirming', async (ctx) => {
+      const page = ctx.page;
+      const sel = `#routes-body tr[data-route="${ctx.routeId}"]`;
+      page.once('dialog', (d) => d.accept('Renamed loop'));
+      await page.click(`${sel} button:has-text("rename")`);
+      await waitFor('the new name', async () => (await page.textContent(`${sel} td`)) === 'Renamed loop');
+      page.once('dialog', (d) => d.dismiss());
+      await page.click(`${sel} button:has-text("delete")`);
+      await page.waitForTimeout(500);
+      assert(await page.$(sel), 'deleted although the confirmation was dismissed');
+      // a second route to delete, so the first stays for the tests after this one
+      const res = await fetch(`${ctx.target.base}/api/teach`, { method: 'POST', headers: { Authorization: `Bearer ${ctx.target.tokens.operator}`, 'Content-Type': 'application/json' }, body: JSON.stringify({ name: 'Scratch', pilot: 'manual' }) });
+      const { route } = await res.json();
+      await fetch(`${ctx.target.base}/api/teach/stop`, { method: 'POST', headers: { Authorization: `Bearer ${ctx.target.tokens.operator}` } });
+      await page.click('#btn-routes-refresh');
+      const row = `#routes-body tr[data-route="${route.id}"]`;
+      await page.waitForSelector(row);
+      page.once('dialog', (d) => d.accept());
+      await page.click(`${row} button:has-text("delete")`);
+      await page.waitForSelector(row, { state: 'detached', timeout: 5000 });
+      assert(await page.$(sel), 'the other route went too');
     });
 
     h.test('Space typed in the route name is a space, not an emergency', async (ctx) => {

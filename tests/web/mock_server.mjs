@@ -215,7 +215,7 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
     } else if (m.state === 'relocalizing' || m.state === 'repeating') {
       const r = sim.repeatRoute, n = r.keyframes.length;
       m.elapsed_s = t - sim.started;
-      if (m.state === 'relocalizing' && t - sim.started > 1.0) { m.state = 'repeating'; logMsg('info', 'localized at keyframe 0'); }
+      if (m.state === 'relocalizing' && t - sim.started > 2.0) { m.state = 'repeating'; logMsg('info', 'localized at keyframe 0'); }
       if (m.state === 'repeating') sim.k = Math.min(n - 1, sim.k + 1);
       const kf = r.keyframes[sim.k];
       if (kf.pose) Object.assign(sim.pose, { x: kf.pose.x + 0.05 * Math.sin(t), y: kf.pose.y + 0.05 * Math.cos(t), yaw: kf.pose.yaw });

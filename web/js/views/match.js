@@ -75,7 +75,7 @@ export class MatchView {
     const current = m.current || [], taught = m.taught || [];
     for (const o of current) drawBox(ctx, o.box, sx, sy, classColor(o.class_name), objectLabel(o));
     if (m.keyframe === null || m.keyframe === undefined) {
-      this.label.textContent = '';
+      this.label.textContent = 'no match';
       this.noMatch(ctx, pw + gap, pw, ph, 'no match');
       return;
     }
