@@ -1,9 +1,24 @@
+# The experiment runner, a library so that tests can drive it.
+add_library(semvtr_experiment
+  experiment/experiment.cpp
+  experiment/outputs.cpp
+)
+target_include_directories(semvtr_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(semvtr_experiment PUBLIC semvtr_core semvtr_drone PRIVATE opencv_imgproc opencv_imgcodecs Threads::Threads)
+semvtr_options(semvtr_experiment)
+
 add_executable(semvtr
   main.cpp
+  experiment_command.cpp
   detect_command.cpp
   fake_bebop_command.cpp
+  route_command.cpp
+  frame_source.cpp
+  options.cpp
+  serve_command.cpp
 )
-target_link_libraries(semvtr PRIVATE semvtr_core)
-target_link_libraries(semvtr PRIVATE semvtr_detector opencv_imgcodecs)
+target_link_libraries(semvtr PRIVATE semvtr_core semvtr_experiment)
+target_link_libraries(semvtr PRIVATE semvtr_detector semvtr_storage opencv_imgcodecs opencv_videoio)
 target_link_libraries(semvtr PRIVATE semvtr_bebop)
 semvtr_options(semvtr)
+target_link_libraries(semvtr PRIVATE semvtr_server semvtr_bebop)

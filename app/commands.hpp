@@ -10,7 +10,10 @@ namespace semvtr::app {
 using Args = std::vector<std::string>;
 
 int run_config(const Args& args);  // print or check a configuration profile
+int run_experiment(const Args& args);  // teach and repeat trials in the simulator
 int run_detect(const Args& args);  // run the object detector on image files
 int run_fake_bebop(const Args& args);  // a fake Bebop 2 on loopback
+int run_route(const Args& args);   // teach a route from / localize in recorded frames
+int run_serve(const Args& args);   // the operator server (REST, WebSocket, console)
 
 }  // namespace semvtr::app

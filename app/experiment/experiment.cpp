@@ -1,0 +1,186 @@
+#include "experiment.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "semvtr/core/mission.hpp"
+#include "semvtr/drone/repeat_start.hpp"
+#include "semvtr/drone/simulator.hpp"
+#include "semvtr/drone/teach_path.hpp"
+
+namespace semvtr::experiment {
+namespace {
+
+double tick_s(const World& world) { return 1.0 / std::max(1.0, world.detector.rate_hz); }
+
+// Seeds for the start draw and the simulator of trial k, decorrelated from each other.
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+// Progress along the taught path of the true pose: found globally until the vehicle is near the
+// path, then followed locally so that a route passing a place twice is measured in order.
+class PathProgress {
+ public:
+  explicit PathProgress(const TeachPath& path) : path_(path) {}
+  void update(const Pose& p) {
+    const Point2 xy{p.x, p.y};
+    if (!tracking_) {
+      const auto pr = path_.project(xy, 0, 0.25 * path_.length_m());
+      if (std::abs(pr.lateral_m) < 0.75) tracking_ = true, s_ = pr.s;
+      return;
+    }
+    const auto pr = path_.project(xy, std::max(0.0, s_ - 0.5), std::min(path_.length_m(), s_ + 1.0));
+    s_ = pr.s;
+  }
+  double fraction() const { return tracking_ ? s_ / std::max(1e-9, path_.length_m()) : 0.0; }
+
+ private:
+  const TeachPath& path_;
+  bool tracking_ = false;
+  double s_ = 0;
+};
+
+nlohmann::json pose_json(const Pose& p) {
+  return {{"x", p.x}, {"y", p.y}, {"z", p.z}, {"yaw_deg", p.yaw * 180.0 / M_PI}};
+}
+
+void log_tick(std::ostream& log, double t, const Pose& pose, const Mission::Step& step) {
+  nlohmann::json j = {{"t", t}, {"pose", pose_json(pose)}, {"state", to_string(step.state)}};
+  j["command"] = {{"forward", step.command.forward}, {"lateral", step.command.lateral},
+                  {"vertical", step.command.vertical}, {"yaw_rate", step.command.yaw_rate}};
+  if (step.repeat) {
+    const auto& r = *step.repeat;
+    j["localized"] = r.localized;
+    j["keyframe"] = r.keyframe ? nlohmann::json(r.keyframe->value) : nlohmann::json();
+    j["objects"] = r.scene.objects.size();
+    j["theta_funnel"] = r.control.theta_funnel;
+    j["theta_virtual"] = r.control.theta_virtual;
+    if (r.match) {
+      j["match"] = {{"index", r.match->index.value}, {"score", r.match->score},
+                    {"velocity", r.match->velocity}, {"margin", std::min(r.match->margin, 1e9)},
+                    {"localized", r.match->localized}, {"local", r.match->local}};
+    }
+    if (!r.event.empty()) j["event"] = r.event;
+  }
+  log << j.dump() << '\n';
+}
+
+}  // namespace
+
+TeachResult teach(const World& world, const Config& config, std::uint64_t seed) {
+  Simulator sim(world, seed);
+  TeachAutopilot pilot(world);
+  sim.reset(pilot.start_pose(), FlyingState::hovering);
+  TeachRecorder recorder(world.name, sim.camera(), config);
+  TeachResult out;
+  const double dt = tick_s(world);
+  const double limit = 3.0 * pilot.duration_s() + 10.0;
+  while (!pilot.finished() && sim.time_s() < limit && !sim.failure()) {
+    recorder.observe(sim.time_s(), sim.detect(), sim.pose());
+    out.path.push_back(sim.pose());
+    sim.step(pilot.command(sim.pose()), dt);
+  }
+  if (sim.failure()) throw std::runtime_error("the teach flight failed: " + *sim.failure());
+  out.route = recorder.take_route();
+  out.path_length_m = pilot.path().length_m();
+  out.duration_s = sim.time_s();
+  return out;
+}
+
+TrialResult run_trial(const World& world, const Route& route, const Config& config,
+                      std::uint64_t seed, std::ostream* log) {
+  TrialResult out;
+  out.seed = seed;
+  std::mt19937_64 start_rng(mix(seed));
+  out.start = sample_repeat_start(world, start_rng);
+  Simulator sim(world, mix(seed + 1));
+  sim.reset(out.start, FlyingState::hovering);
+  TeachPath path(world.teach);
+  PathProgress progress(path);
+  Mission mission(config);
+  mission.start_repeat(std::make_shared<const Route>(route));
+
+  const double dt = tick_s(world);
+  const double teach_duration = path.length_m() / std::max(1e-6, world.teach.speed_mps);
+  const double limit = world.repeat.time_limit_factor * teach_duration;
+  const Point2 end = world.teach.path.back();
+  while (true) {
+    const double t = sim.time_s();
+    const Mission::Step step = mission.observe(t, sim.detect());
+    out.path.push_back(sim.pose());
+    progress.update(sim.pose());
+    if (log) log_tick(*log, t, sim.pose(), step);
+    if (step.repeat && step.repeat->event == "localized" && out.relocalized_after_s < 0)
+      out.relocalized_after_s = t;
+    if (mission.state() == MissionState::finished || mission.state() == MissionState::aborted) {
+      const double err = std::hypot(sim.pose().x - end.x, sim.pose().y - end.y);
+      out.endpoint_error_m = err;
+      out.completion_time_s = t;
+      if (mission.state() == MissionState::aborted) out.outcome = "timeout", out.detail = mission.reason();
+      else out.outcome = err <= world.repeat.success_radius_m ? "success" : "wrong_end";
+      break;
+    }
+    if (t >= limit) {
+      out.outcome = "timeout";
+      out.detail = "time limit";
+      break;
+    }
+    sim.step(step.command, dt);
+    if (sim.failure()) {
+      out.detail = *sim.failure();
+      out.outcome = out.detail.find("left the arena") != std::string::npos ? "left_arena" : "collision";
+      break;
+    }
+  }
+  if (out.outcome != "success" && out.outcome != "wrong_end") {
+    out.completion_time_s = sim.time_s();
+    out.endpoint_error_m = std::hypot(sim.pose().x - end.x, sim.pose().y - end.y);
+  }
+  out.route_fraction = out.outcome == "success" ? 1.0 : progress.fraction();
+  return out;
+}
+
+Result run(const Options& options, const Progress& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Result result;
+  result.teach = teach(options.teach_world, options.config, options.seed);
+  result.trials.resize(static_cast<std::size_t>(options.trials));
+  if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir + "/trials");
+  std::atomic<int> next{0}, done{0};
+  std::mutex report;
+  const auto worker = [&] {
+    for (int k = next++; k < options.trials; k = next++) {
+      std::ofstream log;
+      if (!options.out_dir.empty()) {
+        char name[32];
+        std::snprintf(name, sizeof name, "/trials/%03d.jsonl", k);
+        log.open(options.out_dir + name);
+      }
+      TrialResult r = run_trial(options.repeat_world, result.teach.route, options.config,
+                                options.seed + 1000 + static_cast<std::uint64_t>(k),
+                                log.is_open() ? &log : nullptr);
+      result.trials[static_cast<std::size_t>(k)] = std::move(r);
+      const int d = ++done;
+      std::lock_guard lock(report);
+      if (progress) progress(result.trials[static_cast<std::size_t>(k)], d, options.trials);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 1; j < std::max(1, options.jobs); ++j) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace semvtr::experiment
