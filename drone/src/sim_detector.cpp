@@ -24,7 +24,7 @@ Box clip(Box b, double width, double height) {
 }
 
 float confidence(std::mt19937_64& rng, const DetectorModel& d) {
-  const double c = d.confidence_mean + d.confidence_sigma * detail::normal(rng);
+  const double c = d.confidence.mean + d.confidence.sigma * detail::normal(rng);
   return static_cast<float>(std::clamp(c, kMinConfidence, 1.0));
 }
 

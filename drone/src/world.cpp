@@ -160,8 +160,8 @@ DetectorModel read_detector(const Node& n) {
   d.min_visible_fraction = n.at("min_visible_fraction").number(0, 1);
   d.bbox_sigma = n.at("bbox_sigma").number(0, 10);
   const Node conf = n.at("confidence").object();
-  d.confidence_mean = conf.at("mean").number(0, 1);
-  d.confidence_sigma = conf.at("sigma").number(0, 10);
+  d.confidence.mean = conf.at("mean").number(0, 1);
+  d.confidence.sigma = conf.at("sigma").number(0, 10);
   d.false_positives_per_frame = n.at("false_positives_per_frame").number(0, 1000);
   if (n.has("confusions")) {
     const Node list = n.at("confusions");

@@ -48,7 +48,7 @@ TEST_CASE("the arena file's values arrive in the struct", "[world]") {
   CHECK(w.objects[7].yaw_deg == 270);
   CHECK(w.objects[4].position == Point3{2.6, 5.8, 0.75});
   CHECK(w.camera.pitch_deg == -8.0);
-  CHECK(w.detector.confidence_mean == 0.78);
+  CHECK(w.detector.confidence.mean == 0.78);
   CHECK(w.detector.confusions.size() == 3);
   CHECK(w.detector.class_recall_of("chair") == 1.0);
   CHECK(w.vehicle.response_time_s == 0.25);

@@ -75,6 +75,9 @@ class Simulator {
   FlyingState flying_state() const { return state_; }
   Telemetry telemetry() const;
   const World& world() const { return world_; }
+  // The trial's generator, for the other draws of a trial (sample_repeat_start), so that one
+  // seed covers them all.
+  std::mt19937_64& random() { return rng_; }
   CameraSize camera() const { return {world_.camera.width_px, world_.camera.height_px}; }
 
   // One detector frame at the current pose (world-format.md, "Detector model"); draws from the

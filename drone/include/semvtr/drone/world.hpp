@@ -67,7 +67,9 @@ struct DetectorModel {
   double min_box_px = 0;
   double min_visible_fraction = 0;
   double bbox_sigma = 0;  // edge noise, fraction of the box width (left, right) or height
-  double confidence_mean = 0.8, confidence_sigma = 0;  // file: confidence.mean, confidence.sigma
+  struct Confidence {
+    double mean = 0.8, sigma = 0;  // Gaussian, drawn values clipped to [0.05, 1]
+  } confidence;
   double false_positives_per_frame = 0;
   std::vector<Confusion> confusions;           // optional in the file
   std::map<std::string, double> class_recall;  // optional; a class not listed has 1
