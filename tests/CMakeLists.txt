@@ -26,7 +26,8 @@ semvtr_test(sim_tests
 
 semvtr_test(bebop_tests
   SOURCES bebop/protocol_test.cpp bebop/xml_ids_test.cpp bebop/link_test.cpp
-  LIBS semvtr_bebop Boost::headers)
+    bebop/video_test.cpp
+  LIBS semvtr_bebop Boost::headers opencv_core)
 
 semvtr_test(storage_tests
   SOURCES storage/store_fixtures.cpp storage/keyframe_codec_test.cpp storage/route_store_test.cpp

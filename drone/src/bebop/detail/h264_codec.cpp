@@ -41,6 +41,7 @@ struct H264Decoder::Impl {
 };
 
 H264Decoder::H264Decoder() : impl_(std::make_unique<Impl>()) {
+  av_log_set_level(AV_LOG_ERROR);  // FFmpeg logs per process; x264 statistics are noise here
   const AVCodec* c = avcodec_find_decoder(AV_CODEC_ID_H264);
   if (!c) throw BebopError("this FFmpeg has no H.264 decoder");
   impl_->codec.reset(avcodec_alloc_context3(c));
@@ -83,6 +84,7 @@ struct H264Encoder::Impl {
 
 H264Encoder::H264Encoder(int width, int height, int fps, int keyframe_interval)
     : impl_(std::make_unique<Impl>()) {
+  av_log_set_level(AV_LOG_ERROR);
   const AVCodec* c = avcodec_find_encoder_by_name("libx264");
   if (!c) c = avcodec_find_encoder(AV_CODEC_ID_H264);
   if (!c) throw BebopError("this FFmpeg has no H.264 encoder (Debian's uses libx264)");

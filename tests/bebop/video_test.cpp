@@ -1,0 +1,124 @@
+// RTP/H.264 packetising and depacketising, and the fake's video decoded by the driver.
+#include <catch2/catch.hpp>
+
+#include <opencv2/core.hpp>
+
+#include "loopback.hpp"
+#include "semvtr/drone/bebop/rtp.hpp"
+#include "semvtr/drone/simulator.hpp"
+
+using namespace semvtr;
+using namespace semvtr::bebop;
+using namespace semvtr::bebop::testing;
+using namespace std::chrono_literals;
+
+namespace {
+
+// An Annex-B access unit of NAL units of the given sizes (types 7, 8, 5: SPS, PPS, IDR slice).
+Bytes access_unit(const std::vector<std::size_t>& sizes) {
+  const std::uint8_t types[] = {0x67, 0x68, 0x65};
+  Bytes out;
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    out.insert(out.end(), {0, 0, 0, 1, types[i % 3]});
+    for (std::size_t k = 1; k < sizes[i]; ++k) out.push_back(static_cast<std::uint8_t>(1 + k % 200));
+  }
+  return out;
+}
+
+std::optional<Bytes> depacketize(H264Depacketizer& d, const std::vector<Bytes>& packets) {
+  std::optional<Bytes> unit;
+  for (const auto& p : packets) {
+    const auto rtp = parse_rtp(p);
+    REQUIRE(rtp);
+    if (auto u = d.push(*rtp)) unit = std::move(u);
+  }
+  return unit;
+}
+
+}  // namespace
+
+TEST_CASE("an access unit survives packetising into single NALs and FU-A and back", "[bebop][video]") {
+  const Bytes unit = access_unit({20, 8, 3000});
+  std::uint16_t seq = 65534;  // wraps during the unit
+  const auto packets = packetize_h264(unit, seq, 9000, kBebopSsrc, 1000);
+  REQUIRE(packets.size() == 2 + 4);  // SPS, PPS alone; 2999 bytes after the NAL header in 998-byte fragments
+  CHECK(seq == static_cast<std::uint16_t>(65534 + 6));
+  for (std::size_t i = 0; i < packets.size(); ++i) {
+    const auto rtp = parse_rtp(packets[i]);
+    REQUIRE(rtp);
+    CHECK(rtp->marker == (i + 1 == packets.size()));
+    CHECK(rtp->payload_type == kRtpPayloadType);
+    CHECK(rtp->timestamp == 9000);
+    CHECK(packets[i].size() <= 12 + 1000);
+  }
+  CHECK((parse_rtp(packets[2])->payload[0] & 0x1F) == 28);  // FU-A
+  H264Depacketizer d;
+  const auto back = depacketize(d, packets);
+  REQUIRE(back);
+  CHECK(*back == unit);
+  CHECK(d.lost_packets() == 0);
+}
+
+TEST_CASE("a lost FU-A fragment drops only its NAL unit", "[bebop][video]") {
+  const Bytes unit = access_unit({20, 8, 3000});
+  std::uint16_t seq = 0;
+  auto packets = packetize_h264(unit, seq, 0, kBebopSsrc, 1000);
+  packets.erase(packets.begin() + 3);  // a middle fragment of the IDR slice
+  H264Depacketizer d;
+  const auto back = depacketize(d, packets);
+  REQUIRE(back);
+  CHECK(*back == access_unit({20, 8}));
+  CHECK(d.lost_packets() == 1);
+}
+
+TEST_CASE("STAP-A packets and RTP header extensions are read", "[bebop][video]") {
+  // V=2, X=1, marker, PT 96, seq 1, ts 0, ssrc; extension of one word; STAP-A with two NALs.
+  const Bytes packet{0x90, 0xE0, 0, 1, 0, 0, 0, 0, 0x41, 0x52, 0x53, 0x53,
+                     0xBE, 0xDE, 0, 1, 1, 2, 3, 4,
+                     0x18, 0, 2, 0x67, 0xAA, 0, 1, 0x68};
+  const auto rtp = parse_rtp(packet);
+  REQUIRE(rtp);
+  CHECK(rtp->ssrc == kBebopSsrc);
+  H264Depacketizer d;
+  const auto unit = d.push(*rtp);
+  REQUIRE(unit);
+  CHECK(*unit == Bytes{0, 0, 0, 1, 0x67, 0xAA, 0, 0, 0, 1, 0x68});
+  CHECK_FALSE(parse_rtp(Bytes{0x80, 0x60, 0, 1}).has_value());  // shorter than a header
+}
+
+TEST_CASE("the fake's camera view arrives as H.264 and decodes into frames", "[bebop][video]") {
+  FakeBebopOptions o = fake_options();
+  o.video = true;
+  o.video_fps = 15;
+  FakeBebop fake(o);
+  fake.start();
+  BebopConfig c = link_config(fake);
+  c.video = true;
+  BebopLink link(c);
+  link.connect();
+  std::optional<Frame> frame;
+  REQUIRE(eventually([&] {
+    frame = link.next_frame(100ms);
+    return frame && !frame->image.empty();
+  }, 5s));
+  CHECK(frame->image.cols == 160);
+  CHECK(frame->image.rows == 96);
+  CHECK(frame->image.type() == CV_8UC3);
+  CHECK(link.camera() == CameraSize{160, 96});
+  CHECK(eventually([&] { return link.frames_decoded() >= 5; }, 5s));
+  CHECK(fake.stats().video_enabled);
+
+  // The picture is the simulator's view from the fake's pose, up to coding loss.
+  Simulator reference(o.world, o.seed);
+  reference.set_pose(fake.pose());
+  frame = link.next_frame(1s);
+  REQUIRE(frame);
+  REQUIRE_FALSE(frame->image.empty());
+  const cv::Mat expected = reference.render();
+  REQUIRE(expected.size() == frame->image.size());
+  cv::Mat diff;
+  cv::absdiff(expected, frame->image, diff);
+  CHECK(cv::mean(diff)[0] < 12);
+  CHECK(cv::mean(diff)[1] < 12);
+  CHECK(cv::mean(diff)[2] < 12);
+}
