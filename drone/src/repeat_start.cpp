@@ -25,14 +25,16 @@ Pose sample_repeat_start(const World& world, std::mt19937_64& rng) {
   constexpr double kPi = std::numbers::pi;
   const auto& path = world.teach.path;
   const auto& rep = world.repeat;
+  if (path.empty() || rep.altitudes_m.empty())
+    throw std::invalid_argument(world.source + ": repeat starts need teach.path and repeat.altitudes_m");
+  const double along = path.size() > 1 ? std::atan2(path[1].y - path[0].y, path[1].x - path[0].x) : 0.0;
   for (int i = 0; i < kTries; ++i) {
     const double radius = rep.start_radius_m * std::sqrt(detail::uniform01(rng));  // uniform in area
     const double angle = detail::uniform(rng, -kPi, kPi);
     const Point2 p{path[0].x + radius * std::cos(angle), path[0].y + radius * std::sin(angle)};
     if (!clear_of_obstacles(world, p)) continue;
     const double z = rep.altitudes_m[detail::uniform_index(rng, rep.altitudes_m.size())];
-    const double yaw = rep.random_heading ? detail::uniform(rng, -kPi, kPi)
-                                          : std::atan2(path[1].y - path[0].y, path[1].x - path[0].x);
+    const double yaw = rep.random_heading ? detail::uniform(rng, -kPi, kPi) : along;
     return {p.x, p.y, z, yaw};
   }
   throw std::runtime_error(world.source + ": found no clear repeat start within repeat.start_radius_m");

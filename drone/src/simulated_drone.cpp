@@ -121,7 +121,9 @@ Telemetry SimulatedDrone::telemetry() const {
 
 CameraSize SimulatedDrone::camera() const { return {world_.camera.width_px, world_.camera.height_px}; }
 
-std::string SimulatedDrone::describe() const { return "simulator (" + world_.name + ")"; }
+std::string SimulatedDrone::describe() const {
+  return "simulator (" + (world_.name.empty() ? world_.source : world_.name) + ")";
+}
 
 void SimulatedDrone::reset(const Pose& start, FlyingState state) {
   std::lock_guard lock(mutex_);
