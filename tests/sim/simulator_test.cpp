@@ -73,7 +73,7 @@ double stddev(const std::vector<double>& v) {
 
 }  // namespace
 
-TEST_CASE("a seed replays a trial exactly; another seed does not", "[simulator]") {
+TEST_CASE("a seed replays a trial exactly, another seed does not", "[simulator]") {
   const auto run = [](std::uint64_t seed) {
     Simulator sim = hovering(default_world(), {2.5, 1.5, 1.5, kPi / 2}, seed);
     std::vector<Pose> poses;
@@ -276,7 +276,7 @@ TEST_CASE("velocity follows a command with a first-order lag of response_time_s"
   CHECK(turn.pose().yaw == Approx((2.0 - 0.25) * 50 * kPi / 180).margin(0.01));
 }
 
-TEST_CASE("takeoff climbs to 1 m through takingoff; land returns to the floor", "[simulator][dynamics]") {
+TEST_CASE("takeoff climbs to 1 m through takingoff, land returns to the floor", "[simulator][dynamics]") {
   Simulator sim(default_world(), 1);
   CHECK(sim.flying_state() == FlyingState::landed);
   sim.step({1, 0, 0, 0}, 1.0);
