@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "semvtr/drone/repeat_start.hpp"
+
 namespace semvtr {
 namespace {
 
@@ -127,11 +129,22 @@ std::string SimulatedDrone::describe() const {
 
 void SimulatedDrone::reset(const Pose& start, FlyingState state) {
   std::lock_guard lock(mutex_);
+  reset_locked(start, state);
+}
+
+void SimulatedDrone::reset_locked(const Pose& start, FlyingState state) {
   autopilot_flying_ = false;
   autopilot_.reset();
   command_ = VelocityCommand::hover();
   frames_.clear();
   sim_.reset(start, state);
+}
+
+Pose SimulatedDrone::reset_to_repeat_start() {
+  std::lock_guard lock(mutex_);
+  const Pose start = sample_repeat_start(world_, sim_.random());
+  reset_locked(start, FlyingState::hovering);
+  return start;
 }
 
 void SimulatedDrone::start_autopilot() {

@@ -106,3 +106,12 @@ TEST_CASE("the autopilot flies the teach path inside the running drone", "[simul
   CHECK(*drone.autopilot_progress_m() == Approx(TeachPath(drone.world().teach).length_m()).margin(0.05));
   CHECK(drone.time_s() == Approx(TeachAutopilot(drone.world()).duration_s()).epsilon(0.1));
 }
+
+TEST_CASE("a reset to a repeat start hovers there", "[simulated_drone]") {
+  SimulatedDrone drone(default_world(), fast(1));
+  const Pose start = drone.reset_to_repeat_start();
+  CHECK(drone.ground_truth() == start);
+  CHECK(drone.telemetry().flying_state == FlyingState::hovering);
+  const Point2 first = drone.world().teach.path[0];
+  CHECK(std::hypot(start.x - first.x, start.y - first.y) <= drone.world().repeat.start_radius_m);
+}

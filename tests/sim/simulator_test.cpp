@@ -182,6 +182,27 @@ TEST_CASE("the divider wall hides what stands behind it", "[simulator][detector]
   CHECK(hovering(w, west_of_wall).view_of(*vase).visible_fraction == 1.0);
 }
 
+TEST_CASE("a candidate needs min_visible_fraction of its grid and min_box_px each way", "[simulator][detector]") {
+  // The half-hidden box of the wall test: 2/3 of its grid points are visible.
+  World w = exact_world({make_object("b", "tv", {6.0, 4.0, 0.0}, {0.3, 1.0, 0.5})}, -8);
+  w.walls = default_world().walls;
+  const Pose at{2.5, 4.5, 1.5, 0.0};
+  w.detector.min_visible_fraction = 0.6;
+  CHECK(hovering(w, at).detect().size() == 1);
+  w.detector.min_visible_fraction = 0.7;
+  CHECK(hovering(w, at).detect().empty());
+
+  // A 0.2 m cube 8 m away spans about f * 0.2 / 7.9 = 12.9 px: below 14 px, above 12.
+  World far = exact_world({make_object("c", "tv", {8.0, 0.0, 0.9}, {0.2, 0.2, 0.2})}, 0);
+  const Pose level{0, 0, 1, 0};
+  const Box box = hovering(far, level).view_of(far.objects[0]).box;
+  CHECK(box.width() == Approx(428 / std::tan(40 * kPi / 180) * 0.2 / 7.9).epsilon(1e-4));
+  far.detector.min_box_px = 14;
+  CHECK(hovering(far, level).detect().empty());
+  far.detector.min_box_px = 12;
+  CHECK(hovering(far, level).detect().size() == 1);
+}
+
 TEST_CASE("an object projects where the pinhole maths puts it", "[simulator][detector]") {
   // Box x 3.9..4.1, y -0.5..0.5, z 0.5..1.5, seen level from (0, 0, 1): f = 428 / tan 40 deg,
   // nearest face at 3.9 m, so every edge sits f * 0.5 / 3.9 = 65.39 px from the image centre.

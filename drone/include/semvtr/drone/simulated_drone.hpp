@@ -55,6 +55,9 @@ class SimulatedDrone : public Vehicle {
 
   // Starts a new trial at `start` (see Simulator::reset); ends the autopilot, drops queued frames.
   void reset(const Pose& start, FlyingState state = FlyingState::hovering);
+  // reset() to a repeat start drawn from the simulator's generator (sample_repeat_start),
+  // hovering; returns it.
+  Pose reset_to_repeat_start();
   // The simulated pilot teaches: the vehicle is put at the teach start, hovering at the teach
   // altitude, and flies the world's teach path (TeachAutopilot) until the end, then hovers.
   void start_autopilot();
@@ -70,7 +73,8 @@ class SimulatedDrone : public Vehicle {
 
  private:
   void run();
-  void tick(std::chrono::steady_clock::time_point now);
+  void tick(std::chrono::steady_clock::time_point now);  // these two with the lock held
+  void reset_locked(const Pose& start, FlyingState state);
 
   const World world_;  // immutable copy, readable without the lock
   const SimulatedDroneOptions options_;
