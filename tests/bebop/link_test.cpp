@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <boost/asio.hpp>
 #include <nlohmann/json.hpp>
 
 #include "loopback.hpp"
@@ -228,4 +229,68 @@ TEST_CASE("the configuration reads from JSON and names bad keys", "[bebop][confi
                     Catch::Contains("bebop.max_tilt_deg"));
   CHECK_THROWS_WITH(bebop_config_from_json(nlohmann::json{{"max_tilt_deg", 90}}),
                     Catch::Contains("0..35"));
+}
+
+TEST_CASE("duplicated and reordered datagrams still deliver each command and event once", "[bebop][link]") {
+  FakeBebopOptions o = fake_options();
+  o.duplicate_share = 0.3;
+  o.reorder_share = 0.3;
+  FakeBebop fake(o);
+  fake.start();
+  BebopLink link(link_config(fake));
+  link.connect();
+  REQUIRE(link.wait_ready(3s));
+  link.takeoff();
+  REQUIRE(eventually([&] { return link.telemetry().flying_state == FlyingState::hovering; }, 6s));
+  CHECK(fake.stats().takeoffs == 1);
+  CHECK(link.network_stats().duplicates_dropped > 0);
+  link.land();
+  CHECK(eventually([&] { return link.telemetry().flying_state == FlyingState::landed; }, 6s));
+}
+
+TEST_CASE("a command before connect() is dropped, not sent later", "[bebop][link]") {
+  FakeBebop fake(fake_options());
+  fake.start();
+  BebopLink link(link_config(fake));
+  link.takeoff();
+  link.connect();
+  REQUIRE(link.wait_ready(3s));
+  std::this_thread::sleep_for(300ms);
+  CHECK(fake.stats().takeoffs == 0);
+  link.close();
+  CHECK_THROWS_WITH(link.connect(), Catch::Contains("closed"));
+}
+
+TEST_CASE("the fake ends a silent session and then accepts a new controller", "[bebop][link]") {
+  FakeBebopOptions o = fake_options();
+  o.session_timeout_ms = 300;
+  FakeBebop fake(o);
+  fake.start();
+  {
+    BebopLink first(link_config(fake));
+    first.connect();
+    REQUIRE(first.wait_ready(3s));
+  }  // closed: nothing more reaches the fake
+  REQUIRE(eventually([&] { return fake.stats().sessions_ended == 1; }, 2s));
+  BebopLink second(link_config(fake));
+  second.connect();
+  CHECK(second.wait_ready(3s));
+  CHECK(fake.stats().handshakes == 2);
+}
+
+TEST_CASE("a drone that never answers the handshake times out with a clear message", "[bebop][link]") {
+  boost::asio::io_context io;
+  boost::asio::ip::tcp::acceptor mute(io, {boost::asio::ip::make_address("127.0.0.1"), 0});
+  boost::asio::ip::tcp::socket peer(io);
+  mute.async_accept(peer, [](boost::system::error_code) {});
+  std::thread server([&] { io.run(); });
+  BebopConfig c;
+  c.address = "127.0.0.1";
+  c.discovery_port = mute.local_endpoint().port();
+  c.d2c_port = 0;
+  c.video = false;
+  c.handshake_timeout_ms = 300;
+  BebopLink link(c);
+  CHECK_THROWS_WITH(link.connect(), Catch::Contains("did not answer the handshake in time"));
+  server.join();
 }

@@ -1,6 +1,7 @@
 #include "semvtr/drone/bebop/bebop_link.hpp"
 
 #include <array>
+#include <atomic>
 #include <condition_variable>
 #include <ctime>
 #include <mutex>
@@ -69,8 +70,10 @@ struct BebopLink::Impl {
     net.send(buffer, std::move(payload), retry_forever);
     flush();
   }
-  // From any thread: queue a message through the I/O thread.
+  // From any thread: queue a message through the I/O thread. Before connect() or after close()
+  // it is dropped: a take-off must not fire on a later connection.
   void post(std::uint8_t buffer, Bytes payload, bool retry_forever = false) {
+    if (!connected) return;
     asio::post(io, [this, buffer, p = std::move(payload), retry_forever]() mutable {
       send(buffer, std::move(p), retry_forever);
     });
@@ -91,7 +94,8 @@ struct BebopLink::Impl {
   Bytes camera_message;
   int camera_repeats = 0;  // libARController repeats an orientation for 10 PCMD cycles
   std::unique_ptr<detail::VideoReceiver> video;
-  bool connected = false;
+  std::atomic<bool> connected{false};  // commands are dropped outside connect()..close()
+  bool was_closed = false;             // an io_context once stopped is not restarted
 
   mutable std::mutex mu;  // guards everything below
   std::condition_variable frame_ready;
@@ -290,6 +294,7 @@ BebopLink::~BebopLink() { close(); }
 void BebopLink::connect() {
   Impl& m = *impl_;
   if (m.connected) throw BebopError("already connected to " + m.where());
+  if (m.was_closed) throw BebopError("this link to " + m.where() + " was closed; make a new one");
   m.handshake();
   m.connected = true;
   m.connected_at = m.last_ping = Clock::now();
@@ -309,8 +314,8 @@ void BebopLink::connect() {
 
 void BebopLink::close() {
   Impl& m = *impl_;
-  if (!m.connected) return;
-  m.connected = false;
+  if (!m.connected.exchange(false)) return;
+  m.was_closed = true;
   if (m.video) m.video->stop();
   asio::post(m.io, [&m] {
     m.net.send(buffer_id::c2d_non_ack, msg::pcmd({}));  // a last hover
@@ -366,6 +371,7 @@ void BebopLink::set_max_rotation_speed(double dps) {
   impl_->post(buffer_id::c2d_ack, msg::max_rotation_speed(static_cast<float>(dps)));
 }
 void BebopLink::set_camera_orientation(double tilt_deg, double pan_deg) {
+  if (!impl_->connected) return;
   Bytes m = msg::camera_orientation_v2(static_cast<float>(tilt_deg), static_cast<float>(pan_deg));
   asio::post(impl_->io, [this, m = std::move(m)]() mutable {
     impl_->camera_message = std::move(m);

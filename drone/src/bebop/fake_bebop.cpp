@@ -90,6 +90,7 @@ struct FakeBebop::Impl {
   asio::steady_timer tick{io}, step_timer{io}, navdata_timer{io}, ping_timer{io};
   std::thread thread, video_thread;
   std::atomic<bool> running{false};
+  int bound_port = 0;
   std::optional<Bytes> held;  // a datagram held back for reordering
 
   mutable std::mutex mu;  // guards everything below (the video thread renders the simulator)
@@ -404,6 +405,7 @@ void FakeBebop::start() {
     m.acceptor.set_option(tcp::acceptor::reuse_address(true));
     m.acceptor.bind(tcp::endpoint(loopback, static_cast<unsigned short>(m.options.port)));
     m.acceptor.listen();
+    m.bound_port = m.acceptor.local_endpoint().port();
     m.c2d.open(udp::v4());
     m.c2d.bind(udp::endpoint(loopback, 0));
     m.video_socket.open(udp::v4());
@@ -444,7 +446,7 @@ void FakeBebop::stop() {
   m.thread.join();
 }
 
-int FakeBebop::port() const { return impl_->acceptor.local_endpoint().port(); }
+int FakeBebop::port() const { return impl_->bound_port; }
 
 void FakeBebop::set_silent(bool silent) {
   std::lock_guard lock(impl_->mu);

@@ -4,8 +4,9 @@
 // See docs/bebop.md for connecting a real drone and what happens on faults.
 //
 // Threads: connect() starts one I/O thread (commands, events, the 25 ms PCMD loop) and, with
-// video, one decoding thread; close() or the destructor stops them. Every public member is
-// safe to call from any thread.
+// video, one decoding thread; close() or the destructor stops them. Every public member but
+// connect() and close() is safe to call from any thread. Commands given before connect() or
+// after close() are dropped (a take-off must never fire later); a closed link stays closed.
 //
 // Safety: a command older than command_fresh_ms is replaced by hover; emergency() goes out on
 // its own buffer ahead of everything else and is retried until the drone acknowledges it; when
