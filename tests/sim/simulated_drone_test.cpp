@@ -115,3 +115,15 @@ TEST_CASE("a reset to a repeat start hovers there", "[simulated_drone]") {
   const Point2 first = drone.world().teach.path[0];
   CHECK(std::hypot(start.x - first.x, start.y - first.y) <= drone.world().repeat.start_radius_m);
 }
+
+TEST_CASE("frames not taken are dropped oldest first, so the next one is recent", "[simulated_drone]") {
+  SimulatedDrone drone(default_world(), fast(4));
+  drone.start();
+  std::this_thread::sleep_for(300ms);  // about 18 frames produced, none taken
+  const double now = drone.time_s();
+  const auto f = drone.next_frame(0ms);
+  REQUIRE(f);
+  CHECK(f->timestamp_s >= now - 2.0 / 15 - 1e-9);  // at most max_queued_frames (2) were kept
+  CHECK(f->timestamp_s > 0.5);
+  drone.stop();
+}
