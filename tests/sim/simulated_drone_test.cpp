@@ -67,12 +67,15 @@ TEST_CASE("next_frame waits at most its timeout and returns at once after stop",
 }
 
 TEST_CASE("a command holds for command_timeout, then the drone hovers", "[simulated_drone]") {
-  SimulatedDrone drone(default_world(), fast(1));
+  SimulatedDroneOptions options = fast(1);
+  options.command_timeout = 1000ms;
+  SimulatedDrone drone(default_world(), options);
   drone.reset({2.0, 3.0, 1.5, 0.0});
   drone.start();
   drone.command({0.3, 0, 0, 0});
-  std::this_thread::sleep_for(300ms);
-  CHECK(drone.telemetry().speed_x_mps > 0.15);
+  const double t0 = drone.time_s();
+  REQUIRE(eventually([&] { return drone.time_s() >= t0 + 0.3; }));
+  CHECK(drone.telemetry().speed_x_mps > 0.15);  // 0.3 * (1 - exp(-0.3 / 0.25)) = 0.21
   CHECK(drone.telemetry().flying_state == FlyingState::flying);
   CHECK(eventually([&] { return drone.telemetry().flying_state == FlyingState::hovering; }, 3s));
   CHECK(std::hypot(drone.telemetry().speed_x_mps, drone.telemetry().speed_y_mps) < 0.1);
@@ -119,11 +122,10 @@ TEST_CASE("a reset to a repeat start hovers there", "[simulated_drone]") {
 TEST_CASE("frames not taken are dropped oldest first, so the next one is recent", "[simulated_drone]") {
   SimulatedDrone drone(default_world(), fast(4));
   drone.start();
-  std::this_thread::sleep_for(300ms);  // about 18 frames produced, none taken
+  REQUIRE(eventually([&] { return drone.time_s() > 1.0; }));  // 15 frames produced, none taken
   const double now = drone.time_s();
   const auto f = drone.next_frame(0ms);
   REQUIRE(f);
   CHECK(f->timestamp_s >= now - 2.0 / 15 - 1e-9);  // at most max_queued_frames (2) were kept
-  CHECK(f->timestamp_s > 0.5);
   drone.stop();
 }
