@@ -40,6 +40,12 @@ semvtr_test(detector_tests
   LIBS semvtr_detector opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
 target_include_directories(detector_tests PRIVATE ${PROJECT_SOURCE_DIR}/detector/src)
 
+semvtr_test(detector_cli_tests
+  SOURCES detector/route_frames_test.cpp
+  LIBS opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json)
+target_compile_definitions(detector_cli_tests PRIVATE SEMVTR_BINARY="$<TARGET_FILE:semvtr>")
+add_dependencies(detector_cli_tests semvtr)
+
 # The browser console's tests (tests/web/run.mjs, npm packages from tests/web/setup.sh): against
 # the mock server, and end to end against `semvtr serve` in the simulator. Only where node and
 # chromium are installed; exit code 77 means skipped.

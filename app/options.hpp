@@ -1,0 +1,29 @@
+#pragma once
+// Command-line option helpers shared by the subcommands, and the options choosing the detector.
+
+#include <string>
+
+#include "commands.hpp"
+#include "semvtr/detector/detector.hpp"
+
+namespace semvtr::app {
+
+// Help lines for the options below.
+inline constexpr const char* kDetectorOptionsHelp =
+    "  --model FILE        ONNX model (default models/ssd_mobilenet_v2_coco.onnx, fetched by\n"
+    "                      `bash scripts/setup-models.sh`) or Darknet .weights\n"
+    "  --darknet-cfg FILE  a Darknet YOLO .cfg: --model then names its .weights\n"
+    "  --labels FILE       class names, one a line (default models/coco_labels.txt)\n"
+    "  --size WxH          network input size (default 300x300)\n"
+    "  --threshold T       detector confidence threshold, 0..1 (default 0.4)\n";
+
+// If args[i] is a detector option, applies it (consuming its value) and returns true.
+bool parse_detector_option(const Args& args, std::size_t& i, DetectorConfig& config);
+
+// The value after option args[i] (consumed); throws std::invalid_argument naming the option
+// when there is none or it is not a number.
+const std::string& option_value(const Args& args, std::size_t& i);
+int int_value(const Args& args, std::size_t& i);
+double number_value(const Args& args, std::size_t& i);
+
+}  // namespace semvtr::app

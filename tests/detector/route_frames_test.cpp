@@ -1,0 +1,112 @@
+// semvtr route teach-frames / localize end to end, through the real SSD: a camera panning
+// across dog.jpg (the bicycle and the car are the landmarks) taught from an image folder and
+// relocalized from a video of the same pan at twice the speed.
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const std::string kModels = SEMVTR_SOURCE_DIR "/models/";
+constexpr int kFrames = 30, kStep = 8;  // 30 crops 8 px apart
+
+// Runs the semvtr binary; returns its standard output as lines and sets `status`.
+std::vector<std::string> semvtr(const std::string& args, int& status) {
+  const std::string cmd = std::string(SEMVTR_BINARY) + " " + args + " --model " + kModels +
+                          "ssd_mobilenet_v2_coco.onnx --labels " + kModels + "coco_labels.txt";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::vector<std::string> lines;
+  char buf[4096];
+  std::string line;
+  while (fgets(buf, sizeof buf, pipe)) {
+    line += buf;
+    if (!line.empty() && line.back() == '\n') {
+      line.pop_back();
+      lines.push_back(line);
+      line.clear();
+    }
+  }
+  status = pclose(pipe);
+  return lines;
+}
+
+cv::Mat pan_frame(const cv::Mat& photo, int i) {
+  return photo(cv::Rect(i * kStep, 40, 520, 400)).clone();
+}
+
+struct PanFixture {
+  fs::path dir;
+  explicit PanFixture(const std::string& name)
+      : dir(fs::temp_directory_path() / ("semvtr-route-frames-" + name)) {
+    fs::remove_all(dir);
+    fs::create_directories(dir / "frames");
+    const cv::Mat photo = cv::imread("/usr/share/darknet/data/dog.jpg");
+    REQUIRE_FALSE(photo.empty());
+    cv::VideoWriter video((dir / "pan.avi").string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+                          10, cv::Size(520, 400));
+    REQUIRE(video.isOpened());
+    for (int i = 0; i < kFrames; ++i) {
+      char name[32];
+      std::snprintf(name, sizeof name, "%03d.jpg", i);
+      cv::imwrite((dir / "frames" / name).string(), pan_frame(photo, i));
+      video.write(pan_frame(photo, i));
+    }
+  }
+  ~PanFixture() { fs::remove_all(dir); }
+};
+
+}  // namespace
+
+TEST_CASE("a route taught from a folder pan relocalizes a video of the pan frame by frame") {
+  if (!fs::exists(kModels + "ssd_mobilenet_v2_coco.onnx")) {
+    WARN("skipped: the SSD model is absent; run `bash scripts/setup-models.sh`");
+    return;
+  }
+  PanFixture pan("relocalize");
+  const std::string data = " --data " + (pan.dir / "data").string();
+  int status = -1;
+  const auto taught = semvtr("route teach-frames --name 'Porch pan' --frames " +
+                             (pan.dir / "frames").string() + data, status);
+  REQUIRE(status == 0);
+  REQUIRE(taught.size() == 1u);
+  const json summary = json::parse(taught[0]);
+  CHECK(summary["route"] == "porch-pan");
+  CHECK(summary["keyframes"] == kFrames);
+
+  const auto lines = semvtr("route localize --route porch-pan --every 2 --video " +
+                            (pan.dir / "pan.avi").string() + data, status);
+  REQUIRE(status == 0);
+  REQUIRE(lines.size() == std::size_t(kFrames / 2));
+  int localized = 0;
+  for (const auto& l : lines) {
+    const json m = json::parse(l);
+    INFO(l);
+    if (!m["localized"].get<bool>()) continue;
+    ++localized;
+    // Neighbouring keyframes differ by an 8 px shift only: two of them is the matcher's
+    // resolution here, against the 30 keyframes of the route.
+    CHECK(std::abs(m["keyframe"].get<int>() - m["frame"].get<int>()) <= 2);
+  }
+  CHECK(json::parse(lines.back())["localized"] == true);
+  CHECK(localized >= 3);
+}
+
+TEST_CASE("localize names a route that does not exist") {
+  if (!fs::exists(kModels + "ssd_mobilenet_v2_coco.onnx")) return;
+  PanFixture pan("missing");
+  int status = 0;
+  semvtr("route localize --route nowhere --frames " + (pan.dir / "frames").string() +
+             " --data " + (pan.dir / "data").string() + " 2>&1",
+         status);
+  CHECK(status != 0);
+}
