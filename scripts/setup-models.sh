@@ -19,7 +19,8 @@ verify() {  # verify DIR FILE...: every FILE in DIR has the checksum recorded in
   done
 }
 
-if [ -f "$OUT/NOTICE" ] && verify "$OUT" "${DERIVED[@]}" 2>/dev/null; then
+if verify "$OUT" "${DERIVED[@]}" 2>/dev/null; then
+  cp detector/models.NOTICE "$OUT/NOTICE"
   echo "setup-models: models/ is up to date"
   exit 0
 fi
