@@ -55,12 +55,13 @@ class Simulator {
   // Begins a trial at `start`: zero velocity and drift, no failure. landed or emergency put the
   // vehicle on the floor (z = 0). The clock and the random generator keep running.
   void reset(const Pose& start, FlyingState state = FlyingState::hovering);
-  // Moves the vehicle without dynamics (kinematic drivers, tests); keeps the flying state.
+  // Moves the vehicle without dynamics (kinematic drivers, tests); keeps the flying state and
+  // reports a collision there like step().
   void set_pose(const Pose& T_world_body);
 
-  void takeoff();    // landed (or emergency, after a reset-free stop on the floor) -> takingoff
+  void takeoff();    // on the floor (landed, or after emergency()) -> takingoff; not after a failure
   void land();       // airborne -> landing -> landed
-  void emergency();  // motors cut: drops to the floor, state emergency
+  void emergency();  // airborne: motors cut, drops to the floor, state emergency
   // Advances simulated time by dt_s under `command` (ignored unless hovering or flying). Stops
   // moving once failure() is set.
   void step(const VelocityCommand& command, double dt_s);
