@@ -25,33 +25,43 @@ const char* const kYoloV3Head = "[yolo]\nmask=0,1,2\nanchors=16,16, 32,16, 16,32
 const char* const kYoloV2Head = "[region]\nanchors=1,1\nbias_match=1\nclasses=80\ncoords=4\n"
                                 "num=1\nsoftmax=1\n";
 
+// A 1x1 linear convolution: its input channels and biases (one per filter).
+struct Conv {
+  int inputs;
+  std::vector<float> biases;
+};
+
+std::string conv_cfg(const Conv& c) {
+  return "[convolutional]\nfilters=" + std::to_string(c.biases.size()) +
+         "\nsize=1\nstride=1\npad=0\nactivation=linear\n\n";
+}
+
 struct TinyNet {
   std::filesystem::path dir;
   DetectorConfig config;
 
-  // A network whose head has `boxes` boxes per cell; `biases` fills the conv layer's biases.
-  TinyNet(const std::string& name, const char* head, int boxes, const std::vector<float>& biases,
-          bool random_weights) {
+  // [net] 64x64, max-pooled to 2x2, then `layers` (cfg text) whose convolutions are `convs`
+  // in order; conv weights are zero or, with `random_weights`, normally distributed.
+  TinyNet(const std::string& name, const std::string& layers, const std::vector<Conv>& convs,
+          bool random_weights = false) {
     dir = std::filesystem::temp_directory_path() / ("semvtr-yolo-test-" + name);
     std::filesystem::create_directories(dir);
-    const int filters = boxes * kRow;
     std::ofstream(dir / "net.cfg") << "[net]\nwidth=64\nheight=64\nchannels=3\n\n"
-                                   << "[maxpool]\nsize=32\nstride=32\n\n"
-                                   << "[convolutional]\nfilters=" << filters
-                                   << "\nsize=1\nstride=1\npad=0\nactivation=linear\n\n"
-                                   << head;
+                                   << "[maxpool]\nsize=32\nstride=32\n\n" << layers;
     std::ofstream w(dir / "net.weights", std::ios::binary);
     const std::int32_t version[3] = {0, 2, 0};
     const std::uint64_t seen = 0;
     w.write(reinterpret_cast<const char*>(version), sizeof version);
     w.write(reinterpret_cast<const char*>(&seen), sizeof seen);
-    w.write(reinterpret_cast<const char*>(biases.data()), std::streamsize(biases.size() * 4));
-    std::vector<float> weights(static_cast<std::size_t>(filters) * 3, 0.0f);
     std::mt19937 rng(7);
     std::normal_distribution<float> normal(0.0f, 1.0f);
-    if (random_weights)
-      for (auto& x : weights) x = normal(rng);
-    w.write(reinterpret_cast<const char*>(weights.data()), std::streamsize(weights.size() * 4));
+    for (const auto& c : convs) {
+      std::vector<float> weights(c.biases.size() * static_cast<std::size_t>(c.inputs), 0.0f);
+      if (random_weights)
+        for (auto& x : weights) x = normal(rng);
+      w.write(reinterpret_cast<const char*>(c.biases.data()), std::streamsize(c.biases.size() * 4));
+      w.write(reinterpret_cast<const char*>(weights.data()), std::streamsize(weights.size() * 4));
+    }
     w.close();
     config.kind = DetectorKind::yolo_darknet;
     config.config_path = (dir / "net.cfg").string();
@@ -63,6 +73,13 @@ struct TinyNet {
   }
   ~TinyNet() { std::filesystem::remove_all(dir); }
 };
+
+// One convolution straight into `head`.
+TinyNet single_conv_net(const std::string& name, const char* head, std::vector<float> biases,
+                        bool random_weights = false) {
+  const Conv conv{3, std::move(biases)};
+  return TinyNet(name, conv_cfg(conv) + head, {conv}, random_weights);
+}
 
 // Biases for `boxes` boxes per cell: box 0 is a confident `label` at the anchor, others empty.
 std::vector<float> head_biases(int boxes, int label) {
@@ -80,7 +97,7 @@ const cv::Mat kFrame(100, 200, CV_8UC3, cv::Scalar(90, 120, 150));
 }  // namespace
 
 TEST_CASE("YOLO v3 head: one box per cell at the cell centre with the anchor's size") {
-  TinyNet net("v3", kYoloV3Head, 3, head_biases(3, 16), false);
+  TinyNet net = single_conv_net("v3", kYoloV3Head, head_biases(3, 16));
   const auto det = make_detector(net.config)->detect(kFrame);
   REQUIRE(det.size() == 4u);  // 2x2 cells
   for (const auto& d : det) {
@@ -95,7 +112,7 @@ TEST_CASE("YOLO v3 head: one box per cell at the cell centre with the anchor's s
 }
 
 TEST_CASE("YOLO v2 region head: anchors in grid cells, softmax classes, Darknet names") {
-  TinyNet net("v2", kYoloV2Head, 1, head_biases(1, 3), false);
+  TinyNet net = single_conv_net("v2", kYoloV2Head, head_biases(1, 3));
   const auto det = make_detector(net.config)->detect(kFrame);
   REQUIRE(det.size() == 4u);
   for (const auto& d : det) {
@@ -105,14 +122,31 @@ TEST_CASE("YOLO v2 region head: anchors in grid cells, softmax classes, Darknet 
   }
 }
 
+TEST_CASE("YOLO v4-tiny constructs: a grouped route and a scale_x_y head") {
+  // conv (8 filters) -> route keeping the second half of its channels -> conv -> yolo.
+  const Conv split{3, std::vector<float>(8, 0.0f)};
+  const Conv head{4, head_biases(3, 2)};
+  const std::string layers = conv_cfg(split) + "[route]\nlayers=-1\ngroups=2\ngroup_id=1\n\n" +
+                             conv_cfg(head) + kYoloV3Head + "scale_x_y=1.05\n";
+  TinyNet net("v4-tiny", layers, {split, head});
+  const auto det = make_detector(net.config)->detect(kFrame);
+  REQUIRE(det.size() == 4u);
+  for (const auto& d : det) {
+    CHECK(d.class_name == "car");
+    // scale_x_y maps sigmoid(0) = 0.5 to 0.5 * 1.05 - 0.025 = 0.5: still the cell centre.
+    CHECK((d.box.center_x() == Approx(50) || d.box.center_x() == Approx(150)));
+    CHECK(d.box.width() == Approx(50));
+  }
+}
+
 TEST_CASE("ignored classes are not reported") {
-  TinyNet net("ignore", kYoloV3Head, 3, head_biases(3, 16), false);
+  TinyNet net = single_conv_net("ignore", kYoloV3Head, head_biases(3, 16));
   net.config.ignore_classes = {"dog"};
   CHECK(make_detector(net.config)->detect(kFrame).empty());
 }
 
 TEST_CASE("a YOLO network with random weights loads and reports boxes inside the frame") {
-  TinyNet net("random", kYoloV3Head, 3, std::vector<float>(3 * kRow, 0.5f), true);
+  TinyNet net = single_conv_net("random", kYoloV3Head, std::vector<float>(3 * kRow, 0.5f), true);
   net.config.confidence_threshold = 0.01f;
   cv::Mat noise(120, 160, CV_8UC3);
   cv::randu(noise, 0, 255);
@@ -129,7 +163,7 @@ TEST_CASE("a YOLO network with random weights loads and reports boxes inside the
 }
 
 TEST_CASE("a frame that is not 8-bit BGR is refused") {
-  TinyNet net("bad-frame", kYoloV3Head, 3, head_biases(3, 16), false);
+  TinyNet net = single_conv_net("bad-frame", kYoloV3Head, head_biases(3, 16));
   auto detector = make_detector(net.config);
   CHECK_THROWS_AS(detector->detect(cv::Mat()), std::invalid_argument);
   CHECK_THROWS_AS(detector->detect(cv::Mat(10, 10, CV_32FC1)), std::invalid_argument);
