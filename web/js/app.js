@@ -22,10 +22,12 @@ const controls = new ControlsView(conn, log);
 const manual = new ManualView(conn, (source) => emergency(source));
 const routes = new RoutesView(conn, log, {
   onRepeat: (id) => { controls.selectRoute(id); $('repeat-form').requestSubmit(); },
+  onList: (list) => { status.setRoutes(list); controls.setRoutes(list); },
   onOpen: (route) => { if (!mission.route || mission.state === 'idle') map.setRoute(route); },
 });
 
 let role = null;
+let lastListRefresh = 0;
 let mission = { state: null, route: null, count: null };
 window.semvtrConsole = { conn };  // for debugging from the browser's console
 
@@ -65,7 +67,11 @@ function onState(st) {
   const m = st.mission;
   const changed = m.state !== mission.state || m.route?.id !== mission.route?.id;
   if (changed) onMissionChange(mission, m);
-  if (m.state === 'teaching' && m.route && m.route.keyframe_count !== mission.count && m.route.keyframe_count % 25 === 0) routes.refresh();
+  // The route being taught grows in the library too, refreshed at most every 3 s.
+  if (m.state === 'teaching' && m.route && m.route.keyframe_count !== mission.count && Date.now() - lastListRefresh > 3000) {
+    lastListRefresh = Date.now();
+    routes.refresh();
+  }
   mission = { state: m.state, route: m.route, count: m.route?.keyframe_count ?? null };
   routes.setActive(['teaching', 'relocalizing', 'repeating'].includes(m.state) ? m.route?.id : null);
 }
@@ -78,7 +84,7 @@ function onMissionChange(before, m) {
   if ((m.state === 'relocalizing' || m.state === 'repeating') && m.route?.id) {
     conn.route(m.route.id).then((r) => map.setRoute(r)).catch(() => {});
   }
-  routes.refresh().then((list) => { if (list) controls.setRoutes(list); });
+  routes.refresh();
 }
 
 async function refreshAll() {
@@ -90,8 +96,7 @@ async function refreshAll() {
     return;
   }
   try { onState(await conn.status()); } catch (e) { log.add('warn', `status: ${e.message}`); }
-  const list = await routes.refresh();
-  if (list) controls.setRoutes(list);
+  await routes.refresh();
   try {
     map.setWorld(await conn.world());
   } catch (e) {
@@ -144,7 +149,7 @@ conn.on('heatmap', (h) => heatmap.onHeatmap(h));
 conn.on('pose', (p) => map.onPose(p));
 conn.on('log', (l) => {
   log.add(l.level, l.message, l.t);
-  if (/saved|deleted|renamed/i.test(l.message)) routes.refresh().then((list) => list && controls.setRoutes(list));
+  if (/saved|deleted|renamed/i.test(l.message)) routes.refresh();
 });
 let lastError = 0;
 conn.on('error', (e) => {
@@ -152,7 +157,7 @@ conn.on('error', (e) => {
   lastError = Date.now();
   log.add('warn', `server: ${e.code}: ${e.message}`);
 });
-$('btn-routes-refresh').addEventListener('click', () => routes.refresh().then((list) => list && controls.setRoutes(list)));
+$('btn-routes-refresh').addEventListener('click', () => routes.refresh());
 
 showBanner('Connecting to the server…', '');
 refreshAll();

@@ -88,7 +88,8 @@ export class MapView {
       ctx.restore();
       ctx.fillStyle = '#dde5ee';
       ctx.font = '11px "DejaVu Sans", sans-serif';
-      ctx.fillText(o.class, X(px) + (sx / 2) * s + 3, Y(py) + 4);
+      const tw = ctx.measureText(o.class).width, right = X(px) + (sx / 2) * s + 3;
+      ctx.fillText(o.class, right + tw > w - 2 ? X(px) - (sx / 2) * s - 3 - tw : right, Y(py) + 4);
     }
     // taught path: the route's keyframe poses, else the world's teach path
     const planned = wd.teach?.path || [];
@@ -104,17 +105,25 @@ export class MapView {
       ctx.lineWidth = 2.5;
       polyline(ctx, this.routePath, X, Y);
     }
-    // start
+    // start: the taught path's first point; the faint circle is where a repeat may start
     if (planned.length) {
       const [sx0, sy0] = planned[0];
       const r = (wd.repeat?.start_radius_m ?? 0.5) * s;
-      ctx.strokeStyle = '#3ccf7a';
-      ctx.fillStyle = 'rgba(60,207,122,0.15)';
-      ctx.lineWidth = 2;
-      ctx.beginPath(); ctx.arc(X(sx0), Y(sy0), r, 0, 2 * Math.PI); ctx.fill(); ctx.stroke();
+      ctx.save();
+      ctx.beginPath();
+      ctx.rect(X(x0), Y(y1), (x1 - x0) * s, (y1 - y0) * s);
+      ctx.clip();
+      ctx.strokeStyle = 'rgba(60,207,122,0.35)';
+      ctx.setLineDash([3, 5]);
+      ctx.lineWidth = 1;
+      ctx.beginPath(); ctx.arc(X(sx0), Y(sy0), r, 0, 2 * Math.PI); ctx.stroke();
+      ctx.restore();
       ctx.fillStyle = '#3ccf7a';
+      ctx.strokeStyle = '#0a0e13';
+      ctx.lineWidth = 2;
+      ctx.beginPath(); ctx.arc(X(sx0), Y(sy0), 6, 0, 2 * Math.PI); ctx.fill(); ctx.stroke();
       ctx.font = 'bold 11px "DejaVu Sans", sans-serif';
-      ctx.fillText('START', X(sx0) - 16, Y(sy0) + r + 12);
+      ctx.fillText('START', X(sx0) + 9, Y(sy0) - 7);
     }
     // trail + pose
     if (this.trail.length > 1) {
@@ -135,17 +144,6 @@ export class MapView {
       ctx.fill(); ctx.stroke();
       ctx.restore();
       this.label.textContent = `${wd.name || ''} · x ${p.x.toFixed(2)} y ${p.y.toFixed(2)} z ${p.z.toFixed(2)} m`;
-    }
-    // legend
-    ctx.font = '11px "DejaVu Sans", sans-serif';
-    const items = [['#c792ea', 'taught path'], ['#4cc2ff', 'live pose / trail'], ['#3ccf7a', 'start']];
-    let lx = X(x0) + 6;
-    for (const [c, t] of items) {
-      ctx.fillStyle = c;
-      ctx.fillRect(lx, Y(y1) + 8, 10, 10);
-      ctx.fillStyle = '#dde5ee';
-      ctx.fillText(t, lx + 14, Y(y1) + 17);
-      lx += ctx.measureText(t).width + 30;
     }
   }
 }

@@ -3,7 +3,8 @@
 import { $, el, fitCanvas, drawBox, classColor, objectLabel, fmt } from '../util.js';
 
 export class RoutesView {
-  constructor(conn, log, { onRepeat, onOpen } = {}) {
+  constructor(conn, log, { onRepeat, onOpen, onList } = {}) {
+    this.onList = onList;
     this.conn = conn;
     this.log = log;
     this.onRepeat = onRepeat;
@@ -28,6 +29,7 @@ export class RoutesView {
 
   setRoutes(routes) {
     this.routes = routes;
+    this.onList?.(routes);
     this.render();
     if (this.detail && !routes.some((r) => r.id === this.detail.id)) this.close();
   }

@@ -6,13 +6,19 @@ const ACTIVE = new Set(['teaching', 'relocalizing', 'repeating']);
 export class StatusView {
   constructor() {
     this.status = null;
+    this.lengths = new Map();  // route id -> length in metres, from the library
+  }
+
+  setRoutes(routes) {
+    this.lengths = new Map(routes.filter((r) => r.metadata?.length_m).map((r) => [r.id, r.metadata.length_m]));
   }
 
   onState(st) {
     this.status = st;
     const m = st.mission || {}, d = st.drone || {};
     const chip = $('chip-mission');
-    chip.textContent = m.state + (m.pilot && m.pilot !== 'none' ? ` · ${m.pilot}` : '');
+    chip.textContent = m.state + (m.pilot && m.pilot !== 'none' ? ` · ${m.pilot}` : '') +
+      (m.starting ? ` · starting ${m.starting}` : '');
     chip.className = `chip state-${m.state}`;
     $('t-mission').textContent = m.state + (m.reason ? ` — ${m.reason}` : '');
     $('t-route').textContent = m.route ? `${m.route.name} (${m.route.keyframe_count} kf)` : '—';
@@ -72,7 +78,9 @@ export class StatusView {
         ? `keyframe ${k + 1} of ${n} · ${Math.round(share * 100)} %`
         : (m.state === 'relocalizing' ? 'relocalizing…' : m.state === 'finished' ? `finished · ${n} keyframes` : '—');
       $('p-keyframe').textContent = k !== null && k !== undefined ? `${k + 1} / ${n}` : '—';
-      $('p-share').textContent = p !== null && p !== undefined ? `${Math.round(p * 100)} %` : '—';
+      const len = this.lengths.get(m.route?.id);
+      $('p-share').textContent = p !== null && p !== undefined
+        ? `${Math.round(p * 100)} %${len ? ` · ${(p * len).toFixed(1)} of ${len.toFixed(1)} m` : ''}` : '—';
       const eta = m.state === 'repeating' && p > 0.02 && m.elapsed_s ? (m.elapsed_s * (1 - p)) / p : null;
       $('p-eta').textContent = m.state === 'finished' ? '0 s' : fmtDuration(eta);
     }
