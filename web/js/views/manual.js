@@ -10,9 +10,16 @@ const KEYS = {
 };
 const KEY_SPEED = 0.5, KEY_SPEED_FAST = 1.0, DEADZONE = 0.15;
 
+// Where Space types a space: text fields. (A focused button or select gets no Space: it is the
+// emergency there too.)
 function typing(target) {
-  return target instanceof HTMLElement &&
-    (target.isContentEditable || ['INPUT', 'TEXTAREA', 'SELECT'].includes(target.tagName) && target.type !== 'range');
+  if (!(target instanceof HTMLElement)) return false;
+  if (target.isContentEditable || target.tagName === 'TEXTAREA') return true;
+  return target.tagName === 'INPUT' && !['range', 'checkbox', 'radio', 'button', 'submit'].includes(target.type);
+}
+// Where the arrows and letters belong to the element rather than to flight.
+function navigating(target) {
+  return typing(target) || (target instanceof HTMLElement && target.tagName === 'SELECT');
 }
 
 export class ManualView {
@@ -49,7 +56,7 @@ export class ManualView {
       if (!e.repeat) this.onEmergency('key');
       return;
     }
-    if (typing(e.target) || e.ctrlKey || e.metaKey || e.altKey) return;
+    if (navigating(e.target) || e.ctrlKey || e.metaKey || e.altKey) return;
     this.shift = e.shiftKey;
     if (KEYS[e.code]) {
       e.preventDefault();
