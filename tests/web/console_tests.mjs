@@ -143,6 +143,7 @@ export function defineTests(h, { mock }) {
       });
       assert(refused.http === 403, `POST takeoff as observer answered ${refused.http}`);
       assert(refused.ws === 'forbidden', `stick as observer answered ${refused.ws}`);
+      await page.evaluate(() => window.scrollTo(0, 0));
       await page.waitForTimeout(500);
       await screenshot(ctx, page, 'observer');
       assert(page.errors.filter((e) => !/403|Forbidden/.test(e)).length === 0, `console errors: ${page.errors.join('; ')}`);

@@ -112,15 +112,16 @@ function showBanner(title, detail) {
 
 conn.on('open', () => {
   $('banner').hidden = true;
+  document.body.classList.remove('offline');
   $('chip-link').textContent = 'online';
   $('chip-link').className = 'chip ok';
-  document.body.classList.remove('booting');
   camera.play();
   refreshAll();
   controls.update();
 });
 conn.on('close', () => {
   showBanner('Disconnected from the server.', 'Reconnecting…');
+  document.body.classList.add('offline');
   $('chip-link').textContent = 'offline';
   $('chip-link').className = 'chip bad';
   camera.stopVideo();

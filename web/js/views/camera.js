@@ -14,7 +14,7 @@ export class CameraView {
     this.detections = null;
     this.receivedAt = 0;
     this.retryTimer = null;
-    this.img.addEventListener('load', () => { this.empty.hidden = true; });
+    this.img.addEventListener('load', () => { this.empty.hidden = true; this.img.classList.remove('broken'); });
     this.img.addEventListener('error', () => this.retryLater());
     this.toggle.addEventListener('change', () => this.draw());
     new ResizeObserver(() => this.draw()).observe(this.canvas);
@@ -32,11 +32,13 @@ export class CameraView {
   // (Re)opens the video stream: after every (re)connection, since a restart ends it.
   play() {
     clearTimeout(this.retryTimer);
+    this.img.classList.remove('broken');
     this.img.src = this.conn.videoUrl();
   }
 
   retryLater() {
     this.empty.hidden = false;
+    this.img.classList.add('broken');
     clearTimeout(this.retryTimer);
     this.retryTimer = setTimeout(() => { if (this.conn.connected) this.play(); }, 2000);
   }
@@ -44,6 +46,8 @@ export class CameraView {
   stopVideo() {
     this.empty.hidden = false;
     this.img.removeAttribute('src');
+    this.detections = null;
+    this.draw();
   }
 
   onDetections(msg) {

@@ -59,6 +59,11 @@ export class MatchView {
     const gap = 12, pw = (w - gap) / 2, ph = h;
     const sx = pw / this.camera.width_px, sy = ph / this.camera.height_px;
     const m = this.msg;
+    if (!m) {
+      this.label.textContent = '';
+      this.noMatch(ctx, 0, w, h, 'not relocalizing: the matched keyframe shows here while repeating');
+      return;
+    }
     // left: now
     ctx.fillStyle = '#000';
     ctx.fillRect(0, 0, pw, ph);
@@ -67,11 +72,6 @@ export class MatchView {
       try { ctx.drawImage(this.cameraImg, 0, 0, pw, ph); } catch { /* stream between frames */ }
     }
     this.caption(ctx, 'now', 4, 14);
-    if (!m) {
-      this.label.textContent = '';
-      this.noMatch(ctx, pw + gap, pw, ph, 'not relocalizing');
-      return;
-    }
     const current = m.current || [], taught = m.taught || [];
     for (const o of current) drawBox(ctx, o.box, sx, sy, classColor(o.class_name), objectLabel(o));
     if (m.keyframe === null || m.keyframe === undefined) {
@@ -120,7 +120,7 @@ export class MatchView {
     ctx.save();
     ctx.fillStyle = subtle ? 'rgba(0,0,0,.35)' : 'rgba(21,27,35,.9)';
     if (!subtle) ctx.fillRect(x, 0, w, h);
-    ctx.font = `bold ${subtle ? 13 : 18}px "DejaVu Sans", sans-serif`;
+    ctx.font = `bold ${subtle || w > 500 ? 13 : 16}px "DejaVu Sans", sans-serif`;
     ctx.fillStyle = subtle ? '#f0b429' : '#8b98a8';
     ctx.textAlign = 'center';
     ctx.fillText(text, x + w / 2, subtle ? h - 12 : h / 2 + 6);
