@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include <benchmark/benchmark.h>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "semvtr/detector/detector.hpp"
@@ -118,7 +119,9 @@ DetectorConfig yolov3_tiny(int size) {
   return n.write("yolov3-tiny-" + std::to_string(size), size);
 }
 
-void run(benchmark::State& state, const DetectorConfig& config) {
+// OpenCV threads: 1 shows the cost of a frame, 2 what this 2-core machine delivers.
+void run(benchmark::State& state, const DetectorConfig& config, int threads) {
+  cv::setNumThreads(threads);
   const cv::Mat frame = photo();
   if (frame.empty()) return state.SkipWithError("/usr/share/darknet/data/dog.jpg is missing");
   std::unique_ptr<Detector> detector;
@@ -130,21 +133,23 @@ void run(benchmark::State& state, const DetectorConfig& config) {
   detector->detect(frame);  // warm-up: the first run allocates
   for (auto _ : state) benchmark::DoNotOptimize(detector->detect(frame));
   state.SetItemsProcessed(state.iterations());  // items/s = frames/s
-  state.SetLabel(detector->describe());
+  state.SetLabel(detector->describe() + ", " + std::to_string(threads) + " thread(s)");
 }
 
 void BM_SsdMobileNetV2(benchmark::State& state) {
   DetectorConfig c;
   c.model_path = kSource + "/models/ssd_mobilenet_v2_coco.onnx";
   c.labels_path = kSource + "/models/coco_labels.txt";
-  run(state, c);
+  run(state, c, static_cast<int>(state.range(0)));
 }
-BENCHMARK(BM_SsdMobileNetV2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SsdMobileNetV2)->ArgName("threads")->Arg(1)->Arg(2)
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 void BM_YoloV3Tiny(benchmark::State& state) {
-  run(state, yolov3_tiny(static_cast<int>(state.range(0))));
+  run(state, yolov3_tiny(static_cast<int>(state.range(0))), static_cast<int>(state.range(1)));
 }
-BENCHMARK(BM_YoloV3Tiny)->Arg(224)->Arg(320)->Arg(416)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_YoloV3Tiny)->ArgNames({"size", "threads"})->ArgsProduct({{224, 320, 416}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 }  // namespace
 
