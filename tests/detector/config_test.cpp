@@ -1,5 +1,8 @@
 // DetectorConfig from JSON, and what a user is told when a model file is missing.
 
+#include <filesystem>
+#include <fstream>
+
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -54,4 +57,16 @@ TEST_CASE("missing Darknet files say that YOLO weights are brought by the user")
   c.config_path = "/nonexistent/yolo.cfg";
   CHECK_THROWS_WITH(make_detector(c), Catch::Contains("/nonexistent/yolo.cfg") &&
                                           Catch::Contains("detector.config_path"));
+}
+
+TEST_CASE("a model file that is not a network raises DetectorError, not a crash") {
+  const auto dir = std::filesystem::temp_directory_path();
+  std::ofstream(dir / "semvtr-not-a-model.onnx") << "this is not an ONNX graph";
+  std::ofstream(dir / "semvtr-labels.txt") << "person\n";
+  DetectorConfig c;
+  c.model_path = (dir / "semvtr-not-a-model.onnx").string();
+  c.labels_path = (dir / "semvtr-labels.txt").string();
+  CHECK_THROWS_AS(make_detector(c), DetectorError);
+  std::filesystem::remove(dir / "semvtr-not-a-model.onnx");
+  std::filesystem::remove(dir / "semvtr-labels.txt");
 }
