@@ -109,12 +109,15 @@ class Converter:
         kernel = list(weight.shape[2:])
         in_hw = self.tensors[x].shape()[1:3]
         pads = same_pads(in_hw, kernel, stride, dilation) if opt.byte(0) == 0 else [0, 0, 0, 0]
+        # OpenCV inserts a slow Padding layer before a conv with asymmetric explicit pads, but
+        # its SAME mode pads the TensorFlow way (the extra row / column at the end) in the conv.
+        padding = {"pads": pads} if pads[:2] == pads[2:] else {"auto_pad": "SAME_UPPER"}
         group = self.tensors[x].shape()[3] if depthwise else 1
         name = self.tensors[y].name()
         inputs = [self.names[x], self.constant(name + "/W", weight),
                   self.constant(name + "/B", self.weights(b))]
         conv = self.node("Conv", inputs, name + "/conv", kernel_shape=kernel, strides=stride,
-                         dilations=dilation, pads=pads, group=group)
+                         dilations=dilation, group=group, **padding)
         self.names[y] = self.clip_to_range(conv, y)
         self.nchw.add(y)
 
