@@ -30,20 +30,37 @@ std::string local_time(const char* format) {
   return text.data();
 }
 
-// Runs the io_context until `done` or the deadline; on timeout closes `socket` and throws.
-template <class Socket>
-void run_until(asio::io_context& io, Socket& socket, const bool& done, Clock::time_point deadline,
-               const std::string& what) {
-  io.restart();
-  while (!done && io.run_one_until(deadline) > 0) {
+// A TCP connection whose every step shares one deadline (the handshake's timeout).
+class TimedTcp {
+ public:
+  explicit TimedTcp(Clock::time_point deadline) : deadline_(deadline) {}
+  tcp::socket& socket() { return socket_; }
+
+  // Starts `op(handler)` and runs it to completion; on timeout closes the socket and throws.
+  template <class Op>
+  boost::system::error_code step(Op op, const std::string& timeout_message, std::size_t* bytes = nullptr) {
+    bool done = false;
+    boost::system::error_code ec;
+    op([&](boost::system::error_code e, std::size_t n = 0) {
+      ec = e, done = true;
+      if (bytes) *bytes = n;
+    });
+    io_.restart();
+    while (!done && io_.run_one_until(deadline_) > 0) {
+    }
+    if (done) return ec;
+    boost::system::error_code ignored;
+    socket_.close(ignored);
+    io_.restart();
+    io_.run();  // lets the cancelled operation finish before its handler's captures go
+    throw BebopError(timeout_message);
   }
-  if (done) return;
-  boost::system::error_code ignored;
-  socket.close(ignored);
-  io.restart();
-  io.run();
-  throw BebopError(what);
-}
+
+ private:
+  asio::io_context io_;
+  tcp::socket socket_{io_};
+  Clock::time_point deadline_;
+};
 
 }  // namespace
 
@@ -57,6 +74,7 @@ struct BebopLink::Impl {
     return config.address + ":" + std::to_string(config.discovery_port);
   }
   HandshakeReply handshake();
+  HandshakeRequest open_channels(const asio::ip::address& local);
   void start_up_sequence();
 
   // --- I/O thread only ----------------------------------------------------------------------
@@ -110,26 +128,8 @@ struct BebopLink::Impl {
   bool closed = false;
 };
 
-HandshakeReply BebopLink::Impl::handshake() {
-  asio::io_context tcp_io;
-  tcp::socket tcp_socket(tcp_io);
-  const auto deadline = Clock::now() + milliseconds(config.handshake_timeout_ms);
+HandshakeRequest BebopLink::Impl::open_channels(const asio::ip::address& local) {
   boost::system::error_code ec;
-  const auto address = asio::ip::make_address(config.address, ec);
-  if (ec) throw BebopError("'" + config.address + "' is not an IP address");
-  const tcp::endpoint target(address, static_cast<unsigned short>(config.discovery_port));
-
-  bool done = false;
-  tcp_socket.async_connect(target, [&](boost::system::error_code e) { ec = e, done = true; });
-  run_until(tcp_io, tcp_socket, done, deadline,
-            "no answer from the Bebop at " + where() +
-                " (timed out); is this computer on the Bebop's Wi-Fi?");
-  if (ec)
-    throw BebopError("cannot reach the Bebop at " + where() + ": " + ec.message() +
-                     "; is this computer on the Bebop's Wi-Fi and the drone switched on?");
-
-  // Our UDP sockets listen on the address that reached the drone: the drone answers there.
-  const auto local = tcp_socket.local_endpoint().address();
   if (socket.is_open()) socket.close(ec);  // from an earlier, failed attempt
   socket.open(local.is_v4() ? udp::v4() : udp::v6());
   socket.bind(udp::endpoint(local, static_cast<unsigned short>(config.d2c_port)), ec);
@@ -146,24 +146,35 @@ HandshakeReply BebopLink::Impl::handshake() {
     request.video_stream_port = video->rtp_port();
     request.video_control_port = video->rtp_port() + 1;
   }
+  return request;
+}
 
-  const std::string text = encode_request(request);
-  done = false;
-  asio::async_write(tcp_socket, asio::buffer(text),
-                    [&](boost::system::error_code e, std::size_t) { ec = e, done = true; });
-  run_until(tcp_io, tcp_socket, done, deadline, "timed out sending the handshake to " + where());
+HandshakeReply BebopLink::Impl::handshake() {
+  boost::system::error_code ec;
+  const auto address = asio::ip::make_address(config.address, ec);
+  if (ec) throw BebopError("'" + config.address + "' is not an IP address");
+  TimedTcp conn(Clock::now() + milliseconds(config.handshake_timeout_ms));
+  tcp::socket& s = conn.socket();
+  const tcp::endpoint target(address, static_cast<unsigned short>(config.discovery_port));
+  ec = conn.step([&](auto h) { s.async_connect(target, h); },
+                "no answer from the Bebop at " + where() +
+                    " (timed out); is this computer on the Bebop's Wi-Fi?");
+  if (ec)
+    throw BebopError("cannot reach the Bebop at " + where() + ": " + ec.message() +
+                     "; is this computer on the Bebop's Wi-Fi and the drone switched on?");
+
+  // Our UDP sockets listen on the address that reached the drone: the drone answers there.
+  const std::string text = encode_request(open_channels(s.local_endpoint().address()));
+  ec = conn.step([&](auto h) { asio::async_write(s, asio::buffer(text), h); },
+                "timed out sending the handshake to " + where());
   if (ec) throw BebopError("sending the handshake to " + where() + " failed: " + ec.message());
 
   std::string reply;
   std::array<char, 512> chunk{};
   for (;;) {
-    done = false;
     std::size_t got = 0;
-    tcp_socket.async_read_some(asio::buffer(chunk), [&](boost::system::error_code e, std::size_t n) {
-      ec = e, got = n, done = true;
-    });
-    run_until(tcp_io, tcp_socket, done, deadline,
-              "the Bebop at " + where() + " did not answer the handshake in time");
+    ec = conn.step([&](auto h) { s.async_read_some(asio::buffer(chunk), h); },
+                  "the Bebop at " + where() + " did not answer the handshake in time", &got);
     reply.append(chunk.data(), got);
     if (reply.find('\0') != reply.npos || ec == asio::error::eof) break;
     if (ec) throw BebopError("reading the handshake reply from " + where() + " failed: " + ec.message());
@@ -175,7 +186,7 @@ HandshakeReply BebopLink::Impl::handshake() {
   if (r.status != 0)
     throw BebopError("the Bebop at " + where() + " refused the connection: " +
                      describe_status(r.status));
-  drone = udp::endpoint(tcp_socket.remote_endpoint().address(), static_cast<unsigned short>(r.c2d_port));
+  drone = udp::endpoint(s.remote_endpoint().address(), static_cast<unsigned short>(r.c2d_port));
   return r;
 }
 
