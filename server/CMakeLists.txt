@@ -1,1 +1,26 @@
-# server: the library target is defined here once it has sources.
+# server: the operator server (Boost.Beast). Beast stays in the session TUs
+# (listener, http_session, websocket_session, mjpeg_session, server).
+add_library(semvtr_server
+  src/hub.cpp
+  src/simulator_control.cpp
+  src/pipeline.cpp
+  src/server.cpp
+  src/listener.cpp
+  src/http_session.cpp
+  src/websocket_session.cpp
+  src/mjpeg_session.cpp
+  src/detail/api.cpp
+  src/detail/json_codec.cpp
+  src/detail/openapi.cpp
+  src/detail/static_files.cpp
+  src/detail/tokens.cpp
+)
+target_include_directories(semvtr_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(semvtr_server
+  PUBLIC semvtr_core semvtr_storage semvtr_drone nlohmann_json::nlohmann_json
+  PRIVATE Boost::headers Threads::Threads opencv_imgproc opencv_imgcodecs)
+target_compile_definitions(semvtr_server PRIVATE
+  SEMVTR_SOURCE_WEB_DIR="${PROJECT_SOURCE_DIR}/web"
+  SEMVTR_VERSION="${PROJECT_VERSION}")
+semvtr_options(semvtr_server)

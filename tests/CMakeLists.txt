@@ -56,3 +56,9 @@ if(SEMVTR_NODE AND SEMVTR_CHROMIUM)
     COMMAND ${SEMVTR_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web/run.mjs $<TARGET_FILE:semvtr>)
   set_tests_properties(web_console PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1200 RUN_SERIAL TRUE)
 endif()
+
+# The operator server over real sockets on 127.0.0.1 (Beast only in tests/server/client.cpp).
+semvtr_test(server_tests
+  SOURCES server/support.cpp server/client.cpp server/api_test.cpp server/stream_test.cpp
+          server/mission_test.cpp
+  LIBS semvtr_server Boost::headers Threads::Threads opencv_core)

@@ -1,0 +1,174 @@
+#pragma once
+// The mission pipeline: one thread at the camera rate that pulls frames from the vehicle, gets
+// their detections (from the frame, else from the detector), feeds the Mission, sends the
+// command, records keyframes while teaching and publishes the live streams to the hub.
+// Commands from the API (teach, repeat, stop, sticks...) are thread-safe calls that only touch
+// state under a short lock; the loop never waits on a network client.
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "semvtr/core/config.hpp"
+#include "semvtr/core/mission.hpp"
+#include "semvtr/drone/vehicle.hpp"
+#include "semvtr/server/hub.hpp"
+#include "semvtr/storage/route_store.hpp"
+
+namespace semvtr::server {
+
+// A command the pipeline cannot carry out now; `kind` maps to an HTTP status in the API.
+struct MissionError : std::runtime_error {
+  enum class Kind { bad_request, not_found, conflict, unavailable };
+  MissionError(Kind kind, const std::string& message) : std::runtime_error(message), kind(kind) {}
+  Kind kind;
+};
+
+enum class Pilot { none, manual, autopilot };
+std::string_view to_string(Pilot pilot);
+
+// What only a simulator can do: fly the world's teach path by itself, and put the drone back.
+class SimulatorControl {
+ public:
+  virtual ~SimulatorControl() = default;
+  virtual void start_teach_autopilot() = 0;  // fly the teach path from where the drone is
+  virtual bool teach_autopilot_active() const = 0;  // false once the end of the path is reached
+  virtual void stop_teach_autopilot() = 0;
+  virtual void reset_to_start() = 0;  // landed at the start of the teach path
+};
+
+// Detections for a frame that came without any (a real camera), called on the pipeline thread
+// for each such frame; empty when there are none yet (e.g. an asynchronous detector still busy).
+using DetectFunction = std::function<std::optional<std::vector<Detection>>(const Frame& frame)>;
+
+struct PipelineConfig {
+  Config mission = Config::named("default");  // for teaching, and repeats without a profile
+  // Stream rates, Hz. Vision = detections, match and heatmap, at most once per observation.
+  double state_hz = 5, telemetry_hz = 15, pose_hz = 15, control_hz = 15, vision_hz = 10;
+  double video_fps = 10;
+  int jpeg_quality = 70;           // MJPEG, 1..100
+  int thumbnail_width_px = 320;    // keyframe thumbnails, scaled keeping the aspect ratio
+  int thumbnail_quality = 75;
+  int heatmap_max_rows = 120;
+  std::chrono::milliseconds deadman{500};      // no stick for this long: hover
+  std::chrono::milliseconds frame_timeout{200};  // next_frame wait, also the idle tick
+  std::chrono::seconds takeoff_timeout{20};    // teach/repeat waiting for the drone to be up
+  std::string world_name;          // stored in route metadata when known
+};
+
+// Periods between consecutive frames processed, for tests and benchmarks.
+struct TickStats {
+  std::uint64_t ticks = 0;
+  std::vector<double> periods_ms;  // the most recent periods, oldest first
+  std::vector<double> busy_ms;     // the processing time of the same ticks
+};
+
+class Pipeline {
+ public:
+  Pipeline(std::shared_ptr<Vehicle> vehicle, RouteStore& store, Hub& hub, PipelineConfig config,
+           std::unique_ptr<SimulatorControl> simulator = nullptr, DetectFunction detect = {});
+  ~Pipeline();
+  Pipeline(const Pipeline&) = delete;
+  Pipeline& operator=(const Pipeline&) = delete;
+
+  void start();  // starts the thread
+  void stop();   // stops the thread (no flight action); idempotent
+  // Stops any mission, hovers, lands and waits until landed (or `timeout`).
+  void shutdown_flight(std::chrono::milliseconds timeout);
+
+  // Commands. Throw MissionError when not possible now.
+  RouteManifest teach(const std::string& name, Pilot pilot);
+  RouteManifest stop_teach();
+  void repeat(const std::string& route_id, const std::optional<std::string>& profile,
+              const nlohmann::json& config_patch);
+  void stop_mission(const std::string& reason);
+  void takeoff();
+  void land();
+  void emergency();
+  void stick(const VelocityCommand& command);
+  void reset_simulator();
+
+  // The body of GET /api/status.
+  nlohmann::json status() const;
+  bool has_simulator() const { return simulator_ != nullptr; }
+  bool route_in_use(const std::string& route_id) const;
+  CameraSize camera() const { return camera_; }
+  std::string describe() const { return description_; }
+  const PipelineConfig& config() const { return config_; }
+  TickStats tick_stats() const;
+
+ private:
+  struct Pending;
+  struct Rates;
+  enum class Source { mission, manual, autopilot, hover };  // who decided the last command
+  static std::string_view source_name(Source source);
+  void run();
+  void tick(std::optional<Frame> frame);
+  void process_locked(const Frame& frame, const std::vector<Detection>* detections);
+  void start_pending_locked(const Telemetry& telemetry);
+  RouteManifest finish_teach_locked(const std::string& why);
+  void send_command_locked(const VelocityCommand& command, Source source);
+  void stop_mission_locked(const std::string& reason);
+  void ensure_idle_locked() const;
+  void publish_locked(const Frame& frame, const std::vector<Detection>* detections,
+                      const std::optional<Mission::Step>& step);
+  void publish_video(const Frame& frame, const std::vector<Detection>* detections);
+  void log(const std::string& level, const std::string& message);
+  bool manual_allowed_locked() const;
+  nlohmann::json status_locked() const;
+  void record_tick(std::chrono::steady_clock::time_point start);
+
+  std::shared_ptr<Vehicle> vehicle_;
+  RouteStore& store_;
+  Hub& hub_;
+  PipelineConfig config_;
+  std::unique_ptr<SimulatorControl> simulator_;
+  DetectFunction detect_;
+  CameraSize camera_;
+  std::string description_;
+
+  mutable std::mutex mutex_;  // everything below
+  Mission mission_;
+  Pilot pilot_ = Pilot::none;
+  std::unique_ptr<Pending> pending_;
+  std::unique_ptr<RouteWriter> writer_;
+  std::optional<RouteManifest> route_;  // being taught or repeated, or the last one
+  std::optional<std::chrono::steady_clock::time_point> mission_start_;
+  std::optional<double> teach_start_s_;
+  std::optional<Pose> last_pose_;
+  double teach_length_m_ = 0;
+  VelocityCommand stick_, last_command_;
+  Source last_source_ = Source::hover;
+  bool hold_commands_ = false;  // after land/emergency: send nothing until the next take-off
+  std::chrono::steady_clock::time_point stick_time_{};
+  Telemetry telemetry_;
+  std::optional<Mission::Step> last_step_;
+  std::unique_ptr<Rates> rates_;
+  MissionState published_state_ = MissionState::idle;
+  std::string published_reason_;
+
+  mutable std::mutex stats_mutex_;
+  TickStats stats_;
+  std::optional<std::chrono::steady_clock::time_point> last_tick_;
+
+  std::mutex video_mutex_;  // the video encoder's latest-wins slot
+  std::condition_variable video_cv_;
+  std::optional<std::pair<cv::Mat, std::vector<Detection>>> video_slot_;
+  void run_video();
+
+  std::atomic<bool> running_{false};
+  std::thread thread_, video_thread_;
+};
+
+}  // namespace semvtr::server

@@ -1,0 +1,153 @@
+// HTTP/1.1 sessions: read a request, answer it through the Api, or hand the connection to a
+// WebSocket or MJPEG session.
+
+#include <iostream>
+
+#include <boost/asio/dispatch.hpp>
+
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket/rfc6455.hpp>
+
+#include "detail/listener.hpp"
+#include "detail/sessions.hpp"
+
+namespace semvtr::server::detail {
+
+namespace {
+
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+
+HttpRequest to_api_request(const http::request<http::string_body>& req) {
+  HttpRequest r;
+  r.method = std::string(req.method_string());
+  r.target = std::string(req.target());
+  r.authorization = std::string(req[http::field::authorization]);
+  r.cookie = std::string(req[http::field::cookie]);
+  r.content_type = std::string(req[http::field::content_type]);
+  r.origin = std::string(req[http::field::origin]);
+  r.host = std::string(req[http::field::host]);
+  r.body = req.body();
+  return r;
+}
+
+class http_session : public std::enable_shared_from_this<http_session> {
+ public:
+  http_session(tcp::socket&& socket, std::shared_ptr<ServerContext> context, std::unique_ptr<ConnectionSlot> slot)
+      : stream_(std::move(socket)), context_(std::move(context)), slot_(std::move(slot)) {}
+
+  void run() {
+    net::dispatch(stream_.get_executor(), beast::bind_front_handler(&http_session::do_read, shared_from_this()));
+  }
+
+ private:
+  void do_read() {
+    parser_.emplace();
+    parser_->body_limit(context_->config.max_body_bytes);
+    parser_->header_limit(static_cast<std::uint32_t>(context_->config.max_header_bytes));
+    stream_.expires_after(context_->config.request_timeout);
+    http::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&http_session::on_read, shared_from_this()));
+  }
+
+  void on_read(beast::error_code ec, std::size_t) {
+    if (ec == http::error::end_of_stream) return do_close();
+    if (ec == http::error::body_limit)
+      return send(error_response(413, "payload_too_large", "the request body is over " +
+                                      std::to_string(context_->config.max_body_bytes) + " bytes"), true);
+    if (ec == http::error::header_limit)
+      return send(error_response(431, "bad_request", "the request headers are too large"), true);
+    if (ec == beast::error::timeout || ec == net::error::operation_aborted) return;
+    if (ec.category() == http::make_error_code(http::error::bad_target).category())
+      return send(error_response(400, "bad_request", "malformed HTTP request: " + ec.message()), true);
+    if (ec) return fail(ec, "read");
+
+    http::request<http::string_body> req = parser_->release();
+    const HttpRequest request = to_api_request(req);
+    const std::string path = request.path();
+    if (beast::websocket::is_upgrade(req)) {
+      if (path != "/api/stream") return send(error_response(404, "not_found", "no WebSocket at " + path), true);
+      const Authorization auth = context_->api.authorize(request, Role::observer, true);
+      if (auth.refusal) return send(*auth.refusal, true);
+      stream_.expires_never();
+      return start_websocket_session(std::move(stream_), std::move(req), context_, std::move(slot_), auth.role);
+    }
+    if (path == "/api/video.mjpg" && req.method() == http::verb::get) {
+      const Authorization auth = context_->api.authorize(request, Role::observer, false);
+      if (auth.refusal) return send(*auth.refusal, !req.keep_alive());
+      double fps = 30;
+      if (const auto value = query_value(request.query(), "fps")) {
+        try {
+          fps = std::stod(*value);
+        } catch (const std::exception&) {
+          fps = -1;
+        }
+        if (!(fps >= 1 && fps <= 30)) return send(error_response(400, "bad_request", "fps: expected a number in 1..30"), !req.keep_alive());
+      }
+      return start_mjpeg_session(std::move(stream_), context_, std::move(slot_), fps);
+    }
+    HttpResponse response = context_->api.handle(request);
+    if (req.method() == http::verb::head) response.body.clear();
+    send(std::move(response), !req.keep_alive(), req.version());
+  }
+
+  void send(HttpResponse r, bool close, unsigned version = 11) {
+    auto res = std::make_shared<http::response<http::string_body>>(static_cast<http::status>(r.status), version);
+    res->set(http::field::server, "semvtr");
+    res->set(http::field::content_type, r.content_type);
+    for (auto& [name, value] : r.headers) res->set(name, value);
+    res->body() = std::move(r.body);
+    res->keep_alive(!close);
+    res->prepare_payload();
+    http::async_write(stream_, *res, [self = shared_from_this(), res](beast::error_code ec, std::size_t) {
+      self->on_write(ec, res->need_eof());
+    });
+  }
+
+  void on_write(beast::error_code ec, bool close) {
+    if (ec) return fail(ec, "write");
+    if (close) return do_close();
+    do_read();
+  }
+
+  // Half-closes, then reads and discards what the client still sends (the rest of a refused
+  // body) for a moment, so that it sees our answer instead of a reset.
+  void do_close() {
+    beast::error_code ec;
+    stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+    drained_ = 0;
+    do_drain();
+  }
+
+  void do_drain() {
+    stream_.expires_after(std::chrono::seconds(2));
+    stream_.async_read_some(net::buffer(scratch_), [self = shared_from_this()](beast::error_code ec, std::size_t n) {
+      self->drained_ += n;
+      if (!ec && self->drained_ < (8u << 20)) self->do_drain();
+    });
+  }
+
+  void fail(beast::error_code ec, const char* what) {
+    if (ec == net::error::operation_aborted || ec == beast::error::timeout || ec == net::error::eof ||
+        ec == net::error::connection_reset || ec == net::error::broken_pipe)
+      return;
+    std::cerr << "semvtr serve: http " << what << ": " << ec.message() << "\n";
+  }
+
+  beast::tcp_stream stream_;
+  beast::flat_buffer buffer_;
+  std::shared_ptr<ServerContext> context_;
+  std::unique_ptr<ConnectionSlot> slot_;
+  std::optional<http::request_parser<http::string_body>> parser_;
+  std::array<char, 16384> scratch_{};
+  std::size_t drained_ = 0;
+};
+
+}  // namespace
+
+void start_http_session(tcp::socket&& socket, std::shared_ptr<ServerContext> context,
+                        std::unique_ptr<ConnectionSlot> slot) {
+  std::make_shared<http_session>(std::move(socket), std::move(context), std::move(slot))->run();
+}
+
+}  // namespace semvtr::server::detail

@@ -1,0 +1,71 @@
+#include "detail/listener.hpp"
+
+#include <iostream>
+
+#include <boost/asio/strand.hpp>
+#include <boost/asio/write.hpp>
+
+namespace semvtr::server::detail {
+
+listener::listener(net::io_context& ioc, tcp::endpoint endpoint, std::shared_ptr<ServerContext> context)
+    : ioc_(ioc), acceptor_(ioc), context_(std::move(context)) {
+  boost::system::error_code ec;
+  const auto check = [&](const char* what) {
+    if (ec)
+      throw std::runtime_error("cannot listen on " + endpoint.address().to_string() + ":" +
+                               std::to_string(endpoint.port()) + ": " + what + ": " + ec.message());
+  };
+  acceptor_.open(endpoint.protocol(), ec);
+  check("open");
+  acceptor_.set_option(net::socket_base::reuse_address(true), ec);
+  check("set_option");
+  acceptor_.bind(endpoint, ec);
+  check("bind");
+  acceptor_.listen(net::socket_base::max_listen_connections, ec);
+  check("listen");
+  port_ = acceptor_.local_endpoint().port();
+}
+
+void listener::run() { do_accept(); }
+
+void listener::stop() {
+  net::post(acceptor_.get_executor(), [self = shared_from_this()] {
+    boost::system::error_code ec;
+    self->acceptor_.close(ec);
+  });
+}
+
+void listener::do_accept() {
+  // Each connection gets its own strand.
+  acceptor_.async_accept(net::make_strand(ioc_),
+                         [self = shared_from_this()](boost::system::error_code ec, tcp::socket socket) {
+                           self->on_accept(ec, std::move(socket));
+                         });
+}
+
+void listener::on_accept(boost::system::error_code ec, tcp::socket socket) {
+  if (ec == net::error::operation_aborted || !acceptor_.is_open()) return;
+  if (ec) {
+    std::cerr << "semvtr serve: accept: " << ec.message() << "\n";
+  } else if (context_->connections.load() >= context_->config.max_connections) {
+    refuse(std::move(socket));
+  } else {
+    start_http_session(std::move(socket), context_, std::make_unique<ConnectionSlot>(context_));
+  }
+  do_accept();
+}
+
+// Over the connection limit: a canned 503, then close.
+void listener::refuse(tcp::socket socket) {
+  static const std::string body = R"({"error":{"code":"unavailable","message":"too many connections"}})";
+  static const std::string response = "HTTP/1.1 503 Service Unavailable\r\nContent-Type: application/json\r\n"
+                                      "Connection: close\r\nContent-Length: " +
+                                      std::to_string(body.size()) + "\r\n\r\n" + body;
+  auto s = std::make_shared<tcp::socket>(std::move(socket));
+  net::async_write(*s, net::buffer(response), [s](boost::system::error_code, std::size_t) {
+    boost::system::error_code ignored;
+    s->shutdown(tcp::socket::shutdown_both, ignored);
+  });
+}
+
+}  // namespace semvtr::server::detail

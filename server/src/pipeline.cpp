@@ -1,0 +1,651 @@
+#include "semvtr/server/pipeline.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "detail/json_codec.hpp"
+#include "semvtr/core/similarity.hpp"
+
+namespace semvtr::server {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+std::string_view to_string(Pilot pilot) {
+  switch (pilot) {
+    case Pilot::none: return "none";
+    case Pilot::manual: return "manual";
+    case Pilot::autopilot: return "autopilot";
+  }
+  return "none";
+}
+
+namespace {
+
+bool is_active(MissionState s) {
+  return s == MissionState::teaching || s == MissionState::relocalizing ||
+         s == MissionState::repeating;
+}
+
+bool airborne(const Telemetry& t) {
+  return t.flying_state == FlyingState::hovering || t.flying_state == FlyingState::flying;
+}
+
+// Fires at most `hz` times a second on average, however fast it is asked.
+struct RateGate {
+  double hz = 10;
+  Clock::time_point next{};
+  bool due(Clock::time_point now) {
+    if (hz <= 0 || now < next) return false;
+    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / hz));
+    next = (now - next > period) ? now + period : next + period;
+    return true;
+  }
+};
+
+// The scene filter's rule, per detection, so the console can grey out what is ignored.
+bool kept(const Detection& d, const FilterConfig& filter) {
+  return d.confidence >= filter.min_confidence &&
+         std::find(filter.ignore_classes.begin(), filter.ignore_classes.end(), d.class_name) ==
+             filter.ignore_classes.end();
+}
+
+std::vector<std::uint8_t> encode_jpeg(const cv::Mat& image, int quality) {
+  std::vector<std::uint8_t> jpeg;
+  if (!image.empty()) cv::imencode(".jpg", image, jpeg, {cv::IMWRITE_JPEG_QUALITY, quality});
+  return jpeg;
+}
+
+std::vector<std::uint8_t> thumbnail(const cv::Mat& image, int width, int quality) {
+  if (image.empty() || width <= 0) return {};
+  cv::Mat small;
+  const double scale = std::min(1.0, double(width) / image.cols);
+  cv::resize(image, small, {}, scale, scale, cv::INTER_AREA);
+  return encode_jpeg(small, quality);
+}
+
+void draw_detections(cv::Mat& image, const std::vector<Detection>& detections) {
+  for (const auto& d : detections) {
+    const cv::Point p1(int(d.box.x1), int(d.box.y1)), p2(int(d.box.x2), int(d.box.y2));
+    const cv::Scalar colour(40, 220, 60);
+    cv::rectangle(image, p1, p2, colour, 2);
+    char label[96];
+    std::snprintf(label, sizeof label, "%s %.2f", d.class_name.c_str(), d.confidence);
+    int baseline = 0;
+    const auto size = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &baseline);
+    const cv::Point at(p1.x, std::max(p1.y, size.height + 4));
+    cv::rectangle(image, at + cv::Point(0, -size.height - 4), at + cv::Point(size.width + 4, 0),
+                  colour, cv::FILLED);
+    cv::putText(image, label, at + cv::Point(2, -3), cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1,
+                cv::LINE_AA);
+  }
+}
+
+std::string mjpeg_part(const std::vector<std::uint8_t>& jpeg) {
+  std::string part = "--semvtrframe\r\nContent-Type: image/jpeg\r\nContent-Length: " +
+                     std::to_string(jpeg.size()) + "\r\n\r\n";
+  part.append(jpeg.begin(), jpeg.end());
+  part += "\r\n";
+  return part;
+}
+
+}  // namespace
+
+struct Pipeline::Pending {
+  enum class Kind { teach, repeat } kind;
+  std::string name;
+  std::shared_ptr<const Route> route;
+  Config config;
+  Clock::time_point since;
+};
+
+struct Pipeline::Rates {
+  RateGate state, telemetry, pose, control, vision, video;
+};
+
+Pipeline::Pipeline(std::shared_ptr<Vehicle> vehicle, RouteStore& store, Hub& hub,
+                   PipelineConfig config, std::unique_ptr<SimulatorControl> simulator,
+                   DetectFunction detect)
+    : vehicle_(std::move(vehicle)),
+      store_(store),
+      hub_(hub),
+      config_(std::move(config)),
+      simulator_(std::move(simulator)),
+      detect_(std::move(detect)),
+      camera_(vehicle_->camera()),
+      description_(vehicle_->describe()),
+      mission_(config_.mission),
+      rates_(std::make_unique<Rates>()) {
+  rates_->state.hz = config_.state_hz;
+  rates_->telemetry.hz = config_.telemetry_hz;
+  rates_->pose.hz = config_.pose_hz;
+  rates_->control.hz = config_.control_hz;
+  rates_->vision.hz = config_.vision_hz;
+  rates_->video.hz = config_.video_fps;
+  telemetry_ = vehicle_->telemetry();
+}
+
+Pipeline::~Pipeline() { stop(); }
+
+void Pipeline::start() {
+  if (running_.exchange(true)) return;
+  thread_ = std::thread([this] { run(); });
+  video_thread_ = std::thread([this] { run_video(); });
+}
+
+void Pipeline::stop() {
+  if (!running_.exchange(false)) return;
+  { std::lock_guard lock(video_mutex_); }  // the video thread is waiting or will see running_
+  video_cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  if (video_thread_.joinable()) video_thread_.join();
+}
+
+void Pipeline::run() {
+  while (running_) tick(vehicle_->next_frame(config_.frame_timeout));
+}
+
+void Pipeline::record_tick(Clock::time_point start) {
+  std::lock_guard lock(stats_mutex_);
+  constexpr std::size_t kKeep = 4096;
+  const auto busy = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  if (last_tick_) {
+    stats_.periods_ms.push_back(std::chrono::duration<double, std::milli>(start - *last_tick_).count());
+    stats_.busy_ms.push_back(busy);
+    if (stats_.periods_ms.size() > kKeep) {
+      stats_.periods_ms.erase(stats_.periods_ms.begin());
+      stats_.busy_ms.erase(stats_.busy_ms.begin());
+    }
+  }
+  ++stats_.ticks;
+  last_tick_ = start;
+}
+
+TickStats Pipeline::tick_stats() const {
+  std::lock_guard lock(stats_mutex_);
+  return stats_;
+}
+
+void Pipeline::tick(std::optional<Frame> frame) {
+  const auto start = Clock::now();
+  if (!frame) {
+    Frame idle;  // no frame: still enforce the deadman and start pending missions
+    idle.telemetry = vehicle_->telemetry();
+    std::lock_guard lock(mutex_);
+    process_locked(idle, nullptr);
+    return;
+  }
+  std::optional<std::vector<Detection>> detected;
+  const std::vector<Detection>* detections = nullptr;
+  if (frame->detections) {
+    detections = &*frame->detections;
+  } else if (detect_ && !frame->image.empty()) {
+    detected = detect_(*frame);  // outside the lock
+    if (detected) detections = &*detected;
+  }
+  {
+    std::lock_guard lock(mutex_);
+    process_locked(*frame, detections);
+  }
+  publish_video(*frame, detections);
+  record_tick(start);
+}
+
+void Pipeline::process_locked(const Frame& frame, const std::vector<Detection>* detections) {
+  telemetry_ = frame.telemetry;
+  start_pending_locked(telemetry_);
+  if (!telemetry_.link_ok && (is_active(mission_.state()) || pending_))
+    stop_mission_locked("lost the link to the drone");
+
+  std::optional<Mission::Step> step;
+  if (is_active(mission_.state()) && detections) {
+    if (mission_.state() == MissionState::teaching && frame.T_world_body && last_pose_)
+      teach_length_m_ += std::hypot(frame.T_world_body->x - last_pose_->x,
+                                    frame.T_world_body->y - last_pose_->y,
+                                    frame.T_world_body->z - last_pose_->z);
+    if (frame.T_world_body) last_pose_ = frame.T_world_body;
+    step = mission_.observe(frame.timestamp_s, *detections, frame.T_world_body);
+    if (step->keyframe && writer_) {
+      writer_->append(*step->keyframe,
+                      thumbnail(frame.image, config_.thumbnail_width_px, config_.thumbnail_quality));
+      if (route_) route_->keyframe_count = writer_->count();
+    }
+    last_step_ = step;
+  }
+
+  const MissionState state = mission_.state();
+  if (state == MissionState::relocalizing || state == MissionState::repeating) {
+    send_command_locked(step ? step->command : last_command_, Source::mission);
+  } else if (state == MissionState::teaching && pilot_ == Pilot::autopilot) {
+    last_source_ = Source::autopilot;
+    if (simulator_ && !simulator_->teach_autopilot_active())
+      finish_teach_locked("the autopilot reached the end of the teach path");
+  } else if (airborne(telemetry_) && !hold_commands_) {
+    const bool fresh = manual_allowed_locked() && Clock::now() - stick_time_ < config_.deadman;
+    send_command_locked(fresh ? stick_ : VelocityCommand::hover(), fresh ? Source::manual : Source::hover);
+  }
+  publish_locked(frame, detections, step);
+}
+
+void Pipeline::start_pending_locked(const Telemetry& telemetry) {
+  if (!pending_) return;
+  if (!airborne(telemetry)) {
+    if (Clock::now() - pending_->since > config_.takeoff_timeout) {
+      const bool teach = pending_->kind == Pending::Kind::teach;
+      if (teach && writer_) route_ = writer_->finish(json{{"cancelled", "the drone did not take off"}});
+      writer_.reset();
+      pending_.reset();
+      log("error", std::string(teach ? "teach" : "repeat") + " cancelled: the drone did not take off");
+    }
+    return;
+  }
+  hold_commands_ = false;
+  mission_start_ = Clock::now();
+  last_step_.reset();
+  if (pending_->kind == Pending::Kind::teach) {
+    mission_.start_teach(pending_->name, camera_);
+    teach_length_m_ = 0;
+    last_pose_.reset();
+    log("info", "teaching '" + pending_->name + "' (" + std::string(to_string(pilot_)) + " pilot)");
+  } else {
+    mission_.start_repeat(pending_->route, pending_->config);
+    log("info", "repeating '" + pending_->name + "' (" + std::to_string(pending_->route->size()) +
+                    " keyframes)");
+  }
+  pending_.reset();
+}
+
+void Pipeline::send_command_locked(const VelocityCommand& command, Source source) {
+  vehicle_->command(command);
+  last_command_ = command;
+  last_source_ = source;
+}
+
+RouteManifest Pipeline::finish_teach_locked(const std::string& why) {
+  if (pilot_ == Pilot::autopilot && simulator_) simulator_->stop_teach_autopilot();
+  const Route route = mission_.finish_teach();
+  json metadata = {{"pilot", std::string(to_string(pilot_))}, {"end", why}};
+  if (!config_.world_name.empty()) metadata["world"] = config_.world_name;
+  if (!route.keyframes.empty()) metadata["duration_s"] = route.keyframes.back().timestamp_s;
+  if (teach_length_m_ > 0) metadata["length_m"] = teach_length_m_;
+  RouteManifest manifest = writer_ ? writer_->finish(metadata) : route_.value_or(RouteManifest{});
+  writer_.reset();
+  route_ = manifest;
+  pilot_ = Pilot::none;
+  send_command_locked(VelocityCommand::hover(), Source::hover);
+  log("info", "route '" + manifest.name + "' saved as " + manifest.id + ": " +
+                  std::to_string(manifest.keyframe_count) + " keyframes (" + why + ")");
+  return manifest;
+}
+
+void Pipeline::stop_mission_locked(const std::string& reason) {
+  if (pending_) {
+    if (pending_->kind == Pending::Kind::teach && writer_) route_ = writer_->finish(json{{"cancelled", reason}});
+    writer_.reset();
+    pending_.reset();
+    pilot_ = Pilot::none;
+    log("info", "mission cancelled before take-off: " + reason);
+  }
+  if (mission_.state() == MissionState::teaching) {
+    finish_teach_locked(reason);
+  } else if (is_active(mission_.state())) {
+    mission_.stop(reason);
+    log("warn", "mission stopped: " + reason);
+  }
+  stick_time_ = {};
+  if (airborne(telemetry_)) send_command_locked(VelocityCommand::hover(), Source::hover);
+}
+
+// ---- commands ----------------------------------------------------------------------------
+
+void Pipeline::ensure_idle_locked() const {
+  if (pending_)
+    throw MissionError(MissionError::Kind::conflict, "a mission is starting: stop it first");
+  if (is_active(mission_.state()))
+    throw MissionError(MissionError::Kind::conflict,
+                       "the mission is " + std::string(to_string(mission_.state())) + ": stop it first");
+  if (telemetry_.flying_state == FlyingState::emergency)
+    throw MissionError(MissionError::Kind::conflict, "the drone is in emergency: land it first");
+}
+
+RouteManifest Pipeline::teach(const std::string& name, Pilot pilot) {
+  std::lock_guard lock(mutex_);
+  ensure_idle_locked();
+  if (pilot == Pilot::autopilot && !simulator_)
+    throw MissionError(MissionError::Kind::conflict, "the teach autopilot needs the simulator (--drone sim)");
+  const std::string id = store_.make_id(name);
+  writer_ = store_.create(id, name, camera_, to_json(config_.mission));
+  RouteManifest manifest;
+  manifest.id = id;
+  manifest.name = name;
+  manifest.created_utc = detail::utc_now_iso8601();
+  manifest.camera = camera_;
+  route_ = manifest;
+  pilot_ = pilot;
+  pending_ = std::make_unique<Pending>(Pending{Pending::Kind::teach, name, nullptr, {}, Clock::now()});
+  if (pilot == Pilot::autopilot)
+    simulator_->start_teach_autopilot();  // puts the drone hovering at the start of the path
+  else if (!airborne(telemetry_))
+    vehicle_->takeoff();
+  hold_commands_ = false;
+  return manifest;
+}
+
+RouteManifest Pipeline::stop_teach() {
+  std::lock_guard lock(mutex_);
+  if (pending_ && pending_->kind == Pending::Kind::teach) {
+    stop_mission_locked("stopped by the operator before take-off");
+    return *route_;
+  }
+  if (mission_.state() != MissionState::teaching)
+    throw MissionError(MissionError::Kind::conflict, "not teaching");
+  return finish_teach_locked("stopped by the operator");
+}
+
+void Pipeline::repeat(const std::string& route_id, const std::optional<std::string>& profile,
+                      const json& patch) {
+  if (!is_valid_route_id(route_id))
+    throw MissionError(MissionError::Kind::bad_request, "route: '" + route_id + "' is not a valid route id");
+  Config config = config_.mission;
+  try {
+    if (profile) config = Config::named(*profile);
+    if (!patch.is_null() && !patch.empty()) config = apply_config_patch(config, patch);
+  } catch (const std::invalid_argument& e) {
+    throw MissionError(MissionError::Kind::bad_request, std::string("config: ") + e.what());
+  }
+  LoadedRoute loaded;
+  try {
+    loaded = store_.load(route_id);  // outside the lock: reads a file
+  } catch (const StoreError& e) {
+    throw MissionError(e.kind == StoreError::Kind::not_found ? MissionError::Kind::not_found
+                                                             : MissionError::Kind::conflict,
+                       e.what());
+  }
+  if (loaded.route.keyframes.empty())
+    throw MissionError(MissionError::Kind::conflict, "route " + route_id + " has no keyframes");
+  std::lock_guard lock(mutex_);
+  ensure_idle_locked();
+  route_ = loaded.manifest;
+  pilot_ = Pilot::none;
+  auto route = std::make_shared<const Route>(std::move(loaded.route));
+  pending_ = std::make_unique<Pending>(
+      Pending{Pending::Kind::repeat, loaded.manifest.name, std::move(route), config, Clock::now()});
+  if (!airborne(telemetry_)) vehicle_->takeoff();
+  hold_commands_ = false;
+}
+
+void Pipeline::stop_mission(const std::string& reason) {
+  std::lock_guard lock(mutex_);
+  stop_mission_locked(reason);
+}
+
+void Pipeline::takeoff() {
+  std::lock_guard lock(mutex_);
+  if (telemetry_.flying_state == FlyingState::emergency)
+    throw MissionError(MissionError::Kind::conflict, "the drone is in emergency");
+  hold_commands_ = false;
+  vehicle_->takeoff();
+  log("info", "take-off requested");
+}
+
+void Pipeline::land() {
+  std::lock_guard lock(mutex_);
+  stop_mission_locked("landing");
+  hold_commands_ = true;  // no hover commands fighting the landing
+  vehicle_->land();
+  log("info", "landing requested");
+}
+
+void Pipeline::emergency() {
+  vehicle_->emergency();  // first, without waiting for the lock
+  std::lock_guard lock(mutex_);
+  hold_commands_ = true;
+  stop_mission_locked("emergency");
+  log("error", "EMERGENCY: motors cut");
+}
+
+void Pipeline::stick(const VelocityCommand& command) {
+  std::lock_guard lock(mutex_);
+  if (!manual_allowed_locked()) {
+    if (!airborne(telemetry_))
+      throw MissionError(MissionError::Kind::conflict, "the drone is not flying: take off first");
+    throw MissionError(MissionError::Kind::conflict,
+                       "manual piloting is not possible while " +
+                           std::string(to_string(mission_.state())) +
+                           (pilot_ == Pilot::autopilot ? " with the autopilot" : ""));
+  }
+  stick_ = command;
+  stick_time_ = Clock::now();
+}
+
+void Pipeline::reset_simulator() {
+  if (!simulator_) throw MissionError(MissionError::Kind::not_found, "there is no simulator");
+  std::lock_guard lock(mutex_);
+  ensure_idle_locked();
+  simulator_->reset_to_start();
+  hold_commands_ = false;
+  log("info", "simulator reset: hovering at the start of the teach path");
+}
+
+bool Pipeline::manual_allowed_locked() const {
+  const MissionState s = mission_.state();
+  return !pending_ && airborne(telemetry_) &&
+         (!is_active(s) || (s == MissionState::teaching && pilot_ == Pilot::manual));
+}
+
+bool Pipeline::route_in_use(const std::string& route_id) const {
+  std::lock_guard lock(mutex_);
+  return route_ && route_->id == route_id && (pending_ || is_active(mission_.state()));
+}
+
+void Pipeline::shutdown_flight(std::chrono::milliseconds timeout) {
+  {
+    std::lock_guard lock(mutex_);
+    stop_mission_locked("the server is shutting down");
+    if (telemetry_.flying_state != FlyingState::landed &&
+        telemetry_.flying_state != FlyingState::emergency) {
+      vehicle_->command(VelocityCommand::hover());
+      hold_commands_ = true;
+      vehicle_->land();
+      log("info", "shutting down: landing");
+    }
+  }
+  const auto deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline) {
+    const auto s = vehicle_->telemetry().flying_state;
+    if (s == FlyingState::landed || s == FlyingState::emergency) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  std::cerr << "semvtr serve: the drone did not report landed within the shutdown timeout\n";
+}
+
+// ---- status and streams ------------------------------------------------------------------
+
+json Pipeline::status() const {
+  std::lock_guard lock(mutex_);
+  return status_locked();
+}
+
+json Pipeline::status_locked() const {
+  const MissionState state = mission_.state();
+  const bool repeating = state == MissionState::relocalizing || state == MissionState::repeating;
+  json mission = {{"state", std::string(to_string(state))},
+                  {"reason", (state == MissionState::finished || state == MissionState::aborted) ? mission_.reason() : ""},
+                  {"pilot", std::string(to_string(state == MissionState::teaching || pending_ ? pilot_ : Pilot::none))},
+                  {"starting", pending_ ? json(pending_->kind == Pending::Kind::teach ? "teach" : "repeat") : json(nullptr)},
+                  {"route", nullptr}, {"keyframe", nullptr}, {"score", nullptr},
+                  {"localized", false}, {"progress", nullptr}, {"elapsed_s", nullptr}};
+  if (route_)
+    mission["route"] = {{"id", route_->id}, {"name", route_->name}, {"keyframe_count", route_->keyframe_count}};
+  if ((is_active(state)) && mission_start_)
+    mission["elapsed_s"] = std::chrono::duration<double>(Clock::now() - *mission_start_).count();
+  if (repeating || state == MissionState::finished) {
+    if (last_step_ && last_step_->repeat) {
+      const RepeatStep& r = *last_step_->repeat;
+      if (r.keyframe) mission["keyframe"] = r.keyframe->value;
+      if (r.match) mission["score"] = r.match->score;
+      mission["localized"] = r.localized;
+    }
+    if (const Repeater* repeater = mission_.repeater()) mission["progress"] = repeater->progress();
+  }
+  json drone = detail::telemetry_json(telemetry_);
+  drone["description"] = description_;
+  drone["simulator"] = simulator_ != nullptr;
+  return {{"mission", mission}, {"drone", drone}, {"camera", detail::camera_json(camera_)}};
+}
+
+void Pipeline::log(const std::string& level, const std::string& message) {
+  std::clog << "semvtr serve: " << level << ": " << message << "\n";
+  hub_.publish(Channel::log, detail::message("log", {{"level", level}, {"message", message}}).dump());
+}
+
+namespace {
+
+json match_json(const RepeatStep& r, const Route& route, const std::string& route_id,
+                const SimilarityConfig& similarity) {
+  json out = {{"route", route_id}, {"route_size", route.size()}, {"localized", r.localized},
+              {"keyframe", nullptr}, {"current", detail::objects_json(r.scene.objects)},
+              {"taught", json::array()}, {"pairs", json::array()}, {"thumbnail", nullptr},
+              {"score", 0}, {"sequence_score", 0}, {"margin", nullptr}, {"velocity", 0},
+              {"local", false}, {"prior_applied", false}};
+  if (r.match) {
+    out["score"] = r.match->score;
+    out["sequence_score"] = r.match->sequence_score;
+    out["margin"] = std::isfinite(r.match->margin) ? json(r.match->margin) : json(nullptr);
+    out["velocity"] = r.match->velocity;
+    out["local"] = r.match->local;
+    out["prior_applied"] = r.match->prior_applied;
+  }
+  const auto k = r.keyframe ? std::optional(*r.keyframe) : (r.match ? std::optional(r.match->index) : std::nullopt);
+  if (k && k->value >= 0 && std::size_t(k->value) < route.size()) {
+    const Scene& taught = route.at(*k).scene;
+    out["keyframe"] = k->value;
+    out["taught"] = detail::objects_json(taught.objects);
+    out["thumbnail"] = "/api/routes/" + route_id + "/keyframes/" + std::to_string(k->value) + "/thumbnail.jpg";
+    for (const auto& p : match_scenes(r.scene, taught, similarity).pairs)
+      out["pairs"].push_back({{"current", p.current}, {"taught", p.taught}, {"score", p.score}});
+  }
+  return out;
+}
+
+json heatmap_json(const HeatmapWindow& h, std::size_t route_size) {
+  std::vector<int> values(h.values.size());
+  std::transform(h.values.begin(), h.values.end(), values.begin(),
+                 [](float v) { return int(std::lround(std::clamp(v, 0.0f, 1.0f) * 255)); });
+  json out = {{"route_size", route_size}, {"first_keyframe", h.first_keyframe}, {"rows", h.rows},
+              {"cols", h.cols}, {"bin", h.bin}, {"scale", 255}, {"values", values},
+              {"best", nullptr},
+              {"prior", {{"active", h.prior.active}, {"center", h.prior.center}, {"sigma", h.prior.sigma}}}};
+  if (h.best)
+    out["best"] = {{"keyframe", h.best->index.value}, {"velocity", h.best->velocity},
+                   {"score", h.best->score}, {"localized", h.best->localized}};
+  return out;
+}
+
+}  // namespace
+
+std::string_view Pipeline::source_name(Source source) {
+  switch (source) {
+    case Source::mission: return "mission";
+    case Source::manual: return "manual";
+    case Source::autopilot: return "autopilot";
+    case Source::hover: return "hover";
+  }
+  return "hover";
+}
+
+void Pipeline::publish_locked(const Frame& frame, const std::vector<Detection>* detections,
+                              const std::optional<Mission::Step>& step) {
+  const auto now = Clock::now();
+  const MissionState state = mission_.state();
+  const bool changed = state != published_state_ || mission_.reason() != published_reason_;
+  if (changed) {
+    if (state == MissionState::finished || state == MissionState::aborted)
+      log(state == MissionState::finished ? "info" : "warn",
+          "mission " + std::string(to_string(state)) + (mission_.reason().empty() ? "" : ": " + mission_.reason()));
+    published_state_ = state;
+    published_reason_ = mission_.reason();
+  }
+  if (rates_->state.due(now) || changed) hub_.publish(Channel::state, detail::message("state", status_locked()).dump());
+  if (rates_->telemetry.due(now))
+    hub_.publish(Channel::telemetry, detail::message("telemetry", detail::telemetry_json(telemetry_)).dump());
+  if (frame.T_world_body && rates_->pose.due(now)) {
+    json pose = detail::pose_json(frame.T_world_body);
+    pose["frame_t"] = frame.timestamp_s;
+    hub_.publish(Channel::pose, detail::message("pose", pose).dump());
+  }
+  if (rates_->control.due(now)) {
+    json control = {{"source", std::string(source_name(last_source_))},
+                    {"command", detail::command_json(last_command_)},
+                    {"theta_funnel", 0}, {"theta_virtual", 0}, {"theta_total", 0},
+                    {"vertical_error", 0}, {"funnel_keyframes", 0}, {"localized", false},
+                    {"explanation", json::array()}};
+    if (last_source_ == Source::mission && last_step_ && last_step_->repeat) {
+      const ControlOutput& c = last_step_->repeat->control;
+      control["theta_funnel"] = c.theta_funnel;
+      control["theta_virtual"] = c.theta_virtual;
+      control["theta_total"] = c.theta_total;
+      control["vertical_error"] = c.vertical_error;
+      control["funnel_keyframes"] = c.funnel_keyframes;
+      control["localized"] = c.localized;
+      for (const auto& e : c.explanation)
+        control["explanation"].push_back({{"current", e.current}, {"keyframe", e.keyframe},
+                                          {"taught", e.taught}, {"theta", e.theta}, {"vertical", e.vertical}});
+    }
+    hub_.publish(Channel::control, detail::message("control", control).dump());
+  }
+  if (!detections || !rates_->vision.due(now)) return;
+  json objects = json::array();
+  for (const auto& d : *detections) {
+    json o = detail::object_json(d);
+    o["kept"] = kept(d, mission_.config().filter);
+    objects.push_back(std::move(o));
+  }
+  hub_.publish(Channel::detections,
+               detail::message("detections", {{"frame_t", frame.timestamp_s},
+                                              {"camera", detail::camera_json(camera_)},
+                                              {"objects", objects}}).dump());
+  const Repeater* repeater = mission_.repeater();
+  if (!step || !step->repeat || !repeater || !route_) return;
+  json match = match_json(*step->repeat, repeater->route(), route_->id, mission_.config().similarity);
+  match["frame_t"] = frame.timestamp_s;
+  hub_.publish(Channel::match, detail::message("match", match).dump());
+  hub_.publish(Channel::heatmap,
+               detail::message("heatmap", heatmap_json(repeater->matcher().heatmap(config_.heatmap_max_rows),
+                                                       repeater->route().size())).dump());
+}
+
+void Pipeline::publish_video(const Frame& frame, const std::vector<Detection>* detections) {
+  if (frame.image.empty() || !hub_.has_subscribers(Channel::video)) return;
+  {
+    std::lock_guard lock(mutex_);
+    if (!rates_->video.due(Clock::now())) return;
+  }
+  {
+    std::lock_guard lock(video_mutex_);
+    video_slot_.emplace(frame.image, detections ? *detections : std::vector<Detection>{});
+  }
+  video_cv_.notify_one();
+}
+
+// Encodes video frames off the control loop: the newest frame waiting wins.
+void Pipeline::run_video() {
+  while (running_) {
+    std::optional<std::pair<cv::Mat, std::vector<Detection>>> job;
+    {
+      std::unique_lock lock(video_mutex_);
+      video_cv_.wait(lock, [&] { return video_slot_ || !running_; });
+      if (!running_) return;
+      job.swap(video_slot_);
+    }
+    cv::Mat image = job->first.clone();
+    draw_detections(image, job->second);
+    hub_.publish(Channel::video, mjpeg_part(encode_jpeg(image, config_.jpeg_quality)));
+  }
+}
+
+}  // namespace semvtr::server

@@ -1,0 +1,139 @@
+#pragma once
+// Test support for the server: a fake vehicle with a steady frame clock, a server on
+// 127.0.0.1 with an ephemeral port and a temporary data folder, and Beast-based clients (their
+// Beast code lives in client.cpp only).
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "semvtr/drone/vehicle.hpp"
+#include "semvtr/server/server.hpp"
+
+namespace semvtr::test {
+
+// Frames at `rate_hz` with a fixed scene (a chair and a tv), a small image, instant take-off.
+class FakeVehicle : public Vehicle {
+ public:
+  explicit FakeVehicle(double rate_hz = 30, bool with_image = true);
+  void takeoff() override;
+  void land() override;
+  void emergency() override;
+  void command(const VelocityCommand& command) override;
+  std::optional<Frame> next_frame(std::chrono::milliseconds timeout) override;
+  Telemetry telemetry() const override;
+  CameraSize camera() const override { return {320, 240}; }
+  std::string describe() const override { return "fake vehicle"; }
+
+  VelocityCommand last_command() const;
+  std::uint64_t commands() const;
+  int emergencies() const { return emergencies_; }
+  void set_flying_state(FlyingState state);
+
+ private:
+  const double rate_hz_;
+  const bool with_image_;
+  mutable std::mutex mutex_;
+  FlyingState state_ = FlyingState::landed;
+  VelocityCommand last_;
+  std::uint64_t commands_ = 0;
+  std::atomic<int> emergencies_{0};
+  std::chrono::steady_clock::time_point next_;
+  double t_ = 0;
+};
+
+// A fresh folder under the system temp dir, removed at the end.
+struct TempDir {
+  TempDir();
+  ~TempDir();
+  std::filesystem::path path;
+};
+
+server::ServerConfig test_config(const std::filesystem::path& data_dir);
+
+// A server on 127.0.0.1:<free port> with a fake vehicle (or the given one), started.
+struct TestServer {
+  using Tweak = std::function<void(server::ServerConfig&)>;
+  explicit TestServer(std::shared_ptr<Vehicle> vehicle = nullptr, Tweak tweak = {},
+                      std::optional<World> world = {}, std::unique_ptr<server::SimulatorControl> sim = nullptr);
+  ~TestServer();
+  TempDir dir;
+  std::shared_ptr<Vehicle> vehicle;
+  std::unique_ptr<server::Server> server;
+  std::uint16_t port() const { return server->port(); }
+  std::string op() const { return "Bearer " + server->operator_token(); }
+  std::string obs() const { return "Bearer " + server->observer_token(); }
+};
+
+using Headers = std::vector<std::pair<std::string, std::string>>;
+
+struct HttpResult {
+  int status = 0;
+  std::map<std::string, std::string> headers;  // lower-case names
+  std::string body;
+  nlohmann::json json() const;
+};
+
+// One request on a fresh connection (JSON content type when there is a body).
+HttpResult http(std::uint16_t port, const std::string& method, const std::string& target,
+                const std::string& authorization = "", const std::string& body = "", Headers headers = {});
+// Writes raw bytes and returns whatever the server answers until it closes (or `timeout`).
+std::string raw_exchange(std::uint16_t port, const std::string& bytes,
+                         std::chrono::milliseconds timeout = std::chrono::milliseconds(3000));
+
+// A WebSocket client on its own thread; messages queue up until read.
+class WsClient {
+ public:
+  // Connects to ws://127.0.0.1:port/api/stream. `reading` false: never reads (a stalled
+  // client), with a small receive buffer.
+  WsClient(std::uint16_t port, Headers headers, bool reading = true);
+  ~WsClient();
+  bool connected() const { return connected_; }
+  int refused_status() const { return refused_status_; }  // HTTP status when the upgrade failed
+  std::optional<nlohmann::json> read(std::chrono::milliseconds timeout);
+  // The next message of `type` within `timeout` (others are dropped).
+  std::optional<nlohmann::json> read_type(const std::string& type, std::chrono::milliseconds timeout);
+  void send(const std::string& text);
+  bool closed_by_server() const { return closed_; }
+  std::size_t received() const { return received_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  bool connected_ = false;
+  int refused_status_ = 0;
+  std::atomic<bool> closed_{false};
+  std::atomic<std::size_t> received_{0};
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<std::string> messages_;
+  friend struct Impl;
+};
+
+// Polls f every 20 ms until it returns true or `timeout` passes.
+template <class F>
+bool eventually(F&& f, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (f()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return f();
+}
+
+double percentile(std::vector<double> values, double p);
+
+}  // namespace semvtr::test
