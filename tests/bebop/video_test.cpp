@@ -107,6 +107,7 @@ TEST_CASE("the fake's camera view arrives as H.264 and decodes into frames", "[b
   CHECK(link.camera() == CameraSize{160, 96});
   CHECK(eventually([&] { return link.frames_decoded() >= 5; }, 5s));
   CHECK(fake.stats().video_enabled);
+  CHECK(eventually([&] { return fake.stats().receiver_reports >= 1; }, 3s));
 
   // The picture is the simulator's view from the fake's pose, up to coding loss.
   Simulator reference(o.world, o.seed);
@@ -121,4 +122,28 @@ TEST_CASE("the fake's camera view arrives as H.264 and decodes into frames", "[b
   CHECK(cv::mean(diff)[0] < 12);
   CHECK(cv::mean(diff)[1] < 12);
   CHECK(cv::mean(diff)[2] < 12);
+}
+
+TEST_CASE("reordered RTP datagrams come out in sequence; a lasting gap is skipped", "[bebop][video]") {
+  RtpReorderBuffer r(3);
+  const auto d = [](std::uint8_t tag) { return Bytes{tag}; };
+  CHECK(r.push(65535, d(1)) == std::vector<Bytes>{d(1)});
+  CHECK(r.push(1, d(3)).empty());                           // 0 is missing: held
+  CHECK(r.push(0, d(2)) == std::vector<Bytes>{d(2), d(3)});  // across the wrap
+  CHECK(r.push(0, d(2)).empty());                           // duplicate
+  CHECK(r.push(3, d(5)).empty());                           // 2 never comes ...
+  CHECK(r.push(4, d(6)).empty());
+  CHECK(r.push(5, d(7)).empty());
+  CHECK(r.push(6, d(8)) == std::vector<Bytes>{d(5), d(6), d(7), d(8)});  // ... given up
+}
+
+TEST_CASE("a receiver report is laid out as RFC 3550 says", "[bebop][video]") {
+  ReceptionReport rr;
+  rr.source_ssrc = kBebopSsrc;
+  rr.fraction_lost = 64;
+  rr.cumulative_lost = 3;
+  rr.extended_highest_seq = 0x00010005;
+  CHECK(rtcp_receiver_report(0x01020304, rr) ==
+        Bytes{0x81, 201, 0, 7, 1, 2, 3, 4, 0x41, 0x52, 0x53, 0x53, 64, 0, 0, 3,
+              0, 1, 0, 5, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
 }

@@ -187,6 +187,7 @@ HandshakeReply BebopLink::Impl::handshake() {
     throw BebopError("the Bebop at " + where() + " refused the connection: " +
                      describe_status(r.status));
   drone = udp::endpoint(s.remote_endpoint().address(), static_cast<unsigned short>(r.c2d_port));
+  if (video) video->set_report_target(drone.address(), r.video_server_control_port.value_or(5005));
   return r;
 }
 

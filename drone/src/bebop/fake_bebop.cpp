@@ -61,6 +61,7 @@ struct FakeBebop::Impl {
   void on_handshake(std::shared_ptr<tcp::socket> s, std::shared_ptr<std::string> text);
   void read_request(std::shared_ptr<tcp::socket> s, std::shared_ptr<std::string> text);
   void do_receive();
+  void do_receive_rtcp();
   void on_datagram(std::size_t n);
   void on_command(const NetFrame& f);
   void reply_settings();
@@ -84,7 +85,9 @@ struct FakeBebop::Impl {
   FakeBebopOptions options;
   asio::io_context io;
   tcp::acceptor acceptor{io};
-  udp::socket c2d{io}, video_socket{io};
+  udp::socket c2d{io}, video_socket{io}, rtcp_socket{io};
+  udp::endpoint rtcp_sender;
+  std::array<std::uint8_t, 1500> rtcp_rx{};
   udp::endpoint sender;
   std::array<std::uint8_t, 65536> rx{};
   asio::steady_timer tick{io}, step_timer{io}, navdata_timer{io}, ping_timer{io};
@@ -171,7 +174,7 @@ void FakeBebop::Impl::on_handshake(std::shared_ptr<tcp::socket> s, std::shared_p
       if (request->video_stream_port && options.video) {
         session->video = udp::endpoint(peer, static_cast<unsigned short>(*request->video_stream_port));
         reply.video_server_stream_port = video_socket.local_endpoint().port();
-        reply.video_server_control_port = *reply.video_server_stream_port + 1;
+        reply.video_server_control_port = rtcp_socket.local_endpoint().port();
       }
     }
   }
@@ -190,6 +193,17 @@ void FakeBebop::Impl::do_receive() {
       on_datagram(n);
     }
     do_receive();
+  });
+}
+
+void FakeBebop::Impl::do_receive_rtcp() {
+  rtcp_socket.async_receive_from(asio::buffer(rtcp_rx), rtcp_sender, [this](boost::system::error_code ec, std::size_t n) {
+    if (ec == asio::error::operation_aborted) return;
+    if (!ec && n >= 8 && (rtcp_rx[0] >> 6) == 2 && rtcp_rx[1] == 201) {
+      std::lock_guard lock(mu);
+      ++stats.receiver_reports;
+    }
+    do_receive_rtcp();
   });
 }
 
@@ -411,6 +425,8 @@ void FakeBebop::start() {
     m.video_socket.open(udp::v4());
     m.video_socket.bind(udp::endpoint(loopback, 0));
     m.video_socket.set_option(asio::socket_base::send_buffer_size(4 << 20));
+    m.rtcp_socket.open(udp::v4());
+    m.rtcp_socket.bind(udp::endpoint(loopback, 0));
   } catch (const boost::system::system_error& e) {
     throw std::runtime_error("fake Bebop: cannot listen on 127.0.0.1:" +
                              std::to_string(m.options.port) + ": " + e.code().message());
@@ -418,6 +434,7 @@ void FakeBebop::start() {
   m.running = true;
   m.do_accept();
   m.do_receive();
+  m.do_receive_rtcp();
   m.every(m.tick, 10, [&m] { m.do_tick(); });
   m.every(m.step_timer, m.options.step_interval_ms, [&m] { m.do_step(); });
   m.every(m.navdata_timer, m.options.navdata_interval_ms, [&m] { m.send_navdata(); });
@@ -437,6 +454,7 @@ void FakeBebop::stop() {
     m.acceptor.close(ignored);
     m.c2d.close(ignored);
     m.video_socket.close(ignored);
+    m.rtcp_socket.close(ignored);
     m.tick.cancel();
     m.step_timer.cancel();
     m.navdata_timer.cancel();

@@ -1,5 +1,7 @@
 #include "semvtr/drone/bebop/rtp.hpp"
 
+#include <algorithm>
+
 namespace semvtr::bebop {
 namespace {
 
@@ -99,6 +101,56 @@ std::vector<Bytes> packetize_h264(std::span<const std::uint8_t> access_unit, std
     }
   }
   return out;
+}
+
+std::vector<Bytes> RtpReorderBuffer::push(std::uint16_t seq, Bytes datagram) {
+  std::vector<Bytes> out;
+  if (!next_) next_ = seq;
+  const auto behind = static_cast<std::int16_t>(seq - *next_);
+  if (behind < -1000) {  // far behind: the sender restarted its numbering
+    held_.clear();
+    next_ = seq;
+  } else if (behind < 0) {
+    return out;  // late or duplicate
+  }
+  held_.emplace(seq, std::move(datagram));
+  drain(out);
+  if (held_.size() > window_) {  // the gap will not fill: skip to the oldest datagram held
+    auto oldest = held_.begin();
+    for (auto it = held_.begin(); it != held_.end(); ++it)
+      if (static_cast<std::uint16_t>(it->first - *next_) <
+          static_cast<std::uint16_t>(oldest->first - *next_))
+        oldest = it;
+    next_ = oldest->first;
+    drain(out);
+  }
+  return out;
+}
+
+void RtpReorderBuffer::drain(std::vector<Bytes>& out) {
+  for (auto it = held_.find(*next_); it != held_.end(); it = held_.find(*next_)) {
+    out.push_back(std::move(it->second));
+    held_.erase(it);
+    ++*next_;
+  }
+}
+
+Bytes rtcp_receiver_report(std::uint32_t our_ssrc, const ReceptionReport& r) {
+  Bytes b;
+  b.push_back(0x81);  // version 2, one report block
+  b.push_back(201);
+  put16(b, 7);        // length in 32-bit words minus one
+  put32(b, our_ssrc);
+  put32(b, r.source_ssrc);
+  b.push_back(r.fraction_lost);
+  const auto lost = static_cast<std::uint32_t>(std::clamp(r.cumulative_lost, -0x800000, 0x7FFFFF));
+  b.push_back(static_cast<std::uint8_t>(lost >> 16));
+  put16(b, static_cast<std::uint16_t>(lost));
+  put32(b, r.extended_highest_seq);
+  put32(b, r.jitter);
+  put32(b, 0);  // no sender report received: LSR and DLSR are 0
+  put32(b, 0);
+  return b;
 }
 
 void H264Depacketizer::append_nal(std::span<const std::uint8_t> nal) {

@@ -1,6 +1,8 @@
 #include "bebop/detail/video_receiver.hpp"
 
+#include <algorithm>
 #include <array>
+#include <optional>
 #include <thread>
 
 #include <boost/asio.hpp>
@@ -21,8 +23,53 @@ struct VideoReceiver::Impl {
   std::array<std::uint8_t, 65536> rx{};
   H264Depacketizer depacketizer;
   H264Decoder decoder;
+  RtpReorderBuffer reorder;
   OnPicture on_picture;
   std::thread thread;
+  asio::steady_timer report_timer{io};
+  std::optional<udp::endpoint> report_target;
+  // Reception statistics for the receiver reports (RFC 3550 appendix A.3).
+  std::optional<std::uint32_t> source_ssrc;
+  std::uint16_t max_seq = 0;
+  std::uint32_t cycles = 0, base_seq = 0, received = 0, expected_prior = 0, received_prior = 0;
+
+  void count(const RtpPacket& p) {
+    if (!source_ssrc) {
+      source_ssrc = p.ssrc;
+      base_seq = max_seq = p.seq;
+    } else if (static_cast<std::int16_t>(p.seq - max_seq) > 0) {
+      if (p.seq < max_seq) cycles += 1u << 16;
+      max_seq = p.seq;
+    }
+    ++received;
+  }
+  void do_report() {
+    report_timer.expires_after(std::chrono::seconds(1));
+    report_timer.async_wait([this](boost::system::error_code ec) {
+      if (ec) return;
+      send_report();
+      do_report();
+    });
+  }
+  void send_report() {
+    if (!source_ssrc || !report_target) return;
+    const std::uint32_t extended = cycles + max_seq;
+    const std::uint32_t expected = extended - base_seq + 1;
+    const std::uint32_t expected_interval = expected - expected_prior;
+    const std::uint32_t received_interval = received - received_prior;
+    expected_prior = expected;
+    received_prior = received;
+    ReceptionReport r;
+    r.source_ssrc = *source_ssrc;
+    r.extended_highest_seq = extended;
+    r.cumulative_lost = static_cast<std::int32_t>(expected - received);
+    if (expected_interval > received_interval)
+      r.fraction_lost = static_cast<std::uint8_t>(
+          std::min<std::uint32_t>(255, ((expected_interval - received_interval) << 8) / expected_interval));
+    boost::system::error_code ignored;
+    rtcp.send_to(asio::buffer(rtcp_receiver_report(kReceiverSsrc, r)), *report_target, 0, ignored);
+  }
+  static constexpr std::uint32_t kReceiverSsrc = 0x53454D56;  // "SEMV"
 
   void bind(const asio::ip::address& local, int port);
   void do_receive() {
@@ -33,12 +80,16 @@ struct VideoReceiver::Impl {
     });
   }
   void on_datagram(std::size_t n) {
-    const auto packet = parse_rtp(std::span(rx.data(), n));
-    if (!packet || packet->payload_type != kRtpPayloadType) return;
-    auto unit = depacketizer.push(*packet);
-    if (!unit) return;
-    if (auto picture = decoder.decode(*unit))
-      on_picture(std::move(*picture), static_cast<double>(packet->timestamp) / kRtpClockHz);
+    const auto first = parse_rtp(std::span(rx.data(), n));
+    if (!first || first->payload_type != kRtpPayloadType) return;
+    count(*first);
+    for (const Bytes& datagram : reorder.push(first->seq, Bytes(rx.data(), rx.data() + n))) {
+      const auto packet = parse_rtp(datagram);
+      auto unit = depacketizer.push(*packet);
+      if (!unit) continue;
+      if (auto picture = decoder.decode(*unit))
+        on_picture(std::move(*picture), static_cast<double>(packet->timestamp) / kRtpClockHz);
+    }
   }
 };
 
@@ -76,9 +127,14 @@ VideoReceiver::~VideoReceiver() { stop(); }
 
 int VideoReceiver::rtp_port() const { return impl_->rtp.local_endpoint().port(); }
 
+void VideoReceiver::set_report_target(const asio::ip::address& drone, int control_port) {
+  impl_->report_target = udp::endpoint(drone, static_cast<unsigned short>(control_port));
+}
+
 void VideoReceiver::start() {
   if (impl_->thread.joinable()) return;
   impl_->do_receive();
+  impl_->do_report();
   impl_->thread = std::thread([this] { impl_->io.run(); });
 }
 
@@ -88,6 +144,8 @@ void VideoReceiver::stop() {
     boost::system::error_code ignored;
     impl_->rtp.close(ignored);
     impl_->rtcp.close(ignored);
+    impl_->report_timer.cancel();
+    impl_->io.stop();
   });
   impl_->thread.join();
 }

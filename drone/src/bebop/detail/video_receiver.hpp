@@ -1,6 +1,8 @@
 #pragma once
 // Receives the Bebop's RTP/H.264 stream on the client ports and decodes it on its own thread, so
-// that decoding never delays the PCMD loop. Each decoded picture goes to the callback.
+// that decoding never delays the PCMD loop. Each decoded picture goes to the callback. Packets
+// are put back in order, and a receiver report goes to the drone every second, as
+// libARStream2's receiver does.
 
 #include <functional>
 #include <memory>
@@ -17,6 +19,8 @@ class VideoReceiver {
   VideoReceiver(const boost::asio::ip::address& local, int port, OnPicture on_picture);
   ~VideoReceiver();
   int rtp_port() const;
+  // Where to send our RTCP receiver reports (the drone's control port); none until set.
+  void set_report_target(const boost::asio::ip::address& drone, int control_port);
   void start();
   void stop();  // idempotent
 

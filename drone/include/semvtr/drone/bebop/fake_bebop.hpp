@@ -51,6 +51,7 @@ struct FakeBebopStats {
   std::uint64_t duplicates_dropped = 0;  // retransmitted commands the fake saw twice
   std::uint64_t datagrams_dropped = 0;   // by drop_share or silence
   std::uint64_t video_frames_sent = 0;
+  std::uint64_t receiver_reports = 0;    // RTCP receiver reports from the controller
   std::optional<Pcmd> last_pcmd;
   std::optional<float> max_tilt_deg, max_vertical_speed_mps, max_rotation_speed_dps;
   std::optional<float> camera_tilt_deg;

@@ -3,6 +3,7 @@
 // payload type 96, 90 kHz clock, single NAL units, STAP-A (24) and FU-A (28).
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <span>
 #include <vector>
@@ -36,6 +37,32 @@ std::vector<Bytes> packetize_h264(std::span<const std::uint8_t> access_unit, std
 
 // The NAL units of an Annex-B byte stream, without their start codes.
 std::vector<std::span<const std::uint8_t>> split_annex_b(std::span<const std::uint8_t> stream);
+
+// Puts RTP datagrams back in sequence order. A datagram ahead of the next expected one is held;
+// once more than `window` are held the missing ones are given up for lost. Late and duplicate
+// datagrams are dropped.
+class RtpReorderBuffer {
+ public:
+  explicit RtpReorderBuffer(std::size_t window = 16) : window_(window) {}
+  // Takes one datagram with its RTP sequence number; returns those now in order.
+  std::vector<Bytes> push(std::uint16_t seq, Bytes datagram);
+
+ private:
+  void drain(std::vector<Bytes>& out);
+  std::size_t window_;
+  std::optional<std::uint16_t> next_;
+  std::map<std::uint16_t, Bytes> held_;
+};
+
+// An RTCP receiver report (RFC 3550 §6.4.2, PT 201) with one report block about `source`.
+struct ReceptionReport {
+  std::uint32_t source_ssrc = 0;
+  std::uint8_t fraction_lost = 0;          // since the last report, in 1/256
+  std::int32_t cumulative_lost = 0;        // 24-bit signed on the wire
+  std::uint32_t extended_highest_seq = 0;  // cycles << 16 | highest seq
+  std::uint32_t jitter = 0;                // in RTP clock units
+};
+Bytes rtcp_receiver_report(std::uint32_t our_ssrc, const ReceptionReport& report);
 
 // Reassembles access units (Annex-B) from RTP packets given in arrival order. A lost packet
 // (sequence gap) drops the fragmented NAL unit it belonged to; the decoder resynchronises at the
