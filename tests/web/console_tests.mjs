@@ -46,11 +46,6 @@ export function defineTests(h, { mock }) {
 
   h.test('teaching with the autopilot from the page records a route', async (ctx) => {
     const page = ctx.page;
-    const st = await status(ctx);
-    if (st.drone.flying_state === 'emergency' || st.drone.flying_state === 'landed') {
-      await page.click('#btn-takeoff');
-      await waitFor('take-off', async () => ['hovering', 'flying'].includes((await status(ctx)).drone.flying_state), { timeout: 60000 });
-    }
     await page.fill('#teach-name', 'Browser loop');
     await page.selectOption('#teach-pilot', 'autopilot');
     await page.click('#btn-teach');
@@ -69,8 +64,16 @@ export function defineTests(h, { mock }) {
   h.test('repeating that route from the page reaches finished, with heatmap and match', async (ctx) => {
     const page = ctx.page;
     await waitFor('the route in the picker', async () => (await page.$$eval('#repeat-route option', (os) => os.map((o) => o.value))).includes(ctx.routeId));
+    // An autopilot teach ends at the far end of the path: back to the start for a full repeat.
+    await page.click('#btn-sim-reset');
+    await waitFor('the repeat button enabled', async () => page.isEnabled('#btn-repeat'), { timeout: 30000 });
     await page.selectOption('#repeat-route', ctx.routeId);
     await page.click('#btn-repeat');
+    const shares = new Set();
+    const sampler = setInterval(async () => {
+      try { const p = (await status(ctx)).mission.progress; if (p !== null) shares.add(Math.round(p * 10)); } catch { /* between */ }
+    }, 500);
+    ctx.stopSampler = () => clearInterval(sampler);
     await waitFor('relocalizing or repeating', async () => /relocalizing|repeating/.test(await missionState(page)), { timeout: 30000 });
     if (mock) {  // the mock relocalizes for 2 s before its first match
       await waitFor('"no match" before the first match', async () => (await page.textContent('#match-label')) === 'no match', { timeout: 5000, interval: 100 });
@@ -87,6 +90,9 @@ export function defineTests(h, { mock }) {
     assert(/keyframe \d+ of \d+/.test(label), `heatmap label: ${label}`);
     await waitFor('a match with its keyframe', async () => /keyframe \d+ · score/.test(await page.textContent('#match-label')), { timeout: 60000 });
     await waitFor('finished', async () => (await missionState(page)).startsWith('finished'), { timeout: 300000, interval: 500 });
+    ctx.stopSampler();
+    const middle = [...shares].filter((d) => d >= 2 && d <= 8);
+    assert(middle.length >= 2, `the repeat did not go along the route: progress tenths seen ${[...shares].sort((a, b) => a - b)}`);
     const progress = await page.textContent('#progress-text');
     assert(/finished|100 %|of/.test(progress), `progress says ${progress}`);
     await screenshot(ctx, page, 'finished');
@@ -239,23 +245,23 @@ export function defineTests(h, { mock }) {
       await page.click('h2 >> text=Controls');
     });
 
-    h.test('the page is usable at tablet width', async (ctx) => {
-      const page = ctx.page;
-      await page.setViewportSize({ width: 820, height: 1180 });
-      await page.waitForTimeout(500);
-      const m = await page.evaluate(() => ({ sw: document.documentElement.scrollWidth, w: innerWidth,
-        e: document.getElementById('btn-emergency').getBoundingClientRect().toJSON() }));
-      assert(m.sw <= m.w, `horizontal overflow: ${m.sw} > ${m.w}`);
-      assert(m.e.top >= 0 && m.e.bottom <= 1180 && m.e.width >= 120, `emergency button not visible: ${JSON.stringify(m.e)}`);
-      await screenshot(ctx, page, 'tablet');
-      await page.evaluate(() => window.scrollTo(0, 2000));
-      const e2 = await page.evaluate(() => document.getElementById('btn-emergency').getBoundingClientRect().top);
-      assert(e2 >= 0 && e2 < 200, `emergency button scrolled away (top ${e2})`);
-      await page.evaluate(() => window.scrollTo(0, 0));
-      await page.setViewportSize({ width: 1440, height: 900 });
-    });
   }
 
+  h.test('the page is usable at tablet width', async (ctx) => {
+    const page = ctx.page;
+    await page.setViewportSize({ width: 820, height: 1180 });
+    await page.waitForTimeout(500);
+    const m = await page.evaluate(() => ({ sw: document.documentElement.scrollWidth, w: innerWidth,
+      e: document.getElementById('btn-emergency').getBoundingClientRect().toJSON() }));
+    assert(m.sw <= m.w, `horizontal overflow: ${m.sw} > ${m.w}`);
+    assert(m.e.top >= 0 && m.e.bottom <= 1180 && m.e.width >= 120, `emergency button not visible: ${JSON.stringify(m.e)}`);
+    await screenshot(ctx, page, 'tablet');
+    await page.evaluate(() => window.scrollTo(0, 2000));
+    const e2 = await page.evaluate(() => document.getElementById('btn-emergency').getBoundingClientRect().top);
+    assert(e2 >= 0 && e2 < 200, `emergency button scrolled away (top ${e2})`);
+    await page.evaluate(() => window.scrollTo(0, 0));
+    await page.setViewportSize({ width: 1440, height: 900 });
+  });
   h.test('the emergency key sends the emergency command', async (ctx) => {
     const page = ctx.page;
     const st = await status(ctx);

@@ -140,7 +140,7 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
   const received = [];  // every control call and stream message, for the tests
   const routes = new Map();
   const sim = {
-    mission: { state: 'idle', reason: '', pilot: 'none', route: null, keyframe: null, score: null, localized: false, progress: null, elapsed_s: null },
+    mission: { state: 'idle', reason: '', pilot: 'none', starting: null, route: null, keyframe: null, score: null, localized: false, progress: null, elapsed_s: null },
     drone: { description: 'simulator (mock sfu-arena)', simulator: true, flying_state: 'landed', battery_percent: 97,
       altitude_m: 0, roll_rad: 0, pitch_rad: 0, yaw_rad: 0, speed_x_mps: 0, speed_y_mps: 0, speed_z_mps: 0, link_ok: true, alerts: [] },
     pose: { x: 0, y: 0, z: 0, yaw: 0 }, s: 0, started: 0, teachRoute: null, repeatRoute: null, k: 0, history: [],
@@ -366,13 +366,21 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
       case '/api/stop': stopMission('stopped by the operator'); return send(res, 200, status());
       case '/api/drone/takeoff':
         if (active()) return fail(res, 409, 'conflict', 'stop the mission first');
+        if (sim.drone.flying_state === 'emergency') return fail(res, 409, 'conflict', 'in emergency');
         airborne(); return send(res, 200, status());
+      case '/api/sim/reset':
+        if (active()) return fail(res, 409, 'conflict', `cannot reset while ${sim.mission.state}`);
+        airborne();
+        Object.assign(sim.pose, { x: WORLD.teach.path[0][0], y: WORLD.teach.path[0][1], yaw: 0 });
+        logMsg('info', 'simulator reset: hovering at the start of the teach path');
+        return send(res, 200, status());
       case '/api/drone/land':
-        if (active()) return fail(res, 409, 'conflict', 'stop the mission first');
+        stopMission('landing');
         sim.drone.flying_state = 'landed'; sim.drone.altitude_m = 0; sim.pose.z = 0; return send(res, 200, status());
       case '/api/drone/emergency':
         stopMission('emergency');
         sim.drone.flying_state = 'emergency'; sim.drone.altitude_m = 0;
+        setTimeout(() => { if (sim.drone.flying_state === 'emergency') sim.drone.flying_state = 'landed'; }, 3000);
         logMsg('error', 'EMERGENCY: motors cut');
         return send(res, 200, status());
       default: return fail(res, 404, 'not_found', p);
@@ -388,7 +396,12 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
     if (!['stick', 'stop', 'emergency'].includes(msg.type)) return err('bad_request', `unknown type ${msg.type}`);
     if (role !== 'operator') return err('forbidden', 'observers cannot pilot');
     if (msg.type === 'stop') return stopMission('stopped by the operator');
-    if (msg.type === 'emergency') { stopMission('emergency'); sim.drone.flying_state = 'emergency'; return undefined; }
+    if (msg.type === 'emergency') {
+      stopMission('emergency');
+      sim.drone.flying_state = 'emergency';
+      setTimeout(() => { if (sim.drone.flying_state === 'emergency') sim.drone.flying_state = 'landed'; }, 3000);
+      return undefined;
+    }
     const manualOk = ['idle', 'finished', 'aborted'].includes(sim.mission.state) || (sim.mission.state === 'teaching' && sim.mission.pilot === 'manual');
     if (!manualOk || ['landed', 'emergency'].includes(sim.drone.flying_state)) return err('conflict', 'sticks are not honoured now');
     sim.stick = { forward: msg.forward || 0, lateral: msg.lateral || 0, vertical: msg.vertical || 0, yaw_rate: msg.yaw_rate || 0 };

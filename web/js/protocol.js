@@ -70,6 +70,7 @@ export class Connection extends EventTarget {
   stop() { return this.request('POST', '/api/stop', {}); }
   takeoff() { return this.request('POST', '/api/drone/takeoff', {}); }
   land() { return this.request('POST', '/api/drone/land', {}); }
+  resetSimulator() { return this.request('POST', '/api/sim/reset', {}); }
 
   // Emergency goes out on every path at once: it must get through even if one is down.
   emergency() {

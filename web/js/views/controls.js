@@ -14,6 +14,7 @@ export class ControlsView {
     this.bind('btn-land', () => conn.land(), 'land');
     this.bind('btn-stop', () => conn.stop(), 'stop');
     this.bind('btn-teach-stop', () => conn.teachStop(), 'stop teaching');
+    this.bind('btn-sim-reset', () => conn.resetSimulator(), 'back to start');
     $('teach-form').addEventListener('submit', (ev) => {
       ev.preventDefault();
       const name = $('teach-name').value.trim();
@@ -76,12 +77,15 @@ export class ControlsView {
     const airborne = ['takingoff', 'hovering', 'flying'].includes(fs);
     const observer = document.body.classList.contains('observer');
     const set = (id, on) => { $(id).disabled = observer || !(online && on); };
-    set('btn-takeoff', !active && (fs === 'landed' || fs === 'emergency'));
-    set('btn-land', !active && airborne);
+    const starting = Boolean(st?.mission?.starting);
+    set('btn-takeoff', !active && !starting && fs === 'landed');
+    set('btn-land', airborne || fs === 'takingoff');  // always allowed: it stops any mission first
+    set('btn-sim-reset', !active && !starting && st?.drone?.simulator !== false);
+    $('btn-sim-reset').hidden = st ? !st.drone?.simulator : false;
     set('btn-stop', true);
-    set('btn-teach', !active);
+    set('btn-teach', !active && !starting);
     set('btn-teach-stop', state === 'teaching');
-    set('btn-repeat', !active && this.routes.length > 0);
+    set('btn-repeat', !active && !starting && this.routes.length > 0);
     for (const id of ['teach-name', 'teach-pilot', 'repeat-route', 'btn-emergency']) $(id).disabled = observer;
     $('teach-pilot').querySelector('option[value=autopilot]').disabled = st ? !st.drone?.simulator : false;
   }
