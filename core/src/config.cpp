@@ -49,6 +49,10 @@ template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("max_yaw", c.max_yaw);
   f("search_yaw", c.search_yaw);
   f("decouple", c.decouple);
+  f("lateral_control", c.lateral_control);
+  f("lateral_gain", c.lateral_gain);
+  f("max_lateral", c.max_lateral);
+  f("lateral_min_spread", c.lateral_min_spread);
   f("altitude_control", c.altitude_control);
   f("altitude_gain", c.altitude_gain);
 }
@@ -58,6 +62,7 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("end_keyframes", c.end_keyframes);
   f("end_confirm_frames", c.end_confirm_frames);
   f("end_approach_keyframes", c.end_approach_keyframes);
+  f("end_min_scale", c.end_min_scale);
   f("lost_timeout_s", c.lost_timeout_s);
   f("search_timeout_s", c.search_timeout_s);
 }
@@ -150,6 +155,7 @@ Config paper_profile() {
   Config c;
   c.profile = "paper";
   c.similarity.scene_score = SceneScore::best_match;
+  c.similarity.alpha = 4.0f;
   c.matcher.window = 5;
   c.matcher.velocity_min = -2.0;
   c.matcher.velocity_max = 4.0;
@@ -168,9 +174,11 @@ Config paper_profile() {
   c.controller.yaw_deadband = 0.05;
   c.controller.forward_speed = 0.07;
   c.controller.search_yaw = -0.01;
+  c.controller.lateral_control = false;
   c.mission.end_keyframes = 1;
   c.mission.end_confirm_frames = 1;  // the authors stopped on the first match of the last keyframe
   c.mission.end_approach_keyframes = 1 << 30;
+  c.mission.end_min_scale = 0.0;
   return c;
 }
 

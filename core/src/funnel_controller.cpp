@@ -43,13 +43,26 @@ double scene_theta(const Scene& a, const Scene& b, const Route& route, const Con
     sum += theta;
     if (explanation)
       explanation->push_back({p.current, keyframe, p.taught, theta,
-                              (now.center_y() - taught.center_y()) / h});
+                              (now.center_y() - taught.center_y()) / h,
+                              (now.center_x() - taught.center_x()) / w, now.width() / w});
   }
   if (matched) *matched = static_cast<int>(m.pairs.size());
   return m.pairs.empty() ? 0.0 : sum / static_cast<double>(m.pairs.size());
 }
 
 }  // namespace
+
+double parallax_slope(const std::vector<ObjectContribution>& objects, double min_spread) {
+  const auto n = static_cast<double>(objects.size());
+  if (objects.size() < 2) return 0.0;
+  double mw = 0, mo = 0;
+  for (const auto& o : objects) mw += o.width, mo += o.offset;
+  mw /= n, mo /= n;
+  double cov = 0, var = 0;
+  for (const auto& o : objects) cov += (o.width - mw) * (o.offset - mo), var += (o.width - mw) * (o.width - mw);
+  if (var / n < min_spread * min_spread) return 0.0;
+  return cov / var;
+}
 
 FunnelController::FunnelController(std::shared_ptr<const Route> route, ControllerConfig controller,
                                    SimilarityConfig similarity)
@@ -113,6 +126,9 @@ ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matc
     out.command.forward = config_.forward_speed * slow;
     out.command.yaw_rate = yaw;
   }
+  out.parallax = parallax_slope(out.explanation, config_.lateral_min_spread);
+  if (config_.lateral_control)
+    out.command.lateral = std::clamp(-config_.lateral_gain * out.parallax, -config_.max_lateral, config_.max_lateral);
   if (config_.altitude_control && vertical_count > 0)
     out.command.vertical = std::clamp(-config_.altitude_gain * out.vertical_error, -0.5, 0.5);
   return out;

@@ -53,18 +53,18 @@ double Repeater::progress() const {
 
 // The end counts only after several consecutive observations in the end zone, never going
 // back, reached from just before it (not by a jump to a look-alike place).
-bool Repeater::end_confirmed(const MatchResult& match) {
+bool Repeater::end_confirmed(const MatchResult& match, const Scene& scene) {
   const int n = static_cast<int>(route_->size());
   const int zone = n - config_.mission.end_keyframes;
   const int i = match.index.value;
+  if (match.localized && i < zone) last_before_end_ = i;
   if (!match.localized || i < zone) {
     end_streak_ = 0;
     last_end_index_ = -1;
     return false;
   }
   if (end_streak_ == 0) {
-    const bool approached = keyframe_ && keyframe_->value >= zone - config_.mission.end_approach_keyframes;
-    if (!approached) return false;
+    if (last_before_end_ < zone - config_.mission.end_approach_keyframes) return false;
   } else if (i < last_end_index_) {
     end_streak_ = 0;
     last_end_index_ = -1;
@@ -72,7 +72,11 @@ bool Repeater::end_confirmed(const MatchResult& match) {
   }
   ++end_streak_;
   last_end_index_ = i;
-  return end_streak_ >= config_.mission.end_confirm_frames;
+  if (end_streak_ < config_.mission.end_confirm_frames) return false;
+  // Close enough only when the last keyframe's objects have grown to their taught size.
+  return config_.mission.end_min_scale <= 0 ||
+         median_scale_ratio(scene, route_->keyframes.back().scene, config_.similarity) >=
+             config_.mission.end_min_scale;
 }
 
 RepeatStep Repeater::finish(RepeatStep step, std::string event) {
@@ -98,7 +102,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
     last_observation_s_ = t_s;
     MatchResult m = matcher_.add_observation(step.scene);
     step.match = m;
-    const bool end = end_confirmed(m);
+    const bool end = end_confirmed(m, step.scene);
     if (m.localized) {
       keyframe_ = m.index;
       velocity_ = m.velocity;

@@ -1,6 +1,7 @@
 #include "semvtr/core/similarity.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "detail/assignment.hpp"
 
@@ -71,6 +72,19 @@ SceneMatch match_scenes(const Scene& current, const Scene& taught, const Similar
 
 float scene_similarity(const Scene& current, const Scene& taught, const SimilarityConfig& config) {
   return match_scenes(current, taught, config).score;
+}
+
+double median_scale_ratio(const Scene& current, const Scene& taught, const SimilarityConfig& config) {
+  const SceneMatch m = match_scenes(current, taught, config);
+  std::vector<double> r;
+  for (const auto& p : m.pairs) {
+    const float a = current.objects[static_cast<std::size_t>(p.current)].box.area();
+    const float b = taught.objects[static_cast<std::size_t>(p.taught)].box.area();
+    if (a > 0 && b > 0) r.push_back(std::sqrt(static_cast<double>(a) / b));
+  }
+  if (r.empty()) return 0.0;
+  std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
+  return r[r.size() / 2];
 }
 
 Scene filter_detections(const std::vector<Detection>& detections, const FilterConfig& config) {

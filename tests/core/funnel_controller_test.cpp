@@ -92,3 +92,28 @@ TEST_CASE("not localized: rotate on the spot, never forward", "[funnel]") {
   CHECK(out.command.forward == 0.0);
   CHECK(out.command.yaw_rate == cfg().search_yaw);
 }
+
+TEST_CASE("parallax slope: offset grows with width for a lateral displacement", "[funnel]") {
+  // offset = 0.01 + 0.5 * width: the slope is 0.5 whatever the common (heading) part.
+  std::vector<ObjectContribution> o(3);
+  o[0].width = 0.1, o[0].offset = 0.06;
+  o[1].width = 0.2, o[1].offset = 0.11;
+  o[2].width = 0.4, o[2].offset = 0.21;
+  CHECK(parallax_slope(o, 0.03) == Approx(0.5));
+  CHECK(parallax_slope({o[0]}, 0.03) == 0.0);                // one object: no slope
+  o[1].width = o[2].width = 0.1;
+  CHECK(parallax_slope(o, 0.03) == 0.0);                     // no spread in width
+}
+
+TEST_CASE("displaced left of the taught path, the drone strafes right", "[funnel]") {
+  // Near (wide) object shifted right by 60 px, far (narrow) one by 10 px: a lateral offset.
+  Route r;
+  r.camera = {1000, 500};
+  Detection near_t = obj(300, 200, 56), far_t = obj(700, 40, 62);
+  for (int i = 0; i < 10; ++i) r.keyframes.push_back({Scene{{near_t, far_t}}, i * 0.2, {}});
+  FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{});
+  Detection near_n = obj(360, 200, 56), far_n = obj(710, 40, 62);
+  const ControlOutput out = fc.control(Scene{{near_n, far_n}}, KeyframeIndex{0});
+  CHECK(out.parallax > 0);
+  CHECK(out.command.lateral < 0);  // left positive: moving right
+}

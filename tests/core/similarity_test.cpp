@@ -92,3 +92,12 @@ TEST_CASE("the filter keeps confident detections of classes not ignored", "[simi
   REQUIRE(s.objects.size() == 1);
   CHECK(s.objects[0].class_name == "chair");
 }
+
+TEST_CASE("the scale ratio of matched objects is the median size ratio", "[similarity]") {
+  const SimilarityConfig cfg;
+  Scene taught{{det(1, 100, 100, 120, 120), det(2, 300, 100, 310, 110), det(3, 500, 100, 540, 140)}};
+  Scene current{{det(1, 95, 95, 125, 125), det(2, 298, 98, 312, 112), det(3, 490, 90, 550, 150)}};
+  // sqrt(area ratio) per object: 1.5, 1.4, 1.5: the median is 1.5.
+  CHECK(median_scale_ratio(current, taught, cfg) == Approx(1.5));
+  CHECK(median_scale_ratio(Scene{}, taught, cfg) == 0.0);
+}

@@ -25,7 +25,9 @@ enum class SceneScore {
 };
 
 struct SimilarityConfig {
-  float alpha = 4.0f;  // boxes are scaled by alpha about their centres before the Dice overlap
+  // Boxes are scaled by alpha about their centres before the Dice overlap (paper: 4; ours: 3,
+  // sharper along the route, measured in docs/experiments.md).
+  float alpha = 3.0f;
   SceneScore scene_score = SceneScore::one_to_one;
 };
 
@@ -70,6 +72,12 @@ struct ControllerConfig {
   double max_yaw = 0.6;            // clamp of the yaw command
   double search_yaw = -0.15;       // yaw command while not localized (rotate on the spot)
   bool decouple = true;            // yaw or forward, never both (the paper's Bebop flew badly)
+  // Ours: strafe to cancel a lateral offset, estimated from parallax: an offset shifts near
+  // (wide) objects more than far ones, a heading error shifts all alike. Off in the paper.
+  bool lateral_control = true;
+  double lateral_gain = 0.3;       // lateral command per unit of the fitted shift-vs-width slope
+  double max_lateral = 0.3;        // clamp of the lateral command
+  double lateral_min_spread = 0.03;  // normalised box-width spread needed to fit the slope
   bool altitude_control = false;   // vertical term from matched boxes' vertical offsets
   double altitude_gain = 1.0;      // vertical command per normalised image offset
 };
@@ -83,6 +91,11 @@ struct MissionConfig {
   // The end zone counts only when reached from a match at most this many keyframes before it,
   // so a jump to a look-alike of the end does not finish the route.
   int end_approach_keyframes = 25;
+  // Ours: the end counts only once the objects matched with the last keyframe look at least this
+  // large relative to how they were taught (median size ratio): along the view axis the matcher
+  // is loose, object scale is not. 0 disables the check (the authors; our default too for now:
+  // at 0.9 it cost successes in the sfu-arena, see docs/experiments.md).
+  double end_min_scale = 0.0;
   double lost_timeout_s = 1.0;        // repeating, not localized this long: stop and search
   double search_timeout_s = 60.0;     // relocalizing this long without success: abort to hover
 };

@@ -26,7 +26,13 @@ struct ObjectContribution {
   int taught = -1;        // index in that keyframe's scene
   double theta = 0;       // its funnel response
   double vertical = 0;    // its normalised vertical offset (now - taught), down positive
+  double offset = 0;      // its normalised horizontal centre offset (now - taught), right positive
+  double width = 0;       // its normalised box width now
 };
+
+// The slope B of offset = A + B * width over matched objects (least squares): the parallax of a
+// lateral displacement (B > 0: displaced left). 0 with fewer than 2 objects or too little spread.
+double parallax_slope(const std::vector<ObjectContribution>& objects, double min_spread);
 
 struct ControlOutput {
   VelocityCommand command;
@@ -34,6 +40,7 @@ struct ControlOutput {
   double theta_virtual = 0;  // virtual funnel term over the look-ahead window
   double theta_total = 0;    // a * funnel + (1 - a) * virtual
   double vertical_error = 0; // mean normalised vertical offset of matched objects
+  double parallax = 0;       // parallax_slope of the matched keyframe's objects
   int funnel_keyframes = 0;  // keyframes in the compare window that had a match
   bool localized = false;
   std::vector<ObjectContribution> explanation;  // for the matched keyframe

@@ -63,7 +63,7 @@ class Repeater {
 
  private:
   RepeatStep finish(RepeatStep step, std::string event);
-  bool end_confirmed(const MatchResult& match);
+  bool end_confirmed(const MatchResult& match, const Scene& scene);
 
   std::shared_ptr<const Route> route_;
   Config config_;
@@ -75,6 +75,7 @@ class Repeater {
   std::optional<double> velocity_;
   int end_streak_ = 0;
   int last_end_index_ = -1;
+  int last_before_end_ = -1;  // the last localized index short of the end zone
 };
 
 // The whole mission: commands in, commands to the vehicle out.

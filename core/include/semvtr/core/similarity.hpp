@@ -34,6 +34,9 @@ struct SceneMatch {
 SceneMatch match_scenes(const Scene& current, const Scene& taught, const SimilarityConfig& config);
 float scene_similarity(const Scene& current, const Scene& taught, const SimilarityConfig& config);
 
+// Median over the matched pairs of sqrt(area now / area taught); 0 when nothing matches.
+double median_scale_ratio(const Scene& current, const Scene& taught, const SimilarityConfig& config);
+
 // The detections a scene descriptor keeps: confidence >= threshold, class not ignored.
 Scene filter_detections(const std::vector<Detection>& detections, const FilterConfig& config);
 
