@@ -78,7 +78,8 @@ function onState(st) {
 
 function onMissionChange(before, m) {
   if (before.state !== null) log.add('info', `mission ${before.state ?? '—'} → ${m.state}${m.reason ? ` (${m.reason})` : ''}`);
-  if (m.state === 'teaching' || (m.state === 'relocalizing' && before.state !== 'relocalizing')) map.resetTrail();
+  const ACTIVE = ['teaching', 'relocalizing', 'repeating'];
+  if (ACTIVE.includes(m.state) && !ACTIVE.includes(before.state)) map.resetTrail();  // a new mission
   if (m.state === 'teaching') { map.setRoute(null); match.clear(); heatmap.clear(); }
   if (m.state === 'idle') { match.clear(); heatmap.clear(); }
   if ((m.state === 'relocalizing' || m.state === 'repeating') && m.route?.id) {

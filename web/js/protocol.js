@@ -79,7 +79,9 @@ export class Connection extends EventTarget {
   }
 
   // Media URLs: the cookie authenticates them (the console was opened with ?token=).
-  videoUrl() { return `${this.base}/api/video.mjpg?c=${Date.now()}`; }
+  // boxes=0: the console draws the detections itself (see docs/api.md, requested by the console);
+  // c= makes every reconnection a new request.
+  videoUrl() { return `${this.base}/api/video.mjpg?boxes=0&c=${Date.now()}`; }
   thumbnailUrl(id, k) {
     return `${this.base}/api/routes/${encodeURIComponent(id)}/keyframes/${k}/thumbnail.jpg`;
   }

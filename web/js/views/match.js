@@ -61,7 +61,12 @@ export class MatchView {
     const m = this.msg;
     if (!m) {
       this.label.textContent = '';
-      this.noMatch(ctx, 0, w, h, 'not relocalizing: the matched keyframe shows here while repeating');
+      this.noMatch(ctx, 0, w, h, 'not relocalizing');
+      ctx.fillStyle = '#5d6b7b';
+      ctx.font = '12px "DejaVu Sans", sans-serif';
+      ctx.textAlign = 'center';
+      ctx.fillText('the matched keyframe shows here while repeating', w / 2, h / 2 + 26);
+      ctx.textAlign = 'left';
       return;
     }
     // left: now
