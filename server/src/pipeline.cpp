@@ -197,6 +197,7 @@ void Pipeline::tick(std::optional<Frame> frame) {
 
 void Pipeline::process_locked(const Frame& frame, const std::vector<Detection>* detections) {
   telemetry_ = frame.telemetry;
+  if (frame.T_world_body) pose_ = frame.T_world_body;
   start_pending_locked(telemetry_);
   if (!telemetry_.link_ok && (is_active(mission_.state()) || pending_))
     stop_mission_locked("lost the link to the drone");
@@ -215,6 +216,7 @@ void Pipeline::process_locked(const Frame& frame, const std::vector<Detection>* 
       if (route_) route_->keyframe_count = writer_->count();
     }
     last_step_ = step;
+    if (step->repeat && step->repeat->match) last_match_ = step->repeat->match;
   }
 
   const MissionState state = mission_.state();
@@ -246,6 +248,7 @@ void Pipeline::start_pending_locked(const Telemetry& telemetry) {
   hold_commands_ = false;
   mission_start_ = Clock::now();
   last_step_.reset();
+  last_match_.reset();
   if (pending_->kind == Pending::Kind::teach) {
     mission_.start_teach(pending_->name, camera_);
     teach_length_m_ = 0;
@@ -303,13 +306,19 @@ void Pipeline::stop_mission_locked(const std::string& reason) {
 // ---- commands ----------------------------------------------------------------------------
 
 void Pipeline::ensure_idle_locked() const {
+  ensure_no_mission_locked();
+  if (telemetry_.flying_state == FlyingState::emergency)
+    throw MissionError(MissionError::Kind::conflict,
+                       simulator_ ? "the drone is in emergency: reset the simulator (POST /api/sim/reset)"
+                                  : "the drone is in emergency: it must be restarted on the ground");
+}
+
+void Pipeline::ensure_no_mission_locked() const {
   if (pending_)
     throw MissionError(MissionError::Kind::conflict, "a mission is starting: stop it first");
   if (is_active(mission_.state()))
     throw MissionError(MissionError::Kind::conflict,
                        "the mission is " + std::string(to_string(mission_.state())) + ": stop it first");
-  if (telemetry_.flying_state == FlyingState::emergency)
-    throw MissionError(MissionError::Kind::conflict, "the drone is in emergency: land it first");
 }
 
 RouteManifest Pipeline::teach(const std::string& name, Pilot pilot) {
@@ -425,7 +434,7 @@ void Pipeline::stick(const VelocityCommand& command) {
 void Pipeline::reset_simulator() {
   if (!simulator_) throw MissionError(MissionError::Kind::not_found, "there is no simulator");
   std::lock_guard lock(mutex_);
-  ensure_idle_locked();
+  ensure_no_mission_locked();  // also the way out of a simulated crash
   simulator_->reset_to_start();
   hold_commands_ = false;
   log("info", "simulator reset: hovering at the start of the teach path");
@@ -487,14 +496,15 @@ json Pipeline::status_locked() const {
     if (last_step_ && last_step_->repeat) {
       const RepeatStep& r = *last_step_->repeat;
       if (r.keyframe) mission["keyframe"] = r.keyframe->value;
-      if (r.match) mission["score"] = r.match->score;
       mission["localized"] = r.localized;
     }
+    if (last_match_) mission["score"] = last_match_->score;
     if (const Repeater* repeater = mission_.repeater()) mission["progress"] = repeater->progress();
   }
   json drone = detail::telemetry_json(telemetry_);
   drone["description"] = description_;
   drone["simulator"] = simulator_ != nullptr;
+  drone["pose"] = detail::pose_json(pose_);
   return {{"mission", mission}, {"drone", drone}, {"camera", detail::camera_json(camera_)}};
 }
 

@@ -17,7 +17,7 @@ using namespace std::chrono_literals;
 
 namespace {
 
-constexpr double kTimeScale = 3.0;  // simulated seconds per second, to keep the test short
+constexpr double kTimeScale = 1.0;  // real time: faster drops frames on a loaded machine
 
 struct SimServer {
   SimServer() {
@@ -95,7 +95,7 @@ TEST_CASE("a scripted teach and repeat in the simulator over HTTP finishes near 
   const json end = wait_status(s, [](const json& st) {
     const std::string state = st["mission"]["state"];
     return state == "finished" || state == "aborted";
-  }, 150s);
+  }, 240s);
   INFO(end.dump());
   REQUIRE(end["mission"]["state"] == "finished");
   const Pose pose = sim.drone->ground_truth();

@@ -121,6 +121,7 @@ class Pipeline {
   void send_command_locked(const VelocityCommand& command, Source source);
   void stop_mission_locked(const std::string& reason);
   void ensure_idle_locked() const;
+  void ensure_no_mission_locked() const;
   void publish_locked(const Frame& frame, const std::vector<Detection>* detections,
                       const std::optional<Mission::Step>& step);
   void publish_video(const Frame& frame, const std::vector<Detection>* detections);
@@ -154,6 +155,8 @@ class Pipeline {
   std::chrono::steady_clock::time_point stick_time_{};
   Telemetry telemetry_;
   std::optional<Mission::Step> last_step_;
+  std::optional<MatchResult> last_match_;  // of the last observation, for the status
+  std::optional<Pose> pose_;               // of the last frame, when known
   std::unique_ptr<Rates> rates_;
   MissionState published_state_ = MissionState::idle;
   std::string published_reason_;
