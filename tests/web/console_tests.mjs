@@ -70,9 +70,16 @@ export function defineTests(h, { mock }) {
     await page.selectOption('#repeat-route', ctx.routeId);
     await page.click('#btn-repeat');
     const shares = new Set();
+    const states = [];  // the mission's transitions, for the failure message
     const sampler = setInterval(async () => {
-      try { const p = (await status(ctx)).mission.progress; if (p !== null) shares.add(Math.round(p * 10)); } catch { /* between */ }
+      try {
+        const m = (await status(ctx)).mission;
+        if (m.progress !== null) shares.add(Math.round(m.progress * 10));
+        const s = `${m.state}${m.reason ? ` (${m.reason})` : ''} kf ${m.keyframe}`;
+        if (!states.length || states.at(-1).split(' kf ')[0] !== s.split(' kf ')[0]) states.push(s);
+      } catch { /* between two polls */ }
     }, 500);
+    ctx.states = states;
     ctx.stopSampler = () => clearInterval(sampler);
     await waitFor('relocalizing or repeating', async () => /relocalizing|repeating/.test(await missionState(page)), { timeout: 30000 });
     if (mock) {  // the mock relocalizes for 2 s before its first match
@@ -89,8 +96,12 @@ export function defineTests(h, { mock }) {
     const label = await page.textContent('#heatmap-label');
     assert(/keyframe \d+ of \d+/.test(label), `heatmap label: ${label}`);
     await waitFor('a match with its keyframe', async () => /keyframe \d+ · score/.test(await page.textContent('#match-label')), { timeout: 60000 });
-    await waitFor('finished', async () => (await missionState(page)).startsWith('finished'), { timeout: 300000, interval: 500 });
+    const end = await waitFor('the repeat to end', async () => {
+      const m = await missionState(page);
+      return /^(finished|aborted|idle)/.test(m) ? m : null;
+    }, { timeout: 300000, interval: 500 }).catch((e) => { ctx.stopSampler(); throw new Error(`${e.message}; states: ${states.join(' → ')}`); });
     ctx.stopSampler();
+    assert(end.startsWith('finished'), `the repeat ended ${end}; states: ${states.join(' → ')}`);
     const middle = [...shares].filter((d) => d >= 2 && d <= 8);
     assert(middle.length >= 2, `the repeat did not go along the route: progress tenths seen ${[...shares].sort((a, b) => a - b)}`);
     const progress = await page.textContent('#progress-text');
