@@ -12,8 +12,12 @@ PKGS=(
   libbenchmark-dev
   unzip python3-onnx python3-numpy python3-flatbuffers  # scripts/setup-models.sh
   darknet  # its photos in /usr/share/darknet/data/ are the detector tests' images
-  nodejs npm chromium chromium-driver  # tests/web: the browser console's tests
+  chromium chromium-driver  # tests/web: the browser console's tests
 )
+# Node.js may come from elsewhere than Debian (its npm then ships inside nodejs): ask for the
+# Debian packages only when the commands are missing.
+command -v node >/dev/null || PKGS+=(nodejs)
+command -v npm >/dev/null || PKGS+=(npm)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

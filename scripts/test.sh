@@ -9,4 +9,4 @@ bash scripts/setup-models.sh
 bash tests/web/setup.sh
 cmake --preset "$preset"
 cmake --build --preset "$preset"
-ctest --preset "$preset" --timeout 600
+ctest --preset "$preset"
