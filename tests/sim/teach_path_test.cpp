@@ -135,3 +135,14 @@ TEST_CASE("clear_of_obstacles refuses walls, objects and the arena edge", "[repe
   CHECK_FALSE(clear_of_obstacles(world, {0.6, 2.0}));   // plant-w's footprint edge is at 0.6
   CHECK_FALSE(clear_of_obstacles(world, {0.1, 1.0}));   // the arena edge
 }
+
+TEST_CASE("repeat starts are reachable: never inside a walled-in block", "[repeat]") {
+  const World world = load_world(std::string(SEMVTR_SHARED_DIR) + "/worlds/office-loop.json");
+  std::mt19937_64 rng(9);
+  int inside = 0;
+  for (int i = 0; i < 500; ++i) {
+    const Pose p = sample_repeat_start(world, rng);
+    inside += p.x > 3.0 && p.x < 9.0 && p.y > 2.5 && p.y < 5.5;  // the central block's walls
+  }
+  CHECK(inside == 0);
+}
