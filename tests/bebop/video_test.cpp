@@ -147,3 +147,23 @@ TEST_CASE("a receiver report is laid out as RFC 3550 says", "[bebop][video]") {
         Bytes{0x81, 201, 0, 7, 1, 2, 3, 4, 0x41, 0x52, 0x53, 0x53, 64, 0, 0, 3,
               0, 1, 0, 5, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
 }
+
+TEST_CASE("video at the Bebop's own 856 x 480 decodes into whole pictures", "[bebop][video]") {
+  // 856 * 3 bytes is not a multiple of swscale's SIMD width: its rows need padded buffers.
+  FakeBebopOptions o = fake_options();
+  o.world.camera.width_px = 856;
+  o.world.camera.height_px = 480;
+  o.video = true;
+  o.video_fps = 10;
+  FakeBebop fake(o);
+  fake.start();
+  BebopConfig c = link_config(fake);
+  c.video = true;
+  BebopLink link(c);
+  link.connect();
+  REQUIRE(eventually([&] { return link.frames_decoded() >= 3; }, 10s));
+  const auto frame = link.next_frame(1s);
+  REQUIRE(frame);
+  CHECK(frame->image.size() == cv::Size(856, 480));
+  CHECK(frame->image.isContinuous());
+}

@@ -65,11 +65,13 @@ std::optional<cv::Mat> H264Decoder::decode(std::span<const std::uint8_t> unit) {
                                        static_cast<AVPixelFormat>(f->format), f->width, f->height,
                                        AV_PIX_FMT_BGR24, SWS_BILINEAR, nullptr, nullptr, nullptr));
     if (!m.scale) return std::nullopt;
-    cv::Mat bgr(f->height, f->width, CV_8UC3);
-    std::uint8_t* dst[] = {bgr.data};
-    const int stride[] = {static_cast<int>(bgr.step)};
-    sws_scale(m.scale.get(), f->data, f->linesize, 0, f->height, dst, stride);
-    out = std::move(bgr);
+    // swscale's SIMD writes past the end of unaligned rows: scale into a padded buffer.
+    const int stride = (f->width * 3 + 63) & ~63;
+    cv::Mat padded(f->height + 1, stride, CV_8UC1);
+    std::uint8_t* dst[] = {padded.data};
+    const int strides[] = {stride};
+    sws_scale(m.scale.get(), f->data, f->linesize, 0, f->height, dst, strides);
+    out = cv::Mat(f->height, f->width, CV_8UC3, padded.data, static_cast<std::size_t>(stride)).clone();
   }
   return out;
 }
@@ -118,10 +120,12 @@ Bytes H264Encoder::encode(const cv::Mat& bgr) {
   AVFrame* f = m.picture.get();
   cv::Mat src = bgr;
   if (src.cols != f->width || src.rows != f->height) cv::resize(bgr, src, cv::Size(f->width, f->height));
-  if (!src.isContinuous()) src = src.clone();
+  // swscale's SIMD may read past the end of unaligned rows: give it a padded copy.
+  cv::Mat padded(f->height + 1, (f->width * 3 + 63) & ~63, CV_8UC1);
+  src.copyTo(cv::Mat(f->height, f->width, CV_8UC3, padded.data, padded.step));
   if (av_frame_make_writable(f) < 0) return {};
-  const std::uint8_t* in[] = {src.data};
-  const int stride[] = {static_cast<int>(src.step)};
+  const std::uint8_t* in[] = {padded.data};
+  const int stride[] = {static_cast<int>(padded.step)};
   sws_scale(m.scale.get(), in, stride, 0, f->height, f->data, f->linesize);
   f->pts = m.pts++;
   Bytes out;
