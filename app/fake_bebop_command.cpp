@@ -21,7 +21,7 @@ constexpr const char* kFakeBebopHelp =
     "simulator in --world (a world file, or a built-in name; default sfu-arena). Faults for\n"
     "testing: --drop / --duplicate / --reorder a share (0..1) of datagrams, --refuse every\n"
     "handshake with a status such as -3999. Connect with: semvtr serve --drone bebop\n"
-    "--drone-address 127.0.0.1. Stops on Ctrl-C.\n";
+    "--bebop-address 127.0.0.1. Stops on Ctrl-C.\n";
 
 double share(const std::string& flag, const std::string& v) {
   const double s = std::stod(v);
