@@ -218,3 +218,26 @@ TEST_CASE("connections over the limit get 503", "[server][limits]") {
   const std::string answer = raw_exchange(s.port(), "GET /api/status HTTP/1.1\r\nHost: x\r\n\r\n");
   CHECK(answer.rfind("HTTP/1.1 503", 0) == 0);
 }
+
+TEST_CASE("a request that never completes is cut off at the request timeout", "[server][limits]") {
+  TestServer s(nullptr, [](server::ServerConfig& c) { c.request_timeout = std::chrono::milliseconds(500); });
+  const auto start = std::chrono::steady_clock::now();
+  const std::string answer = raw_exchange(s.port(), "GET /api/status HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Slow:",
+                                          std::chrono::milliseconds(5000));
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  CHECK(answer.empty());
+  CHECK(elapsed == Approx(0.5).margin(0.4));
+  CHECK(http(s.port(), "GET", "/api/status", s.obs()).status == 200);
+}
+
+TEST_CASE("the tokens survive a restart", "[server][auth]") {
+  TempDir dir;
+  std::string first;
+  {
+    server::Server a(test_config(dir.path), std::make_shared<FakeVehicle>());
+    first = a.operator_token();
+  }
+  server::Server b(test_config(dir.path), std::make_shared<FakeVehicle>());
+  CHECK(b.operator_token() == first);
+  CHECK(b.operator_token() != b.observer_token());
+}
