@@ -32,6 +32,19 @@ export function defineTests(h, { mock }) {
     ctx.page = page;
   });
 
+  h.test('without a token the page says which URL to open', async (ctx) => {
+    const fresh = await launch();
+    try {
+      const page = await openPage(fresh, `${ctx.target.base}/`);
+      await waitFor('the token banner', async () => /token/i.test(await page.textContent('#banner')));
+      await page.waitForTimeout(2500);  // a reconnection attempt must not hide the advice
+      assert(/token/i.test(await page.textContent('#banner')), 'the advice was replaced');
+      assert(await page.isVisible('#banner'), 'no banner');
+    } finally {
+      await fresh.close();
+    }
+  });
+
   h.test('the camera image is not blank and the map shows the world', async (ctx) => {
     const page = ctx.page;
     const cam = await waitFor('a camera frame', async () => {

@@ -28,6 +28,7 @@ const routes = new RoutesView(conn, log, {
 
 let role = null;
 let lastListRefresh = 0;
+let noToken = false;  // then the banner keeps saying so instead of "reconnecting"
 let mission = { state: null, route: null, count: null };
 window.semvtrConsole = { conn };  // for debugging from the browser's console
 
@@ -91,9 +92,13 @@ function onMissionChange(before, m) {
 async function refreshAll() {
   try {
     const who = await conn.whoami();
+    noToken = false;
     setRole(who.role);
   } catch (e) {
-    if (e.status === 401) showBanner('No or unknown token.', 'Open the URL that `semvtr serve` printed (it ends in ?token=…).');
+    if (e.status === 401) {
+      noToken = true;
+      showBanner('No or unknown token.', 'Open the URL that `semvtr serve` printed (it ends in ?token=…).');
+    }
     return;
   }
   try { onState(await conn.status()); } catch (e) { log.add('warn', `status: ${e.message}`); }
@@ -131,6 +136,7 @@ conn.on('close', () => {
   log.add('warn', 'stream closed; reconnecting');
 });
 conn.on('retry', ({ attempt, delay_ms }) => {
+  if (noToken) return;
   if (attempt > 1 || !$('banner').hidden) {
     showBanner('Disconnected from the server.', `Reconnecting in ${(delay_ms / 1000).toFixed(1)} s (attempt ${attempt})…`);
   }
