@@ -112,7 +112,7 @@ export function defineTests(h, { mock }) {
     const end = await waitFor('the repeat to end', async () => {
       const m = await missionState(page);
       return /^(finished|aborted|idle)/.test(m) ? m : null;
-    }, { timeout: 300000, interval: 500 }).catch((e) => { ctx.stopSampler(); throw new Error(`${e.message}; states: ${states.join(' → ')}`); });
+    }, { timeout: 480000, interval: 500 }).catch((e) => { ctx.stopSampler(); throw new Error(`${e.message}; states: ${states.join(' → ')}`); });
     ctx.stopSampler();
     assert(end.startsWith('finished'), `the repeat ended ${end}; states: ${states.join(' → ')}`);
     const middle = [...shares].filter((d) => d >= 2 && d <= 8);

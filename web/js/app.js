@@ -65,6 +65,7 @@ function onState(st) {
   status.onState(st);
   controls.onState(st);
   if (st.camera) { camera.setCamera(st.camera); match.setCamera(st.camera); }
+  if (st.drone?.pose && !map.pose) map.onPose(st.drone.pose);  // before the first pose message
   const m = st.mission;
   const changed = m.state !== mission.state || m.route?.id !== mission.route?.id;
   if (changed) onMissionChange(mission, m);
