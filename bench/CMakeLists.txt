@@ -13,3 +13,7 @@ add_executable(detector_bench detector_bench.cpp)
 target_link_libraries(detector_bench PRIVATE semvtr_detector opencv_imgcodecs benchmark::benchmark)
 target_compile_definitions(detector_bench PRIVATE SEMVTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 semvtr_options(detector_bench)
+
+add_executable(server_bench server_bench.cpp)
+target_link_libraries(server_bench PRIVATE semvtr_server Boost::headers Threads::Threads)
+semvtr_options(server_bench)
