@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -240,6 +241,7 @@ int main(int argc, char** argv) {
   report((std::to_string(observers) + " observers (WS+MJPEG)").c_str(), loaded, nominal_ms);
   server->stop();
   drone->stop();
-  std::filesystem::remove_all(data);
+  if (!std::getenv("SEMVTR_BENCH_KEEP")) std::filesystem::remove_all(data);
+  else std::printf("data kept in %s\n", data.c_str());
   return 0;
 }
