@@ -1,5 +1,6 @@
 #include "semvtr/drone/bebop/bebop_link.hpp"
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <condition_variable>
@@ -281,7 +282,9 @@ void BebopLink::Impl::do_pcmd() {
     net.send(buffer_id::c2d_non_ack, camera_message);
   }
   flush();
-  pcmd_timer.expires_at(pcmd_timer.expiry() + milliseconds(config.pcmd_interval_ms));
+  // A steady cadence, but no burst of catch-up PCMDs after the thread was held up.
+  const auto interval = milliseconds(config.pcmd_interval_ms);
+  pcmd_timer.expires_at(std::max(pcmd_timer.expiry() + interval, Clock::now()));
   pcmd_timer.async_wait([this](boost::system::error_code ec) {
     if (!ec) do_pcmd();
   });
