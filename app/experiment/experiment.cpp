@@ -65,7 +65,7 @@ void log_tick(std::ostream& log, double t, const Pose& pose, const Mission::Step
     j["objects"] = r.scene.objects.size();
     j["theta_funnel"] = r.control.theta_funnel;
     j["theta_virtual"] = r.control.theta_virtual;
-    if (r.match) {
+    if (r.match && r.observation) {
       j["match"] = {{"index", r.match->index.value}, {"score", r.match->score},
                     {"velocity", r.match->velocity}, {"margin", std::min(r.match->margin, 1e9)},
                     {"localized", r.match->localized}, {"local", r.match->local}};

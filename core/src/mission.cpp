@@ -102,6 +102,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
     last_observation_s_ = t_s;
     MatchResult m = matcher_.add_observation(step.scene);
     step.match = m;
+    step.observation = true;
     const bool end = end_confirmed(m, step.scene);
     if (m.localized) {
       keyframe_ = m.index;
@@ -118,6 +119,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
       return finish(std::move(step), "finished");
     }
   }
+  if (!observe_now) step.match = matcher_.last();
   // Localized, or lost only briefly: keep following what the camera sees against the last match.
   const bool localized =
       last_localized_s_ && keyframe_ && t_s - *last_localized_s_ <= config_.mission.lost_timeout_s;

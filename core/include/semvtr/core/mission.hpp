@@ -42,7 +42,8 @@ struct RepeatStep {
   MissionState state = MissionState::relocalizing;
   VelocityCommand command;
   Scene scene;                          // the filtered scene of this frame
-  std::optional<MatchResult> match;     // set on frames that were observations
+  std::optional<MatchResult> match;     // the latest match, held between observations
+  bool observation = false;             // this frame was an observation (match is new)
   std::optional<KeyframeIndex> keyframe;// current best keyframe (held between observations)
   bool localized = false;
   ControlOutput control;
