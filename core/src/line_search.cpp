@@ -22,6 +22,15 @@ double prior_weight(int i, const PriorBand& band, const MatcherConfig& config) {
   return (1.0 + beta * g) / (1.0 + beta);
 }
 
+int line_cells(int end, double v, int observations, int keyframes) {
+  int cells = 0;
+  for (int age = 0; age < observations; ++age) {
+    const int row = line_row(end, v, age);
+    cells += row >= 0 && row < keyframes;
+  }
+  return cells;
+}
+
 namespace {
 
 // Picks the best end and its margin over the best end outside the exclusion radius.
@@ -93,11 +102,23 @@ MatchResult LineSearch::best(const std::vector<const SparseColumn*>& columns, in
   }
   std::vector<Candidate> per_end;
   per_end.reserve(touched.size());
+  const int keyframes = static_cast<int>(stamp_.size());
+  const int min_cells = min_line_cells(n);
   for (int end : touched) {
     const float* a = &acc_[static_cast<std::size_t>(end) * V];
-    const auto v = static_cast<int>(std::max_element(a, a + V) - a);
-    const double seq = a[v] / static_cast<double>(n);
-    per_end.push_back({end, v, seq, seq * prior_weight(end, band, config_)});
+    // Away from the route's ends every line has all n cells; only near them count each line.
+    const bool whole = line_row(end, config_.velocity_max, n - 1) >= 0 &&
+                       line_row(end, config_.velocity_min, n - 1) < keyframes;
+    Candidate best{end, 0, -1, 0};
+    for (std::size_t v = 0; v < V; ++v) {
+      const int cells = whole ? n : line_cells(end, velocities_[v], n, keyframes);
+      if (cells < min_cells) continue;
+      const double seq = a[v] / static_cast<double>(cells);
+      if (seq > best.sequence) best = {end, static_cast<int>(v), seq, 0};
+    }
+    if (best.sequence <= 0) continue;
+    best.score = best.sequence * prior_weight(end, band, config_);
+    per_end.push_back(best);
   }
   return finish(per_end, velocities_, config_, band);
 }
@@ -112,11 +133,15 @@ MatchResult brute_force_lines(const std::vector<SparseColumn>& columns, int keyf
     Candidate best{end, 0, -1, -1};
     for (std::size_t v = 0; v < vel.size(); ++v) {
       double sum = 0;
+      int cells = 0;
       for (int age = 0; age < n; ++age) {
         const int row = line_row(end, vel[v], age);
-        if (row >= 0 && row < keyframes) sum += columns[static_cast<std::size_t>(n - 1 - age)].at(row);
+        if (row < 0 || row >= keyframes) continue;
+        sum += columns[static_cast<std::size_t>(n - 1 - age)].at(row);
+        ++cells;
       }
-      if (sum / n > best.sequence) best = {end, static_cast<int>(v), sum / n, 0};
+      if (cells < min_line_cells(n)) continue;
+      if (sum / cells > best.sequence) best = {end, static_cast<int>(v), sum / cells, 0};
     }
     best.score = best.sequence * prior_weight(end, band, config);
     if (best.sequence > 0) per_end.push_back(best);

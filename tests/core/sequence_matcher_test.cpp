@@ -163,3 +163,20 @@ TEST_CASE("the heatmap window holds the score columns", "[matcher]") {
   REQUIRE(h.best);
   CHECK(h.best->index.value == Approx(39).margin(2));
 }
+
+TEST_CASE("a drone waiting at the start of the route localizes before it moves", "[matcher]") {
+  // Every line through keyframe 1 runs off the route's start; the part that exists decides.
+  const auto corridor = test::make_corridor(100, 3);
+  auto route = std::make_shared<const Route>(corridor.teach(100));
+  SequenceMatcher matcher(route, config(), SimilarityConfig{});
+  std::mt19937_64 rng(2);
+  MatchResult r;
+  for (int t = 0; t < 10; ++t) r = matcher.add_observation(corridor.observe(1.0, rng, 2.0, 0.95));
+  CHECK(r.localized);
+  CHECK(r.index.value <= 4);
+  // Judged on the cells that exist, the start scores like a place in the middle of the route.
+  SequenceMatcher mid(route, config(), SimilarityConfig{});
+  MatchResult m;
+  for (int t = 0; t < 10; ++t) m = mid.add_observation(corridor.observe(50.0, rng, 2.0, 0.95));
+  CHECK(r.sequence_score > 0.8 * m.sequence_score);
+}

@@ -3,6 +3,7 @@
 // the mean of D along the line through (i, now) with slope v keyframes per observation.
 
 #include <cmath>
+#include <algorithm>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -19,6 +20,11 @@ std::vector<double> velocities(const MatcherConfig& config);
 inline int line_row(int end, double v, int age) {
   return end - static_cast<int>(std::lround(v * static_cast<double>(age)));
 }
+// Cells of the line inside the route [0, keyframes): a line that runs off the route's start is
+// judged on the part that exists, so a drone waiting at the start can localize before it moves.
+int line_cells(int end, double v, int observations, int keyframes);
+// Lines with fewer cells than this are not scored.
+inline int min_line_cells(int observations) { return std::max(2, (observations + 1) / 2); }
 // The temporality multiplier (1 + beta g) / (1 + beta) at keyframe i; 1 without a prior.
 double prior_weight(int i, const PriorBand& band, const MatcherConfig& config);
 
