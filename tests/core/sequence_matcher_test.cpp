@@ -24,6 +24,19 @@ MatchResult fly(SequenceMatcher& matcher, const test::Corridor& c, double start,
   return r;
 }
 
+// A 300-keyframe corridor whose stretch 40..70 is copied to 200..230: without memory both
+// places are equally good.
+test::Corridor lookalike_corridor() {
+  auto corridor = test::make_corridor(300, 9);
+  std::vector<test::Landmark> copy;
+  for (const auto& l : corridor.landmarks)
+    if (l.position >= 40 && l.position < 70 + corridor.view) copy.push_back(l);
+  std::erase_if(corridor.landmarks, [](const test::Landmark& l) { return l.position >= 200 && l.position < 242; });
+  for (auto l : copy) l.position += 160, corridor.landmarks.push_back(l);
+  corridor.sort();
+  return corridor;
+}
+
 }  // namespace
 
 TEST_CASE("the matcher recovers the true keyframe within 2 and the velocity", "[matcher]") {
@@ -74,14 +87,7 @@ TEST_CASE("the fast search agrees with the brute-force reference", "[matcher]") 
 }
 
 TEST_CASE("the prior holds the right place against a look-alike taught elsewhere", "[matcher]") {
-  // The stretch 40..70 is copied to 200..230: without memory both are equally good.
-  auto corridor = test::make_corridor(300, 9);
-  std::vector<test::Landmark> copy;
-  for (const auto& l : corridor.landmarks)
-    if (l.position >= 40 && l.position < 70 + corridor.view) copy.push_back(l);
-  std::erase_if(corridor.landmarks, [](const test::Landmark& l) { return l.position >= 200 && l.position < 242; });
-  for (auto l : copy) l.position += 160, corridor.landmarks.push_back(l);
-  corridor.sort();
+  const auto corridor = lookalike_corridor();
   auto route = std::make_shared<const Route>(corridor.teach(300));
 
   MatcherConfig m = config();
@@ -100,13 +106,7 @@ TEST_CASE("the prior holds the right place against a look-alike taught elsewhere
 }
 
 TEST_CASE("without a prior the look-alike is ambiguous and the margin says so", "[matcher]") {
-  auto corridor = test::make_corridor(300, 9);
-  std::vector<test::Landmark> copy;
-  for (const auto& l : corridor.landmarks)
-    if (l.position >= 40 && l.position < 70 + corridor.view) copy.push_back(l);
-  std::erase_if(corridor.landmarks, [](const test::Landmark& l) { return l.position >= 200 && l.position < 242; });
-  for (auto l : copy) l.position += 160, corridor.landmarks.push_back(l);
-  corridor.sort();
+  const auto corridor = lookalike_corridor();
   auto route = std::make_shared<const Route>(corridor.teach(300));
   SequenceMatcher matcher(route, config(), SimilarityConfig{});
   std::mt19937_64 rng(4);
