@@ -62,3 +62,7 @@ semvtr_test(server_tests
   SOURCES server/support.cpp server/client.cpp server/api_test.cpp server/stream_test.cpp
           server/mission_test.cpp server/bebop_e2e_test.cpp
   LIBS semvtr_server semvtr_bebop Boost::headers Threads::Threads opencv_core)
+
+semvtr_test(experiment_tests
+  SOURCES app/experiment_test.cpp
+  LIBS semvtr_experiment)
