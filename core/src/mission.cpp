@@ -106,7 +106,6 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
     const bool end = end_confirmed(m, step.scene);
     if (m.localized) {
       keyframe_ = m.index;
-      velocity_ = m.velocity;
       last_localized_s_ = t_s;
       if (state_ == MissionState::relocalizing) {
         state_ = MissionState::repeating;

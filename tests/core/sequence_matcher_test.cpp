@@ -132,7 +132,7 @@ TEST_CASE("the matcher relocalizes after a kidnap", "[matcher]") {
   CHECK(back);
 }
 
-TEST_CASE("local tracking scores only a window of the route", "[matcher]") {
+TEST_CASE("once localized on a long route, tracking is local and on the true keyframe", "[matcher]") {
   const auto corridor = test::make_corridor(2000, 13);
   auto route = std::make_shared<const Route>(corridor.teach(2000));
   SequenceMatcher matcher(route, config(), SimilarityConfig{});

@@ -73,7 +73,6 @@ class Repeater {
   MissionState state_ = MissionState::relocalizing;
   std::optional<double> start_s_, last_observation_s_, last_localized_s_;
   std::optional<KeyframeIndex> keyframe_;
-  std::optional<double> velocity_;
   int end_streak_ = 0;
   int last_end_index_ = -1;
   int last_before_end_ = -1;  // the last localized index short of the end zone
