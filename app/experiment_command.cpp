@@ -17,7 +17,8 @@ constexpr const char* kUsage =
     "                         [--profile default|paper] [--config FILE] [--jobs J] --out DIR\n"
     "Teaches once in --teach (a world file, or builtin:NAME), then runs N repeat trials in\n"
     "--repeat (default: the same world) from random starts, and writes DIR/results.json,\n"
-    "DIR/report.md, DIR/trajectories.png, DIR/times.png and DIR/trials/NNN.jsonl.\n";
+    "DIR/report.md, DIR/trajectories.png, DIR/times.png, DIR/teach.jsonl (one line per keyframe)\n"
+    "and DIR/trials/NNN.jsonl.\n";
 
 World world_from(const std::string& spec) {
   if (spec.rfind("builtin:", 0) == 0) return builtin_world(spec.substr(8));

@@ -76,10 +76,15 @@ void log_tick(std::ostream& log, double t, const Pose& pose, double heading_rad,
     if (r.control.lateral.valid)
       j["lateral"] = {{"right_m", r.control.lateral.right_m}, {"objects", r.control.lateral.objects}};
     if (r.match && r.observation) {
+      auto& scene = j["scene"] = nlohmann::json::array();  // what the matcher saw
+      for (const auto& o : r.scene.objects)
+        scene.push_back({{"class", o.class_name}, {"box", {std::lround(o.box.x1), std::lround(o.box.y1),
+                                                           std::lround(o.box.x2), std::lround(o.box.y2)}}});
       j["match"] = {{"index", r.match->index.value}, {"score", r.match->score},
                     {"velocity", r.match->velocity}, {"margin", std::min(r.match->margin, 1e9)},
                     {"localized", r.match->localized}, {"local", r.match->local}};
     }
+    if (r.end_scale) j["end_scale"] = *r.end_scale;
     if (!r.event.empty()) j["event"] = r.event;
   }
   log << j.dump() << '\n';

@@ -206,8 +206,28 @@ void plot_times(const Result& result, const std::string& path) {
   cv::imwrite(path, img);
 }
 
+// One line per taught keyframe: where it was taught (true pose), the vehicle's own heading and
+// altitude, and its objects; how a trial's matched keyframe maps back to a place.
+void write_teach_log(const Route& route, const std::string& path) {
+  std::ofstream out(path);
+  for (std::size_t i = 0; i < route.keyframes.size(); ++i) {
+    const Keyframe& kf = route.keyframes[i];
+    nlohmann::json j = {{"index", i}, {"t", kf.timestamp_s}};
+    if (kf.T_world_body)
+      j["pose"] = {{"x", kf.T_world_body->x}, {"y", kf.T_world_body->y}, {"z", kf.T_world_body->z},
+                   {"yaw_deg", kf.T_world_body->yaw * 180.0 / M_PI}};
+    if (kf.heading_rad) j["heading_deg"] = *kf.heading_rad * 180.0 / M_PI;
+    if (kf.altitude_m) j["altitude_m"] = *kf.altitude_m;
+    j["objects"] = nlohmann::json::array();
+    for (const auto& o : kf.scene.objects)
+      j["objects"].push_back({{"class", o.class_name}, {"box", {o.box.x1, o.box.y1, o.box.x2, o.box.y2}}});
+    out << j.dump() << '\n';
+  }
+}
+
 void write_outputs(const Result& result, const Options& options) {
   const std::string& dir = options.out_dir;
+  write_teach_log(result.teach.route, dir + "/teach.jsonl");
   std::ofstream(dir + "/results.json") << to_json(result, options).dump(2) << '\n';
   std::ofstream(dir + "/report.md") << report_markdown(result, options);
   plot_trajectories(result, options.repeat_world, dir + "/trajectories.png");

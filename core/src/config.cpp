@@ -38,6 +38,7 @@ template <class Fn> void visit(MatcherConfig& c, Fn&& f) {
   f("local_search", c.local_search);
   f("local_radius", c.local_radius);
   f("local_collapse", c.local_collapse);
+  f("max_heading_difference_deg", c.max_heading_difference_deg);
 }
 template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("gain", c.gain);
@@ -176,6 +177,7 @@ Config paper_profile() {
   c.matcher.prior_lead = 1.0;
   c.matcher.prior_predict = false;
   c.matcher.local_search = false;
+  c.matcher.max_heading_difference_deg = 0.0;
   c.controller.gain = 7.0;
   c.controller.funnel_weight = 0.55;
   c.controller.yaw_deadband = 0.05;

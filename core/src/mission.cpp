@@ -40,12 +40,25 @@ std::optional<Keyframe> TeachRecorder::observe(double t_s, const std::vector<Det
 }
 
 // ---------------------------------------------------------------------------------------------
-Repeater::Repeater(std::shared_ptr<const Route> route, const Config& config)
-    : route_(std::move(route)), config_(config),
-      matcher_(route_, config.matcher, config.similarity),
-      controller_(route_, config.controller, config.similarity) {
-  if (route_->keyframes.empty()) throw std::invalid_argument("cannot repeat a route with no keyframes");
+namespace {
+
+// The last keyframe with the objects the detector missed there but saw in the rest of the end
+// zone (taught a few centimetres earlier): one object, moved or turned, then cannot end a route.
+Scene end_scene(const Route& route, const Config& config) {
+  if (route.keyframes.empty()) throw std::invalid_argument("cannot repeat a route with no keyframes");
+  const int n = static_cast<int>(route.size());
+  std::vector<const Scene*> others;
+  for (int i = n - 2; i >= std::max(0, n - config.mission.end_keyframes); --i)
+    others.push_back(&route.keyframes[static_cast<std::size_t>(i)].scene);
+  return merge_scenes(route.keyframes.back().scene, others);
 }
+
+}  // namespace
+
+Repeater::Repeater(std::shared_ptr<const Route> route, const Config& config)
+    : route_(std::move(route)), config_(config), end_scene_(end_scene(*route_, config)),
+      matcher_(route_, config.matcher, config.similarity),
+      controller_(route_, config.controller, config.similarity) {}
 
 double Repeater::progress() const {
   if (!keyframe_ || route_->size() < 2) return state_ == MissionState::finished ? 1.0 : 0.0;
@@ -55,7 +68,7 @@ double Repeater::progress() const {
 
 // The end counts only after several consecutive observations in the end zone, never going
 // back, reached from just before it (not by a jump to a look-alike place).
-bool Repeater::end_confirmed(const MatchResult& match, const Scene& scene) {
+bool Repeater::end_confirmed(const MatchResult& match, const Scene& scene, std::optional<double>& scale) {
   const int n = static_cast<int>(route_->size());
   const int zone = n - config_.mission.end_keyframes;
   const int i = match.index.value;
@@ -68,16 +81,12 @@ bool Repeater::end_confirmed(const MatchResult& match, const Scene& scene) {
   if (end_streak_ == 0 && last_before_end_ < zone - config_.mission.end_approach_keyframes) return false;
   ++end_streak_;
   if (config_.mission.end_min_scale <= 0) return end_streak_ >= config_.mission.end_confirm_frames;
+  // Close enough once the last keyframe's objects have grown to their taught size; a view in
+  // which no object can tell (none matched, or all cut off by the image) does not end the route.
+  scale = median_scale_ratio(scene, end_scene_, route_->camera, config_.similarity);
   // One noisy frame can show the size; several in a row are needed.
-  scale_streak_ = at_end(scene) ? scale_streak_ + 1 : 0;
+  scale_streak_ = scale && *scale >= config_.mission.end_min_scale ? scale_streak_ + 1 : 0;
   return end_streak_ >= config_.mission.end_confirm_frames && scale_streak_ >= config_.mission.end_scale_frames;
-}
-
-// Close enough once the last keyframe's objects have grown to their taught size; a view in which
-// no object can tell (none matched, or all cut off by the image) does not end the route.
-bool Repeater::at_end(const Scene& scene) const {
-  const auto scale = median_scale_ratio(scene, route_->keyframes.back().scene, route_->camera, config_.similarity);
-  return scale && *scale >= config_.mission.end_min_scale;
 }
 
 // The end is only where we are if the camera faces the way it was taught there (both headings
@@ -111,10 +120,10 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
       !last_observation_s_ || t_s - *last_observation_s_ >= config_.mission.keyframe_interval_s - 1e-9;
   if (observe_now) {
     last_observation_s_ = t_s;
-    MatchResult m = matcher_.add_observation(step.scene);
+    MatchResult m = matcher_.add_observation(step.scene, vehicle.heading_rad);
     step.match = m;
     step.observation = true;
-    const bool end = end_confirmed(m, step.scene) && facing_as_taught(m.index, vehicle.heading_rad);
+    const bool end = end_confirmed(m, step.scene, step.end_scale) && facing_as_taught(m.index, vehicle.heading_rad);
     if (m.localized) {
       keyframe_ = m.index;
       last_localized_s_ = t_s;

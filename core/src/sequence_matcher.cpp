@@ -22,6 +22,7 @@ struct SequenceMatcher::Impl {
   detail::LineSearch search;
   struct Observation {
     Scene scene;
+    std::optional<double> heading_rad;
     SparseColumn column;
   };
   std::deque<Observation> window;  // oldest first
@@ -64,8 +65,24 @@ struct SequenceMatcher::Impl {
       if (a >= b || obs.column.covers(a, b)) continue;
       const int new_lo = std::max(0, (obs.column.hi > obs.column.lo ? std::min(a, obs.column.lo) : a) - pad());
       const int new_hi = std::min(size(), (obs.column.hi > obs.column.lo ? std::max(b, obs.column.hi) : b) + pad());
-      obs.column = index.score(obs.scene, new_lo, new_hi);
+      obs.column = score(obs, new_lo, new_hi);
     }
+  }
+
+  // Keyframes taught facing farther from where the camera faces now than the gate show other
+  // things, however alike the boxes look: their cells carry no evidence.
+  SparseColumn score(const Observation& obs, int lo, int hi) const {
+    SparseColumn col = index.score(obs.scene, lo, hi);
+    if (!obs.heading_rad || config.max_heading_difference_deg <= 0) return col;
+    const double gate = config.max_heading_difference_deg * M_PI / 180.0;
+    std::size_t kept = 0;
+    for (std::size_t j = 0; j < col.index.size(); ++j) {
+      const auto& taught = route->keyframes[static_cast<std::size_t>(col.index[j])].heading_rad;
+      if (taught && std::abs(std::remainder(*obs.heading_rad - *taught, 2 * M_PI)) > gate) continue;
+      col.index[kept] = col.index[j], col.score[kept] = col.score[j], ++kept;
+    }
+    col.index.resize(kept), col.score.resize(kept);
+    return col;
   }
 
   MatchResult run(int lo, int hi, const PriorBand& band, bool local) {
@@ -80,7 +97,7 @@ struct SequenceMatcher::Impl {
     return r;
   }
 
-  MatchResult add(const Scene& scene) {
+  MatchResult add(const Scene& scene, std::optional<double> heading_rad) {
     const PriorBand band = prior();
     const bool local = band.active && config.local_search && last && last->localized;
     int lo = 0, hi = size();
@@ -90,7 +107,8 @@ struct SequenceMatcher::Impl {
     }
     // Score the new observation only where this search reads it; older columns stay as they are.
     const auto [row_lo, row_hi] = search.rows_read(lo, hi, 0);
-    window.push_back({scene, index.score(scene, row_lo - pad(), row_hi + pad())});
+    window.push_back({scene, heading_rad, {}});
+    window.back().column = score(window.back(), row_lo - pad(), row_hi + pad());
     while (static_cast<int>(window.size()) > config.window) window.pop_front();
 
     MatchResult r = run(lo, hi, band, local);
@@ -142,7 +160,9 @@ SequenceMatcher::~SequenceMatcher() = default;
 SequenceMatcher::SequenceMatcher(SequenceMatcher&&) noexcept = default;
 SequenceMatcher& SequenceMatcher::operator=(SequenceMatcher&&) noexcept = default;
 
-MatchResult SequenceMatcher::add_observation(const Scene& scene) { return impl_->add(scene); }
+MatchResult SequenceMatcher::add_observation(const Scene& scene, std::optional<double> heading_rad) {
+  return impl_->add(scene, heading_rad);
+}
 
 void SequenceMatcher::reset() {
   impl_->window.clear();

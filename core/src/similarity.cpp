@@ -85,6 +85,18 @@ std::optional<double> median_scale_ratio(const Scene& current, const Scene& taug
   return *mid;
 }
 
+Scene merge_scenes(Scene base, const std::vector<const Scene*>& others) {
+  for (const Scene* other : others) {
+    const std::size_t gathered = base.objects.size();
+    for (const auto& o : other->objects) {
+      const auto begin = base.objects.begin(), end = begin + static_cast<std::ptrdiff_t>(gathered);
+      const bool seen = std::any_of(begin, end, [&o](const Detection& b) { return object_similarity(o, b, 1.0f) >= 0.5f; });
+      if (!seen) base.objects.push_back(o);
+    }
+  }
+  return base;
+}
+
 Scene filter_detections(const std::vector<Detection>& detections, const FilterConfig& config) {
   Scene scene;
   for (const auto& d : detections) {

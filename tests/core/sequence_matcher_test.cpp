@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <memory>
 
 #include "semvtr/core/sequence_matcher.hpp"
@@ -113,6 +114,51 @@ TEST_CASE("without a prior the look-alike is ambiguous and the margin says so", 
   const MatchResult r = fly(matcher, corridor, 50, 1.0, 10, rng);
   CHECK(r.margin < 1.15);  // the copy 160 keyframes away scores about as well
   CHECK_FALSE(r.localized);
+}
+
+namespace {
+
+// The look-alike corridor with its copy (keyframes 190..250) taught facing north, the rest east.
+std::shared_ptr<const Route> lookalike_route_with_headings(const test::Corridor& corridor) {
+  Route route = corridor.teach(300);
+  for (std::size_t i = 0; i < route.keyframes.size(); ++i)
+    route.keyframes[i].heading_rad = i >= 190 && i < 250 ? M_PI / 2 : 0.0;
+  return std::make_shared<const Route>(std::move(route));
+}
+
+MatchResult fly_facing(SequenceMatcher& matcher, const test::Corridor& c, double start, double heading_rad,
+                       std::mt19937_64& rng) {
+  MatchResult r;
+  for (int t = 0; t < 10; ++t) r = matcher.add_observation(c.observe(start + t, rng, 2.0, 0.9), heading_rad);
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("with the heading the look-alike taught facing another way scores nothing", "[matcher]") {
+  const auto corridor = lookalike_corridor();
+  const auto route = lookalike_route_with_headings(corridor);
+  for (const double start : {50.0, 210.0}) {
+    // A compass 15 deg off still keeps the copy, taught 90 deg away, beyond the 70 deg gate.
+    for (const double error_deg : {0.0, 15.0}) {
+      SequenceMatcher matcher(route, config(), SimilarityConfig{});
+      std::mt19937_64 rng(4);
+      const double facing = (start > 100 ? M_PI / 2 : 0.0) + error_deg * M_PI / 180;
+      const MatchResult r = fly_facing(matcher, corridor, start, facing, rng);
+      INFO("start " << start << " compass error " << error_deg << " matched " << r.index.value);
+      CHECK(r.localized);
+      CHECK(std::abs(r.index.value - (start + 9)) <= 2.0);
+    }
+  }
+}
+
+TEST_CASE("the heading gate is off when set to 0", "[matcher]") {
+  const auto corridor = lookalike_corridor();
+  MatcherConfig m = config();
+  m.max_heading_difference_deg = 0;
+  SequenceMatcher matcher(lookalike_route_with_headings(corridor), m, SimilarityConfig{});
+  std::mt19937_64 rng(4);
+  CHECK_FALSE(fly_facing(matcher, corridor, 50, 0.0, rng).localized);  // ambiguous, as without a heading
 }
 
 TEST_CASE("the matcher relocalizes after a kidnap", "[matcher]") {

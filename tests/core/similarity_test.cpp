@@ -119,3 +119,22 @@ TEST_CASE("a box cut by the image edge is measured by its whole dimension", "[si
   Scene corner_t{{det(1, 0, 400, 50, 480)}}, corner_n{{det(1, 0, 390, 60, 480)}};
   CHECK_FALSE(median_scale_ratio(corner_n, corner_t, camera, cfg).has_value());
 }
+
+TEST_CASE("merging adds the objects a neighbouring view saw and the base missed", "[similarity]") {
+  const Scene base{{det(56, 460, 300, 590, 470)}};
+  // The same chair 4 px off, a second chair 200 px to its left (its grown box would overlap the
+  // first at alpha 3, yet it is another object) and a vase.
+  const Scene other{{det(56, 464, 300, 594, 472), det(56, 255, 300, 385, 470), det(75, 720, 380, 820, 460)}};
+  const Scene merged = merge_scenes(base, {&other});
+  REQUIRE(merged.objects.size() == 3);
+  CHECK(merged.objects[0] == base.objects[0]);
+  CHECK(merged.objects[1] == other.objects[1]);
+  CHECK(merged.objects[2] == other.objects[2]);
+}
+
+TEST_CASE("merging takes an object once however many views saw it", "[similarity]") {
+  const Scene base{{det(56, 460, 300, 590, 470)}};
+  const Scene a{{det(75, 720, 380, 820, 460)}}, b{{det(75, 722, 381, 821, 462), det(56, 461, 300, 591, 470)}};
+  CHECK(merge_scenes(base, {&a, &b}).objects.size() == 2);
+  CHECK(merge_scenes(Scene{}, {}).objects.empty());
+}

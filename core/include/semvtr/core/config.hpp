@@ -59,6 +59,12 @@ struct MatcherConfig {
   bool local_search = true;
   int local_radius = 40;           // keyframes either side of the prior centre
   double local_collapse = 0.5;     // fall back to global when local best < this * last best
+  // Ours: with the vehicle's heading, a keyframe taught facing more than this many degrees away
+  // from the camera scores 0 for that observation: views almost a field of view (80 deg) apart
+  // share few objects, so a match between them is a look-alike elsewhere on the route. Narrower
+  // gates stop the drone homing on objects seen from off the route (40 deg: 261 against 283 of
+  // 300 in Experiment I). 0 disables it (the paper).
+  double max_heading_difference_deg = 70.0;
 };
 
 // Funnel lane + virtual funnel lane heading controller (Chen & Birchfield 2009, extended).

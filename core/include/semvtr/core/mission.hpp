@@ -47,6 +47,8 @@ struct RepeatStep {
   std::optional<KeyframeIndex> keyframe;// current best keyframe (held between observations)
   bool localized = false;
   ControlOutput control;
+  // In the end zone: the matched objects' size against the last keyframe (median_scale_ratio).
+  std::optional<double> end_scale;
   std::string event;                    // "localized", "lost", "finished", ... when it changed
 };
 
@@ -65,12 +67,12 @@ class Repeater {
 
  private:
   RepeatStep finish(RepeatStep step, std::string event);
-  bool end_confirmed(const MatchResult& match, const Scene& scene);
-  bool at_end(const Scene& scene) const;
+  bool end_confirmed(const MatchResult& match, const Scene& scene, std::optional<double>& scale);
   bool facing_as_taught(KeyframeIndex i, std::optional<double> heading_rad) const;
 
   std::shared_ptr<const Route> route_;
   Config config_;
+  Scene end_scene_;  // the last keyframe completed by the end zone's others: the end's size reference
   SequenceMatcher matcher_;
   FunnelController controller_;
   MissionState state_ = MissionState::relocalizing;

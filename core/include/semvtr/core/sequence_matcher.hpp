@@ -56,8 +56,10 @@ class SequenceMatcher {
   SequenceMatcher& operator=(SequenceMatcher&&) noexcept;
 
   // Adds one observation (a filtered scene) and searches. Returns the best line, localized or
-  // not; before the window has min(N, 2) observations it is never localized.
-  MatchResult add_observation(const Scene& scene);
+  // not; before the window has min(N, 2) observations it is never localized. With the camera's
+  // heading, keyframes taught facing another way (MatcherConfig::max_heading_difference_deg)
+  // score nothing for this observation.
+  MatchResult add_observation(const Scene& scene, std::optional<double> heading_rad = {});
   // Forgets observations and the prior (e.g. after a kidnap is detected or a new repeat).
   void reset();
 

@@ -42,6 +42,11 @@ float scene_similarity(const Scene& current, const Scene& taught, const Similari
 std::optional<double> median_scale_ratio(const Scene& current, const Scene& taught, CameraSize camera,
                                          const SimilarityConfig& config, double border_px = 2.0);
 
+// `base` plus each object of `others` (in order) that no object gathered so far of its class
+// overlaps (unscaled Dice >= 0.5): the detector misses some objects in any one frame, so
+// keyframes a few centimetres apart complete each other's view.
+Scene merge_scenes(Scene base, const std::vector<const Scene*>& others);
+
 // The detections a scene descriptor keeps: confidence >= threshold, class not ignored.
 Scene filter_detections(const std::vector<Detection>& detections, const FilterConfig& config);
 
