@@ -73,6 +73,9 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("max_heading_difference_deg", c.max_heading_difference_deg);
   f("lost_timeout_s", c.lost_timeout_s);
   f("search_timeout_s", c.search_timeout_s);
+  f("recover_s", c.recover_s);
+  f("recover_lead_keyframes", c.recover_lead_keyframes);
+  f("recover_yaw_gain", c.recover_yaw_gain);
 }
 template <class Fn> void visit_sections(Config& c, Fn&& f) {
   f("filter", c.filter);
@@ -190,6 +193,7 @@ Config paper_profile() {
   c.mission.end_approach_keyframes = 1 << 30;
   c.mission.end_min_scale = 0.0;
   c.mission.max_heading_difference_deg = 0.0;
+  c.mission.recover_s = 0.0;
   return c;
 }
 

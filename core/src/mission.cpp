@@ -98,6 +98,23 @@ bool Repeater::facing_as_taught(KeyframeIndex i, std::optional<double> heading_r
   return difference <= config_.mission.max_heading_difference_deg * M_PI / 180.0;
 }
 
+// Not localized: rotate on the spot, unless just lost on the way with the headings known; then
+// face the way the route went on from there (the views the matcher needs are that way).
+ControlOutput Repeater::search_control(double t_s, const VehicleState& vehicle) const {
+  const auto& mission = config_.mission;
+  if (!keyframe_ || !last_localized_s_ || !vehicle.heading_rad || mission.recover_s <= 0 ||
+      t_s - *last_localized_s_ > mission.lost_timeout_s + mission.recover_s)
+    return controller_.search();
+  const int n = static_cast<int>(route_->size());
+  const auto& ahead = route_->at(KeyframeIndex{std::min(n - 1, keyframe_->value + mission.recover_lead_keyframes)});
+  if (!ahead.heading_rad) return controller_.search();
+  const double error = std::remainder(*ahead.heading_rad - *vehicle.heading_rad, 2 * M_PI);
+  ControlOutput out;
+  const double limit = config_.controller.max_yaw;
+  out.command.yaw_rate = std::clamp(mission.recover_yaw_gain * error, -limit, limit);
+  return out;
+}
+
 RepeatStep Repeater::finish(RepeatStep step, std::string event) {
   state_ = MissionState::finished;
   step.state = state_;
@@ -154,7 +171,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
   }
   step.localized = localized;
   step.keyframe = keyframe_;
-  step.control = localized ? controller_.control(step.scene, *keyframe_, vehicle) : controller_.search();
+  step.control = localized ? controller_.control(step.scene, *keyframe_, vehicle) : search_control(t_s, vehicle);
   step.command = step.control.command;
   step.state = state_;
   return step;

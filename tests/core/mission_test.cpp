@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include "semvtr/core/mission.hpp"
 #include "synthetic.hpp"
 
@@ -100,6 +102,32 @@ TEST_CASE("a lost localization stops forward flight once the grace time is over"
   for (int k = 0; k < 20; ++k, ++f) step = m.observe(f * 0.2, {});
   CHECK(m.state() == MissionState::relocalizing);
   CHECK(step.command.forward == 0.0);
+}
+
+TEST_CASE("lost on the way, the drone first faces where the route went on, then searches all round", "[mission]") {
+  const auto corridor = test::make_corridor(200, 23);
+  Route route = corridor.teach(200);
+  for (std::size_t i = 0; i < route.keyframes.size(); ++i) route.keyframes[i].heading_rad = i < 100 ? 0.0 : M_PI / 2;
+  Config c = fast_config();  // grace 1 s, recovery 6 s, 10 keyframes ahead, gain 0.6
+  Mission m(c);
+  m.start_repeat(std::make_shared<const Route>(std::move(route)));
+  std::mt19937_64 rng(1);
+  const VehicleState east{{}, 0.0, {}}, north{{}, M_PI / 2, {}};
+  int f = 0;
+  for (; f < 15; ++f) m.observe(f * 0.2, objects(corridor.observe(78 + f, rng, 1.0)), east);
+  REQUIRE(m.state() == MissionState::repeating);
+  // Nothing seen: the matcher gives up within a window, the mission after the grace time.
+  Mission::Step step;
+  for (int k = 0; k < 25 && m.state() == MissionState::repeating; ++k) step = m.observe(++f * 0.2, {}, east);
+  REQUIRE(m.state() == MissionState::relocalizing);
+  const double lost_at = f * 0.2 - c.mission.lost_timeout_s;
+  // Last matched about 92: keyframe 102 was taught facing north, 90 deg to the left.
+  CHECK(step.command.yaw_rate == Approx(c.controller.max_yaw));  // 0.6 * pi / 2 clamped
+  CHECK(step.command.forward == 0.0);
+  CHECK(m.observe(++f * 0.2, {}, north).command == VelocityCommand::hover());  // facing it: look
+  // Once the recovery time is over, the search turns all round.
+  while (f * 0.2 <= lost_at + c.mission.lost_timeout_s + c.mission.recover_s + 0.2) step = m.observe(++f * 0.2, {}, north);
+  CHECK(step.command.yaw_rate == c.controller.search_yaw);
 }
 
 TEST_CASE("teach and repeat cannot start while another mission runs", "[mission]") {

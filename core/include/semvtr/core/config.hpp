@@ -114,6 +114,11 @@ struct MissionConfig {
   double max_heading_difference_deg = 45.0;
   double lost_timeout_s = 1.0;        // repeating, not localized this long: stop and search
   double search_timeout_s = 60.0;     // relocalizing this long without success: abort to hover
+  // Ours: lost on the way (and the headings known), first turn to face the way the route was
+  // taught a little ahead of where it was lost, and look there, before searching all round.
+  double recover_s = 6.0;             // seconds of this after the grace time (0: off, the paper)
+  int recover_lead_keyframes = 10;    // keyframes ahead of the last match whose heading is faced
+  double recover_yaw_gain = 0.6;      // yaw command per radian of heading error (clamped to max_yaw)
 };
 
 struct Config {

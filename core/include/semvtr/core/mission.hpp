@@ -69,6 +69,7 @@ class Repeater {
   RepeatStep finish(RepeatStep step, std::string event);
   bool end_confirmed(const MatchResult& match, const Scene& scene, std::optional<double>& scale);
   bool facing_as_taught(KeyframeIndex i, std::optional<double> heading_rad) const;
+  ControlOutput search_control(double t_s, const VehicleState& vehicle) const;
 
   std::shared_ptr<const Route> route_;
   Config config_;
