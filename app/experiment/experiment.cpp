@@ -27,24 +27,34 @@ std::uint64_t mix(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-// Progress along the taught path of the true pose: found globally until the vehicle is near the
-// path, then followed locally so that a route passing a place twice is measured in order.
+// Progress along the taught path of the true pose: acquired at the earliest stretch of the path
+// (from the last progress on) that the vehicle is near, since a repeat goes on from where it is
+// and where the path passes a place twice the earlier pass is next; then followed locally, so a
+// route passing a place twice is measured in order. Far off the path it is acquired anew.
 class PathProgress {
  public:
   explicit PathProgress(const TeachPath& path) : path_(path) {}
   void update(const Pose& p) {
     const Point2 xy{p.x, p.y};
-    if (!tracking_) {
-      const auto pr = path_.project(xy, 0, 0.25 * path_.length_m());
-      if (std::abs(pr.lateral_m) < 0.75) tracking_ = true, s_ = pr.s;
-      return;
+    if (tracking_) {
+      const auto pr = path_.project(xy, std::max(0.0, s_ - 0.5), std::min(path_.length_m(), s_ + 1.0));
+      if (std::abs(pr.lateral_m) <= kFar_m) {
+        s_ = pr.s;
+        return;
+      }
+      tracking_ = false;
     }
-    const auto pr = path_.project(xy, std::max(0.0, s_ - 0.5), std::min(path_.length_m(), s_ + 1.0));
-    s_ = pr.s;
+    for (double a = std::max(0.0, s_ - 0.5); a < path_.length_m() && !tracking_; a += kStretch_m) {
+      const auto pr = path_.project(xy, a, std::min(path_.length_m(), a + kStretch_m));
+      if (std::abs(pr.lateral_m) < kNear_m) tracking_ = true, s_ = pr.s;
+    }
   }
-  double fraction() const { return tracking_ ? s_ / std::max(1e-9, path_.length_m()) : 0.0; }
+  double fraction() const { return s_ / std::max(1e-9, path_.length_m()); }
+  // On the last stretch of the path, not on an earlier pass by the same place.
+  bool at_end() const { return s_ >= path_.length_m() - kEnd_m; }
 
  private:
+  static constexpr double kStretch_m = 1.0, kNear_m = 0.75, kFar_m = 1.5, kEnd_m = 1.5;
   const TeachPath& path_;
   bool tracking_ = false;
   double s_ = 0;
@@ -142,7 +152,9 @@ TrialResult run_trial(const World& world, const Route& route, const Config& conf
       out.endpoint_error_m = err;
       out.completion_time_s = t;
       if (mission.state() == MissionState::aborted) out.outcome = "timeout", out.detail = mission.reason();
-      else out.outcome = err <= world.repeat.success_radius_m ? "success" : "wrong_end";
+      else if (err > world.repeat.success_radius_m) out.outcome = "wrong_end";
+      else if (!progress.at_end()) out.outcome = "wrong_end", out.detail = "finished on an earlier pass by the end";
+      else out.outcome = "success";
       break;
     }
     if (t >= limit) {
@@ -161,7 +173,7 @@ TrialResult run_trial(const World& world, const Route& route, const Config& conf
     out.completion_time_s = sim.time_s();
     out.endpoint_error_m = std::hypot(sim.pose().x - end.x, sim.pose().y - end.y);
   }
-  out.route_fraction = out.outcome == "success" ? 1.0 : progress.fraction();
+  out.route_fraction = progress.fraction();
   return out;
 }
 

@@ -39,6 +39,7 @@ template <class Fn> void visit(MatcherConfig& c, Fn&& f) {
   f("local_radius", c.local_radius);
   f("local_collapse", c.local_collapse);
   f("max_heading_difference_deg", c.max_heading_difference_deg);
+  f("relocalization_prior_sigma", c.relocalization_prior_sigma);
 }
 template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("gain", c.gain);
@@ -181,6 +182,7 @@ Config paper_profile() {
   c.matcher.prior_predict = false;
   c.matcher.local_search = false;
   c.matcher.max_heading_difference_deg = 0.0;
+  c.matcher.relocalization_prior_sigma = 0.0;
   c.controller.gain = 7.0;
   c.controller.funnel_weight = 0.55;
   c.controller.yaw_deadband = 0.05;

@@ -29,6 +29,7 @@ struct SequenceMatcher::Impl {
   std::deque<int> history;         // last matched indices (localized only)
   std::optional<MatchResult> last;
   int misses = 0;
+  int last_index = 0;  // the last localized keyframe since the reset (the route's start before)
 
   Impl(std::shared_ptr<const Route> r, MatcherConfig m, SimilarityConfig s)
       : route(std::move(r)), config(m), similarity(s), index(*route, s, m.cell_floor),
@@ -38,7 +39,10 @@ struct SequenceMatcher::Impl {
 
   PriorBand prior() const {
     PriorBand band;
-    if (static_cast<int>(history.size()) < std::max(1, config.prior_min_matches)) return band;
+    if (static_cast<int>(history.size()) < std::max(1, config.prior_min_matches)) {
+      if (config.relocalization_prior_sigma > 0) band = {true, static_cast<double>(last_index), config.relocalization_prior_sigma};
+      return band;
+    }
     const double mean =
         std::accumulate(history.begin(), history.end(), 0.0) / static_cast<double>(history.size());
     const double v = last ? last->velocity : 0.0;
@@ -117,6 +121,7 @@ struct SequenceMatcher::Impl {
 
     if (r.localized) {
       misses = 0;
+      last_index = r.index.value;
       history.push_back(r.index.value);
       while (static_cast<int>(history.size()) > config.prior_history) history.pop_front();
     } else if (++misses >= config.window) {
@@ -169,6 +174,7 @@ void SequenceMatcher::reset() {
   impl_->history.clear();
   impl_->last.reset();
   impl_->misses = 0;
+  impl_->last_index = 0;
 }
 
 std::optional<MatchResult> SequenceMatcher::last() const { return impl_->last; }

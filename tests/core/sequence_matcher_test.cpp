@@ -71,6 +71,7 @@ TEST_CASE("the fast search agrees with the brute-force reference", "[matcher]") 
   MatcherConfig m = config();
   m.local_search = false;
   m.prior_min_matches = 1000;  // no prior: both search the same thing
+  m.relocalization_prior_sigma = 0;
   SequenceMatcher matcher(route, m, SimilarityConfig{});
   std::mt19937_64 rng(2);
   std::vector<Scene> window;
@@ -109,7 +110,9 @@ TEST_CASE("the prior holds the right place against a look-alike taught elsewhere
 TEST_CASE("without a prior the look-alike is ambiguous and the margin says so", "[matcher]") {
   const auto corridor = lookalike_corridor();
   auto route = std::make_shared<const Route>(corridor.teach(300));
-  SequenceMatcher matcher(route, config(), SimilarityConfig{});
+  MatcherConfig m = config();
+  m.relocalization_prior_sigma = 0;
+  SequenceMatcher matcher(route, m, SimilarityConfig{});
   std::mt19937_64 rng(4);
   const MatchResult r = fly(matcher, corridor, 50, 1.0, 10, rng);
   CHECK(r.margin < 1.15);  // the copy 160 keyframes away scores about as well
@@ -156,9 +159,34 @@ TEST_CASE("the heading gate is off when set to 0", "[matcher]") {
   const auto corridor = lookalike_corridor();
   MatcherConfig m = config();
   m.max_heading_difference_deg = 0;
+  m.relocalization_prior_sigma = 0;  // nor the start prior
   SequenceMatcher matcher(lookalike_route_with_headings(corridor), m, SimilarityConfig{});
   std::mt19937_64 rng(4);
   CHECK_FALSE(fly_facing(matcher, corridor, 50, 0.0, rng).localized);  // ambiguous, as without a heading
+}
+
+TEST_CASE("relocalizing, the look-alike nearer the start wins until the first match", "[matcher]") {
+  const auto corridor = lookalike_corridor();
+  SequenceMatcher matcher(std::make_shared<const Route>(corridor.teach(300)), config(), SimilarityConfig{});
+  std::mt19937_64 rng(4);
+  const MatchResult r = fly(matcher, corridor, 50, 1.0, 10, rng);
+  INFO("matched " << r.index.value);
+  CHECK(r.localized);
+  CHECK(std::abs(r.index.value - 59) <= 2);  // not the copy at 219
+}
+
+TEST_CASE("lost for a while, the look-alike nearer where it was lost wins", "[matcher]") {
+  const auto corridor = lookalike_corridor();
+  SequenceMatcher matcher(std::make_shared<const Route>(corridor.teach(300)), config(), SimilarityConfig{});
+  std::mt19937_64 rng(4);
+  REQUIRE(fly(matcher, corridor, 160, 1.0, 20, rng).localized);  // up to 179
+  MatchResult r;
+  for (int t = 0; t < 25; ++t) r = matcher.add_observation(Scene{});  // the history is forgotten
+  REQUIRE_FALSE(r.localized);
+  r = fly(matcher, corridor, 205, 1.0, 10, rng);
+  INFO("matched " << r.index.value);
+  CHECK(r.localized);
+  CHECK(std::abs(r.index.value - 214) <= 2);  // the copy, not the original at 54
 }
 
 TEST_CASE("the matcher relocalizes after a kidnap", "[matcher]") {

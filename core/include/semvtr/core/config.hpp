@@ -65,6 +65,12 @@ struct MatcherConfig {
   // gates stop the drone homing on objects seen from off the route (40 deg: 261 against 283 of
   // 300 in Experiment I). 0 disables it (the paper).
   double max_heading_difference_deg = 70.0;
+  // Ours: without enough matches for the prior, a repeat still expects to be where it was last
+  // localized (or at the route's start, where the operator puts the drone): the prior is then a
+  // bump of this many keyframes there. Where the route passes a place twice, the pass that comes
+  // next wins (office loop: trials ending on an earlier pass 37 -> 12 of 150). 0: no prior
+  // until prior_min_matches (the paper).
+  double relocalization_prior_sigma = 100.0;
 };
 
 // Funnel lane + virtual funnel lane heading controller (Chen & Birchfield 2009, extended).
