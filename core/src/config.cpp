@@ -51,6 +51,8 @@ template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("max_yaw", c.max_yaw);
   f("search_yaw", c.search_yaw);
   f("decouple", c.decouple);
+  f("heading_gain", c.heading_gain);
+  f("heading_lead_keyframes", c.heading_lead_keyframes);
   f("lateral_control", c.lateral_control);
   f("lateral_gain", c.lateral_gain);
   f("max_lateral", c.max_lateral);
@@ -189,6 +191,7 @@ Config paper_profile() {
   c.controller.forward_speed = 0.07;
   c.controller.search_yaw = -0.01;
   c.controller.lateral_control = false;
+  c.controller.heading_gain = 0.0;
   c.controller.altitude_hold = false;
   c.mission.end_keyframes = 1;
   c.mission.end_confirm_frames = 1;  // the authors stopped on the first match of the last keyframe

@@ -102,6 +102,9 @@ ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matc
   out.theta_virtual = virtual_theta(matched);
   const double a = out.funnel_keyframes > 0 ? config_.funnel_weight : 0.0;
   out.theta_total = a * out.theta_funnel + (1.0 - a) * out.theta_virtual;
+  const auto& ahead = route_->at(KeyframeIndex{std::min(n - 1, matched.value + config_.heading_lead_keyframes)});
+  if (config_.heading_gain > 0 && vehicle.heading_rad && ahead.heading_rad)
+    out.theta_total -= config_.heading_gain * std::remainder(*ahead.heading_rad - *vehicle.heading_rad, 2 * M_PI);
   out.vertical_error = vertical_count > 0 ? vertical / vertical_count : 0.0;
 
   const double yaw = std::clamp(-out.theta_total, -config_.max_yaw, config_.max_yaw);

@@ -126,3 +126,18 @@ TEST_CASE("with the vehicle's altitude the taught altitude is held", "[funnel]")
   CHECK(fc.control(Scene{{obj(500)}}, KeyframeIndex{3}, high).command.vertical == Approx(-0.3));
   CHECK(fc.control(Scene{{obj(500)}}, KeyframeIndex{3}).command.vertical == 0.0);  // altitude unknown
 }
+
+TEST_CASE("with both headings the drone turns towards the heading taught ahead", "[funnel]") {
+  Route r = *still_route(500);
+  for (auto& kf : r.keyframes) kf.heading_rad = 0.0;
+  FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{});
+  // The object sits where it was taught (no funnel term), but the vehicle faces 0.5 rad to the
+  // right (clockwise) of the taught heading: theta = -0.15 * 0.5, so yaw left by 0.075.
+  const VehicleState turned{{}, -0.5, {}};
+  const ControlOutput out = fc.control(Scene{{obj(500)}}, KeyframeIndex{0}, turned);
+  CHECK(out.theta_total == Approx(-0.075));
+  CHECK(out.command.yaw_rate == Approx(0.075));
+  CHECK(out.command.forward == 0.0);  // decoupled: |theta| is over the deadband
+  // Without the vehicle's heading there is nothing to compare.
+  CHECK(fc.control(Scene{{obj(500)}}, KeyframeIndex{0}).theta_total == 0.0);
+}

@@ -86,6 +86,11 @@ struct ControllerConfig {
   double max_yaw = 0.6;            // clamp of the yaw command
   double search_yaw = -0.15;       // yaw command while not localized (rotate on the spot)
   bool decouple = true;            // yaw or forward, never both (the paper's Bebop flew badly)
+  // Ours: with both headings, steer also towards the heading taught a little ahead: at a corner
+  // with one object in view the funnel alone homes on that object (office loop: 55 -> 81 of
+  // 150 at seeds 1, 4, 7; 0.3 cost the spotlights 15). 0: off (the paper).
+  double heading_gain = 0.15;      // theta per radian of heading error
+  int heading_lead_keyframes = 10; // keyframes ahead of the match whose taught heading is used
   // Ours: strafe to cancel a sideways offset from the taught path, estimated from the matched
   // objects and the vehicle's heading (lateral_offset.hpp). Off in the paper.
   bool lateral_control = true;
