@@ -20,6 +20,15 @@ double funnel_object(const Box& now, const Box& taught, double image_width, doub
          3.0;
 }
 
+std::optional<double> turn_to_heading_ahead(const Route& route, KeyframeIndex matched, int lead,
+                                            std::optional<double> heading_rad) {
+  if (route.keyframes.empty() || !heading_rad) return std::nullopt;
+  const int last = static_cast<int>(route.size()) - 1;
+  const auto& taught = route.at(KeyframeIndex{std::clamp(matched.value + lead, 0, last)}).heading_rad;
+  if (!taught) return std::nullopt;
+  return heading_turn(*taught, *heading_rad);
+}
+
 namespace {
 
 double image_width(const Route& route) {
@@ -102,9 +111,9 @@ ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matc
   out.theta_virtual = virtual_theta(matched);
   const double a = out.funnel_keyframes > 0 ? config_.funnel_weight : 0.0;
   out.theta_total = a * out.theta_funnel + (1.0 - a) * out.theta_virtual;
-  const auto& ahead = route_->at(KeyframeIndex{std::min(n - 1, matched.value + config_.heading_lead_keyframes)});
-  if (config_.heading_gain > 0 && vehicle.heading_rad && ahead.heading_rad)
-    out.theta_total -= config_.heading_gain * std::remainder(*ahead.heading_rad - *vehicle.heading_rad, 2 * M_PI);
+  if (config_.heading_gain > 0)
+    if (const auto turn = turn_to_heading_ahead(*route_, matched, config_.heading_lead_keyframes, vehicle.heading_rad))
+      out.theta_total -= config_.heading_gain * *turn;
   out.vertical_error = vertical_count > 0 ? vertical / vertical_count : 0.0;
 
   const double yaw = std::clamp(-out.theta_total, -config_.max_yaw, config_.max_yaw);

@@ -94,7 +94,7 @@ bool Repeater::end_confirmed(const MatchResult& match, const Scene& scene, std::
 bool Repeater::facing_as_taught(KeyframeIndex i, std::optional<double> heading_rad) const {
   const auto& taught = route_->at(i).heading_rad;
   if (!heading_rad || !taught || config_.mission.max_heading_difference_deg <= 0) return true;
-  const double difference = std::abs(std::remainder(*heading_rad - *taught, 2 * M_PI));
+  const double difference = std::abs(heading_turn(*heading_rad, *taught));
   return difference <= config_.mission.max_heading_difference_deg * M_PI / 180.0;
 }
 
@@ -102,16 +102,14 @@ bool Repeater::facing_as_taught(KeyframeIndex i, std::optional<double> heading_r
 // face the way the route went on from there (the views the matcher needs are that way).
 ControlOutput Repeater::search_control(double t_s, const VehicleState& vehicle) const {
   const auto& mission = config_.mission;
-  if (!keyframe_ || !last_localized_s_ || !vehicle.heading_rad || mission.recover_s <= 0 ||
+  if (!keyframe_ || !last_localized_s_ || mission.recover_s <= 0 ||
       t_s - *last_localized_s_ > mission.lost_timeout_s + mission.recover_s)
     return controller_.search();
-  const int n = static_cast<int>(route_->size());
-  const auto& ahead = route_->at(KeyframeIndex{std::min(n - 1, keyframe_->value + mission.recover_lead_keyframes)});
-  if (!ahead.heading_rad) return controller_.search();
-  const double error = std::remainder(*ahead.heading_rad - *vehicle.heading_rad, 2 * M_PI);
+  const auto turn = turn_to_heading_ahead(*route_, *keyframe_, mission.recover_lead_keyframes, vehicle.heading_rad);
+  if (!turn) return controller_.search();
   ControlOutput out;
   const double limit = config_.controller.max_yaw;
-  out.command.yaw_rate = std::clamp(mission.recover_yaw_gain * error, -limit, limit);
+  out.command.yaw_rate = std::clamp(mission.recover_yaw_gain * *turn, -limit, limit);
   return out;
 }
 

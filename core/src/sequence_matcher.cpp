@@ -82,7 +82,7 @@ struct SequenceMatcher::Impl {
     std::size_t kept = 0;
     for (std::size_t j = 0; j < col.index.size(); ++j) {
       const auto& taught = route->keyframes[static_cast<std::size_t>(col.index[j])].heading_rad;
-      if (taught && std::abs(std::remainder(*obs.heading_rad - *taught, 2 * M_PI)) > gate) continue;
+      if (taught && std::abs(heading_turn(*obs.heading_rad, *taught)) > gate) continue;
       col.index[kept] = col.index[j], col.score[kept] = col.score[j], ++kept;
     }
     col.index.resize(kept), col.score.resize(kept);

@@ -43,6 +43,11 @@ struct ControlOutput {
   std::vector<ObjectContribution> explanation;  // for the matched keyframe
 };
 
+// The turn from the vehicle's heading to the heading taught `lead` keyframes after `matched`
+// (the last keyframe at most); empty when either heading is unknown.
+std::optional<double> turn_to_heading_ahead(const Route& route, KeyframeIndex matched, int lead,
+                                            std::optional<double> heading_rad);
+
 class FunnelController {
  public:
   // Precomputes the taught path's own turning (the virtual lane) once per route.

@@ -47,7 +47,7 @@ struct RepeatStep {
   std::optional<KeyframeIndex> keyframe;// current best keyframe (held between observations)
   bool localized = false;
   ControlOutput control;
-  // In the end zone: the matched objects' size against the last keyframe (median_scale_ratio).
+  // In the end zone: the matched objects' size against the end's reference (median_scale_ratio).
   std::optional<double> end_scale;
   std::string event;                    // "localized", "lost", "finished", ... when it changed
 };

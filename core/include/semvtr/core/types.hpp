@@ -3,6 +3,7 @@
 // Image coordinates are pixels, origin top-left, u right, v down.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -60,6 +61,9 @@ struct VehicleState {
   std::optional<double> heading_rad;  // its own yaw estimate (AHRS), counter-clockwise, radians
   std::optional<double> altitude_m;   // its own height above the floor (ultrasound, barometer)
 };
+
+// The turn from heading `from` to heading `to`, radians in [-pi, pi], counter-clockwise positive.
+inline double heading_turn(double to, double from) { return std::remainder(to - from, 2 * M_PI); }
 
 // Strong index into a route's keyframes.
 struct KeyframeIndex {
