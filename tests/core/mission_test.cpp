@@ -17,6 +17,13 @@ Config fast_config() {
   return c;
 }
 
+// A mission repeating the corridor taught over its first `keyframes` keyframes.
+Mission repeating(const test::Corridor& corridor, int keyframes, const Config& config = fast_config()) {
+  Mission m(config);
+  m.start_repeat(std::make_shared<const Route>(corridor.teach(keyframes)));
+  return m;
+}
+
 }  // namespace
 
 TEST_CASE("teaching records one keyframe per interval and skips empty scenes", "[mission]") {
@@ -31,9 +38,7 @@ TEST_CASE("teaching records one keyframe per interval and skips empty scenes", "
 
 TEST_CASE("a mission repeats a corridor to its end and finishes there", "[mission]") {
   const auto corridor = test::make_corridor(120, 17);
-  auto route = std::make_shared<const Route>(corridor.teach(120));
-  Mission m(fast_config());
-  m.start_repeat(route);
+  Mission m = repeating(corridor, 120);
   std::mt19937_64 rng(5);
   double s = 10;
   bool localized_seen = false;
@@ -50,11 +55,9 @@ TEST_CASE("a mission repeats a corridor to its end and finishes there", "[missio
 
 TEST_CASE("a jump straight to a look-alike of the end does not finish the route", "[mission]") {
   const auto corridor = test::make_corridor(120, 17);
-  auto route = std::make_shared<const Route>(corridor.teach(120));
   Config c = fast_config();
   c.matcher.local_search = false;
-  Mission m(c);
-  m.start_repeat(route);
+  Mission m = repeating(corridor, 120, c);
   std::mt19937_64 rng(5);
   // Localized at 30..50, then the view is suddenly that of the end.
   int f = 0;
@@ -66,8 +69,7 @@ TEST_CASE("a jump straight to a look-alike of the end does not finish the route"
 
 TEST_CASE("stop aborts to hover", "[mission]") {
   const auto corridor = test::make_corridor(60, 2);
-  Mission m(fast_config());
-  m.start_repeat(std::make_shared<const Route>(corridor.teach(60)));
+  Mission m = repeating(corridor, 60);
   m.stop();
   CHECK(m.state() == MissionState::aborted);
   CHECK(m.reason() == "stopped by the operator");
@@ -78,8 +80,7 @@ TEST_CASE("relocalizing rotates on the spot and gives up after the search timeou
   const auto corridor = test::make_corridor(60, 2);
   Config c = fast_config();
   c.mission.search_timeout_s = 5.0;
-  Mission m(c);
-  m.start_repeat(std::make_shared<const Route>(corridor.teach(60)));
+  Mission m = repeating(corridor, 60, c);
   auto step = m.observe(0.0, {});
   CHECK(step.command.forward == 0.0);
   CHECK(step.command.yaw_rate == c.controller.search_yaw);
@@ -91,8 +92,7 @@ TEST_CASE("relocalizing rotates on the spot and gives up after the search timeou
 TEST_CASE("a lost localization stops forward flight once the grace time is over", "[mission]") {
   const auto corridor = test::make_corridor(200, 23);
   Config c = fast_config();
-  Mission m(c);
-  m.start_repeat(std::make_shared<const Route>(corridor.teach(200)));
+  Mission m = repeating(corridor, 200, c);
   std::mt19937_64 rng(1);
   int f = 0;
   for (; f < 15; ++f) m.observe(f * 0.2, objects(corridor.observe(20 + f, rng, 1.0)));
@@ -141,9 +141,7 @@ TEST_CASE("teach and repeat cannot start while another mission runs", "[mission]
 
 TEST_CASE("the end waits until the last keyframe's objects have their taught size", "[mission]") {
   const auto corridor = test::make_corridor(120, 17);
-  auto route = std::make_shared<const Route>(corridor.teach(120));
-  Mission m(fast_config());
-  m.start_repeat(route);
+  Mission m = repeating(corridor, 120);
   std::mt19937_64 rng(5);
   int f = 0;
   for (double s = 100; s < 119; s += 1.0, ++f) m.observe(f * 0.2, objects(corridor.observe(s, rng)));
