@@ -63,8 +63,7 @@ class PathProgress {
 // What the vehicle reports of itself: its heading and altitude; the true pose only while teaching
 // (for the figures), never to the repeat.
 VehicleState own_state(const Simulator& sim, bool with_pose) {
-  const Telemetry t = sim.telemetry();
-  return {with_pose ? std::optional<Pose>(sim.pose()) : std::nullopt, t.yaw_rad, t.altitude_m};
+  return own_state(sim.telemetry(), with_pose ? std::optional<Pose>(sim.pose()) : std::nullopt);
 }
 
 nlohmann::json pose_json(const Pose& p) {

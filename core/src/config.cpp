@@ -60,6 +60,7 @@ template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("camera_hfov_deg", c.lateral_offset.camera_hfov_deg);
   f("lateral_agreement_m", c.lateral_offset.agreement_m);
   f("lateral_min_agreeing", c.lateral_offset.min_agreeing);
+  f("lateral_trust_lone_object", c.lateral_offset.trust_lone_object);
   f("altitude_hold", c.altitude_hold);
   f("altitude_hold_gain", c.altitude_hold_gain);
   f("altitude_control", c.altitude_control);
@@ -79,6 +80,8 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("recover_s", c.recover_s);
   f("recover_lead_keyframes", c.recover_lead_keyframes);
   f("recover_yaw_gain", c.recover_yaw_gain);
+  f("recover_at_start", c.recover_at_start);
+  f("search_hold_gain", c.search_hold_gain);
 }
 template <class Fn> void visit_sections(Config& c, Fn&& f) {
   f("filter", c.filter);
@@ -191,6 +194,8 @@ Config paper_profile() {
   c.controller.forward_speed = 0.07;
   c.controller.search_yaw = -0.01;
   c.controller.lateral_control = false;
+  c.controller.lateral_offset.trust_lone_object = false;
+  c.mission.search_hold_gain = 0.0;
   c.controller.heading_gain = 0.0;
   c.controller.altitude_hold = false;
   c.mission.end_keyframes = 1;

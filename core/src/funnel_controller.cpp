@@ -145,9 +145,14 @@ LateralOffset FunnelController::lateral_offset(const Scene& current, KeyframeInd
   const Scene& taught = keyframe.scene;
   std::vector<ObjectPair> objects;
   objects.reserve(pairs.size());
+  const auto count = [](const Scene& scene, int class_id) {
+    return std::count_if(scene.objects.begin(), scene.objects.end(),
+                         [class_id](const Detection& d) { return d.class_id == class_id; });
+  };
   for (const auto& p : pairs) {
     const auto& now = current.objects[static_cast<std::size_t>(p.current)];
-    objects.push_back({now.box, taught.objects[static_cast<std::size_t>(p.taught)].box, now.class_id});
+    const bool unique = count(current, now.class_id) == 1 && count(taught, now.class_id) == 1;
+    objects.push_back({now.box, taught.objects[static_cast<std::size_t>(p.taught)].box, now.class_id, unique});
   }
   if (!heading_rad || !keyframe.heading_rad) return {};  // a turn and a displacement look alike
   return estimate_lateral_offset(objects, route_->camera, *heading_rad - *keyframe.heading_rad,

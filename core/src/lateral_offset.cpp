@@ -37,7 +37,7 @@ std::optional<std::pair<Placed, Placed>> place_pair(const ObjectPair& p, CameraS
 // The answers' consensus: the mean of the largest group within agreement_m of each other, when
 // it holds at least min_agreeing objects and more than any other group (a moved object is one
 // answer that no other shares).
-LateralOffset agreed(std::vector<double> right, const LateralOffsetConfig& config, LateralOffset out) {
+LateralOffset agreed(std::vector<double> right, bool lone, const LateralOffsetConfig& config, LateralOffset out) {
   std::sort(right.begin(), right.end());
   std::size_t best = 0, best_begin = 0, second = 0;
   for (std::size_t b = 0, e = 0; b < right.size(); ++b) {
@@ -45,7 +45,7 @@ LateralOffset agreed(std::vector<double> right, const LateralOffsetConfig& confi
     if (e - b > best) second = best, best = e - b, best_begin = b;
     else if (e - b > second && b >= best_begin + best) second = e - b;
   }
-  if (static_cast<int>(best) < config.min_agreeing || second == best) return out;  // too few, or a tie
+  if ((static_cast<int>(best) < config.min_agreeing && !lone) || second == best) return out;  // too few, or a tie
   double sum = 0;
   for (std::size_t i = best_begin; i < best_begin + best; ++i) sum += right[i];
   out.valid = true;
@@ -62,15 +62,18 @@ LateralOffset estimate_lateral_offset(const std::vector<ObjectPair>& pairs, Came
   const double focal = 0.5 * camera.width_px / std::tan(0.5 * config.camera_hfov_deg * M_PI / 180.0);
   const double c = std::cos(heading_change_rad), s = std::sin(heading_change_rad);
   std::vector<double> right;
+  bool unique = false;
   for (const auto& p : pairs) {
     const auto placed = place_pair(p, camera, focal, config.border_px);
     if (!placed) continue;
+    unique = p.unique;
     const auto& [now, taught] = *placed;
     // The current camera, turned by the heading change, sits at taught - R * now.
     right.push_back(taught.right - (c * now.right - s * now.ahead));
   }
   out.objects = static_cast<int>(right.size());
-  return agreed(std::move(right), config, out);
+  const bool lone = config.trust_lone_object && right.size() == 1 && unique;
+  return agreed(std::move(right), lone, config, out);
 }
 
 }  // namespace semvtr

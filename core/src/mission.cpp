@@ -98,18 +98,34 @@ bool Repeater::facing_as_taught(KeyframeIndex i, std::optional<double> heading_r
   return difference <= config_.mission.max_heading_difference_deg * M_PI / 180.0;
 }
 
-// Not localized: rotate on the spot, unless just lost on the way with the headings known; then
-// face the way the route went on from there (the views the matcher needs are that way).
+// While it searches the drone should stay where it is: with its own velocity estimate, command
+// the opposite (drift would otherwise carry it into a wall it cannot see).
+namespace {
+void hold_still(VelocityCommand& command, const VehicleState& vehicle, double gain) {
+  if (gain <= 0 || !vehicle.v_world || !vehicle.heading_rad) return;
+  const double c = std::cos(*vehicle.heading_rad), s = std::sin(*vehicle.heading_rad);
+  const auto& v = *vehicle.v_world;
+  command.forward = std::clamp(-gain * (c * v.x + s * v.y), -1.0, 1.0);
+  command.lateral = std::clamp(-gain * (-s * v.x + c * v.y), -1.0, 1.0);
+}
+}  // namespace
+
+// Not localized: rotate on the spot, unless the headings are known and the drone is where the
+// relocalization prior expects it: just lost on the way, or just started (the operator puts it
+// near the route's start). Then first face the way the route went on from there: the views the
+// matcher needs are that way, and a look-alike seen from elsewhere on the route is not.
 ControlOutput Repeater::search_control(double t_s, const VehicleState& vehicle) const {
   const auto& mission = config_.mission;
-  if (!keyframe_ || !last_localized_s_ || mission.recover_s <= 0 ||
-      t_s - *last_localized_s_ > mission.lost_timeout_s + mission.recover_s)
-    return controller_.search();
-  const auto turn = turn_to_heading_ahead(*route_, *keyframe_, mission.recover_lead_keyframes, vehicle.heading_rad);
-  if (!turn) return controller_.search();
-  ControlOutput out;
+  const bool started = !last_localized_s_ && mission.recover_at_start;
+  const double since = last_localized_s_ ? t_s - *last_localized_s_ - mission.lost_timeout_s : t_s - *start_s_;
+  std::optional<double> turn;
+  if (mission.recover_s > 0 && (keyframe_ || started) && since <= mission.recover_s)
+    turn = turn_to_heading_ahead(*route_, keyframe_.value_or(KeyframeIndex{0}), mission.recover_lead_keyframes,
+                                 vehicle.heading_rad);
+  ControlOutput out = controller_.search();
   const double limit = config_.controller.max_yaw;
-  out.command.yaw_rate = std::clamp(mission.recover_yaw_gain * *turn, -limit, limit);
+  if (turn) out.command.yaw_rate = std::clamp(mission.recover_yaw_gain * *turn, -limit, limit);
+  hold_still(out.command, vehicle, mission.search_hold_gain);
   return out;
 }
 

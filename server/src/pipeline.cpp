@@ -93,14 +93,6 @@ std::string mjpeg_part(const std::vector<std::uint8_t>& jpeg) {
   return part;
 }
 
-// The vehicle's own heading counts only while its link is up (the last one may be stale).
-VehicleState vehicle_state(const Frame& frame) {
-  VehicleState v;
-  v.T_world_body = frame.T_world_body;
-  if (frame.telemetry.link_ok) v.heading_rad = frame.telemetry.yaw_rad, v.altitude_m = frame.telemetry.altitude_m;
-  return v;
-}
-
 }  // namespace
 
 struct Pipeline::Pending {
@@ -218,7 +210,7 @@ void Pipeline::process_locked(const Frame& frame, const std::vector<Detection>* 
                                     frame.T_world_body->y - last_pose_->y,
                                     frame.T_world_body->z - last_pose_->z);
     if (frame.T_world_body) last_pose_ = frame.T_world_body;
-    step = mission_.observe(frame.timestamp_s, *detections, vehicle_state(frame));
+    step = mission_.observe(frame.timestamp_s, *detections, own_state(frame.telemetry, frame.T_world_body));
     if (step->keyframe && writer_) {
       writer_->append(*step->keyframe,
                       thumbnail(frame.image, config_.thumbnail_width_px, config_.thumbnail_quality));

@@ -28,7 +28,7 @@ TEST_CASE("beside taught poses the lateral estimate finds the displacement", "[e
       p.x += d * std::sin(p.yaw), p.y -= d * std::cos(p.yaw);  // d metres to the right
       sim.set_pose(p);
       const Scene now = filter_detections(sim.detect(), config.filter);
-      const auto out = fc.control(now, KeyframeIndex{static_cast<int>(k)}, {std::nullopt, route->keyframes[k].heading_rad, std::nullopt});
+      const auto out = fc.control(now, KeyframeIndex{static_cast<int>(k)}, {std::nullopt, route->keyframes[k].heading_rad, std::nullopt, std::nullopt});
       if (out.lateral.valid) estimates.push_back(out.lateral.right_m);
     }
     INFO("displacement " << d << " m, " << estimates.size() << " estimates at " << poses << " poses");

@@ -116,6 +116,28 @@ TEST_CASE("displaced left of the taught path, the drone strafes right", "[funnel
   CHECK(fc.control(now, KeyframeIndex{0}).command.lateral == 0.0);
 }
 
+TEST_CASE("one object alone strafes only when its class is seen once in both views", "[funnel]") {
+  // One chair 2 m ahead, taught 0.3 m further right than it is seen now: the drone is 0.3 m left.
+  const test::Pinhole cam;
+  ControllerConfig c = cfg();
+  c.lateral_offset.camera_hfov_deg = 90;
+  Route r;
+  r.camera = cam.size();
+  const auto at = [&](int cls, double x, double z) { return Detection{cls, "", cam.project(x, z, cls), 0.9f}; };
+  for (int i = 0; i < 10; ++i) r.keyframes.push_back({Scene{{at(56, -0.5, 2.0)}}, i * 0.2, {}, 0.0, {}});
+  FunnelController fc(std::make_shared<const Route>(r), c, SimilarityConfig{});
+  VehicleState vehicle;
+  vehicle.heading_rad = 0.0;
+  const ControlOutput alone = fc.control(Scene{{at(56, -0.2, 2.0)}}, KeyframeIndex{0}, vehicle);
+  REQUIRE(alone.lateral.valid);
+  CHECK(alone.lateral.right_m == Approx(-0.3).margin(1e-3));
+  // A second chair in view (out of the lane's reach): which one was taught is no longer sure.
+  const ControlOutput two = fc.control(Scene{{at(56, -0.2, 2.0), at(56, 3.0, 2.0)}}, KeyframeIndex{0}, vehicle);
+  CHECK(two.lateral.objects == 1);
+  CHECK_FALSE(two.lateral.valid);
+  CHECK(two.command.lateral == 0.0);
+}
+
 TEST_CASE("with the vehicle's altitude the taught altitude is held", "[funnel]") {
   Route r = *still_route(500);
   for (auto& k : r.keyframes) k.altitude_m = 1.5;
@@ -133,7 +155,7 @@ TEST_CASE("with both headings the drone turns towards the heading taught ahead",
   FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{});
   // The object sits where it was taught (no funnel term), but the vehicle faces 0.5 rad to the
   // right (clockwise) of the taught heading: theta = -0.15 * 0.5, so yaw left by 0.075.
-  const VehicleState turned{{}, -0.5, {}};
+  const VehicleState turned{{}, -0.5, {}, {}};
   const ControlOutput out = fc.control(Scene{{obj(500)}}, KeyframeIndex{0}, turned);
   CHECK(out.theta_total == Approx(-0.075));
   CHECK(out.command.yaw_rate == Approx(0.075));

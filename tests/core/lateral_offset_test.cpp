@@ -49,7 +49,7 @@ TEST_CASE("lateral offset with the heading: each object places the camera", "[la
   CHECK(outvoted.right_m == Approx(0.35).margin(1e-3));
 }
 
-TEST_CASE("lateral offset with the heading: one object alone may have moved", "[lateral]") {
+TEST_CASE("lateral offset with the heading: one object of a class seen more than once may be another", "[lateral]") {
   const test::Pinhole cam;
   LateralOffsetConfig config;
   config.camera_hfov_deg = 90;
@@ -57,6 +57,19 @@ TEST_CASE("lateral offset with the heading: one object alone may have moved", "[
   // Two that disagree by more than the agreement distance: no answer either.
   auto pairs = view(cam, 0.3, 0, 0, 2);
   pairs[1].now = cam.project(0.5 - 0.9, 4.0, kTv);
+  CHECK_FALSE(estimate_lateral_offset(pairs, cam.size(), 0.0, config).valid);
+}
+
+TEST_CASE("lateral offset with the heading: one object of a class seen once in each view answers alone", "[lateral]") {
+  const test::Pinhole cam;
+  LateralOffsetConfig config;
+  config.camera_hfov_deg = 90;
+  auto pairs = view(cam, -0.2, 0, 0, 1);
+  pairs[0].unique = true;
+  const auto est = estimate_lateral_offset(pairs, cam.size(), 0.0, config);
+  REQUIRE(est.valid);
+  CHECK(est.right_m == Approx(-0.2).margin(1e-3));
+  config.trust_lone_object = false;
   CHECK_FALSE(estimate_lateral_offset(pairs, cam.size(), 0.0, config).valid);
 }
 

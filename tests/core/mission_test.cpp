@@ -112,7 +112,7 @@ TEST_CASE("lost on the way, the drone first faces where the route went on, then 
   Mission m(c);
   m.start_repeat(std::make_shared<const Route>(std::move(route)));
   std::mt19937_64 rng(1);
-  const VehicleState east{{}, 0.0, {}}, north{{}, M_PI / 2, {}};
+  const VehicleState east{{}, 0.0, {}, {}}, north{{}, M_PI / 2, {}, {}};
   int f = 0;
   for (; f < 15; ++f) m.observe(f * 0.2, objects(corridor.observe(78 + f, rng, 1.0)), east);
   REQUIRE(m.state() == MissionState::repeating);
@@ -128,6 +128,41 @@ TEST_CASE("lost on the way, the drone first faces where the route went on, then 
   // Once the recovery time is over, the search turns all round.
   while (f * 0.2 <= lost_at + c.mission.lost_timeout_s + c.mission.recover_s + 0.2) step = m.observe(++f * 0.2, {}, north);
   CHECK(step.command.yaw_rate == c.controller.search_yaw);
+}
+
+TEST_CASE("a repeat first faces the way the route was taught from its start, then searches all round", "[mission]") {
+  const auto corridor = test::make_corridor(60, 2);
+  Route route = corridor.teach(60);
+  for (auto& k : route.keyframes) k.heading_rad = M_PI / 2;  // taught facing north
+  Config c = fast_config();  // recovery 6 s, gain 0.6
+  Mission m(c);
+  m.start_repeat(std::make_shared<const Route>(route));
+  const VehicleState east{{}, 0.0, {}, {}}, north{{}, M_PI / 2, {}, {}};
+  // Facing east, 90 deg right of it: turn left at 0.6 * pi / 2, clamped to max_yaw.
+  CHECK(m.observe(0.0, {}, east).command.yaw_rate == Approx(c.controller.max_yaw));
+  CHECK(m.observe(0.2, {}, north).command == VelocityCommand::hover());  // facing it: look
+  Mission::Step step;
+  for (int f = 2; f * 0.2 <= c.mission.recover_s + 0.2; ++f) step = m.observe(f * 0.2, {}, north);
+  CHECK(step.command.yaw_rate == c.controller.search_yaw);
+  // Off: the search turns all round from the start.
+  c.mission.recover_at_start = false;
+  Mission off(c);
+  off.start_repeat(std::make_shared<const Route>(route));
+  CHECK(off.observe(0.0, {}, east).command.yaw_rate == c.controller.search_yaw);
+}
+
+TEST_CASE("while it searches, the drone commands against its own drift", "[mission]") {
+  const auto corridor = test::make_corridor(60, 2);
+  Config c = fast_config();  // hold gain 1 command per m/s
+  Mission m = repeating(corridor, 60, c);
+  // Facing north (heading pi/2), drifting 0.02 m/s east and 0.01 m/s north: east is its right.
+  VehicleState drifting{{}, M_PI / 2, {}, WorldVelocity{0.02, 0.01}};
+  const auto step = m.observe(0.0, {}, drifting);
+  CHECK(step.command.forward == Approx(-0.01).margin(1e-9));
+  CHECK(step.command.lateral == Approx(0.02).margin(1e-9));  // left positive: back to the west
+  c.mission.search_hold_gain = 0.0;
+  Mission off = repeating(corridor, 60, c);
+  CHECK(off.observe(0.0, {}, drifting).command.lateral == 0.0);
 }
 
 TEST_CASE("teach and repeat cannot start while another mission runs", "[mission]") {

@@ -126,10 +126,17 @@ struct MissionConfig {
   double lost_timeout_s = 1.0;        // repeating, not localized this long: stop and search
   double search_timeout_s = 60.0;     // relocalizing this long without success: abort to hover
   // Ours: lost on the way (and the headings known), first turn to face the way the route was
-  // taught a little ahead of where it was lost, and look there, before searching all round.
+  // taught a little ahead of where it was lost, and look there, before searching all round ...
   double recover_s = 6.0;             // seconds of this after the grace time (0: off, the paper)
   int recover_lead_keyframes = 10;    // keyframes ahead of the last match whose heading is faced
   double recover_yaw_gain = 0.6;      // yaw command per radian of heading error (clamped to max_yaw)
+  // ... and the same at the start of a repeat, facing the heading taught just after the route's
+  // start: the operator puts the drone near it (office loop: trials ending on an earlier pass
+  // 25 -> 9 of 150 at seeds 1, 4, 7; docs/experiments.md).
+  bool recover_at_start = true;
+  // Ours: while searching, command against the vehicle's own velocity estimate (forward and
+  // lateral command per m/s; commands are fractions of the vehicle's top speed). 0: off (the paper).
+  double search_hold_gain = 1.0;
 };
 
 struct Config {

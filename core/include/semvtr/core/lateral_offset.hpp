@@ -22,6 +22,11 @@ struct LateralOffsetConfig {
   double camera_hfov_deg = 80.0;   // horizontal field of view (the Bebop 2's stream), for bearings
   double agreement_m = 0.25;       // answers this close agree
   int min_agreeing = 2;            // ... and this many must agree (one object may have moved)
+  // One placed object answers alone when its class is seen once in each view, so the two boxes
+  // are the same object: the office loop's sides show one or two objects at a time, and without
+  // it the drone drifted into the block (77 -> 130 of 150 at seeds 1, 4, 7). Trusting any lone
+  // object paired chairs wrongly at the arena's end (seed 4: 97 -> 76 of 100).
+  bool trust_lone_object = true;
 };
 
 // One object seen now and in the keyframe.
@@ -29,6 +34,7 @@ struct ObjectPair {
   Box now;
   Box taught;
   int class_id = -1;
+  bool unique = false;  // its class is seen once now and once in the keyframe
 };
 
 struct LateralOffset {

@@ -56,10 +56,16 @@ struct Pose {
 };
 
 // What the vehicle reports of itself with a frame.
+// A horizontal velocity in the world frame (x east, y north), metres per second.
+struct WorldVelocity {
+  double x = 0, y = 0;
+};
+
 struct VehicleState {
   std::optional<Pose> T_world_body;   // when something tracks it (motion capture, the simulator)
   std::optional<double> heading_rad;  // its own yaw estimate (AHRS), counter-clockwise, radians
   std::optional<double> altitude_m;   // its own height above the floor (ultrasound, barometer)
+  std::optional<WorldVelocity> v_world;  // its own velocity estimate (optical flow), same frame as heading_rad
 };
 
 // The turn from heading `from` to heading `to`, radians in [-pi, pi], counter-clockwise positive.

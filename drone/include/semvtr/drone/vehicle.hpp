@@ -37,6 +37,10 @@ struct Frame {
   std::optional<Pose> T_world_body;                 // ground truth when there is one (simulator)
 };
 
+// What the mission may know of the vehicle from its own telemetry: heading, altitude and velocity
+// while its link is up (the last ones may be stale), and a tracked pose when the caller has one.
+VehicleState own_state(const Telemetry& telemetry, std::optional<Pose> T_world_body = std::nullopt);
+
 class Vehicle {
  public:
   virtual ~Vehicle() = default;
