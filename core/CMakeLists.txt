@@ -5,6 +5,7 @@ add_library(semvtr_core
   src/assignment.cpp
   src/one_to_one.cpp
   src/similarity.cpp
+  src/flicker_filter.cpp
   src/scene_index.cpp
   src/line_search.cpp
   src/sequence_matcher.cpp

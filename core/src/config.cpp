@@ -15,6 +15,12 @@ template <class Fn> void visit(FilterConfig& c, Fn&& f) {
   f("min_confidence", c.min_confidence);
   f("ignore_classes", c.ignore_classes);
 }
+template <class Fn> void visit(FlickerConfig& c, Fn&& f) {
+  f("frames", c.frames);
+  f("min_seen", c.min_seen);
+  f("grow", c.grow);
+  f("min_overlap", c.min_overlap);
+}
 template <class Fn> void visit(SimilarityConfig& c, Fn&& f) {
   f("alpha", c.alpha);
   f("scene_score", c.scene_score);
@@ -74,6 +80,7 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("end_approach_keyframes", c.end_approach_keyframes);
   f("end_min_scale", c.end_min_scale);
   f("end_scale_frames", c.end_scale_frames);
+  f("end_hold", c.end_hold);
   f("max_heading_difference_deg", c.max_heading_difference_deg);
   f("lost_timeout_s", c.lost_timeout_s);
   f("search_timeout_s", c.search_timeout_s);
@@ -85,6 +92,7 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
 }
 template <class Fn> void visit_sections(Config& c, Fn&& f) {
   f("filter", c.filter);
+  f("flicker", c.flicker);
   f("similarity", c.similarity);
   f("matcher", c.matcher);
   f("controller", c.controller);
@@ -147,6 +155,10 @@ void check_ranges(const Config& c) {
   };
   need(c.filter.min_confidence >= 0 && c.filter.min_confidence <= 1, "filter.min_confidence",
        "must be within 0..1");
+  need(c.flicker.frames >= 0 && c.flicker.frames <= 31, "flicker.frames", "must be 0..31");
+  need(c.flicker.min_seen >= 1 && (c.flicker.frames <= 1 || c.flicker.min_seen <= c.flicker.frames), "flicker.min_seen",
+       "must be 1..frames");
+  need(c.flicker.grow > 0, "flicker.grow", "must be > 0");
   need(c.similarity.alpha > 0, "similarity.alpha", "must be > 0");
   need(c.matcher.window >= 1 && c.matcher.window <= 200, "matcher.window", "must be 1..200");
   need(c.matcher.cell_floor >= 0 && c.matcher.cell_floor < 1, "matcher.cell_floor", "must be within 0..1");
@@ -196,6 +208,8 @@ Config paper_profile() {
   c.controller.lateral_control = false;
   c.controller.lateral_offset.trust_lone_object = false;
   c.mission.search_hold_gain = 0.0;
+  c.flicker.frames = 1;
+  c.mission.end_hold = false;
   c.controller.heading_gain = 0.0;
   c.controller.altitude_hold = false;
   c.mission.end_keyframes = 1;

@@ -58,7 +58,7 @@ Scene end_scene(const Route& route, const Config& config) {
 Repeater::Repeater(std::shared_ptr<const Route> route, const Config& config)
     : route_(std::move(route)), config_(config), end_scene_(end_scene(*route_, config)),
       matcher_(route_, config.matcher, config.similarity),
-      controller_(route_, config.controller, config.similarity) {}
+      controller_(route_, config.controller, config.similarity), flicker_(config.flicker) {}
 
 double Repeater::progress() const {
   if (!keyframe_ || route_->size() < 2) return state_ == MissionState::finished ? 1.0 : 0.0;
@@ -75,6 +75,7 @@ bool Repeater::end_confirmed(const MatchResult& match, const Scene& scene, std::
   if (match.localized && i < zone) last_before_end_ = i;
   if (!match.localized || i < zone) {
     end_streak_ = scale_streak_ = 0;
+    at_end_size_ = false;
     return false;
   }
   // Progress is monotonic at the zone's resolution: jitter inside the zone is not going back.
@@ -85,7 +86,8 @@ bool Repeater::end_confirmed(const MatchResult& match, const Scene& scene, std::
   // which no object can tell (none matched, or all cut off by the image) does not end the route.
   scale = median_scale_ratio(scene, end_scene_, route_->camera, config_.similarity);
   // One noisy frame can show the size; several in a row are needed.
-  scale_streak_ = scale && *scale >= config_.mission.end_min_scale ? scale_streak_ + 1 : 0;
+  at_end_size_ = scale && *scale >= config_.mission.end_min_scale;
+  scale_streak_ = at_end_size_ ? scale_streak_ + 1 : 0;
   return end_streak_ >= config_.mission.end_confirm_frames && scale_streak_ >= config_.mission.end_scale_frames;
 }
 
@@ -141,6 +143,9 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
                              const VehicleState& vehicle) {
   RepeatStep step;
   step.scene = filter_detections(detections, config_.filter);
+  // The funnel lane reads every frame: one object missed there pairs the others differently and
+  // the yaw swings, so it gets the objects that stay.
+  const Scene steady = flicker_.update(step.scene);
   if (!start_s_) start_s_ = t_s;
   if (state_ == MissionState::finished || state_ == MissionState::aborted) {
     step.state = state_;
@@ -185,8 +190,10 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
   }
   step.localized = localized;
   step.keyframe = keyframe_;
-  step.control = localized ? controller_.control(step.scene, *keyframe_, vehicle) : search_control(t_s, vehicle);
+  step.control = localized ? controller_.control(steady, *keyframe_, vehicle) : search_control(t_s, vehicle);
   step.command = step.control.command;
+  // In the end zone with the end's objects at their taught size: stay there while it confirms.
+  if (localized && at_end_size_ && config_.mission.end_hold) step.command.forward = 0.0;
   step.state = state_;
   return step;
 }

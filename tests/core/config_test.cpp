@@ -9,9 +9,13 @@ TEST_CASE("a configuration survives a JSON round trip", "[config]") {
   Config c = Config::named("paper");
   c.matcher.window = 7;
   c.filter.ignore_classes = {"person"};
+  c.flicker.min_seen = 3;
+  c.controller.heading_gain = 0.4;
   const Config back = config_from_json(to_json(c));
   CHECK(back.profile == "paper");
   CHECK(back.matcher.window == 7);
+  CHECK(back.flicker.min_seen == 3);
+  CHECK(back.controller.heading_gain == 0.4);
   CHECK(back.filter.ignore_classes == std::vector<std::string>{"person"});
   CHECK(back.similarity.scene_score == SceneScore::best_match);
   CHECK(to_json(back) == to_json(c));

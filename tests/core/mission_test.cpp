@@ -187,7 +187,10 @@ TEST_CASE("the end waits until the last keyframe's objects have their taught siz
   for (auto& d : smaller.objects) d.box = d.box.scaled(0.8f);
   for (int k = 0; k < 10; ++k, ++f) m.observe(f * 0.2, objects(smaller));
   CHECK(m.state() == MissionState::repeating);
-  // At the taught size: finished after end_confirm_frames and end_scale_frames observations.
-  for (int k = 0; k < 6 && m.state() != MissionState::finished; ++k, ++f) m.observe(f * 0.2, objects(end));
+  // At the taught size: it stops flying forward, and finishes after end_confirm_frames and
+  // end_scale_frames observations.
+  Mission::Step step = m.observe(f * 0.2, objects(end));
+  CHECK(step.command.forward == 0.0);
+  for (int k = 0; k < 6 && m.state() != MissionState::finished; ++k) step = m.observe(++f * 0.2, objects(end));
   CHECK(m.state() == MissionState::finished);
 }

@@ -21,6 +21,16 @@ struct FilterConfig {
                                              "cow", "elephant", "bear", "zebra", "giraffe"};
 };
 
+// Ours: which objects of the last few frames the funnel lane reads (flicker_filter.hpp). The
+// matcher reads each frame as it came: over its window of observations that did better (office
+// loop 110 against 132 of 150 at seeds 1, 4, 7 with both filtered).
+struct FlickerConfig {
+  int frames = 4;           // frames looked back over, this one included (<= 1: off, the paper)
+  int min_seen = 2;         // ... in how many of them an object must have been seen
+  float grow = 2.0f;        // boxes grown about their centres before they are compared
+  float min_overlap = 0.2f; // grown boxes overlapping at least this (IoU) are the same object
+};
+
 enum class SceneScore {
   one_to_one,  // sum over a one-to-one same-class matching / larger object count (method.md)
   best_match,  // authors' code: each current object's best same-class score / current count
@@ -119,6 +129,8 @@ struct MissionConfig {
   // along the view axis the matcher is loose, object scale is not. 0 disables it (the paper).
   double end_min_scale = 0.95;
   int end_scale_frames = 3;           // ... in this many consecutive observations
+  // Ours: once there, stop flying forward while the end is confirmed (it otherwise overshot).
+  bool end_hold = true;
   // Ours: with the vehicle's heading, an end match taught facing more than this many degrees away
   // from where the camera faces now is a look-alike, not the end. 0 disables it (the paper).
   // (Applied to every match it cost successes: at corners the match runs ahead of the turn.)
@@ -142,6 +154,7 @@ struct MissionConfig {
 struct Config {
   std::string profile = "default";
   FilterConfig filter;
+  FlickerConfig flicker;
   SimilarityConfig similarity;
   MatcherConfig matcher;
   ControllerConfig controller;

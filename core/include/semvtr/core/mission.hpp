@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "semvtr/core/config.hpp"
+#include "semvtr/core/flicker_filter.hpp"
 #include "semvtr/core/funnel_controller.hpp"
 #include "semvtr/core/sequence_matcher.hpp"
 #include "semvtr/core/similarity.hpp"
@@ -41,7 +42,7 @@ class TeachRecorder {
 struct RepeatStep {
   MissionState state = MissionState::relocalizing;
   VelocityCommand command;
-  Scene scene;                          // the filtered scene of this frame
+  Scene scene;                          // the filtered scene of this frame (the matcher's)
   std::optional<MatchResult> match;     // the latest match, held between observations
   bool observation = false;             // this frame was an observation (match is new)
   std::optional<KeyframeIndex> keyframe;// current best keyframe (held between observations)
@@ -76,11 +77,13 @@ class Repeater {
   Scene end_scene_;  // the last keyframe completed by the end zone's others: the end's size reference
   SequenceMatcher matcher_;
   FunnelController controller_;
+  FlickerFilter flicker_;
   MissionState state_ = MissionState::relocalizing;
   std::optional<double> start_s_, last_observation_s_, last_localized_s_;
   std::optional<KeyframeIndex> keyframe_;
   int end_streak_ = 0;
   int scale_streak_ = 0;  // consecutive end-zone observations at the taught size
+  bool at_end_size_ = false;  // the last observation was one of them
   int last_before_end_ = -1;  // the last localized index short of the end zone
 };
 
