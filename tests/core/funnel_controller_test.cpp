@@ -22,7 +22,7 @@ std::shared_ptr<const Route> still_route(float cx, int keyframes = 40) {
   return std::make_shared<const Route>(r);
 }
 
-ControllerConfig cfg() { return ControllerConfig{}; }  // gain 12, as in the paper
+ControllerConfig cfg() { return ControllerConfig{}; }  // gain 8 (the paper: 12)
 
 }  // namespace
 

@@ -87,7 +87,11 @@ struct MatcherConfig {
 // Image x is normalised: u / width - 0.5, so the centre is 0 and the edges are +-0.5.
 // Commands are Bebop PCMD fractions (-1..1) of the vehicle's max speed / yaw rate.
 struct ControllerConfig {
-  double gain = 12.0;              // yaw command per normalised image offset (paper: 12)
+  // Yaw command per normalised image offset (paper: 12). The vehicle answers a command in about
+  // 0.25 s, and at 12 the yaw overshot and swung (sign flips 0.11-0.18 per yawing tick); at 8
+  // seeds 1, 4, 7 gave 288/127/143/137 against 290/115/141/132 and the spotlights' extra time
+  // fell from +38-42 to +22-35 % (6: 277/130/137/132; 10: 290/117/141/130).
+  double gain = 8.0;
   int compare_window = 30;         // keyframes from the matched one compared with the view (W_f)
   int lookahead_window = 70;       // keyframes of the virtual funnel lane (W_v)
   double funnel_weight = 0.55;     // a in theta = a * funnel + (1 - a) * virtual
