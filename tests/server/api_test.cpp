@@ -164,6 +164,24 @@ TEST_CASE("the OpenAPI document lists exactly the served routes", "[server][open
   CHECK(served == documented);
 }
 
+TEST_CASE("the OpenAPI document describes each route's parameters, body and answers", "[server][openapi]") {
+  TestServer s;
+  const json doc = http(s.port(), "GET", "/api/openapi.json", s.obs()).json();
+  const json& teach = doc["paths"]["/api/teach"]["post"];
+  CHECK(teach["x-role"] == "operator");
+  CHECK(teach["requestBody"]["content"]["application/json"]["schema"]["required"] == json::array({"name"}));
+  CHECK(teach["responses"].contains("201"));
+  CHECK(teach["responses"].contains("409"));
+  const json& keyframe = doc["paths"]["/api/routes/{id}/keyframes/{k}"]["get"];
+  REQUIRE(keyframe["parameters"].size() == 2);
+  CHECK(keyframe["parameters"][1]["name"] == "k");
+  CHECK(keyframe["parameters"][1]["schema"]["type"] == "integer");
+  const json& video = doc["paths"]["/api/video.mjpg"]["get"];
+  CHECK(video["parameters"][0]["in"] == "query");
+  CHECK(video["responses"]["200"]["content"].contains("multipart/x-mixed-replace"));
+  CHECK_FALSE(doc["paths"]["/api/stream"]["get"]["responses"]["101"].contains("content"));
+}
+
 TEST_CASE("every served route is reachable and others are not", "[server][openapi]") {
   TestServer s;
   const auto no_endpoint = [](const HttpResult& r) {

@@ -105,6 +105,15 @@ std::string stream_error(std::string_view code, std::string_view message) {
   return detail::message("error", {{"code", code}, {"message", message}}).dump();
 }
 
+// The schema of a configuration profile's name.
+json profile_schema() { return {{"type", "string"}, {"enum", {"default", "paper"}}}; }
+
+// A JSON request body: an object of exactly these properties, the `required` ones needed.
+json body_schema(json properties, std::vector<std::string> required) {
+  return {{"type", "object"}, {"additionalProperties", false}, {"properties", std::move(properties)},
+          {"required", std::move(required)}};
+}
+
 }  // namespace
 
 std::string HttpRequest::path() const { return target.substr(0, target.find('?')); }
@@ -188,15 +197,17 @@ Api::Api(Pipeline& pipeline, RouteStore& store, const Tokens& tokens, std::optio
   using P = const Params&;
   const auto status = [this] { return json_response(200, pipeline_.status()); };
 
-  add("GET", "/api/status", Role::observer, [=](R, P, Role) { return status(); });
-  add("GET", "/api/whoami", Role::observer,
+  add("GET", "/api/status", Role::observer,
+      RouteDoc("Mission state, flying state, telemetry, route, keyframe, score, detector rate and latency"), [=](R, P, Role) { return status(); });
+  add("GET", "/api/whoami", Role::observer, RouteDoc("The caller's role: operator or observer"),
       [](R, P, Role role) { return json_response(200, {{"role", to_string(role)}}); });
-  add("GET", "/api/openapi.json", Role::observer, [](R, P, Role) {
+  add("GET", "/api/openapi.json", Role::observer, RouteDoc("This document"), [this](R, P, Role) {
     HttpResponse r;
-    r.body = openapi_document();
+    r.body = openapi_;
     return r;
   });
-  add("GET", "/api/config", Role::observer, [this](R r, P, Role) {
+  add("GET", "/api/config", Role::observer,
+      RouteDoc("A configuration profile (default: the server's)").query_param("profile", profile_schema()), [this](R r, P, Role) {
     const auto profile = query_value(r.query(), "profile");
     try {
       return json_response(200, to_json(profile ? Config::named(*profile) : pipeline_.config().mission));
@@ -204,16 +215,16 @@ Api::Api(Pipeline& pipeline, RouteStore& store, const Tokens& tokens, std::optio
       fail(400, "bad_request", std::string("profile: ") + e.what());
     }
   });
-  add("GET", "/api/world", Role::observer, [this](R, P, Role) {
+  add("GET", "/api/world", Role::observer, RouteDoc("Top-down map of the simulated world (simulator only, else 404)"), [this](R, P, Role) {
     if (!world_) fail(404, "not_found", "there is no world map: the drone is not the simulator");
     return json_response(200, world_json(*world_));
   });
-  add("GET", "/api/routes", Role::observer, [this](R, P, Role) {
+  add("GET", "/api/routes", Role::observer, RouteDoc("Every stored route's manifest, oldest first"), [this](R, P, Role) {
     json routes = json::array();
     for (const auto& m : store_.list()) routes.push_back(manifest_json(m));
     return json_response(200, {{"routes", routes}});
   });
-  add("GET", "/api/routes/{id}", Role::observer, [this](R, P p, Role) {
+  add("GET", "/api/routes/{id}", Role::observer, RouteDoc("A route: manifest, configuration and keyframes"), [this](R, P p, Role) {
     const auto loaded = store_.load(route_id_param(p[0]));
     json out = manifest_json(loaded.manifest);
     out["config"] = loaded.manifest.config;
@@ -223,19 +234,20 @@ Api::Api(Pipeline& pipeline, RouteStore& store, const Tokens& tokens, std::optio
     if (loaded.torn_tail) out["torn_tail"] = *loaded.torn_tail;
     return json_response(200, out);
   });
-  add("PATCH", "/api/routes/{id}", Role::operator_, [this](R r, P p, Role) {
+  add("PATCH", "/api/routes/{id}", Role::operator_,
+      RouteDoc("Rename a route").takes(body_schema({{"name", {{"type", "string"}}}}, {"name"})), [this](R r, P p, Role) {
     const std::string id = route_id_param(p[0]);
     const json body = parse_object(r, false);
     only_fields(body, {"name"});
     return json_response(200, manifest_json(store_.rename(id, *string_field(body, "name", true))));
   });
-  add("DELETE", "/api/routes/{id}", Role::operator_, [this](R, P p, Role) {
+  add("DELETE", "/api/routes/{id}", Role::operator_, RouteDoc("Delete a route (409 while in use)"), [this](R, P p, Role) {
     const std::string id = route_id_param(p[0]);
     if (pipeline_.route_in_use(id)) fail(409, "conflict", "route " + id + " is in use by the mission: stop it first");
     store_.remove(id);
     return json_response(200, {{"deleted", id}});
   });
-  add("GET", "/api/routes/{id}/keyframes/{k}", Role::observer, [this](R, P p, Role) {
+  add("GET", "/api/routes/{id}/keyframes/{k}", Role::observer, RouteDoc("One keyframe: time, pose, objects"), [this](R, P p, Role) {
     const std::string id = route_id_param(p[0]);
     const std::int64_t k = index_param(p[1]);
     const auto loaded = store_.load(id);
@@ -243,7 +255,9 @@ Api::Api(Pipeline& pipeline, RouteStore& store, const Tokens& tokens, std::optio
       fail(404, "not_found", "route " + id + " has " + std::to_string(loaded.route.keyframes.size()) + " keyframes");
     return json_response(200, keyframe_json(loaded.route.keyframes[std::size_t(k)], k));
   });
-  add("GET", "/api/routes/{id}/keyframes/{k}/thumbnail.jpg", Role::observer, [this](R, P p, Role) {
+  add("GET", "/api/routes/{id}/keyframes/{k}/thumbnail.jpg", Role::observer,
+      RouteDoc("A keyframe's camera thumbnail").answers(200, "JPEG thumbnail", "image/jpeg").error(404),
+      [this](R, P p, Role) {
     const std::string id = route_id_param(p[0]);
     const std::int64_t k = index_param(p[1]);
     if (!store_.exists(id)) fail(404, "not_found", "no route " + id);
@@ -255,7 +269,12 @@ Api::Api(Pipeline& pipeline, RouteStore& store, const Tokens& tokens, std::optio
     out.headers.emplace_back("Cache-Control", "max-age=3600");
     return out;
   });
-  add("POST", "/api/teach", Role::operator_, [=, this](R r, P, Role) {
+  add("POST", "/api/teach", Role::operator_,
+      RouteDoc("Start teaching a route (takes off if needed)")
+          .takes(body_schema({{"name", {{"type", "string"}}}, {"pilot", {{"type", "string"}, {"enum", {"manual", "autopilot"}}}}}, {"name"}))
+          .answers(201, "Teaching (or taking off to teach)")
+          .error(409),
+      [=, this](R r, P, Role) {
     const json body = parse_object(r, false);
     only_fields(body, {"name", "pilot"});
     const std::string name = *string_field(body, "name", true);
@@ -265,12 +284,15 @@ Api::Api(Pipeline& pipeline, RouteStore& store, const Tokens& tokens, std::optio
     const auto manifest = pipeline_.teach(name, pilot == "manual" ? Pilot::manual : Pilot::autopilot);
     return json_response(201, {{"route", manifest_json(manifest)}, {"status", pipeline_.status()}});
   });
-  add("POST", "/api/teach/stop", Role::operator_, [this](R r, P, Role) {
+  add("POST", "/api/teach/stop", Role::operator_, RouteDoc("End teaching and save the route"), [this](R r, P, Role) {
     only_fields(parse_object(r, true), {});
     const auto manifest = pipeline_.stop_teach();
     return json_response(200, {{"route", manifest_json(manifest)}, {"status", pipeline_.status()}});
   });
-  add("POST", "/api/repeat", Role::operator_, [=, this](R r, P, Role) {
+  add("POST", "/api/repeat", Role::operator_,
+      RouteDoc("Relocalize and repeat a route (takes off if needed)")
+          .takes(body_schema({{"route", {{"type", "string"}}}, {"profile", profile_schema()}, {"config", {{"type", "object"}}}}, {"route"})),
+      [=, this](R r, P, Role) {
     const json body = parse_object(r, false);
     only_fields(body, {"route", "profile", "config"});
     const std::string route = *string_field(body, "route", true, 64);
@@ -280,29 +302,36 @@ Api::Api(Pipeline& pipeline, RouteStore& store, const Tokens& tokens, std::optio
     pipeline_.repeat(route, profile, body.value("config", json::object()));
     return status();
   });
-  const auto command = [=, this](std::string pattern, std::function<void()> action) {
-    add("POST", std::move(pattern), Role::operator_, [=](R r, P, Role) {
+  const auto command = [=, this](std::string pattern, std::string summary, std::function<void()> action) {
+    add("POST", std::move(pattern), Role::operator_, RouteDoc(std::move(summary)), [=](R r, P, Role) {
       only_fields(parse_object(r, true), {});
       action();
       return status();
     });
   };
-  command("/api/stop", [this] { pipeline_.stop_mission("stopped by the operator"); });
-  command("/api/drone/takeoff", [this] { pipeline_.takeoff(); });
-  command("/api/drone/land", [this] { pipeline_.land(); });
-  command("/api/drone/emergency", [this] { pipeline_.emergency(); });
-  command("/api/sim/reset", [this] { pipeline_.reset_simulator(); });
+  command("/api/stop", "Abort any mission to hover", [this] { pipeline_.stop_mission("stopped by the operator"); });
+  command("/api/drone/takeoff", "Take off", [this] { pipeline_.takeoff(); });
+  command("/api/drone/land", "Stop any mission and land", [this] { pipeline_.land(); });
+  command("/api/drone/emergency", "Cut the motors at once", [this] { pipeline_.emergency(); });
+  command("/api/sim/reset", "Simulator only: put the drone landed at the start of the teach path", [this] { pipeline_.reset_simulator(); });
   // Served by their own sessions; reaching the router means the request was not an upgrade.
-  add("GET", "/api/stream", Role::observer, [](R, P, Role) -> HttpResponse {
+  add("GET", "/api/stream", Role::observer,
+      RouteDoc("WebSocket upgrade: the live JSON streams and manual piloting (docs/api.md)").answers(101, "Switching protocols", ""),
+      [](R, P, Role) -> HttpResponse {
     fail(400, "bad_request", "/api/stream is a WebSocket: send an Upgrade request");
   });
-  add("GET", "/api/video.mjpg", Role::observer, [](R, P, Role) -> HttpResponse {
+  add("GET", "/api/video.mjpg", Role::observer,
+      RouteDoc("The camera with detections drawn, multipart MJPEG")
+          .query_param("fps", {{"type", "integer"}, {"minimum", 1}, {"maximum", 30}})
+          .answers(200, "multipart/x-mixed-replace; boundary=semvtrframe", "multipart/x-mixed-replace"),
+      [](R, P, Role) -> HttpResponse {
     fail(500, "internal", "the video stream was not started");
   });
+  openapi_ = openapi_document(routes());
 }
 
-void Api::add(std::string method, std::string pattern, Role role, Handler handler) {
-  routes_.push_back({{std::move(method), std::move(pattern), role}, std::move(handler)});
+void Api::add(std::string method, std::string pattern, Role role, RouteDoc doc, Handler handler) {
+  routes_.push_back({{std::move(method), std::move(pattern), role, std::move(doc)}, std::move(handler)});
 }
 
 std::vector<RouteSpec> Api::routes() const {

@@ -46,9 +46,33 @@ struct Authorization {
   std::optional<HttpResponse> refusal;
 };
 
+// What the OpenAPI document says of a route beyond its method, path and role (the path's {id}
+// and {k} are described by name). Built as RouteDoc("summary").takes(schema).error(409).
+struct RouteDoc {
+  RouteDoc(std::string summary_) : summary(std::move(summary_)) {}  // NOLINT: implicit from the summary
+  RouteDoc& takes(nlohmann::json schema) { return body = std::move(schema), *this; }
+  RouteDoc& query_param(std::string name, nlohmann::json schema) {
+    return query.emplace_back(std::move(name), std::move(schema)), *this;
+  }
+  RouteDoc& answers(int status_, std::string description_, std::string content_type_ = "application/json") {
+    status = status_, description = std::move(description_), content_type = std::move(content_type_);
+    return *this;
+  }
+  RouteDoc& error(int status_) { return errors.push_back(status_), *this; }
+
+  std::string summary;
+  nlohmann::json body;                                         // the request body's schema; null: none
+  std::vector<std::pair<std::string, nlohmann::json>> query;   // query parameters and their schemas
+  int status = 200;                                            // on success ...
+  std::string description = "OK";
+  std::string content_type = "application/json";               // ... and its body's type; empty: none
+  std::vector<int> errors;                                     // documented besides 401 and 403
+};
+
 struct RouteSpec {
   std::string method, pattern;  // pattern in OpenAPI form: "/api/routes/{id}"
   Role role;                     // the least role allowed
+  RouteDoc doc;
 };
 
 class Api {
@@ -73,7 +97,7 @@ class Api {
     RouteSpec spec;
     Handler handler;
   };
-  void add(std::string method, std::string pattern, Role role, Handler handler);
+  void add(std::string method, std::string pattern, Role role, RouteDoc doc, Handler handler);
   HttpResponse dispatch(const HttpRequest& request);
   std::optional<HttpResponse> token_redirect(const HttpRequest& request) const;
   HttpResponse serve_static(const HttpRequest& request) const;
@@ -85,9 +109,10 @@ class Api {
   std::filesystem::path web_dir_;
   std::string version_;
   std::vector<Route> routes_;
+  std::string openapi_;  // the document, made once every route is added
 };
 
-// The OpenAPI 3 document served at /api/openapi.json.
-const char* openapi_document();
+// The OpenAPI 3 document served at /api/openapi.json: exactly these routes.
+std::string openapi_document(const std::vector<RouteSpec>& routes);
 
 }  // namespace semvtr::server::detail
