@@ -94,17 +94,32 @@ TEST_CASE("not localized: rotate on the spot, never forward", "[funnel]") {
   CHECK(out.command.yaw_rate == cfg().search_yaw);
 }
 
+namespace {
+
+// The default controller with the pinhole's 90 degree field of view for the lateral estimate.
+ControllerConfig wide_cfg() {
+  ControllerConfig c = cfg();
+  c.lateral_offset.camera_hfov_deg = 90;
+  return c;
+}
+
+// A controller on a route taught standing still: ten keyframes of `taught`, facing `heading_rad`.
+FunnelController taught_standing(const test::Pinhole& cam, const Scene& taught, double heading_rad) {
+  Route r;
+  r.camera = cam.size();
+  for (int i = 0; i < 10; ++i) r.keyframes.push_back({taught, i * 0.2, {}, heading_rad, {}});
+  return FunnelController(std::make_shared<const Route>(r), wide_cfg(), SimilarityConfig{});
+}
+
+}  // namespace
+
 TEST_CASE("displaced left of the taught path, the drone strafes right", "[funnel]") {
   // Two chairs 2 m and 5 m ahead, seen from 0.3 m left of where they were taught, same heading.
   // (The pinhole's f = W / 2 is a 90 degree field of view.)
   const test::Pinhole cam;
-  ControllerConfig c = cfg();
-  c.lateral_offset.camera_hfov_deg = 90;
-  Route r;
-  r.camera = cam.size();
+  const ControllerConfig c = wide_cfg();
   const auto at = [&](double x, double z) { return Detection{56, "chair", cam.project(x, z, 56), 0.9f}; };
-  for (int i = 0; i < 10; ++i) r.keyframes.push_back({Scene{{at(-0.5, 2.0), at(0.8, 5.0)}}, i * 0.2, {}, 0.7, {}});
-  FunnelController fc(std::make_shared<const Route>(r), c, SimilarityConfig{});
+  const FunnelController fc = taught_standing(cam, Scene{{at(-0.5, 2.0), at(0.8, 5.0)}}, 0.7);
   const Scene now{{at(-0.2, 2.0), at(1.1, 5.0)}};
   VehicleState vehicle;
   vehicle.heading_rad = 0.7;
@@ -119,13 +134,8 @@ TEST_CASE("displaced left of the taught path, the drone strafes right", "[funnel
 TEST_CASE("one object alone strafes only when its class is seen once in both views", "[funnel]") {
   // One chair 2 m ahead, taught 0.3 m further right than it is seen now: the drone is 0.3 m left.
   const test::Pinhole cam;
-  ControllerConfig c = cfg();
-  c.lateral_offset.camera_hfov_deg = 90;
-  Route r;
-  r.camera = cam.size();
   const auto at = [&](int cls, double x, double z) { return Detection{cls, "", cam.project(x, z, cls), 0.9f}; };
-  for (int i = 0; i < 10; ++i) r.keyframes.push_back({Scene{{at(56, -0.5, 2.0)}}, i * 0.2, {}, 0.0, {}});
-  FunnelController fc(std::make_shared<const Route>(r), c, SimilarityConfig{});
+  const FunnelController fc = taught_standing(cam, Scene{{at(56, -0.5, 2.0)}}, 0.0);
   VehicleState vehicle;
   vehicle.heading_rad = 0.0;
   const ControlOutput alone = fc.control(Scene{{at(56, -0.2, 2.0)}}, KeyframeIndex{0}, vehicle);
