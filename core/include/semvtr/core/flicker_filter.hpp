@@ -18,7 +18,6 @@ class FlickerFilter {
   // The objects seen in at least min_seen of the last `frames` scenes (this one included), each
   // with the box and confidence it was last seen with. frames <= 1 passes the scene through.
   Scene update(const Scene& now);
-  void reset() { tracks_.clear(); }
 
  private:
   struct Track {
