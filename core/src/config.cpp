@@ -50,6 +50,7 @@ template <class Fn> void visit(MatcherConfig& c, Fn&& f) {
 template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("gain", c.gain);
   f("compare_window", c.compare_window);
+  f("compare_max_heading_difference_deg", c.compare_max_heading_difference_deg);
   f("lookahead_window", c.lookahead_window);
   f("funnel_weight", c.funnel_weight);
   f("yaw_deadband", c.yaw_deadband);
@@ -81,6 +82,7 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("end_min_scale", c.end_min_scale);
   f("end_scale_frames", c.end_scale_frames);
   f("end_hold", c.end_hold);
+  f("end_hold_keyframes", c.end_hold_keyframes);
   f("max_heading_difference_deg", c.max_heading_difference_deg);
   f("lost_timeout_s", c.lost_timeout_s);
   f("search_timeout_s", c.search_timeout_s);
@@ -211,6 +213,7 @@ Config paper_profile() {
   c.flicker.frames = 1;
   c.mission.end_hold = false;
   c.controller.heading_gain = 0.0;
+  c.controller.compare_max_heading_difference_deg = 0.0;
   c.controller.altitude_hold = false;
   c.mission.end_keyframes = 1;
   c.mission.end_confirm_frames = 1;  // the authors stopped on the first match of the last keyframe

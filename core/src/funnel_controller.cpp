@@ -76,6 +76,12 @@ FunnelController::FunnelController(std::shared_ptr<const Route> route, Controlle
   }
 }
 
+bool FunnelController::faces_alike(const Keyframe& keyframe, std::optional<double> heading_rad) const {
+  const double limit = config_.compare_max_heading_difference_deg * M_PI / 180.0;
+  if (limit <= 0 || !heading_rad || !keyframe.heading_rad) return true;
+  return std::abs(heading_turn(*keyframe.heading_rad, *heading_rad)) <= limit;
+}
+
 double FunnelController::image_theta(const Scene& current, KeyframeIndex i, int* matched_objects,
                                      std::vector<ObjectContribution>* explanation) const {
   return scene_theta(current, route_->at(i).scene, *route_, config_, similarity_, i.value,
@@ -99,6 +105,7 @@ ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matc
   double sum = 0, vertical = 0;
   int vertical_count = 0;
   for (int i = matched.value; i < std::min(n, matched.value + config_.compare_window); ++i) {
+    if (i != matched.value && !faces_alike(route_->at(KeyframeIndex{i}), vehicle.heading_rad)) continue;
     int m = 0;
     auto* explain = i == matched.value ? &out.explanation : nullptr;
     const double t = image_theta(current, KeyframeIndex{i}, &m, explain);
@@ -127,7 +134,7 @@ ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matc
     out.command.forward = config_.forward_speed * slow;
     out.command.yaw_rate = yaw;
   }
-  out.lateral = lateral_offset(current, matched, out.explanation, vehicle.heading_rad);
+  out.lateral = lateral_offset(current, matched, vehicle.heading_rad);
   if (config_.lateral_control && out.lateral.valid)
     out.command.lateral = std::clamp(config_.lateral_gain * out.lateral.right_m, -config_.max_lateral, config_.max_lateral);
   const auto& taught_altitude = route_->at(matched).altitude_m;
@@ -139,23 +146,10 @@ ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matc
 }
 
 LateralOffset FunnelController::lateral_offset(const Scene& current, KeyframeIndex matched,
-                                               const std::vector<ObjectContribution>& pairs,
                                                std::optional<double> heading_rad) const {
   const Keyframe& keyframe = route_->at(matched);
-  const Scene& taught = keyframe.scene;
-  std::vector<ObjectPair> objects;
-  objects.reserve(pairs.size());
-  const auto count = [](const Scene& scene, int class_id) {
-    return std::count_if(scene.objects.begin(), scene.objects.end(),
-                         [class_id](const Detection& d) { return d.class_id == class_id; });
-  };
-  for (const auto& p : pairs) {
-    const auto& now = current.objects[static_cast<std::size_t>(p.current)];
-    const bool unique = count(current, now.class_id) == 1 && count(taught, now.class_id) == 1;
-    objects.push_back({now.box, taught.objects[static_cast<std::size_t>(p.taught)].box, now.class_id, unique});
-  }
   if (!heading_rad || !keyframe.heading_rad) return {};  // a turn and a displacement look alike
-  return estimate_lateral_offset(objects, route_->camera, *heading_rad - *keyframe.heading_rad,
+  return estimate_lateral_offset(current, keyframe.scene, route_->camera, *heading_rad - *keyframe.heading_rad,
                                  config_.lateral_offset);
 }
 

@@ -24,56 +24,114 @@ Placed place(const Box& b, double size_m, double size_px, CameraSize camera, dou
 // Both views of one object placed with the same size prior (so its error scales both alike):
 // the height where both boxes have it whole, else the width (a near object's foot is cut off by
 // the image's bottom edge). Empty when the object's bearing itself is cut off.
-std::optional<std::pair<Placed, Placed>> place_pair(const ObjectPair& p, CameraSize camera,
+std::optional<std::pair<Placed, Placed>> place_pair(const Detection& now, const Detection& taught, CameraSize camera,
                                                     double focal, double border) {
-  if (!clear_x(p.now, camera, border) || !clear_x(p.taught, camera, border)) return std::nullopt;
-  const bool by_height = clear_y(p.now, camera, border) && clear_y(p.taught, camera, border);
-  const double size_m = by_height ? coco_typical_height_m(p.class_id) : coco_typical_width_m(p.class_id);
+  if (!clear_x(now.box, camera, border) || !clear_x(taught.box, camera, border)) return std::nullopt;
+  const bool by_height = clear_y(now.box, camera, border) && clear_y(taught.box, camera, border);
+  const double size_m = by_height ? coco_typical_height_m(now.class_id) : coco_typical_width_m(now.class_id);
   if (size_m <= 0) return std::nullopt;
   const auto px = [by_height](const Box& b) { return by_height ? b.height() : b.width(); };
-  return std::pair{place(p.now, size_m, px(p.now), camera, focal), place(p.taught, size_m, px(p.taught), camera, focal)};
+  return std::pair{place(now.box, size_m, px(now.box), camera, focal),
+                   place(taught.box, size_m, px(taught.box), camera, focal)};
 }
 
-// The answers' consensus: the mean of the largest group within agreement_m of each other, when
-// it holds at least min_agreeing objects and more than any other group (a moved object is one
-// answer that no other shares).
-LateralOffset agreed(std::vector<double> right, bool lone, const LateralOffsetConfig& config, LateralOffset out) {
-  std::sort(right.begin(), right.end());
-  std::size_t best = 0, best_begin = 0, second = 0;
-  for (std::size_t b = 0, e = 0; b < right.size(); ++b) {
-    while (e < right.size() && right[e] - right[b] <= config.agreement_m) ++e;
-    if (e - b > best) second = best, best = e - b, best_begin = b;
-    else if (e - b > second && b >= best_begin + best) second = e - b;
+// One current object taken for one keyframe object of its class, and where that puts the camera.
+struct Candidate {
+  double right = 0;
+  int now = -1, taught = -1;
+};
+
+// The most candidates of [begin, end) that pair objects one to one (augmenting paths: a view
+// holds a handful of objects), and the sum of their answers.
+class OneToOneGroup {
+ public:
+  OneToOneGroup(const std::vector<Candidate>& c, std::size_t begin, std::size_t end, std::size_t taught_count)
+      : c_(c), begin_(begin), end_(end), owner_(taught_count, -1) {
+    for (std::size_t k = begin; k < end; ++k) {
+      if (std::any_of(c.begin() + static_cast<std::ptrdiff_t>(begin), c.begin() + static_cast<std::ptrdiff_t>(k),
+                      [&](const Candidate& o) { return o.now == c[k].now; }))
+        continue;  // each current object is tried once
+      seen_.assign(taught_count, false);
+      augment(c[k].now);
+    }
   }
-  if ((static_cast<int>(best) < config.min_agreeing && !lone) || second == best) return out;  // too few, or a tie
-  double sum = 0;
-  for (std::size_t i = best_begin; i < best_begin + best; ++i) sum += right[i];
-  out.valid = true;
-  out.right_m = sum / static_cast<double>(best);
-  return out;
+  int size() const { return static_cast<int>(std::count_if(owner_.begin(), owner_.end(), [](int k) { return k >= 0; })); }
+  double sum() const {
+    double s = 0;
+    for (int k : owner_)
+      if (k >= 0) s += c_[static_cast<std::size_t>(k)].right;
+    return s;
+  }
+
+ private:
+  bool augment(int now) {
+    for (std::size_t k = begin_; k < end_; ++k) {
+      const auto t = static_cast<std::size_t>(c_[k].taught);
+      if (c_[k].now != now || seen_[t]) continue;
+      seen_[t] = true;
+      if (owner_[t] < 0 || augment(c_[static_cast<std::size_t>(owner_[t])].now)) {
+        owner_[t] = static_cast<int>(k);
+        return true;
+      }
+    }
+    return false;
+  }
+  const std::vector<Candidate>& c_;
+  std::size_t begin_, end_;
+  std::vector<int> owner_;  // per keyframe object: the candidate that took it
+  std::vector<bool> seen_;
+};
+
+int count_class(const Scene& scene, int class_id) {
+  return static_cast<int>(std::count_if(scene.objects.begin(), scene.objects.end(),
+                                        [class_id](const Detection& d) { return d.class_id == class_id; }));
 }
 
 }  // namespace
 
-LateralOffset estimate_lateral_offset(const std::vector<ObjectPair>& pairs, CameraSize camera,
+LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, CameraSize camera,
                                       double heading_change_rad, const LateralOffsetConfig& config) {
   LateralOffset out;
   if (camera.width_px <= 0 || camera.height_px <= 0) return out;
   const double focal = 0.5 * camera.width_px / std::tan(0.5 * config.camera_hfov_deg * M_PI / 180.0);
   const double c = std::cos(heading_change_rad), s = std::sin(heading_change_rad);
-  std::vector<double> right;
-  bool unique = false;
-  for (const auto& p : pairs) {
-    const auto placed = place_pair(p, camera, focal, config.border_px);
-    if (!placed) continue;
-    unique = p.unique;
-    const auto& [now, taught] = *placed;
-    // The current camera, turned by the heading change, sits at taught - R * now.
-    right.push_back(taught.right - (c * now.right - s * now.ahead));
+  std::vector<Candidate> candidates;
+  std::vector<bool> placed(now.objects.size(), false);
+  for (std::size_t i = 0; i < now.objects.size(); ++i)
+    for (std::size_t j = 0; j < taught.objects.size(); ++j) {
+      if (now.objects[i].class_id != taught.objects[j].class_id) continue;
+      const auto both = place_pair(now.objects[i], taught.objects[j], camera, focal, config.border_px);
+      if (!both) continue;
+      const auto& [n, t] = *both;
+      // The current camera, turned by the heading change, sits at taught - R * now.
+      candidates.push_back({t.right - (c * n.right - s * n.ahead), static_cast<int>(i), static_cast<int>(j)});
+      placed[i] = true;
+    }
+  out.objects = static_cast<int>(std::count(placed.begin(), placed.end(), true));
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.right < b.right; });
+  // Each run of answers within agreement_m of its first: the best, and the best that shares no
+  // answer range with it (a tie between two places is no answer).
+  struct Run { std::size_t begin, end; int size; double sum; };
+  std::vector<Run> runs;
+  for (std::size_t b = 0, e = 0; b < candidates.size(); ++b) {
+    while (e < candidates.size() && candidates[e].right - candidates[b].right <= config.agreement_m) ++e;
+    const OneToOneGroup group(candidates, b, e, taught.objects.size());
+    runs.push_back({b, e, group.size(), group.sum()});
   }
-  out.objects = static_cast<int>(right.size());
-  const bool lone = config.trust_lone_object && right.size() == 1 && unique;
-  return agreed(std::move(right), lone, config, out);
+  if (runs.empty()) return out;
+  const Run best = *std::max_element(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.size < b.size; });
+  const double lo = candidates[best.begin].right, hi = candidates[best.end - 1].right;
+  const bool tie = std::any_of(runs.begin(), runs.end(), [&](const Run& r) {
+    return r.size == best.size && (candidates[r.end - 1].right < lo || candidates[r.begin].right > hi);
+  });
+  const auto& only = candidates.front();
+  const bool lone = config.trust_lone_object && candidates.size() == 1 &&
+                    count_class(now, now.objects[static_cast<std::size_t>(only.now)].class_id) == 1 &&
+                    count_class(taught, taught.objects[static_cast<std::size_t>(only.taught)].class_id) == 1;
+  if ((best.size < config.min_agreeing && !lone) || tie) return out;
+  out.valid = true;
+  out.right_m = best.sum / best.size;
+  return out;
 }
 
 }  // namespace semvtr

@@ -66,29 +66,42 @@ double Repeater::progress() const {
   return static_cast<double>(keyframe_->value) / static_cast<double>(route_->size() - 1);
 }
 
-// The end counts only after several consecutive observations in the end zone, never going
-// back, reached from just before it (not by a jump to a look-alike place).
-bool Repeater::end_confirmed(const MatchResult& match, const Scene& scene, std::optional<double>& scale) {
+// Whether the end's objects look their taught size (the lower median of the matched pairs' size
+// ratios), counted in consecutive observations, once matched near the end and facing its way; a
+// view in which no object can tell (none matched, or all cut off by the image) does not.
+void Repeater::measure_end_size(const MatchResult& match, const Scene& scene, std::optional<double> heading_rad,
+                                std::optional<double>& scale) {
+  const auto& mission = config_.mission;
   const int n = static_cast<int>(route_->size());
-  const int zone = n - config_.mission.end_keyframes;
+  const int reach = std::max(mission.end_keyframes, mission.end_hold ? mission.end_hold_keyframes : 0);
+  const bool near = match.localized && match.index.value >= n - reach &&
+                    facing_as_taught(KeyframeIndex{n - 1}, heading_rad);
+  if (!near || mission.end_min_scale <= 0) {
+    scale_streak_ = 0;
+    at_end_size_ = false;
+    return;
+  }
+  scale = median_scale_ratio(scene, end_scene_, route_->camera, config_.similarity);
+  at_end_size_ = scale && *scale >= mission.end_min_scale;
+  scale_streak_ = at_end_size_ ? scale_streak_ + 1 : 0;  // one noisy frame can show the size
+}
+
+// The end counts only after several consecutive observations in the end zone, never going
+// back, reached from just before it (not by a jump to a look-alike place), and once the end's
+// objects have grown to their taught size.
+bool Repeater::end_confirmed(const MatchResult& match) {
+  const int zone = static_cast<int>(route_->size()) - config_.mission.end_keyframes;
   const int i = match.index.value;
   if (match.localized && i < zone) last_before_end_ = i;
   if (!match.localized || i < zone) {
-    end_streak_ = scale_streak_ = 0;
-    at_end_size_ = false;
+    end_streak_ = 0;
     return false;
   }
   // Progress is monotonic at the zone's resolution: jitter inside the zone is not going back.
   if (end_streak_ == 0 && last_before_end_ < zone - config_.mission.end_approach_keyframes) return false;
   ++end_streak_;
-  if (config_.mission.end_min_scale <= 0) return end_streak_ >= config_.mission.end_confirm_frames;
-  // Close enough once the last keyframe's objects have grown to their taught size; a view in
-  // which no object can tell (none matched, or all cut off by the image) does not end the route.
-  scale = median_scale_ratio(scene, end_scene_, route_->camera, config_.similarity);
-  // One noisy frame can show the size; several in a row are needed.
-  at_end_size_ = scale && *scale >= config_.mission.end_min_scale;
-  scale_streak_ = at_end_size_ ? scale_streak_ + 1 : 0;
-  return end_streak_ >= config_.mission.end_confirm_frames && scale_streak_ >= config_.mission.end_scale_frames;
+  if (end_streak_ < config_.mission.end_confirm_frames) return false;
+  return config_.mission.end_min_scale <= 0 || scale_streak_ >= config_.mission.end_scale_frames;
 }
 
 // The end is only where we are if the camera faces the way it was taught there (both headings
@@ -159,7 +172,8 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
     MatchResult m = matcher_.add_observation(step.scene, vehicle.heading_rad);
     step.match = m;
     step.observation = true;
-    const bool end = end_confirmed(m, step.scene, step.end_scale) && facing_as_taught(m.index, vehicle.heading_rad);
+    measure_end_size(m, step.scene, vehicle.heading_rad, step.end_scale);
+    const bool end = end_confirmed(m) && facing_as_taught(m.index, vehicle.heading_rad);
     if (m.localized) {
       keyframe_ = m.index;
       last_localized_s_ = t_s;
@@ -192,7 +206,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
   step.keyframe = keyframe_;
   step.control = localized ? controller_.control(steady, *keyframe_, vehicle) : search_control(t_s, vehicle);
   step.command = step.control.command;
-  // In the end zone with the end's objects at their taught size: stay there while it confirms.
+  // Near the end with its objects at their taught size: stay there while it confirms.
   if (localized && at_end_size_ && config_.mission.end_hold) step.command.forward = 0.0;
   step.state = state_;
   return step;

@@ -44,7 +44,9 @@ TEST_CASE("fixed seeds repeat the default world to its end", "[experiment]") {
     CHECK(trial.endpoint_error_m <= world.repeat.success_radius_m);
     CHECK(std::hypot(trial.path.back().x - end.x, trial.path.back().y - end.y) == Approx(trial.endpoint_error_m));
     CHECK(trial.relocalized_after_s >= 0);
-    CHECK(trial.route_fraction == 1.0);
+    // Repeated to within the success radius of the path's end (the end hold may stop just short).
+    CHECK(trial.route_fraction * taught().path_length_m >= taught().path_length_m - world.repeat.success_radius_m);
+    CHECK(trial.route_fraction <= 1.0);
   }
 }
 

@@ -173,3 +173,23 @@ TEST_CASE("with both headings the drone turns towards the heading taught ahead",
   // Without the vehicle's heading there is nothing to compare.
   CHECK(fc.control(Scene{{obj(500)}}, KeyframeIndex{0}).theta_total == 0.0);
 }
+
+TEST_CASE("past a corner, keyframes taught facing away do not steer the funnel", "[funnel]") {
+  // Ten keyframes facing east show a chair at u = 350; the twenty after the corner face 60 deg
+  // to the right and show another chair at u = 200, which the one seen now (u = 300) pairs with.
+  Route r;
+  r.camera = {1000, 500};
+  for (int i = 0; i < 30; ++i) {
+    const bool turned = i >= 10;
+    r.keyframes.push_back({Scene{{obj(turned ? 200.0f : 350.0f)}}, i * 0.2, {}, turned ? -M_PI / 3 : 0.0, {}});
+  }
+  FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{});
+  const Scene now{{obj(300)}};
+  const double before_corner = fc.image_theta(now, KeyframeIndex{0});
+  REQUIRE(before_corner < 0);                          // c = -0.2 < d = -0.15: turn left
+  REQUIRE(fc.image_theta(now, KeyframeIndex{10}) == 0.0);  // c = -0.2 > d = -0.3: inside the funnel
+  VehicleState facing_east;
+  facing_east.heading_rad = 0.0;
+  CHECK(fc.control(now, KeyframeIndex{0}, facing_east).theta_funnel == Approx(before_corner));
+  CHECK(fc.control(now, KeyframeIndex{0}).theta_funnel == Approx(before_corner / 3));  // no heading: all 30
+}

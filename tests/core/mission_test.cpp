@@ -194,3 +194,34 @@ TEST_CASE("the end waits until the last keyframe's objects have their taught siz
   for (int k = 0; k < 6 && m.state() != MissionState::finished; ++k) step = m.observe(++f * 0.2, objects(end));
   CHECK(m.state() == MissionState::finished);
 }
+
+TEST_CASE("matched short of the end with its objects at their taught size, the drone stops flying forward", "[mission]") {
+  // Sixty keyframes: each its own landmark (all centred, so the funnel lane is quiet) and a tv
+  // ahead that grows as it comes nearer. The view of keyframe 30 with the tv as large as at the
+  // end: the matcher still says 30, and the drone flew on past the end; now it holds.
+  Route route;
+  route.camera = {856, 480};
+  const auto centred = [](int cls, float half) {
+    return Detection{cls, std::string(coco_class_name(cls)), {428 - half, 240 - half, 428 + half, 240 + half}, 0.9f};
+  };
+  const int tv = 62;
+  for (int i = 0; i < 60; ++i)
+    route.keyframes.push_back({Scene{{centred(24 + i % 30, 30), centred(tv, 20.0f + i)}}, i * 0.2, {}, {}, {}});
+  const auto forward_at_30 = [&](int hold_keyframes) {
+    Config c = fast_config();
+    c.mission.end_hold_keyframes = hold_keyframes;
+    Mission m(c);
+    m.start_repeat(std::make_shared<const Route>(route));
+    Mission::Step step;
+    for (int i = 20; i <= 30; ++i) step = m.observe((i - 20) * 0.2, route.keyframes[static_cast<std::size_t>(i)].scene.objects);
+    REQUIRE(step.state == MissionState::repeating);
+    auto view = route.keyframes[30].scene.objects;
+    view[1] = centred(tv, 20.0f + 59);
+    for (int k = 0; k < 3; ++k) step = m.observe((11 + k) * 0.2, view);
+    REQUIRE(step.repeat);
+    CHECK(step.repeat->keyframe->value < 45);
+    return step.command.forward;
+  };
+  CHECK(forward_at_30(0) > 0);     // only the end zone (the last 3 keyframes) holds
+  CHECK(forward_at_30(50) == 0.0); // within 50 keyframes of the end
+}

@@ -93,6 +93,12 @@ struct ControllerConfig {
   // fell from +38-42 to +22-35 % (6: 277/130/137/132; 10: 290/117/141/130).
   double gain = 8.0;
   int compare_window = 30;         // keyframes from the matched one compared with the view (W_f)
+  // Ours: with the vehicle's heading, keyframes of the compare window taught facing more than this
+  // many degrees away from the camera (over half the field of view) are left out: past a corner
+  // they show other objects of the same classes, and those pairs steer the wrong way. The drone
+  // yawed to and fro at corners: Experiment I's mean time 58-64 -> 46-51 s, the spotlights' 72-87
+  // -> 49-56 s at seeds 1, 4, 7 (20 and 30 deg did alike). 0: every keyframe (the paper).
+  double compare_max_heading_difference_deg = 45.0;
   int lookahead_window = 70;       // keyframes of the virtual funnel lane (W_v)
   double funnel_weight = 0.55;     // a in theta = a * funnel + (1 - a) * virtual
   double yaw_deadband = 0.05;      // |theta| below this flies forward, above it yaws
@@ -135,6 +141,10 @@ struct MissionConfig {
   int end_scale_frames = 3;           // ... in this many consecutive observations
   // Ours: once there, stop flying forward while the end is confirmed (it otherwise overshot).
   bool end_hold = true;
+  // ... and already when matched this many keyframes short of the end, facing the end's way: a
+  // drone that joins the route's last stretch from the side is matched late, and flew past it
+  // (Experiment I, seeds 1, 4, 7: 15 -> 0 wrong ends with the compare window's heading limit).
+  int end_hold_keyframes = 50;
   // Ours: with the vehicle's heading, an end match taught facing more than this many degrees away
   // from where the camera faces now is a look-alike, not the end. 0 disables it (the paper).
   // (Applied to every match it cost successes: at corners the match runs ahead of the turn.)

@@ -68,9 +68,9 @@ class FunnelController {
                      std::vector<ObjectContribution>* explanation = nullptr) const;
 
  private:
-  LateralOffset lateral_offset(const Scene& current, KeyframeIndex matched,
-                               const std::vector<ObjectContribution>& pairs,
-                               std::optional<double> heading_rad) const;
+  // Whether `keyframe` was taught facing within the compare window's heading limit of the camera.
+  bool faces_alike(const Keyframe& keyframe, std::optional<double> heading_rad) const;
+  LateralOffset lateral_offset(const Scene& current, KeyframeIndex matched, std::optional<double> heading_rad) const;
 
   std::shared_ptr<const Route> route_;
   ControllerConfig config_;

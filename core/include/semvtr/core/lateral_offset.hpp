@@ -22,19 +22,12 @@ struct LateralOffsetConfig {
   double camera_hfov_deg = 80.0;   // horizontal field of view (the Bebop 2's stream), for bearings
   double agreement_m = 0.25;       // answers this close agree
   int min_agreeing = 2;            // ... and this many must agree (one object may have moved)
-  // One placed object answers alone when its class is seen once in each view, so the two boxes
-  // are the same object: the office loop's sides show one or two objects at a time, and without
-  // it the drone drifted into the block (77 -> 130 of 150 at seeds 1, 4, 7). Trusting any lone
-  // object paired chairs wrongly at the arena's end (seed 4: 97 -> 76 of 100).
+  // One placed object answers alone when its class is seen once in each view and nothing else
+  // can be placed, so the two boxes are the same object: the office loop's sides show one or two
+  // objects at a time, and without it the drone drifted into the block (77 -> 130 of 150 at
+  // seeds 1, 4, 7). Trusting any lone object paired chairs wrongly at the arena's end (seed 4:
+  // 97 -> 76 of 100).
   bool trust_lone_object = true;
-};
-
-// One object seen now and in the keyframe.
-struct ObjectPair {
-  Box now;
-  Box taught;
-  int class_id = -1;
-  bool unique = false;  // its class is seen once now and once in the keyframe
 };
 
 struct LateralOffset {
@@ -43,8 +36,13 @@ struct LateralOffset {
   int objects = 0;     // objects that could be placed
 };
 
+// Every object of the current view may be any object of its class in the keyframe: each such
+// candidate pair places the camera, and the answer is the largest group of candidates that agree
+// and pair objects one to one. At a sideways offset look-alikes in a row pair by image position
+// with their neighbours, while the true pairs still agree with each other (spotlights, seeds
+// 1, 4, 7: wrong ends beside the end 12 -> 6 of 150).
 // heading_change_rad: the vehicle's heading now minus when taught (counter-clockwise: turned left).
-LateralOffset estimate_lateral_offset(const std::vector<ObjectPair>& pairs, CameraSize camera,
+LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, CameraSize camera,
                                       double heading_change_rad, const LateralOffsetConfig& config = {});
 
 }  // namespace semvtr

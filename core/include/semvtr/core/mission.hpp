@@ -48,7 +48,7 @@ struct RepeatStep {
   std::optional<KeyframeIndex> keyframe;// current best keyframe (held between observations)
   bool localized = false;
   ControlOutput control;
-  // In the end zone: the matched objects' size against the end's reference (median_scale_ratio).
+  // Near the end: the matched objects' size against the end's reference (median_scale_ratio).
   std::optional<double> end_scale;
   std::string event;                    // "localized", "lost", "finished", ... when it changed
 };
@@ -68,7 +68,9 @@ class Repeater {
 
  private:
   RepeatStep finish(RepeatStep step, std::string event);
-  bool end_confirmed(const MatchResult& match, const Scene& scene, std::optional<double>& scale);
+  void measure_end_size(const MatchResult& match, const Scene& scene, std::optional<double> heading_rad,
+                        std::optional<double>& scale);
+  bool end_confirmed(const MatchResult& match);
   bool facing_as_taught(KeyframeIndex i, std::optional<double> heading_rad) const;
   ControlOutput search_control(double t_s, const VehicleState& vehicle) const;
 
@@ -82,7 +84,7 @@ class Repeater {
   std::optional<double> start_s_, last_observation_s_, last_localized_s_;
   std::optional<KeyframeIndex> keyframe_;
   int end_streak_ = 0;
-  int scale_streak_ = 0;  // consecutive end-zone observations at the taught size
+  int scale_streak_ = 0;  // consecutive observations near the end at its taught size
   bool at_end_size_ = false;  // the last observation was one of them
   int last_before_end_ = -1;  // the last localized index short of the end zone
 };
