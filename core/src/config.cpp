@@ -33,6 +33,7 @@ template <class Fn> void visit(MatcherConfig& c, Fn&& f) {
   f("min_score", c.min_score);
   f("min_margin", c.min_margin);
   f("exclusion_radius", c.exclusion_radius);
+  f("plateau_radius", c.plateau_radius);
   f("cell_floor", c.cell_floor);
   f("prior_beta_ahead", c.prior_beta_ahead);
   f("prior_beta_behind", c.prior_beta_behind);
@@ -90,6 +91,7 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("recover_lead_keyframes", c.recover_lead_keyframes);
   f("recover_yaw_gain", c.recover_yaw_gain);
   f("recover_at_start", c.recover_at_start);
+  f("start_settle_deg", c.start_settle_deg);
   f("search_hold_gain", c.search_hold_gain);
 }
 template <class Fn> void visit_sections(Config& c, Fn&& f) {
@@ -202,6 +204,7 @@ Config paper_profile() {
   c.matcher.local_search = false;
   c.matcher.max_heading_difference_deg = 0.0;
   c.matcher.relocalization_prior_sigma = 0.0;
+  c.matcher.plateau_radius = 0;
   c.controller.gain = 7.0;
   c.controller.funnel_weight = 0.55;
   c.controller.yaw_deadband = 0.05;

@@ -63,9 +63,13 @@ MatchResult finish(const std::vector<Candidate>& per_end, const std::vector<doub
   for (const auto& c : per_end)
     if (!best || c.score > best->score || (c.score == best->score && c.end < best->end)) best = &c;
   if (!best) return result(nullptr, 0, vel, band);
+  std::vector<double> by_end(static_cast<std::size_t>(per_end.back().end + 1), 0.0);
+  for (const auto& c : per_end) by_end[static_cast<std::size_t>(c.end)] = c.score;
+  const auto [x_lo, x_hi] = excluded_ends(best->end, best->score, 0, static_cast<int>(by_end.size()), config,
+                                          [&by_end](int e) { return by_end[static_cast<std::size_t>(e)]; });
   double outside = 0;
   for (const auto& c : per_end)
-    if (std::abs(c.end - best->end) > config.exclusion_radius) outside = std::max(outside, c.score);
+    if (c.end < x_lo || c.end > x_hi) outside = std::max(outside, c.score);
   return result(best, outside, vel, band);
 }
 
@@ -254,27 +258,42 @@ void LineSearch::end_scores(int e0, int e1, int n, const PriorBand& band) {
   }
 }
 
-// The best score of the ends beyond the exclusion radius around the best end: the tiles clear
-// of the radius by their maxima, the (one or two) others end by end, flat ones summed again.
+// Each end of tile t into score_: a flat tile's ends are summed again.
+void LineSearch::score_tile(const std::vector<const SparseColumn*>& columns, std::size_t t, int lo, int hi,
+                            const PriorBand& band) {
+  if (tile_[t] != Tile::flat) return;
+  const int e0 = lo + static_cast<int>(t) * kTile, e1 = std::min(hi, e0 + kTile);
+  start_cursors(columns, e0, e1);
+  accumulate(columns, e0, e1);
+  tile_top(e0);
+  end_scores(e0, e1, static_cast<int>(columns.size()), band);
+  tile_[t] = Tile::scored;
+}
+
+// The best score of the ends beyond the excluded ones around the best end (excluded_ends): the
+// tiles clear of them by their maxima, the others end by end, flat ones summed again.
 double LineSearch::outside(const std::vector<const SparseColumn*>& columns, int lo, int hi,
                            const PriorBand& band) {
-  const int r = config_.exclusion_radius, n = static_cast<int>(columns.size());
+  const int reach = std::max(config_.exclusion_radius, config_.plateau_radius);
+  for (std::size_t t = 0; t < tile_max_.size(); ++t) {
+    const int e0 = lo + static_cast<int>(t) * kTile, e1 = std::min(hi, e0 + kTile);
+    if (e1 - 1 >= best_.end - reach && e0 <= best_.end + reach) score_tile(columns, t, lo, hi, band);
+  }
+  const auto end_score = [&](int e) {
+    return tile_[static_cast<std::size_t>((e - lo) / kTile)] == Tile::empty ? 0.0 : score_[static_cast<std::size_t>(e)];
+  };
+  const auto [x_lo, x_hi] = excluded_ends(best_.end, best_.score, lo, hi, config_, end_score);
   double out = 0;
   for (std::size_t t = 0; t < tile_max_.size(); ++t) {
     const int e0 = lo + static_cast<int>(t) * kTile, e1 = std::min(hi, e0 + kTile);
-    if (e1 - 1 < best_.end - r || e0 > best_.end + r) {
+    if (e1 - 1 < x_lo || e0 > x_hi) {
       out = std::max(out, tile_max_[t]);
       continue;
     }
     if (tile_[t] == Tile::empty) continue;
-    if (tile_[t] == Tile::flat) {
-      start_cursors(columns, e0, e1);
-      accumulate(columns, e0, e1);
-      tile_top(e0);
-      end_scores(e0, e1, n, band);
-    }
+    score_tile(columns, t, lo, hi, band);
     for (int end = e0; end < e1; ++end)
-      if (std::abs(end - best_.end) > r) out = std::max(out, score_[static_cast<std::size_t>(end)]);
+      if (end < x_lo || end > x_hi) out = std::max(out, score_[static_cast<std::size_t>(end)]);
   }
   return out;
 }

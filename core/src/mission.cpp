@@ -144,6 +144,16 @@ ControlOutput Repeater::search_control(double t_s, const VehicleState& vehicle) 
   return out;
 }
 
+// Never localized yet, and still turning to face the way the route leaves its start.
+bool Repeater::turning_at_start(double t_s, const VehicleState& vehicle) const {
+  const auto& mission = config_.mission;
+  if (last_localized_s_ || !mission.recover_at_start || mission.start_settle_deg <= 0 || !start_s_ ||
+      t_s - *start_s_ > mission.recover_s)
+    return false;
+  const auto turn = turn_to_heading_ahead(*route_, KeyframeIndex{0}, mission.recover_lead_keyframes, vehicle.heading_rad);
+  return turn && std::abs(*turn) > mission.start_settle_deg * M_PI / 180.0;
+}
+
 RepeatStep Repeater::finish(RepeatStep step, std::string event) {
   state_ = MissionState::finished;
   step.state = state_;
@@ -166,7 +176,8 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
     return step;
   }
   const bool observe_now =
-      !last_observation_s_ || t_s - *last_observation_s_ >= config_.mission.keyframe_interval_s - 1e-9;
+      (!last_observation_s_ || t_s - *last_observation_s_ >= config_.mission.keyframe_interval_s - 1e-9) &&
+      !turning_at_start(t_s, vehicle);
   if (observe_now) {
     last_observation_s_ = t_s;
     MatchResult m = matcher_.add_observation(step.scene, vehicle.heading_rad);

@@ -104,3 +104,24 @@ TEST_CASE("in the middle of the route each end near the prior's centre has its o
   CHECK(a.score == Approx(b.score).epsilon(1e-6));
   CHECK(a.margin == Approx(b.margin).epsilon(1e-6));
 }
+
+TEST_CASE("the margin is taken beyond the run of ends that score like the best", "[matcher]") {
+  std::mt19937_64 rng(29);
+  MatcherConfig m;
+  auto columns = random_columns(1000, m.window, 0.02, rng);
+  // Lines of 0.9 ending every 4 keyframes over 100..160: one place, uncertain along the route;
+  // another place at 600 with 0.72.
+  for (int end = 100; end <= 160; end += 4) plant(columns, end, 1.0, 0.9f);
+  plant(columns, 600, 1.0, 0.72f);
+  const PriorBand none;
+  const MatchResult a = tiled(columns, 1000, m, none);
+  const MatchResult b = detail::brute_force_lines(columns, 1000, m, none);
+  CHECK(a.index.value >= 100);
+  CHECK(a.index.value <= 160);
+  CHECK(a.margin == Approx(a.score / 0.72).epsilon(0.02));  // over the place at 600
+  CHECK(a.margin == Approx(b.margin).epsilon(1e-6));
+  m.plateau_radius = 0;  // the radius alone: another end of the run is the runner-up
+  const MatchResult c = tiled(columns, 1000, m, none);
+  CHECK(c.margin < 1.1);
+  CHECK(c.margin == Approx(detail::brute_force_lines(columns, 1000, m, none).margin).epsilon(1e-6));
+}

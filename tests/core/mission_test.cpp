@@ -151,6 +151,25 @@ TEST_CASE("a repeat first faces the way the route was taught from its start, the
   CHECK(off.observe(0.0, {}, east).command.yaw_rate == c.controller.search_yaw);
 }
 
+TEST_CASE("while it turns to face the route at the start, what it sees is not matched", "[mission]") {
+  // A drone turning on the spot looks like one flying a corner of the route.
+  const auto corridor = test::make_corridor(60, 2);
+  Route route = corridor.teach(60);
+  for (auto& k : route.keyframes) k.heading_rad = M_PI / 2;  // taught facing north
+  std::mt19937_64 rng(3);
+  const auto view = objects(corridor.observe(5, rng));
+  const auto matched_while = [&](double heading_rad, double settle_deg) {
+    Config c = fast_config();
+    c.mission.start_settle_deg = settle_deg;
+    Mission m(c);
+    m.start_repeat(std::make_shared<const Route>(route));
+    return m.observe(0.0, view, VehicleState{{}, heading_rad, {}, {}}).repeat->observation;
+  };
+  CHECK_FALSE(matched_while(0.0, 20.0));           // 90 deg to turn
+  CHECK(matched_while(M_PI / 2 - 0.3, 20.0));      // 17 deg: it looks
+  CHECK(matched_while(0.0, 0.0));                  // off: it looks while it turns
+}
+
 TEST_CASE("while it searches, the drone commands against its own drift", "[mission]") {
   const auto corridor = test::make_corridor(60, 2);
   Config c = fast_config();  // hold gain 1 command per m/s

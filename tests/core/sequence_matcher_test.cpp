@@ -254,3 +254,27 @@ TEST_CASE("a drone waiting at the start of the route localizes before it moves",
   for (int t = 0; t < 10; ++t) m = mid.add_observation(corridor.observe(50.0, rng, 2.0, 0.95));
   CHECK(r.sequence_score > 0.8 * m.sequence_score);
 }
+
+TEST_CASE("standing still on a stretch taught twice, the drone localizes on the pass nearer the start", "[matcher]") {
+  // Keyframes 0.03 landmark gaps apart: to a drone that does not move the views 15
+  // keyframes along look alike, and the margin over them says nothing; over the other pass it does.
+  const auto corridor = lookalike_corridor();
+  const auto route = std::make_shared<const Route>(corridor.teach(10000, 0.03));
+  const auto stand = [&](const MatcherConfig& m) {
+    SequenceMatcher matcher(route, m, SimilarityConfig{});
+    std::mt19937_64 rng(6);
+    MatchResult r;
+    for (int t = 0; t < 10; ++t) r = matcher.add_observation(corridor.observe(50.0, rng, 2.0, 0.9));
+    return r;
+  };
+  MatcherConfig m = config();
+  m.relocalization_prior_sigma = 3000;  // the start prior, over this route's 10000 keyframes
+  const MatchResult r = stand(m);
+  INFO("matched " << r.index.value << " margin " << r.margin);
+  CHECK(r.localized);
+  CHECK(std::abs(r.index.value - 1667) <= 60);  // not the copy at 7000
+  m.plateau_radius = 0;
+  const MatchResult q = stand(m);
+  INFO("radius only: matched " << q.index.value << " margin " << q.margin);
+  CHECK_FALSE(q.localized);
+}

@@ -32,6 +32,28 @@ double prior_weight(int i, const PriorBand& band, const MatcherConfig& config);
 double prior_exponent(int i, const PriorBand& band);
 inline constexpr double kExpUnderflow = -750.0;
 
+// The ends the margin is not taken over: the exclusion radius around the best end, widened to
+// the run of ends next to it that score within min_margin of it (gaps of kPlateauGap ends
+// allowed, at most plateau_radius either side). A drone standing still sees the same view along
+// a straight stretch: that is one place, uncertain along the route, not two. score(end) is an
+// end's score after the prior.
+inline constexpr int kPlateauGap = 3;
+template <class Score>
+std::pair<int, int> excluded_ends(int best, double best_score, int lo, int hi, const MatcherConfig& config,
+                                  Score&& score) {
+  int first = best, last = best;
+  if (config.plateau_radius > 0 && best_score > 0) {
+    const double threshold = best_score / config.min_margin;
+    for (int e = best + 1, miss = 0; e < std::min(hi, best + config.plateau_radius + 1); ++e)
+      if (score(e) >= threshold) last = e, miss = 0;
+      else if (++miss > kPlateauGap) break;
+    for (int e = best - 1, miss = 0; e >= std::max(lo, best - config.plateau_radius); --e)
+      if (score(e) >= threshold) first = e, miss = 0;
+      else if (++miss > kPlateauGap) break;
+  }
+  return {std::min(first, best - config.exclusion_radius), std::max(last, best + config.exclusion_radius)};
+}
+
 class LineSearch {
  public:
   LineSearch(int keyframes, const MatcherConfig& config);
@@ -63,6 +85,8 @@ class LineSearch {
   void end_scores(int e0, int e1, int n, const PriorBand& band);
   Candidate edge_candidate(int end, int e0, int n) const;
   Candidate whole_candidate(int end, int e0, int n) const;
+  void score_tile(const std::vector<const SparseColumn*>& columns, std::size_t t, int lo, int hi,
+                  const PriorBand& band);
   double outside(const std::vector<const SparseColumn*>& columns, int lo, int hi,
                  const PriorBand& band);
 

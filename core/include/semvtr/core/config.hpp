@@ -52,6 +52,13 @@ struct MatcherConfig {
   double min_score = 0.2;          // best line score (0..1) needed to be localized
   double min_margin = 1.15;        // best / best outside the exclusion radius needed to be localized
   int exclusion_radius = 15;       // keyframes around the best end index ignored for the margin
+  // Ours: ... widened to the run of ends next to the best that score within min_margin of it, up
+  // to this many keyframes either side. A drone that stands still sees the same along a straight
+  // stretch, and that is one place: it localizes there, and the pass the prior favours wins over
+  // a second pass by the same place. Six seeds: office-loop starts on its doubled side had stood
+  // still unlocalized, then taken the second pass (wrong passes 9 -> 4 of 300, 0 with
+  // start_settle_deg); Experiment I 575 -> 584 of 600. 0: the radius alone (the paper).
+  int plateau_radius = 60;
   // Scores below this carry no evidence (a tenth of the objects lining up) and are not kept, so
   // score columns stay sparse on long routes. 0 keeps every non-zero score (the authors).
   double cell_floor = 0.1;
@@ -160,6 +167,10 @@ struct MissionConfig {
   // start: the operator puts the drone near it (office loop: trials ending on an earlier pass
   // 25 -> 9 of 150 at seeds 1, 4, 7; docs/experiments.md).
   bool recover_at_start = true;
+  // ... and while that turn is larger than this (degrees), the views go unmatched: a drone
+  // turning on the spot looks like one flying a corner of the route (the office loop's start is
+  // its closing corner: 4 of 300 trials took it). 0: matched while it turns.
+  double start_settle_deg = 20.0;
   // Ours: while searching, command against the vehicle's own velocity estimate (forward and
   // lateral command per m/s; commands are fractions of the vehicle's top speed). 0: off (the paper).
   double search_hold_gain = 1.0;

@@ -73,6 +73,7 @@ class Repeater {
   bool end_confirmed(const MatchResult& match);
   bool facing_as_taught(KeyframeIndex i, std::optional<double> heading_rad) const;
   ControlOutput search_control(double t_s, const VehicleState& vehicle) const;
+  bool turning_at_start(double t_s, const VehicleState& vehicle) const;
 
   std::shared_ptr<const Route> route_;
   Config config_;
