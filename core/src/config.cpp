@@ -34,6 +34,8 @@ template <class Fn> void visit(MatcherConfig& c, Fn&& f) {
   f("min_margin", c.min_margin);
   f("exclusion_radius", c.exclusion_radius);
   f("plateau_radius", c.plateau_radius);
+  f("plateau_fraction", c.plateau_fraction);
+  f("plateau_gap", c.plateau_gap);
   f("cell_floor", c.cell_floor);
   f("prior_beta_ahead", c.prior_beta_ahead);
   f("prior_beta_behind", c.prior_beta_behind);
@@ -93,6 +95,7 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("recover_at_start", c.recover_at_start);
   f("start_settle_deg", c.start_settle_deg);
   f("search_hold_gain", c.search_hold_gain);
+  f("search_hold_position_gain", c.search_hold_position_gain);
 }
 template <class Fn> void visit_sections(Config& c, Fn&& f) {
   f("filter", c.filter);
@@ -173,6 +176,10 @@ void check_ranges(const Config& c) {
   need(c.matcher.prior_history >= 1, "matcher.prior_history", "must be >= 1");
   need(c.matcher.local_radius >= 1, "matcher.local_radius", "must be >= 1");
   need(c.matcher.exclusion_radius >= 0, "matcher.exclusion_radius", "must be >= 0");
+  need(c.matcher.plateau_radius >= 0, "matcher.plateau_radius", "must be >= 0");
+  need(c.matcher.plateau_fraction > 0 && c.matcher.plateau_fraction <= 1, "matcher.plateau_fraction",
+       "must be within (0, 1]");
+  need(c.matcher.plateau_gap >= 0, "matcher.plateau_gap", "must be >= 0");
   need(c.controller.compare_window >= 1, "controller.compare_window", "must be >= 1");
   need(c.controller.lookahead_window >= 1, "controller.lookahead_window", "must be >= 1");
   need(c.controller.funnel_weight >= 0 && c.controller.funnel_weight <= 1,

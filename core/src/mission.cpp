@@ -114,14 +114,17 @@ bool Repeater::facing_as_taught(KeyframeIndex i, std::optional<double> heading_r
 }
 
 // While it searches the drone should stay where it is: with its own velocity estimate, command
-// the opposite (drift would otherwise carry it into a wall it cannot see).
+// the opposite of its velocity and of how far it has moved since the search began (drift would
+// otherwise carry it into a wall it cannot see).
 namespace {
-void hold_still(VelocityCommand& command, const VehicleState& vehicle, double gain) {
-  if (gain <= 0 || !vehicle.v_world || !vehicle.heading_rad) return;
+void hold_still(VelocityCommand& command, const VehicleState& vehicle, const WorldVelocity& moved,
+                const MissionConfig& mission) {
+  if (mission.search_hold_gain <= 0 || !vehicle.v_world || !vehicle.heading_rad) return;
   const double c = std::cos(*vehicle.heading_rad), s = std::sin(*vehicle.heading_rad);
-  const auto& v = *vehicle.v_world;
-  command.forward = std::clamp(-gain * (c * v.x + s * v.y), -1.0, 1.0);
-  command.lateral = std::clamp(-gain * (-s * v.x + c * v.y), -1.0, 1.0);
+  const double x = vehicle.v_world->x + mission.search_hold_position_gain * moved.x;
+  const double y = vehicle.v_world->y + mission.search_hold_position_gain * moved.y;
+  command.forward = std::clamp(-mission.search_hold_gain * (c * x + s * y), -1.0, 1.0);
+  command.lateral = std::clamp(-mission.search_hold_gain * (-s * x + c * y), -1.0, 1.0);
 }
 }  // namespace
 
@@ -140,7 +143,7 @@ ControlOutput Repeater::search_control(double t_s, const VehicleState& vehicle) 
   ControlOutput out = controller_.search();
   const double limit = config_.controller.max_yaw;
   if (turn) out.command.yaw_rate = std::clamp(mission.recover_yaw_gain * *turn, -limit, limit);
-  hold_still(out.command, vehicle, mission.search_hold_gain);
+  hold_still(out.command, vehicle, moved_, mission);
   return out;
 }
 
@@ -152,6 +155,18 @@ bool Repeater::turning_at_start(double t_s, const VehicleState& vehicle) const {
     return false;
   const auto turn = turn_to_heading_ahead(*route_, KeyframeIndex{0}, mission.recover_lead_keyframes, vehicle.heading_rad);
   return turn && std::abs(*turn) > mission.start_settle_deg * M_PI / 180.0;
+}
+
+// How far the vehicle has moved (its own velocity, integrated) since it last was localized.
+void Repeater::track_search_drift(double t_s, const VehicleState& vehicle, bool localized) {
+  if (localized || !vehicle.v_world) {
+    moved_ = {};
+  } else if (last_frame_s_) {
+    const double dt = std::clamp(t_s - *last_frame_s_, 0.0, 0.5);
+    moved_.x += vehicle.v_world->x * dt;
+    moved_.y += vehicle.v_world->y * dt;
+  }
+  last_frame_s_ = t_s;
 }
 
 RepeatStep Repeater::finish(RepeatStep step, std::string event) {
@@ -213,6 +228,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
     step.event = "not localized for " + std::to_string(config_.mission.search_timeout_s) + " s";
     return step;
   }
+  track_search_drift(t_s, vehicle, localized);
   step.localized = localized;
   step.keyframe = keyframe_;
   step.control = localized ? controller_.control(steady, *keyframe_, vehicle) : search_control(t_s, vehicle);

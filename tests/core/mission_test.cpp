@@ -184,6 +184,22 @@ TEST_CASE("while it searches, the drone commands against its own drift", "[missi
   CHECK(off.observe(0.0, {}, drifting).command.lateral == 0.0);
 }
 
+TEST_CASE("while it searches, the drone commands back to where the search began", "[mission]") {
+  const auto corridor = test::make_corridor(60, 2);
+  Config c = fast_config();  // 1 command per m/s, 3 m/s per metre moved
+  Mission m = repeating(corridor, 60, c);
+  const VehicleState drifting{{}, M_PI / 2, {}, WorldVelocity{0.02, 0.0}};  // north-facing, going east
+  m.observe(0.0, {}, drifting);
+  // 0.5 s later it is 0.01 m east: against 0.02 m/s and 3 * 0.01 m, west (its left) at 0.05.
+  const auto step = m.observe(0.5, {}, drifting);
+  CHECK(step.command.lateral == Approx(0.05).margin(1e-9));
+  CHECK(step.command.forward == Approx(0.0).margin(1e-9));
+  c.mission.search_hold_position_gain = 0.0;
+  Mission damped = repeating(corridor, 60, c);
+  damped.observe(0.0, {}, drifting);
+  CHECK(damped.observe(0.5, {}, drifting).command.lateral == Approx(0.02).margin(1e-9));
+}
+
 TEST_CASE("teach and repeat cannot start while another mission runs", "[mission]") {
   Mission m;
   m.start_teach("a", {856, 480});

@@ -33,23 +33,22 @@ double prior_exponent(int i, const PriorBand& band);
 inline constexpr double kExpUnderflow = -750.0;
 
 // The ends the margin is not taken over: the exclusion radius around the best end, widened to
-// the run of ends next to it that score within min_margin of it (gaps of kPlateauGap ends
-// allowed, at most plateau_radius either side). A drone standing still sees the same view along
-// a straight stretch: that is one place, uncertain along the route, not two. score(end) is an
-// end's score after the prior.
-inline constexpr int kPlateauGap = 3;
+// the run of ends next to it that score at least plateau_fraction of it (gaps of plateau_gap
+// ends allowed, at most plateau_radius either side). A drone standing still sees the same view
+// along a straight stretch: that is one place, uncertain along the route, not two. score(end) is
+// an end's score after the prior.
 template <class Score>
 std::pair<int, int> excluded_ends(int best, double best_score, int lo, int hi, const MatcherConfig& config,
                                   Score&& score) {
   int first = best, last = best;
   if (config.plateau_radius > 0 && best_score > 0) {
-    const double threshold = best_score / config.min_margin;
+    const double threshold = best_score * config.plateau_fraction;
     for (int e = best + 1, miss = 0; e < std::min(hi, best + config.plateau_radius + 1); ++e)
       if (score(e) >= threshold) last = e, miss = 0;
-      else if (++miss > kPlateauGap) break;
+      else if (++miss > config.plateau_gap) break;
     for (int e = best - 1, miss = 0; e >= std::max(lo, best - config.plateau_radius); --e)
       if (score(e) >= threshold) first = e, miss = 0;
-      else if (++miss > kPlateauGap) break;
+      else if (++miss > config.plateau_gap) break;
   }
   return {std::min(first, best - config.exclusion_radius), std::max(last, best + config.exclusion_radius)};
 }

@@ -52,13 +52,16 @@ struct MatcherConfig {
   double min_score = 0.2;          // best line score (0..1) needed to be localized
   double min_margin = 1.15;        // best / best outside the exclusion radius needed to be localized
   int exclusion_radius = 15;       // keyframes around the best end index ignored for the margin
-  // Ours: ... widened to the run of ends next to the best that score within min_margin of it, up
-  // to this many keyframes either side. A drone that stands still sees the same along a straight
-  // stretch, and that is one place: it localizes there, and the pass the prior favours wins over
-  // a second pass by the same place. Six seeds: office-loop starts on its doubled side had stood
-  // still unlocalized, then taken the second pass (wrong passes 9 -> 4 of 300, 0 with
-  // start_settle_deg); Experiment I 575 -> 584 of 600. 0: the radius alone (the paper).
+  // Ours: ... widened to the run of ends next to the best that score at least plateau_fraction of
+  // it (gaps of plateau_gap ends allowed), up to plateau_radius keyframes either side. A drone
+  // that stands still sees the same along a straight stretch, and that is one place: it localizes
+  // there, and the pass the prior favours wins over a second pass by the same place. Six seeds:
+  // office-loop starts on its doubled side had stood still unlocalized, then taken the second pass
+  // (9 of 300 trials; 0 with start_settle_deg), and 0.6 / 8 against 1 / min_margin and 3 took the
+  // loop from 292 to 295. 0 radius: the exclusion radius alone (the paper).
   int plateau_radius = 60;
+  double plateau_fraction = 0.6;
+  int plateau_gap = 8;
   // Scores below this carry no evidence (a tenth of the objects lining up) and are not kept, so
   // score columns stay sparse on long routes. 0 keeps every non-zero score (the authors).
   double cell_floor = 0.1;
@@ -174,6 +177,10 @@ struct MissionConfig {
   // Ours: while searching, command against the vehicle's own velocity estimate (forward and
   // lateral command per m/s; commands are fractions of the vehicle's top speed). 0: off (the paper).
   double search_hold_gain = 1.0;
+  // ... and against how far it has moved since the search began (m/s per metre): starts 2 cm
+  // from the arena's divider touched it while the drift was only damped (Experiment I, six seeds:
+  // collisions 16 -> 4 of 600 at 3; 1: 589 successes, 3: 593).
+  double search_hold_position_gain = 3.0;
 };
 
 struct Config {

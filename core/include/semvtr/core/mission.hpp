@@ -74,6 +74,7 @@ class Repeater {
   bool facing_as_taught(KeyframeIndex i, std::optional<double> heading_rad) const;
   ControlOutput search_control(double t_s, const VehicleState& vehicle) const;
   bool turning_at_start(double t_s, const VehicleState& vehicle) const;
+  void track_search_drift(double t_s, const VehicleState& vehicle, bool localized);
 
   std::shared_ptr<const Route> route_;
   Config config_;
@@ -82,7 +83,8 @@ class Repeater {
   FunnelController controller_;
   FlickerFilter flicker_;
   MissionState state_ = MissionState::relocalizing;
-  std::optional<double> start_s_, last_observation_s_, last_localized_s_;
+  std::optional<double> start_s_, last_observation_s_, last_localized_s_, last_frame_s_;
+  WorldVelocity moved_;  // metres moved since the search began (own velocity, integrated)
   std::optional<KeyframeIndex> keyframe_;
   int end_streak_ = 0;
   int scale_streak_ = 0;  // consecutive observations near the end at its taught size
