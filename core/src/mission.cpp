@@ -150,8 +150,8 @@ ControlOutput Repeater::search_control(double t_s, const VehicleState& vehicle) 
 // Never localized yet, and still turning to face the way the route leaves its start.
 bool Repeater::turning_at_start(double t_s, const VehicleState& vehicle) const {
   const auto& mission = config_.mission;
-  if (last_localized_s_ || !mission.recover_at_start || mission.start_settle_deg <= 0 || !start_s_ ||
-      t_s - *start_s_ > mission.recover_s)
+  if (last_localized_s_ || !mission.recover_at_start || mission.recover_s <= 0 || mission.start_settle_deg <= 0 ||
+      !start_s_ || t_s - *start_s_ > mission.recover_s)
     return false;
   const auto turn = turn_to_heading_ahead(*route_, KeyframeIndex{0}, mission.recover_lead_keyframes, vehicle.heading_rad);
   return turn && std::abs(*turn) > mission.start_settle_deg * M_PI / 180.0;
