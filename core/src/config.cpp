@@ -36,6 +36,7 @@ template <class Fn> void visit(MatcherConfig& c, Fn&& f) {
   f("plateau_radius", c.plateau_radius);
   f("plateau_fraction", c.plateau_fraction);
   f("plateau_gap", c.plateau_gap);
+  f("relocalize_min_objects", c.relocalize_min_objects);
   f("cell_floor", c.cell_floor);
   f("prior_beta_ahead", c.prior_beta_ahead);
   f("prior_beta_behind", c.prior_beta_behind);
@@ -180,6 +181,7 @@ void check_ranges(const Config& c) {
   need(c.matcher.plateau_fraction > 0 && c.matcher.plateau_fraction <= 1, "matcher.plateau_fraction",
        "must be within (0, 1]");
   need(c.matcher.plateau_gap >= 0, "matcher.plateau_gap", "must be >= 0");
+  need(c.matcher.relocalize_min_objects >= 0, "matcher.relocalize_min_objects", "must be >= 0");
   need(c.controller.compare_window >= 1, "controller.compare_window", "must be >= 1");
   need(c.controller.lookahead_window >= 1, "controller.lookahead_window", "must be >= 1");
   need(c.controller.funnel_weight >= 0 && c.controller.funnel_weight <= 1,
@@ -212,6 +214,7 @@ Config paper_profile() {
   c.matcher.max_heading_difference_deg = 0.0;
   c.matcher.relocalization_prior_sigma = 0.0;
   c.matcher.plateau_radius = 0;
+  c.matcher.relocalize_min_objects = 0;
   c.controller.gain = 7.0;
   c.controller.funnel_weight = 0.55;
   c.controller.yaw_deadband = 0.05;

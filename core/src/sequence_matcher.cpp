@@ -97,7 +97,8 @@ struct SequenceMatcher::Impl {
     r.local = local;
     r.observations = static_cast<int>(window.size());
     r.localized = r.observations >= config.window && r.score >= config.min_score &&
-                  r.margin >= config.min_margin;
+                  r.margin >= config.min_margin &&
+                  (!history.empty() || static_cast<int>(window.back().scene.objects.size()) >= config.relocalize_min_objects);
     return r;
   }
 

@@ -278,3 +278,28 @@ TEST_CASE("standing still on a stretch taught twice, the drone localizes on the 
   INFO("radius only: matched " << q.index.value << " margin " << q.margin);
   CHECK_FALSE(q.localized);
 }
+
+TEST_CASE("relocalizing, a view of one object does not give the first fix", "[matcher]") {
+  const auto corridor = test::make_corridor(300, 21);
+  const auto route = std::make_shared<const Route>(corridor.teach(300));
+  const auto last_with_one_object = [&](int min_objects) {
+    MatcherConfig m = config();
+    m.relocalize_min_objects = min_objects;
+    SequenceMatcher matcher(route, m, SimilarityConfig{});
+    std::mt19937_64 rng(5);
+    fly(matcher, corridor, 100, 1.0, 9, rng);
+    Scene one = corridor.observe(109, rng);
+    REQUIRE(one.objects.size() >= 2);
+    one.objects.resize(1);
+    return matcher.add_observation(one);
+  };
+  CHECK_FALSE(last_with_one_object(2).localized);
+  CHECK(last_with_one_object(1).localized);  // the nine before carry it
+  // Once localized, one object in view is enough to stay so.
+  SequenceMatcher matcher(route, config(), SimilarityConfig{});
+  std::mt19937_64 rng(5);
+  REQUIRE(fly(matcher, corridor, 100, 1.0, 10, rng).localized);
+  Scene one = corridor.observe(110, rng);
+  one.objects.resize(1);
+  CHECK(matcher.add_observation(one).localized);
+}

@@ -62,6 +62,11 @@ struct MatcherConfig {
   int plateau_radius = 60;
   double plateau_fraction = 0.6;
   int plateau_gap = 8;
+  // Ours: not localized for a whole window (or never yet), a fix needs at least this many objects
+  // in the newest view: one object alone matched look-alikes elsewhere on the route (the office
+  // loop flown counter-clockwise, seeds 1 and 4: 80 -> 84 of 100, earlier passes 3 -> 1; the four
+  // worlds over six seeds 594/259/291/295 -> 593/260/293/296). 0: any view (the paper).
+  int relocalize_min_objects = 2;
   // Scores below this carry no evidence (a tenth of the objects lining up) and are not kept, so
   // score columns stay sparse on long routes. 0 keeps every non-zero score (the authors).
   double cell_floor = 0.1;
