@@ -72,6 +72,8 @@ template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("lateral_agreement_m", c.lateral_offset.agreement_m);
   f("lateral_min_agreeing", c.lateral_offset.min_agreeing);
   f("lateral_trust_lone_object", c.lateral_offset.trust_lone_object);
+  f("lateral_reference_keyframes", c.lateral_reference_keyframes);
+  f("lateral_reference_max_turn_deg", c.lateral_reference_max_turn_deg);
   f("altitude_hold", c.altitude_hold);
   f("altitude_hold_gain", c.altitude_hold_gain);
   f("altitude_control", c.altitude_control);
@@ -183,6 +185,7 @@ void check_ranges(const Config& c) {
   need(c.matcher.plateau_gap >= 0, "matcher.plateau_gap", "must be >= 0");
   need(c.matcher.relocalize_min_objects >= 0, "matcher.relocalize_min_objects", "must be >= 0");
   need(c.controller.compare_window >= 1, "controller.compare_window", "must be >= 1");
+  need(c.controller.lateral_reference_keyframes >= 0, "controller.lateral_reference_keyframes", "must be >= 0");
   need(c.controller.lookahead_window >= 1, "controller.lookahead_window", "must be >= 1");
   need(c.controller.funnel_weight >= 0 && c.controller.funnel_weight <= 1,
        "controller.funnel_weight", "must be within 0..1");
@@ -222,6 +225,7 @@ Config paper_profile() {
   c.controller.search_yaw = -0.01;
   c.controller.lateral_control = false;
   c.controller.lateral_offset.trust_lone_object = false;
+  c.controller.lateral_reference_keyframes = 0;
   c.mission.search_hold_gain = 0.0;
   c.flicker.frames = 1;
   c.mission.end_hold = false;

@@ -59,6 +59,23 @@ double scene_theta(const Scene& a, const Scene& b, const Route& route, const Con
   return m.pairs.empty() ? 0.0 : sum / static_cast<double>(m.pairs.size());
 }
 
+// Keyframe i's scene completed by the objects its neighbours (nearest first, up to `reach` either
+// side) saw and it missed, of those taught facing within max_turn of it.
+Scene completed_scene(const Route& route, int i, int reach, double max_turn_rad) {
+  const auto& kf = route.keyframes;
+  const Keyframe& base = kf[static_cast<std::size_t>(i)];
+  std::vector<const Scene*> others;
+  for (int d = 1; d <= reach; ++d)
+    for (int j : {i - d, i + d}) {
+      if (j < 0 || j >= static_cast<int>(kf.size())) continue;
+      const Keyframe& other = kf[static_cast<std::size_t>(j)];
+      if (base.heading_rad && other.heading_rad &&
+          std::abs(heading_turn(*other.heading_rad, *base.heading_rad)) <= max_turn_rad)
+        others.push_back(&other.scene);
+    }
+  return merge_scenes(base.scene, others);
+}
+
 }  // namespace
 
 FunnelController::FunnelController(std::shared_ptr<const Route> route, ControllerConfig controller,
@@ -74,6 +91,10 @@ FunnelController::FunnelController(std::shared_ptr<const Route> route, Controlle
     virtual_prefix_[i + 1] = virtual_prefix_[i] + t;
     virtual_count_[i + 1] = virtual_count_[i] + (matched > 0 ? 1 : 0);
   }
+  lateral_reference_.reserve(kf.size());
+  for (std::size_t i = 0; i < kf.size(); ++i)
+    lateral_reference_.push_back(completed_scene(*route_, static_cast<int>(i), config_.lateral_reference_keyframes,
+                                                 config_.lateral_reference_max_turn_deg * M_PI / 180.0));
 }
 
 bool FunnelController::faces_alike(const Keyframe& keyframe, std::optional<double> heading_rad) const {
@@ -149,7 +170,7 @@ LateralOffset FunnelController::lateral_offset(const Scene& current, KeyframeInd
                                                std::optional<double> heading_rad) const {
   const Keyframe& keyframe = route_->at(matched);
   if (!heading_rad || !keyframe.heading_rad) return {};  // a turn and a displacement look alike
-  return estimate_lateral_offset(current, keyframe.scene, route_->camera, *heading_rad - *keyframe.heading_rad,
+  return estimate_lateral_offset(current, lateral_reference_[static_cast<std::size_t>(matched.value)], route_->camera, *heading_rad - *keyframe.heading_rad,
                                  config_.lateral_offset);
 }
 

@@ -38,6 +38,7 @@ std::optional<std::pair<Placed, Placed>> place_pair(const Detection& now, const 
 // One current object taken for one keyframe object of its class, and where that puts the camera.
 struct Candidate {
   double right = 0;
+  double depth = 0;  // the object's distance from the camera now
   int now = -1, taught = -1;
 };
 
@@ -56,12 +57,19 @@ class OneToOneGroup {
     }
   }
   int size() const { return static_cast<int>(std::count_if(owner_.begin(), owner_.end(), [](int k) { return k >= 0; })); }
-  double sum() const {
-    double s = 0;
+  // The answers' mean weighted by inverse squared depth: a bearing error (box noise, the compass)
+  // displaces an object's answer in proportion to its distance (closer than 0.5 m counts as 0.5 m).
+  double weighted_mean() const {
+    double sw = 0, swa = 0;
     for (int k : owner_)
-      if (k >= 0) s += c_[static_cast<std::size_t>(k)].right;
-    return s;
+      if (k >= 0) {
+        const auto& cand = c_[static_cast<std::size_t>(k)];
+        const double w = 1.0 / std::max(0.25, cand.depth * cand.depth);
+        sw += w, swa += w * cand.right;
+      }
+    return sw > 0 ? swa / sw : 0.0;
   }
+
 
  private:
   bool augment(int now) {
@@ -104,19 +112,20 @@ LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, Cam
       if (!both) continue;
       const auto& [n, t] = *both;
       // The current camera, turned by the heading change, sits at taught - R * now.
-      candidates.push_back({t.right - (c * n.right - s * n.ahead), static_cast<int>(i), static_cast<int>(j)});
+      candidates.push_back({t.right - (c * n.right - s * n.ahead), std::hypot(n.right, n.ahead), static_cast<int>(i),
+                            static_cast<int>(j)});
       placed[i] = true;
     }
   out.objects = static_cast<int>(std::count(placed.begin(), placed.end(), true));
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.right < b.right; });
   // Each run of answers within agreement_m of its first: the best, and the best that shares no
   // answer range with it (a tie between two places is no answer).
-  struct Run { std::size_t begin, end; int size; double sum; };
+  struct Run { std::size_t begin, end; int size; double mean; };
   std::vector<Run> runs;
   for (std::size_t b = 0, e = 0; b < candidates.size(); ++b) {
     while (e < candidates.size() && candidates[e].right - candidates[b].right <= config.agreement_m) ++e;
     const OneToOneGroup group(candidates, b, e, taught.objects.size());
-    runs.push_back({b, e, group.size(), group.sum()});
+    runs.push_back({b, e, group.size(), group.weighted_mean()});
   }
   if (runs.empty()) return out;
   const Run best = *std::max_element(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.size < b.size; });
@@ -130,7 +139,7 @@ LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, Cam
                     count_class(taught, taught.objects[static_cast<std::size_t>(only.taught)].class_id) == 1;
   if ((best.size < config.min_agreeing && !lone) || tie) return out;
   out.valid = true;
-  out.right_m = best.sum / best.size;
+  out.right_m = best.mean;
   return out;
 }
 

@@ -193,3 +193,28 @@ TEST_CASE("past a corner, keyframes taught facing away do not steer the funnel",
   CHECK(fc.control(now, KeyframeIndex{0}, facing_east).theta_funnel == Approx(before_corner));
   CHECK(fc.control(now, KeyframeIndex{0}).theta_funnel == Approx(before_corner / 3));  // no heading: all 30
 }
+
+TEST_CASE("the lateral offset is measured against the keyframe completed by its neighbours", "[funnel]") {
+  // Two chairs 0.8 m apart, 2 m ahead; the matched keyframe missed the left one, its neighbours
+  // saw both. Now 0.8 m right of the path: the one chair taught pairs as well with either in view.
+  const test::Pinhole cam;
+  const auto at = [&](double x) { return Detection{56, "chair", cam.project(x, 2.0, 56), 0.9f}; };
+  Route r;
+  r.camera = cam.size();
+  for (int i = 0; i < 3; ++i)
+    r.keyframes.push_back({i == 1 ? Scene{{at(0.4)}} : Scene{{at(-0.4), at(0.4)}}, i * 0.2, {}, 0.0, {}});
+  const auto route = std::make_shared<const Route>(r);
+  const Scene now{{at(-1.2), at(-0.4)}};
+  VehicleState vehicle;
+  vehicle.heading_rad = 0.0;
+  const ControlOutput completed = FunnelController(route, wide_cfg(), {}).control(now, KeyframeIndex{1}, vehicle);
+  REQUIRE(completed.lateral.valid);
+  CHECK(completed.lateral.right_m == Approx(0.8).margin(1e-3));
+  ControllerConfig alone = wide_cfg();
+  alone.lateral_reference_keyframes = 0;
+  CHECK_FALSE(FunnelController(route, alone, {}).control(now, KeyframeIndex{1}, vehicle).lateral.valid);
+  // A neighbour taught facing 10 degrees away does not complete it.
+  r.keyframes[0].heading_rad = r.keyframes[2].heading_rad = 10 * M_PI / 180;
+  const auto turned = std::make_shared<const Route>(r);
+  CHECK_FALSE(FunnelController(turned, wide_cfg(), {}).control(now, KeyframeIndex{1}, vehicle).lateral.valid);
+}

@@ -118,3 +118,18 @@ TEST_CASE("lateral offset with the heading: look-alikes in a row pair with thems
   CHECK(est.objects == 3);
   CHECK(est.right_m == Approx(0.7).margin(1e-3));
 }
+
+TEST_CASE("lateral offset: agreeing answers are weighted by inverse squared depth", "[lateral]") {
+  // A chair 2 m ahead answers 0.2 m; a tv 4 m ahead, its box moved, answers 0.4 m (within the
+  // agreement distance). A bearing error moves an answer in proportion to depth, so the chair counts
+  // (d_tv / d_chair)^2 times as much: d = the objects' distances from the camera now.
+  const test::Pinhole cam;
+  LateralOffsetConfig config;
+  config.camera_hfov_deg = 90;
+  auto views = view(cam, 0.2, 0, 0, 2);
+  views.now.objects[1].box = cam.project(0.5 - 0.2 - 0.2, 4.0, kTv);
+  const double chair = 1 / (0.8 * 0.8 + 2.0 * 2.0), tv = 1 / (0.1 * 0.1 + 4.0 * 4.0);
+  const auto est = estimate(views, cam, 0.0, config);
+  REQUIRE(est.valid);
+  CHECK(est.right_m == Approx((0.2 * chair + 0.4 * tv) / (chair + tv)).margin(1e-3));  // 0.240, not the mean 0.3
+}

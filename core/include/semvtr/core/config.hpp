@@ -132,6 +132,13 @@ struct ControllerConfig {
   double lateral_gain = 1.0;       // lateral command per metre of estimated offset
   double max_lateral = 0.3;        // clamp of the lateral command
   LateralOffsetConfig lateral_offset;
+  // Ours: the offset is measured against the matched keyframe completed by its neighbours up to
+  // this many keyframes either side taught facing within lateral_reference_max_turn_deg of it
+  // (merge_scenes): the detector missed one of the arena's two end chairs in its last keyframe,
+  // and the one chair in view then paired with the wrong one. Along a straight stretch the
+  // neighbours place objects in the same lateral frame. 0: the matched keyframe alone.
+  int lateral_reference_keyframes = 3;
+  double lateral_reference_max_turn_deg = 5.0;
   // Ours: with the vehicle's altitude, fly at the altitude the matched keyframe was taught at (the
   // views then look as taught). Off in the paper; takes precedence over altitude_control.
   bool altitude_hold = true;

@@ -77,6 +77,7 @@ class FunnelController {
   SimilarityConfig similarity_;
   std::vector<double> virtual_prefix_;  // prefix sums of theta_image(kf_i, kf_i+1)
   std::vector<int> virtual_count_;      // prefix counts of steps that had matches
+  std::vector<Scene> lateral_reference_; // per keyframe: it completed by its neighbours
 };
 
 }  // namespace semvtr

@@ -38,9 +38,10 @@ struct LateralOffset {
 
 // Every object of the current view may be any object of its class in the keyframe: each such
 // candidate pair places the camera, and the answer is the largest group of candidates that agree
-// and pair objects one to one. At a sideways offset look-alikes in a row pair by image position
-// with their neighbours, while the true pairs still agree with each other (spotlights, seeds
-// 1, 4, 7: wrong ends beside the end 12 -> 6 of 150).
+// and pair objects one to one, its answers weighted by inverse squared depth (a bearing error from
+// box noise or the compass moves an answer in proportion to the object's distance). At a sideways
+// offset look-alikes in a row pair by image position with their neighbours, while the true pairs
+// still agree with each other (spotlights, seeds 1, 4, 7: wrong ends beside the end 12 -> 6 of 150).
 // heading_change_rad: the vehicle's heading now minus when taught (counter-clockwise: turned left).
 LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, CameraSize camera,
                                       double heading_change_rad, const LateralOffsetConfig& config = {});
