@@ -89,6 +89,7 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("end_scale_frames", c.end_scale_frames);
   f("end_hold", c.end_hold);
   f("end_hold_keyframes", c.end_hold_keyframes);
+  f("end_max_lateral_m", c.end_max_lateral_m);
   f("max_heading_difference_deg", c.max_heading_difference_deg);
   f("lost_timeout_s", c.lost_timeout_s);
   f("search_timeout_s", c.search_timeout_s);
@@ -193,6 +194,7 @@ void check_ranges(const Config& c) {
        "controller.forward_speed", "must be within 0..1");
   need(c.mission.keyframe_interval_s > 0, "mission.keyframe_interval_s", "must be > 0");
   need(c.mission.end_keyframes >= 1, "mission.end_keyframes", "must be >= 1");
+  need(c.mission.end_max_lateral_m >= 0, "mission.end_max_lateral_m", "must be >= 0 (0: off)");
   need(c.mission.end_confirm_frames >= 1, "mission.end_confirm_frames", "must be >= 1");
 }
 
@@ -236,6 +238,7 @@ Config paper_profile() {
   c.mission.end_confirm_frames = 1;  // the authors stopped on the first match of the last keyframe
   c.mission.end_approach_keyframes = 1 << 30;
   c.mission.end_min_scale = 0.0;
+  c.mission.end_max_lateral_m = 0.0;
   c.mission.max_heading_difference_deg = 0.0;
   c.mission.recover_s = 0.0;
   return c;

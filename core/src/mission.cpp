@@ -113,6 +113,12 @@ bool Repeater::facing_as_taught(KeyframeIndex i, std::optional<double> heading_r
   return difference <= config_.mission.max_heading_difference_deg * M_PI / 180.0;
 }
 
+// The last lateral offset the view gave puts the drone farther than allowed beside the taught path.
+bool Repeater::beside_the_path() const {
+  const double limit = config_.mission.end_max_lateral_m;
+  return limit > 0 && last_lateral_.valid && std::abs(last_lateral_.right_m) > limit;
+}
+
 // While it searches the drone should stay where it is: with its own velocity estimate, command
 // the opposite of its velocity and of how far it has moved since the search began (drift would
 // otherwise carry it into a wall it cannot see).
@@ -199,7 +205,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
     step.match = m;
     step.observation = true;
     measure_end_size(m, step.scene, vehicle.heading_rad, step.end_scale);
-    const bool end = end_confirmed(m) && facing_as_taught(m.index, vehicle.heading_rad);
+    const bool end = end_confirmed(m) && facing_as_taught(m.index, vehicle.heading_rad) && !beside_the_path();
     if (m.localized) {
       keyframe_ = m.index;
       last_localized_s_ = t_s;
@@ -232,6 +238,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
   step.localized = localized;
   step.keyframe = keyframe_;
   step.control = localized ? controller_.control(steady, *keyframe_, vehicle) : search_control(t_s, vehicle);
+  last_lateral_ = step.control.lateral;
   step.command = step.control.command;
   // Near the end with its objects at their taught size: stay there while it confirms.
   if (localized && at_end_size_ && config_.mission.end_hold) step.command.forward = 0.0;

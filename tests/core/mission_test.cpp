@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "semvtr/core/mission.hpp"
+#include "pinhole.hpp"
 #include "synthetic.hpp"
 
 using namespace semvtr;
@@ -259,4 +260,42 @@ TEST_CASE("matched short of the end with its objects at their taught size, the d
   };
   CHECK(forward_at_30(0) > 0);     // only the end zone (the last 3 keyframes) holds
   CHECK(forward_at_30(50) == 0.0); // within 50 keyframes of the end
+}
+
+TEST_CASE("the end does not count while the view puts the drone beside the path", "[mission]") {
+  // Sixty keyframes facing one way, each with its own landmark 1 m beyond two chairs 0.4 m either
+  // side of the path, all nearer keyframe by keyframe. At the end they are seen from 0.6 m to the
+  // right: their size is as taught, but the lateral offset is 0.6 m.
+  const test::Pinhole cam;
+  const auto chair = [&](double x, double z) { return Detection{56, "chair", cam.project(x, z, 56), 0.9f}; };
+  const auto view = [&](int i, double right_m) {
+    const double z = 2.0 + 0.05 * (59 - i);
+    const int cls = 24 + i % 30;
+    return std::vector<Detection>{{cls, "", cam.project(-right_m, z + 1, cls), 0.9f}, chair(-0.4 - right_m, z),
+                                  chair(0.4 - right_m, z)};
+  };
+  Route route;
+  route.camera = cam.size();
+  for (int i = 0; i < 60; ++i) route.keyframes.push_back({Scene{view(i, 0.0)}, i * 0.2, {}, 0.0, {}});
+  Config c = fast_config();
+  c.controller.lateral_offset.camera_hfov_deg = 90;  // the pinhole's
+  VehicleState vehicle;
+  vehicle.heading_rad = 0.0;
+  const auto end_from = [&](double right_m) {
+    Mission m(c);
+    m.start_repeat(std::make_shared<const Route>(route));
+    int f = 0;
+    for (int i = 40; i < 59; ++i, ++f) m.observe(f * 0.2, view(i, 0.0), vehicle);
+    REQUIRE(m.state() == MissionState::repeating);
+    Mission::Step step;
+    for (int k = 0; k < 12 && m.state() == MissionState::repeating; ++k, ++f) step = m.observe(f * 0.2, view(59, right_m), vehicle);
+    return step;
+  };
+  const auto beside = end_from(0.6);
+  CHECK(beside.state == MissionState::repeating);
+  REQUIRE(beside.repeat);
+  CHECK(beside.repeat->control.lateral.right_m == Approx(0.6).margin(0.01));
+  CHECK(end_from(0.0).state == MissionState::finished);
+  c.mission.end_max_lateral_m = 0;  // off: the size alone ends it
+  CHECK(end_from(0.6).state == MissionState::finished);
 }

@@ -167,6 +167,10 @@ struct MissionConfig {
   // drone that joins the route's last stretch from the side is matched late, and flew past it
   // (Experiment I, seeds 1, 4, 7: 15 -> 0 wrong ends with the compare window's heading limit).
   int end_hold_keyframes = 50;
+  // Ours: the end counts only while the lateral offset from the matched keyframe (when the view
+  // gives one) is at most this many metres: from beside the end, facing it obliquely, its
+  // objects can look their taught size. 0 disables it (the paper).
+  double end_max_lateral_m = 0.3;
   // Ours: with the vehicle's heading, an end match taught facing more than this many degrees away
   // from where the camera faces now is a look-alike, not the end. 0 disables it (the paper).
   // (Applied to every match it cost successes: at corners the match runs ahead of the turn.)

@@ -72,6 +72,7 @@ class Repeater {
                         std::optional<double>& scale);
   bool end_confirmed(const MatchResult& match);
   bool facing_as_taught(KeyframeIndex i, std::optional<double> heading_rad) const;
+  bool beside_the_path() const;
   ControlOutput search_control(double t_s, const VehicleState& vehicle) const;
   bool turning_at_start(double t_s, const VehicleState& vehicle) const;
   void track_search_drift(double t_s, const VehicleState& vehicle, bool localized);
@@ -90,6 +91,7 @@ class Repeater {
   int scale_streak_ = 0;  // consecutive observations near the end at its taught size
   bool at_end_size_ = false;  // the last observation was one of them
   int last_before_end_ = -1;  // the last localized index short of the end zone
+  LateralOffset last_lateral_;  // the controller's last lateral offset estimate
 };
 
 // The whole mission: commands in, commands to the vehicle out.
