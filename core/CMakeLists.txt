@@ -9,6 +9,7 @@ add_library(semvtr_core
   src/scene_index.cpp
   src/line_search.cpp
   src/sequence_matcher.cpp
+  src/camera_geometry.cpp
   src/lateral_offset.cpp
   src/funnel_controller.cpp
   src/mission.cpp

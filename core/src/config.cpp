@@ -69,6 +69,7 @@ template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("max_lateral", c.max_lateral);
   f("lateral_border_px", c.lateral_offset.border_px);
   f("camera_hfov_deg", c.lateral_offset.camera_hfov_deg);
+  f("camera_pitch_deg", c.lateral_offset.camera_pitch_deg);
   f("lateral_agreement_m", c.lateral_offset.agreement_m);
   f("lateral_min_agreeing", c.lateral_offset.min_agreeing);
   f("lateral_trust_lone_object", c.lateral_offset.trust_lone_object);

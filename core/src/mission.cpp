@@ -69,19 +69,24 @@ double Repeater::progress() const {
 // Whether the end's objects look their taught size (the lower median of the matched pairs' size
 // ratios), counted in consecutive observations, once matched near the end and facing its way; a
 // view in which no object can tell (none matched, or all cut off by the image) does not.
-void Repeater::measure_end_size(const MatchResult& match, const Scene& scene, std::optional<double> heading_rad,
+void Repeater::measure_end_size(const MatchResult& match, const Scene& scene, const VehicleState& vehicle,
                                 std::optional<double>& scale) {
   const auto& mission = config_.mission;
   const int n = static_cast<int>(route_->size());
   const int reach = std::max(mission.end_keyframes, mission.end_hold ? mission.end_hold_keyframes : 0);
   const bool near = match.localized && match.index.value >= n - reach &&
-                    facing_as_taught(KeyframeIndex{n - 1}, heading_rad);
+                    facing_as_taught(KeyframeIndex{n - 1}, vehicle.heading_rad);
   if (!near || mission.end_min_scale <= 0) {
     scale_streak_ = 0;
     at_end_size_ = false;
     return;
   }
-  scale = median_scale_ratio(scene, end_scene_, route_->camera, config_.similarity);
+  std::optional<ViewHeights> heights;
+  const auto& taught_m = route_->keyframes.back().altitude_m;
+  const auto& lens = config_.controller.lateral_offset;
+  if (vehicle.altitude_m && taught_m)
+    heights = ViewHeights{{lens.camera_hfov_deg, lens.camera_pitch_deg}, *vehicle.altitude_m, *taught_m};
+  scale = median_scale_ratio(scene, end_scene_, route_->camera, config_.similarity, lens.border_px, heights);
   at_end_size_ = scale && *scale >= mission.end_min_scale;
   scale_streak_ = at_end_size_ ? scale_streak_ + 1 : 0;  // one noisy frame can show the size
 }
@@ -204,7 +209,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
     MatchResult m = matcher_.add_observation(step.scene, vehicle.heading_rad);
     step.match = m;
     step.observation = true;
-    measure_end_size(m, step.scene, vehicle.heading_rad, step.end_scale);
+    measure_end_size(m, step.scene, vehicle, step.end_scale);
     const bool end = end_confirmed(m) && facing_as_taught(m.index, vehicle.heading_rad) && !beside_the_path();
     if (m.localized) {
       keyframe_ = m.index;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "detail/one_to_one.hpp"
+#include "semvtr/core/coco.hpp"
 
 namespace semvtr {
 
@@ -60,22 +61,29 @@ float scene_similarity(const Scene& current, const Scene& taught, const Similari
 
 namespace {
 
-// The size ratio of a pair where one of its dimensions is whole in both boxes.
-std::optional<double> size_ratio(const Box& now, const Box& taught, CameraSize camera, double border) {
-  if (clear_x(now, camera, border) && clear_x(taught, camera, border)) return now.width() / taught.width();
-  if (clear_y(now, camera, border) && clear_y(taught, camera, border)) return now.height() / taught.height();
+// How much nearer a pair's object is now (see median_scale_ratio).
+std::optional<double> size_ratio(const Detection& now, const Detection& taught, CameraSize camera, double border,
+                                 const std::optional<ViewHeights>& heights) {
+  if (const double top_m = coco_typical_height_m(now.class_id); heights && top_m > 0) {
+    const auto n = range_from_top(now.box, heights->now_m - top_m, camera, heights->camera, border);
+    const auto t = range_from_top(taught.box, heights->taught_m - top_m, camera, heights->camera, border);
+    if (n && t) return *t / *n;
+  }
+  if (clear_x(now.box, camera, border) && clear_x(taught.box, camera, border)) return now.box.width() / taught.box.width();
+  if (clear_y(now.box, camera, border) && clear_y(taught.box, camera, border)) return now.box.height() / taught.box.height();
   return std::nullopt;
 }
 
 }  // namespace
 
 std::optional<double> median_scale_ratio(const Scene& current, const Scene& taught, CameraSize camera,
-                                         const SimilarityConfig& config, double border_px) {
+                                         const SimilarityConfig& config, double border_px,
+                                         const std::optional<ViewHeights>& heights) {
   const SceneMatch m = match_scenes(current, taught, config);
   std::vector<double> r;
   for (const auto& p : m.pairs) {
-    const auto ratio = size_ratio(current.objects[static_cast<std::size_t>(p.current)].box,
-                                  taught.objects[static_cast<std::size_t>(p.taught)].box, camera, border_px);
+    const auto ratio = size_ratio(current.objects[static_cast<std::size_t>(p.current)],
+                                  taught.objects[static_cast<std::size_t>(p.taught)], camera, border_px, heights);
     if (ratio && *ratio > 0) r.push_back(*ratio);
   }
   if (r.empty()) return std::nullopt;

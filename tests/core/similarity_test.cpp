@@ -1,5 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
+#include "semvtr/core/coco.hpp"
 #include "semvtr/core/similarity.hpp"
 
 using namespace semvtr;
@@ -137,4 +140,39 @@ TEST_CASE("merging takes an object once however many views saw it", "[similarity
   const Scene a{{det(75, 720, 380, 820, 460)}}, b{{det(75, 722, 381, 821, 462), det(56, 461, 300, 591, 470)}};
   CHECK(merge_scenes(base, {&a, &b}).objects.size() == 2);
   CHECK(merge_scenes(Scene{}, {}).objects.empty());
+}
+
+namespace {
+
+// The image row of a point `drop_m` below a camera tilted by `lens.pitch_deg`, `range_m` ahead.
+float row_of(double drop_m, double range_m, CameraSize image, const CameraLens& lens) {
+  const double below_axis = std::atan(drop_m / range_m) + lens.pitch_deg * M_PI / 180.0;
+  return static_cast<float>(0.5 * image.height_px + focal_px(image.width_px, lens) * std::tan(below_axis));
+}
+
+}  // namespace
+
+TEST_CASE("a box's top edge gives its object's distance", "[similarity]") {
+  const CameraLens lens;  // 80 degrees wide, tilted 8 degrees down
+  const CameraSize image{856, 480};
+  CHECK(focal_px(856, lens) == Approx(428 / std::tan(40 * M_PI / 180)));
+  // A chair top 0.6 m below the camera, 2 m ahead.
+  const Box box{400, row_of(0.6, 2.0, image, lens), 500, 480};
+  REQUIRE(range_from_top(box, 0.6, image, lens, 2.0));
+  CHECK(*range_from_top(box, 0.6, image, lens, 2.0) == Approx(2.0).epsilon(1e-4));
+  CHECK_FALSE(range_from_top({400, 1, 500, 480}, 0.6, image, lens, 2.0));   // the top cut off
+  CHECK_FALSE(range_from_top(box, 0.1, image, lens, 2.0));                   // the top at the camera's height
+  CHECK_FALSE(range_from_top({400, row_of(0.6, 30.0, image, lens), 500, 480}, 0.6, image, lens, 2.0));  // 1 deg down
+}
+
+TEST_CASE("with the view heights the scale ratio is the distance its top edge gives", "[similarity]") {
+  const SimilarityConfig cfg;
+  const CameraSize image{856, 480};
+  const ViewHeights heights{{}, 1.5, 1.5};
+  const double drop = 1.5 - coco_typical_height_m(56);  // a chair's top below the camera
+  // Cut at the bottom and, seen obliquely from farther, as wide as taught: 2.5 m now, 2 m taught.
+  const Scene taught{{det(56, 400, row_of(drop, 2.0, image, heights.camera), 500, 480)}};
+  const Scene now{{det(56, 400, row_of(drop, 2.5, image, heights.camera), 500, 480)}};
+  CHECK(median_scale_ratio(now, taught, image, cfg) == Approx(1.0));  // the widths say: there
+  CHECK(median_scale_ratio(now, taught, image, cfg, 2.0, heights) == Approx(0.8).epsilon(1e-3));
 }

@@ -68,7 +68,7 @@ class Repeater {
 
  private:
   RepeatStep finish(RepeatStep step, std::string event);
-  void measure_end_size(const MatchResult& match, const Scene& scene, std::optional<double> heading_rad,
+  void measure_end_size(const MatchResult& match, const Scene& scene, const VehicleState& vehicle,
                         std::optional<double>& scale);
   bool end_confirmed(const MatchResult& match);
   bool facing_as_taught(KeyframeIndex i, std::optional<double> heading_rad) const;

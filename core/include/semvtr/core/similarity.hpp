@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "semvtr/core/config.hpp"
+#include "semvtr/core/camera_geometry.hpp"
 #include "semvtr/core/types.hpp"
 
 namespace semvtr {
@@ -35,12 +36,21 @@ struct SceneMatch {
 SceneMatch match_scenes(const Scene& current, const Scene& taught, const SimilarityConfig& config);
 float scene_similarity(const Scene& current, const Scene& taught, const SimilarityConfig& config);
 
-// Lower median over the matched pairs of the size ratio now / taught: of widths where both boxes are
-// clear of the image's left and right edges (by border_px), else of heights where both are clear
-// of the top and bottom; a box cut by the image does not grow with nearness. Empty when no pair
-// can tell.
+// The camera and its height above the floor now and when the keyframe was taught.
+struct ViewHeights {
+  CameraLens camera;
+  double now_m = 0, taught_m = 0;
+};
+
+// Lower median over the matched pairs of how much nearer the object is now than when taught (1:
+// as near; a size ratio now / taught): with the view heights, of the distances its top edge gives
+// (a box's width grows as the view turns round the object: short of the arena's end its chairs,
+// seen obliquely, looked as wide as taught); else of widths where both boxes are clear of the
+// image's left and right edges (by border_px); else of heights where both are clear of the top
+// and bottom. A box cut by the image does not grow with nearness. Empty when no pair can tell.
 std::optional<double> median_scale_ratio(const Scene& current, const Scene& taught, CameraSize camera,
-                                         const SimilarityConfig& config, double border_px = 2.0);
+                                         const SimilarityConfig& config, double border_px = 2.0,
+                                         const std::optional<ViewHeights>& heights = std::nullopt);
 
 // `base` plus each object of `others` (in order) that no object gathered so far of its class
 // overlaps (unscaled Dice >= 0.5): the detector misses some objects in any one frame, so

@@ -1,0 +1,25 @@
+#pragma once
+// The camera's pinhole and tilt, and what a box's top edge says of how far its object is.
+
+#include <optional>
+
+#include "semvtr/core/types.hpp"
+
+namespace semvtr {
+
+struct CameraLens {
+  double hfov_deg = 80.0;   // horizontal field of view (the Bebop 2's stream)
+  double pitch_deg = -8.0;  // tilt, negative looking down (the simulated worlds' cameras)
+};
+
+// Focal length in pixels of an image `width_px` wide.
+double focal_px(int width_px, const CameraLens& model);
+
+// The horizontal distance to an object whose top edge is the box's and lies `drop_m` below the
+// camera: the ray through the edge meets that height. Empty when the edge is cut off by the
+// image, the top is not clearly below the camera, or its ray is too near the horizon (there a
+// pixel of box noise is metres of distance).
+std::optional<double> range_from_top(const Box& box, double drop_m, CameraSize image, const CameraLens& model,
+                                     double border_px);
+
+}  // namespace semvtr
