@@ -225,6 +225,7 @@ Config paper_profile() {
   c.controller.funnel_weight = 0.55;
   c.controller.yaw_deadband = 0.05;
   c.controller.forward_speed = 0.07;
+  c.controller.decouple = true;
   c.controller.search_yaw = -0.01;
   c.controller.lateral_control = false;
   c.controller.lateral_offset.trust_lone_object = false;

@@ -22,7 +22,12 @@ std::shared_ptr<const Route> still_route(float cx, int keyframes = 40) {
   return std::make_shared<const Route>(r);
 }
 
-ControllerConfig cfg() { return ControllerConfig{}; }  // gain 8 (the paper: 12)
+// Gain 8 (the paper: 12); yaw or forward, never both, as the paper flew.
+ControllerConfig cfg() {
+  ControllerConfig c;
+  c.decouple = true;
+  return c;
+}
 
 }  // namespace
 
@@ -47,6 +52,16 @@ TEST_CASE("an object right of where the keyframe has it turns the drone right", 
   CHECK(out.command.forward == 0.0);  // decoupled: yaw only
   REQUIRE(out.explanation.size() == 1);
   CHECK(out.explanation[0].theta > 0);
+}
+
+TEST_CASE("by default the drone turns and flies on, slowed in proportion to the heading error", "[funnel]") {
+  const ControllerConfig c;  // coupled
+  FunnelController fc(still_route(700), c, SimilarityConfig{});
+  const ControlOutput out = fc.control(Scene{{obj(800)}}, KeyframeIndex{0});
+  REQUIRE(out.theta_total > c.yaw_deadband);
+  CHECK(out.command.yaw_rate == Approx(-out.theta_total));
+  CHECK(out.command.forward == Approx(c.forward_speed * (1 - out.theta_total / c.max_yaw)));
+  CHECK(out.command.forward > 0);
 }
 
 TEST_CASE("an object left of where the keyframe has it turns the drone left", "[funnel]") {

@@ -120,7 +120,11 @@ struct ControllerConfig {
   double forward_speed = 0.25;     // forward command while on course
   double max_yaw = 0.6;            // clamp of the yaw command
   double search_yaw = -0.15;       // yaw command while not localized (rotate on the spot)
-  bool decouple = true;            // yaw or forward, never both (the paper's Bebop flew badly)
+  // Yaw or forward, never both (the paper's Bebop flew badly). Ours: both, forward slowed in
+  // proportion to the heading error: decoupled, a view that flickers (spotlights, moved objects)
+  // kept theta over the deadband, and the drone crept up to the end yawing to and fro (six seeds:
+  // Experiment I 46-53 -> 40-42 s, the moved world +25 % -> +16 % at seed 4, successes alike).
+  bool decouple = false;
   // Ours: with both headings, steer also towards the heading taught a little ahead: at a corner
   // with one object in view the funnel alone homes on that object (office loop: 55 -> 81 of
   // 150 at seeds 1, 4, 7; 0.3 cost the spotlights 15). 0: off (the paper).
