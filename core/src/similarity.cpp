@@ -64,13 +64,14 @@ namespace {
 // How much nearer a pair's object is now (see median_scale_ratio).
 std::optional<double> size_ratio(const Detection& now, const Detection& taught, CameraSize camera, double border,
                                  const std::optional<ViewHeights>& heights) {
-  if (const double top_m = coco_typical_height_m(now.class_id); heights && top_m > 0) {
+  const bool whole = clear_y(now.box, camera, border) && clear_y(taught.box, camera, border);
+  if (const double top_m = coco_typical_height_m(now.class_id); !whole && heights && top_m > 0) {
     const auto n = range_from_top(now.box, heights->now_m - top_m, camera, heights->camera, border);
     const auto t = range_from_top(taught.box, heights->taught_m - top_m, camera, heights->camera, border);
     if (n && t) return *t / *n;
   }
   if (clear_x(now.box, camera, border) && clear_x(taught.box, camera, border)) return now.box.width() / taught.box.width();
-  if (clear_y(now.box, camera, border) && clear_y(taught.box, camera, border)) return now.box.height() / taught.box.height();
+  if (whole) return now.box.height() / taught.box.height();
   return std::nullopt;
 }
 

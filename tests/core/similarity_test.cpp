@@ -175,4 +175,7 @@ TEST_CASE("with the view heights the scale ratio is the distance its top edge gi
   const Scene now{{det(56, 400, row_of(drop, 2.5, image, heights.camera), 500, 480)}};
   CHECK(median_scale_ratio(now, taught, image, cfg) == Approx(1.0));  // the widths say: there
   CHECK(median_scale_ratio(now, taught, image, cfg, 2.0, heights) == Approx(0.8).epsilon(1e-3));
+  // Whole in both views (a far object): the widths still tell, 60 / 40.
+  const Scene far_t{{det(56, 400, 200, 440, 300)}}, far_n{{det(56, 390, 195, 450, 305)}};
+  CHECK(median_scale_ratio(far_n, far_t, image, cfg, 2.0, heights) == Approx(1.5));
 }

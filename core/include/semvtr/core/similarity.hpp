@@ -43,11 +43,12 @@ struct ViewHeights {
 };
 
 // Lower median over the matched pairs of how much nearer the object is now than when taught (1:
-// as near; a size ratio now / taught): with the view heights, of the distances its top edge gives
-// (a box's width grows as the view turns round the object: short of the arena's end its chairs,
-// seen obliquely, looked as wide as taught); else of widths where both boxes are clear of the
-// image's left and right edges (by border_px); else of heights where both are clear of the top
-// and bottom. A box cut by the image does not grow with nearness. Empty when no pair can tell.
+// as near; a size ratio now / taught). A near object's box is cut by the image's bottom: with the
+// view heights, the distances its top edge gives (a near box's width grows as the view turns
+// round the object: short of the arena's end its chairs, seen obliquely, looked as wide as
+// taught). Else the widths where both boxes are clear of the image's left and right edges (by
+// border_px; a far object's top edge lies too near the horizon to tell); else the heights where
+// both are clear of the top and bottom. Empty when no pair can tell.
 std::optional<double> median_scale_ratio(const Scene& current, const Scene& taught, CameraSize camera,
                                          const SimilarityConfig& config, double border_px = 2.0,
                                          const std::optional<ViewHeights>& heights = std::nullopt);
