@@ -170,7 +170,8 @@ LateralOffset FunnelController::lateral_offset(const Scene& current, KeyframeInd
                                                std::optional<double> heading_rad) const {
   const Keyframe& keyframe = route_->at(matched);
   if (!heading_rad || !keyframe.heading_rad) return {};  // a turn and a displacement look alike
-  return estimate_lateral_offset(current, lateral_reference_[static_cast<std::size_t>(matched.value)], route_->camera, *heading_rad - *keyframe.heading_rad,
+  const Scene& reference = lateral_reference_[static_cast<std::size_t>(matched.value)];
+  return estimate_lateral_offset(current, reference, route_->camera, *heading_rad - *keyframe.heading_rad,
                                  config_.lateral_offset);
 }
 

@@ -70,7 +70,6 @@ class OneToOneGroup {
     return sw > 0 ? swa / sw : 0.0;
   }
 
-
  private:
   bool augment(int now) {
     for (std::size_t k = begin_; k < end_; ++k) {

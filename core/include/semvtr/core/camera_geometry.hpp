@@ -13,13 +13,13 @@ struct CameraLens {
 };
 
 // Focal length in pixels of an image `width_px` wide.
-double focal_px(int width_px, const CameraLens& model);
+double focal_px(int width_px, const CameraLens& lens);
 
 // The horizontal distance to an object whose top edge is the box's and lies `drop_m` below the
 // camera: the ray through the edge meets that height. Empty when the edge is cut off by the
 // image, the top is not clearly below the camera, or its ray is too near the horizon (there a
 // pixel of box noise is metres of distance).
-std::optional<double> range_from_top(const Box& box, double drop_m, CameraSize image, const CameraLens& model,
+std::optional<double> range_from_top(const Box& box, double drop_m, CameraSize image, const CameraLens& lens,
                                      double border_px);
 
 }  // namespace semvtr

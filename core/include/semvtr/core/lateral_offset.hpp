@@ -20,7 +20,7 @@ namespace semvtr {
 struct LateralOffsetConfig {
   double border_px = 2.0;          // boxes this close to an image edge are cut off there
   double camera_hfov_deg = 80.0;   // horizontal field of view (the Bebop 2's stream), for bearings
-  double camera_pitch_deg = -8.0;  // the camera's tilt, negative looking down (the simulated worlds'; the end's size uses it)
+  double camera_pitch_deg = -8.0;  // its tilt, negative looking down (the simulated worlds'), for the end's size
   double agreement_m = 0.25;       // answers this close agree
   int min_agreeing = 2;            // ... and this many must agree (one object may have moved)
   // One placed object answers alone when its class is seen once in each view and nothing else

@@ -4,8 +4,8 @@
 #include <optional>
 #include <vector>
 
-#include "semvtr/core/config.hpp"
 #include "semvtr/core/camera_geometry.hpp"
+#include "semvtr/core/config.hpp"
 #include "semvtr/core/types.hpp"
 
 namespace semvtr {
