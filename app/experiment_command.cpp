@@ -1,5 +1,6 @@
 // semvtr experiment: teach once in a simulated world, repeat N trials, measure.
 
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
@@ -90,8 +91,14 @@ int run_experiment(const Args& args) {
   std::cerr << "\n";
   experiment::write_outputs(result, o);
   const auto j = experiment::to_json(result, o);
-  std::cout << "teach: " << j["teach"]["keyframes"] << " keyframes, " << j["teach"]["path_length_m"] << " m\n"
-            << "summary: " << j["summary"].dump() << "\n"
+  std::cout << "teach: " << j["teach"]["keyframes"] << " keyframes, " << j["teach"]["path_length_m"] << " m\n";
+  for (const auto& b : j["teach"]["blind_stretches"]) {
+    char text[160];
+    std::snprintf(text, sizeof text, "warning: the teach saw almost nothing from %.1f to %.1f s (after keyframe %d)",
+                  b["from_s"].get<double>(), b["to_s"].get<double>(), b["after_keyframe"].get<int>());
+    std::cout << text << ": repeats get lost there\n";
+  }
+  std::cout << "summary: " << j["summary"].dump() << "\n"
             << "wrote " << out << "/results.json, report.md, trajectories.png, times.png, trials/\n";
   return 0;
 }

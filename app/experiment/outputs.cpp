@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "experiment.hpp"
+#include "semvtr/core/mission.hpp"
 
 namespace semvtr::experiment {
 namespace {
@@ -78,11 +79,15 @@ nlohmann::json to_json(const Result& result, const Options& options) {
                       {"relocalized_after_s", t.relocalized_after_s},
                       {"route_fraction", t.route_fraction}});
   }
+  nlohmann::json blind = nlohmann::json::array();
+  for (const auto& b : blind_stretches(result.teach.route, options.config.mission))
+    blind.push_back({{"after_keyframe", b.after.value}, {"from_s", b.from_s}, {"to_s", b.to_s}});
   return {{"teach", {{"world", options.teach_world.name},
                      {"keyframes", result.teach.route.size()},
                      {"path_length_m", result.teach.path_length_m},
                      {"duration_s", result.teach.duration_s},
-                     {"heading_bias_deg", teach_heading_bias_deg(result.teach.route)}}},
+                     {"heading_bias_deg", teach_heading_bias_deg(result.teach.route)},
+                     {"blind_stretches", blind}}},
           {"repeat_world", options.repeat_world.name},
           {"profile", options.config.profile},
           {"config", semvtr::to_json(options.config)},

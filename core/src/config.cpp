@@ -83,6 +83,8 @@ template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
 template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("keyframe_interval_s", c.keyframe_interval_s);
   f("min_objects_per_keyframe", c.min_objects_per_keyframe);
+  f("blind_gap_keyframes", c.blind_gap_keyframes);
+  f("blind_min_s", c.blind_min_s);
   f("end_keyframes", c.end_keyframes);
   f("end_confirm_frames", c.end_confirm_frames);
   f("end_approach_keyframes", c.end_approach_keyframes);
@@ -194,6 +196,8 @@ void check_ranges(const Config& c) {
   need(c.controller.forward_speed >= 0 && c.controller.forward_speed <= 1,
        "controller.forward_speed", "must be within 0..1");
   need(c.mission.keyframe_interval_s > 0, "mission.keyframe_interval_s", "must be > 0");
+  need(c.mission.blind_gap_keyframes >= 1, "mission.blind_gap_keyframes", "must be >= 1");
+  need(c.mission.blind_min_s >= 0, "mission.blind_min_s", "must be >= 0");
   need(c.mission.end_keyframes >= 1, "mission.end_keyframes", "must be >= 1");
   need(c.mission.end_max_lateral_m >= 0, "mission.end_max_lateral_m", "must be >= 0 (0: off)");
   need(c.mission.end_confirm_frames >= 1, "mission.end_confirm_frames", "must be >= 1");

@@ -39,6 +39,20 @@ std::optional<Keyframe> TeachRecorder::observe(double t_s, const std::vector<Det
   return kf;
 }
 
+std::vector<BlindStretch> blind_stretches(const Route& route, const MissionConfig& config) {
+  const double gap = config.blind_gap_keyframes * config.keyframe_interval_s;
+  std::vector<BlindStretch> runs;
+  const auto& kf = route.keyframes;
+  for (std::size_t i = 0; i + 1 < kf.size(); ++i) {
+    const double from = kf[i].timestamp_s, to = kf[i + 1].timestamp_s;
+    if (to - from <= gap) continue;
+    if (!runs.empty() && from - runs.back().to_s <= gap) runs.back().to_s = to;  // one quick pair between
+    else runs.push_back({KeyframeIndex{static_cast<std::int32_t>(i)}, from, to});
+  }
+  std::erase_if(runs, [&](const BlindStretch& b) { return b.to_s - b.from_s < config.blind_min_s; });
+  return runs;
+}
+
 // ---------------------------------------------------------------------------------------------
 namespace {
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 
 #include <opencv2/imgcodecs.hpp>
@@ -29,6 +30,13 @@ namespace {
 bool is_active(MissionState s) {
   return s == MissionState::teaching || s == MissionState::relocalizing ||
          s == MissionState::repeating;
+}
+
+// "16.4 s": a duration for the operator's log.
+std::string format_seconds(double s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f s", s);
+  return text;
 }
 
 bool airborne(const Telemetry& t) {
@@ -276,6 +284,10 @@ RouteManifest Pipeline::finish_teach_locked(const std::string& why) {
   if (!config_.world_name.empty()) metadata["world"] = config_.world_name;
   if (!route.keyframes.empty()) metadata["duration_s"] = route.keyframes.back().timestamp_s;
   if (teach_length_m_ > 0) metadata["length_m"] = teach_length_m_;
+  const auto blind = blind_stretches(route, mission_.config().mission);
+  if (!blind.empty()) metadata["blind_stretches"] = json::array();
+  for (const auto& b : blind)
+    metadata["blind_stretches"].push_back({{"after_keyframe", b.after.value}, {"from_s", b.from_s}, {"to_s", b.to_s}});
   RouteManifest manifest = writer_ ? writer_->finish(metadata) : route_.value_or(RouteManifest{});
   writer_.reset();
   route_ = manifest;
@@ -283,6 +295,10 @@ RouteManifest Pipeline::finish_teach_locked(const std::string& why) {
   send_command_locked(VelocityCommand::hover(), Source::hover);
   log("info", "route '" + manifest.name + "' saved as " + manifest.id + ": " +
                   std::to_string(manifest.keyframe_count) + " keyframes (" + why + ")");
+  for (const auto& b : blind)
+    log("warn", "route '" + manifest.name + "': almost nothing seen for " + format_seconds(b.to_s - b.from_s) +
+                    " after keyframe " + std::to_string(b.after.value) +
+                    "; a repeat gets lost there: teach it past more objects");
   return manifest;
 }
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "experiment/experiment.hpp"
+#include "semvtr/core/mission.hpp"
 
 using namespace semvtr;
 
@@ -59,4 +60,18 @@ TEST_CASE("a seed replays a trial exactly", "[experiment]") {
   CHECK(first.completion_time_s == again.completion_time_s);
   CHECK(a.str() == b.str());  // every tick's pose, match and command
   CHECK_FALSE(a.str().empty());
+}
+
+TEST_CASE("a teach past nothing the detector knows reports the stretch blind", "[experiment]") {
+  CHECK(blind_stretches(taught().route, Config{}.mission).empty());
+  // The default world without the objects its last leg faces (south of y = 3.5 m, east of the
+  // divider): the detector sees almost nothing there, a repeat would get lost.
+  World world = default_world();
+  std::erase_if(world.objects, [](const auto& o) { return o.position.y < 3.5 && o.position.x > 5.5; });
+  const auto t = experiment::teach(world, Config{}, 1);
+  const auto blind = blind_stretches(t.route, Config{}.mission);
+  REQUIRE_FALSE(blind.empty());
+  // The last leg (2.4 m south at 0.22 m/s) starts about 11 s before the teach's end.
+  CHECK(blind.back().from_s >= t.duration_s - 12.0);
+  CHECK(blind.back().to_s - blind.back().from_s >= Config{}.mission.blind_min_s);
 }

@@ -299,3 +299,22 @@ TEST_CASE("the end does not count while the view puts the drone beside the path"
   c.mission.end_max_lateral_m = 0;  // off: the size alone ends it
   CHECK(end_from(0.6).state == MissionState::finished);
 }
+
+TEST_CASE("a taught stretch with keyframes far apart is reported blind", "[mission]") {
+  // Keyframes every 0.2 s, then 1, 2.5 and 1.5 s apart with one quick pair between (a false
+  // detection), then every 0.2 s again: blind from 4 s to 9.2 s after keyframe 20.
+  Route route;
+  const auto add = [&](double t) { route.keyframes.push_back({Scene{}, t, {}, {}, {}}); };
+  for (int i = 0; i <= 20; ++i) add(0.2 * i);
+  for (double t : {5.0, 7.5, 7.7, 9.2}) add(t);
+  for (int i = 1; i <= 10; ++i) add(9.2 + 0.2 * i);
+  MissionConfig config;
+  config.keyframe_interval_s = 0.2;  // gaps over 3 x 0.2 s
+  const auto blind = blind_stretches(route, config);
+  REQUIRE(blind.size() == 1);
+  CHECK(blind[0].after.value == 20);
+  CHECK(blind[0].from_s == Approx(4.0));
+  CHECK(blind[0].to_s == Approx(9.2));
+  config.blind_min_s = 6.0;  // 5.2 s is shorter
+  CHECK(blind_stretches(route, config).empty());
+}

@@ -155,6 +155,10 @@ struct ControllerConfig {
 struct MissionConfig {
   double keyframe_interval_s = 0.18;  // teach: one keyframe this often (paper: 290 in ~52 s)
   int min_objects_per_keyframe = 1;   // teach: scenes with fewer objects are skipped
+  // Teach: a stretch where keyframes came more than this many intervals apart, for at least
+  // blind_min_s, is reported blind (the arena flown the other way round: 16 s of its last leg).
+  int blind_gap_keyframes = 3;
+  double blind_min_s = 3.0;
   int end_keyframes = 3;             // the route ends when one of the last N keyframes ...
   int end_confirm_frames = 5;         // ... is matched this many consecutive observations
   // The end zone counts only when reached from a match at most this many keyframes before it,

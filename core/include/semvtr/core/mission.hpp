@@ -38,6 +38,17 @@ class TeachRecorder {
   std::optional<double> start_s_, last_keyframe_s_;
 };
 
+// A stretch of a taught route where the detector saw too little to keep keyframes coming: a
+// repeat has nothing to follow there, and the operator should teach it past more objects.
+struct BlindStretch {
+  KeyframeIndex after;          // the last keyframe before it
+  double from_s = 0, to_s = 0;  // teach time, seconds
+};
+
+// Runs of consecutive keyframes more than blind_gap_keyframes intervals apart (joined across one
+// quick pair, often a false detection) lasting at least blind_min_s.
+std::vector<BlindStretch> blind_stretches(const Route& route, const MissionConfig& config);
+
 // What one repeat step decided and why, for the vehicle, the log and the operator.
 struct RepeatStep {
   MissionState state = MissionState::relocalizing;
