@@ -34,6 +34,13 @@ Views view(const test::Pinhole& cam, double right_m, double forward_m = 0, doubl
   return out;
 }
 
+// The estimate's configuration for the test pinhole (f = W / 2: a 90 degree field of view).
+LateralOffsetConfig pinhole_config() {
+  LateralOffsetConfig c;
+  c.camera_hfov_deg = 90;
+  return c;
+}
+
 LateralOffset estimate(const Views& v, const test::Pinhole& cam, double heading_change, const LateralOffsetConfig& config) {
   return estimate_lateral_offset(v.now, v.taught, cam.size(), heading_change, config);
 }
@@ -42,8 +49,7 @@ LateralOffset estimate(const Views& v, const test::Pinhole& cam, double heading_
 
 TEST_CASE("lateral offset with the heading: each object places the camera", "[lateral]") {
   const test::Pinhole cam;  // f = W / 2: a 90 degree field of view
-  LateralOffsetConfig config;
-  config.camera_hfov_deg = 90;
+  auto config = pinhole_config();
   // 0.35 m right, 0.4 m ahead, turned 4 degrees clockwise: known heading, exact answer.
   const double turn = 4 * M_PI / 180;
   auto views = view(cam, 0.35, 0.4, turn);
@@ -62,8 +68,7 @@ TEST_CASE("lateral offset with the heading: each object places the camera", "[la
 
 TEST_CASE("lateral offset with the heading: one object of a class seen more than once may be another", "[lateral]") {
   const test::Pinhole cam;
-  LateralOffsetConfig config;
-  config.camera_hfov_deg = 90;
+  auto config = pinhole_config();
   auto views = view(cam, -0.2, 0, 0, 1);
   views.taught.objects.push_back(seen(cam.project(1.6, 2.0, kChair), kChair));  // another chair
   CHECK_FALSE(estimate(views, cam, 0.0, config).valid);
@@ -75,8 +80,7 @@ TEST_CASE("lateral offset with the heading: one object of a class seen more than
 
 TEST_CASE("lateral offset with the heading: one object of a class seen once in each view answers alone", "[lateral]") {
   const test::Pinhole cam;
-  LateralOffsetConfig config;
-  config.camera_hfov_deg = 90;
+  auto config = pinhole_config();
   const auto views = view(cam, -0.2, 0, 0, 1);
   const auto est = estimate(views, cam, 0.0, config);
   REQUIRE(est.valid);
@@ -87,8 +91,7 @@ TEST_CASE("lateral offset with the heading: one object of a class seen once in e
 
 TEST_CASE("lateral offset with the heading: a foot cut off by the image is placed by its width", "[lateral]") {
   const test::Pinhole cam;
-  LateralOffsetConfig config;
-  config.camera_hfov_deg = 90;
+  auto config = pinhole_config();
   const auto cut = [&cam](Views& v) {  // every box cut at the image's bottom
     for (auto* scene : {&v.now, &v.taught})
       for (auto& d : scene->objects) d.box.y2 = static_cast<float>(cam.height_px);
@@ -107,8 +110,7 @@ TEST_CASE("lateral offset with the heading: a foot cut off by the image is place
 
 TEST_CASE("lateral offset with the heading: look-alikes in a row pair with themselves, not their neighbours", "[lateral]") {
   const test::Pinhole cam;
-  LateralOffsetConfig config;
-  config.camera_hfov_deg = 90;
+  auto config = pinhole_config();
   // Three chairs 0.7 m apart, 2.5 m ahead; the camera 0.7 m to their right. Now the middle chair
   // sits where the right one was taught, so pairing by image position is off by one.
   const std::vector<Place> row = {{-0.7, 2.5, kChair}, {0.0, 2.5, kChair}, {0.7, 2.5, kChair}};
@@ -124,8 +126,7 @@ TEST_CASE("lateral offset: agreeing answers are weighted by inverse squared dept
   // agreement distance). A bearing error moves an answer in proportion to depth, so the chair counts
   // (d_tv / d_chair)^2 times as much: d = the objects' distances from the camera now.
   const test::Pinhole cam;
-  LateralOffsetConfig config;
-  config.camera_hfov_deg = 90;
+  auto config = pinhole_config();
   auto views = view(cam, 0.2, 0, 0, 2);
   views.now.objects[1].box = cam.project(0.5 - 0.2 - 0.2, 4.0, kTv);
   const double chair = 1 / (0.8 * 0.8 + 2.0 * 2.0), tv = 1 / (0.1 * 0.1 + 4.0 * 4.0);
