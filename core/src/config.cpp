@@ -1,5 +1,8 @@
 #include "semvtr/core/config.hpp"
 
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <set>
 #include <stdexcept>
 
@@ -133,12 +136,21 @@ void read_value(const json& j, const std::string& path, bool& out) {
 }
 void read_value(const json& j, const std::string& path, int& out) {
   if (!j.is_number_integer()) bad(path, "expected an integer, got " + j.dump());
+  // Checked before narrowing: 4294967306 must not pass as 10.
+  if (j.is_number_unsigned() ? j.get<std::uint64_t>() > std::uint64_t(std::numeric_limits<int>::max())
+                             : j.get<std::int64_t>() < std::numeric_limits<int>::min() ||
+                                   j.get<std::int64_t>() > std::numeric_limits<int>::max())
+    bad(path, "expected an integer within " + std::to_string(std::numeric_limits<int>::min()) + ".." +
+                  std::to_string(std::numeric_limits<int>::max()) + ", got " + j.dump());
   out = j.get<int>();
 }
 template <class T>
   requires std::is_floating_point_v<T>
 void read_value(const json& j, const std::string& path, T& out) {
   if (!j.is_number()) bad(path, "expected a number, got " + j.dump());
+  // A double beyond a float's range has no float value (converting it is undefined).
+  if (std::abs(j.get<double>()) > double(std::numeric_limits<T>::max()))
+    bad(path, "expected a number of magnitude at most " + std::to_string(std::numeric_limits<T>::max()) + ", got " + j.dump());
   out = j.get<T>();
 }
 void read_value(const json& j, const std::string& path, std::vector<std::string>& out) {
@@ -163,10 +175,60 @@ void read_section(const json& j, const std::string& name, Section& section) {
     if (!known.count(key)) bad(name + "." + key, "unknown key");
 }
 
-void check_ranges(const Config& c) {
-  const auto need = [](bool ok, const char* path, const char* what) {
-    if (!ok) bad(path, what);
+// Bounds on what a value sizes or indexes: the line search allocates velocities x (lines' row
+// span), and keyframe counts are added to keyframe indices (int). Far above any useful value.
+constexpr int kMaxVelocities = 1000;
+constexpr double kMaxVelocity = 100;       // keyframes per observation, either way
+constexpr double kMaxLineSpan = 2000;      // keyframes a line crosses over the window
+constexpr int kMaxKeyframes = 1000000;     // keyframe counts and radii
+constexpr int kMaxObservations = 100000;   // observation and frame counts
+constexpr int kMaxReferenceKeyframes = 100;  // scenes merged per keyframe at the repeat's start
+
+void need(bool ok, const std::string& path, const std::string& what) {
+  if (!ok) bad(path, what);
+}
+
+void check_sizes(const Config& c) {
+  const auto& m = c.matcher;
+  const auto velocity = std::to_string(int(kMaxVelocity));
+  need(std::abs(m.velocity_min) <= kMaxVelocity, "matcher.velocity_min", "must be within -" + velocity + ".." + velocity);
+  need(std::abs(m.velocity_max) <= kMaxVelocity, "matcher.velocity_max", "must be within -" + velocity + ".." + velocity);
+  need((m.velocity_max - m.velocity_min) / m.velocity_step + 1 <= kMaxVelocities, "matcher.velocity_step",
+       "(velocity_max - velocity_min) / velocity_step + 1 velocities are searched: at most " +
+           std::to_string(kMaxVelocities));
+  need((m.velocity_max - m.velocity_min) * m.window <= kMaxLineSpan, "matcher.window",
+       "(velocity_max - velocity_min) * window must be at most " + std::to_string(int(kMaxLineSpan)) + " keyframes");
+  struct Bound {
+    int value, lo, hi;
+    const char* path;
   };
+  const auto& mission = c.mission;
+  const auto& controller = c.controller;
+  // Lower bounds as check_ranges gives them; keys that may be negative are bounded both ways.
+  for (const Bound& b : std::initializer_list<Bound>{
+           {m.exclusion_radius, 0, kMaxKeyframes, "matcher.exclusion_radius"},
+           {m.plateau_radius, 0, kMaxKeyframes, "matcher.plateau_radius"},
+           {m.plateau_gap, 0, kMaxKeyframes, "matcher.plateau_gap"},
+           {m.local_radius, 1, kMaxKeyframes, "matcher.local_radius"},
+           {m.prior_history, 1, kMaxObservations, "matcher.prior_history"},
+           {m.prior_min_matches, -kMaxObservations, kMaxObservations, "matcher.prior_min_matches"},
+           {controller.compare_window, 1, kMaxKeyframes, "controller.compare_window"},
+           {controller.lookahead_window, 1, kMaxKeyframes, "controller.lookahead_window"},
+           {controller.heading_lead_keyframes, -kMaxKeyframes, kMaxKeyframes, "controller.heading_lead_keyframes"},
+           {controller.lateral_reference_keyframes, 0, kMaxReferenceKeyframes, "controller.lateral_reference_keyframes"},
+           {mission.blind_gap_keyframes, 1, kMaxKeyframes, "mission.blind_gap_keyframes"},
+           {mission.end_keyframes, 1, kMaxKeyframes, "mission.end_keyframes"},
+           // The paper's "from anywhere" is 2^30: subtracted from an index, never added.
+           {mission.end_approach_keyframes, -(1 << 30), 1 << 30, "mission.end_approach_keyframes"},
+           {mission.end_hold_keyframes, -kMaxKeyframes, kMaxKeyframes, "mission.end_hold_keyframes"},
+           {mission.recover_lead_keyframes, -kMaxKeyframes, kMaxKeyframes, "mission.recover_lead_keyframes"},
+           {mission.end_confirm_frames, 1, kMaxObservations, "mission.end_confirm_frames"},
+           {mission.end_scale_frames, -kMaxObservations, kMaxObservations, "mission.end_scale_frames"}})
+    need(b.value >= b.lo && b.value <= b.hi, b.path,
+         "must be within " + std::to_string(b.lo) + ".." + std::to_string(b.hi));
+}
+
+void check_ranges(const Config& c) {
   need(c.filter.min_confidence >= 0 && c.filter.min_confidence <= 1, "filter.min_confidence",
        "must be within 0..1");
   need(c.flicker.frames >= 0 && c.flicker.frames <= 31, "flicker.frames", "must be 0..31");
@@ -201,6 +263,7 @@ void check_ranges(const Config& c) {
   need(c.mission.end_keyframes >= 1, "mission.end_keyframes", "must be >= 1");
   need(c.mission.end_max_lateral_m >= 0, "mission.end_max_lateral_m", "must be >= 0 (0: off)");
   need(c.mission.end_confirm_frames >= 1, "mission.end_confirm_frames", "must be >= 1");
+  check_sizes(c);
 }
 
 Config paper_profile() {

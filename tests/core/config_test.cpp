@@ -58,3 +58,60 @@ TEST_CASE("an out-of-range value is refused", "[config]") {
 TEST_CASE("an unknown profile is refused with the known names", "[config]") {
   CHECK_THROWS_WITH(Config::named("fast"), Catch::Contains("default, paper"));
 }
+
+TEST_CASE("a velocity step that would search too many velocities is refused naming the key", "[config][bounds]") {
+  // (2.0 - 0.5) / 1e-7 + 1: 15 million velocities.
+  CHECK_THROWS_WITH(config_from_json(nlohmann::json{{"matcher", {{"velocity_step", 1e-7}}}}),
+                    Catch::Contains("matcher.velocity_step") && Catch::Contains("at most 1000"));
+  // (2.0 - 0.5) / 0.0015 + 1 = 1001 velocities; / 0.002 + 1 = 751.
+  CHECK_THROWS(config_from_json(nlohmann::json{{"matcher", {{"velocity_step", 0.0015}}}}));
+  CHECK(config_from_json(nlohmann::json{{"matcher", {{"velocity_step", 0.002}}}}).matcher.velocity_step == 0.002);
+}
+
+TEST_CASE("velocities far beyond a route's keyframes are refused naming the key", "[config][bounds]") {
+  CHECK_THROWS_WITH(config_from_json(nlohmann::json{{"matcher", {{"velocity_max", 1e9}, {"velocity_step", 1e7}}}}),
+                    Catch::Contains("matcher.velocity_max"));
+  CHECK_THROWS_WITH(config_from_json(nlohmann::json{{"matcher", {{"velocity_min", -1e9}, {"velocity_step", 1e7}}}}),
+                    Catch::Contains("matcher.velocity_min"));
+}
+
+TEST_CASE("a window whose lines span too many keyframes is refused naming the key", "[config][bounds]") {
+  // (2.0 - 0.5) * 200 = 300 keyframes is fine; (100 - -100) * 11 = 2200 is not.
+  CHECK(config_from_json(nlohmann::json{{"matcher", {{"window", 200}}}}).matcher.window == 200);
+  CHECK_THROWS_WITH(config_from_json(nlohmann::json{{"matcher", {{"velocity_min", -100}, {"velocity_max", 100},
+                                                                 {"velocity_step", 1}, {"window", 11}}}}),
+                    Catch::Contains("matcher.window") && Catch::Contains("2000 keyframes"));
+}
+
+TEST_CASE("keyframe counts that would overflow an index are refused naming the key", "[config][bounds]") {
+  for (const auto& [section, key] : std::vector<std::pair<std::string, std::string>>{
+           {"matcher", "exclusion_radius"}, {"matcher", "plateau_radius"}, {"matcher", "local_radius"},
+           {"matcher", "prior_history"}, {"controller", "compare_window"}, {"controller", "lookahead_window"},
+           {"controller", "heading_lead_keyframes"}, {"controller", "lateral_reference_keyframes"},
+           {"mission", "end_keyframes"}, {"mission", "end_hold_keyframes"}, {"mission", "recover_lead_keyframes"},
+           {"mission", "end_approach_keyframes"}}) {
+    INFO(section << "." << key);
+    CHECK_THROWS_WITH(config_from_json(nlohmann::json{{section, {{key, 2147483647}}}}),
+                      Catch::Contains(section + "." + key) && Catch::Contains("must be within"));
+  }
+}
+
+TEST_CASE("an integer beyond int is refused, not wrapped", "[config][bounds]") {
+  // 2^32 + 10 would wrap to a window of 10.
+  CHECK_THROWS_WITH(config_from_json(nlohmann::json{{"matcher", {{"window", 4294967306LL}}}}),
+                    Catch::Contains("matcher.window"));
+}
+
+TEST_CASE("a number beyond a float key's range is refused", "[config][bounds]") {
+  CHECK_THROWS_WITH(config_from_json(nlohmann::json{{"similarity", {{"alpha", 1e300}}}}),
+                    Catch::Contains("similarity.alpha"));
+}
+
+TEST_CASE("both profiles and their values pass the bounds unchanged", "[config][bounds]") {
+  for (const char* name : {"default", "paper"}) {
+    INFO(name);
+    const Config c = Config::named(name);
+    CHECK(to_json(config_from_json(to_json(c))) == to_json(c));
+  }
+  CHECK(Config::named("paper").mission.end_approach_keyframes == 1 << 30);
+}

@@ -135,6 +135,18 @@ TEST_CASE("an unknown config key in a repeat is a 400 naming it", "[server][inpu
   CHECK(r.json()["error"]["message"].get<std::string>().find("windoww") != std::string::npos);
 }
 
+TEST_CASE("a repeat's config patch that would search millions of velocities is a 400 naming the key", "[server][input][config]") {
+  TestServer s;
+  // The config check comes before the route lookup: a sensible patch reaches it (404).
+  const auto r = http(s.port(), "POST", "/api/repeat", s.op(),
+                      R"({"route": "no-such-route", "config": {"matcher": {"velocity_step": 1e-7}}})");
+  check_refusal(r, 400, s);
+  CHECK(r.json()["error"]["message"].get<std::string>().find("matcher.velocity_step") != std::string::npos);
+  check_refusal(http(s.port(), "POST", "/api/repeat", s.op(),
+                     R"({"route": "no-such-route", "config": {"matcher": {"velocity_step": 0.25}}})"),
+                404, s);
+}
+
 TEST_CASE("unknown paths are 404 and wrong methods 405", "[server][input]") {
   TestServer s;
   check_refusal(http(s.port(), "GET", "/api/nothing", s.obs()), 404, s);

@@ -221,7 +221,8 @@ struct Config {
 };
 
 // JSON: every section and key optional (missing keys keep the profile's value); an unknown key
-// or a wrong type throws std::invalid_argument naming the key path, e.g. "matcher.window".
+// or a wrong type throws std::invalid_argument naming the key path, e.g. "matcher.window"; so
+// does a value out of range, including those that would size the work beyond reason.
 nlohmann::json to_json(const Config& config);
 // Starts from the profile named by json["profile"] (default "default") and applies the rest.
 Config config_from_json(const nlohmann::json& json);
