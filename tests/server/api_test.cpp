@@ -127,6 +127,27 @@ TEST_CASE("bad route ids are a 400, unknown ones a 404", "[server][input]") {
   check_refusal(http(s.port(), "POST", "/api/repeat", s.op(), R"({"route": "../x"})"), 400, s);
 }
 
+TEST_CASE("bytes that are not UTF-8 in a path are answered with U+FFFD in the message", "[server][input][utf8]") {
+  TestServer s;
+  const std::string replacement = "\xEF\xBF\xBD";
+  for (const std::string target : {"/api/routes/%FF", "/api/routes/x/keyframes/%FF", "/api/config?profile=%FF"}) {
+    INFO(target);
+    const auto r = http(s.port(), "GET", target, s.obs());
+    check_refusal(r, 400, s);
+    CHECK(r.json()["error"]["message"].get<std::string>().find(replacement) != std::string::npos);
+  }
+}
+
+TEST_CASE("a raw byte that is not UTF-8 in a WebSocket target is a 404", "[server][input][utf8]") {
+  TestServer s;
+  const std::string answer = raw_exchange(s.port(),
+      "GET /\xff HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+      "Sec-WebSocket-Version: 13\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n\r\n");
+  CHECK(answer.rfind("HTTP/1.1 404", 0) == 0);
+  CHECK(answer.find("no WebSocket at /\xEF\xBF\xBD") != std::string::npos);
+  CHECK(http(s.port(), "GET", "/api/status", s.obs()).status == 200);
+}
+
 TEST_CASE("an unknown config key in a repeat is a 400 naming it", "[server][input]") {
   TestServer s;
   // The key check comes before the route lookup.

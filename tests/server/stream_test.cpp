@@ -83,6 +83,13 @@ TEST_CASE("stream upgrades from another origin are refused", "[server][stream][a
   CHECK(own.connected());
 }
 
+TEST_CASE("a stream upgrade with an Origin that is not UTF-8 is refused", "[server][stream][auth][utf8]") {
+  TestServer s;
+  CHECK(upgrade_answer(s, "Authorization: " + s.op() + "\r\nOrigin: \xff\r\n") == "HTTP/1.1 403 Forbidden");
+  WsClient own(s.port(), {{"Authorization", s.op()}});
+  CHECK(own.connected());
+}
+
 TEST_CASE("an observer cannot pilot", "[server][stream][auth]") {
   auto v = hovering_vehicle();
   TestServer s(v);

@@ -102,7 +102,7 @@ HttpResponse mission_error(const MissionError& e) {
 }
 
 std::string stream_error(std::string_view code, std::string_view message) {
-  return detail::message("error", {{"code", code}, {"message", message}}).dump();
+  return dump(detail::message("error", {{"code", code}, {"message", message}}));
 }
 
 // The schema of a configuration profile's name.
@@ -129,7 +129,7 @@ HttpResponse error_response(int status, std::string_view code, std::string_view 
 HttpResponse json_response(int status, const json& body) {
   HttpResponse r;
   r.status = status;
-  r.body = body.dump();
+  r.body = dump(body);
   return r;
 }
 
@@ -420,13 +420,12 @@ HttpResponse Api::serve_static(const HttpRequest& request) const {
 }
 
 std::string Api::hello(Role role) const {
-  return message("hello", {{"role", to_string(role)},
-                           {"version", version_},
-                           {"drone", pipeline_.describe()},
-                           {"simulator", pipeline_.has_simulator()},
-                           {"camera", camera_json(pipeline_.camera())},
-                           {"deadman_ms", pipeline_.config().deadman.count()}})
-      .dump();
+  return dump(message("hello", {{"role", to_string(role)},
+                                {"version", version_},
+                                {"drone", pipeline_.describe()},
+                                {"simulator", pipeline_.has_simulator()},
+                                {"camera", camera_json(pipeline_.camera())},
+                                {"deadman_ms", pipeline_.config().deadman.count()}}));
 }
 
 std::optional<std::string> Api::on_stream_message(Role role, std::string_view text) {
@@ -434,7 +433,7 @@ std::optional<std::string> Api::on_stream_message(Role role, std::string_view te
   if (m.is_discarded() || !m.is_object()) return stream_error("bad_request", "a message must be a JSON object");
   if (!m.contains("type") || !m["type"].is_string()) return stream_error("bad_request", "type: expected a string");
   const std::string type = m["type"];
-  if (type == "ping") return message("pong", {{"id", m.value("id", json(nullptr))}}).dump();
+  if (type == "ping") return dump(message("pong", {{"id", m.value("id", json(nullptr))}}));
   if (type != "stick" && type != "stop" && type != "emergency")
     return stream_error("bad_request", "unknown message type '" + type + "'");
   if (role != Role::operator_) return stream_error("forbidden", "observers cannot pilot");

@@ -8,6 +8,10 @@ namespace semvtr::server::detail {
 
 using nlohmann::json;
 
+std::string dump(const json& j, int indent) {
+  return j.dump(indent, ' ', false, json::error_handler_t::replace);
+}
+
 double unix_now() {
   using namespace std::chrono;
   return duration<double>(system_clock::now().time_since_epoch()).count();

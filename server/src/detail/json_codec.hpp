@@ -13,6 +13,11 @@
 
 namespace semvtr::server::detail {
 
+// Serialises `json` with invalid UTF-8 replaced by U+FFFD: request targets and headers are
+// bytes from the network, and a plain dump() throws on them. Every JSON the server sends or
+// logs goes through here.
+std::string dump(const nlohmann::json& json, int indent = -1);
+
 double unix_now();  // seconds since the epoch, wall clock
 std::string utc_now_iso8601();
 

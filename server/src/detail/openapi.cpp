@@ -1,6 +1,7 @@
 // The OpenAPI 3 document of the REST API, made from the routes the server serves (tests/server
 // checks it lists exactly those).
 #include "detail/api.hpp"
+#include "detail/json_codec.hpp"
 
 #include <cctype>
 
@@ -85,7 +86,7 @@ std::string lower(std::string s) {
 std::string openapi_document(const std::vector<RouteSpec>& routes) {
   json doc = skeleton();
   for (const auto& route : routes) doc["paths"][route.pattern][lower(route.method)] = operation(route);
-  return doc.dump(1);
+  return dump(doc, 1);
 }
 
 }  // namespace semvtr::server::detail

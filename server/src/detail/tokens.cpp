@@ -13,6 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "detail/json_codec.hpp"
+
 namespace semvtr::server::detail {
 
 namespace fs = std::filesystem;
@@ -70,7 +72,7 @@ Tokens Tokens::load_or_create(const fs::path& data_dir) {
   if (!fs::exists(tokens.file_)) {
     tokens.operator_ = random_token();
     tokens.observer_ = random_token();
-    write_new(tokens.file_, nlohmann::json{{"operator", tokens.operator_}, {"observer", tokens.observer_}}.dump(2) + "\n");
+    write_new(tokens.file_, dump(nlohmann::json{{"operator", tokens.operator_}, {"observer", tokens.observer_}}, 2) + "\n");
     return tokens;
   }
   struct stat st{};
