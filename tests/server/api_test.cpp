@@ -72,6 +72,34 @@ TEST_CASE("the tokens file is private to the user", "[server][auth]") {
   CHECK((st.st_mode & 0777) == 0600);
 }
 
+TEST_CASE("a stale temporary tokens file neither stops the start nor stays", "[server][auth][tokens]") {
+  TempDir dir;
+  const auto folder = dir.path / "data" / "server";
+  std::filesystem::create_directories(folder);
+  std::ofstream(folder / "tokens.json.tmp") << "{\"operator\": \"torn";
+  ::chmod((folder / "tokens.json.tmp").c_str(), 0444);
+  server::Server s(test_config(dir.path), std::make_shared<FakeVehicle>());
+  CHECK(s.operator_token().size() == 64);
+  CHECK_FALSE(std::filesystem::exists(folder / "tokens.json.tmp"));
+  struct stat st{};
+  REQUIRE(::stat((folder / "tokens.json").c_str(), &st) == 0);
+  CHECK((st.st_mode & 0777) == 0600);
+}
+
+TEST_CASE("a stale temporary tokens file beside the tokens is swept", "[server][auth][tokens]") {
+  TempDir dir;
+  const auto folder = dir.path / "data" / "server";
+  std::string first;
+  {
+    server::Server a(test_config(dir.path), std::make_shared<FakeVehicle>());
+    first = a.operator_token();
+  }
+  std::ofstream(folder / "tokens.json.tmp") << "{";
+  server::Server b(test_config(dir.path), std::make_shared<FakeVehicle>());
+  CHECK(b.operator_token() == first);
+  CHECK_FALSE(std::filesystem::exists(folder / "tokens.json.tmp"));
+}
+
 TEST_CASE("malformed JSON is a 400 with a message", "[server][input]") {
   TestServer s;
   check_refusal(http(s.port(), "POST", "/api/teach", s.op(), "{\"name\": "), 400, s);
