@@ -59,6 +59,24 @@ TEST_CASE("the printed URL sets the token cookie and leaves the address bar", "[
             .json()["role"] == "observer");
 }
 
+TEST_CASE("the token redirect never leaves the origin", "[server][auth][redirect]") {
+  TestServer s;
+  const std::string token = "?token=" + s.server->observer_token();
+  for (const auto& [target, location] : std::vector<std::pair<std::string, std::string>>{
+           {"//evil.example/x", "/evil.example/x"},
+           {"///evil.example/x", "/evil.example/x"},
+           {"/\\evil.example/x", "/evil.example/x"},
+           {"/\\/evil.example", "/evil.example"},
+           {"/js/app.js", "/js/app.js"},
+           {"/a\xff", "/"}}) {
+    const std::string answer = raw_exchange(s.port(), "GET " + target + token + " HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+                                            "Connection: close\r\n\r\n");
+    INFO(target);
+    CHECK(answer.rfind("HTTP/1.1 303", 0) == 0);
+    CHECK(answer.find("\r\nLocation: " + location + "\r\n") != std::string::npos);
+  }
+}
+
 TEST_CASE("a cookie-authenticated request from another origin is refused", "[server][auth]") {
   TestServer s;
   const Headers h = {{"Cookie", "semvtr_token=" + s.server->operator_token()}, {"Origin", "http://evil.example"}};

@@ -105,6 +105,20 @@ std::string stream_error(std::string_view code, std::string_view message) {
   return dump(detail::message("error", {{"code", code}, {"message", message}}));
 }
 
+// Where the token redirect sends the browser: the request's path on this origin. A browser
+// reads "//host" and "/\host" as another host, so leading slashes and backslashes collapse to
+// one slash; a path with anything but printable ASCII goes to "/".
+std::string same_origin_path(std::string_view path) {
+  std::string out = "/";
+  std::size_t i = path.find_first_not_of("/\\");
+  for (i = std::min(i, path.size()); i < path.size(); ++i) {
+    const auto c = static_cast<unsigned char>(path[i]);
+    if (c <= 0x20 || c >= 0x7f) return "/";
+    out += c == '\\' ? '/' : path[i];
+  }
+  return out;
+}
+
 // The schema of a configuration profile's name.
 json profile_schema() { return {{"type", "string"}, {"enum", {"default", "paper"}}}; }
 
@@ -402,7 +416,7 @@ std::optional<HttpResponse> Api::token_redirect(const HttpRequest& request) cons
   HttpResponse r;
   r.status = 303;
   r.content_type = "text/plain";
-  r.headers.emplace_back("Location", request.path());
+  r.headers.emplace_back("Location", same_origin_path(request.path()));
   r.headers.emplace_back("Set-Cookie", "semvtr_token=" + *token + "; Path=/; HttpOnly; SameSite=Strict");
   r.headers.emplace_back("Cache-Control", "no-store");
   return r;
