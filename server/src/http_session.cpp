@@ -9,6 +9,7 @@
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket/rfc6455.hpp>
 
+#include "detail/guard.hpp"
 #include "detail/listener.hpp"
 #include "detail/sessions.hpp"
 
@@ -63,18 +64,26 @@ class http_session : public std::enable_shared_from_this<http_session> {
     if (ec) return fail(ec, "read");
 
     http::request<http::string_body> req = parser_->release();
+    const std::string where = "http " + std::string(req.method_string()) + " " + std::string(req.target().substr(0, req.target().find('?')));
+    if (const auto error = guarded(where, [&] { handle(req); }); error && !handed_over_)
+      send(error_response(500, "internal", "the server failed to answer: " + *error), true);
+  }
+
+  void handle(http::request<http::string_body>& req) {
     const HttpRequest request = to_api_request(req);
+    const bool close = !req.keep_alive();
     const std::string path = request.path();
     if (beast::websocket::is_upgrade(req)) {
       if (path != "/api/stream") return send(error_response(404, "not_found", "no WebSocket at " + path), true);
       const Authorization auth = context_->api.authorize(request, Role::observer, true);
       if (auth.refusal) return send(*auth.refusal, true);
       stream_.expires_never();
+      handed_over_ = true;
       return start_websocket_session(std::move(stream_), std::move(req), context_, std::move(slot_), auth.role);
     }
     if (path == "/api/video.mjpg" && req.method() == http::verb::get) {
       const Authorization auth = context_->api.authorize(request, Role::observer, false);
-      if (auth.refusal) return send(*auth.refusal, !req.keep_alive());
+      if (auth.refusal) return send(*auth.refusal, close);
       double fps = 30;
       if (const auto value = query_value(request.query(), "fps")) {
         try {
@@ -82,13 +91,14 @@ class http_session : public std::enable_shared_from_this<http_session> {
         } catch (const std::exception&) {
           fps = -1;
         }
-        if (!(fps >= 1 && fps <= 30)) return send(error_response(400, "bad_request", "fps: expected a number in 1..30"), !req.keep_alive());
+        if (!(fps >= 1 && fps <= 30)) return send(error_response(400, "bad_request", "fps: expected a number in 1..30"), close);
       }
+      handed_over_ = true;
       return start_mjpeg_session(std::move(stream_), context_, std::move(slot_), fps);
     }
     HttpResponse response = context_->api.handle(request);
     if (req.method() == http::verb::head) response.body.clear();
-    send(std::move(response), !req.keep_alive(), req.version());
+    send(std::move(response), close, req.version());
   }
 
   void send(HttpResponse r, bool close, unsigned version = 11) {
@@ -141,6 +151,7 @@ class http_session : public std::enable_shared_from_this<http_session> {
   std::optional<http::request_parser<http::string_body>> parser_;
   std::array<char, 16384> scratch_{};
   std::size_t drained_ = 0;
+  bool handed_over_ = false;  // the stream and the slot belong to a WebSocket or MJPEG session
 };
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "detail/listener.hpp"
 
+#include "detail/guard.hpp"
+
 #include <iostream>
 
 #include <boost/asio/strand.hpp>
@@ -50,7 +52,8 @@ void listener::on_accept(boost::system::error_code ec, tcp::socket socket) {
   } else if (context_->connections.load() >= context_->config.max_connections) {
     refuse(std::move(socket));
   } else {
-    start_http_session(std::move(socket), context_, std::make_unique<ConnectionSlot>(context_));
+    // A failure loses this connection, never the accept loop.
+    guarded("accept", [&] { start_http_session(std::move(socket), context_, std::make_unique<ConnectionSlot>(context_)); });
   }
   do_accept();
 }

@@ -6,6 +6,7 @@
 #include <boost/asio/write.hpp>
 #include <boost/beast/core.hpp>
 
+#include "detail/guard.hpp"
 #include "detail/sessions.hpp"
 
 namespace semvtr::server::detail {
@@ -44,16 +45,12 @@ class mjpeg_session : public Subscriber, public std::enable_shared_from_this<mjp
 
   void deliver(Channel, Message frame) override {
     net::post(stream_.get_executor(), [self = shared_from_this(), frame = std::move(frame)]() mutable {
-      self->on_frame(std::move(frame));
+      if (guarded("mjpeg frame", [&] { self->on_frame(std::move(frame)); })) self->end();
     });
   }
 
   void close() override {
-    net::post(stream_.get_executor(), [self = shared_from_this()] {
-      self->done_ = true;
-      beast::error_code ec;
-      self->stream_.socket().shutdown(net::ip::tcp::socket::shutdown_both, ec);
-    });
+    net::post(stream_.get_executor(), [self = shared_from_this()] { self->end(); });
   }
 
   std::size_t queued_bytes() const override { return queued_.load(); }
@@ -68,6 +65,12 @@ class mjpeg_session : public Subscriber, public std::enable_shared_from_this<mjp
       beast::error_code ignored;
       self->stream_.socket().close(ignored);
     });
+  }
+
+  void end() {
+    done_ = true;
+    beast::error_code ec;
+    stream_.socket().shutdown(net::ip::tcp::socket::shutdown_both, ec);
   }
 
   void on_frame(Message frame) {

@@ -7,6 +7,8 @@
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
 
+#include "detail/guard.hpp"
+#include "detail/io_loop.hpp"
 #include "detail/listener.hpp"
 #include "detail/tokens.hpp"
 
@@ -21,6 +23,13 @@ namespace semvtr::server {
 
 namespace fs = std::filesystem;
 namespace net = boost::asio;
+
+void detail::run_io(net::io_context& ioc) {
+  // Asio lets run() go on after a handler threw, without restart().
+  for (bool threw = true; threw;)
+    threw = detail::guarded("io thread: a handler threw (its session ends, the server goes on)", [&] { ioc.run(); })
+                .has_value();
+}
 
 fs::path default_web_dir() {
   if (const char* env = std::getenv("SEMVTR_WEB_DIR"); env && *env) return env;
@@ -82,7 +91,7 @@ void Server::start() {
   impl_->listener->run();
   impl_->started = true;
   for (int i = 0; i < std::max(1, impl_->config.io_threads); ++i)
-    impl_->threads.emplace_back([this] { impl_->ioc.run(); });
+    impl_->threads.emplace_back([this] { detail::run_io(impl_->ioc); });
   impl_->pipeline.start();
 }
 

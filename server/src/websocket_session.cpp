@@ -9,6 +9,7 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/websocket.hpp>
 
+#include "detail/guard.hpp"
 #include "detail/sessions.hpp"
 
 namespace semvtr::server::detail {
@@ -59,7 +60,9 @@ class websocket_session : public Subscriber, public std::enable_shared_from_this
  private:
   void on_accept(beast::error_code ec) {
     if (ec) return fail(ec, "accept");
-    enqueue(Channel::reply, std::make_shared<const std::string>(context_->api.hello(role_)));
+    std::string hello;
+    if (guarded("websocket hello", [&] { hello = context_->api.hello(role_); })) return do_close();
+    enqueue(Channel::reply, std::make_shared<const std::string>(std::move(hello)));
     context_->hub.join(shared_from_this());
     do_read();
     do_watch();
@@ -77,8 +80,11 @@ class websocket_session : public Subscriber, public std::enable_shared_from_this
     }
     const std::string text = beast::buffers_to_string(buffer_.data());
     buffer_.consume(buffer_.size());
-    if (auto reply = context_->api.on_stream_message(role_, text))
-      enqueue(Channel::reply, std::make_shared<const std::string>(std::move(*reply)));
+    std::optional<std::string> reply;
+    // A failing command is this client's error, not the end of its session or the server.
+    if (const auto error = guarded("websocket message", [&] { reply = context_->api.on_stream_message(role_, text); }))
+      reply = stream_error("internal", "the server failed to handle the message: " + *error);
+    if (reply) enqueue(Channel::reply, std::make_shared<const std::string>(std::move(*reply)));
     do_read();
   }
 

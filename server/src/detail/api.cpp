@@ -101,10 +101,6 @@ HttpResponse mission_error(const MissionError& e) {
   return error_response(500, "internal", e.what());
 }
 
-std::string stream_error(std::string_view code, std::string_view message) {
-  return dump(detail::message("error", {{"code", code}, {"message", message}}));
-}
-
 // Where the token redirect sends the browser: the request's path on this origin. A browser
 // reads "//host" and "/\host" as another host, so leading slashes and backslashes collapse to
 // one slash; a path with anything but printable ASCII goes to "/".
@@ -138,6 +134,10 @@ std::string HttpRequest::query() const {
 
 HttpResponse error_response(int status, std::string_view code, std::string_view message) {
   return json_response(status, {{"error", {{"code", code}, {"message", message}}}});
+}
+
+std::string stream_error(std::string_view code, std::string_view message) {
+  return dump(detail::message("error", {{"code", code}, {"message", message}}));
 }
 
 HttpResponse json_response(int status, const json& body) {
