@@ -10,6 +10,7 @@ add_library(semvtr_server
   src/websocket_session.cpp
   src/mjpeg_session.cpp
   src/detail/api.cpp
+  src/detail/connection_pools.cpp
   src/detail/guard.cpp
   src/detail/json_codec.cpp
   src/detail/openapi.cpp

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include <boost/asio/dispatch.hpp>
+#include <boost/asio/post.hpp>
 
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
@@ -39,15 +40,24 @@ class http_session : public std::enable_shared_from_this<http_session> {
       : stream_(std::move(socket)), context_(std::move(context)), slot_(std::move(slot)) {}
 
   void run() {
+    slot_->on_evict([weak = weak_from_this()] {
+      if (auto self = weak.lock()) net::post(self->stream_.get_executor(), [self] { self->evicted(); });
+    });
     net::dispatch(stream_.get_executor(), beast::bind_front_handler(&http_session::do_read, shared_from_this()));
   }
 
  private:
+  // Strangers get the shorter deadline: their connection is only ever good for one request.
+  std::chrono::milliseconds read_timeout() const {
+    const auto& c = context_->config;
+    return slot_->authenticated() ? c.request_timeout : std::min(c.request_timeout, c.first_request_timeout);
+  }
+
   void do_read() {
     parser_.emplace();
     parser_->body_limit(context_->config.max_body_bytes);
     parser_->header_limit(static_cast<std::uint32_t>(context_->config.max_header_bytes));
-    stream_.expires_after(context_->config.request_timeout);
+    stream_.expires_after(read_timeout());
     http::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&http_session::on_read, shared_from_this()));
   }
 
@@ -71,7 +81,11 @@ class http_session : public std::enable_shared_from_this<http_session> {
 
   void handle(http::request<http::string_body>& req) {
     const HttpRequest request = to_api_request(req);
-    const bool close = !req.keep_alive();
+    if (!slot_->authenticated() && context_->api.presented_role(request) != Role::none && !slot_->authenticate())
+      return send(error_response(503, "unavailable", "too many connections: at most " +
+                                     std::to_string(context_->config.max_connections) + " authenticated at once"), true);
+    // A stranger's connection ends with its answer: it holds no slot while idle.
+    const bool close = !req.keep_alive() || !slot_->authenticated();
     const std::string path = request.path();
     if (beast::websocket::is_upgrade(req)) {
       if (path != "/api/stream") return send(error_response(404, "not_found", "no WebSocket at " + path), true);
@@ -135,6 +149,14 @@ class http_session : public std::enable_shared_from_this<http_session> {
       self->drained_ += n;
       if (!ec && self->drained_ < (8u << 20)) self->do_drain();
     });
+  }
+
+  // A newer stranger took this one's place in the pool: its pending operation ends aborted.
+  void evicted() {
+    if (handed_over_) return;
+    beast::error_code ec;
+    stream_.socket().shutdown(tcp::socket::shutdown_both, ec);
+    stream_.close();
   }
 
   void fail(beast::error_code ec, const char* what) {

@@ -5,7 +5,6 @@
 #include <iostream>
 
 #include <boost/asio/strand.hpp>
-#include <boost/asio/write.hpp>
 
 namespace semvtr::server::detail {
 
@@ -49,26 +48,12 @@ void listener::on_accept(boost::system::error_code ec, tcp::socket socket) {
   if (ec == net::error::operation_aborted || !acceptor_.is_open()) return;
   if (ec) {
     std::cerr << "semvtr serve: accept: " << ec.message() << "\n";
-  } else if (context_->connections.load() >= context_->config.max_connections) {
-    refuse(std::move(socket));
   } else {
-    // A failure loses this connection, never the accept loop.
-    guarded("accept", [&] { start_http_session(std::move(socket), context_, std::make_unique<ConnectionSlot>(context_)); });
+    // Admitted unauthenticated (the pools decide who is closed); the session registers how to
+    // evict it before the next accept. A failure loses this connection, never the accept loop.
+    guarded("accept", [&] { start_http_session(std::move(socket), context_, context_->pools->admit()); });
   }
   do_accept();
-}
-
-// Over the connection limit: a canned 503, then close.
-void listener::refuse(tcp::socket socket) {
-  static const std::string body = R"({"error":{"code":"unavailable","message":"too many connections"}})";
-  static const std::string response = "HTTP/1.1 503 Service Unavailable\r\nContent-Type: application/json\r\n"
-                                      "Connection: close\r\nContent-Length: " +
-                                      std::to_string(body.size()) + "\r\n\r\n" + body;
-  auto s = std::make_shared<tcp::socket>(std::move(socket));
-  net::async_write(*s, net::buffer(response), [s](boost::system::error_code, std::size_t) {
-    boost::system::error_code ignored;
-    s->shutdown(tcp::socket::shutdown_both, ignored);
-  });
 }
 
 }  // namespace semvtr::server::detail

@@ -307,13 +307,14 @@ TEST_CASE("static files never leave the web folder", "[server][static]") {
   CHECK(http(s.port(), "GET", "/api/status", s.obs()).status == 200);
 }
 
-TEST_CASE("connections over the limit get 503", "[server][limits]") {
+TEST_CASE("authenticated connections over the limit get 503", "[server][limits]") {
   TestServer s(nullptr, [](server::ServerConfig& c) { c.max_connections = 2; });
   WsClient a(s.port(), {{"Authorization", s.obs()}}), b(s.port(), {{"Authorization", s.obs()}});
   REQUIRE(a.connected());
   REQUIRE(b.connected());
-  const std::string answer = raw_exchange(s.port(), "GET /api/status HTTP/1.1\r\nHost: x\r\n\r\n");
+  const std::string answer = raw_exchange(s.port(), "GET /api/status HTTP/1.1\r\nHost: x\r\nAuthorization: " + s.obs() + "\r\n\r\n");
   CHECK(answer.rfind("HTTP/1.1 503", 0) == 0);
+  CHECK(answer.find("too many connections") != std::string::npos);
 }
 
 TEST_CASE("a request that never completes is cut off at the request timeout", "[server][limits]") {

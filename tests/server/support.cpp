@@ -1,7 +1,14 @@
 #include "support.hpp"
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <random>
+#include <stdexcept>
 
 #include <opencv2/core.hpp>
 
@@ -110,6 +117,55 @@ TestServer::TestServer(std::shared_ptr<Vehicle> v, Tweak tweak, std::optional<Wo
 }
 
 TestServer::~TestServer() { server->stop(); }
+
+RawConnection::RawConnection(std::uint16_t port, int receive_buffer_bytes) {
+  fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (fd_ < 0) throw std::runtime_error("socket failed");
+  if (receive_buffer_bytes > 0) ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &receive_buffer_bytes, sizeof receive_buffer_bytes);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(port);
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd_, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0) {
+    ::close(fd_);
+    throw std::runtime_error("connect to 127.0.0.1 failed");
+  }
+}
+
+RawConnection::~RawConnection() { ::close(fd_); }
+
+void RawConnection::send(const std::string& bytes) {
+  if (::send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(bytes.size()))
+    throw std::runtime_error("send failed");
+}
+
+bool RawConnection::closed_by_server(std::chrono::milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  char chunk[4096];
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    if (left.count() <= 0) return false;
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, static_cast<int>(left.count())) <= 0) return false;
+    if (::recv(fd_, chunk, sizeof chunk, 0) <= 0) return true;
+  }
+}
+
+std::string RawConnection::read_slowly(std::size_t chunk, std::chrono::milliseconds pause,
+                                       std::chrono::milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  std::string out, buffer(chunk, '\0');
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    if (left.count() <= 0) return out;
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, static_cast<int>(left.count())) <= 0) return out;
+    const ssize_t n = ::recv(fd_, buffer.data(), chunk, 0);
+    if (n <= 0) return out;
+    out.append(buffer, 0, static_cast<std::size_t>(n));
+    std::this_thread::sleep_for(pause);
+  }
+}
 
 nlohmann::json HttpResult::json() const { return nlohmann::json::parse(body, nullptr, false); }
 

@@ -96,6 +96,26 @@ HttpResult http(std::uint16_t port, const std::string& method, const std::string
 std::string raw_exchange(std::uint16_t port, const std::string& bytes,
                          std::chrono::milliseconds timeout = std::chrono::milliseconds(3000));
 
+// A bare TCP connection to 127.0.0.1 that sends only what it is told to (nothing: an idle
+// client; half a request: a trickling one). Closed on destruction.
+class RawConnection {
+ public:
+  // `receive_buffer_bytes` > 0 fixes the kernel receive buffer (a slow reader's).
+  explicit RawConnection(std::uint16_t port, int receive_buffer_bytes = 0);
+  ~RawConnection();
+  RawConnection(const RawConnection&) = delete;
+  RawConnection& operator=(const RawConnection&) = delete;
+  void send(const std::string& bytes);
+  // Whether the server closes the connection within `timeout` (what it sends is dropped).
+  bool closed_by_server(std::chrono::milliseconds timeout);
+  // What arrives until the server closes or `timeout` passes, read `chunk` bytes at a time with
+  // `pause` between reads.
+  std::string read_slowly(std::size_t chunk, std::chrono::milliseconds pause, std::chrono::milliseconds timeout);
+
+ private:
+  int fd_ = -1;
+};
+
 // A WebSocket client on its own thread; messages queue up until read.
 class WsClient {
  public:

@@ -171,27 +171,35 @@ static std::string cookie_token(std::string_view cookie) {
   return {};
 }
 
+static bool own_origin(const HttpRequest& r) { return r.origin.empty() || r.origin == "http://" + r.host; }
+
+// The token a request carries: its bearer token, else its cookie's (then `by_cookie`).
+static std::string presented_token(const HttpRequest& r, bool& by_cookie) {
+  by_cookie = !starts_with(r.authorization, "Bearer ");
+  return by_cookie ? cookie_token(r.cookie) : r.authorization.substr(7);
+}
+
+Role Api::presented_role(const HttpRequest& r) const {
+  bool by_cookie = false;
+  const Role role = tokens_.role_of(presented_token(r, by_cookie));
+  return by_cookie && !own_origin(r) ? Role::none : role;
+}
+
 Authorization Api::authorize(const HttpRequest& r, Role needed, bool check_origin) const {
   Authorization out;
-  const bool own_origin = r.origin.empty() || r.origin == "http://" + r.host;
-  if (check_origin && !own_origin) {
+  const bool same_origin = own_origin(r);
+  if (check_origin && !same_origin) {
     out.refusal = error_response(403, "forbidden", "cross-origin request refused (Origin " + r.origin + ")");
     return out;
   }
-  std::string token;
   bool by_cookie = false;
-  if (starts_with(r.authorization, "Bearer ")) {
-    token = r.authorization.substr(7);
-  } else {
-    token = cookie_token(r.cookie);
-    by_cookie = true;
-  }
+  const std::string token = presented_token(r, by_cookie);
   out.role = tokens_.role_of(token);
   if (out.role == Role::none) {
     out.refusal = error_response(401, "unauthorized",
                                  token.empty() ? "a token is needed: open the URL printed by 'semvtr serve' or send Authorization: Bearer <token>"
                                                : "unknown token");
-  } else if (by_cookie && !own_origin) {
+  } else if (by_cookie && !same_origin) {
     out.refusal = error_response(403, "forbidden", "cross-origin request refused (Origin " + r.origin + ")");
   } else if (needed == Role::operator_ && out.role != Role::operator_) {
     out.refusal = error_response(403, "forbidden", "this needs the operator token (observers can only watch)");

@@ -85,6 +85,9 @@ class Api {
   HttpResponse handle(const HttpRequest& request);
   // For the WebSocket and MJPEG endpoints, handled by their sessions.
   Authorization authorize(const HttpRequest& request, Role needed, bool check_origin) const;
+  // The role of the valid token the request presents (none without one), whatever it asks for;
+  // a cookie counts only from the server's own origin.
+  Role presented_role(const HttpRequest& request) const;
   std::string hello(Role role) const;
   // A client's stream message; returns the reply to send back, if any.
   std::optional<std::string> on_stream_message(Role role, std::string_view text);

@@ -1,33 +1,25 @@
 #pragma once
-// What every session shares: the API, the hub, the limits and the connection count.
+// What every session shares: the API, the hub, the limits and the connection pools.
 
-#include <atomic>
 #include <memory>
 
 #include "detail/api.hpp"
+#include "detail/connection_pools.hpp"
 #include "semvtr/server/hub.hpp"
 #include "semvtr/server/server.hpp"
 
 namespace semvtr::server::detail {
 
 struct ServerContext {
-  ServerContext(Api& a, Hub& h, const ServerConfig& c) : api(a), hub(h), config(c) {}
+  ServerContext(Api& a, Hub& h, const ServerConfig& c)
+      : api(a),
+        hub(h),
+        config(c),
+        pools(std::make_shared<ConnectionPools>(c.max_connections, c.max_unauthenticated_connections)) {}
   Api& api;
   Hub& hub;
   const ServerConfig& config;
-  std::atomic<int> connections{0};
-};
-
-// One counted connection; the count drops when the session owning it ends.
-class ConnectionSlot {
- public:
-  explicit ConnectionSlot(std::shared_ptr<ServerContext> context) : context_(std::move(context)) { ++context_->connections; }
-  ~ConnectionSlot() { --context_->connections; }
-  ConnectionSlot(const ConnectionSlot&) = delete;
-  ConnectionSlot& operator=(const ConnectionSlot&) = delete;
-
- private:
-  std::shared_ptr<ServerContext> context_;
+  std::shared_ptr<ConnectionPools> pools;
 };
 
 }  // namespace semvtr::server::detail

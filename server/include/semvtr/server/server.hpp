@@ -27,8 +27,16 @@ struct ServerConfig {
   int io_threads = 1;                             // networking threads
   std::size_t max_body_bytes = 64 * 1024;         // bigger request bodies get 413
   std::size_t max_header_bytes = 8 * 1024;
-  std::chrono::milliseconds request_timeout{10000};  // a request must arrive within this
-  int max_connections = 64;                       // more get 503
+  // Idle time allowed before a request is complete (connection closed after it).
+  std::chrono::milliseconds request_timeout{10000};
+  // A connection is unauthenticated until a request of it presents a valid token (Bearer or
+  // cookie). Until then it gets a shorter deadline (the lesser of the two), one answer and
+  // `Connection: close`, and a place in a pool of its own: a new connection beyond
+  // max_unauthenticated_connections closes the oldest unauthenticated one, so strangers never
+  // take the slots of authenticated clients.
+  std::chrono::milliseconds first_request_timeout{5000};
+  int max_unauthenticated_connections = 16;
+  int max_connections = 64;                       // authenticated connections; more get 503
   std::chrono::milliseconds stall_timeout{10000}; // a client not reading this long is closed
   std::size_t log_queue_bytes = 64 * 1024;        // per WebSocket client, log and replies
   std::size_t max_client_message_bytes = 4096;    // WebSocket messages from a client
