@@ -123,6 +123,8 @@ class http_session : public std::enable_shared_from_this<http_session> {
     res->body() = std::move(r.body);
     res->keep_alive(!close);
     res->prepare_payload();
+    // Its own deadline: what is left of the read's would cut a large answer short.
+    stream_.expires_after(context_->config.stall_timeout);
     http::async_write(stream_, *res, [self = shared_from_this(), res](beast::error_code ec, std::size_t) {
       self->on_write(ec, res->need_eof());
     });

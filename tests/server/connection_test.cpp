@@ -1,5 +1,8 @@
 // Connections over real sockets on 127.0.0.1: strangers (no valid token yet) get one answer,
-// a short deadline and a small pool of their own, so the operator is always answered.
+// a short deadline and a small pool of their own, so the operator is always answered; a
+// response gets its own write deadline.
+
+#include <fstream>
 
 #include <catch2/catch.hpp>
 
@@ -81,4 +84,17 @@ TEST_CASE("a token-bearing connection leaves the strangers' pool", "[server][lim
   RawConnection a(s.port()), b(s.port());
   CHECK(a.closed_by_server(2s));  // b took the one stranger's place
   CHECK_FALSE(console.closed_by_server(300ms));
+}
+
+TEST_CASE("a slow reader still gets a large answer whole", "[server][limits][write]") {
+  // Past the request's 300 ms: the write has its own deadline (the stall timeout, 10 s).
+  TestServer s(nullptr, [](server::ServerConfig& c) { c.request_timeout = 300ms; });
+  const std::string body(16 << 20, 'x');
+  std::ofstream(s.dir.path / "web" / "big.txt") << body;
+  RawConnection reader(s.port(), 64 * 1024);
+  reader.send("GET /big.txt HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+  // 64 KiB every 4 ms: about 1 s for the whole body, over three times the read deadline.
+  const std::string answer = reader.read_slowly(64 * 1024, 4ms, 20s);
+  REQUIRE(answer.rfind("HTTP/1.1 200", 0) == 0);
+  CHECK(answer.size() - (answer.find("\r\n\r\n") + 4) == body.size());
 }

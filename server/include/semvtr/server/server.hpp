@@ -37,7 +37,8 @@ struct ServerConfig {
   std::chrono::milliseconds first_request_timeout{5000};
   int max_unauthenticated_connections = 16;
   int max_connections = 64;                       // authenticated connections; more get 503
-  std::chrono::milliseconds stall_timeout{10000}; // a client not reading this long is closed
+  // A client not reading this long is closed: a response write, a WebSocket or MJPEG stream.
+  std::chrono::milliseconds stall_timeout{10000};
   std::size_t log_queue_bytes = 64 * 1024;        // per WebSocket client, log and replies
   std::size_t max_client_message_bytes = 4096;    // WebSocket messages from a client
   // Kernel send buffer of streaming connections: fixed, so a stalled client's kernel memory
