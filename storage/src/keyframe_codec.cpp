@@ -154,6 +154,16 @@ Keyframe decode_keyframe(const std::uint8_t* data, std::size_t size) {
   return k;
 }
 
+std::size_t implied_payload_size(const std::uint8_t* data, std::size_t size) {
+  if (size < 1 || (data[0] & ~(kFlagPose | kFlagHeading | kFlagAltitude))) return 0;
+  const std::uint8_t flags = data[0];
+  const std::size_t head = 1 + 8 + (flags & kFlagPose ? 32 : 0) + (flags & kFlagHeading ? 8 : 0) +
+                           (flags & kFlagAltitude ? 8 : 0);
+  if (size < head + 2) return 0;
+  const std::size_t count = std::size_t{data[head]} | std::size_t{data[head + 1]} << 8;
+  return head + 2 + kObjectBytes * count;
+}
+
 std::vector<std::uint8_t> encode_record(const Keyframe& k) {
   check_storable(k);
   const std::size_t length = payload_size(k);

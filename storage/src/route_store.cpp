@@ -82,6 +82,16 @@ std::vector<std::uint8_t> read_keyframes(const fs::path& dir) {
   }
 }
 
+// The number as written (its thumbnail's name) of the k-th record that verifies. Beyond the
+// last one (a thumbnail is written before its record) the numbers run on from it.
+std::int64_t record_number(const fs::path& dir, std::int64_t k) {
+  const std::vector<std::int64_t> numbers =
+      detail::scan_keyframe_file(read_keyframes(dir), detail::keyframes_path(dir).string()).record_numbers;
+  const auto size = static_cast<std::int64_t>(numbers.size());
+  if (k < size) return numbers[static_cast<std::size_t>(k)];
+  return size == 0 ? k : numbers.back() + (k - size + 1);
+}
+
 void add_warnings(LoadedRoute& loaded, const fs::path& dir) {
   const std::int64_t records = static_cast<std::int64_t>(loaded.route.keyframes.size());
   if (!loaded.manifest.complete)
@@ -153,6 +163,7 @@ LoadedRoute RouteStore::load(const std::string& id) const {
   loaded.route.keyframes = std::move(scan.keyframes);
   loaded.torn_tail = std::move(scan.torn_tail);
   loaded.torn_offset = scan.torn_offset;
+  loaded.damaged = std::move(scan.damaged);
   add_warnings(loaded, dir);
   return loaded;
 }
@@ -219,7 +230,7 @@ std::optional<std::vector<std::uint8_t>> RouteStore::thumbnail(const std::string
   const fs::path dir = existing_route_dir(id);
   if (k < 0) return std::nullopt;
   try {
-    return detail::read_file(detail::thumb_path(dir, k));
+    return detail::read_file(detail::thumb_path(dir, record_number(dir, k)));
   } catch (const StoreError& e) {
     if (e.kind != Kind::not_found) throw;
     return std::nullopt;

@@ -113,8 +113,9 @@ TEST_CASE("a whole last record with a wrong CRC is dropped and reported", "[stor
   CHECK_THAT(loaded.torn_tail.value_or(""), Catch::Contains("CRC") && !Catch::Contains("middle"));
 }
 
-TEST_CASE("any flipped bit in a record drops that record and those after it", "[storage][recovery]") {
+TEST_CASE("any flipped bit in a record drops that record only", "[storage][recovery]") {
   SmallRoute r;
+  const std::vector<Keyframe> all = r.store.load("r").route.keyframes;
   for (std::size_t byte = kKeyframeFileHeaderSize; byte < r.bytes.size(); ++byte) {
     for (int bit = 0; bit < 8; ++bit) {
       INFO("byte " << byte << " bit " << bit);
@@ -123,22 +124,115 @@ TEST_CASE("any flipped bit in a record drops that record and those after it", "[
       write_bytes(r.file, bytes);
       const LoadedRoute loaded = r.store.load("r");
       const std::size_t hit = r.whole_records(byte);  // the record holding the flipped byte
-      CHECK(loaded.route.keyframes.size() == hit);
-      CHECK(loaded.torn_offset == static_cast<std::int64_t>(r.record_starts[hit]));
+      std::vector<Keyframe> expected = all;
+      expected.erase(expected.begin() + static_cast<std::ptrdiff_t>(hit));
+      CHECK(loaded.route.keyframes == expected);
+      if (hit == 2) {  // the last record: a torn tail
+        CHECK(loaded.torn_offset == static_cast<std::int64_t>(r.record_starts[2]));
+        CHECK(loaded.damaged.empty());
+      } else {
+        CHECK(loaded.torn_offset == -1);
+        REQUIRE(loaded.damaged.size() == 1);
+        CHECK(loaded.damaged[0].offset == static_cast<std::int64_t>(r.record_starts[hit]));
+        CHECK(loaded.damaged[0].size == static_cast<std::int64_t>(r.record_starts[hit + 1] - r.record_starts[hit]));
+      }
     }
   }
 }
 
-TEST_CASE("a CRC mismatch in the middle keeps the records before it", "[storage][recovery]") {
-  SmallRoute r;
+TEST_CASE("a damaged record in the middle is reported with its offset, size and where loading resumed",
+          "[storage][recovery]") {
+  SmallRoute r;  // records of 51, 81 and 61 bytes at 16, 67 and 148
   std::vector<std::uint8_t> bytes = r.bytes;
   bytes[r.record_starts[1] + kRecordHeaderSize + 2] ^= 0x40;  // inside record 1's timestamp
   write_bytes(r.file, bytes);
   const LoadedRoute loaded = r.store.load("r");
+  CHECK(loaded.route.keyframes.size() == 2);
+  CHECK_FALSE(loaded.torn_tail.has_value());
+  REQUIRE(loaded.damaged.size() == 1);
+  const DamagedRange& d = loaded.damaged[0];
+  CHECK(d.offset == 67);
+  CHECK(d.size == 81);
+  CHECK(d.first_record == 1);
+  CHECK(d.records_lost == 1);
+  CHECK(d.message == r.file.string() + ": record 1 at byte 67 fails its CRC check; 81 bytes skipped "
+                                       "(1 record lost), resynchronised at byte 148");
+}
+
+TEST_CASE("a zeroed stretch across several records is skipped to the next whole record", "[storage][recovery]") {
+  TempDir dir;
+  RouteStore store(dir.path());
+  Route route;
+  for (int i = 0; i < 10; ++i) route.keyframes.push_back(grid_keyframe(i, 4));  // 91 bytes each
+  store.save("r", route, nlohmann::json::object());
+  const fs::path file = dir.path() / "routes/r/keyframes.bin";
+  std::vector<std::uint8_t> bytes = read_bytes(file);
+  const std::size_t record = 91;
+  REQUIRE(bytes.size() == kKeyframeFileHeaderSize + 10 * record);
+  // From the middle of record 2 to the middle of record 5, as a lost disk block would.
+  std::fill(bytes.begin() + 16 + 2 * 91 + 40, bytes.begin() + 16 + 5 * 91 + 50, 0);
+  write_bytes(file, bytes);
+  const LoadedRoute loaded = store.load("r");
+  REQUIRE(loaded.route.keyframes.size() == 6);
+  CHECK(loaded.route.keyframes[2].timestamp_s == route.keyframes[6].timestamp_s);
+  REQUIRE(loaded.damaged.size() == 1);
+  CHECK(loaded.damaged[0].offset == 16 + 2 * 91);
+  CHECK(loaded.damaged[0].size == 4 * 91);
+  CHECK(loaded.damaged[0].first_record == 2);
+  CHECK(loaded.damaged[0].records_lost == 4);
+  CHECK_FALSE(loaded.torn_tail.has_value());
+}
+
+TEST_CASE("the loader does not resynchronise on a stray record whose CRC verifies but that does not decode",
+          "[storage][recovery]") {
+  SmallRoute r;
+  // A record with a NaN timestamp and a CRC made to match, after 3 junk bytes, before record 1.
+  std::vector<std::uint8_t> stray = encode_record(grid_keyframe(5, 2));
+  const std::uint8_t nan[8] = {0, 0, 0, 0, 0, 0, 0xF8, 0x7F};  // quiet NaN, little-endian
+  std::copy(std::begin(nan), std::end(nan), stray.begin() + kRecordHeaderSize + 1);  // the timestamp
+  const std::uint32_t crc = crc32(stray.data() + kRecordHeaderSize, stray.size() - kRecordHeaderSize);
+  for (int i = 0; i < 4; ++i) stray[4 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(crc >> (8 * i));
+  stray.insert(stray.begin(), {0xFF, 0xFF, 0xFF});
+  std::vector<std::uint8_t> bytes = r.bytes;
+  bytes.insert(bytes.begin() + static_cast<std::ptrdiff_t>(r.record_starts[1]), stray.begin(), stray.end());
+  write_bytes(r.file, bytes);
+  const LoadedRoute loaded = r.store.load("r");
+  CHECK(loaded.route.keyframes.size() == 3);
+  REQUIRE(loaded.damaged.size() == 1);
+  CHECK(loaded.damaged[0].offset == static_cast<std::int64_t>(r.record_starts[1]));
+  CHECK(loaded.damaged[0].size == static_cast<std::int64_t>(stray.size()));
+}
+
+TEST_CASE("damage with no whole record after it is a torn tail that says so", "[storage][recovery]") {
+  SmallRoute r;
+  std::vector<std::uint8_t> bytes(r.bytes.begin(), r.bytes.begin() + static_cast<std::ptrdiff_t>(r.record_starts[2]));
+  bytes[r.record_starts[1] + kRecordHeaderSize + 2] ^= 0x40;  // record 1, now the last
+  bytes.insert(bytes.end(), 30, 0xAB);  // then junk
+  write_bytes(r.file, bytes);
+  const LoadedRoute loaded = r.store.load("r");
   CHECK(loaded.route.keyframes.size() == 1);
+  CHECK(loaded.damaged.empty());
   CHECK(loaded.torn_offset == static_cast<std::int64_t>(r.record_starts[1]));
   CHECK_THAT(loaded.torn_tail.value_or(""),
-             Catch::Contains("CRC") && Catch::Contains("record 1") && Catch::Contains("middle of the file"));
+             Catch::Contains("record 1") && Catch::Contains("CRC") && Catch::Contains("middle of the file"));
+}
+
+TEST_CASE("past a damaged record each keyframe keeps its own thumbnail", "[storage][recovery]") {
+  TempDir dir;
+  RouteStore store(dir.path());
+  auto writer = store.create("t", "t", {640, 480}, nlohmann::json::object());
+  for (int i = 0; i < 5; ++i) writer->append(grid_keyframe(i, 2), {0xFF, 0xD8, static_cast<std::uint8_t>(i)});
+  writer->finish();
+  const fs::path file = dir.path() / "routes/t/keyframes.bin";
+  std::vector<std::uint8_t> bytes = read_bytes(file);
+  const std::size_t record = encode_record(grid_keyframe(0, 2)).size();
+  bytes[kKeyframeFileHeaderSize + record + kRecordHeaderSize + 3] ^= 0x01;  // record 1's payload
+  write_bytes(file, bytes);
+  REQUIRE(store.load("t").route.keyframes.size() == 4);
+  CHECK(store.thumbnail("t", 0) == std::vector<std::uint8_t>{0xFF, 0xD8, 0});
+  CHECK(store.thumbnail("t", 1) == std::vector<std::uint8_t>{0xFF, 0xD8, 2});
+  CHECK(store.thumbnail("t", 3) == std::vector<std::uint8_t>{0xFF, 0xD8, 4});
+  CHECK_FALSE(store.thumbnail("t", 4).has_value());
 }
 
 TEST_CASE("a foreign keyframe file is corrupt, naming the file", "[storage][recovery]") {

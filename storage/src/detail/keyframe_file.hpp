@@ -1,6 +1,6 @@
 #pragma once
-// Reading a whole keyframes.bin: the header must be ours, the records are kept up to the first
-// torn or corrupt one.
+// Reading a whole keyframes.bin: the header must be ours; a damaged record is skipped and the
+// scan resynchronises on the next whole record that verifies; a damaged end is a torn tail.
 
 #include <cstdint>
 #include <optional>
@@ -8,13 +8,16 @@
 #include <vector>
 
 #include "semvtr/core/types.hpp"
+#include "semvtr/storage/route_store.hpp"
 
 namespace semvtr::detail {
 
 struct KeyframeScan {
-  std::vector<Keyframe> keyframes;       // every whole, valid record before the first bad one
-  std::optional<std::string> torn_tail;  // what was dropped and why (names the file)
-  std::int64_t torn_offset = -1;         // byte offset of the first dropped byte
+  std::vector<Keyframe> keyframes;          // every whole record that verifies, in file order
+  std::vector<std::int64_t> record_numbers; // per keyframe, its number as written (thumbnail name)
+  std::vector<DamagedRange> damaged;        // skipped stretches with whole records after them
+  std::optional<std::string> torn_tail;     // what was dropped at the end and why (names the file)
+  std::int64_t torn_offset = -1;            // byte offset of the first dropped byte
 };
 
 // Throws StoreError(corrupt) when the header is foreign or of an unsupported version.

@@ -42,6 +42,9 @@ inline constexpr float kBoxMaxPx = 30719.5f;     // largest storable box coordin
 std::vector<std::uint8_t> encode_keyframe(const Keyframe& keyframe);
 // Decodes one payload. Throws StoreError(corrupt) with a message saying what is wrong.
 Keyframe decode_keyframe(const std::uint8_t* data, std::size_t size);
+// The payload size that a payload's flags and object count imply, or 0 when its flags are
+// unknown or `size` is too short to hold them: lets a scanner reject a candidate record in O(1).
+std::size_t implied_payload_size(const std::uint8_t* data, std::size_t size);
 // A whole record: length, CRC32 and payload, ready to append.
 std::vector<std::uint8_t> encode_record(const Keyframe& keyframe);
 // The 16-byte file header.

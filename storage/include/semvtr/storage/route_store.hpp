@@ -9,7 +9,9 @@
 //   DATA/routes/<id>/thumbs/<k>.jpg   optional JPEG thumbnail per keyframe
 //
 // A crash mid-write loses at most the record being written; loading a torn file keeps every
-// whole record and reports the torn tail. Errors name the file and what is wrong.
+// whole record and reports the torn tail. A damaged record inside the file is skipped and
+// reported; loading carries on at the next whole record that verifies. Errors name the file and
+// what is wrong.
 // Routes appear and disappear atomically: create/save build the folder under a hidden name and
 // rename it into place; remove renames it away before deleting it.
 // A RouteStore holds no state beyond its path: one per process or many, all see the same files,
@@ -49,6 +51,19 @@ struct RouteManifest {
   nlohmann::json metadata = nlohmann::json::object(); // free: world name, path length, ...
 };
 
+// A stretch of keyframes.bin the loader skipped: no record in it verifies, a whole one follows.
+struct DamagedRange {
+  std::int64_t offset = 0;        // byte offset of the first skipped byte (the damaged record)
+  std::int64_t size = 0;          // bytes skipped; loading resumed at offset + size
+  std::int64_t first_record = 0;  // the number, as written, of the first record lost
+  // Exact when the damaged record's length still holds (a flipped bit in its payload or CRC);
+  // otherwise the skipped bytes over the mean size of the records that verify, at least 1.
+  std::int64_t records_lost = 1;
+  // "DATA/routes/x/keyframes.bin: record 3 at byte 409 fails its CRC check; 131 bytes skipped
+  // (1 record lost), resynchronised at byte 540"
+  std::string message;
+};
+
 struct LoadedRoute {
   RouteManifest manifest;          // keyframe_count corrected to the records actually loaded
   Route route;
@@ -56,6 +71,10 @@ struct LoadedRoute {
   // e.g. "DATA/routes/x/keyframes.bin: record 3 at byte 409 is truncated (...); 20 bytes dropped".
   std::optional<std::string> torn_tail;
   std::int64_t torn_offset = -1;   // byte offset in keyframes.bin of the first dropped byte
+  // Damaged stretches skipped in the middle of the file, in file order. The keyframes after one
+  // keep their order but move up: route.keyframes[k] is always the k-th record that verified,
+  // and thumbnail(id, k) maps k to the thumbnail written with that record.
+  std::vector<DamagedRange> damaged;
   // Non-fatal findings, e.g. the manifest's keyframe count differs from the records (the
   // records are trusted) or the route was never finished (teach interrupted).
   std::vector<std::string> warnings;
@@ -98,7 +117,9 @@ class RouteStore {
                      const nlohmann::json& metadata = nlohmann::json::object());
   RouteManifest rename(const std::string& id, const std::string& new_name);
   void remove(const std::string& id);
-  // The JPEG thumbnail of keyframe k, if one was stored. Throws not_found for a missing route.
+  // The JPEG thumbnail of keyframe k (k as in LoadedRoute::route, so past a damaged range it
+  // reads keyframes.bin to find k's thumbnail), if one was stored. Throws not_found for a
+  // missing route.
   std::optional<std::vector<std::uint8_t>> thumbnail(const std::string& id, std::int64_t k) const;
   // A fresh unique id derived from a display name ("Lab loop 2" -> "lab-loop-2", "-2"...).
   // Not a reservation: create() still throws already_exists if another caller took it first.
