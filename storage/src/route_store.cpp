@@ -178,10 +178,12 @@ std::unique_ptr<RouteWriter> RouteStore::create(const std::string& id, const std
   StagingDir staging(routes_dir());
   detail::write_manifest(staging.path(), m);
   detail::File keyframes = detail::File::create_new(detail::keyframes_path(staging.path()));
+  // Locked before it is published, so it never looks like an interrupted teach.
+  detail::FileLock writing = detail::FileLock::exclusive(detail::keyframes_path(staging.path()));
   keyframes.append_all(keyframe_file_header(), 0);
   keyframes.sync();
   staging.publish(target, id);  // the open file moves with its folder
-  return std::make_unique<detail::FileRouteWriter>(target, m, std::move(keyframes));
+  return std::make_unique<detail::FileRouteWriter>(target, m, std::move(keyframes), std::move(writing));
 }
 
 RouteManifest RouteStore::save(const std::string& id, const Route& route, const nlohmann::json& config,
@@ -209,6 +211,7 @@ RouteManifest RouteStore::save(const std::string& id, const Route& route, const 
 
 RouteManifest RouteStore::rename(const std::string& id, const std::string& new_name) {
   const fs::path dir = existing_route_dir(id);
+  const detail::FileLock lock = detail::FileLock::exclusive(dir);  // else a finish meanwhile is undone
   RouteManifest m = manifest_of(dir, id);
   m.name = new_name;
   detail::write_manifest(dir, m);

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <stdio.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -41,6 +42,20 @@ void write_atomic_bytes(const fs::path& path, const std::uint8_t* data, std::siz
     throw_io(path, "rename a temporary file onto");
   }
   fsync_dir(path.parent_path());
+}
+
+int open_for_lock(const fs::path& path, bool create) {
+  const int fd = create ? ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644)
+                        : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0 && errno == ENOENT) throw StoreError(StoreError::Kind::not_found, path.string() + ": is missing");
+  if (fd < 0) throw_io(path, "open for locking");
+  return fd;
+}
+
+int flock_retrying(int fd, int operation) {
+  int rc = ::flock(fd, operation);
+  while (rc != 0 && errno == EINTR) rc = ::flock(fd, operation);
+  return rc;
 }
 
 }  // namespace
@@ -97,6 +112,42 @@ void File::append_all(const std::vector<std::uint8_t>& bytes, std::uint64_t size
 
 void File::sync() {
   if (::fdatasync(fd_) != 0) throw_io(path_, "flush (fdatasync)");
+}
+
+FileLock FileLock::exclusive(const fs::path& path) {
+  const int fd = open_for_lock(path, false);
+  if (flock_retrying(fd, LOCK_EX) != 0) {
+    const int saved = errno;
+    ::close(fd);
+    errno = saved;
+    throw_io(path, "lock");
+  }
+  return FileLock(fd);
+}
+
+std::optional<FileLock> FileLock::try_exclusive(const fs::path& path, bool create) {
+  const int fd = open_for_lock(path, create);
+  if (flock_retrying(fd, LOCK_EX | LOCK_NB) == 0) return FileLock(fd);
+  const int saved = errno;
+  ::close(fd);
+  errno = saved;
+  if (saved == EWOULDBLOCK) return std::nullopt;
+  throw_io(path, "lock");
+}
+
+FileLock::~FileLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing the last descriptor of this open releases the lock
+}
+
+void FileLock::write_contents(const std::string& text, const fs::path& path) {
+  if (::ftruncate(fd_, 0) != 0) throw_io(path, "truncate");
+  const auto* data = reinterpret_cast<const std::uint8_t*>(text.data());
+  for (std::size_t done = 0; done < text.size();) {
+    const ssize_t n = ::pwrite(fd_, data + done, text.size() - done, static_cast<off_t>(done));
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw_io(path, "write");
+    done += static_cast<std::size_t>(n);
+  }
 }
 
 void write_file_atomic(const fs::path& path, const std::string& bytes) {

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,25 @@ class File {
   bool damaged_ = false;  // a failed write could not be cut back: appending more would hide it
 };
 
+// An flock(2) on a file or folder, held until destroyed. The kernel drops it when the process
+// dies, so a crash never leaves one behind; two opens conflict even within one process.
+class FileLock {
+ public:
+  // Waits for the lock. Throws StoreError(not_found) when `path` does not exist, (io) otherwise.
+  static FileLock exclusive(const fs::path& path);
+  // Without waiting: nullopt when another open holds it. With `create`, makes a missing file.
+  static std::optional<FileLock> try_exclusive(const fs::path& path, bool create = false);
+  FileLock(FileLock&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
+  FileLock& operator=(FileLock&&) = delete;
+  ~FileLock();
+  // Replaces the locked file's contents (e.g. the holder's pid).
+  void write_contents(const std::string& text, const fs::path& path);
+
+ private:
+  explicit FileLock(int fd) : fd_(fd) {}
+  int fd_ = -1;
+};
+
 // Writes `bytes` to `path` atomically: temp file beside it, fsync, rename, fsync the directory.
 void write_file_atomic(const fs::path& path, const std::string& bytes);
 void write_file_atomic(const fs::path& path, const std::vector<std::uint8_t>& bytes);
@@ -44,7 +64,7 @@ std::vector<std::uint8_t> read_file(const fs::path& path);
 // rename(2) that fails with EEXIST instead of replacing an existing target (renameat2 NOREPLACE).
 // Returns false when the target exists.
 bool rename_no_replace(const fs::path& from, const fs::path& to);
-// A name no other caller in this or another process picks: ".<tag>-<pid>-<counter>-<random>".
+// A name no other caller in this or another process picks: ".<tag>-<pid>-<random>".
 std::string hidden_unique_name(const std::string& tag);
 
 }  // namespace semvtr::detail

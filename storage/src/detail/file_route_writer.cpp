@@ -7,10 +7,11 @@
 
 namespace semvtr::detail {
 
-FileRouteWriter::FileRouteWriter(fs::path route_dir, RouteManifest manifest, File keyframes)
+FileRouteWriter::FileRouteWriter(fs::path route_dir, RouteManifest manifest, File keyframes, FileLock writing)
     : route_dir_(std::move(route_dir)),
       manifest_(std::move(manifest)),
       keyframes_(std::move(keyframes)),
+      writing_(std::move(writing)),
       file_size_(kKeyframeFileHeaderSize) {}
 
 void FileRouteWriter::append(const Keyframe& keyframe, const std::vector<std::uint8_t>& jpeg_thumbnail) {
@@ -34,9 +35,6 @@ void FileRouteWriter::write_thumbnail(const std::vector<std::uint8_t>& jpeg) {
 
 // The display name on disk: rename() may have changed it while teaching.
 std::string FileRouteWriter::current_name() const {
-  std::error_code ec;
-  if (!fs::is_directory(route_dir_, ec))
-    throw StoreError(StoreError::Kind::not_found, route_dir_.string() + ": the route was removed while being taught");
   try {
     return read_manifest(route_dir_).name;
   } catch (const StoreError& e) {
@@ -49,6 +47,10 @@ RouteManifest FileRouteWriter::finish(const nlohmann::json& metadata) {
   if (finished_) throw std::logic_error("RouteWriter::finish called twice");
   if (!metadata.is_object()) throw std::invalid_argument("RouteWriter::finish: metadata must be a JSON object");
   RouteManifest m = manifest_;
+  std::error_code ec;
+  if (!fs::is_directory(route_dir_, ec))
+    throw StoreError(StoreError::Kind::not_found, route_dir_.string() + ": the route was removed while being taught");
+  const FileLock lock = FileLock::exclusive(route_dir_);  // a rename meanwhile waits, then keeps our count
   m.name = current_name();
   m.keyframe_count = count_;
   m.complete = true;

@@ -10,8 +10,9 @@ namespace semvtr::detail {
 
 class FileRouteWriter final : public RouteWriter {
  public:
-  // `keyframes` is open for appending and already holds the file header.
-  FileRouteWriter(fs::path route_dir, RouteManifest manifest, File keyframes);
+  // `keyframes` is open for appending and already holds the file header; `writing` locks it
+  // for the writer's lifetime: a route whose keyframes.bin nobody locks is not being taught.
+  FileRouteWriter(fs::path route_dir, RouteManifest manifest, File keyframes, FileLock writing);
 
   void append(const Keyframe& keyframe, const std::vector<std::uint8_t>& jpeg_thumbnail) override;
   std::int64_t count() const override { return count_; }
@@ -24,6 +25,7 @@ class FileRouteWriter final : public RouteWriter {
   fs::path route_dir_;
   RouteManifest manifest_;
   File keyframes_;
+  FileLock writing_;
   std::uint64_t file_size_;
   std::int64_t count_ = 0;
   bool finished_ = false;

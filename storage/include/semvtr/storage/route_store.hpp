@@ -16,6 +16,9 @@
 // rename it into place; remove renames it away before deleting it.
 // A RouteStore holds no state beyond its path: one per process or many, all see the same files,
 // and its methods may be called from several threads. A RouteWriter belongs to one thread.
+// Manifest updates (rename, finish) are serialised per route by an flock(2) on the route
+// folder, across threads and processes; a RouteWriter holds an flock on its keyframes.bin for
+// its lifetime, so others can tell a live teach from an interrupted one.
 // Every method taking an id throws StoreError(bad_id) for an id is_valid_route_id rejects,
 // before touching the file system.
 
