@@ -1,5 +1,6 @@
 # The flat-file route store: manifests (JSON) and append-only keyframe records.
 add_library(semvtr_storage
+  src/data_dir_lock.cpp
   src/keyframe_codec.cpp
   src/route_id.cpp
   src/route_store.cpp

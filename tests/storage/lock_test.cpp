@@ -1,4 +1,4 @@
-// Locks: manifest updates serialised per route.
+// Locks: manifest updates serialised per route, one process per data directory.
 
 #include <catch2/catch.hpp>
 
@@ -9,6 +9,7 @@
 #include <atomic>
 #include <thread>
 
+#include "semvtr/storage/data_dir_lock.hpp"
 #include "semvtr/storage/route_store.hpp"
 #include "store_fixtures.hpp"
 
@@ -52,6 +53,21 @@ struct Child {
     ::waitpid(pid, nullptr, 0);
   }
 };
+
+StoreError lock_error(const std::filesystem::path& dir) {
+  try {
+    DataDirLock second(dir);
+  } catch (const StoreError& e) {
+    return e;
+  }
+  FAIL("the second lock was taken");
+  return StoreError(StoreError::Kind::io, "");
+}
+
+std::string in_use_message(const std::filesystem::path& dir, long pid) {
+  return dir.string() + " is in use by another semvtr process (pid " + std::to_string(pid) +
+         "); stop it or use --data OTHER";
+}
 
 }  // namespace
 
@@ -107,4 +123,46 @@ TEST_CASE("renames in another process during a finish keep both the last name an
     store.rename(id, "final");
     check_survived(store, id);
   }
+}
+
+TEST_CASE("a second lock on a data directory fails naming the holder's pid", "[storage][lock]") {
+  TempDir dir;
+  DataDirLock first(dir.path() / "data");
+  const StoreError e = lock_error(dir.path() / "data");
+  CHECK(e.kind == StoreError::Kind::in_use);
+  CHECK(std::string(e.what()) == in_use_message(dir.path() / "data", ::getpid()));
+}
+
+TEST_CASE("a released data directory can be locked again", "[storage][lock]") {
+  TempDir dir;
+  { DataDirLock first(dir.path()); }
+  DataDirLock again(dir.path());
+  CHECK(std::filesystem::exists(again.path()));
+}
+
+TEST_CASE("a data directory locked by a process that is killed can be locked at once", "[storage][lock]") {
+  TempDir dir;
+  int ready[2];
+  REQUIRE(::pipe(ready) == 0);
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    try {
+      DataDirLock held(dir.path());
+      if (::write(ready[1], "x", 1) != 1) ::_exit(1);
+      ::pause();
+    } catch (const std::exception&) {
+      ::_exit(2);  // the parent's read fails and says so
+    }
+    ::_exit(0);
+  }
+  ::close(ready[1]);
+  {
+    const Child holder{child};
+    char x;
+    REQUIRE(::read(ready[0], &x, 1) == 1);
+    CHECK(std::string(lock_error(dir.path()).what()) == in_use_message(dir.path(), child));
+  }
+  ::close(ready[0]);
+  CHECK_NOTHROW(DataDirLock(dir.path()));
 }

@@ -6,7 +6,7 @@
 
 namespace semvtr {
 
-// Thrown for a bad route id, a missing route, or a corrupt or foreign file.
+// Thrown for a bad route id, a missing route, a corrupt or foreign file, or a busy data directory.
 struct StoreError : std::runtime_error {
   enum class Kind {
     bad_id,          // the id breaks the rules of is_valid_route_id
@@ -14,6 +14,7 @@ struct StoreError : std::runtime_error {
     already_exists,  // create/save with an id that is taken
     corrupt,         // a foreign or damaged file (manifest, keyframe file header, record)
     io,              // the operating system refused (permissions, disk full, ...)
+    in_use,          // the data directory is locked by another process (DataDirLock)
   };
   StoreError(Kind kind, const std::string& message) : std::runtime_error(message), kind(kind) {}
   Kind kind;
