@@ -2,6 +2,7 @@
 add_library(semvtr_storage
   src/data_dir_lock.cpp
   src/keyframe_codec.cpp
+  src/recovery.cpp
   src/route_id.cpp
   src/route_store.cpp
   src/detail/file_io.cpp

@@ -34,7 +34,7 @@ semvtr_test(bebop_tests
 
 semvtr_test(storage_tests
   SOURCES storage/store_fixtures.cpp storage/keyframe_codec_test.cpp storage/route_store_test.cpp
-          storage/recovery_test.cpp storage/lock_test.cpp
+          storage/recovery_test.cpp storage/recover_test.cpp storage/lock_test.cpp
   LIBS semvtr_storage)
 
 semvtr_test(detector_tests

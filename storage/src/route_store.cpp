@@ -178,7 +178,7 @@ std::unique_ptr<RouteWriter> RouteStore::create(const std::string& id, const std
   StagingDir staging(routes_dir());
   detail::write_manifest(staging.path(), m);
   detail::File keyframes = detail::File::create_new(detail::keyframes_path(staging.path()));
-  // Locked before it is published, so it never looks like an interrupted teach.
+  // Locked before it is published, so recover() never mistakes it for a crashed teach.
   detail::FileLock writing = detail::FileLock::exclusive(detail::keyframes_path(staging.path()));
   keyframes.append_all(keyframe_file_header(), 0);
   keyframes.sync();

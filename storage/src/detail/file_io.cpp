@@ -6,7 +6,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <random>
 
@@ -205,6 +208,24 @@ std::string hidden_unique_name(const std::string& tag) {
   std::snprintf(suffix, sizeof suffix, "-%ld-%016llx", static_cast<long>(::getpid()),
                 static_cast<unsigned long long>(r));
   return "." + tag + suffix;
+}
+
+std::optional<long> hidden_name_pid(const std::string& name) {
+  constexpr std::size_t kRandomDigits = 16;
+  const std::size_t last = name.rfind('-');
+  if (name.empty() || name[0] != '.' || last == std::string::npos || last < 2 ||
+      name.size() - last - 1 != kRandomDigits ||
+      !std::all_of(name.begin() + static_cast<std::ptrdiff_t>(last) + 1, name.end(),
+                   [](unsigned char c) { return std::isxdigit(c) != 0; }))
+    return std::nullopt;
+  const std::size_t before = name.rfind('-', last - 1);
+  if (before == std::string::npos || before < 2) return std::nullopt;  // ".<tag>-": a tag of 1+
+  long pid = 0;
+  const char* first = name.data() + before + 1;
+  const char* end = name.data() + last;
+  const auto [ptr, ec] = std::from_chars(first, end, pid);
+  if (ec != std::errc() || ptr != end || first == end || pid <= 0) return std::nullopt;
+  return pid;
 }
 
 }  // namespace semvtr::detail

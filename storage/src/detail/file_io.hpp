@@ -66,5 +66,7 @@ std::vector<std::uint8_t> read_file(const fs::path& path);
 bool rename_no_replace(const fs::path& from, const fs::path& to);
 // A name no other caller in this or another process picks: ".<tag>-<pid>-<random>".
 std::string hidden_unique_name(const std::string& tag);
+// The pid in a name hidden_unique_name made, or nullopt for any other name.
+std::optional<long> hidden_name_pid(const std::string& name);
 
 }  // namespace semvtr::detail

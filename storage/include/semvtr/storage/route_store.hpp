@@ -10,15 +10,16 @@
 //
 // A crash mid-write loses at most the record being written; loading a torn file keeps every
 // whole record and reports the torn tail. A damaged record inside the file is skipped and
-// reported; loading carries on at the next whole record that verifies. Errors name the file and
-// what is wrong.
+// reported; loading carries on at the next whole record that verifies. recover(), run once at
+// start-up, finishes routes a crash left unfinished and sweeps leftovers. Errors name the file
+// and what is wrong.
 // Routes appear and disappear atomically: create/save build the folder under a hidden name and
 // rename it into place; remove renames it away before deleting it.
 // A RouteStore holds no state beyond its path: one per process or many, all see the same files,
 // and its methods may be called from several threads. A RouteWriter belongs to one thread.
-// Manifest updates (rename, finish) are serialised per route by an flock(2) on the route
-// folder, across threads and processes; a RouteWriter holds an flock on its keyframes.bin for
-// its lifetime, so others can tell a live teach from an interrupted one.
+// Manifest updates (rename, finish, recover) are serialised per route by an flock(2) on the
+// route folder, across threads and processes; a RouteWriter holds an flock on its keyframes.bin
+// for its lifetime, so recover() never finishes a route that a live process is teaching.
 // Every method taking an id throws StoreError(bad_id) for an id is_valid_route_id rejects,
 // before touching the file system.
 
@@ -99,6 +100,16 @@ class RouteWriter {
   virtual RouteManifest finish(const nlohmann::json& metadata = nlohmann::json::object()) = 0;
 };
 
+// What recover() did: one entry per route finished or folder swept, one message per problem it
+// left alone.
+struct RecoveryReport {
+  std::vector<RouteManifest> completed;  // finished from their keyframe file; metadata "recovered"
+  std::vector<std::filesystem::path> swept;  // leftover staging and trash folders, temp files
+  std::vector<std::string> damaged;      // unreadable routes, damaged records, torn tails
+  // One line per entry, for a log: "recovered route lab: the teach was interrupted ...".
+  std::vector<std::string> lines() const;
+};
+
 class RouteStore {
  public:
   // Creates DATA/routes if missing. Throws StoreError(io) when the directory cannot be used.
@@ -120,6 +131,12 @@ class RouteStore {
                      const nlohmann::json& metadata = nlohmann::json::object());
   RouteManifest rename(const std::string& id, const std::string& new_name);
   void remove(const std::string& id);
+  // Call once at start-up, before this process creates, saves or removes any route: finishes
+  // every route left unfinished (manifest complete == false) whose keyframes.bin no live
+  // RouteWriter holds, with keyframe_count = the records that verify and metadata "recovered":
+  // {"reason": "...", "at": <UTC>}; deletes hidden staging and trash folders and temp files
+  // whose process (the pid in their name) has ended or is this one; reports damaged routes.
+  RecoveryReport recover();
   // The JPEG thumbnail of keyframe k (k as in LoadedRoute::route, so past a damaged range it
   // reads keyframes.bin to find k's thumbnail), if one was stored. Throws not_found for a
   // missing route.
