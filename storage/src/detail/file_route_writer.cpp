@@ -28,8 +28,9 @@ void FileRouteWriter::write_thumbnail(const std::vector<std::uint8_t>& jpeg) {
   if (jpeg.size() < 2 || jpeg[0] != 0xFF || jpeg[1] != 0xD8)
     throw std::invalid_argument("thumbnail is not a JPEG (it does not start with FF D8)");
   std::error_code ec;
-  fs::create_directory(thumbs_dir(route_dir_), ec);
+  const bool created = fs::create_directory(thumbs_dir(route_dir_), ec);
   if (ec) throw StoreError(StoreError::Kind::io, thumbs_dir(route_dir_).string() + ": cannot create: " + ec.message());
+  if (created) fsync_dir(route_dir_);  // else a power cut may lose thumbs/ and every thumbnail in it
   write_file_atomic(thumb_path(route_dir_, count_), jpeg);
 }
 
