@@ -82,6 +82,16 @@ std::vector<std::uint8_t> read_keyframes(const fs::path& dir) {
   }
 }
 
+// The number as written (its thumbnail's name) of the k-th record that verifies. Beyond the
+// last one (a thumbnail is written before its record) the numbers run on from it.
+std::int64_t record_number(const fs::path& dir, std::int64_t k) {
+  const std::vector<std::int64_t> numbers =
+      detail::scan_keyframe_file(read_keyframes(dir), detail::keyframes_path(dir).string()).record_numbers;
+  const auto size = static_cast<std::int64_t>(numbers.size());
+  if (k < size) return numbers[static_cast<std::size_t>(k)];
+  return size == 0 ? k : numbers.back() + (k - size + 1);
+}
+
 void add_warnings(LoadedRoute& loaded, const fs::path& dir) {
   const std::int64_t records = static_cast<std::int64_t>(loaded.route.keyframes.size());
   if (!loaded.manifest.complete)
@@ -153,6 +163,7 @@ LoadedRoute RouteStore::load(const std::string& id) const {
   loaded.route.keyframes = std::move(scan.keyframes);
   loaded.torn_tail = std::move(scan.torn_tail);
   loaded.torn_offset = scan.torn_offset;
+  loaded.damaged = std::move(scan.damaged);
   add_warnings(loaded, dir);
   return loaded;
 }
@@ -167,10 +178,12 @@ std::unique_ptr<RouteWriter> RouteStore::create(const std::string& id, const std
   StagingDir staging(routes_dir());
   detail::write_manifest(staging.path(), m);
   detail::File keyframes = detail::File::create_new(detail::keyframes_path(staging.path()));
+  // Locked before it is published, so recover() never mistakes it for a crashed teach.
+  detail::FileLock writing = detail::FileLock::exclusive(detail::keyframes_path(staging.path()));
   keyframes.append_all(keyframe_file_header(), 0);
   keyframes.sync();
   staging.publish(target, id);  // the open file moves with its folder
-  return std::make_unique<detail::FileRouteWriter>(target, m, std::move(keyframes));
+  return std::make_unique<detail::FileRouteWriter>(target, m, std::move(keyframes), std::move(writing));
 }
 
 RouteManifest RouteStore::save(const std::string& id, const Route& route, const nlohmann::json& config,
@@ -198,6 +211,7 @@ RouteManifest RouteStore::save(const std::string& id, const Route& route, const 
 
 RouteManifest RouteStore::rename(const std::string& id, const std::string& new_name) {
   const fs::path dir = existing_route_dir(id);
+  const detail::FileLock lock = detail::FileLock::exclusive(dir);  // else a finish meanwhile is undone
   RouteManifest m = manifest_of(dir, id);
   m.name = new_name;
   detail::write_manifest(dir, m);
@@ -219,7 +233,7 @@ std::optional<std::vector<std::uint8_t>> RouteStore::thumbnail(const std::string
   const fs::path dir = existing_route_dir(id);
   if (k < 0) return std::nullopt;
   try {
-    return detail::read_file(detail::thumb_path(dir, k));
+    return detail::read_file(detail::thumb_path(dir, record_number(dir, k)));
   } catch (const StoreError& e) {
     if (e.kind != Kind::not_found) throw;
     return std::nullopt;

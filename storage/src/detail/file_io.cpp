@@ -2,10 +2,14 @@
 
 #include <fcntl.h>
 #include <stdio.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <random>
 
@@ -41,6 +45,20 @@ void write_atomic_bytes(const fs::path& path, const std::uint8_t* data, std::siz
     throw_io(path, "rename a temporary file onto");
   }
   fsync_dir(path.parent_path());
+}
+
+int open_for_lock(const fs::path& path, bool create) {
+  const int fd = create ? ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644)
+                        : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0 && errno == ENOENT) throw StoreError(StoreError::Kind::not_found, path.string() + ": is missing");
+  if (fd < 0) throw_io(path, "open for locking");
+  return fd;
+}
+
+int flock_retrying(int fd, int operation) {
+  int rc = ::flock(fd, operation);
+  while (rc != 0 && errno == EINTR) rc = ::flock(fd, operation);
+  return rc;
 }
 
 }  // namespace
@@ -99,6 +117,42 @@ void File::sync() {
   if (::fdatasync(fd_) != 0) throw_io(path_, "flush (fdatasync)");
 }
 
+FileLock FileLock::exclusive(const fs::path& path) {
+  const int fd = open_for_lock(path, false);
+  if (flock_retrying(fd, LOCK_EX) != 0) {
+    const int saved = errno;
+    ::close(fd);
+    errno = saved;
+    throw_io(path, "lock");
+  }
+  return FileLock(fd);
+}
+
+std::optional<FileLock> FileLock::try_exclusive(const fs::path& path, bool create) {
+  const int fd = open_for_lock(path, create);
+  if (flock_retrying(fd, LOCK_EX | LOCK_NB) == 0) return FileLock(fd);
+  const int saved = errno;
+  ::close(fd);
+  errno = saved;
+  if (saved == EWOULDBLOCK) return std::nullopt;
+  throw_io(path, "lock");
+}
+
+FileLock::~FileLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing the last descriptor of this open releases the lock
+}
+
+void FileLock::write_contents(const std::string& text, const fs::path& path) {
+  if (::ftruncate(fd_, 0) != 0) throw_io(path, "truncate");
+  const auto* data = reinterpret_cast<const std::uint8_t*>(text.data());
+  for (std::size_t done = 0; done < text.size();) {
+    const ssize_t n = ::pwrite(fd_, data + done, text.size() - done, static_cast<off_t>(done));
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw_io(path, "write");
+    done += static_cast<std::size_t>(n);
+  }
+}
+
 void write_file_atomic(const fs::path& path, const std::string& bytes) {
   write_atomic_bytes(path, reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
 }
@@ -154,6 +208,24 @@ std::string hidden_unique_name(const std::string& tag) {
   std::snprintf(suffix, sizeof suffix, "-%ld-%016llx", static_cast<long>(::getpid()),
                 static_cast<unsigned long long>(r));
   return "." + tag + suffix;
+}
+
+std::optional<long> hidden_name_pid(const std::string& name) {
+  constexpr std::size_t kRandomDigits = 16;
+  const std::size_t last = name.rfind('-');
+  if (name.empty() || name[0] != '.' || last == std::string::npos || last < 2 ||
+      name.size() - last - 1 != kRandomDigits ||
+      !std::all_of(name.begin() + static_cast<std::ptrdiff_t>(last) + 1, name.end(),
+                   [](unsigned char c) { return std::isxdigit(c) != 0; }))
+    return std::nullopt;
+  const std::size_t before = name.rfind('-', last - 1);
+  if (before == std::string::npos || before < 2) return std::nullopt;  // ".<tag>-": a tag of 1+
+  long pid = 0;
+  const char* first = name.data() + before + 1;
+  const char* end = name.data() + last;
+  const auto [ptr, ec] = std::from_chars(first, end, pid);
+  if (ec != std::errc() || ptr != end || first == end || pid <= 0) return std::nullopt;
+  return pid;
 }
 
 }  // namespace semvtr::detail
