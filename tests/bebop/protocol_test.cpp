@@ -1,6 +1,8 @@
 // Frame and command encoding against the hand-computed bytes of the fact sheet (§16).
 #include <catch2/catch.hpp>
 
+#include <limits>
+
 #include "semvtr/drone/bebop/events.hpp"
 #include "semvtr/drone/bebop/frame.hpp"
 #include "semvtr/drone/bebop/messages.hpp"
@@ -145,6 +147,37 @@ TEST_CASE("a short event is a decode error, not a crash", "[bebop][decoding]") {
   DroneState s;
   CHECK_THROWS_AS(apply_event(Bytes{0x01, 0x04, 0x06, 0x00, 0, 0}, s), DecodeError);
   CHECK_FALSE(apply_event(Bytes{0x01, 0x04, 0x63, 0x00}, s));  // unknown event: ignored
+}
+
+// Found by fuzz/bebop_event.cpp: a NaN altitude from the wire went into the telemetry.
+TEST_CASE("an event carrying NaN or infinity is a decode error and changes nothing", "[bebop][decoding]") {
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  DroneState s;
+  REQUIRE(apply_event(msg::attitude_changed(0.1f, 0.2f, 0.0f), s));
+  REQUIRE(apply_event(msg::altitude_changed(1.5), s));
+  const Telemetry before = s.telemetry;
+  CHECK_THROWS_AS(apply_event(msg::attitude_changed(0.3f, 0.4f, nan), s), DecodeError);
+  CHECK_THROWS_AS(apply_event(msg::speed_changed(inf, 0, 0), s), DecodeError);
+  CHECK_THROWS_AS(apply_event(msg::altitude_changed(std::numeric_limits<double>::infinity()), s), DecodeError);
+  CHECK_THROWS_AS(apply_event(msg::setting_changed(ids::max_tilt_changed, 10, nan, 35), s), DecodeError);
+  CHECK_THROWS_AS(apply_event(msg::camera_settings_changed(nan, 0, 0, 0, 0), s), DecodeError);
+  CHECK(s.telemetry.roll_rad == before.roll_rad);  // not 0.3: nothing of the bad event is kept
+  CHECK(s.telemetry.pitch_rad == before.pitch_rad);
+  CHECK(s.telemetry.altitude_m == 1.5);
+  CHECK_FALSE(s.max_tilt_deg);
+  CHECK_FALSE(s.camera_hfov_deg);
+}
+
+TEST_CASE("a short event keeps the state it found", "[bebop][decoding]") {
+  DroneState s;
+  Bytes attitude = msg::attitude_changed(0.3f, 0.4f, 0.5f);
+  attitude.pop_back();  // the yaw is cut short
+  CHECK_THROWS_AS(apply_event(attitude, s), DecodeError);
+  CHECK(s.telemetry.roll_rad == 0);
+  Bytes versions = msg::product_version_changed("4.7.1", "HW_02");
+  versions.pop_back();  // the hardware version has lost its NUL
+  CHECK_THROWS_AS(apply_event(versions, s), DecodeError);
+  CHECK(s.software_version.empty());
 }
 
 TEST_CASE("the sequence filter drops retransmissions and old frames, accepts wrap-around", "[bebop][sequence]") {

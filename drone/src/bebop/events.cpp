@@ -8,11 +8,21 @@ namespace {
 
 double wrap_pi(double a) { return std::remainder(a, 2 * std::numbers::pi); }
 
+// A NaN or an infinity from the wire would reach the controller and the route file.
+template <class T>
+T finite(CommandReader& r, T value) {
+  if (!std::isfinite(value))
+    throw DecodeError("event " + to_string(r.id()) + " carries a number that is not finite");
+  return value;
+}
+float f32(CommandReader& r) { return finite(r, r.f32()); }
+double f64(CommandReader& r) { return finite(r, r.f64()); }
+
 SettingRange read_range(CommandReader& r) {
   SettingRange s;
-  s.current = r.f32();
-  s.min = r.f32();
-  s.max = r.f32();
+  s.current = f32(r);
+  s.min = f32(r);
+  s.max = f32(r);
   return s;
 }
 
@@ -67,16 +77,18 @@ bool apply_event(std::span<const std::uint8_t> payload, DroneState& s) {
   } else if (id == ids::alert_state_changed) {
     s.alert = static_cast<AlertCode>(r.enumeration());
   } else if (id == ids::attitude_changed) {
-    t.roll_rad = r.f32();
-    t.pitch_rad = r.f32();
-    t.yaw_rad = wrap_pi(std::numbers::pi / 2 - r.f32());
+    // Every argument is read before any is stored: a bad event changes nothing.
+    const double roll = f32(r), pitch = f32(r), yaw = f32(r);
+    t.roll_rad = roll;
+    t.pitch_rad = pitch;
+    t.yaw_rad = wrap_pi(std::numbers::pi / 2 - yaw);
   } else if (id == ids::speed_changed) {
-    const double north = r.f32(), east = r.f32(), down = r.f32();
+    const double north = f32(r), east = f32(r), down = f32(r);
     t.speed_x_mps = east;
     t.speed_y_mps = north;
     t.speed_z_mps = -down;
   } else if (id == ids::altitude_changed) {
-    t.altitude_m = r.f64();
+    t.altitude_m = f64(r);
   } else if (id == ids::max_tilt_changed) {
     s.max_tilt_deg = read_range(r);
   } else if (id == ids::max_vertical_speed_changed) {
@@ -86,10 +98,11 @@ bool apply_event(std::span<const std::uint8_t> payload, DroneState& s) {
   } else if (id == ids::video_enable_changed) {
     s.video = static_cast<VideoStateCode>(r.enumeration());
   } else if (id == ids::camera_settings_changed) {
-    s.camera_hfov_deg = r.f32();
+    s.camera_hfov_deg = f32(r);
   } else if (id == ids::product_version_changed) {
-    s.software_version = r.string();
+    std::string software = r.string();
     s.hardware_version = r.string();
+    s.software_version = std::move(software);
   } else if (id == ids::all_settings_changed) {
     s.all_settings_received = true;
   } else if (id == ids::all_states_changed) {

@@ -44,7 +44,8 @@ std::string_view alert_name(AlertCode code);
 bool is_battery_alert(AlertCode code);
 
 // Applies one event (an ARCommands payload) to `state`. Returns false for an event semvtr does
-// not use (it is then ignored); throws DecodeError when the event is shorter than its definition.
+// not use (it is then ignored); throws DecodeError, leaving `state` unchanged, when the event is
+// shorter than its definition or carries a number that is not finite (NaN, infinity).
 bool apply_event(std::span<const std::uint8_t> payload, DroneState& state);
 
 }  // namespace semvtr::bebop
