@@ -7,6 +7,8 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SEMVTR_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(SEMVTR_TSAN "Build with ThreadSanitizer" OFF)
+option(SEMVTR_BUILD_FUZZ "Build the libFuzzer harnesses (clang only: the fuzz preset)" OFF)
 option(SEMVTR_BUILD_TESTS "Build the Catch2 test suites" ON)
 option(SEMVTR_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
@@ -20,6 +22,13 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio dnn)
+
+if(SEMVTR_BUILD_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "SEMVTR_BUILD_FUZZ needs clang++ (libFuzzer): use cmake --preset fuzz")
+endif()
+if(SEMVTR_TSAN AND (SEMVTR_SANITIZE OR SEMVTR_BUILD_FUZZ))
+  message(FATAL_ERROR "ThreadSanitizer cannot be combined with AddressSanitizer")
+endif()
 
 include(cmake/semvtr_target.cmake)
 
@@ -35,6 +44,11 @@ if(SEMVTR_BUILD_TESTS)
   include(CTest)
   include(Catch)
   add_subdirectory(tests)
+endif()
+
+# The fuzz harnesses: libFuzzer programs (SEMVTR_BUILD_FUZZ) and/or the ctest smoke (tests).
+if(SEMVTR_BUILD_FUZZ OR SEMVTR_BUILD_TESTS)
+  add_subdirectory(fuzz)
 endif()
 
 if(SEMVTR_BUILD_BENCH)

@@ -13,6 +13,7 @@ PKGS=(
   unzip python3-onnx python3-numpy python3-flatbuffers  # scripts/setup-models.sh
   darknet  # its photos in /usr/share/darknet/data/ are the detector tests' images
   chromium chromium-driver  # tests/web: the browser console's tests
+  clang libclang-rt-14-dev llvm  # the fuzz preset: clang, libFuzzer's runtime, llvm-symbolizer
 )
 # Node.js may come from elsewhere than Debian (its npm then ships inside nodejs): ask for the
 # Debian packages only when the commands are missing.
