@@ -448,7 +448,7 @@ std::optional<std::string> Api::on_stream_message(Role role, std::string_view te
       const std::pair<const char*, double*> axes[] = {
           {"forward", &c.forward}, {"lateral", &c.lateral}, {"vertical", &c.vertical}, {"yaw_rate", &c.yaw_rate}};
       for (const auto& [key, _] : m.items())
-        if (key != "type" && std::none_of(std::begin(axes), std::end(axes), [&](auto& a) { return key == a.first; }))
+        if (key != "type" && std::none_of(std::begin(axes), std::end(axes), [&name = key](auto& a) { return name == a.first; }))
           return stream_error("bad_request", "stick." + key + ": unknown field");
       for (const auto& [key, value] : axes) {
         if (!m.contains(key)) continue;
