@@ -16,6 +16,7 @@ add_executable(semvtr
   frame_source.cpp
   options.cpp
   serve_command.cpp
+  world_command.cpp
 )
 target_link_libraries(semvtr PRIVATE semvtr_core semvtr_experiment)
 target_link_libraries(semvtr PRIVATE semvtr_detector semvtr_storage opencv_imgcodecs opencv_videoio)

@@ -15,5 +15,6 @@ int run_detect(const Args& args);  // run the object detector on image files
 int run_fake_bebop(const Args& args);  // a fake Bebop 2 on loopback
 int run_route(const Args& args);   // teach a route from / localize in recorded frames
 int run_serve(const Args& args);   // the operator server (REST, WebSocket, console)
+int run_world(const Args& args);   // generated worlds
 
 }  // namespace semvtr::app

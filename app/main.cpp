@@ -42,6 +42,7 @@ const Command kCommands[] = {
     {"fake-bebop", "a fake Bebop 2 on 127.0.0.1 flying the simulator (tests)", run_fake_bebop},
     {"route", "teach-frames / localize: routes from recorded video or images", run_route},
     {"serve", "the operator server: browser console, REST API, live streams", run_serve},
+    {"world", "generate worlds of six kinds (room, hall, corridor, ...) from a seed", run_world},
 };
 
 void usage(std::ostream& out) {

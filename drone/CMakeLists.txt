@@ -14,6 +14,12 @@ configure_file(src/builtin_worlds.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_wor
 add_library(semvtr_drone
   src/vehicle.cpp
   src/world.cpp
+  src/world_json.cpp
+  src/world_generator.cpp
+  src/generator/catalogue.cpp
+  src/generator/placement.cpp
+  src/generator/indoor_layouts.cpp
+  src/generator/large_layouts.cpp
   src/builtin_world.cpp
   src/geometry.cpp
   src/simulator.cpp

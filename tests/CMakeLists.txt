@@ -24,7 +24,7 @@ target_include_directories(core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 
 semvtr_test(sim_tests
   SOURCES sim/world_test.cpp sim/simulator_test.cpp sim/teach_path_test.cpp
-          sim/simulated_drone_test.cpp
+          sim/simulated_drone_test.cpp sim/world_generator_test.cpp
   LIBS semvtr_drone nlohmann_json::nlohmann_json)
 
 semvtr_test(bebop_tests

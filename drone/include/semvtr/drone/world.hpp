@@ -123,6 +123,9 @@ World parse_world(const nlohmann::json& json, std::string source);
 // Reads a world file; errors (cannot open, not JSON, invalid) throw std::invalid_argument naming
 // the path.
 World load_world(const std::string& path);
+// The world as a `semvtr-world/1` file's JSON, every key the format has (class_recall and
+// confusions only when set; `source` is not part of a file): parse_world reads it back equal.
+nlohmann::json to_json(const World& world);
 
 // Worlds compiled into the product, so that no file is needed at run time.
 std::vector<std::string> builtin_world_names();
