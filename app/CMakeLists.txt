@@ -2,6 +2,8 @@
 add_library(semvtr_experiment
   experiment/experiment.cpp
   experiment/outputs.cpp
+  experiment/worlds.cpp
+  experiment/worlds_report.cpp
 )
 target_include_directories(semvtr_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(semvtr_experiment PUBLIC semvtr_core semvtr_drone PRIVATE opencv_imgproc opencv_imgcodecs Threads::Threads)

@@ -1,6 +1,8 @@
 // semvtr experiment: teach once in a simulated world, repeat N trials, measure.
 
+#include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
@@ -9,6 +11,7 @@
 
 #include "commands.hpp"
 #include "experiment/experiment.hpp"
+#include "experiment/worlds.hpp"
 
 namespace semvtr::app {
 namespace {
@@ -19,7 +22,15 @@ constexpr const char* kUsage =
     "Teaches once in --teach (a world file, or builtin:NAME), then runs N repeat trials in\n"
     "--repeat (default: the same world) from random starts, and writes DIR/results.json,\n"
     "DIR/report.md, DIR/trajectories.png, DIR/times.png, DIR/teach.jsonl (one line per keyframe)\n"
-    "and DIR/trials/NNN.jsonl.\n";
+    "and DIR/trials/NNN.jsonl.\n"
+    "\n"
+    "       semvtr experiment --worlds KIND[,KIND...] [--count K] [--trials T] [--seed S]\n"
+    "                         [--profile P] [--config FILE] [--jobs J] [--logs] --out DIR\n"
+    "Teaches and repeats T trials (default 10) in each of K generated worlds (default 20) per kind\n"
+    "(`semvtr world kinds`; `all` for every kind), world seeds S..S+K-1, each world's run seeded\n"
+    "with its world seed. Prints the per-kind table and the worst worlds with the commands that\n"
+    "replay them; writes DIR/summary.json, DIR/summary.md, DIR/worlds/KIND-SEED.json and, with\n"
+    "--logs, each world's full outputs under DIR/runs/KIND-SEED/. Progress on stderr.\n";
 
 World world_from(const std::string& spec) {
   if (spec.rfind("builtin:", 0) == 0) return builtin_world(spec.substr(8));
@@ -55,31 +66,100 @@ int to_int(const std::string& flag, const std::string& v) {
   }
 }
 
-}  // namespace
+// Every option of both forms (one world pair, or generated worlds).
+struct Parsed {
+  std::string teach, repeat, profile = "default", config_file, out, worlds;
+  int trials = -1, count = 20, jobs = 1;
+  std::uint64_t seed = 1;
+  bool logs = false;
+};
 
-int run_experiment(const Args& args) {
-  std::string teach, repeat, profile = "default", config_file, out;
-  experiment::Options o;
+Parsed parse(const Args& args) {
+  Parsed p;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    if (a == "--help" || a == "-h") return std::cout << kUsage, 0;
+    if (a == "--logs") {
+      p.logs = true;
+      continue;
+    }
     if (i + 1 >= args.size()) throw std::invalid_argument("'" + a + "' needs a value (see --help)");
     const std::string& v = args[++i];
-    if (a == "--teach") teach = v;
-    else if (a == "--repeat") repeat = v;
-    else if (a == "--trials") o.trials = to_int(a, v);
-    else if (a == "--seed") o.seed = static_cast<std::uint64_t>(to_int(a, v));
-    else if (a == "--profile") profile = v;
-    else if (a == "--config") config_file = v;
-    else if (a == "--jobs") o.jobs = std::max(1, to_int(a, v));
-    else if (a == "--out") out = v;
+    if (a == "--teach") p.teach = v;
+    else if (a == "--repeat") p.repeat = v;
+    else if (a == "--worlds") p.worlds = v;
+    else if (a == "--count") p.count = std::max(1, to_int(a, v));
+    else if (a == "--trials") p.trials = to_int(a, v);
+    else if (a == "--seed") p.seed = static_cast<std::uint64_t>(to_int(a, v));
+    else if (a == "--profile") p.profile = v;
+    else if (a == "--config") p.config_file = v;
+    else if (a == "--jobs") p.jobs = std::max(1, to_int(a, v));
+    else if (a == "--out") p.out = v;
     else throw std::invalid_argument("unknown option '" + a + "' (see --help)");
   }
-  if (teach.empty() || out.empty()) throw std::invalid_argument("--teach and --out are required (see --help)");
-  o.teach_world = world_from(teach);
-  o.repeat_world = repeat.empty() ? o.teach_world : world_from(repeat);
-  o.config = config_from(profile, config_file);
-  o.out_dir = out;
+  return p;
+}
+
+std::vector<WorldKind> kinds_from(const std::string& list) {
+  std::vector<WorldKind> out;
+  if (list == "all") {
+    for (const auto& k : world_kinds()) out.push_back(k.kind);
+    return out;
+  }
+  std::size_t from = 0;
+  while (from <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', from), list.size());
+    const std::string name = list.substr(from, comma - from);
+    const auto kind = world_kind_named(name);
+    if (!kind) throw std::invalid_argument("--worlds: unknown kind '" + name + "' (see semvtr world kinds)");
+    out.push_back(*kind);
+    from = comma + 1;
+  }
+  return out;
+}
+
+std::string format_duration(double s) {
+  const int t = static_cast<int>(s + 0.5);
+  return t >= 60 ? std::to_string(t / 60) + "m" + std::to_string(t % 60) + "s" : std::to_string(t) + "s";
+}
+
+int run_worlds_experiment(const Parsed& p) {
+  experiment::WorldsOptions o;
+  o.kinds = kinds_from(p.worlds);
+  o.count = p.count;
+  o.trials = p.trials < 0 ? 10 : p.trials;
+  o.seed = p.seed;
+  o.jobs = p.jobs;
+  o.config = config_from(p.profile, p.config_file);
+  o.config_args = p.config_file.empty() ? (p.profile == "default" ? "" : " --profile " + p.profile)
+                                        : " --config " + p.config_file;
+  o.out_dir = p.out;
+  o.logs = p.logs;
+  std::filesystem::create_directories(o.out_dir);
+  int trials = 0, successes = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto result = experiment::run_worlds(o, [&](const experiment::WorldRun& w, int done, int total) {
+    trials += w.trials, successes += w.successes;
+    const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cerr << "\r[" << done << "/" << total << " worlds] " << w.name << ": " << w.successes << "/" << w.trials
+              << "; so far " << successes << "/" << trials << "; ETA "
+              << format_duration(spent / done * (total - done)) << "        " << std::flush;
+  });
+  std::cerr << "\n";
+  experiment::write_worlds_outputs(result, o);
+  std::cout << experiment::summary_markdown(result, o) << "\nwrote " << o.out_dir << "/summary.json, summary.md, worlds/\n";
+  return 0;
+}
+
+int run_one_experiment(const Parsed& p) {
+  experiment::Options o;
+  o.trials = p.trials < 0 ? 10 : p.trials;
+  o.seed = p.seed;
+  o.jobs = p.jobs;
+  o.teach_world = world_from(p.teach);
+  o.repeat_world = p.repeat.empty() ? o.teach_world : world_from(p.repeat);
+  o.config = config_from(p.profile, p.config_file);
+  o.out_dir = p.out;
+  const std::string& out = p.out;
   std::cerr << "teaching in " << o.teach_world.name << ", repeating " << o.trials << " trials in "
             << o.repeat_world.name << " (profile " << o.config.profile << ", " << o.jobs << " jobs)\n";
   int successes = 0;
@@ -101,6 +181,21 @@ int run_experiment(const Args& args) {
   std::cout << "summary: " << j["summary"].dump() << "\n"
             << "wrote " << out << "/results.json, report.md, trajectories.png, times.png, trials/\n";
   return 0;
+}
+
+}  // namespace
+
+int run_experiment(const Args& args) {
+  for (const auto& a : args)
+    if (a == "--help" || a == "-h") return std::cout << kUsage, 0;
+  const Parsed p = parse(args);
+  if (p.out.empty()) throw std::invalid_argument("--out is required (see --help)");
+  if (!p.worlds.empty()) {
+    if (!p.teach.empty() || !p.repeat.empty()) throw std::invalid_argument("--worlds takes no --teach or --repeat");
+    return run_worlds_experiment(p);
+  }
+  if (p.teach.empty()) throw std::invalid_argument("--teach or --worlds is required (see --help)");
+  return run_one_experiment(p);
 }
 
 }  // namespace semvtr::app

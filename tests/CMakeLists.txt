@@ -67,5 +67,5 @@ semvtr_test(server_tests
   LIBS semvtr_server semvtr_bebop semvtr_detector Boost::headers Threads::Threads opencv_core)
 
 semvtr_test(experiment_tests
-  SOURCES app/experiment_test.cpp app/lateral_estimate_test.cpp
+  SOURCES app/experiment_test.cpp app/lateral_estimate_test.cpp app/worlds_test.cpp
   LIBS semvtr_experiment)

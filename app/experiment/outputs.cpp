@@ -9,21 +9,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "experiment.hpp"
+#include "stats.hpp"
 #include "semvtr/core/mission.hpp"
 
 namespace semvtr::experiment {
 namespace {
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double mean(const std::vector<double>& v) {
-  return v.empty() ? 0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
-}
 
 struct Summary {
   int trials = 0, successes = 0;
