@@ -2,6 +2,8 @@
 add_library(semvtr_experiment
   experiment/experiment.cpp
   experiment/outputs.cpp
+  experiment/worlds.cpp
+  experiment/worlds_report.cpp
 )
 target_include_directories(semvtr_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(semvtr_experiment PUBLIC semvtr_core semvtr_drone PRIVATE opencv_imgproc opencv_imgcodecs Threads::Threads)
@@ -16,6 +18,7 @@ add_executable(semvtr
   frame_source.cpp
   options.cpp
   serve_command.cpp
+  world_command.cpp
 )
 target_link_libraries(semvtr PRIVATE semvtr_core semvtr_experiment)
 target_link_libraries(semvtr PRIVATE semvtr_detector semvtr_storage opencv_imgcodecs opencv_videoio)
