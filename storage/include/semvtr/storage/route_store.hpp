@@ -6,7 +6,8 @@
 //                                     free metadata (updated atomically: temp, fsync, rename)
 //   DATA/routes/<id>/keyframes.bin    append-only records, each with a length and a CRC32
 //                                     (format in keyframe_codec.hpp)
-//   DATA/routes/<id>/thumbs/<k>.jpg   optional JPEG thumbnail per keyframe
+//   DATA/routes/<id>/thumbs/<k>.jpg   optional JPEG thumbnail per keyframe, k as written
+//   DATA/lock                         locked by the one process using DATA (data_dir_lock.hpp)
 //
 // A crash mid-write loses at most the record being written; loading a torn file keeps every
 // whole record and reports the torn tail. A damaged record inside the file is skipped and
@@ -137,9 +138,8 @@ class RouteStore {
   // {"reason": "...", "at": <UTC>}; deletes hidden staging and trash folders and temp files
   // whose process (the pid in their name) has ended or is this one; reports damaged routes.
   RecoveryReport recover();
-  // The JPEG thumbnail of keyframe k (k as in LoadedRoute::route, so past a damaged range it
-  // reads keyframes.bin to find k's thumbnail), if one was stored. Throws not_found for a
-  // missing route.
+  // The JPEG thumbnail of keyframe k, if one was stored. k counts as LoadedRoute::route does, so
+  // it reads keyframes.bin to map k past any damaged range. Throws not_found for a missing route.
   std::optional<std::vector<std::uint8_t>> thumbnail(const std::string& id, std::int64_t k) const;
   // A fresh unique id derived from a display name ("Lab loop 2" -> "lab-loop-2", "-2"...).
   // Not a reservation: create() still throws already_exists if another caller took it first.
