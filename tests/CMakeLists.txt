@@ -37,6 +37,13 @@ semvtr_test(storage_tests
           storage/recovery_test.cpp storage/recover_test.cpp storage/lock_test.cpp
   LIBS semvtr_storage)
 
+# kill -9 of a real `semvtr serve` mid-teach, then a restart (the store reads what is on disk).
+semvtr_test(crash_tests
+  SOURCES storage/crash_recovery_test.cpp
+  LIBS semvtr_storage)
+target_compile_definitions(crash_tests PRIVATE SEMVTR_BINARY="$<TARGET_FILE:semvtr>")
+add_dependencies(crash_tests semvtr)
+
 semvtr_test(detector_tests
   SOURCES detector/decode_test.cpp detector/config_test.cpp detector/yolo_test.cpp
           detector/photos_test.cpp detector/async_detector_test.cpp

@@ -9,6 +9,7 @@
 
 #include "detail/listener.hpp"
 #include "detail/tokens.hpp"
+#include "semvtr/storage/data_dir_lock.hpp"
 
 #ifndef SEMVTR_SOURCE_WEB_DIR
 #define SEMVTR_SOURCE_WEB_DIR "web"
@@ -39,7 +40,8 @@ struct Server::Impl {
   Impl(ServerConfig c, std::shared_ptr<Vehicle> vehicle, std::optional<World> world,
        std::unique_ptr<SimulatorControl> simulator, FrameDetector detector)
       : config(std::move(c)),
-        store(config.data_dir),
+        data_lock(config.data_dir),
+        store(recovered_store(config.data_dir)),
         tokens(detail::Tokens::load_or_create(config.data_dir)),
         pipeline(std::move(vehicle), store, hub, with_world(config.pipeline, world), std::move(simulator),
                  std::move(detector)),
@@ -47,12 +49,20 @@ struct Server::Impl {
             SEMVTR_VERSION),
         context(std::make_shared<detail::ServerContext>(api, hub, config)) {}
 
+  // Recovery runs here, before the pipeline exists, so no teach of this process is under way.
+  static RouteStore recovered_store(const fs::path& data_dir) {
+    RouteStore store(data_dir);
+    for (const std::string& line : store.recover().lines()) std::cerr << "semvtr serve: " << line << "\n";
+    return store;
+  }
+
   static PipelineConfig with_world(PipelineConfig p, const std::optional<World>& world) {
     if (world && p.world_name.empty()) p.world_name = world->name;
     return p;
   }
 
   ServerConfig config;
+  DataDirLock data_lock;  // first: a second server on DATA fails before touching anything
   RouteStore store;
   detail::Tokens tokens;
   Hub hub;

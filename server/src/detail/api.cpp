@@ -232,6 +232,9 @@ Api::Api(Pipeline& pipeline, RouteStore& store, const Tokens& tokens, std::optio
     for (std::size_t k = 0; k < loaded.route.keyframes.size(); ++k)
       out["keyframes"].push_back(keyframe_json(loaded.route.keyframes[k], std::int64_t(k)));
     if (loaded.torn_tail) out["torn_tail"] = *loaded.torn_tail;
+    for (const DamagedRange& d : loaded.damaged)
+      out["damaged"].push_back({{"offset", d.offset}, {"size", d.size}, {"first_record", d.first_record},
+                                {"records_lost", d.records_lost}, {"message", d.message}});
     return json_response(200, out);
   });
   add("PATCH", "/api/routes/{id}", Role::operator_,
