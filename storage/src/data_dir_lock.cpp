@@ -30,7 +30,8 @@ std::string holder_pid(const fs::path& path) {
 DataDirLock::DataDirLock(const fs::path& data_dir) : path_(data_dir / "lock") {
   std::error_code ec;
   fs::create_directories(data_dir, ec);
-  if (ec) throw StoreError(StoreError::Kind::io, data_dir.string() + ": cannot create the data directory: " + ec.message());
+  if (ec)
+    throw StoreError(StoreError::Kind::io, data_dir.string() + ": cannot create the data directory: " + ec.message());
   std::optional<detail::FileLock> lock = detail::FileLock::try_exclusive(path_, true);
   if (!lock)
     throw StoreError(StoreError::Kind::in_use, data_dir.string() + " is in use by another semvtr process (pid " +

@@ -63,7 +63,8 @@ pid_t spawn_serve(const fs::path& data, const fs::path& out_file, const fs::path
 // A running `semvtr serve`, once it listens; killed (SIGKILL) when destroyed if still running.
 class ServeProcess {
  public:
-  ServeProcess(const fs::path& data, const fs::path& logs) : out_(logs.string() + ".out"), err_(logs.string() + ".err") {
+  ServeProcess(const fs::path& data, const fs::path& logs)
+      : out_(logs.string() + ".out"), err_(logs.string() + ".err") {
     pid_ = spawn_serve(data, out_, err_);
     REQUIRE(pid_ > 0);
     REQUIRE(eventually([&] { return parse_operator_url(); }, 20s));
@@ -172,7 +173,8 @@ TEST_CASE("a teach killed with SIGKILL comes back finished after a restart, with
   CHECK_THAT(route["metadata"]["recovered"]["reason"].get<std::string>(),
              Catch::Contains(std::to_string(count) + " keyframes recovered from keyframes.bin"));
   CHECK(RouteStore(data).manifest(id).complete);
-  CHECK_THAT(second.stderr_text(), Catch::Contains("semvtr serve: recovered route " + id + ": the teach was interrupted"));
+  CHECK_THAT(second.stderr_text(),
+             Catch::Contains("semvtr serve: recovered route " + id + ": the teach was interrupted"));
   second.kill(SIGKILL);  // the restarted server never flew: nothing to land
 }
 
@@ -192,8 +194,8 @@ TEST_CASE("a second semvtr serve on the same data directory exits naming the fir
   CHECK(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) != 0);
   CHECK_THAT(read_text(dir.path() / "second.err"),
-             Catch::Contains(data.string() + " is in use by another semvtr process (pid " + std::to_string(first.pid()) +
-                             "); stop it or use --data OTHER"));
+             Catch::Contains(data.string() + " is in use by another semvtr process (pid " +
+                             std::to_string(first.pid()) + "); stop it or use --data OTHER"));
   CHECK(http(first.port(), "GET", "/api/routes", first.bearer()).status == 200);
 }
 

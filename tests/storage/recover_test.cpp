@@ -37,7 +37,10 @@ long ended_pid() {
   return child;
 }
 
-std::string hidden(const std::string& tag, long pid) { return "." + tag + "-" + std::to_string(pid) + "-0123456789abcdef"; }
+// A leftover's name as hidden_unique_name makes it: ".<tag>-<pid>-<16 hex digits>".
+std::string hidden(const std::string& tag, long pid) {
+  return "." + tag + "-" + std::to_string(pid) + "-0123456789abcdef";
+}
 
 std::set<std::string> names_in(const fs::path& dir) {
   std::set<std::string> out;
@@ -196,8 +199,9 @@ TEST_CASE("the recovery report reads as one line per route finished, folder swep
   report.completed.push_back(m);
   report.swept.push_back("DATA/routes/.staging-12-0123456789abcdef");
   report.damaged.push_back("DATA/routes/x/manifest.json: not valid JSON");
-  CHECK(report.lines() == std::vector<std::string>{
-                              "recovered route lab: the teach was interrupted",
-                              "swept DATA/routes/.staging-12-0123456789abcdef (left by an interrupted write or removal)",
-                              "damaged: DATA/routes/x/manifest.json: not valid JSON"});
+  CHECK(report.lines() ==
+        std::vector<std::string>{"recovered route lab: the teach was interrupted",
+                                 "swept DATA/routes/.staging-12-0123456789abcdef (left by an interrupted write or "
+                                 "removal)",
+                                 "damaged: DATA/routes/x/manifest.json: not valid JSON"});
 }
