@@ -287,6 +287,13 @@ Route Mission::finish_teach() {
   return route;
 }
 
+Route Mission::abort_teach(std::string reason) {
+  Route route = finish_teach();
+  state_ = MissionState::aborted;
+  reason_ = std::move(reason);
+  return route;
+}
+
 void Mission::start_repeat(std::shared_ptr<const Route> route) { start_repeat(std::move(route), config_); }
 
 void Mission::start_repeat(std::shared_ptr<const Route> route, const Config& config) {

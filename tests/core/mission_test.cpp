@@ -318,3 +318,15 @@ TEST_CASE("a taught stretch with keyframes far apart is reported blind", "[missi
   config.blind_min_s = 6.0;  // 5.2 s is shorter
   CHECK(blind_stretches(route, config).empty());
 }
+
+TEST_CASE("an aborted teach hands over what was recorded and says why", "[mission]") {
+  Mission m(fast_config());
+  m.start_teach("a", {856, 480});
+  const std::vector<Detection> one = {{56, "chair", {0, 0, 10, 10}, 0.9f}};
+  for (int f = 0; f < 3; ++f) m.observe(f * 0.2, one);
+  const Route r = m.abort_teach("cannot write keyframe 3: disk full");
+  CHECK(r.keyframes.size() == 3);
+  CHECK(m.state() == MissionState::aborted);
+  CHECK(m.reason() == "cannot write keyframe 3: disk full");
+  CHECK_THROWS(m.abort_teach("again"));
+}

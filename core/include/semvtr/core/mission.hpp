@@ -113,6 +113,9 @@ class Mission {
   void start_teach(std::string name, CameraSize camera);
   // Ends teaching and hands over the route (the caller saves it). Throws if not teaching.
   Route finish_teach();
+  // Ends teaching as aborted (e.g. the route could not be stored) and hands over what was
+  // recorded, as finish_teach does; reason() then says what failed. Throws if not teaching.
+  Route abort_teach(std::string reason);
   void start_repeat(std::shared_ptr<const Route> route);
   void start_repeat(std::shared_ptr<const Route> route, const Config& config);
   // Abort to hover from any active state.
