@@ -10,8 +10,10 @@ add_library(semvtr_server
   src/websocket_session.cpp
   src/mjpeg_session.cpp
   src/detail/api.cpp
+  src/detail/jpeg.cpp
   src/detail/json_codec.cpp
   src/detail/openapi.cpp
+  src/detail/route_recorder.cpp
   src/detail/static_files.cpp
   src/detail/tokens.cpp
 )

@@ -64,7 +64,12 @@ endif()
 semvtr_test(server_tests
   SOURCES server/support.cpp server/client.cpp server/api_test.cpp server/stream_test.cpp
           server/mission_test.cpp server/bebop_e2e_test.cpp server/detector_telemetry_test.cpp
+          server/route_recorder_test.cpp server/fault_test.cpp
   LIBS semvtr_server semvtr_bebop semvtr_detector Boost::headers Threads::Threads opencv_core)
+target_include_directories(server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
+# The full-disk test runs a real `semvtr serve` under a file-size limit.
+target_compile_definitions(server_tests PRIVATE SEMVTR_BINARY="$<TARGET_FILE:semvtr>")
+add_dependencies(server_tests semvtr)
 
 semvtr_test(experiment_tests
   SOURCES app/experiment_test.cpp app/lateral_estimate_test.cpp

@@ -5,10 +5,11 @@
 #include <cstdio>
 #include <iostream>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "detail/jpeg.hpp"
 #include "detail/json_codec.hpp"
+#include "detail/route_recorder.hpp"
 #include "semvtr/core/similarity.hpp"
 
 namespace semvtr::server {
@@ -62,19 +63,23 @@ bool kept(const Detection& d, const FilterConfig& filter) {
              filter.ignore_classes.end();
 }
 
-std::vector<std::uint8_t> encode_jpeg(const cv::Mat& image, int quality) {
-  std::vector<std::uint8_t> jpeg;
-  if (!image.empty()) cv::imencode(".jpg", image, jpeg, {cv::IMWRITE_JPEG_QUALITY, quality});
-  return jpeg;
+// What the manifest keeps of a taught route: who flew it, why it ended, how long, blind stretches.
+json teach_metadata(const Route& route, Pilot pilot, const std::string& why, const std::string& world,
+                    double length_m, const std::vector<BlindStretch>& blind) {
+  json metadata = {{"pilot", std::string(to_string(pilot))}, {"end", why}};
+  if (!world.empty()) metadata["world"] = world;
+  if (!route.keyframes.empty()) metadata["duration_s"] = route.keyframes.back().timestamp_s;
+  if (length_m > 0) metadata["length_m"] = length_m;
+  if (!blind.empty()) metadata["blind_stretches"] = json::array();
+  for (const auto& b : blind)
+    metadata["blind_stretches"].push_back({{"after_keyframe", b.after.value}, {"from_s", b.from_s}, {"to_s", b.to_s}});
+  return metadata;
 }
 
-std::vector<std::uint8_t> thumbnail(const cv::Mat& image, int width, int quality) {
-  if (image.empty() || width <= 0) return {};
-  cv::Mat small;
-  const double scale = std::min(1.0, double(width) / image.cols);
-  cv::resize(image, small, {}, scale, scale, cv::INTER_AREA);
-  return encode_jpeg(small, quality);
-}
+// A control loop fault that repeats at once (e.g. a vehicle that keeps throwing) must not spin.
+constexpr auto kFaultPause = std::chrono::milliseconds(20);
+// The same fault is told to the operator again at most this often.
+constexpr auto kFaultReportInterval = std::chrono::seconds(5);
 
 void draw_detections(cv::Mat& image, const std::vector<Detection>& detections) {
   for (const auto& d : detections) {
@@ -115,6 +120,13 @@ struct Pipeline::Rates {
   RateGate state, telemetry, pose, control, vision, video;
 };
 
+struct Pipeline::Closing {
+  std::shared_ptr<detail::RouteRecorder> recorder;
+  RouteManifest route;  // as known when it was closed
+  std::string why;      // for the log
+  std::vector<BlindStretch> blind;
+};
+
 Pipeline::Pipeline(std::shared_ptr<Vehicle> vehicle, RouteStore& store, Hub& hub,
                    PipelineConfig config, std::unique_ptr<SimulatorControl> simulator,
                    FrameDetector detector)
@@ -137,7 +149,10 @@ Pipeline::Pipeline(std::shared_ptr<Vehicle> vehicle, RouteStore& store, Hub& hub
   telemetry_ = vehicle_->telemetry();
 }
 
-Pipeline::~Pipeline() { stop(); }
+Pipeline::~Pipeline() {
+  stop();
+  finish_writes();
+}
 
 void Pipeline::start() {
   if (running_.exchange(true)) return;
@@ -151,10 +166,69 @@ void Pipeline::stop() {
   video_cv_.notify_all();
   if (thread_.joinable()) thread_.join();
   if (video_thread_.joinable()) video_thread_.join();
+  finish_writes();
 }
 
+// Waits (bounded) for the routes being closed, then joins every writer thread.
+void Pipeline::finish_writes() {
+  std::unique_lock lock(mutex_);
+  const std::vector<Closing> closing = closing_;
+  lock.unlock();
+  for (const auto& c : closing) c.recorder->wait_closed(config_.route_close_timeout);
+  lock.lock();
+  collect_closed_locked();
+  for (const auto& c : closing_) c.recorder->stop();
+  closing_.clear();
+  if (recorder_) recorder_->stop();  // keyframes queued are written; the route stays unfinished
+}
+
+// The thread boundary: a fault in a tick stops the mission and hovers, and the loop carries on.
 void Pipeline::run() {
-  while (running_) tick(vehicle_->next_frame(config_.frame_timeout));
+  while (running_) {
+    try {
+      tick(vehicle_->next_frame(config_.frame_timeout));
+      continue;
+    } catch (const std::exception& e) {
+      on_tick_fault(e.what());
+    } catch (...) {
+      on_tick_fault("an exception that is not a std::exception");
+    }
+    std::this_thread::sleep_for(kFaultPause);
+  }
+}
+
+void Pipeline::on_tick_fault(const std::string& what) noexcept {
+  try {
+    std::lock_guard lock(mutex_);
+    const std::string reason = "control loop fault: " + what;
+    const auto now = Clock::now();
+    if (reason != fault_report_.what || now - fault_report_.at > kFaultReportInterval) {
+      const int repeats = std::exchange(fault_report_.repeats, 0);
+      log_fault(reason + (repeats > 0 ? " (" + std::to_string(repeats) + " more faults since the last report)" : ""));
+      fault_report_.what = reason;
+      fault_report_.at = now;
+    } else {
+      ++fault_report_.repeats;
+    }
+    if (mission_.state() == MissionState::teaching) abort_teach_locked(reason);
+    else stop_mission_locked(reason);  // hovers when airborne
+    return;
+  } catch (const std::exception& e) {
+    std::cerr << "semvtr serve: error: handling a control loop fault (" << what << ") failed: " << e.what() << "\n";
+  }
+  try {
+    vehicle_->command(VelocityCommand::hover());
+  } catch (const std::exception& e) {
+    std::cerr << "semvtr serve: error: cannot command hover after a control loop fault: " << e.what() << "\n";
+  }
+}
+
+void Pipeline::log_fault(const std::string& message) noexcept {
+  try {
+    log("error", message);
+  } catch (const std::exception& e) {
+    std::cerr << "semvtr serve: error: " << message << " (the operator's log failed: " << e.what() << ")\n";
+  }
 }
 
 void Pipeline::record_tick(Clock::time_point start) {
@@ -208,6 +282,7 @@ void Pipeline::process_locked(const Frame& frame, const std::vector<Detection>* 
   telemetry_ = frame.telemetry;
   if (frame.T_world_body) pose_ = frame.T_world_body;
   start_pending_locked(telemetry_);
+  poll_recorder_locked();
   if (!telemetry_.link_ok && (is_active(mission_.state()) || pending_))
     stop_mission_locked("lost the link to the drone");
 
@@ -219,11 +294,7 @@ void Pipeline::process_locked(const Frame& frame, const std::vector<Detection>* 
                                     frame.T_world_body->z - last_pose_->z);
     if (frame.T_world_body) last_pose_ = frame.T_world_body;
     step = mission_.observe(frame.timestamp_s, *detections, own_state(frame.telemetry, frame.T_world_body));
-    if (step->keyframe && writer_) {
-      writer_->append(*step->keyframe,
-                      thumbnail(frame.image, config_.thumbnail_width_px, config_.thumbnail_quality));
-      if (route_) route_->keyframe_count = writer_->count();
-    }
+    if (step->keyframe && recorder_) record_keyframe_locked(*step->keyframe, frame.image);
     last_step_ = step;
     if (step->repeat && step->repeat->match) last_match_ = step->repeat->match;
   }
@@ -247,8 +318,7 @@ void Pipeline::start_pending_locked(const Telemetry& telemetry) {
   if (!airborne(telemetry)) {
     if (Clock::now() - pending_->since > config_.takeoff_timeout) {
       const bool teach = pending_->kind == Pending::Kind::teach;
-      if (teach && writer_) route_ = writer_->finish(json{{"cancelled", "the drone did not take off"}});
-      writer_.reset();
+      if (teach) close_route_locked({{"cancelled", "the drone did not take off"}}, "cancelled", {});
       pending_.reset();
       log("error", std::string(teach ? "teach" : "repeat") + " cancelled: the drone did not take off");
     }
@@ -277,35 +347,112 @@ void Pipeline::send_command_locked(const VelocityCommand& command, Source source
   last_source_ = source;
 }
 
-RouteManifest Pipeline::finish_teach_locked(const std::string& why) {
+void Pipeline::finish_teach_locked(const std::string& why) {
   if (pilot_ == Pilot::autopilot && simulator_) simulator_->stop_teach_autopilot();
-  const Route route = mission_.finish_teach();
-  json metadata = {{"pilot", std::string(to_string(pilot_))}, {"end", why}};
-  if (!config_.world_name.empty()) metadata["world"] = config_.world_name;
-  if (!route.keyframes.empty()) metadata["duration_s"] = route.keyframes.back().timestamp_s;
-  if (teach_length_m_ > 0) metadata["length_m"] = teach_length_m_;
-  const auto blind = blind_stretches(route, mission_.config().mission);
-  if (!blind.empty()) metadata["blind_stretches"] = json::array();
-  for (const auto& b : blind)
-    metadata["blind_stretches"].push_back({{"after_keyframe", b.after.value}, {"from_s", b.from_s}, {"to_s", b.to_s}});
-  RouteManifest manifest = writer_ ? writer_->finish(metadata) : route_.value_or(RouteManifest{});
-  writer_.reset();
-  route_ = manifest;
+  end_teach_locked(mission_.finish_teach(), why, json::object());
+}
+
+// A fault ends the teach as aborted; every keyframe written before it stays in the route.
+void Pipeline::abort_teach_locked(const std::string& fault) {
+  if (pilot_ == Pilot::autopilot && simulator_) simulator_->stop_teach_autopilot();
+  const std::string reason =
+      "teach aborted: " + fault + "; " + std::to_string(kept_keyframes_locked()) + " keyframes kept";
+  end_teach_locked(mission_.abort_teach(reason), "aborted", {{"aborted", reason}});
+}
+
+// Keyframes that reach the disk: after a write fault nothing queued is written any more.
+std::int64_t Pipeline::kept_keyframes_locked() const {
+  if (!recorder_) return 0;
+  return recorder_->written() + (recorder_->fault() ? 0 : recorder_->queued());
+}
+
+void Pipeline::end_teach_locked(const Route& route, const std::string& why, json metadata) {
+  auto blind = blind_stretches(route, mission_.config().mission);
+  metadata.update(teach_metadata(route, pilot_, why, config_.world_name, teach_length_m_, blind));
+  close_route_locked(std::move(metadata), why, std::move(blind));
   pilot_ = Pilot::none;
+  stick_time_ = {};
   send_command_locked(VelocityCommand::hover(), Source::hover);
+}
+
+void Pipeline::record_keyframe_locked(const Keyframe& keyframe, const cv::Mat& image) {
+  if (recorder_->push(keyframe, image)) return;
+  abort_teach_locked("cannot queue keyframe " + std::to_string(recorder_->written() + recorder_->queued()) + ": " +
+                     std::to_string(recorder_->queued()) + " keyframes are still waiting for the disk");
+}
+
+// Each tick: the writer thread's warnings and faults, and the routes it finished closing.
+void Pipeline::poll_recorder_locked() {
+  collect_closed_locked();
+  if (!recorder_) return;
+  for (const auto& warning : recorder_->take_warnings()) log("warn", warning);
+  if (route_) route_->keyframe_count = recorder_->written();
+  if (const auto fault = recorder_->fault(); fault && mission_.state() == MissionState::teaching)
+    abort_teach_locked(*fault);
+}
+
+// Hands the route to its writer thread's end of stream; the manifest is reported once written.
+void Pipeline::close_route_locked(json metadata, const std::string& why, std::vector<BlindStretch> blind) {
+  if (!recorder_) return;
+  recorder_->close(std::move(metadata));
+  RouteManifest known = route_.value_or(RouteManifest{});
+  known.keyframe_count = recorder_->written();
+  closing_.push_back({std::move(recorder_), std::move(known), why, std::move(blind)});
+}
+
+void Pipeline::collect_closed_locked() {
+  for (auto it = closing_.begin(); it != closing_.end();) {
+    if (!it->recorder->wait_closed(std::chrono::milliseconds(0))) {
+      ++it;
+      continue;
+    }
+    report_closed_locked(*it);
+    it->recorder->stop();  // its thread has ended: joins at once
+    it = closing_.erase(it);
+  }
+}
+
+void Pipeline::report_closed_locked(const Closing& c) {
+  for (const auto& warning : c.recorder->take_warnings()) log("warn", warning);
+  const detail::RecorderResult result = c.recorder->result();
+  if (!result.manifest) {
+    const std::string fate = store_.exists(c.route.id) ? "its " + std::to_string(result.written) +
+                                                             " keyframes on disk are left for recovery"
+                                                       : "the route folder is gone";
+    log("error", "route " + c.route.id + ": the manifest could not be written (" + result.finish_error.value_or("") +
+                     "): " + fate);
+    return;
+  }
+  const RouteManifest& manifest = *result.manifest;
+  if (route_ && route_->id == manifest.id) route_ = manifest;
   log("info", "route '" + manifest.name + "' saved as " + manifest.id + ": " +
-                  std::to_string(manifest.keyframe_count) + " keyframes (" + why + ")");
-  for (const auto& b : blind)
+                  std::to_string(manifest.keyframe_count) + " keyframes (" + c.why + ")");
+  for (const auto& b : c.blind)
     log("warn", "route '" + manifest.name + "': almost nothing seen for " + format_seconds(b.to_s - b.from_s) +
                     " after keyframe " + std::to_string(b.after.value) +
                     "; a repeat gets lost there: teach it past more objects");
-  return manifest;
+}
+
+// The manifest of the route closed last, waiting for it without the lock (bounded).
+RouteManifest Pipeline::wait_route_closed(std::unique_lock<std::mutex>& lock) {
+  if (closing_.empty()) return route_.value_or(RouteManifest{});
+  const Closing last = closing_.back();
+  lock.unlock();
+  const bool closed = last.recorder->wait_closed(config_.route_close_timeout);
+  lock.lock();
+  collect_closed_locked();
+  const detail::RecorderResult result = last.recorder->result();
+  if (result.manifest) return *result.manifest;
+  if (!closed)
+    log("warn", "route " + last.route.id + ": the disk is slow; its last keyframes and manifest are still being written");
+  RouteManifest known = last.route;
+  known.keyframe_count = result.written;
+  return known;
 }
 
 void Pipeline::stop_mission_locked(const std::string& reason) {
   if (pending_) {
-    if (pending_->kind == Pending::Kind::teach && writer_) route_ = writer_->finish(json{{"cancelled", reason}});
-    writer_.reset();
+    if (pending_->kind == Pending::Kind::teach) close_route_locked({{"cancelled", reason}}, "cancelled: " + reason, {});
     pending_.reset();
     pilot_ = Pilot::none;
     log("info", "mission cancelled before take-off: " + reason);
@@ -318,6 +465,15 @@ void Pipeline::stop_mission_locked(const std::string& reason) {
   }
   stick_time_ = {};
   if (airborne(telemetry_)) send_command_locked(VelocityCommand::hover(), Source::hover);
+}
+
+// For land, emergency and shutdown: whatever fails here, their own action still goes out.
+void Pipeline::stop_mission_safely_locked(const std::string& reason) noexcept {
+  try {
+    stop_mission_locked(reason);
+  } catch (const std::exception& e) {
+    log_fault("stopping the mission (" + reason + ") failed: " + e.what());
+  }
 }
 
 // ---- commands ----------------------------------------------------------------------------
@@ -344,7 +500,11 @@ RouteManifest Pipeline::teach(const std::string& name, Pilot pilot) {
   if (pilot == Pilot::autopilot && !simulator_)
     throw MissionError(MissionError::Kind::conflict, "the teach autopilot needs the simulator (--drone sim)");
   const std::string id = store_.make_id(name);
-  writer_ = store_.create(id, name, camera_, to_json(config_.mission));
+  detail::RecorderConfig writing{config_.writer_queue_keyframes, config_.writer_queue_image_bytes,
+                                 config_.thumbnail_width_px, config_.thumbnail_quality};
+  recorder_ = std::make_shared<detail::RouteRecorder>(store_.create(id, name, camera_, to_json(config_.mission)),
+                                                      store_, id, writing);
+  recorder_->start();
   RouteManifest manifest;
   manifest.id = id;
   manifest.name = name;
@@ -362,14 +522,14 @@ RouteManifest Pipeline::teach(const std::string& name, Pilot pilot) {
 }
 
 RouteManifest Pipeline::stop_teach() {
-  std::lock_guard lock(mutex_);
-  if (pending_ && pending_->kind == Pending::Kind::teach) {
+  std::unique_lock lock(mutex_);
+  if (pending_ && pending_->kind == Pending::Kind::teach)
     stop_mission_locked("stopped by the operator before take-off");
-    return *route_;
-  }
-  if (mission_.state() != MissionState::teaching)
+  else if (mission_.state() != MissionState::teaching)
     throw MissionError(MissionError::Kind::conflict, "not teaching");
-  return finish_teach_locked("stopped by the operator");
+  else
+    finish_teach_locked("stopped by the operator");
+  return wait_route_closed(lock);
 }
 
 void Pipeline::repeat(const std::string& route_id, const std::optional<std::string>& profile,
@@ -420,7 +580,7 @@ void Pipeline::takeoff() {
 
 void Pipeline::land() {
   std::lock_guard lock(mutex_);
-  stop_mission_locked("landing");
+  stop_mission_safely_locked("landing");
   hold_commands_ = true;  // no hover commands fighting the landing
   vehicle_->land();
   log("info", "landing requested");
@@ -430,7 +590,7 @@ void Pipeline::emergency() {
   vehicle_->emergency();  // first, without waiting for the lock
   std::lock_guard lock(mutex_);
   hold_commands_ = true;
-  stop_mission_locked("emergency");
+  stop_mission_safely_locked("emergency");
   log("error", "EMERGENCY: motors cut");
 }
 
@@ -471,7 +631,7 @@ bool Pipeline::route_in_use(const std::string& route_id) const {
 void Pipeline::shutdown_flight(std::chrono::milliseconds timeout) {
   {
     std::lock_guard lock(mutex_);
-    stop_mission_locked("the server is shutting down");
+    stop_mission_safely_locked("the server is shutting down");
     if (telemetry_.flying_state != FlyingState::landed &&
         telemetry_.flying_state != FlyingState::emergency) {
       vehicle_->command(VelocityCommand::hover());
@@ -506,7 +666,8 @@ json Pipeline::status_locked() const {
                   {"route", nullptr}, {"keyframe", nullptr}, {"score", nullptr},
                   {"localized", false}, {"progress", nullptr}, {"elapsed_s", nullptr}};
   if (route_)
-    mission["route"] = {{"id", route_->id}, {"name", route_->name}, {"keyframe_count", route_->keyframe_count}};
+    mission["route"] = {{"id", route_->id}, {"name", route_->name}, {"keyframe_count", route_->keyframe_count},
+                        {"keyframes_queued", recorder_ ? recorder_->queued() : 0}, {"complete", route_->complete}};
   if ((is_active(state)) && mission_start_)
     mission["elapsed_s"] = std::chrono::duration<double>(Clock::now() - *mission_start_).count();
   if (repeating || state == MissionState::finished) {
@@ -681,9 +842,13 @@ void Pipeline::run_video() {
       if (!running_) return;
       job.swap(video_slot_);
     }
-    cv::Mat image = job->first.clone();
-    draw_detections(image, job->second);
-    hub_.publish(Channel::video, mjpeg_part(encode_jpeg(image, config_.jpeg_quality)));
+    try {
+      cv::Mat image = job->first.clone();
+      draw_detections(image, job->second);
+      hub_.publish(Channel::video, mjpeg_part(detail::encode_jpeg(image, config_.jpeg_quality)));
+    } catch (const std::exception& e) {  // a frame lost, never the thread
+      std::cerr << "semvtr serve: error: video frame not encoded: " << e.what() << "\n";
+    }
   }
 }
 

@@ -61,8 +61,9 @@ TEST_CASE("a scripted teach and repeat in the simulator over HTTP finishes near 
   const std::string id = r.json()["route"]["id"];
   CHECK(id == "arena-loop");
   CHECK(wait_status(s, [](const json& st) { return st["mission"]["state"] == "teaching"; }, 10s)["mission"]["pilot"] == "autopilot");
-  const json taught = wait_status(s, [](const json& st) {
-    return st["mission"]["state"] != "teaching" && st["mission"]["starting"].is_null();
+  const json taught = wait_status(s, [](const json& st) {  // and the writer thread wrote the manifest
+    return st["mission"]["state"] != "teaching" && st["mission"]["starting"].is_null() &&
+           st["mission"]["route"]["complete"] == true;
   }, 120s);
   REQUIRE(taught["mission"]["state"] == "idle");
 

@@ -29,6 +29,10 @@
 
 namespace semvtr::server {
 
+namespace detail {
+class RouteRecorder;
+}
+
 // A command the pipeline cannot carry out now; `kind` maps to an HTTP status in the API.
 struct MissionError : std::runtime_error {
   enum class Kind { bad_request, not_found, conflict, unavailable };
@@ -62,6 +66,11 @@ struct PipelineConfig {
   std::chrono::milliseconds deadman{500};      // no stick for this long: hover
   std::chrono::milliseconds frame_timeout{200};  // next_frame wait, also the idle tick
   std::chrono::seconds takeoff_timeout{20};    // teach/repeat waiting for the drone to be up
+  // The route writer thread's queue: keyframes waiting for the disk (one more aborts the teach),
+  // and frames waiting for their thumbnail (beyond this a keyframe is stored without one).
+  std::size_t writer_queue_keyframes = 256;
+  std::size_t writer_queue_image_bytes = std::size_t(64) << 20;
+  std::chrono::milliseconds route_close_timeout{5000};  // teach/stop waits this long for the manifest
   std::string world_name;          // stored in route metadata when known
 };
 
@@ -109,15 +118,29 @@ class Pipeline {
  private:
   struct Pending;
   struct Rates;
+  struct Closing;
   enum class Source { mission, manual, autopilot, hover };  // who decided the last command
   static std::string_view source_name(Source source);
   void run();
   void tick(std::optional<Frame> frame);
   void process_locked(const Frame& frame, const std::vector<Detection>* detections);
   void start_pending_locked(const Telemetry& telemetry);
-  RouteManifest finish_teach_locked(const std::string& why);
+  void finish_teach_locked(const std::string& why);
+  void abort_teach_locked(const std::string& fault);
+  void end_teach_locked(const Route& route, const std::string& why, nlohmann::json metadata);
+  void record_keyframe_locked(const Keyframe& keyframe, const cv::Mat& image);
+  void poll_recorder_locked();
+  void close_route_locked(nlohmann::json metadata, const std::string& why, std::vector<BlindStretch> blind);
+  void collect_closed_locked();
+  void report_closed_locked(const Closing& closing);
+  RouteManifest wait_route_closed(std::unique_lock<std::mutex>& lock);
+  void finish_writes();
+  std::int64_t kept_keyframes_locked() const;
   void send_command_locked(const VelocityCommand& command, Source source);
   void stop_mission_locked(const std::string& reason);
+  void stop_mission_safely_locked(const std::string& reason) noexcept;
+  void on_tick_fault(const std::string& what) noexcept;
+  void log_fault(const std::string& message) noexcept;
   void ensure_idle_locked() const;
   void ensure_no_mission_locked() const;
   void publish_locked(const Frame& frame, const std::vector<Detection>* detections,
@@ -144,7 +167,13 @@ class Pipeline {
   Mission mission_;
   Pilot pilot_ = Pilot::none;
   std::unique_ptr<Pending> pending_;
-  std::unique_ptr<RouteWriter> writer_;
+  std::shared_ptr<detail::RouteRecorder> recorder_;  // the route being taught (or about to be)
+  std::vector<Closing> closing_;  // routes whose writer thread is still writing the manifest
+  struct FaultReport {            // the last control loop fault told to the operator
+    std::string what;
+    std::chrono::steady_clock::time_point at{};
+    int repeats = 0;
+  } fault_report_;
   std::optional<RouteManifest> route_;  // being taught or repeated, or the last one
   std::optional<std::chrono::steady_clock::time_point> mission_start_;
   std::optional<double> teach_start_s_;

@@ -1,0 +1,228 @@
+// Faults that must never kill a flight or lose a route: a full disk under a real `semvtr serve`,
+// a route removed by another process, an exception inside a tick, non-finite telemetry.
+
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <limits>
+#include <regex>
+
+#include <catch2/catch.hpp>
+
+#include "support.hpp"
+
+using namespace semvtr;
+using namespace semvtr::test;
+using nlohmann::json;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+namespace {
+
+json status(std::uint16_t port, const std::string& auth) { return http(port, "GET", "/api/status", auth).json(); }
+
+// Polls the status until `done` or `timeout`; returns the last status.
+template <class F>
+json wait_status(std::uint16_t port, const std::string& auth, F&& done, std::chrono::seconds timeout) {
+  json last;
+  eventually([&] {
+    last = status(port, auth);
+    return done(last);
+  }, timeout);
+  return last;
+}
+
+bool in_state(const json& st, const char* state) { return st["mission"]["state"] == state; }
+
+// Teaching with at least `keyframes` keyframes on disk.
+bool teaching_with(const json& st, int keyframes) {
+  return in_state(st, "teaching") && st["mission"]["route"].is_object() &&
+         st["mission"]["route"]["keyframe_count"].get<int>() >= keyframes;
+}
+
+// A real `semvtr serve --drone sim` in a child process whose files cannot grow beyond
+// `max_file_bytes` (RLIMIT_FSIZE with SIGXFSZ ignored: write() fails with EFBIG, "File too large").
+class ServeProcess {
+ public:
+  ServeProcess(const fs::path& data, const fs::path& web, rlim_t max_file_bytes) {
+    const std::vector<std::string> args = {SEMVTR_BINARY, "serve", "--drone", "sim", "--port", "0",
+                                           "--data", data.string(), "--web", web.string()};
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    int out[2];
+    REQUIRE(pipe(out) == 0);
+    pid_ = fork();
+    REQUIRE(pid_ >= 0);
+    if (pid_ == 0) {
+      dup2(out[1], STDOUT_FILENO);
+      dup2(out[1], STDERR_FILENO);
+      close(out[0]);
+      close(out[1]);
+      const rlimit limit{max_file_bytes, max_file_bytes};
+      setrlimit(RLIMIT_FSIZE, &limit);
+      signal(SIGXFSZ, SIG_IGN);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+    close(out[1]);
+    reader_ = std::thread([this, fd = out[0]] { read_output(fd); });
+  }
+  ~ServeProcess() {
+    if (pid_ > 0 && alive()) kill(pid_, SIGKILL);
+    if (pid_ > 0) waitpid(pid_, nullptr, 0);
+    if (reader_.joinable()) reader_.join();
+  }
+
+  // The port and operator token from the URL it prints, within `timeout`.
+  bool wait_ready(std::chrono::milliseconds timeout) {
+    return eventually([this] {
+      std::lock_guard lock(mutex_);
+      std::smatch m;
+      if (!std::regex_search(output_, m, std::regex(R"(operator: http://127\.0\.0\.1:(\d+)/\?token=(\w+))"))) return false;
+      port = static_cast<std::uint16_t>(std::stoi(m[1]));
+      token = "Bearer " + m[2].str();
+      return true;
+    }, timeout);
+  }
+  bool alive() { return waitpid(pid_, nullptr, WNOHANG) == 0; }
+  // SIGINT (the operator's Ctrl-C), then its exit status.
+  int interrupt() {
+    kill(pid_, SIGINT);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+  std::string output() const {
+    std::lock_guard lock(mutex_);
+    return output_;
+  }
+  std::uint16_t port = 0;
+  std::string token;
+
+ private:
+  void read_output(int fd) {
+    char buffer[4096];
+    for (ssize_t n; (n = read(fd, buffer, sizeof buffer)) > 0;) {
+      std::lock_guard lock(mutex_);
+      output_.append(buffer, static_cast<std::size_t>(n));
+    }
+    close(fd);
+  }
+  pid_t pid_ = -1;
+  std::thread reader_;
+  mutable std::mutex mutex_;
+  std::string output_;
+};
+
+// The number in "...; 143 keyframes kept".
+int kept_in(const std::string& reason) {
+  std::smatch m;
+  return std::regex_search(reason, m, std::regex(R"(; (\d+) keyframes kept)")) ? std::stoi(m[1]) : -1;
+}
+
+// Its own altitude and heading, and the tracked pose, are NaN.
+class NanTelemetryVehicle : public FakeVehicle {
+ public:
+  std::optional<Frame> next_frame(std::chrono::milliseconds timeout) override {
+    auto frame = FakeVehicle::next_frame(timeout);
+    if (!frame) return frame;
+    frame->telemetry.altitude_m = std::numeric_limits<double>::quiet_NaN();
+    frame->telemetry.yaw_rad = std::numeric_limits<double>::quiet_NaN();
+    frame->T_world_body->x = std::numeric_limits<double>::quiet_NaN();
+    return frame;
+  }
+};
+
+}  // namespace
+
+// Big enough for the manifest and the tokens, full after a few dozen keyframe records.
+constexpr rlim_t kFullDiskBytes = 8 * 1024;
+
+TEST_CASE("a full disk aborts an autopilot teach, keeps what was written, and the drone can still land",
+          "[server][fault][sim]") {
+  TempDir dir;
+  fs::create_directories(dir.path / "web");
+  ServeProcess serve(dir.path / "data", dir.path / "web", kFullDiskBytes);
+  REQUIRE(serve.wait_ready(20s));
+  INFO(serve.output());
+  REQUIRE(http(serve.port, "POST", "/api/teach", serve.token, R"({"name": "Full disk", "pilot": "autopilot"})").status == 201);
+
+  const json st = wait_status(serve.port, serve.token, [](const json& s) { return !in_state(s, "idle") && !in_state(s, "teaching"); }, 120s);
+  INFO(st.dump());
+  REQUIRE(in_state(st, "aborted"));
+  const std::string reason = st["mission"]["reason"];
+  CHECK(reason.find("teach aborted: cannot write keyframe ") == 0);
+  CHECK(reason.find("File too large") != std::string::npos);
+  const int kept = kept_in(reason);
+  CHECK(kept > 0);
+  CHECK(serve.alive());
+
+  CHECK(http(serve.port, "POST", "/api/drone/land", serve.token).status == 200);
+  CHECK(wait_status(serve.port, serve.token, [](const json& s) { return s["drone"]["flying_state"] == "landed"; }, 30s)
+            ["drone"]["flying_state"] == "landed");
+  const json route = http(serve.port, "GET", "/api/routes/full-disk", serve.token).json();
+  CHECK(route["keyframes"].size() == std::size_t(kept));
+  CHECK(serve.interrupt() == 0);
+}
+
+TEST_CASE("a route removed by another process while taught aborts the teach, and the drone can still land",
+          "[server][fault]") {
+  TestServer s;
+  REQUIRE(http(s.port(), "POST", "/api/teach", s.op(), R"({"name": "Doomed"})").status == 201);
+  REQUIRE(teaching_with(wait_status(s.port(), s.obs(), [](const json& st) { return teaching_with(st, 2); }, 10s), 2));
+  fs::remove_all(s.dir.path / "data" / "routes" / "doomed");
+
+  const json st = wait_status(s.port(), s.obs(), [](const json& x) { return !in_state(x, "teaching"); }, 10s);
+  REQUIRE(in_state(st, "aborted"));
+  CHECK(st["mission"]["reason"].get<std::string>().find("the route folder was removed while being taught") !=
+        std::string::npos);
+  CHECK(http(s.port(), "POST", "/api/drone/land", s.op()).status == 200);
+  CHECK(wait_status(s.port(), s.obs(), [](const json& x) { return x["drone"]["flying_state"] == "landed"; }, 5s)
+            ["drone"]["flying_state"] == "landed");
+}
+
+TEST_CASE("an exception in a tick aborts the teach, hovers, and the control loop carries on", "[server][fault]") {
+  auto vehicle = std::make_shared<FakeVehicle>(30, true, false);  // detections from the detector
+  auto failing = std::make_shared<std::atomic<bool>>(false);
+  server::FrameDetector detector{[failing](const Frame&) -> std::optional<std::vector<Detection>> {
+    if (*failing) throw std::runtime_error("detector exploded");
+    return std::vector<Detection>{{56, "chair", {40, 100, 90, 200}, 0.9f}};
+  }, {}};
+  TestServer s(vehicle, {}, {}, nullptr, detector);
+  REQUIRE(http(s.port(), "POST", "/api/teach", s.op(), R"({"name": "First"})").status == 201);
+  REQUIRE(teaching_with(wait_status(s.port(), s.obs(), [](const json& st) { return teaching_with(st, 3); }, 10s), 3));
+
+  *failing = true;
+  const json st = wait_status(s.port(), s.obs(), [](const json& x) { return !in_state(x, "teaching"); }, 10s);
+  REQUIRE(in_state(st, "aborted"));
+  const std::string reason = st["mission"]["reason"];
+  CHECK(reason.find("teach aborted: control loop fault: detector exploded") == 0);
+  CHECK(kept_in(reason) >= 3);
+  CHECK(st["drone"]["flying_state"] == "hovering");
+  const auto commands = vehicle->commands();
+  CHECK(eventually([&] { return vehicle->commands() > commands + 3; }, 5s));  // hover, tick after tick
+  CHECK(vehicle->last_command() == VelocityCommand::hover());
+
+  *failing = false;
+  REQUIRE(http(s.port(), "POST", "/api/teach", s.op(), R"({"name": "Second"})").status == 201);
+  CHECK(teaching_with(wait_status(s.port(), s.obs(), [](const json& x) { return teaching_with(x, 3); }, 10s), 3));
+  CHECK(http(s.port(), "GET", "/api/routes/first", s.obs()).json()["keyframes"].size() == std::size_t(kept_in(reason)));
+}
+
+TEST_CASE("non-finite telemetry from the drone does not end a teach", "[server][fault]") {
+  TestServer s(std::make_shared<NanTelemetryVehicle>());
+  REQUIRE(http(s.port(), "POST", "/api/teach", s.op(), R"({"name": "Foggy"})").status == 201);
+  CHECK(teaching_with(wait_status(s.port(), s.obs(), [](const json& st) { return teaching_with(st, 5); }, 10s), 5));
+  const auto stopped = http(s.port(), "POST", "/api/teach/stop", s.op());
+  REQUIRE(stopped.status == 200);
+  const int count = stopped.json()["route"]["keyframe_count"];
+  CHECK(count >= 5);
+  const json route = http(s.port(), "GET", "/api/routes/foggy", s.obs()).json();
+  REQUIRE(route["keyframes"].size() == std::size_t(count));
+  CHECK(route["keyframes"][0]["pose"].is_null());  // unknown, not NaN
+}
