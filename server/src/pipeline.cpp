@@ -478,7 +478,12 @@ void Pipeline::stop_mission_safely_locked(const std::string& reason) noexcept {
 
 // ---- commands ----------------------------------------------------------------------------
 
+void Pipeline::ensure_taking_orders_locked() const {
+  if (shutting_down_) throw MissionError(MissionError::Kind::unavailable, "the server is shutting down");
+}
+
 void Pipeline::ensure_idle_locked() const {
+  ensure_taking_orders_locked();
   ensure_no_mission_locked();
   if (telemetry_.flying_state == FlyingState::emergency)
     throw MissionError(MissionError::Kind::conflict,
@@ -571,6 +576,7 @@ void Pipeline::stop_mission(const std::string& reason) {
 
 void Pipeline::takeoff() {
   std::lock_guard lock(mutex_);
+  ensure_taking_orders_locked();
   if (telemetry_.flying_state == FlyingState::emergency)
     throw MissionError(MissionError::Kind::conflict, "the drone is in emergency");
   hold_commands_ = false;
@@ -596,6 +602,7 @@ void Pipeline::emergency() {
 
 void Pipeline::stick(const VelocityCommand& command) {
   std::lock_guard lock(mutex_);
+  ensure_taking_orders_locked();
   if (!manual_allowed_locked()) {
     if (!airborne(telemetry_))
       throw MissionError(MissionError::Kind::conflict, "the drone is not flying: take off first");
@@ -611,6 +618,7 @@ void Pipeline::stick(const VelocityCommand& command) {
 void Pipeline::reset_simulator() {
   if (!simulator_) throw MissionError(MissionError::Kind::not_found, "there is no simulator");
   std::lock_guard lock(mutex_);
+  ensure_taking_orders_locked();
   ensure_no_mission_locked();  // also the way out of a simulated crash
   simulator_->reset_to_start();
   hold_commands_ = false;
@@ -631,6 +639,7 @@ bool Pipeline::route_in_use(const std::string& route_id) const {
 void Pipeline::shutdown_flight(std::chrono::milliseconds timeout) {
   {
     std::lock_guard lock(mutex_);
+    shutting_down_ = true;  // first: no new orders while it lands
     stop_mission_safely_locked("the server is shutting down");
     if (telemetry_.flying_state != FlyingState::landed &&
         telemetry_.flying_state != FlyingState::emergency) {

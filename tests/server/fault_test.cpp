@@ -1,5 +1,6 @@
 // Faults that must never kill a flight or lose a route: a full disk under a real `semvtr serve`,
-// a route removed by another process, an exception inside a tick, non-finite telemetry.
+// a route removed by another process, an exception inside a tick, non-finite telemetry, and
+// orders arriving while the server shuts down.
 
 #include <signal.h>
 #include <sys/resource.h>
@@ -125,6 +126,19 @@ int kept_in(const std::string& reason) {
   return std::regex_search(reason, m, std::regex(R"(; (\d+) keyframes kept)")) ? std::stoi(m[1]) : -1;
 }
 
+// Lands instantly in FakeVehicle; this one stays `landing` until the test says it is down.
+class SlowLandingVehicle : public FakeVehicle {
+ public:
+  void land() override {
+    set_flying_state(FlyingState::landing);
+    ++lands_;
+  }
+  int lands() const { return lands_; }
+
+ private:
+  std::atomic<int> lands_{0};
+};
+
 // Its own altitude and heading, and the tracked pose, are NaN.
 class NanTelemetryVehicle : public FakeVehicle {
  public:
@@ -225,4 +239,24 @@ TEST_CASE("non-finite telemetry from the drone does not end a teach", "[server][
   const json route = http(s.port(), "GET", "/api/routes/foggy", s.obs()).json();
   REQUIRE(route["keyframes"].size() == std::size_t(count));
   CHECK(route["keyframes"][0]["pose"].is_null());  // unknown, not NaN
+}
+
+TEST_CASE("while the server shuts down it refuses new orders with 503 and still lands", "[server][fault]") {
+  auto vehicle = std::make_shared<SlowLandingVehicle>();
+  TestServer s(vehicle);
+  REQUIRE(http(s.port(), "POST", "/api/drone/takeoff", s.op()).status == 200);
+  REQUIRE(wait_status(s.port(), s.obs(), [](const json& st) { return st["drone"]["flying_state"] == "hovering"; }, 5s)
+              ["drone"]["flying_state"] == "hovering");
+
+  std::thread stopping([&] { s.server->stop(); });
+  REQUIRE(eventually([&] { return vehicle->lands() == 1; }, 2s));
+  const auto teach = http(s.port(), "POST", "/api/teach", s.op(), R"({"name": "Late"})");
+  CHECK(teach.status == 503);
+  CHECK(teach.json()["error"]["message"] == "the server is shutting down");
+  CHECK(http(s.port(), "POST", "/api/drone/takeoff", s.op()).status == 503);
+  CHECK(http(s.port(), "POST", "/api/stop", s.op()).status == 200);
+  CHECK(http(s.port(), "POST", "/api/drone/land", s.op()).status == 200);
+  vehicle->set_flying_state(FlyingState::landed);
+  stopping.join();
+  CHECK(fs::is_empty(s.dir.path / "data" / "routes"));
 }

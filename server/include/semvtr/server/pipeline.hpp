@@ -141,6 +141,7 @@ class Pipeline {
   void stop_mission_safely_locked(const std::string& reason) noexcept;
   void on_tick_fault(const std::string& what) noexcept;
   void log_fault(const std::string& message) noexcept;
+  void ensure_taking_orders_locked() const;
   void ensure_idle_locked() const;
   void ensure_no_mission_locked() const;
   void publish_locked(const Frame& frame, const std::vector<Detection>* detections,
@@ -169,6 +170,7 @@ class Pipeline {
   std::unique_ptr<Pending> pending_;
   std::shared_ptr<detail::RouteRecorder> recorder_;  // the route being taught (or about to be)
   std::vector<Closing> closing_;  // routes whose writer thread is still writing the manifest
+  bool shutting_down_ = false;    // no new orders: only stop, land and emergency
   struct FaultReport {            // the last control loop fault told to the operator
     std::string what;
     std::chrono::steady_clock::time_point at{};
