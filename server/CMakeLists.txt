@@ -12,8 +12,10 @@ add_library(semvtr_server
   src/detail/api.cpp
   src/detail/connection_pools.cpp
   src/detail/guard.cpp
+  src/detail/jpeg.cpp
   src/detail/json_codec.cpp
   src/detail/openapi.cpp
+  src/detail/route_recorder.cpp
   src/detail/static_files.cpp
   src/detail/tokens.cpp
 )
