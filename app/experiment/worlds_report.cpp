@@ -120,7 +120,7 @@ std::string summary_markdown(const WorldsResult& r, const WorldsOptions& o) {
      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [name, t] : per_kind(r, o)) table_row(md, name, t);
   table_row(md, "**all**", overall(r));
-  md << "\nWorst worlds" << (worst_worlds(r).empty() ? ": none failed" : "") << "\n";
+  md << "\nWorst worlds" << (worst_worlds(r).empty() ? ": none failed\n" : ":\n");
   for (const auto* w : worst_worlds(r))
     md << "- " << w->name << ": " << w->successes << "/" << w->trials << " (" << failures_text(w->outcomes)
        << "): `" << replay_command(*w, o) << "`\n";

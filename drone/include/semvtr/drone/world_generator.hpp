@@ -50,7 +50,7 @@ struct GeneratorConfig {
   double max_thin_m = 0.5;             // ... but for runs of checks this long (teach: 2.3 s)
   double min_start_clear_fraction = 0.75;  // of the start disc's area clear of obstacles
   int max_added_objects = 120;         // objects added to mend thin stretches, per attempt
-  int max_attempts = 20;               // draws of a world before giving up (std::runtime_error)
+  int max_attempts = 100;              // draws of a world before giving up (std::runtime_error)
 };
 
 // A world of `kind` drawn from `seed`; named "<kind>-<seed>", its description says how to
