@@ -74,45 +74,58 @@ class http_session : public std::enable_shared_from_this<http_session> {
     if (ec) return fail(ec, "read");
 
     http::request<http::string_body> req = parser_->release();
-    const std::string where = "http " + std::string(req.method_string()) + " " + std::string(req.target().substr(0, req.target().find('?')));
+    const auto target = req.target();
+    const std::string where =
+        "http " + std::string(req.method_string()) + " " + std::string(target.substr(0, target.find('?')));
     if (const auto error = guarded(where, [&] { handle(req); }); error && !handed_over_)
       send(error_response(500, "internal", "the server failed to answer: " + *error), true);
   }
 
   void handle(http::request<http::string_body>& req) {
     const HttpRequest request = to_api_request(req);
-    if (!slot_->authenticated() && context_->api.presented_role(request) != Role::none && !slot_->authenticate())
+    if (!authenticate(request))
       return send(error_response(503, "unavailable", "too many connections: at most " +
                                      std::to_string(context_->config.max_connections) + " authenticated at once"), true);
     // A stranger's connection ends with its answer: it holds no slot while idle.
     const bool close = !req.keep_alive() || !slot_->authenticated();
-    const std::string path = request.path();
-    if (beast::websocket::is_upgrade(req)) {
-      if (path != "/api/stream") return send(error_response(404, "not_found", "no WebSocket at " + path), true);
-      const Authorization auth = context_->api.authorize(request, Role::observer, true);
-      if (auth.refusal) return send(*auth.refusal, true);
-      stream_.expires_never();
-      handed_over_ = true;
-      return start_websocket_session(std::move(stream_), std::move(req), context_, std::move(slot_), auth.role);
-    }
-    if (path == "/api/video.mjpg" && req.method() == http::verb::get) {
-      const Authorization auth = context_->api.authorize(request, Role::observer, false);
-      if (auth.refusal) return send(*auth.refusal, close);
-      double fps = 30;
-      if (const auto value = query_value(request.query(), "fps")) {
-        try {
-          fps = std::stod(*value);
-        } catch (const std::exception&) {
-          fps = -1;
-        }
-        if (!(fps >= 1 && fps <= 30)) return send(error_response(400, "bad_request", "fps: expected a number in 1..30"), close);
-      }
-      handed_over_ = true;
-      return start_mjpeg_session(std::move(stream_), context_, std::move(slot_), fps);
-    }
+    if (beast::websocket::is_upgrade(req)) return upgrade(req, request);
+    if (request.path() == "/api/video.mjpg" && req.method() == http::verb::get) return video(request, close);
     HttpResponse response = context_->api.handle(request);
     if (req.method() == http::verb::head) response.body.clear();
     send(std::move(response), close, req.version());
+  }
+
+  // A request with a valid token moves a stranger's connection to the authenticated pool; false
+  // when that is full.
+  bool authenticate(const HttpRequest& request) {
+    if (slot_->authenticated() || context_->api.presented_role(request) == Role::none) return true;
+    return slot_->authenticate();
+  }
+
+  void upgrade(http::request<http::string_body>& req, const HttpRequest& request) {
+    if (request.path() != "/api/stream")
+      return send(error_response(404, "not_found", "no WebSocket at " + request.path()), true);
+    const Authorization auth = context_->api.authorize(request, Role::observer, true);
+    if (auth.refusal) return send(*auth.refusal, true);
+    stream_.expires_never();
+    handed_over_ = true;
+    start_websocket_session(std::move(stream_), std::move(req), context_, std::move(slot_), auth.role);
+  }
+
+  void video(const HttpRequest& request, bool close) {
+    const Authorization auth = context_->api.authorize(request, Role::observer, false);
+    if (auth.refusal) return send(*auth.refusal, close);
+    double fps = 30;
+    if (const auto value = query_value(request.query(), "fps")) {
+      try {
+        fps = std::stod(*value);
+      } catch (const std::exception&) {
+        fps = -1;
+      }
+      if (!(fps >= 1 && fps <= 30)) return send(error_response(400, "bad_request", "fps: expected a number in 1..30"), close);
+    }
+    handed_over_ = true;
+    start_mjpeg_session(std::move(stream_), context_, std::move(slot_), fps);
   }
 
   void send(HttpResponse r, bool close, unsigned version = 11) {
