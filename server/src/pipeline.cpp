@@ -707,9 +707,13 @@ json Pipeline::detector_json() const {
   return detail::detector_stats_json(detector_.stats());
 }
 
+void Pipeline::publish(Channel channel, const char* type, const json& body) {
+  hub_.publish(channel, detail::dump(detail::message(type, body)));
+}
+
 void Pipeline::log(const std::string& level, const std::string& message) {
   std::clog << "semvtr serve: " << level << ": " << message << "\n";
-  hub_.publish(Channel::log, detail::message("log", {{"level", level}, {"message", message}}).dump());
+  publish(Channel::log, "log", {{"level", level}, {"message", message}});
 }
 
 namespace {
@@ -779,13 +783,13 @@ void Pipeline::publish_locked(const Frame& frame, const std::vector<Detection>* 
     published_state_ = state;
     published_reason_ = mission_.reason();
   }
-  if (rates_->state.due(now) || changed) hub_.publish(Channel::state, detail::message("state", status_locked()).dump());
+  if (rates_->state.due(now) || changed) publish(Channel::state, "state", status_locked());
   if (rates_->telemetry.due(now))
-    hub_.publish(Channel::telemetry, detail::message("telemetry", telemetry_message_locked()).dump());
+    publish(Channel::telemetry, "telemetry", telemetry_message_locked());
   if (frame.T_world_body && rates_->pose.due(now)) {
     json pose = detail::pose_json(frame.T_world_body);
     pose["frame_t"] = frame.timestamp_s;
-    hub_.publish(Channel::pose, detail::message("pose", pose).dump());
+    publish(Channel::pose, "pose", pose);
   }
   if (rates_->control.due(now)) {
     json control = {{"source", std::string(source_name(last_source_))},
@@ -805,7 +809,7 @@ void Pipeline::publish_locked(const Frame& frame, const std::vector<Detection>* 
         control["explanation"].push_back({{"current", e.current}, {"keyframe", e.keyframe},
                                           {"taught", e.taught}, {"theta", e.theta}, {"vertical", e.vertical}});
     }
-    hub_.publish(Channel::control, detail::message("control", control).dump());
+    publish(Channel::control, "control", control);
   }
   if (!detections || !rates_->vision.due(now)) return;
   json objects = json::array();
@@ -814,18 +818,15 @@ void Pipeline::publish_locked(const Frame& frame, const std::vector<Detection>* 
     o["kept"] = kept(d, mission_.config().filter);
     objects.push_back(std::move(o));
   }
-  hub_.publish(Channel::detections,
-               detail::message("detections", {{"frame_t", frame.timestamp_s},
-                                              {"camera", detail::camera_json(camera_)},
-                                              {"objects", objects}}).dump());
+  publish(Channel::detections, "detections",
+          {{"frame_t", frame.timestamp_s}, {"camera", detail::camera_json(camera_)}, {"objects", objects}});
   const Repeater* repeater = mission_.repeater();
   if (!step || !step->repeat || !repeater || !route_) return;
   json match = match_json(*step->repeat, repeater->route(), route_->id, mission_.config().similarity);
   match["frame_t"] = frame.timestamp_s;
-  hub_.publish(Channel::match, detail::message("match", match).dump());
-  hub_.publish(Channel::heatmap,
-               detail::message("heatmap", heatmap_json(repeater->matcher().heatmap(config_.heatmap_max_rows),
-                                                       repeater->route().size())).dump());
+  publish(Channel::match, "match", match);
+  publish(Channel::heatmap, "heatmap",
+          heatmap_json(repeater->matcher().heatmap(config_.heatmap_max_rows), repeater->route().size()));
 }
 
 void Pipeline::publish_video(const Frame& frame, const std::vector<Detection>* detections) {

@@ -91,14 +91,20 @@ HttpResponse store_error(const StoreError& e) {
   }
 }
 
-HttpResponse mission_error(const MissionError& e) {
-  switch (e.kind) {
-    case MissionError::Kind::bad_request: return error_response(400, "bad_request", e.what());
-    case MissionError::Kind::not_found: return error_response(404, "not_found", e.what());
-    case MissionError::Kind::conflict: return error_response(409, "conflict", e.what());
-    case MissionError::Kind::unavailable: return error_response(503, "unavailable", e.what());
+// A MissionError's HTTP status and error code, one table for the REST and the stream answers.
+std::pair<int, const char*> mission_error_code(MissionError::Kind kind) {
+  switch (kind) {
+    case MissionError::Kind::bad_request: return {400, "bad_request"};
+    case MissionError::Kind::not_found: return {404, "not_found"};
+    case MissionError::Kind::conflict: return {409, "conflict"};
+    case MissionError::Kind::unavailable: return {503, "unavailable"};
   }
-  return error_response(500, "internal", e.what());
+  return {500, "internal"};
+}
+
+HttpResponse mission_error(const MissionError& e) {
+  const auto [status, code] = mission_error_code(e.kind);
+  return error_response(status, code, e.what());
 }
 
 // Where the token redirect sends the browser: the request's path on this origin. A browser
@@ -483,7 +489,7 @@ std::optional<std::string> Api::on_stream_message(Role role, std::string_view te
       pipeline_.stick(c);
     }
   } catch (const MissionError& e) {
-    return stream_error(e.kind == MissionError::Kind::conflict ? "conflict" : "bad_request", e.what());
+    return stream_error(mission_error_code(e.kind).second, e.what());
   }
   return std::nullopt;
 }

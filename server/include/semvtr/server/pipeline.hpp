@@ -148,6 +148,8 @@ class Pipeline {
                       const std::optional<Mission::Step>& step);
   void publish_video(const Frame& frame, const std::vector<Detection>* detections);
   void log(const std::string& level, const std::string& message);
+  // One stream message to the hub, serialised once with invalid UTF-8 replaced.
+  void publish(Channel channel, const char* type, const nlohmann::json& body);
   bool manual_allowed_locked() const;
   nlohmann::json status_locked() const;
   nlohmann::json detector_json() const;  // null unless the detector has been given frames
