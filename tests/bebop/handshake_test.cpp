@@ -45,3 +45,26 @@ TEST_CASE("a refusal is a status, bad replies are errors", "[bebop][handshake]")
   CHECK_THROWS_AS(decode_reply(R"({"status":0,"c2d_port":70000})"), BebopError);
   CHECK(decode_request(R"({"d2c_port":"43210","controller_type":"computer"})").d2c_port == 43210);
 }
+
+// Found by fuzz/bebop_handshake.cpp: {"d2c_port":"80492"} was accepted as port 80492.
+TEST_CASE("a port sent as a string is checked like a number", "[bebop][handshake]") {
+  CHECK_THROWS_AS(decode_request(R"({"d2c_port":"80492"})"), BebopError);
+  CHECK_THROWS_AS(decode_request(R"({"d2c_port":"0"})"), BebopError);
+  CHECK_THROWS_AS(decode_request(R"({"d2c_port":"43210abc"})"), BebopError);
+  CHECK_THROWS_AS(decode_request(R"({"d2c_port":43210,"arstream2_client_stream_port":"99999",)"
+                                 R"("arstream2_client_control_port":55005})"), BebopError);
+}
+
+TEST_CASE("a name that is not a string reads as empty, not as an exception", "[bebop][handshake]") {
+  const HandshakeRequest r = decode_request(R"({"d2c_port":43210,"controller_type":7,"controller_name":[]})");
+  CHECK(r.d2c_port == 43210);
+  CHECK(r.controller_type.empty());
+  CHECK(r.controller_name.empty());
+}
+
+TEST_CASE("an integer beyond int is not truncated into a port or a status", "[bebop][handshake]") {
+  CHECK_THROWS_AS(decode_reply(R"({"status":0,"c2d_port":4294967297})"), BebopError);  // 2^32 + 1
+  CHECK_THROWS_AS(decode_reply(R"({"status":4294967296})"), BebopError);
+  CHECK_THROWS_AS(decode_reply(R"({"status":0,"c2d_port":54321,"arstream2_server_control_port":70000})"),
+                  BebopError);
+}

@@ -1,5 +1,9 @@
 #include "semvtr/drone/bebop/handshake.hpp"
 
+#include <charconv>
+#include <cstdint>
+#include <limits>
+
 #include <nlohmann/json.hpp>
 
 namespace semvtr::bebop {
@@ -17,27 +21,47 @@ json parse_object(std::string_view text, const char* what) {
   return j;
 }
 
+// An integer that fits an int; a larger one is not read as another, truncated, number.
 std::optional<int> optional_int(const json& j, const char* key) {
-  if (auto it = j.find(key); it != j.end() && it->is_number_integer()) return it->get<int>();
-  return std::nullopt;
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_number_integer()) return std::nullopt;
+  using limits = std::numeric_limits<int>;
+  if (it->is_number_unsigned())
+    return it->get<std::uint64_t>() <= static_cast<std::uint64_t>(limits::max()) ? std::optional(it->get<int>()) : std::nullopt;
+  const auto v = it->get<std::int64_t>();
+  return v >= limits::min() && v <= limits::max() ? std::optional(static_cast<int>(v)) : std::nullopt;
+}
+
+// node-bebop sends its ports as strings of digits; accept those too.
+std::optional<int> port_text(const json& j, const char* key) {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_string()) return std::nullopt;
+  const std::string& text = it->get_ref<const std::string&>();
+  int v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return v;
 }
 
 int port_in(const json& j, const char* key, const char* what) {
-  const auto v = optional_int(j, key);
-  // node-bebop sends its ports as strings; accept those too.
-  if (!v) {
-    if (auto it = j.find(key); it != j.end() && it->is_string()) {
-      try {
-        return std::stoi(it->get<std::string>());
-      } catch (const std::exception&) {
-      }
-    }
-    throw BebopError(std::string("handshake ") + what + " has no integer '" + key + "'");
-  }
+  auto v = optional_int(j, key);
+  if (!v) v = port_text(j, key);
+  if (!v) throw BebopError(std::string("handshake ") + what + " has no integer '" + key + "'");
   if (*v < 1 || *v > 65535)
     throw BebopError(std::string("handshake ") + what + " has '" + key + "' " +
                      std::to_string(*v) + " outside 1..65535");
   return *v;
+}
+
+std::optional<int> optional_port(const json& j, const char* key, const char* what) {
+  if (!j.contains(key)) return std::nullopt;
+  return port_in(j, key, what);
+}
+
+// A name is informational: anything but a string reads as empty.
+std::string name_in(const json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : "";
 }
 
 }  // namespace
@@ -58,8 +82,8 @@ HandshakeRequest decode_request(std::string_view text) {
   const json j = parse_object(text, "request");
   HandshakeRequest r;
   r.d2c_port = port_in(j, "d2c_port", "request");
-  r.controller_type = j.value("controller_type", "");
-  r.controller_name = j.value("controller_name", "");
+  r.controller_type = name_in(j, "controller_type");
+  r.controller_name = name_in(j, "controller_name");
   if (j.contains("arstream2_client_stream_port") && j.contains("arstream2_client_control_port")) {
     r.video_stream_port = port_in(j, "arstream2_client_stream_port", "request");
     r.video_control_port = port_in(j, "arstream2_client_control_port", "request");
@@ -91,8 +115,8 @@ HandshakeReply decode_reply(std::string_view text) {
   r.status = *status;
   if (r.status != 0) return r;
   r.c2d_port = port_in(j, "c2d_port", "reply");
-  r.video_server_stream_port = optional_int(j, "arstream2_server_stream_port");
-  r.video_server_control_port = optional_int(j, "arstream2_server_control_port");
+  r.video_server_stream_port = optional_port(j, "arstream2_server_stream_port", "reply");
+  r.video_server_control_port = optional_port(j, "arstream2_server_control_port", "reply");
   return r;
 }
 
