@@ -86,6 +86,16 @@ TEST_CASE("STAP-A packets and RTP header extensions are read", "[bebop][video]")
   CHECK_FALSE(parse_rtp(Bytes{0x80, 0x60, 0, 1}).has_value());  // shorter than a header
 }
 
+// Found by fuzz/rtp_h264.cpp: a zero-length STAP-A entry became a bare start code.
+TEST_CASE("an empty NAL unit in a STAP-A packet is skipped", "[bebop][video]") {
+  const Bytes packet{0x80, 0xE0, 0, 1, 0, 0, 0, 0, 0x41, 0x52, 0x53, 0x53,
+                     0x18, 0, 2, 0x67, 0xAA, 0, 0, 0, 1, 0x68};
+  H264Depacketizer d;
+  const auto unit = d.push(*parse_rtp(packet));
+  REQUIRE(unit);
+  CHECK(*unit == Bytes{0, 0, 0, 1, 0x67, 0xAA, 0, 0, 0, 1, 0x68});
+}
+
 TEST_CASE("the fake's camera view arrives as H.264 and decodes into frames", "[bebop][video]") {
   FakeBebopOptions o = fake_options();
   o.video = true;

@@ -194,7 +194,7 @@ std::optional<Bytes> H264Depacketizer::push(const RtpPacket& p) {
       const std::size_t len = static_cast<std::size_t>(pl[at] << 8 | pl[at + 1]);
       at += 2;
       if (at + len > pl.size()) break;
-      append_nal(pl.subspan(at, len));
+      if (len > 0) append_nal(pl.subspan(at, len));  // an empty NAL unit would be a bare start code
       at += len;
     }
   } else if (type == kFuA && pl.size() >= 2) {
