@@ -75,7 +75,7 @@ void check_object(const Detection& out, const Detection& in) {
   FUZZ_CHECK(near(out.confidence, in.confidence, 0, 1, 0.5f / 255 + 1e-6f));
   for (const auto& [o, i] : {std::pair{out.box.x1, in.box.x1}, {out.box.y1, in.box.y1},
                             {out.box.x2, in.box.x2}, {out.box.y2, in.box.y2}})
-    FUZZ_CHECK(near(o, i, kBoxMinPx, kBoxMaxPx, 0.25f));
+    FUZZ_CHECK(near(o, i, kBoxMinPx, kBoxMaxPx, 0.25f + 1e-3f));  // + float rounding of v + 2048
 }
 
 void check_encode(fuzz::Input& in) {
