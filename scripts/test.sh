@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds everything and runs every test.
-# Usage: scripts/test.sh [default|asan]
+# Usage: scripts/test.sh [default|asan|tsan]   (tsan: the server, storage and Bebop suites)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 preset="${1:-default}"
