@@ -39,8 +39,9 @@ for h in "${harnesses[@]}"; do
     -print_final_stats=1 -artifact_prefix="$dir/findings/" "$dir/corpus" "fuzz/corpus/$h" \
     >"$dir/log" 2>&1 || rc=$?
   took=$(( $(date +%s) - start ))
-  # The last status line ("#123456 ..." or "#123456: ..." in fork mode) counts the executions.
-  execs=$(grep -oE '^#[0-9]+' "$dir/log" | tail -1 | tr -d '#')
+  # libFuzzer's final stats count the executions; in fork mode, its last "#123: cov: ..." line.
+  execs=$(grep -oE 'number_of_executed_units: *[0-9]+' "$dir/log" | tail -1 | grep -oE '[0-9]+$' ||
+          grep -oE '#[0-9]+: cov:' "$dir/log" | tail -1 | tr -dc '0-9' || true)
   findings=$(find "$dir/findings" -type f | wc -l)
   if [ "$rc" -ne 0 ] || [ "$findings" -ne 0 ]; then
     failed=1
