@@ -1,6 +1,9 @@
 // A whole keyframes.bin as the route store reads it (storage/src/detail/keyframe_file.hpp):
-// only StoreError(corrupt) escapes; the keyframes kept are exactly the records before the first
-// dropped byte, so that encoding them again rebuilds that prefix of the file.
+// only StoreError(corrupt) escapes; the keyframes kept are exactly the records outside the
+// damaged stretches and before the torn tail, so that encoding them again rebuilds the file
+// with those bytes cut out.
+
+#include <algorithm>
 
 #include "detail/keyframe_file.hpp"
 #include "fuzz_support.hpp"
@@ -25,14 +28,23 @@ void check_scan(const std::vector<std::uint8_t>& file) {
     FUZZ_CHECK(scan.keyframes.empty());
     return;
   }
+  FUZZ_CHECK(scan.record_numbers.size() == scan.keyframes.size());
+  FUZZ_CHECK(std::is_sorted(scan.record_numbers.begin(), scan.record_numbers.end()));
+  std::vector<std::uint8_t> expected;  // the file without its damaged stretches, up to the tail
+  std::int64_t from = 0;
+  for (const auto& d : scan.damaged) {
+    FUZZ_CHECK(d.offset >= from && d.size > 0 && d.offset + d.size <= kept);
+    expected.insert(expected.end(), file.begin() + from, file.begin() + d.offset);
+    from = d.offset + d.size;
+  }
+  expected.insert(expected.end(), file.begin() + from, file.begin() + kept);
   std::vector<std::uint8_t> again = keyframe_file_header();
   std::copy_n(file.begin() + 12, 4, again.begin() + 12);  // the reserved word: readers ignore it
   for (const Keyframe& k : scan.keyframes) {
     const auto record = encode_record(k);
     again.insert(again.end(), record.begin(), record.end());
   }
-  FUZZ_CHECK(static_cast<std::int64_t>(again.size()) == kept);
-  FUZZ_CHECK(std::equal(again.begin(), again.end(), file.begin()));
+  FUZZ_CHECK(again == expected);
 }
 
 }  // namespace
