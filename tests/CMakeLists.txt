@@ -1,6 +1,9 @@
 # One Catch2 main, compiled once, shared by every test program.
 add_library(semvtr_catch_main OBJECT catch_main.cpp)
 target_link_libraries(semvtr_catch_main PUBLIC Catch2::Catch2)
+# Instrumented like the tests: its inline library code (shared_ptr's reference counts) may be the
+# copy the linker keeps for the whole program, and an uninstrumented one hides them from TSan.
+semvtr_options(semvtr_catch_main)
 
 # semvtr_test(NAME SOURCES... LIBS lib...): a test program whose cases ctest runs one by one.
 function(semvtr_test name)
