@@ -277,6 +277,7 @@ TEST_CASE("a corrupt or foreign manifest is corrupt, naming the file and the pro
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"", "not valid JSON"},
       {"{\"format\": \"semvtr-route\",", "not valid JSON"},
+      {"{\"format\": \"semvtr-route\", \"keyframe_count\": 4809e99999999}", "not valid JSON"},  // fuzz/manifest_json
       {"[1, 2, 3]", "not an object"},
       {"{\"name\": \"someone else's file\"}", "not a route manifest"},
       {with("format", "other-app"), "not a route manifest"},

@@ -69,7 +69,7 @@ RouteManifest manifest_from_text(const std::string& text, const std::string& fil
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // a syntax error, or a number beyond a double (406)
     corrupt(file_name, std::string("not valid JSON (") + e.what() + ")");
   }
   check_format(j, file_name);
