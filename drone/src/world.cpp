@@ -256,7 +256,7 @@ World load_world(const std::string& path) {
   json j;
   try {
     j = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // a syntax error, or a number beyond a double (406)
     throw std::invalid_argument(path + ": not valid JSON: " + e.what());
   }
   return parse_world(j, path);

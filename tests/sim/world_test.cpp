@@ -129,6 +129,8 @@ TEST_CASE("a file that is not JSON, or not there, is an error naming it", "[worl
   const auto path = (std::filesystem::temp_directory_path() / "semvtr-broken-world.json").string();
   std::ofstream(path) << "{ \"format\": \"semvtr-world/1\", ";
   CHECK_THROWS_WITH(load_world(path), Catch::Contains(path) && Catch::Contains("not valid JSON"));
+  std::ofstream(path) << "{ \"format\": \"semvtr-world/1\", \"arena\": 4809e99999999 }";  // beyond a double
+  CHECK_THROWS_WITH(load_world(path), Catch::Contains(path) && Catch::Contains("not valid JSON"));
   std::filesystem::remove(path);
   CHECK_THROWS_WITH(load_world(path), Catch::Contains(path) && Catch::Contains("cannot open"));
 }
