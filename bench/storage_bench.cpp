@@ -1,4 +1,5 @@
-// Route store speed: the keyframe codec, CRC32, loading a long route, one durable append.
+// Route store speed: the keyframe codec, CRC32, loading a long route, every thumbnail of a route,
+// one durable append.
 
 #include <benchmark/benchmark.h>
 
@@ -67,6 +68,26 @@ void BM_LoadRoute(benchmark::State& state) {
   state.counters["file_bytes"] = static_cast<double>(fs::file_size(dir.path() / "routes/long/keyframes.bin"));
 }
 BENCHMARK(BM_LoadRoute)->Arg(290)->Arg(10'000)->Unit(benchmark::kMillisecond);
+
+// The console fetching every thumbnail of a route, one request each; `fresh` makes a new store
+// per request (nothing remembered between requests: what every request cost before the cache).
+void all_thumbnails(benchmark::State& state, bool fresh) {
+  ScratchDir dir;
+  RouteStore store(dir.path());
+  auto writer = store.create("thumbs", "thumbs", {856, 480}, nlohmann::json::object());
+  std::vector<std::uint8_t> thumb(4000, 0xD8);  // 4 kB, starting with the JPEG SOI marker
+  thumb[0] = 0xFF;
+  for (int i = 0; i < state.range(0); ++i) writer->append(sample_keyframe(i, 8), thumb);
+  writer->finish();
+  for (auto _ : state)
+    for (std::int64_t k = 0; k < state.range(0); ++k)
+      benchmark::DoNotOptimize(fresh ? RouteStore(dir.path()).thumbnail("thumbs", k) : store.thumbnail("thumbs", k));
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+void BM_AllThumbnails(benchmark::State& state) { all_thumbnails(state, false); }
+void BM_AllThumbnailsUncached(benchmark::State& state) { all_thumbnails(state, true); }
+BENCHMARK(BM_AllThumbnails)->Arg(300)->Arg(3000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AllThumbnailsUncached)->Arg(300)->Arg(3000)->Unit(benchmark::kMillisecond);
 
 // One teach-time append: encode, write, fdatasync. Dominated by the file system.
 void BM_AppendDurable(benchmark::State& state) {

@@ -1,6 +1,7 @@
 # The flat-file route store: manifests (JSON) and append-only keyframe records.
 add_library(semvtr_storage
   src/data_dir_lock.cpp
+  src/durable_file.cpp
   src/keyframe_codec.cpp
   src/recovery.cpp
   src/route_id.cpp
@@ -9,6 +10,7 @@ add_library(semvtr_storage
   src/detail/file_route_writer.cpp
   src/detail/keyframe_file.cpp
   src/detail/manifest_json.cpp
+  src/detail/record_numbers.cpp
   src/detail/route_layout.cpp
 )
 target_include_directories(semvtr_storage

@@ -1,9 +1,5 @@
 // RouteStore::recover: finishing the routes a crash left unfinished, sweeping leftovers.
 
-#include <signal.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <optional>
 #include <system_error>
 
@@ -16,21 +12,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Whether a leftover named with `pid` may go: its process has ended, or it is this process,
-// which (recover() runs before it writes) can only have inherited the pid of a dead one.
-bool owner_gone(long pid) {
-  if (pid == static_cast<long>(::getpid())) return true;
-  return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
-}
-
 // Deletes the hidden leftovers directly in `dir` (staging and trash folders, temp files).
 void sweep_in(const fs::path& dir, RecoveryReport& report) {
-  std::vector<fs::path> leftovers;
   std::error_code ec;
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-    const std::optional<long> pid = detail::hidden_name_pid(it->path().filename().string());
-    if (pid && owner_gone(*pid)) leftovers.push_back(it->path());
-  }
+  const std::vector<fs::path> leftovers = detail::abandoned_leftovers(dir, ec);
   if (ec) report.damaged.push_back(dir.string() + ": cannot list: " + ec.message());
   for (const fs::path& leftover : leftovers) {
     fs::remove_all(leftover, ec);

@@ -7,6 +7,7 @@
 #include "detail/file_io.hpp"
 #include "detail/file_route_writer.hpp"
 #include "detail/keyframe_file.hpp"
+#include "detail/record_numbers.hpp"
 #include "detail/route_layout.hpp"
 
 namespace semvtr {
@@ -84,9 +85,7 @@ std::vector<std::uint8_t> read_keyframes(const fs::path& dir) {
 
 // The number as written (its thumbnail's name) of the k-th record that verifies. Beyond the
 // last one (a thumbnail is written before its record) the numbers run on from it.
-std::int64_t record_number(const fs::path& dir, std::int64_t k) {
-  const std::vector<std::int64_t> numbers =
-      detail::scan_keyframe_file(read_keyframes(dir), detail::keyframes_path(dir).string()).record_numbers;
+std::int64_t record_number(const std::vector<std::int64_t>& numbers, std::int64_t k) {
   const auto size = static_cast<std::int64_t>(numbers.size());
   if (k < size) return numbers[static_cast<std::size_t>(k)];
   return size == 0 ? k : numbers.back() + (k - size + 1);
@@ -106,7 +105,8 @@ void add_warnings(LoadedRoute& loaded, const fs::path& dir) {
 
 }  // namespace
 
-RouteStore::RouteStore(std::filesystem::path data_dir) : data_dir_(std::move(data_dir)) {
+RouteStore::RouteStore(std::filesystem::path data_dir)
+    : data_dir_(std::move(data_dir)), record_numbers_(std::make_shared<detail::RecordNumbers>()) {
   std::error_code ec;
   fs::create_directories(routes_dir(), ec);
   if (ec || !fs::is_directory(routes_dir(), ec)) throw_fs(routes_dir(), "use as the routes directory", ec);
@@ -233,7 +233,7 @@ std::optional<std::vector<std::uint8_t>> RouteStore::thumbnail(const std::string
   const fs::path dir = existing_route_dir(id);
   if (k < 0) return std::nullopt;
   try {
-    return detail::read_file(detail::thumb_path(dir, record_number(dir, k)));
+    return detail::read_file(detail::thumb_path(dir, record_number(*record_numbers_->of(dir), k)));
   } catch (const StoreError& e) {
     if (e.kind != Kind::not_found) throw;
     return std::nullopt;

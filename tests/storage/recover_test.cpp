@@ -2,9 +2,6 @@
 
 #include <catch2/catch.hpp>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <set>
 
@@ -12,7 +9,9 @@
 #include "store_fixtures.hpp"
 
 using namespace semvtr;
+using semvtr::test::ended_pid;
 using semvtr::test::grid_keyframe;
+using semvtr::test::hidden;
 using semvtr::test::read_bytes;
 using semvtr::test::TempDir;
 using semvtr::test::write_bytes;
@@ -27,19 +26,6 @@ const CameraSize kCamera{640, 480};
 void interrupted(RouteStore& store, const std::string& id, int n) {
   auto writer = store.create(id, "Interrupted " + id, kCamera, {{"profile", "paper"}});
   for (int i = 0; i < n; ++i) writer->append(grid_keyframe(i, 3));
-}
-
-// The pid of a process that has ended (a child that exited at once).
-long ended_pid() {
-  const pid_t child = ::fork();
-  if (child == 0) ::_exit(0);
-  ::waitpid(child, nullptr, 0);
-  return child;
-}
-
-// A leftover's name as hidden_unique_name makes it: ".<tag>-<pid>-<16 hex digits>".
-std::string hidden(const std::string& tag, long pid) {
-  return "." + tag + "-" + std::to_string(pid) + "-0123456789abcdef";
 }
 
 std::set<std::string> names_in(const fs::path& dir) {

@@ -4,6 +4,7 @@
 
 #include <sys/resource.h>
 
+#include <chrono>
 #include <csignal>
 
 #include "semvtr/storage/route_store.hpp"
@@ -233,6 +234,23 @@ TEST_CASE("past a damaged record each keyframe keeps its own thumbnail", "[stora
   CHECK(store.thumbnail("t", 1) == std::vector<std::uint8_t>{0xFF, 0xD8, 2});
   CHECK(store.thumbnail("t", 3) == std::vector<std::uint8_t>{0xFF, 0xD8, 4});
   CHECK_FALSE(store.thumbnail("t", 4).has_value());
+}
+
+TEST_CASE("a thumbnail lookup follows a keyframe file damaged since the last lookup", "[storage][recovery]") {
+  TempDir dir;
+  RouteStore store(dir.path());
+  auto writer = store.create("t", "t", {640, 480}, nlohmann::json::object());
+  for (int i = 0; i < 3; ++i) writer->append(grid_keyframe(i, 2), {0xFF, 0xD8, static_cast<std::uint8_t>(i)});
+  writer->finish();
+  REQUIRE(store.thumbnail("t", 1) == std::vector<std::uint8_t>{0xFF, 0xD8, 1});
+  const fs::path file = dir.path() / "routes/t/keyframes.bin";
+  std::vector<std::uint8_t> bytes = read_bytes(file);
+  const std::size_t record = encode_record(grid_keyframe(0, 2)).size();
+  bytes[kKeyframeFileHeaderSize + record + kRecordHeaderSize + 3] ^= 0x01;  // record 1's payload
+  const auto written = fs::last_write_time(file);
+  write_bytes(file, bytes);  // same size, same inode: only the modification time tells
+  fs::last_write_time(file, written + std::chrono::seconds(1));  // file clocks tick coarsely
+  CHECK(store.thumbnail("t", 1) == std::vector<std::uint8_t>{0xFF, 0xD8, 2});
 }
 
 TEST_CASE("a foreign keyframe file is corrupt, naming the file", "[storage][recovery]") {

@@ -1,6 +1,9 @@
 #pragma once
 // Shared helpers for the storage tests: a fresh temporary data directory and sample keyframes.
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -55,6 +58,19 @@ Keyframe with_coco_names(Keyframe k);
 inline std::vector<std::uint8_t> read_bytes(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The pid of a process that has ended (a child that exited at once).
+inline long ended_pid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  return child;
+}
+
+// A leftover's name as hidden_unique_name makes it: ".<tag>-<pid>-<16 hex digits>".
+inline std::string hidden(const std::string& tag, long pid) {
+  return "." + tag + "-" + std::to_string(pid) + "-0123456789abcdef";
 }
 
 inline void write_bytes(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes) {

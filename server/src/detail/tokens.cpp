@@ -1,11 +1,7 @@
 #include "detail/tokens.hpp"
 
-#include <fcntl.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
-#include <cerrno>
-#include <cstring>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -14,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "detail/json_codec.hpp"
+#include "semvtr/storage/durable_file.hpp"
 
 namespace semvtr::server::detail {
 
@@ -53,51 +50,6 @@ Role Tokens::role_of(std::string_view token) const {
   return Role::none;
 }
 
-[[noreturn]] static void fail_io(const fs::path& path, const char* action) {
-  throw std::runtime_error(path.string() + ": cannot " + action + ": " + std::strerror(errno));
-}
-
-static void fsync_dir(const fs::path& dir) {
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) fail_io(dir, "open");
-  const int rc = ::fsync(fd);
-  const int saved = errno;
-  ::close(fd);
-  errno = saved;
-  if (rc != 0) fail_io(dir, "fsync");
-}
-
-// Writes `text` to a fresh temporary file, created 0600 (the tokens are never readable by
-// others, not even briefly), flushes it, renames it onto `file` and flushes the folder: a crash
-// leaves the old file or the new one, never a torn one.
-static void write_private_atomic(const fs::path& file, const fs::path& temp, const std::string& text) {
-  ::unlink(temp.c_str());  // a stale one from a crash
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
-  if (fd < 0) fail_io(temp, "create");
-  const auto abandon = [&](const char* action) {
-    const int saved = errno;
-    ::close(fd);
-    ::unlink(temp.c_str());
-    errno = saved;
-    fail_io(temp, action);
-  };
-  for (std::size_t done = 0; done < text.size();) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) abandon("write");
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) abandon("fsync");
-  ::close(fd);
-  if (::rename(temp.c_str(), file.c_str()) != 0) {
-    const int saved = errno;
-    ::unlink(temp.c_str());
-    errno = saved;
-    fail_io(file, "rename the temporary file onto");
-  }
-  fsync_dir(file.parent_path());
-}
-
 Tokens Tokens::load_or_create(const fs::path& data_dir) {
   Tokens tokens;
   const fs::path dir = data_dir / "server";
@@ -105,15 +57,17 @@ Tokens Tokens::load_or_create(const fs::path& data_dir) {
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error(dir.string() + ": cannot create: " + ec.message());
   tokens.file_ = dir / "tokens.json";
-  const fs::path temp = dir / "tokens.json.tmp";
+  remove_abandoned_temporaries(dir);  // a crash mid-write left the old file or the new, whole
+  fs::remove(dir / "tokens.json.tmp", ec);  // the temporary of versions before 2026-12-16
   if (!fs::exists(tokens.file_)) {
     tokens.operator_ = random_token();
     tokens.observer_ = random_token();
-    write_private_atomic(tokens.file_, temp,
-                         dump(nlohmann::json{{"operator", tokens.operator_}, {"observer", tokens.observer_}}, 2) + "\n");
+    // 0600 from the start: the tokens are never readable by others, not even briefly.
+    write_file_durably(tokens.file_,
+                       dump(nlohmann::json{{"operator", tokens.operator_}, {"observer", tokens.observer_}}, 2) + "\n",
+                       0600);
     return tokens;
   }
-  fs::remove(temp, ec);  // left by a crash before its rename: the tokens file is complete
   struct stat st{};
   if (::stat(tokens.file_.c_str(), &st) == 0 && (st.st_mode & 077) != 0)
     ::chmod(tokens.file_.c_str(), 0600);

@@ -1,6 +1,7 @@
 #include "detail/file_io.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <stdio.h>
 #include <sys/file.h>
 #include <sys/stat.h>
@@ -28,10 +29,10 @@ void write_fd_all(int fd, const std::uint8_t* data, std::size_t size, const fs::
   }
 }
 
-void write_atomic_bytes(const fs::path& path, const std::uint8_t* data, std::size_t size) {
+void write_atomic_bytes(const fs::path& path, const std::uint8_t* data, std::size_t size, mode_t mode) {
   const fs::path temp = path.parent_path() / hidden_unique_name(path.filename().string());
   try {
-    File file = File::create_new(temp);
+    File file = File::create_new(temp, mode);
     file.append_all(std::vector<std::uint8_t>(data, data + size), 0);
     file.sync();
   } catch (const StoreError&) {
@@ -67,8 +68,8 @@ void throw_io(const fs::path& path, const std::string& action) {
   throw StoreError(StoreError::Kind::io, path.string() + ": cannot " + action + ": " + std::strerror(errno));
 }
 
-File File::create_new(const fs::path& path) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+File File::create_new(const fs::path& path, mode_t mode) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_EXCL | O_CLOEXEC, mode);
   if (fd < 0) throw_io(path, "create");
   return File(fd, path);
 }
@@ -153,12 +154,12 @@ void FileLock::write_contents(const std::string& text, const fs::path& path) {
   }
 }
 
-void write_file_atomic(const fs::path& path, const std::string& bytes) {
-  write_atomic_bytes(path, reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+void write_file_atomic(const fs::path& path, const std::string& bytes, mode_t mode) {
+  write_atomic_bytes(path, reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), mode);
 }
 
-void write_file_atomic(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
-  write_atomic_bytes(path, bytes.data(), bytes.size());
+void write_file_atomic(const fs::path& path, const std::vector<std::uint8_t>& bytes, mode_t mode) {
+  write_atomic_bytes(path, bytes.data(), bytes.size(), mode);
 }
 
 void fsync_dir(const fs::path& dir) {
@@ -226,6 +227,20 @@ std::optional<long> hidden_name_pid(const std::string& name) {
   const auto [ptr, ec] = std::from_chars(first, end, pid);
   if (ec != std::errc() || ptr != end || first == end || pid <= 0) return std::nullopt;
   return pid;
+}
+
+bool owner_gone(long pid) {
+  if (pid == static_cast<long>(::getpid())) return true;
+  return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+}
+
+std::vector<fs::path> abandoned_leftovers(const fs::path& dir, std::error_code& ec) {
+  std::vector<fs::path> out;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::optional<long> pid = hidden_name_pid(it->path().filename().string());
+    if (pid && owner_gone(*pid)) out.push_back(it->path());
+  }
+  return out;
 }
 
 }  // namespace semvtr::detail

@@ -2,10 +2,13 @@
 // POSIX file helpers with the durability the store promises; every failure is StoreError(io)
 // naming the path and the operating system's reason.
 
+#include <sys/types.h>
+
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <system_error>
 #include <vector>
 
 namespace semvtr::detail {
@@ -17,7 +20,8 @@ namespace fs = std::filesystem;
 // An open file descriptor, closed on destruction.
 class File {
  public:
-  static File create_new(const fs::path& path);     // for appending; fails if it exists
+  // For appending; fails if it exists. `mode` before the umask.
+  static File create_new(const fs::path& path, mode_t mode = 0644);
   static File open_append(const fs::path& path);
   File(File&& other) noexcept;
   File& operator=(File&& other) noexcept;
@@ -56,8 +60,10 @@ class FileLock {
 };
 
 // Writes `bytes` to `path` atomically: temp file beside it, fsync, rename, fsync the directory.
-void write_file_atomic(const fs::path& path, const std::string& bytes);
-void write_file_atomic(const fs::path& path, const std::vector<std::uint8_t>& bytes);
+// The temporary file is created with `mode` (before the umask), so the contents are never
+// readable more widely than the final file.
+void write_file_atomic(const fs::path& path, const std::string& bytes, mode_t mode = 0644);
+void write_file_atomic(const fs::path& path, const std::vector<std::uint8_t>& bytes, mode_t mode = 0644);
 void fsync_dir(const fs::path& dir);
 // The whole file; throws StoreError(not_found) when it does not exist, (io) when unreadable.
 std::vector<std::uint8_t> read_file(const fs::path& path);
@@ -68,5 +74,11 @@ bool rename_no_replace(const fs::path& from, const fs::path& to);
 std::string hidden_unique_name(const std::string& tag);
 // The pid in a name hidden_unique_name made, or nullopt for any other name.
 std::optional<long> hidden_name_pid(const std::string& name);
+// Whether a leftover named with `pid` may go: its process has ended, or it is this process,
+// which (sweeps run before it writes) can only have inherited the pid of a dead one.
+bool owner_gone(long pid);
+// The entries directly in `dir` named by hidden_unique_name whose owner_gone; `ec` reports a
+// listing failure (what was listed until then is returned).
+std::vector<fs::path> abandoned_leftovers(const fs::path& dir, std::error_code& ec);
 
 }  // namespace semvtr::detail

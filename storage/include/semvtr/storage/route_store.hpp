@@ -38,6 +38,9 @@
 #include "semvtr/storage/store_error.hpp"
 
 namespace semvtr {
+namespace detail {
+class RecordNumbers;
+}
 
 inline constexpr std::size_t kMaxRouteIdLength = 64;
 
@@ -139,7 +142,8 @@ class RouteStore {
   // whose process (the pid in their name) has ended or is this one; reports damaged routes.
   RecoveryReport recover();
   // The JPEG thumbnail of keyframe k, if one was stored. k counts as LoadedRoute::route does, so
-  // it reads keyframes.bin to map k past any damaged range. Throws not_found for a missing route.
+  // it maps k past any damaged range (keyframes.bin is read again only when it has changed).
+  // Throws not_found for a missing route.
   std::optional<std::vector<std::uint8_t>> thumbnail(const std::string& id, std::int64_t k) const;
   // A fresh unique id derived from a display name ("Lab loop 2" -> "lab-loop-2", "-2"...).
   // Not a reservation: create() still throws already_exists if another caller took it first.
@@ -153,6 +157,7 @@ class RouteStore {
   std::filesystem::path existing_route_dir(const std::string& id) const;  // + not_found
 
   std::filesystem::path data_dir_;
+  std::shared_ptr<detail::RecordNumbers> record_numbers_;  // shared by copies of this store
 };
 
 }  // namespace semvtr
