@@ -2,6 +2,7 @@
 
 #include "detail/guard.hpp"
 
+#include <algorithm>
 #include <iostream>
 
 #include <boost/asio/strand.hpp>
@@ -9,7 +10,7 @@
 namespace semvtr::server::detail {
 
 listener::listener(net::io_context& ioc, tcp::endpoint endpoint, std::shared_ptr<ServerContext> context)
-    : ioc_(ioc), acceptor_(ioc), context_(std::move(context)) {
+    : ioc_(ioc), acceptor_(ioc), retry_(ioc), context_(std::move(context)) {
   boost::system::error_code ec;
   const auto check = [&](const char* what) {
     if (ec)
@@ -32,6 +33,7 @@ void listener::run() { do_accept(); }
 void listener::stop() {
   net::post(acceptor_.get_executor(), [self = shared_from_this()] {
     boost::system::error_code ec;
+    self->retry_.cancel();
     self->acceptor_.close(ec);
   });
 }
@@ -46,14 +48,22 @@ void listener::do_accept() {
 
 void listener::on_accept(boost::system::error_code ec, tcp::socket socket) {
   if (ec == net::error::operation_aborted || !acceptor_.is_open()) return;
-  if (ec) {
-    std::cerr << "semvtr serve: accept: " << ec.message() << "\n";
-  } else {
+  if (!ec) {
+    backoff_ = {};
     // Admitted unauthenticated (the pools decide who is closed); the session registers how to
     // evict it before the next accept. A failure loses this connection, never the accept loop.
     guarded("accept", [&] { start_http_session(std::move(socket), context_, context_->pools->admit()); });
+    return do_accept();
   }
-  do_accept();
+  // Out of descriptors (or memory) the pending connection stays queued and would fail again at
+  // once: wait, longer each time, so that the loop neither spins nor floods the log.
+  backoff_ = std::clamp(backoff_ * 2, kFirstBackoff, kMaxBackoff);
+  std::cerr << "semvtr serve: accept: " << ec.message() << " (next try in " << backoff_.count() << " ms)\n";
+  retry_.expires_after(backoff_);
+  retry_.async_wait([self = shared_from_this()](boost::system::error_code wait_ec) {
+    if (wait_ec || !self->acceptor_.is_open()) return;
+    self->do_accept();
+  });
 }
 
 }  // namespace semvtr::server::detail

@@ -90,6 +90,7 @@ class ServeProcess {
     }, timeout);
   }
   bool alive() { return waitpid(pid_, nullptr, WNOHANG) == 0; }
+  pid_t pid() const { return pid_; }
   // SIGINT (the operator's Ctrl-C), then its exit status.
   int interrupt() {
     kill(pid_, SIGINT);
@@ -119,6 +120,12 @@ class ServeProcess {
   mutable std::mutex mutex_;
   std::string output_;
 };
+
+std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
 
 // The number in "...; 143 keyframes kept".
 int kept_in(const std::string& reason) {
@@ -259,4 +266,31 @@ TEST_CASE("while the server shuts down it refuses new orders with 503 and still 
   vehicle->set_flying_state(FlyingState::landed);
   stopping.join();
   CHECK(fs::is_empty(s.dir.path / "data" / "routes"));
+}
+
+TEST_CASE("out of file descriptors the server backs off its accepts and serves again when they return", "[server][fault]") {
+  TempDir dir;
+  fs::create_directories(dir.path / "web");
+  ServeProcess serve(dir.path / "data", dir.path / "web", RLIM_INFINITY);
+  REQUIRE(serve.wait_ready(20s));
+  REQUIRE(http(serve.port, "GET", "/api/status", serve.token).status == 200);
+  const auto open_now = std::distance(fs::directory_iterator("/proc/" + std::to_string(serve.pid()) + "/fd"),
+                                      fs::directory_iterator());
+  rlimit original{};
+  REQUIRE(prlimit(serve.pid(), RLIMIT_NOFILE, nullptr, &original) == 0);
+  const rlimit scarce{static_cast<rlim_t>(open_now + 2), original.rlim_max};
+  REQUIRE(prlimit(serve.pid(), RLIMIT_NOFILE, &scarce, nullptr) == 0);
+  std::vector<std::unique_ptr<RawConnection>> waiting;  // queued by the kernel, never accepted
+  for (int i = 0; i < 6; ++i) waiting.push_back(std::make_unique<RawConnection>(serve.port));
+  REQUIRE(eventually([&] { return serve.output().find("Too many open files") != std::string::npos; }, 10s));
+
+  const std::size_t before = occurrences(serve.output(), "accept:");
+  std::this_thread::sleep_for(2s);
+  // Backing off from 50 ms to 1 s allows a handful of tries in 2 s; a loop retrying at once
+  // logs thousands of lines.
+  CHECK(occurrences(serve.output(), "accept:") - before <= 8);
+
+  REQUIRE(prlimit(serve.pid(), RLIMIT_NOFILE, &original, nullptr) == 0);
+  CHECK(eventually([&] { return http(serve.port, "GET", "/api/status", serve.token).status == 200; }, 10s));
+  CHECK(serve.alive());
 }

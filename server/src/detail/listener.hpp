@@ -1,10 +1,13 @@
 #pragma once
-// Accepts connections, each on its own strand, and hands them to an http_session.
+// Accepts connections, each on its own strand, and hands them to an http_session. A failing
+// accept (no descriptors left) is retried after a back-off of 50 ms doubling to 1 s.
 
+#include <chrono>
 #include <memory>
 
-#include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/steady_timer.hpp>
 
 #include "detail/server_context.hpp"
 
@@ -25,8 +28,12 @@ class listener : public std::enable_shared_from_this<listener> {
   void do_accept();
   void on_accept(boost::system::error_code ec, tcp::socket socket);
 
+  static constexpr std::chrono::milliseconds kFirstBackoff{50}, kMaxBackoff{1000};  // after a failed accept
+
   net::io_context& ioc_;
   tcp::acceptor acceptor_;
+  net::steady_timer retry_;
+  std::chrono::milliseconds backoff_{0};
   std::shared_ptr<ServerContext> context_;
   std::uint16_t port_ = 0;
 };
