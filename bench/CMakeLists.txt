@@ -14,6 +14,15 @@ target_link_libraries(detector_bench PRIVATE semvtr_detector opencv_imgcodecs be
 target_compile_definitions(detector_bench PRIVATE SEMVTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 semvtr_options(detector_bench)
 
+add_library(semvtr_server_harness STATIC server_harness.cpp)
+target_link_libraries(semvtr_server_harness PUBLIC semvtr_server Boost::headers Threads::Threads)
+semvtr_options(semvtr_server_harness)
+
 add_executable(server_bench server_bench.cpp)
-target_link_libraries(server_bench PRIVATE semvtr_server Boost::headers Threads::Threads)
+target_link_libraries(server_bench PRIVATE semvtr_server_harness)
 semvtr_options(server_bench)
+
+# Hours of teach and repeat with observers (docs/benchmarks.md, "Soak"); not run by CI.
+add_executable(soak_bench soak_bench.cpp)
+target_link_libraries(soak_bench PRIVATE semvtr_server_harness)
+semvtr_options(soak_bench)

@@ -8,12 +8,9 @@
 //
 // usage: server_bench [--observers N] [--seconds S]
 
-#include <spawn.h>
-#include <sys/resource.h>
 #include <sys/wait.h>
 
 #include <algorithm>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -22,94 +19,15 @@
 #include <thread>
 #include <vector>
 
-#include <boost/asio/connect.hpp>
-#include <boost/asio/io_context.hpp>
-#include <boost/asio/ip/tcp.hpp>
-#include <boost/asio/write.hpp>
-#include <boost/beast/core.hpp>
-#include <boost/beast/websocket.hpp>
 #include <nlohmann/json.hpp>
 
-#include "semvtr/drone/simulated_drone.hpp"
-#include "semvtr/server/server.hpp"
-#include "semvtr/server/simulator_control.hpp"
-
-extern char** environ;
+#include "server_harness.hpp"
 
 namespace {
 
-namespace net = boost::asio;
-namespace beast = boost::beast;
-namespace websocket = beast::websocket;
-using tcp = net::ip::tcp;
 using namespace std::chrono_literals;
+using namespace semvtr::bench;
 using Clock = std::chrono::steady_clock;
-
-// ---- the observers (child process) ----------------------------------------------------------
-
-struct Observer {
-  explicit Observer(net::io_context& ioc) : ws(ioc), video(ioc) {}
-  websocket::stream<tcp::socket> ws;
-  beast::flat_buffer buffer;
-  tcp::socket video;
-  std::array<char, 65536> chunk{};
-  std::size_t ws_bytes = 0, ws_messages = 0, video_bytes = 0;
-  void read_ws() {
-    ws.async_read(buffer, [this](beast::error_code ec, std::size_t n) {
-      if (ec) return;
-      ws_bytes += n;
-      ++ws_messages;
-      buffer.consume(buffer.size());
-      read_ws();
-    });
-  }
-  void read_video() {
-    video.async_read_some(net::buffer(chunk), [this](beast::error_code ec, std::size_t n) {
-      if (ec) return;
-      video_bytes += n;
-      read_video();
-    });
-  }
-};
-
-int run_clients(unsigned short port, int n, const std::string& token, int seconds) {
-  net::io_context ioc;
-  const tcp::endpoint at(net::ip::make_address("127.0.0.1"), port);
-  std::vector<std::unique_ptr<Observer>> observers;
-  const std::string video_request = "GET /api/video.mjpg HTTP/1.1\r\nHost: 127.0.0.1\r\nAuthorization: Bearer " + token + "\r\n\r\n";
-  for (int i = 0; i < n; ++i) {
-    auto o = std::make_unique<Observer>(ioc);
-    o->ws.next_layer().connect(at);
-    o->ws.set_option(websocket::stream_base::decorator(
-        [token](websocket::request_type& r) { r.set(beast::http::field::authorization, "Bearer " + token); }));
-    o->ws.handshake("127.0.0.1:" + std::to_string(port), "/api/stream");
-    o->video.connect(at);
-    net::write(o->video, net::buffer(video_request));
-    o->read_ws();
-    o->read_video();
-    observers.push_back(std::move(o));
-  }
-  ioc.run_for(std::chrono::seconds(seconds));
-  std::size_t ws = 0, messages = 0, video = 0;
-  for (const auto& o : observers) ws += o->ws_bytes, messages += o->ws_messages, video += o->video_bytes;
-  std::printf("observers: %d, each received %.1f WebSocket messages/s (%.1f kB/s) and %.1f kB/s of MJPEG\n", n,
-              double(messages) / n / seconds, ws / 1e3 / n / seconds, video / 1e3 / n / seconds);
-  return 0;
-}
-
-// ---- the server side ------------------------------------------------------------------------
-
-double cpu_seconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(p * (v.size() - 1))];
-}
 
 struct Window {
   std::vector<double> periods_ms;
@@ -146,40 +64,13 @@ void report(const char* label, const Window& w, double nominal_ms) {
               percentile(jitter, 0.99), 100 * w.cpu_share);
 }
 
-std::unique_ptr<semvtr::server::Server> make_server(const std::filesystem::path& data, double time_scale,
-                                                    std::shared_ptr<semvtr::SimulatedDrone>& drone) {
-  const semvtr::World world = semvtr::default_world();
-  semvtr::SimulatedDroneOptions options;
-  options.time_scale = time_scale;
-  drone = std::make_shared<semvtr::SimulatedDrone>(world, options);
-  drone->start();
-  semvtr::server::ServerConfig config;
-  config.port = 0;
-  config.data_dir = data;
-  config.io_threads = 1;
-  auto server = std::make_unique<semvtr::server::Server>(config, drone, world, semvtr::server::make_simulator_control(drone));
-  server->start();
-  return server;
-}
-
-template <class F>
-bool wait_for(F&& f, std::chrono::seconds timeout) {
-  const auto deadline = Clock::now() + timeout;
-  while (Clock::now() < deadline) {
-    if (f()) return true;
-    std::this_thread::sleep_for(100ms);
-  }
-  return false;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   int observers = 20, seconds = 10;
+  if (const int child = run_clients_if_asked(argc, argv); child >= 0) return child;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--clients" && i + 4 < argc)
-      return run_clients(std::stoi(argv[i + 1]), std::stoi(argv[i + 2]), argv[i + 3], std::stoi(argv[i + 4]));
     if (a == "--observers" && i + 1 < argc) observers = std::stoi(argv[++i]);
     else if (a == "--seconds" && i + 1 < argc) seconds = std::stoi(argv[++i]);
     else {
@@ -213,14 +104,11 @@ int main(int argc, char** argv) {
   const Window quiet = measure(*server, std::chrono::seconds(seconds));
   print_state(*server, "after the quiet window");
 
-  const std::string port = std::to_string(server->port()), n = std::to_string(observers),
-                    token = server->observer_token(), run_s = std::to_string(seconds + 4);
-  std::vector<char*> child_argv = {argv[0], const_cast<char*>("--clients"), const_cast<char*>(port.c_str()),
-                                   const_cast<char*>(n.c_str()), const_cast<char*>(token.c_str()),
-                                   const_cast<char*>(run_s.c_str()), nullptr};
   pid_t child = 0;
-  if (posix_spawn(&child, "/proc/self/exe", nullptr, nullptr, child_argv.data(), environ) != 0) {
-    std::cerr << "server_bench: cannot start the observers\n";
+  try {
+    child = spawn_observers(argv[0], server->port(), observers, server->observer_token(), seconds + 4);
+  } catch (const std::exception& e) {
+    std::cerr << "server_bench: " << e.what() << "\n";
     return 1;
   }
   std::this_thread::sleep_for(3s);  // connected and streaming
