@@ -25,6 +25,8 @@ add_library(semvtr_drone
   src/simulator.cpp
   src/sim_detector.cpp
   src/render.cpp
+  src/picture.cpp
+  src/picture_render.cpp
   src/teach_path.cpp
   src/repeat_start.cpp
   src/simulated_drone.cpp
@@ -32,7 +34,7 @@ add_library(semvtr_drone
 )
 target_include_directories(semvtr_drone PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(semvtr_drone PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(semvtr_drone PUBLIC semvtr_core opencv_core PRIVATE opencv_imgproc Threads::Threads)
+target_link_libraries(semvtr_drone PUBLIC semvtr_core opencv_core PRIVATE opencv_imgproc opencv_imgcodecs Threads::Threads)
 semvtr_options(semvtr_drone)
 
 # The Bebop 2 driver and the fake Bebop (ARSDK3 over UDP, video as RTP/H.264): a target of its

@@ -31,6 +31,30 @@ Point3 PinholeCamera::to_camera(const Point3& world) const {
   return {-left, -up, along};
 }
 
+Point3 PinholeCamera::ray_to_world(const Point2& px) const {
+  const double left = -(px.x - cx_) / f_, up = -(px.y - cy_) / f_, along = 1;
+  const double forward = cos_pitch_ * along - sin_pitch_ * up;
+  const double dz = sin_pitch_ * along + cos_pitch_ * up;
+  return {cos_yaw_ * forward - sin_yaw_ * left, sin_yaw_ * forward + cos_yaw_ * left, dz};
+}
+
+Point3 at_near(const Point3& in, const Point3& out, double near_m) {
+  const double t = (in.z - near_m) / (in.z - out.z);
+  return {in.x + t * (out.x - in.x), in.y + t * (out.y - in.y), near_m};
+}
+
+std::vector<Point3> clip_near(const std::vector<Point3>& poly, double near_m) {
+  std::vector<Point3> out;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Point3& a = poly[i];
+    const Point3& b = poly[(i + 1) % poly.size()];
+    const bool a_in = a.z >= near_m, b_in = b.z >= near_m;
+    if (a_in) out.push_back(a);
+    if (a_in != b_in) out.push_back(a_in ? at_near(a, b, near_m) : at_near(b, a, near_m));
+  }
+  return out;
+}
+
 Point3 box_point(const WorldObject& o, double fx, double fy, double fz) {
   const double lx = (fx - 0.5) * o.size.x, ly = (fy - 0.5) * o.size.y;
   const double c = std::cos(o.yaw_deg * kDegToRad), s = std::sin(o.yaw_deg * kDegToRad);

@@ -1,5 +1,5 @@
-// The simulator's camera picture: flat-shaded polygons drawn far to near (painter's algorithm).
-// It is for people watching; the simulated detector never reads it.
+// The simulator's camera picture: flat-shaded polygons drawn far to near (painter's algorithm),
+// for people watching; in worlds with pictures, the objects' pictures and light, for a real CNN.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "detail/geometry.hpp"
+#include "detail/picture_render.hpp"
 #include "semvtr/drone/simulator.hpp"
 
 namespace semvtr {
@@ -44,7 +45,7 @@ class Painter {
   void polygon(const std::vector<Point3>& world, const cv::Scalar& colour, bool outline = false) {
     std::vector<Point3> cam;
     for (const auto& p : world) cam.push_back(camera_.to_camera(p));
-    const auto clipped = clip_near(cam);
+    const auto clipped = detail::clip_near(cam, kNear_m);
     if (clipped.size() < 3) return;
     std::vector<cv::Point> px;
     for (const auto& c : clipped) px.push_back(fixed(camera_.project(c)));
@@ -55,28 +56,12 @@ class Painter {
   void line(const Point3& a, const Point3& b, const cv::Scalar& colour) {
     Point3 ca = camera_.to_camera(a), cb = camera_.to_camera(b);
     if (ca.z < kNear_m && cb.z < kNear_m) return;
-    if (ca.z < kNear_m) ca = at_near(cb, ca);
-    if (cb.z < kNear_m) cb = at_near(ca, cb);
+    if (ca.z < kNear_m) ca = detail::at_near(cb, ca, kNear_m);
+    if (cb.z < kNear_m) cb = detail::at_near(ca, cb, kNear_m);
     cv::line(image_, fixed(camera_.project(ca)), fixed(camera_.project(cb)), colour, 1, cv::LINE_8, kShift);
   }
 
  private:
-  static Point3 at_near(const Point3& in, const Point3& out) {
-    const double t = (in.z - kNear_m) / (in.z - out.z);
-    return {in.x + t * (out.x - in.x), in.y + t * (out.y - in.y), kNear_m};
-  }
-  // Sutherland-Hodgman against the plane z = kNear_m.
-  static std::vector<Point3> clip_near(const std::vector<Point3>& poly) {
-    std::vector<Point3> out;
-    for (std::size_t i = 0; i < poly.size(); ++i) {
-      const Point3& a = poly[i];
-      const Point3& b = poly[(i + 1) % poly.size()];
-      const bool a_in = a.z >= kNear_m, b_in = b.z >= kNear_m;
-      if (a_in) out.push_back(a);
-      if (a_in != b_in) out.push_back(a_in ? at_near(a, b) : at_near(b, a));
-    }
-    return out;
-  }
   static cv::Point fixed(const Point2& p) {
     // Far-off vertices are clamped so that fixed-point coordinates cannot overflow.
     const double k = 1 << kShift, lim = 1e5;
@@ -115,7 +100,8 @@ void draw_wall(Painter& paint, const Wall& w, const Point3& eye) {
                 scaled(kWall, shade(n)), true);
 }
 
-void draw_object(Painter& paint, cv::Mat& image, const detail::PinholeCamera& camera, const WorldObject& o) {
+void draw_object(Painter& paint, cv::Mat& image, const detail::PinholeCamera& camera, const WorldObject& o,
+                 bool with_name) {
   const double c = std::cos(o.yaw_deg * std::numbers::pi / 180), s = std::sin(o.yaw_deg * std::numbers::pi / 180);
   const auto corner = [&](int i, int j, int k) { return detail::box_point(o, i, j, k); };
   struct Face {
@@ -137,6 +123,7 @@ void draw_object(Painter& paint, cv::Mat& image, const detail::PinholeCamera& ca
     if (dot(f.normal, sub(camera.eye(), poly[0])) <= 0) continue;  // faces away
     paint.polygon(poly, scaled(colour, shade(f.normal)), true);
   }
+  if (!with_name) return;
   // The class name above the box's projection.
   double u = 1e9, v = 1e9, u2 = -1e9;
   for (int i = 0; i < 2; ++i)
@@ -156,6 +143,14 @@ void draw_object(Painter& paint, cv::Mat& image, const detail::PinholeCamera& ca
 
 double distance(const Point3& eye, double x, double y) { return std::hypot(x - eye.x, y - eye.y); }
 
+// A key per seed and simulated time for the sensor noise (splitmix64 of both).
+std::uint64_t frame_key(std::uint64_t seed, double time_s) {
+  std::uint64_t z = seed + 0x9e3779b97f4a7c15ull * (1 + static_cast<std::uint64_t>(std::llround(time_s * 1e6)));
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
 }  // namespace
 
 cv::Mat Simulator::render() const {
@@ -164,6 +159,15 @@ cv::Mat Simulator::render() const {
   const Point3 eye = camera.eye();
   Painter paint(camera, image);
   draw_room(paint, world_);
+  const bool pictures = world_.has_pictures();
+  const Lighting* light = world_.render.lighting ? &*world_.render.lighting : nullptr;
+  if (light && !light->spots.empty()) detail::light_floor(image, camera, world_.arena, light->spots);
+  const auto draw = [&](const WorldObject& o) {
+    if (o.appearance && o.appearance->picture)
+      detail::draw_picture(image, camera, o, light ? detail::spot_gain(light->spots, {o.position.x, o.position.y}) : 1);
+    else
+      draw_object(paint, image, camera, o, !pictures);  // no text a CNN could read in picture worlds
+  };
 
   // Objects behind a wall first, then the walls, then the rest; far to near within each.
   std::vector<const WorldObject*> behind, in_front;
@@ -186,9 +190,10 @@ cv::Mat Simulator::render() const {
            distance(eye, 0.5 * (b->from.x + b->to.x), 0.5 * (b->from.y + b->to.y));
   });
 
-  for (const auto* o : behind) draw_object(paint, image, camera, *o);
+  for (const auto* o : behind) draw(*o);
   for (const auto* w : walls) draw_wall(paint, *w, eye);
-  for (const auto* o : in_front) draw_object(paint, image, camera, *o);
+  for (const auto* o : in_front) draw(*o);
+  if (light) detail::apply_light(image, *light, noise_bank_, frame_key(seed_, time_s_));
   return image;
 }
 

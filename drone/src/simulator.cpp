@@ -6,6 +6,7 @@
 #include <set>
 
 #include "detail/geometry.hpp"
+#include "detail/picture_render.hpp"
 #include "detail/random.hpp"
 
 namespace semvtr {
@@ -42,7 +43,10 @@ double heading_bias(std::uint64_t seed) {
 }  // namespace
 
 Simulator::Simulator(World world, std::uint64_t seed)
-    : world_(std::move(world)), rng_(seed), heading_bias_rad_(heading_bias(seed)) {
+    : world_(std::move(world)), rng_(seed), seed_(seed), heading_bias_rad_(heading_bias(seed)) {
+  if (world_.render.lighting && world_.render.lighting->noise_sigma > 0)
+    noise_bank_ = detail::make_noise_bank({world_.camera.width_px, world_.camera.height_px},
+                                          world_.render.lighting->noise_sigma, seed);
   std::set<int> classes;
   for (const auto& o : world_.objects) classes.insert(o.class_id);
   world_classes_.assign(classes.begin(), classes.end());

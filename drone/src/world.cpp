@@ -1,5 +1,6 @@
 #include "semvtr/drone/world.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -7,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "detail/picture.hpp"
 #include "semvtr/core/coco.hpp"
 
 namespace semvtr {
@@ -142,6 +144,87 @@ WorldObject read_object(const Node& n) {
   return o;
 }
 
+// The Debian packages whose pictures an appearance image may name as PACKAGE:PATH.
+struct PicturePackage {
+  const char* prefix;
+  const char* directory;
+  const char* debian_package;
+};
+constexpr PicturePackage kPicturePackages[] = {
+    {"tuxpaint", "/usr/share/tuxpaint/stamps/", "tuxpaint-stamps-default"},
+    {"darknet", "/usr/share/darknet/data/", "darknet"},
+    {"opencv", "/usr/share/doc/opencv-doc/examples/data/", "opencv-doc"},
+};
+
+// Loads each picture file once per world: objects showing the same image share its pixels.
+using PictureCache = std::map<std::string, std::shared_ptr<const Picture>>;
+
+std::shared_ptr<const Picture> load_picture(const Node& n, const std::string& object_id, const std::string& source,
+                                            PictureCache& cache) {
+  const std::string spec = n.string();
+  std::string path, install;
+  const auto colon = spec.find(':');
+  if (colon != std::string::npos && colon > 1) {  // "C:\..." is a path, "tuxpaint:..." a package
+    const std::string prefix = spec.substr(0, colon);
+    const PicturePackage* package = nullptr;
+    for (const auto& p : kPicturePackages)
+      if (prefix == p.prefix) package = &p;
+    if (!package) n.fail("unknown picture package \"" + prefix + "\" (known: tuxpaint, darknet, opencv)");
+    path = package->directory + spec.substr(colon + 1);
+    install = std::string(" (install the Debian package ") + package->debian_package + ")";
+  } else {
+    path = (std::filesystem::path(source).parent_path() / spec).string();
+  }
+  if (const auto it = cache.find(path); it != cache.end()) return it->second;
+  try {
+    return cache[path] = read_picture(path);
+  } catch (const std::runtime_error& e) {
+    n.fail("the picture of object \"" + object_id + "\": " + e.what() + install);
+  }
+}
+
+Appearance read_appearance(const Node& n, const std::string& object_id, const std::string& source,
+                           PictureCache& cache) {
+  Appearance a;
+  a.image = n.at("image").string();
+  const Node facing = n.at("facing");
+  const std::string f = facing.string();
+  if (f == "camera") a.facing = Appearance::Facing::camera;
+  else if (f == "yaw") a.facing = Appearance::Facing::yaw;
+  else facing.fail("expected \"camera\" or \"yaw\", got \"" + f + "\"");
+  a.picture = load_picture(n.at("image"), object_id, source, cache);
+  return a;
+}
+
+// Bounds that catch typos (an exposure of 45 for 0.45) while allowing any plausible room.
+constexpr double kMaxLightGain = 20, kMaxNoiseSigma = 255;
+
+Lighting read_lighting(const Node& n) {
+  Lighting l;
+  if (n.has("exposure")) {
+    l.exposure = n.at("exposure").positive();
+    if (l.exposure > kMaxLightGain) n.at("exposure").number(0, kMaxLightGain);
+  }
+  if (n.has("tint")) {
+    const Node tint = n.at("tint");
+    tint.numbers(3);  // the shape, then each value's range
+    for (int i = 0; i < 3; ++i) l.tint[i] = tint.at(i).number(0, kMaxLightGain);
+  }
+  if (n.has("spots")) {
+    const Node list = n.at("spots");
+    for (std::size_t i = 0; i < list.array_size(); ++i) {
+      const Node s = list.at(i).object();
+      Spot spot;
+      spot.position = s.at("position").point2();
+      spot.radius_m = s.at("radius_m").positive();
+      spot.gain = s.at("gain").number(0, kMaxLightGain);
+      l.spots.push_back(spot);
+    }
+  }
+  if (n.has("noise_sigma")) l.noise_sigma = n.at("noise_sigma").number(0, kMaxNoiseSigma);
+  return l;
+}
+
 CameraModel read_camera(const Node& n) {
   CameraModel c;
   c.width_px = n.at("width_px").positive_integer();
@@ -221,6 +304,13 @@ double DetectorModel::class_recall_of(const std::string& class_name) const {
   return it == class_recall.end() ? 1.0 : it->second;
 }
 
+bool World::has_pictures() const {
+  if (render.lighting) return true;
+  for (const auto& o : objects)
+    if (o.appearance) return true;
+  return false;
+}
+
 World parse_world(const json& j, std::string source) {
   const Node root = Node(j, source, "").object();
   World w;
@@ -237,8 +327,12 @@ World parse_world(const json& j, std::string source) {
   }
   const Node objects = root.at("objects");
   std::set<std::string> ids;
+  PictureCache pictures;
   for (std::size_t i = 0; i < objects.array_size(); ++i) {
     w.objects.push_back(read_object(objects.at(i).object()));
+    if (objects.at(i).has("appearance"))
+      w.objects.back().appearance = read_appearance(objects.at(i).at("appearance").object(),
+                                                    w.objects.back().id, source, pictures);
     if (!ids.insert(w.objects.back().id).second)
       objects.at(i).at("id").fail("\"" + w.objects.back().id + "\" is not unique");
   }
@@ -247,6 +341,10 @@ World parse_world(const json& j, std::string source) {
   w.vehicle = read_vehicle(root.at("vehicle").object());
   w.teach = read_teach(root.at("teach").object());
   w.repeat = read_repeat(root.at("repeat").object());
+  if (root.has("render")) {
+    const Node render = root.at("render").object();
+    if (render.has("lighting")) w.render.lighting = read_lighting(render.at("lighting").object());
+  }
   return w;
 }
 

@@ -21,10 +21,21 @@ json walls_json(const std::vector<Wall>& walls) {
 
 json objects_json(const std::vector<WorldObject>& objects) {
   json out = json::array();
-  for (const auto& o : objects)
+  for (const auto& o : objects) {
     out.push_back({{"id", o.id}, {"class", o.class_name}, {"position", xyz(o.position)},
                    {"size", xyz(o.size)}, {"yaw_deg", o.yaw_deg}, {"detectability", o.detectability}});
+    if (o.appearance)
+      out.back()["appearance"] = {{"image", o.appearance->image},
+                                  {"facing", o.appearance->facing == Appearance::Facing::yaw ? "yaw" : "camera"}};
+  }
   return out;
+}
+
+json lighting_json(const Lighting& l) {
+  json spots = json::array();
+  for (const auto& s : l.spots)
+    spots.push_back({{"position", xy(s.position)}, {"radius_m", s.radius_m}, {"gain", s.gain}});
+  return {{"exposure", l.exposure}, {"tint", l.tint}, {"spots", spots}, {"noise_sigma", l.noise_sigma}};
 }
 
 json detector_json(const DetectorModel& d) {
@@ -57,7 +68,7 @@ json to_json(const World& w) {
   const auto& c = w.camera;
   const auto& v = w.vehicle;
   const auto& r = w.repeat;
-  return {{"format", w.format.empty() ? "semvtr-world/1" : w.format},
+  json out = {{"format", w.format.empty() ? "semvtr-world/1" : w.format},
           {"name", w.name},
           {"description", w.description},
           {"arena", {{"min", xy(w.arena.min)}, {"max", xy(w.arena.max)}, {"ceiling_m", w.arena.ceiling_m}}},
@@ -73,6 +84,8 @@ json to_json(const World& w) {
           {"repeat", {{"start_radius_m", r.start_radius_m}, {"altitudes_m", r.altitudes_m},
                       {"random_heading", r.random_heading}, {"success_radius_m", r.success_radius_m},
                       {"time_limit_factor", r.time_limit_factor}}}};
+  if (w.render.lighting) out["render"] = {{"lighting", lighting_json(*w.render.lighting)}};
+  return out;
 }
 
 }  // namespace semvtr

@@ -2,6 +2,7 @@
 // World geometry shared by the simulator's dynamics, detector and renderer.
 
 #include <array>
+#include <vector>
 
 #include "semvtr/core/types.hpp"
 #include "semvtr/drone/world.hpp"
@@ -22,14 +23,22 @@ class PinholeCamera {
   bool in_image(const Point2& px) const {
     return px.x >= 0 && px.x <= width_ && px.y >= 0 && px.y <= height_;
   }
+  // The world direction (not normalised) of the ray through pixel `px` (continuous coordinates).
+  Point3 ray_to_world(const Point2& px) const;
   Point3 eye() const { return eye_; }
   double focal_px() const { return f_; }
+  Point2 principal_point() const { return {cx_, cy_}; }
 
  private:
   Point3 eye_;
   double cos_yaw_, sin_yaw_, cos_pitch_, sin_pitch_;
   double f_, cx_, cy_, width_, height_;
 };
+
+// Sutherland-Hodgman: the part of a convex optical-frame polygon at depth z >= near_m.
+std::vector<Point3> clip_near(const std::vector<Point3>& polygon, double near_m);
+// The point where segment in-out (in at z >= near_m, out behind it) crosses z = near_m.
+Point3 at_near(const Point3& in, const Point3& out, double near_m);
 
 // A point of an object's box at fractions (0..1) of its width, depth and height; (0.5, 0.5, 0) is
 // the centre of its base.

@@ -87,7 +87,9 @@ class Simulator {
   // The noise-free view of an object from the current pose.
   ObjectView view_of(const WorldObject& object) const;
   // The camera's picture (BGR, camera size): floor, room, walls, objects as shaded boxes with
-  // their class names. Reads no random draws.
+  // their class names. In a world with pictures (World::has_pictures) objects with an appearance
+  // are their pictures, the others boxes without names, and render.lighting applies; its sensor
+  // noise is deterministic per seed and time_s(). Reads no draws of the trial's generator.
   cv::Mat render() const;
   // timestamp, telemetry, detect() and the ground-truth pose; the picture when with_image.
   Frame frame(bool with_image = false);
@@ -101,6 +103,8 @@ class Simulator {
 
   World world_;
   std::mt19937_64 rng_;
+  std::uint64_t seed_;   // for the render's own noise
+  cv::Mat noise_bank_;   // sensor noise drawn once (picture_render.hpp); empty without noise
   double heading_bias_rad_ = 0;  // this flight's AHRS heading error (telemetry yaw - true yaw)
   std::vector<int> world_classes_;  // distinct object class ids, ascending (false positives)
   Pose pose_;

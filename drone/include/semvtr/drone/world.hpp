@@ -6,7 +6,10 @@
 // Frame and units: x east, y north, z up, metres. Yaw in degrees in the file and in these structs,
 // counter-clockwise from +x (90 faces north). Image coordinates: pixels, origin top-left.
 
+#include <array>
 #include <map>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +40,24 @@ struct Wall {
   double height_m = 0;
 };
 
+// Loaded pixels of an appearance image (detail/picture.hpp): shared by every copy of a World, so
+// that copying a world copies no pixels; only the renderer reads them.
+class Picture;
+
+// A real picture in place of the shaded box, so that a real CNN can read the rendered frames
+// (world-format.md, "Pictures for a real detector").
+struct Appearance {
+  enum class Facing {
+    camera,  // a billboard turning about the vertical to face the camera (a round object)
+    yaw,     // flat in the object's x-z plane through its centre; read from its -y side, mirrored from behind
+  };
+  std::string image;  // as written in the file: "tuxpaint:PATH", "darknet:PATH", "opencv:PATH" or a relative path
+  Facing facing = Facing::camera;
+  std::shared_ptr<const Picture> picture;  // loaded by parse_world; null only in hand-built worlds
+
+  bool operator==(const Appearance& o) const { return image == o.image && facing == o.facing; }
+};
+
 // A detectable object: a box standing at `position` (centre of its base), turned by `yaw_deg`.
 struct WorldObject {
   std::string id;          // unique within the world
@@ -46,6 +67,7 @@ struct WorldObject {
   Point3 size;             // x: width along its own x, y: depth along its own y, z: height
   double yaw_deg = 0;
   double detectability = 1;  // 0..1, how reliably this object is detected at all
+  std::optional<Appearance> appearance;  // a picture; without one the renderer draws a shaded box
 };
 
 // Pinhole camera with square pixels, on the body origin, pitched about the body's left axis.
@@ -102,6 +124,26 @@ struct RepeatSpec {
   double time_limit_factor = 4;       // a trial fails after this many times the teach duration
 };
 
+// A spotlight: pictures and floor within radius_m of `position` are multiplied by a gain falling
+// smoothly (raised cosine) from `gain` at the centre to 1 at the radius.
+struct Spot {
+  Point2 position;
+  double radius_m = 1;
+  double gain = 1;
+};
+
+// Light on the rendered pixels (file key `render.lighting`).
+struct Lighting {
+  double exposure = 1;                     // multiplies every pixel; 1 = as photographed
+  std::array<double, 3> tint{1, 1, 1};     // r, g, b multipliers
+  std::vector<Spot> spots;                 // optional in the file
+  double noise_sigma = 0;                  // Gaussian sensor noise per pixel, 0..255 units
+};
+
+struct RenderSpec {
+  std::optional<Lighting> lighting;  // absent: the picture as drawn
+};
+
 struct World {
   std::string format;  // "semvtr-world/1"
   std::string name, description;
@@ -114,17 +156,26 @@ struct World {
   VehicleModel vehicle;
   TeachSpec teach;
   RepeatSpec repeat;
+  RenderSpec render;  // optional in the file
+
+  // True when an object has an appearance or the world sets render.lighting: the renderer then
+  // draws pictures (no text over them) and light; else the flat-shaded boxes with class names.
+  bool has_pictures() const;
 };
 
 // Reads a world from parsed JSON. Unknown keys are ignored. A missing required key, a wrong type,
 // an out-of-range value or a class that is not a COCO name throws std::invalid_argument naming
 // `source` and the key path, e.g. "sfu-arena.json: objects[3].size: expected an array of 3 numbers".
+// Appearance pictures load here (an image path relative to the world file is taken relative to
+// the directory of `source`); a missing, unreadable, empty or fully transparent picture throws
+// naming the object and, for PACKAGE: images, the Debian package to install.
 World parse_world(const nlohmann::json& json, std::string source);
 // Reads a world file; errors (cannot open, not JSON, invalid) throw std::invalid_argument naming
 // the path.
 World load_world(const std::string& path);
 // The world as a `semvtr-world/1` file's JSON, every key the format has (class_recall and
-// confusions only when set; `source` is not part of a file): parse_world reads it back equal.
+// confusions, appearance and render only when set; `source` is not part of a file): parse_world
+// reads it back equal.
 nlohmann::json to_json(const World& world);
 
 // Worlds compiled into the product, so that no file is needed at run time.
