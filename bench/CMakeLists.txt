@@ -17,3 +17,8 @@ semvtr_options(detector_bench)
 add_executable(server_bench server_bench.cpp)
 target_link_libraries(server_bench PRIVATE semvtr_server Boost::headers Threads::Threads)
 semvtr_options(server_bench)
+
+add_executable(render_bench render_bench.cpp)
+target_link_libraries(render_bench PRIVATE semvtr_drone benchmark::benchmark)
+target_compile_definitions(render_bench PRIVATE SEMVTR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+semvtr_options(render_bench)

@@ -11,7 +11,9 @@ PKGS=(
   catch2
   libbenchmark-dev
   unzip python3-onnx python3-numpy python3-flatbuffers  # scripts/setup-models.sh
-  darknet  # its photos in /usr/share/darknet/data/ are the detector tests' images
+  darknet  # its photos in /usr/share/darknet/data/ are the detector tests' images (and darknet: pictures)
+  tuxpaint-stamps-default  # cut-out photos with transparency: the pictures of photo-arena (tuxpaint:)
+  opencv-doc  # OpenCV's sample photos in /usr/share/doc/opencv-doc/examples/data/ (opencv: pictures)
   chromium chromium-driver  # tests/web: the browser console's tests
   clang libclang-rt-14-dev llvm  # the fuzz preset: clang, libFuzzer's runtime, llvm-symbolizer
 )

@@ -28,7 +28,8 @@ target_include_directories(core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 semvtr_test(sim_tests
   SOURCES sim/world_test.cpp sim/simulator_test.cpp sim/teach_path_test.cpp
           sim/simulated_drone_test.cpp sim/world_generator_test.cpp
-  LIBS semvtr_drone nlohmann_json::nlohmann_json)
+          sim/picture_world_test.cpp sim/render_test.cpp
+  LIBS semvtr_drone nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
 
 semvtr_test(bebop_tests
   SOURCES bebop/protocol_test.cpp bebop/xml_ids_test.cpp bebop/link_test.cpp

@@ -1,6 +1,8 @@
 #include "detail/picture_render.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <cmath>
 #include <numbers>
 
@@ -142,37 +144,42 @@ void light_floor(cv::Mat& image, const PinholeCamera& camera, const Arena& arena
       }
       grid.at<float>(i, j) = g;
     }
+  // Only the grid cells a spot reaches (and their neighbours, for the interpolation) change pixels.
+  cv::Mat lit = grid != 1.0f;
+  if (cv::countNonZero(lit) == 0) return;
+  const cv::Rect cells = (cv::boundingRect(lit) + cv::Point(-1, -1) + cv::Size(2, 2)) & cv::Rect(0, 0, grid.cols, grid.rows);
   cv::Mat gain;
   cv::resize(grid, gain, cv::Size(grid.cols * kStep, grid.rows * kStep), 0, 0, cv::INTER_LINEAR);
-  for (int r = 0; r < image.rows; ++r) {
+  const cv::Rect area = cv::Rect(cells.x * kStep, cells.y * kStep, cells.width * kStep, cells.height * kStep) &
+                        cv::Rect(0, 0, image.cols, image.rows);
+  for (int r = area.y; r < area.br().y; ++r) {
     const float* g = gain.ptr<float>(r);
     auto* p = image.ptr<cv::Vec3b>(r);
-    for (int c = 0; c < image.cols; ++c)
+    for (int c = area.x; c < area.br().x; ++c)
       if (g[c] != 1.0f) p[c] = cv::Vec3b(cv::saturate_cast<uchar>(p[c][0] * g[c]), cv::saturate_cast<uchar>(p[c][1] * g[c]),
                                          cv::saturate_cast<uchar>(p[c][2] * g[c]));
   }
 }
 
-cv::Mat make_noise_bank(cv::Size frame, double sigma, std::uint64_t seed) {
-  cv::Mat bank(frame.height * 3 / 2, frame.width * 3 / 2, CV_16SC3);
+NoiseBank::NoiseBank(cv::Size frame, double sigma, std::uint64_t seed) {
+  cv::Mat noise(frame.height * 3 / 2, frame.width * 3 / 2, CV_16SC3);
   cv::RNG rng(seed ^ 0x6e6f697365ull);  // "noise": not the simulator's generator
-  rng.fill(bank, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(sigma));
-  return bank;
+  rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(sigma));
+  noise.convertTo(up, CV_8U);  // saturates the negative values to 0
+  cv::Mat negated = -noise;
+  negated.convertTo(down, CV_8U);
 }
 
-void apply_light(cv::Mat& image, const Lighting& light, const cv::Mat& noise_bank, std::uint64_t frame_key) {
-  const std::array<double, 3> bgr{light.exposure * light.tint[2], light.exposure * light.tint[1],
-                                  light.exposure * light.tint[0]};
-  if (bgr != std::array<double, 3>{1, 1, 1}) {
-    cv::Mat lut(1, 256, CV_8UC3);
-    for (int v = 0; v < 256; ++v)
-      for (int k = 0; k < 3; ++k) lut.at<cv::Vec3b>(0, v)[k] = cv::saturate_cast<uchar>(v * bgr[k]);
-    cv::LUT(image, lut, image);
-  }
-  if (light.noise_sigma <= 0 || noise_bank.empty()) return;
-  const int dx = static_cast<int>(frame_key % static_cast<std::uint64_t>(noise_bank.cols - image.cols + 1));
-  const int dy = static_cast<int>((frame_key >> 32) % static_cast<std::uint64_t>(noise_bank.rows - image.rows + 1));
-  cv::add(image, noise_bank(cv::Rect(dx, dy, image.cols, image.rows)), image, cv::noArray(), CV_8U);
+void apply_light(cv::Mat& image, const Lighting& light, const NoiseBank* noise, std::uint64_t frame_key) {
+  const cv::Scalar bgr(light.exposure * light.tint[2], light.exposure * light.tint[1], light.exposure * light.tint[0]);
+  if (bgr != cv::Scalar(1, 1, 1)) cv::multiply(image, bgr, image);
+  if (!noise) return;
+  const int dx = static_cast<int>(frame_key % static_cast<std::uint64_t>(noise->up.cols - image.cols + 1));
+  const int dy = static_cast<int>((frame_key >> 32) % static_cast<std::uint64_t>(noise->up.rows - image.rows + 1));
+  const cv::Rect window(dx, dy, image.cols, image.rows);
+  // One of up, down is 0 at each element, so the two saturating steps equal one saturated sum.
+  cv::add(image, noise->up(window), image);
+  cv::subtract(image, noise->down(window), image);
 }
 
 }  // namespace semvtr::detail

@@ -193,7 +193,7 @@ cv::Mat Simulator::render() const {
   for (const auto* o : behind) draw(*o);
   for (const auto* w : walls) draw_wall(paint, *w, eye);
   for (const auto* o : in_front) draw(*o);
-  if (light) detail::apply_light(image, *light, noise_bank_, frame_key(seed_, time_s_));
+  if (light) detail::apply_light(image, *light, noise_.get(), frame_key(seed_, time_s_));
   return image;
 }
 

@@ -45,8 +45,8 @@ double heading_bias(std::uint64_t seed) {
 Simulator::Simulator(World world, std::uint64_t seed)
     : world_(std::move(world)), rng_(seed), seed_(seed), heading_bias_rad_(heading_bias(seed)) {
   if (world_.render.lighting && world_.render.lighting->noise_sigma > 0)
-    noise_bank_ = detail::make_noise_bank({world_.camera.width_px, world_.camera.height_px},
-                                          world_.render.lighting->noise_sigma, seed);
+    noise_ = std::make_shared<const detail::NoiseBank>(cv::Size(world_.camera.width_px, world_.camera.height_px),
+                                                       world_.render.lighting->noise_sigma, seed);
   std::set<int> classes;
   for (const auto& o : world_.objects) classes.insert(o.class_id);
   world_classes_.assign(classes.begin(), classes.end());

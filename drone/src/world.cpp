@@ -360,4 +360,9 @@ World load_world(const std::string& path) {
   return parse_world(j, path);
 }
 
+World world_named(const std::string& file_or_name) {
+  if (file_or_name.find('/') != std::string::npos || file_or_name.ends_with(".json")) return load_world(file_or_name);
+  return builtin_world(file_or_name);
+}
+
 }  // namespace semvtr

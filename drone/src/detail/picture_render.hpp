@@ -28,13 +28,16 @@ void draw_picture(cv::Mat& image, const PinholeCamera& camera, const WorldObject
 // objects: every pixel whose ray meets the floor is then floor.
 void light_floor(cv::Mat& image, const PinholeCamera& camera, const Arena& arena, const std::vector<Spot>& spots);
 
-// Gaussian sensor noise (int16, sigma in 0..255 units) to add to frames of `frame` size: a bank
-// 1.5 times the frame in each direction drawn once from `seed`; each frame adds a window of it at
-// an offset chosen by the frame's key, so frames differ without drawing a million numbers each.
-cv::Mat make_noise_bank(cv::Size frame, double sigma, std::uint64_t seed);
+// Gaussian sensor noise (sigma in 0..255 units) for frames of `frame` size: drawn once from
+// `seed`, 1.5 times the frame in each direction; each frame adds a window of it at an offset
+// chosen by the frame's key, so frames differ without drawing a million numbers each. Kept as its
+// positive part `up` and negative part `down` (8 bit) for two saturating SIMD passes.
+struct NoiseBank {
+  NoiseBank(cv::Size frame, double sigma, std::uint64_t seed);
+  cv::Mat up, down;
+};
 
-// Exposure and tint (one lookup table per channel), then the noise window for `frame_key`
-// (noise_bank may be empty when light.noise_sigma is 0).
-void apply_light(cv::Mat& image, const Lighting& light, const cv::Mat& noise_bank, std::uint64_t frame_key);
+// Exposure and tint, then the noise window for `frame_key` (noise null: none).
+void apply_light(cv::Mat& image, const Lighting& light, const NoiseBank* noise, std::uint64_t frame_key);
 
 }  // namespace semvtr::detail

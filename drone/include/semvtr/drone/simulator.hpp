@@ -22,6 +22,7 @@
 // descends at the same rate. The vehicle is "flying" while commanded or moving, else "hovering".
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <random>
 #include <string>
@@ -34,6 +35,9 @@
 #include "semvtr/drone/world.hpp"
 
 namespace semvtr {
+namespace detail {
+struct NoiseBank;  // picture_render.hpp
+}
 
 // What the camera sees of one object, before detector noise.
 struct ObjectView {
@@ -104,7 +108,7 @@ class Simulator {
   World world_;
   std::mt19937_64 rng_;
   std::uint64_t seed_;   // for the render's own noise
-  cv::Mat noise_bank_;   // sensor noise drawn once (picture_render.hpp); empty without noise
+  std::shared_ptr<const detail::NoiseBank> noise_;  // sensor noise drawn once; null without noise
   double heading_bias_rad_ = 0;  // this flight's AHRS heading error (telemetry yaw - true yaw)
   std::vector<int> world_classes_;  // distinct object class ids, ascending (false positives)
   Pose pose_;

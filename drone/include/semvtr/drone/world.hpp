@@ -178,6 +178,10 @@ World load_world(const std::string& path);
 // reads it back equal.
 nlohmann::json to_json(const World& world);
 
+// A world file when `file_or_name` contains a '/' or ends with ".json", else the built-in world of
+// that name.
+World world_named(const std::string& file_or_name);
+
 // Worlds compiled into the product, so that no file is needed at run time.
 std::vector<std::string> builtin_world_names();
 // Throws std::invalid_argument for a name not in builtin_world_names().
