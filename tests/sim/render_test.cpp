@@ -243,3 +243,14 @@ TEST_CASE("sensor noise draws nothing from the detector's generator", "[render][
   REQUIRE(!da.empty());
   CHECK(da == b.detect());
 }
+
+TEST_CASE("a picture crossing the near plane shows only its part in front of the camera", "[render][picture]") {
+  // 2 m long, 0.5 m to the camera's left, from 1 m behind it to 1 m ahead: its far end at
+  // u = 428 - f 0.5 / 1.
+  const json j = room_with({picture_object("rail", solid_picture("green-100x50.png", 100, 50, kGreen), "yaw",
+                                           {2, 3.5, 0.5}, {2, 0.05, 1}, 0)});
+  const cv::Mat green = pixels_of(render_json(j), kGreen);
+  const int far_end = int(428 - kFocal * 0.5);
+  CHECK(cv::countNonZero(green(cv::Rect(0, 0, far_end - 2, 480))) > 10000);
+  CHECK(cv::countNonZero(green(cv::Rect(far_end + 2, 0, 856 - far_end - 2, 480))) == 0);
+}
