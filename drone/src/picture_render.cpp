@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "detail/picture.hpp"
+#include "detail/random.hpp"
 
 namespace semvtr::detail {
 namespace {
@@ -161,13 +162,23 @@ void light_floor(cv::Mat& image, const PinholeCamera& camera, const Arena& arena
   }
 }
 
-NoiseBank::NoiseBank(cv::Size frame, double sigma, std::uint64_t seed) {
-  cv::Mat noise(frame.height * 3 / 2, frame.width * 3 / 2, CV_16SC3);
-  cv::RNG rng(seed ^ 0x6e6f697365ull);  // "noise": not the simulator's generator
-  rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(sigma));
-  noise.convertTo(up, CV_8U);  // saturates the negative values to 0
-  cv::Mat negated = -noise;
-  negated.convertTo(down, CV_8U);
+NoiseBank::NoiseBank(cv::Size frame, double sigma, std::uint64_t seed)
+    : up(frame.height + kNoiseMargin_px, frame.width + kNoiseMargin_px, CV_8UC3),
+      down(up.size(), CV_8UC3) {
+  std::mt19937_64 rng(seed ^ 0x6e6f697365ull);  // "noise": not the simulator's generator
+  const auto store = [&](uchar* u, uchar* d, double x) {
+    const long v = std::lround(sigma * x);
+    *u = static_cast<uchar>(std::clamp(v, 0L, 255L));
+    *d = static_cast<uchar>(std::clamp(-v, 0L, 255L));
+  };
+  for (int r = 0; r < up.rows; ++r) {
+    uchar *u = up.ptr<uchar>(r), *d = down.ptr<uchar>(r);
+    for (int i = 0, n = 3 * up.cols; i < n; i += 2) {  // Box-Muller, both values of a pair
+      const double radius = std::sqrt(-2.0 * std::log(1.0 - uniform01(rng))), angle = 2 * std::numbers::pi * uniform01(rng);
+      store(u + i, d + i, radius * std::cos(angle));
+      if (i + 1 < n) store(u + i + 1, d + i + 1, radius * std::sin(angle));
+    }
+  }
 }
 
 void apply_light(cv::Mat& image, const Lighting& light, const NoiseBank* noise, std::uint64_t frame_key) {

@@ -29,9 +29,11 @@ void draw_picture(cv::Mat& image, const PinholeCamera& camera, const WorldObject
 void light_floor(cv::Mat& image, const PinholeCamera& camera, const Arena& arena, const std::vector<Spot>& spots);
 
 // Gaussian sensor noise (sigma in 0..255 units) for frames of `frame` size: drawn once from
-// `seed`, 1.5 times the frame in each direction; each frame adds a window of it at an offset
-// chosen by the frame's key, so frames differ without drawing a million numbers each. Kept as its
-// positive part `up` and negative part `down` (8 bit) for two saturating SIMD passes.
+// `seed` (its own generator), kNoiseMargin_px larger than the frame each way; each frame adds a
+// window of it at an offset chosen by the frame's key, so frames differ without a million draws
+// each. Kept as its positive part `up` and negative part `down` (8 bit) for two saturating SIMD
+// passes.
+constexpr int kNoiseMargin_px = 64;
 struct NoiseBank {
   NoiseBank(cv::Size frame, double sigma, std::uint64_t seed);
   cv::Mat up, down;
