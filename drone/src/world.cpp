@@ -63,6 +63,11 @@ class Node {
     if (!(v > 0)) fail("expected a positive number, got " + fmt(v));
     return v;
   }
+  double positive(double hi) const {
+    const double v = number();
+    if (!(v > 0 && v <= hi)) fail("expected a number in (0, " + fmt(hi) + "], got " + fmt(v));
+    return v;
+  }
   int positive_integer() const {
     if (!j_.is_number_integer() || j_.get<long long>() <= 0 || j_.get<long long>() > 100000)
       fail("expected a positive integer");
@@ -201,10 +206,7 @@ constexpr double kMaxLightGain = 20, kMaxNoiseSigma = 255;
 
 Lighting read_lighting(const Node& n) {
   Lighting l;
-  if (n.has("exposure")) {
-    l.exposure = n.at("exposure").positive();
-    if (l.exposure > kMaxLightGain) n.at("exposure").number(0, kMaxLightGain);
-  }
+  if (n.has("exposure")) l.exposure = n.at("exposure").positive(kMaxLightGain);
   if (n.has("tint")) {
     const Node tint = n.at("tint");
     tint.numbers(3);  // the shape, then each value's range

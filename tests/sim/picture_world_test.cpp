@@ -166,7 +166,7 @@ TEST_CASE("an unknown facing is an error naming the key", "[world][picture]") {
 TEST_CASE("an exposure of zero or beyond 20 is an error naming the key", "[world][picture]") {
   CHECK_THAT(error_of(room_with(green_object(), {{"exposure", 0.0}})), Catch::Contains("render.lighting.exposure"));
   CHECK_THAT(error_of(room_with(green_object(), {{"exposure", 45.0}})),
-             Catch::Contains("render.lighting.exposure") && Catch::Contains("[0, 20]"));
+             Catch::Contains("render.lighting.exposure") && Catch::Contains("(0, 20]"));
 }
 
 TEST_CASE("a negative tint, or not three of them, is an error naming the key", "[world][picture]") {
