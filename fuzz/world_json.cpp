@@ -26,6 +26,11 @@ void check_objects(const World& w) {
   for (const WorldObject& o : w.objects) {
     FUZZ_CHECK(coco_class_name(o.class_id) == o.class_name);
     FUZZ_CHECK(finite(o.position) && finite(o.size) && finite({o.yaw_deg, o.detectability}));
+    FUZZ_CHECK(!o.appearance || o.appearance->picture);  // a picture loads or the world fails
+  }
+  if (const auto& l = w.render.lighting) {
+    FUZZ_CHECK(l->exposure > 0 && l->noise_sigma >= 0 && finite({l->tint[0], l->tint[1], l->tint[2]}));
+    for (const Spot& s : l->spots) FUZZ_CHECK(s.radius_m > 0 && s.gain >= 0 && finite(s.position));
   }
 }
 

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <string>
 
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -24,10 +26,13 @@ inline void require_stamps() {
     FAIL("the tuxpaint stamps are missing: install the Debian package tuxpaint-stamps-default");
 }
 
-// Writes a BGRA PNG into kPictureDir and returns its file name there.
+// Writes a BGRA PNG into kPictureDir and returns its file name there. Written aside and renamed
+// into place, so that test cases run in parallel (ctest -j) never read a half-written file.
 inline std::string write_picture(const std::string& name, const cv::Mat& bgra) {
   std::filesystem::create_directories(kPictureDir);
-  REQUIRE(cv::imwrite((kPictureDir / name).string(), bgra));
+  const auto aside = kPictureDir / (name + "." + std::to_string(::getpid()) + ".png");
+  REQUIRE(cv::imwrite(aside.string(), bgra));
+  std::filesystem::rename(aside, kPictureDir / name);
   return name;
 }
 

@@ -133,7 +133,7 @@ TEST_CASE("an unknown picture package is an error naming the key", "[world][pict
 
 TEST_CASE("a picture file of zero bytes is an error naming the object", "[world][picture]") {
   std::filesystem::create_directories(kPictureDir);
-  std::ofstream(kPictureDir / "empty.png").close();
+  std::ofstream(kPictureDir / "empty.png").close();  // nothing half-written: it stays empty
   json o = green_object();
   o["appearance"]["image"] = "empty.png";
   CHECK_THAT(error_of(room_with(o)), Catch::Contains("objects[0].appearance.image") && Catch::Contains("\"sign\"") &&
