@@ -88,8 +88,9 @@ int render(const Args& args) {
   }
   if (world.empty() || at.empty() || out.empty())
     throw std::invalid_argument("--world, --at and --out are required (see --help)");
+  const Pose pose = pose_value(at);
   Simulator sim(world_named(world), static_cast<std::uint64_t>(seed));
-  sim.reset(pose_value(at), FlyingState::hovering);
+  sim.reset(pose, FlyingState::hovering);
   if (!cv::imwrite(out, sim.render())) throw std::invalid_argument("cannot write '" + out + "'");
   return 0;
 }
