@@ -87,3 +87,10 @@ add_dependencies(server_tests semvtr)
 semvtr_test(experiment_tests
   SOURCES app/experiment_test.cpp app/lateral_estimate_test.cpp app/worlds_test.cpp
   LIBS semvtr_experiment)
+
+# semvtr world render through the binary, and the real SSD reading the picture world it renders.
+semvtr_test(world_render_tests
+  SOURCES app/world_render_test.cpp
+  LIBS semvtr_drone opencv_imgcodecs nlohmann_json::nlohmann_json)
+target_compile_definitions(world_render_tests PRIVATE SEMVTR_BINARY="$<TARGET_FILE:semvtr>")
+add_dependencies(world_render_tests semvtr)
