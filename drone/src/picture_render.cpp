@@ -1,7 +1,6 @@
 #include "detail/picture_render.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cstdint>
 #include <cmath>
 #include <numbers>
@@ -111,8 +110,8 @@ void draw_picture(cv::Mat& image, const PinholeCamera& camera, const WorldObject
     const Point2 a = camera.project(corners[i]), b = camera.project(corners[j]);
     return std::hypot(a.x - b.x, a.y - b.y);
   };
-  const bool whole = clipped.size() == 4 && corners[0].z >= kPictureNear_m && corners[1].z >= kPictureNear_m &&
-                     corners[2].z >= kPictureNear_m && corners[3].z >= kPictureNear_m;
+  const bool whole =
+      std::all_of(corners.begin(), corners.end(), [](const Point3& c) { return c.z >= kPictureNear_m; });
   const cv::Mat& level = whole ? picture.level_for(std::max(edge(0, 1), edge(3, 2)), std::max(edge(0, 3), edge(1, 2)))
                                : picture.level_for(1e9, 1e9);
   cv::Mat patch;
