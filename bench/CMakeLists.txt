@@ -26,3 +26,8 @@ semvtr_options(server_bench)
 add_executable(soak_bench soak_bench.cpp)
 target_link_libraries(soak_bench PRIVATE semvtr_server_harness)
 semvtr_options(soak_bench)
+
+add_executable(render_bench render_bench.cpp)
+target_link_libraries(render_bench PRIVATE semvtr_drone benchmark::benchmark)
+target_compile_definitions(render_bench PRIVATE SEMVTR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+semvtr_options(render_bench)

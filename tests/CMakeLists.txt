@@ -28,7 +28,8 @@ target_include_directories(core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 semvtr_test(sim_tests
   SOURCES sim/world_test.cpp sim/simulator_test.cpp sim/teach_path_test.cpp
           sim/simulated_drone_test.cpp sim/world_generator_test.cpp
-  LIBS semvtr_drone nlohmann_json::nlohmann_json)
+          sim/picture_world_test.cpp sim/render_test.cpp
+  LIBS semvtr_drone nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
 
 semvtr_test(bebop_tests
   SOURCES bebop/protocol_test.cpp bebop/xml_ids_test.cpp bebop/link_test.cpp
@@ -87,3 +88,10 @@ add_dependencies(server_tests semvtr)
 semvtr_test(experiment_tests
   SOURCES app/experiment_test.cpp app/lateral_estimate_test.cpp app/worlds_test.cpp
   LIBS semvtr_experiment)
+
+# semvtr world render through the binary, and the real SSD reading the picture world it renders.
+semvtr_test(world_render_tests
+  SOURCES app/world_render_test.cpp
+  LIBS semvtr_drone opencv_imgcodecs nlohmann_json::nlohmann_json)
+target_compile_definitions(world_render_tests PRIVATE SEMVTR_BINARY="$<TARGET_FILE:semvtr>")
+add_dependencies(world_render_tests semvtr)
