@@ -1,12 +1,15 @@
 # The experiment runner, a library so that tests can drive it.
 add_library(semvtr_experiment
+  experiment/detector_feed.cpp
+  experiment/detector_schedule.cpp
   experiment/experiment.cpp
   experiment/outputs.cpp
+  experiment/progress.cpp
   experiment/worlds.cpp
   experiment/worlds_report.cpp
 )
 target_include_directories(semvtr_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(semvtr_experiment PUBLIC semvtr_core semvtr_drone PRIVATE opencv_imgproc opencv_imgcodecs Threads::Threads)
+target_link_libraries(semvtr_experiment PUBLIC semvtr_core semvtr_drone semvtr_detector PRIVATE opencv_imgproc opencv_imgcodecs Threads::Threads)
 semvtr_options(semvtr_experiment)
 
 add_executable(semvtr

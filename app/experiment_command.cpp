@@ -7,11 +7,15 @@
 #include <iostream>
 #include <stdexcept>
 
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "experiment/experiment.hpp"
+#include "experiment/progress.hpp"
 #include "experiment/worlds.hpp"
+#include "options.hpp"
 
 namespace semvtr::app {
 namespace {
@@ -30,7 +34,19 @@ constexpr const char* kUsage =
     "(`semvtr world kinds`; `all` for every kind), world seeds S..S+K-1, each world's run seeded\n"
     "with its world seed. Prints the per-kind table and the worst worlds with the commands that\n"
     "replay them; writes DIR/summary.json, DIR/summary.md, DIR/worlds/KIND-SEED.json and, with\n"
-    "--logs, each world's full outputs under DIR/runs/KIND-SEED/. Progress on stderr.\n";
+    "--logs, each world's full outputs under DIR/runs/KIND-SEED/.\n"
+    "\n"
+    "Progress on stderr (trials done, successes, elapsed, ETA).\n"
+    "\n"
+    "The real detector in the loop (both forms): with --model, every detector frame is rendered\n"
+    "and the network reads it instead of the world's detector model; its result reaches the\n"
+    "mission one latency later, at the rate it sustains (one frame in flight), while the\n"
+    "simulation steps at the camera's rate and the vehicle holds its last command in between.\n";
+
+constexpr const char* kTimingHelp =
+    "  --detector-latency-ms L  the detector's latency (default: measured, the median of 20\n"
+    "                      frames rendered in the world, single-threaded)\n"
+    "  --detector-rate-hz R  frames/s it sustains, at most 1000 / L (default: 1000 / L)\n";
 
 World world_from(const std::string& spec) {
   if (spec.rfind("builtin:", 0) == 0) return builtin_world(spec.substr(8));
@@ -72,7 +88,16 @@ struct Parsed {
   int trials = -1, count = 20, jobs = 1;
   std::uint64_t seed = 1;
   bool logs = false;
+  DetectorConfig detector;
+  bool model = false;             // --model given: a real detector in the loop
+  std::string detector_option;    // the first detector option, for the error without --model
+  double latency_ms = 0, rate_hz = 0;
 };
+
+double positive(const std::string& flag, double v) {
+  if (!(v > 0)) throw std::invalid_argument(flag + " expects a positive number");
+  return v;
+}
 
 Parsed parse(const Args& args) {
   Parsed p;
@@ -80,6 +105,16 @@ Parsed parse(const Args& args) {
     const std::string& a = args[i];
     if (a == "--logs") {
       p.logs = true;
+      continue;
+    }
+    if (a == "--detector-latency-ms" || a == "--detector-rate-hz") {
+      (a == "--detector-rate-hz" ? p.rate_hz : p.latency_ms) = positive(a, number_value(args, i));
+      if (p.detector_option.empty()) p.detector_option = a;
+      continue;
+    }
+    if (parse_detector_option(args, i, p.detector)) {
+      p.model = p.model || a == "--model";
+      if (p.detector_option.empty()) p.detector_option = a;
       continue;
     }
     if (i + 1 >= args.size()) throw std::invalid_argument("'" + a + "' needs a value (see --help)");
@@ -96,8 +131,39 @@ Parsed parse(const Args& args) {
     else if (a == "--out") p.out = v;
     else throw std::invalid_argument("unknown option '" + a + "' (see --help)");
   }
+  if (!p.model && !p.detector_option.empty())
+    throw std::invalid_argument(p.detector_option + " needs --model (the real detector; see --help)");
+  if (p.model) p.detector = detector_config_from_json(to_json(p.detector));  // checks the ranges
   return p;
 }
+
+experiment::RealDetectorOptions real_detector(const Parsed& p) {
+  experiment::RealDetectorOptions d;
+  if (!p.model) return d;
+  d.config = p.detector;
+  d.make = [config = p.detector] { return make_detector(config); };
+  d.latency_ms = p.latency_ms;
+  d.rate_hz = p.rate_hz;
+  return d;
+}
+
+// Trials done, successes, elapsed and ETA on stderr, in place on a terminal.
+class TrialProgress {
+ public:
+  explicit TrialProgress(int total) : line_(std::cerr, isatty(STDERR_FILENO) == 1, total) {}
+  void trial(const experiment::TrialResult& t) {
+    successes_ += t.outcome == "success";
+    line_.update(++done_, successes_, elapsed_s(), t.outcome + (t.detail.empty() ? "" : " (" + t.detail + ")"));
+  }
+  void note(const std::string& what) { line_.update(done_, successes_, elapsed_s(), what); }
+  void finish() { line_.finish(); }
+
+ private:
+  double elapsed_s() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  experiment::ProgressLine line_;
+  int done_ = 0, successes_ = 0;
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+};
 
 std::vector<WorldKind> kinds_from(const std::string& list) {
   std::vector<WorldKind> out;
@@ -117,11 +183,6 @@ std::vector<WorldKind> kinds_from(const std::string& list) {
   return out;
 }
 
-std::string format_duration(double s) {
-  const int t = static_cast<int>(s + 0.5);
-  return t >= 60 ? std::to_string(t / 60) + "m" + std::to_string(t % 60) + "s" : std::to_string(t) + "s";
-}
-
 int run_worlds_experiment(const Parsed& p) {
   experiment::WorldsOptions o;
   o.kinds = kinds_from(p.worlds);
@@ -134,17 +195,17 @@ int run_worlds_experiment(const Parsed& p) {
                                         : " --config " + p.config_file;
   o.out_dir = p.out;
   o.logs = p.logs;
+  o.detector = real_detector(p);
   std::filesystem::create_directories(o.out_dir);
-  int trials = 0, successes = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto result = experiment::run_worlds(o, [&](const experiment::WorldRun& w, int done, int total) {
-    trials += w.trials, successes += w.successes;
-    const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cerr << "\r[" << done << "/" << total << " worlds] " << w.name << ": " << w.successes << "/" << w.trials
-              << "; so far " << successes << "/" << trials << "; ETA "
-              << format_duration(spent / done * (total - done)) << "        " << std::flush;
-  });
-  std::cerr << "\n";
+  TrialProgress progress(static_cast<int>(o.kinds.size()) * o.count * o.trials);
+  const auto result = experiment::run_worlds(
+      o,
+      [&](const experiment::WorldRun& w, int done, int total) {
+        progress.note(w.name + " " + std::to_string(w.successes) + "/" + std::to_string(w.trials) + " (world " +
+                      std::to_string(done) + "/" + std::to_string(total) + ")");
+      },
+      [&](const experiment::TrialResult& t, int, int) { progress.trial(t); });
+  progress.finish();
   experiment::write_worlds_outputs(result, o);
   std::cout << experiment::summary_markdown(result, o) << "\nwrote " << o.out_dir << "/summary.json, summary.md, worlds/\n";
   return 0;
@@ -159,16 +220,18 @@ int run_one_experiment(const Parsed& p) {
   o.repeat_world = p.repeat.empty() ? o.teach_world : world_from(p.repeat);
   o.config = config_from(p.profile, p.config_file);
   o.out_dir = p.out;
+  o.detector = real_detector(p);
   const std::string& out = p.out;
   std::cerr << "teaching in " << o.teach_world.name << ", repeating " << o.trials << " trials in "
-            << o.repeat_world.name << " (profile " << o.config.profile << ", " << o.jobs << " jobs)\n";
-  int successes = 0;
-  const auto result = experiment::run(o, [&](const experiment::TrialResult& t, int done, int total) {
-    successes += t.outcome == "success";
-    std::cerr << "\r[" << done << "/" << total << "] " << successes << " successes; last: " << t.outcome
-              << (t.detail.empty() ? "" : " (" + t.detail + ")") << "            " << std::flush;
-  });
-  std::cerr << "\n";
+            << o.repeat_world.name << " (profile " << o.config.profile << ", " << o.jobs << " jobs"
+            << (p.model ? ", detector " + p.detector.model_path : "") << ")\n";
+  TrialProgress progress(o.trials);
+  const auto result = experiment::run(o, [&](const experiment::TrialResult& t, int, int) { progress.trial(t); });
+  progress.finish();
+  if (result.detector)
+    std::cout << "detector: " << result.detector->description << ", latency " << result.detector->latency_ms
+              << " ms, " << result.detector->rate_hz << " frames/s (" << (result.detector->measured ? "measured" : "configured")
+              << "); teach " << result.teach.detector_frames << " frames, " << result.teach.detections << " detections\n";
   experiment::write_outputs(result, o);
   const auto j = experiment::to_json(result, o);
   std::cout << "teach: " << j["teach"]["keyframes"] << " keyframes, " << j["teach"]["path_length_m"] << " m\n";
@@ -187,7 +250,7 @@ int run_one_experiment(const Parsed& p) {
 
 int run_experiment(const Args& args) {
   for (const auto& a : args)
-    if (a == "--help" || a == "-h") return std::cout << kUsage, 0;
+    if (a == "--help" || a == "-h") return std::cout << kUsage << "\ndetector options:\n" << kDetectorOptionsHelp << kTimingHelp, 0;
   const Parsed p = parse(args);
   if (p.out.empty()) throw std::invalid_argument("--out is required (see --help)");
   if (!p.worlds.empty()) {

@@ -85,4 +85,5 @@ add_dependencies(server_tests semvtr)
 
 semvtr_test(experiment_tests
   SOURCES app/experiment_test.cpp app/lateral_estimate_test.cpp app/worlds_test.cpp
-  LIBS semvtr_experiment)
+          app/detector_schedule_test.cpp app/real_detector_test.cpp app/progress_test.cpp
+  LIBS semvtr_experiment nlohmann_json::nlohmann_json)

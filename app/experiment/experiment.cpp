@@ -7,7 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
+
+#include <opencv2/core/utility.hpp>
 
 #include "semvtr/core/mission.hpp"
 #include "semvtr/drone/repeat_start.hpp"
@@ -16,8 +19,6 @@
 
 namespace semvtr::experiment {
 namespace {
-
-double tick_s(const World& world) { return 1.0 / std::max(1.0, world.detector.rate_hz); }
 
 // Seeds for the start draw and the simulator of trial k, decorrelated from each other.
 std::uint64_t mix(std::uint64_t x) {
@@ -99,18 +100,42 @@ void log_tick(std::ostream& log, double t, const Pose& pose, double heading_rad,
   log << j.dump() << '\n';
 }
 
+DetectorTiming timing_of(const DetectorRecord& r) {
+  return {r.latency_ms / 1000.0, 1.0 / r.rate_hz};
+}
+
 }  // namespace
 
-TeachResult teach(const World& world, const Config& config, std::uint64_t seed) {
+DetectorRecord detector_record(const RealDetectorOptions& options, Detector& detector, const World& world) {
+  DetectorRecord r;
+  r.description = detector.describe();
+  r.config = options.config;
+  r.measured = options.latency_ms <= 0 && options.rate_hz <= 0;
+  if (r.measured) {
+    const auto m = measure_detector(detector, world);
+    r.latency_ms = m.detect_ms;
+    r.render_ms = m.render_ms;
+  } else {
+    r.latency_ms = options.latency_ms > 0 ? options.latency_ms : 1000.0 / options.rate_hz;
+  }
+  r.rate_hz = options.rate_hz > 0 ? options.rate_hz : 1000.0 / std::max(1e-3, r.latency_ms);
+  if (1000.0 / r.rate_hz < r.latency_ms - 1e-9)
+    throw std::invalid_argument("a detector rate of " + std::to_string(r.rate_hz) + " Hz is faster than its latency of " +
+                                std::to_string(r.latency_ms) + " ms allows with one frame in flight: lower --detector-rate-hz");
+  return r;
+}
+
+TeachResult teach(const World& world, const Config& config, std::uint64_t seed, const DetectorInLoop* real) {
   Simulator sim(world, seed);
   TeachAutopilot pilot(world);
   sim.reset(pilot.start_pose(), FlyingState::hovering);
   TeachRecorder recorder(world.name, sim.camera(), config);
   TeachResult out;
-  const double dt = tick_s(world);
+  DetectorFeed feed(world, real);
+  const double dt = feed.step_s();
   const double limit = 3.0 * pilot.duration_s() + 10.0;
   while (!pilot.finished() && sim.time_s() < limit && !sim.failure()) {
-    recorder.observe(sim.time_s(), sim.detect(), own_state(sim, true));
+    if (const auto detections = feed.next(sim)) recorder.observe(sim.time_s(), *detections, own_state(sim, true));
     out.path.push_back(sim.pose());
     sim.step(pilot.command(sim.pose()), dt);
   }
@@ -118,11 +143,13 @@ TeachResult teach(const World& world, const Config& config, std::uint64_t seed) 
   out.route = recorder.take_route();
   out.path_length_m = pilot.path().length_m();
   out.duration_s = sim.time_s();
+  out.detector_frames = feed.frames();
+  out.detections = feed.detections();
   return out;
 }
 
 TrialResult run_trial(const World& world, const Route& route, const Config& config,
-                      std::uint64_t seed, std::ostream* log) {
+                      std::uint64_t seed, std::ostream* log, const DetectorInLoop* real) {
   TrialResult out;
   out.seed = seed;
   std::mt19937_64 start_rng(mix(seed));
@@ -134,17 +161,20 @@ TrialResult run_trial(const World& world, const Route& route, const Config& conf
   Mission mission(config);
   mission.start_repeat(std::make_shared<const Route>(route));
 
-  const double dt = tick_s(world);
+  DetectorFeed feed(world, real);
+  const double dt = feed.step_s();
+  Mission::Step step;  // held between results (hover before the first), as the product does
   const double teach_duration = path.length_m() / std::max(1e-6, world.teach.speed_mps);
   const double limit = world.repeat.time_limit_factor * teach_duration;
   const Point2 end = world.teach.path.back();
   while (true) {
     const double t = sim.time_s();
-    const Mission::Step step = mission.observe(t, sim.detect(), own_state(sim, false));
+    const auto detections = feed.next(sim);
+    if (detections) step = mission.observe(t, *detections, own_state(sim, false));
     out.path.push_back(sim.pose());
     progress.update(sim.pose());
-    if (log) log_tick(*log, t, sim.pose(), sim.telemetry().yaw_rad, step);
-    if (step.repeat && step.repeat->event == "localized" && out.relocalized_after_s < 0)
+    if (detections && log) log_tick(*log, t, sim.pose(), sim.telemetry().yaw_rad, step);
+    if (detections && step.repeat && step.repeat->event == "localized" && out.relocalized_after_s < 0)
       out.relocalized_after_s = t;
     if (mission.state() == MissionState::finished || mission.state() == MissionState::aborted) {
       const double err = std::hypot(sim.pose().x - end.x, sim.pose().y - end.y);
@@ -173,18 +203,34 @@ TrialResult run_trial(const World& world, const Route& route, const Config& conf
     out.endpoint_error_m = std::hypot(sim.pose().x - end.x, sim.pose().y - end.y);
   }
   out.route_fraction = progress.fraction();
+  out.detector_frames = feed.frames();
+  out.detections = feed.detections();
   return out;
 }
 
 Result run(const Options& options, const Progress& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   Result result;
-  result.teach = teach(options.teach_world, options.config, options.seed);
+  const bool real = static_cast<bool>(options.detector.make);
+  const int cv_threads = cv::getNumThreads();
+  std::unique_ptr<Detector> own_detector;  // this thread's, for the timing, the teach and its trials
+  std::optional<DetectorInLoop> own;
+  if (real) {
+    own_detector = options.detector.make();
+    result.detector = detector_record(options.detector, *own_detector, options.repeat_world);
+    own.emplace(DetectorInLoop{*own_detector, timing_of(*result.detector)});
+  }
+  result.teach = teach(options.teach_world, options.config, options.seed, own ? &*own : nullptr);
+  if (result.teach.route.keyframes.empty())
+    throw std::runtime_error("the teach in " + options.teach_world.name + " recorded no keyframe: the detector made " +
+                             std::to_string(result.teach.detections) + " detections in " +
+                             std::to_string(result.teach.detector_frames) + " frames" +
+                             (real ? " (a real detector finds little in worlds without pictures)" : ""));
   result.trials.resize(static_cast<std::size_t>(options.trials));
   if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir + "/trials");
   std::atomic<int> next{0}, done{0};
   std::mutex report;
-  const auto worker = [&] {
+  const auto worker = [&](const DetectorInLoop* detector) {
     for (int k = next++; k < options.trials; k = next++) {
       std::ofstream log;
       if (!options.out_dir.empty()) {
@@ -194,17 +240,29 @@ Result run(const Options& options, const Progress& progress) {
       }
       TrialResult r = run_trial(options.repeat_world, result.teach.route, options.config,
                                 options.seed + 1000 + static_cast<std::uint64_t>(k),
-                                log.is_open() ? &log : nullptr);
+                                log.is_open() ? &log : nullptr, detector);
       result.trials[static_cast<std::size_t>(k)] = std::move(r);
       const int d = ++done;
       std::lock_guard lock(report);
       if (progress) progress(result.trials[static_cast<std::size_t>(k)], d, options.trials);
     }
   };
+  const int jobs = std::max(1, options.jobs);
+  // J workers each running a CNN on OpenCV's thread pool would share the cores J times over:
+  // one thread each when there are several (set per thread, as some OpenCV backends keep it so).
+  if (real && jobs > 1) cv::setNumThreads(1);
   std::vector<std::thread> pool;
-  for (int j = 1; j < std::max(1, options.jobs); ++j) pool.emplace_back(worker);
-  worker();
+  for (int j = 1; j < jobs; ++j)
+    pool.emplace_back([&] {
+      if (!real) return worker(nullptr);
+      cv::setNumThreads(1);
+      const auto detector = options.detector.make();  // once per worker, not per trial
+      const DetectorInLoop mine{*detector, own->timing};
+      worker(&mine);
+    });
+  worker(own ? &*own : nullptr);
   for (auto& t : pool) t.join();
+  if (real) cv::setNumThreads(cv_threads);
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -13,7 +14,9 @@
 
 #include "semvtr/core/config.hpp"
 #include "semvtr/core/types.hpp"
+#include "semvtr/detector/detector.hpp"
 #include "semvtr/drone/world.hpp"
+#include "experiment/detector_feed.hpp"
 
 namespace semvtr::experiment {
 
@@ -22,10 +25,14 @@ struct TeachResult {
   std::vector<Pose> path;  // the flown teach path, one pose per tick
   double path_length_m = 0;
   double duration_s = 0;
+  int detector_frames = 0;  // frames the detector read
+  long detections = 0;      // objects it reported in them
 };
 
-// Flies the world's teach path with the autopilot and records keyframes on the way.
-TeachResult teach(const World& world, const Config& config, std::uint64_t seed);
+// Flies the world's teach path with the autopilot and records keyframes on the way; `real`
+// (optional) reads rendered frames instead of the world's detector model.
+TeachResult teach(const World& world, const Config& config, std::uint64_t seed,
+                  const DetectorInLoop* real = nullptr);
 
 struct TrialResult {
   std::uint64_t seed = 0;
@@ -37,11 +44,38 @@ struct TrialResult {
   double relocalized_after_s = -1;  // -1: never
   double route_fraction = 0;
   std::vector<Pose> path;  // true poses, one per tick
+  int detector_frames = 0;  // frames the detector read
+  long detections = 0;      // objects it reported in them
 };
 
-// One repeat trial; `log` (optional) receives one JSON line per control tick.
+// One repeat trial; `log` (optional) receives one JSON line per mission observation (per tick
+// with the world's detector model); `real` as for teach().
 TrialResult run_trial(const World& world, const Route& route, const Config& config,
-                      std::uint64_t seed, std::ostream* log = nullptr);
+                      std::uint64_t seed, std::ostream* log = nullptr,
+                      const DetectorInLoop* real = nullptr);
+
+// A real detector in the loop (`semvtr experiment --model`): each detector frame is rendered
+// and read by it, on the timing of detector_schedule.hpp, instead of the world's model.
+struct RealDetectorOptions {
+  // Loads one detector; called once per worker thread. Empty: the world's detector model.
+  std::function<std::unique_ptr<Detector>()> make;
+  DetectorConfig config;  // what `make` loads, for the records
+  double latency_ms = 0;  // > 0: configured; 0: measured before the run (median of 20 frames)
+  double rate_hz = 0;     // sustainable frames/s, > 0: configured; 0: 1000 / latency_ms
+};
+
+// The detector a run used and its timing, for the records.
+struct DetectorRecord {
+  std::string description;  // Detector::describe()
+  DetectorConfig config;
+  double latency_ms = 0, rate_hz = 0;
+  bool measured = false;    // else configured
+  double render_ms = 0;     // median time to render a frame, when measured
+};
+
+// The detector's description and timing: configured, or measured on `world` (median of 20 frames).
+// Throws std::invalid_argument when a configured rate is faster than the latency allows.
+DetectorRecord detector_record(const RealDetectorOptions& options, Detector& detector, const World& world);
 
 struct Options {
   World teach_world, repeat_world;
@@ -50,12 +84,14 @@ struct Options {
   std::uint64_t seed = 1;
   int jobs = 1;
   std::string out_dir;  // empty: write nothing
+  RealDetectorOptions detector;
 };
 
 struct Result {
   TeachResult teach;
   std::vector<TrialResult> trials;
   double wall_s = 0;
+  std::optional<DetectorRecord> detector;  // with a real detector
 };
 
 using Progress = std::function<void(const TrialResult&, int done, int total)>;

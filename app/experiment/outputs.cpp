@@ -53,6 +53,32 @@ double teach_heading_bias_deg(const Route& route) {
   return std::remainder(*k.heading_rad - k.T_world_body->yaw, 2 * M_PI) * 180 / M_PI;
 }
 
+nlohmann::json detector_json(const Result& result, const Options& options) {
+  if (!result.detector)
+    return {{"kind", "world_model"}, {"rate_hz", options.repeat_world.detector.rate_hz}, {"latency_ms", 0},
+            {"timing", "world"}};
+  const DetectorRecord& d = *result.detector;
+  return {{"kind", kind_name(d.config.kind)}, {"description", d.description}, {"model", d.config.model_path},
+          {"threshold", d.config.confidence_threshold}, {"input_width", d.config.input_width},
+          {"input_height", d.config.input_height}, {"rate_hz", d.rate_hz}, {"latency_ms", d.latency_ms},
+          {"timing", d.measured ? "measured" : "configured"}, {"render_ms", d.render_ms}};
+}
+
+// "ssd_onnx models/... 300x300 cpu, threshold 0.40: 25.0 frames/s, latency 40.0 ms (measured)".
+std::string detector_text(const Result& result, const Options& options) {
+  char text[512];
+  if (!result.detector) {
+    std::snprintf(text, sizeof text, "the world's detector model at %.1f frames/s, no latency",
+                  options.repeat_world.detector.rate_hz);
+    return text;
+  }
+  const DetectorRecord& d = *result.detector;
+  std::snprintf(text, sizeof text, "%s, threshold %.2f: %.1f frames/s, latency %.1f ms (%s%s)", d.description.c_str(),
+                d.config.confidence_threshold, d.rate_hz, d.latency_ms, d.measured ? "measured" : "configured",
+                d.measured ? (", rendering " + std::to_string(std::lround(d.render_ms)) + " ms a frame").c_str() : "");
+  return text;
+}
+
 }  // namespace
 
 nlohmann::json to_json(const Result& result, const Options& options) {
@@ -67,7 +93,9 @@ nlohmann::json to_json(const Result& result, const Options& options) {
                       {"endpoint_error_m", t.endpoint_error_m},
                       {"completion_time_s", t.completion_time_s},
                       {"relocalized_after_s", t.relocalized_after_s},
-                      {"route_fraction", t.route_fraction}});
+                      {"route_fraction", t.route_fraction},
+                      {"detector_frames", t.detector_frames},
+                      {"detections", t.detections}});
   }
   nlohmann::json blind = nlohmann::json::array();
   for (const auto& b : blind_stretches(result.teach.route, options.config.mission))
@@ -77,7 +105,10 @@ nlohmann::json to_json(const Result& result, const Options& options) {
                      {"path_length_m", result.teach.path_length_m},
                      {"duration_s", result.teach.duration_s},
                      {"heading_bias_deg", teach_heading_bias_deg(result.teach.route)},
-                     {"blind_stretches", blind}}},
+                     {"blind_stretches", blind},
+                     {"detector_frames", result.teach.detector_frames},
+                     {"detections", result.teach.detections}}},
+          {"detector", detector_json(result, options)},
           {"repeat_world", options.repeat_world.name},
           {"profile", options.config.profile},
           {"config", semvtr::to_json(options.config)},
@@ -102,22 +133,24 @@ std::string report_markdown(const Result& result, const Options& options) {
   md << "# Experiment: teach " << options.teach_world.name << ", repeat " << options.repeat_world.name
      << " (profile " << options.config.profile << ")\n\n"
      << "Taught " << result.teach.route.size() << " keyframes over " << result.teach.path_length_m
-     << " m in " << result.teach.duration_s << " s. Seed " << options.seed << ".\n\n"
+     << " m in " << result.teach.duration_s << " s (" << result.teach.detector_frames << " detector frames, "
+     << result.teach.detections << " detections). Seed " << options.seed << ".\n\n"
+     << "Detector: " << detector_text(result, options) << ".\n\n"
      << "| trials | successes | success rate | median endpoint error (m) | mean completion time (s) | median completion time (s) | mean time to relocalize (s) |\n"
      << "|---|---|---|---|---|---|---|\n"
      << "| " << s.trials << " | " << s.successes << " | " << 100.0 * s.success_rate << " % | "
      << s.median_error << " | " << s.mean_time << " | " << s.median_time << " | " << s.mean_reloc << " |\n\n"
      << "Outcomes:";
   for (const auto& [k, v] : s.outcomes) md << " " << k << " " << v << ";";
-  md << "\n\n| trial | seed | start (x, y, z, yaw) | outcome | endpoint error (m) | time (s) | relocalized after (s) | route done |\n"
-     << "|---|---|---|---|---|---|---|---|\n";
+  md << "\n\n| trial | seed | start (x, y, z, yaw) | outcome | endpoint error (m) | time (s) | relocalized after (s) | route done | detector frames | detections |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < result.trials.size(); ++i) {
     const auto& t = result.trials[i];
     md << "| " << i << " | " << t.seed << " | (" << t.start.x << ", " << t.start.y << ", " << t.start.z
        << ", " << std::lround(t.start.yaw * 180.0 / M_PI) << "°) | " << t.outcome
        << (t.detail.empty() ? "" : " (" + t.detail + ")") << " | " << t.endpoint_error_m << " | "
        << t.completion_time_s << " | " << t.relocalized_after_s << " | "
-       << std::lround(100 * t.route_fraction) << " % |\n";
+       << std::lround(100 * t.route_fraction) << " % | " << t.detector_frames << " | " << t.detections << " |\n";
   }
   return md.str();
 }

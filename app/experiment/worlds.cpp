@@ -25,13 +25,18 @@ WorldRun summarize_world(WorldKind kind, std::uint64_t seed, const World& world,
     ++w.trials;
     ++w.outcomes[t.outcome];
     if (t.outcome == "success") ++w.successes, w.success_errors_m.push_back(t.endpoint_error_m);
+    w.detector_frames += t.detector_frames;
+    w.detections += t.detections;
   }
+  w.detector_frames += r.teach.detector_frames;
+  w.detections += r.teach.detections;
+  w.detector = r.detector;
   return w;
 }
 
 }  // namespace
 
-WorldsResult run_worlds(const WorldsOptions& options, const WorldsProgress& progress) {
+WorldsResult run_worlds(const WorldsOptions& options, const WorldsProgress& progress, const Progress& trial_progress) {
   const auto t0 = std::chrono::steady_clock::now();
   WorldsResult result;
   const int total = static_cast<int>(options.kinds.size()) * options.count;
@@ -44,8 +49,9 @@ WorldsResult run_worlds(const WorldsOptions& options, const WorldsProgress& prog
       o.trials = options.trials;
       o.seed = seed;
       o.jobs = options.jobs;
+      o.detector = options.detector;
       if (options.logs) o.out_dir = options.out_dir + "/runs/" + o.teach_world.name;
-      const Result r = run(o);
+      const Result r = run(o, trial_progress);
       if (options.logs) write_outputs(r, o);
       result.worlds.push_back(summarize_world(kind, seed, o.teach_world, r, options.config));
       if (progress) progress(result.worlds.back(), static_cast<int>(result.worlds.size()), total);

@@ -8,11 +8,13 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "experiment/experiment.hpp"
 #include "semvtr/core/config.hpp"
 #include "semvtr/drone/world_generator.hpp"
 
@@ -28,6 +30,7 @@ struct WorldsOptions {
   std::string config_args;  // how the command line chose `config` (" --profile paper"), for replays
   std::string out_dir;      // empty: write nothing
   bool logs = false;        // also each world's full experiment outputs, under out_dir/runs/
+  RealDetectorOptions detector;  // empty `make`: each world's detector model
 };
 
 // One world's figures.
@@ -42,6 +45,9 @@ struct WorldRun {
   int trials = 0, successes = 0;
   std::map<std::string, int> outcomes;  // success, wrong_end, timeout, collision, left_arena
   std::vector<double> success_errors_m; // endpoint errors of the successful trials
+  int detector_frames = 0;              // read in the teach and all trials
+  long detections = 0;                  // reported in them
+  std::optional<DetectorRecord> detector;  // with a real detector: its timing in this world
 };
 
 struct WorldsResult {
@@ -50,7 +56,9 @@ struct WorldsResult {
 };
 
 using WorldsProgress = std::function<void(const WorldRun&, int done, int total)>;
-WorldsResult run_worlds(const WorldsOptions& options, const WorldsProgress& progress = {});
+// `trial_progress` is called after each trial of each world (done and total of that world).
+WorldsResult run_worlds(const WorldsOptions& options, const WorldsProgress& progress = {},
+                        const Progress& trial_progress = {});
 
 // The command lines that regenerate one world and replay its trials.
 std::string replay_command(const WorldRun& world, const WorldsOptions& options);

@@ -75,7 +75,10 @@ nlohmann::json world_json(const WorldRun& w, const WorldsOptions& o) {
           {"path_length_m", w.path_length_m}, {"blind_stretches", w.blind_stretches},
           {"success_radius_m", w.success_radius_m}, {"trials", w.trials}, {"successes", w.successes},
           {"success_rate", rate(w)}, {"median_endpoint_error_m", median(w.success_errors_m)},
-          {"outcomes", w.outcomes}, {"replay", replay_command(w, o)}};
+          {"outcomes", w.outcomes}, {"replay", replay_command(w, o)}, {"detector_frames", w.detector_frames},
+          {"detections", w.detections},
+          {"detector_latency_ms", w.detector ? nlohmann::json(w.detector->latency_ms) : nlohmann::json()},
+          {"detector_rate_hz", w.detector ? nlohmann::json(w.detector->rate_hz) : nlohmann::json()}};
 }
 
 std::string failures_text(const std::map<std::string, int>& outcomes) {
@@ -84,6 +87,42 @@ std::string failures_text(const std::map<std::string, int>& outcomes) {
     if (const auto it = outcomes.find(f); it != outcomes.end() && it->second > 0)
       out += (out.empty() ? "" : ", ") + std::string(f) + " " + std::to_string(it->second);
   return out.empty() ? "no failure" : out;
+}
+
+// The detector the worlds were run with: its configuration, and its timing over the worlds.
+nlohmann::json detector_summary(const WorldsResult& r, const WorldsOptions& o) {
+  int frames = 0;
+  long detections = 0;
+  std::vector<double> latency, rate;
+  for (const auto& w : r.worlds) {
+    frames += w.detector_frames, detections += w.detections;
+    if (w.detector) latency.push_back(w.detector->latency_ms), rate.push_back(w.detector->rate_hz);
+  }
+  nlohmann::json j = {{"frames", frames}, {"detections", detections}};
+  if (!o.detector.make) {
+    j.update({{"kind", "world_model"}, {"timing", "world"}});
+    return j;
+  }
+  const DetectorConfig& c = o.detector.config;
+  j.update({{"kind", kind_name(c.kind)}, {"model", c.model_path}, {"threshold", c.confidence_threshold},
+            {"input_width", c.input_width}, {"input_height", c.input_height},
+            {"timing", o.detector.latency_ms > 0 || o.detector.rate_hz > 0 ? "configured" : "measured per world"},
+            {"median_latency_ms", median(latency)}, {"median_rate_hz", median(rate)}});
+  return j;
+}
+
+std::string detector_line(const nlohmann::json& d) {
+  std::ostringstream md;
+  md.setf(std::ios::fixed);
+  md.precision(1);
+  if (d["kind"] == "world_model") md << "Detector: each world's detector model";
+  else
+    md << "Detector: " << d["kind"].get<std::string>() << " " << d["model"].get<std::string>() << " "
+       << d["input_width"].get<int>() << "x" << d["input_height"].get<int>() << ", threshold "
+       << d["threshold"].get<double>() << ", latency " << d["median_latency_ms"].get<double>() << " ms, "
+       << d["median_rate_hz"].get<double>() << " frames/s (" << d["timing"].get<std::string>() << ", medians)";
+  md << "; " << d["frames"].get<int>() << " detector frames, " << d["detections"].get<long>() << " detections.\n\n";
+  return md.str();
 }
 
 void table_row(std::ostream& md, const std::string& label, const Tally& t) {
@@ -106,7 +145,8 @@ nlohmann::json summary_json(const WorldsResult& r, const WorldsOptions& o) {
   return {{"kinds", kinds}, {"count", o.count}, {"trials", o.trials}, {"first_seed", o.seed},
           {"last_seed", o.seed + static_cast<std::uint64_t>(std::max(0, o.count - 1))},
           {"profile", o.config.profile}, {"worlds", worlds}, {"per_kind", by_kind},
-          {"overall", overall(r).json()}, {"worst_worlds", worst}, {"wall_s", r.wall_s}};
+          {"overall", overall(r).json()}, {"worst_worlds", worst}, {"wall_s", r.wall_s},
+          {"detector", detector_summary(r, o)}};
 }
 
 std::string summary_markdown(const WorldsResult& r, const WorldsOptions& o) {
@@ -116,6 +156,7 @@ std::string summary_markdown(const WorldsResult& r, const WorldsOptions& o) {
   md << "Generated worlds: " << o.count << " per kind, world seeds " << o.seed << "-"
      << o.seed + static_cast<std::uint64_t>(std::max(0, o.count - 1)) << ", " << o.trials
      << " trials each, profile " << o.config.profile << " (" << r.wall_s << " s).\n\n"
+     << detector_line(detector_summary(r, o))
      << "| kind | worlds | successes | rate | median error (m) | wrong_end | timeout | collision | left_arena | worlds < 70 % | worst world |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [name, t] : per_kind(r, o)) table_row(md, name, t);

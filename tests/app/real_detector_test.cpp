@@ -1,0 +1,177 @@
+// A real detector in the experiment loop (experiment/detector_feed.hpp, experiment.hpp), with a
+// fake Detector that counts its calls: frames rendered and read on the detector's schedule, the
+// mission observed only when a result arrives, one detector per worker, and the records.
+
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <cmath>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "experiment/detector_feed.hpp"
+#include "experiment/experiment.hpp"
+#include "semvtr/drone/teach_path.hpp"
+
+using namespace semvtr;
+
+namespace {
+
+// One detection per frame whose top edge is the frame's number (0, 1, 2, ...), so a result
+// tells which frame it came from.
+class FrameCounter : public Detector {
+ public:
+  std::vector<Detection> detect(const cv::Mat& bgr) override {
+    CHECK(bgr.type() == CV_8UC3);  // a rendered picture
+    Detection d;
+    d.class_id = 62, d.class_name = "chair", d.confidence = 0.9f;
+    d.box = {400, static_cast<float>(calls), 480, static_cast<float>(calls) + 80};
+    ++calls;
+    return {d};
+  }
+  std::string describe() const override { return "frame counter"; }
+  int calls = 0;
+};
+
+// The SFU arena with its teach path cut to the first leg (4 m north, about 18 s).
+World short_arena() {
+  World w = default_world();
+  w.teach.path.resize(2);
+  return w;
+}
+
+}  // namespace
+
+TEST_CASE("with a real detector the mission reads each frame one latency after it was captured",
+          "[real_detector]") {
+  const World world = short_arena();
+  Simulator sim(world, 1);
+  sim.reset(TeachPath(world.teach).pose_at(0));
+  FrameCounter fake;
+  const experiment::DetectorInLoop real{fake, {0.050, 1.0 / 15}};
+  experiment::DetectorFeed feed(world, &real);
+  REQUIRE(feed.step_s() == Approx(1.0 / world.camera.fps));
+  std::vector<double> captured_s;  // sim time of frame n
+  int results = 0;
+  for (int k = 0; k < 30; ++k) {
+    const int before = fake.calls;
+    const auto detections = feed.next(sim);
+    if (fake.calls > before) captured_s.push_back(sim.time_s());
+    if (detections) {
+      REQUIRE(detections->size() == 1);
+      const auto frame = static_cast<std::size_t>(detections->front().box.y1);
+      INFO("frame " << frame << " observed at " << sim.time_s());
+      // 50 ms: at the first 30 Hz step after it, two steps after capture.
+      CHECK(sim.time_s() - captured_s.at(frame) == Approx(2.0 / 30).margin(1e-9));
+      ++results;
+    }
+    sim.step(VelocityCommand::hover(), feed.step_s());
+  }
+  CHECK(fake.calls == 15);  // every other step
+  CHECK(results == 14);     // the last frame's result is still on its way
+  CHECK(feed.frames() == 15);
+  CHECK(feed.detections() == 15);
+}
+
+TEST_CASE("a teach and a trial with a real detector read frames at its rate and observe at results",
+          "[real_detector]") {
+  const World world = short_arena();
+  FrameCounter fake;
+  // 50 ms latency, 5 frames/s: frames at steps 0, 6, 12, ..., results at steps 2, 8, 14, ...
+  const experiment::DetectorInLoop real{fake, {0.050, 0.2}};
+  const auto taught = experiment::teach(world, Config{}, 1, &real);
+  CHECK(taught.detector_frames == fake.calls);
+  CHECK(static_cast<double>(taught.detector_frames) == Approx(taught.duration_s / 0.2).margin(1));
+  CHECK(taught.detections == taught.detector_frames);
+  REQUIRE_FALSE(taught.route.keyframes.empty());
+
+  fake.calls = 0;
+  std::ostringstream log;
+  const auto trial = experiment::run_trial(world, taught.route, Config{}, 7, &log, &real);
+  CHECK(trial.detector_frames == fake.calls);
+  CHECK(static_cast<double>(trial.detector_frames) == Approx(trial.completion_time_s / 0.2).margin(1));
+  std::istringstream lines(log.str());
+  int observations = 0;
+  for (std::string line; std::getline(lines, line); ++observations) {
+    const double steps = nlohmann::json::parse(line)["t"].get<double>() * world.camera.fps;
+    INFO("observed at step " << steps);
+    CHECK(std::fmod(steps + 0.5, 6.0) == Approx(2.5).margin(1e-6));  // step 6 m + 2
+  }
+  CHECK((observations == trial.detector_frames || observations == trial.detector_frames - 1));
+  // Poses every camera step, not every observation.
+  CHECK(static_cast<double>(trial.path.size()) == Approx(trial.completion_time_s * world.camera.fps).margin(2));
+}
+
+TEST_CASE("a run loads one detector per worker and records it in results.json", "[real_detector]") {
+  experiment::Options o;
+  o.teach_world = o.repeat_world = short_arena();
+  o.trials = 3;
+  o.jobs = 2;
+  std::atomic<int> loaded{0};
+  o.detector.make = [&] {
+    ++loaded;
+    return std::make_unique<FrameCounter>();
+  };
+  o.detector.config.confidence_threshold = 0.35f;
+  o.detector.latency_ms = 50;
+  o.detector.rate_hz = 5;
+  const auto result = experiment::run(o);
+  CHECK(loaded == 2);  // this thread's (the teach and its trials) and the other worker's
+  const auto j = experiment::to_json(result, o);
+  const auto& d = j["detector"];
+  CHECK(d["kind"] == "ssd_onnx");
+  CHECK(d["description"] == "frame counter");
+  CHECK(d["threshold"].get<double>() == Approx(0.35));
+  CHECK(d["input_width"] == 300);
+  CHECK(d["input_height"] == 300);
+  CHECK(d["rate_hz"].get<double>() == 5);
+  CHECK(d["latency_ms"].get<double>() == 50);
+  CHECK(d["timing"] == "configured");
+  CHECK(j["teach"]["detector_frames"].get<int>() == Approx(result.teach.duration_s * 5).margin(1));
+  for (const auto& t : j["trials"]) {
+    CHECK(t["detector_frames"].get<double>() == Approx(t["completion_time_s"].get<double>() * 5).margin(1));
+    CHECK(t["detections"] == t["detector_frames"]);
+  }
+  const std::string md = experiment::report_markdown(result, o);
+  CHECK(md.find("Detector: frame counter, threshold 0.35: 5.0 frames/s, latency 50.0 ms (configured)") != std::string::npos);
+}
+
+TEST_CASE("an unconfigured detector is timed on frames of the world, one frame in flight", "[real_detector]") {
+  FrameCounter fake;
+  experiment::RealDetectorOptions o;
+  const auto measured = experiment::detector_record(o, fake, short_arena());
+  CHECK(measured.measured);
+  CHECK(fake.calls == 22);  // 2 to warm up, 20 timed
+  CHECK(measured.latency_ms >= 0);
+  CHECK(measured.rate_hz * std::max(1e-3, measured.latency_ms) == Approx(1000));
+  o.latency_ms = 50;  // the period follows the latency
+  CHECK(experiment::detector_record(o, fake, short_arena()).rate_hz == Approx(20));
+  o.latency_ms = 0, o.rate_hz = 10;  // the latency follows the period
+  CHECK(experiment::detector_record(o, fake, short_arena()).latency_ms == Approx(100));
+  o.latency_ms = 150;  // 10 frames/s cannot take 150 ms each with one in flight
+  CHECK_THROWS_AS(experiment::detector_record(o, fake, short_arena()), std::invalid_argument);
+}
+
+TEST_CASE("without a real detector the experiment's figures are those from before it existed", "[real_detector]") {
+  // sfu-arena, 3 trials, seed 1, computed before the real detector was added (commit f6f2eb6).
+  experiment::Options o;
+  o.teach_world = o.repeat_world = load_world(SEMVTR_SHARED_DIR "/worlds/sfu-arena.json");
+  o.trials = 3;
+  o.jobs = 2;
+  const auto result = experiment::run(o);
+  CHECK(result.teach.route.size() == 265);
+  CHECK(result.teach.duration_s == Approx(53.0).margin(1e-9));
+  CHECK(result.teach.detector_frames == 795);  // 53 s at 15 Hz
+  const double errors[] = {0.1589986689076589, 0.18195559858343208, 0.14143862989128161};
+  const double times[] = {34.4666666666667, 49.20000000000076, 46.133333333333944};
+  REQUIRE(result.trials.size() == 3);
+  for (std::size_t i = 0; i < 3; ++i) {
+    INFO("trial " << i);
+    CHECK(result.trials[i].outcome == "success");
+    CHECK(result.trials[i].endpoint_error_m == Approx(errors[i]).margin(1e-12));
+    CHECK(result.trials[i].completion_time_s == Approx(times[i]).margin(1e-9));
+    CHECK(static_cast<double>(result.trials[i].detector_frames) == Approx(times[i] * 15).margin(1));
+  }
+  CHECK(experiment::to_json(result, o)["detector"]["kind"] == "world_model");
+}
