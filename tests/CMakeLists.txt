@@ -5,16 +5,21 @@ target_link_libraries(semvtr_catch_main PUBLIC Catch2::Catch2)
 # copy the linker keeps for the whole program, and an uninstrumented one hides them from TSan.
 semvtr_options(semvtr_catch_main)
 
-# semvtr_test(NAME SOURCES... LIBS lib...): a test program whose cases ctest runs one by one.
+# semvtr_test(NAME SOURCES... LIBS lib... [LABELS label...]): a test program whose cases ctest
+# runs one by one, with those ctest labels (`slow`: `ctest -LE slow` leaves it out).
 function(semvtr_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:semvtr_catch_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 ${T_LIBS})
   target_compile_definitions(${name} PRIVATE
     SEMVTR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     SEMVTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   semvtr_options(${name})
-  catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+  if(T_LABELS)
+    catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES LABELS "${T_LABELS}")
+  else()
+    catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+  endif()
 endfunction()
 
 semvtr_test(core_tests
@@ -87,3 +92,9 @@ semvtr_test(experiment_tests
   SOURCES app/experiment_test.cpp app/lateral_estimate_test.cpp app/worlds_test.cpp
           app/detector_schedule_test.cpp app/real_detector_test.cpp app/progress_test.cpp
   LIBS semvtr_experiment nlohmann_json::nlohmann_json)
+
+# The real CNN in the experiment loop: seconds of network time a case.
+semvtr_test(experiment_cnn_tests
+  SOURCES app/ssd_experiment_test.cpp
+  LIBS semvtr_experiment
+  LABELS slow)

@@ -12,6 +12,7 @@
 
 #include "experiment/detector_feed.hpp"
 #include "experiment/experiment.hpp"
+#include "experiment/worlds.hpp"
 #include "semvtr/drone/teach_path.hpp"
 
 using namespace semvtr;
@@ -174,4 +175,29 @@ TEST_CASE("without a real detector the experiment's figures are those from befor
     CHECK(static_cast<double>(result.trials[i].detector_frames) == Approx(times[i] * 15).margin(1));
   }
   CHECK(experiment::to_json(result, o)["detector"]["kind"] == "world_model");
+}
+
+TEST_CASE("the worlds summary records the real detector and its frames", "[real_detector][worlds]") {
+  experiment::WorldsOptions o;
+  o.kinds = {WorldKind::room};
+  o.count = 1;
+  o.trials = 1;
+  o.seed = 5;
+  o.detector.make = [] { return std::make_unique<FrameCounter>(); };
+  o.detector.latency_ms = 100;
+  o.detector.rate_hz = 4;
+  const auto result = experiment::run_worlds(o);
+  REQUIRE(result.worlds.size() == 1);
+  const auto j = experiment::summary_json(result, o);
+  const auto& w = j["worlds"][0];
+  CHECK(w["detector_rate_hz"].get<double>() == 4);
+  CHECK(w["detector_latency_ms"].get<double>() == 100);
+  CHECK(w["detections"] == w["detector_frames"]);  // one per frame
+  CHECK(w["detector_frames"].get<int>() > 0);
+  CHECK(j["detector"]["kind"] == "ssd_onnx");
+  CHECK(j["detector"]["timing"] == "configured");
+  CHECK(j["detector"]["frames"] == w["detector_frames"]);
+  CHECK(j["detector"]["median_rate_hz"].get<double>() == 4);
+  CHECK(experiment::summary_markdown(result, o).find("latency 100.0 ms, 4.0 frames/s (configured, medians)") !=
+        std::string::npos);
 }
