@@ -22,14 +22,16 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: semvtr experiment --teach WORLD.json [--repeat WORLD.json] [--trials N] [--seed S]\n"
-    "                         [--profile default|paper] [--config FILE] [--jobs J] --out DIR\n"
+    "                         [--profile default|paper] [--config FILE] [--jobs J]\n"
+    "                         [detector options] --out DIR\n"
     "Teaches once in --teach (a world file, or builtin:NAME), then runs N repeat trials in\n"
     "--repeat (default: the same world) from random starts, and writes DIR/results.json,\n"
     "DIR/report.md, DIR/trajectories.png, DIR/times.png, DIR/teach.jsonl (one line per keyframe)\n"
     "and DIR/trials/NNN.jsonl.\n"
     "\n"
     "       semvtr experiment --worlds KIND[,KIND...] [--count K] [--trials T] [--seed S]\n"
-    "                         [--profile P] [--config FILE] [--jobs J] [--logs] --out DIR\n"
+    "                         [--profile P] [--config FILE] [--jobs J] [--logs]\n"
+    "                         [detector options] --out DIR\n"
     "Teaches and repeats T trials (default 10) in each of K generated worlds (default 20) per kind\n"
     "(`semvtr world kinds`; `all` for every kind), world seeds S..S+K-1, each world's run seeded\n"
     "with its world seed. Prints the per-kind table and the worst worlds with the commands that\n"
@@ -41,7 +43,8 @@ constexpr const char* kUsage =
     "The real detector in the loop (both forms): with --model, every detector frame is rendered\n"
     "and the network reads it instead of the world's detector model; its result reaches the\n"
     "mission one latency later, at the rate it sustains (one frame in flight), while the\n"
-    "simulation steps at the camera's rate and the vehicle holds its last command in between.\n";
+    "simulation steps at the camera's rate and the vehicle holds its last command in between.\n"
+    "With --jobs J > 1 each worker loads its own network and runs it on one thread.\n";
 
 constexpr const char* kTimingHelp =
     "  --detector-latency-ms L  the detector's latency (default: measured, the median of 20\n"

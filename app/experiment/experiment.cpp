@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -100,6 +101,12 @@ void log_tick(std::ostream& log, double t, const Pose& pose, double heading_rad,
   log << j.dump() << '\n';
 }
 
+// Puts OpenCV's thread count back as it was when a run ends, however it ends.
+struct OpenCvThreads {
+  int saved = cv::getNumThreads();
+  ~OpenCvThreads() { cv::setNumThreads(saved); }
+};
+
 DetectorTiming timing_of(const DetectorRecord& r) {
   return {r.latency_ms / 1000.0, 1.0 / r.rate_hz};
 }
@@ -119,9 +126,12 @@ DetectorRecord detector_record(const RealDetectorOptions& options, Detector& det
     r.latency_ms = options.latency_ms > 0 ? options.latency_ms : 1000.0 / options.rate_hz;
   }
   r.rate_hz = options.rate_hz > 0 ? options.rate_hz : 1000.0 / std::max(1e-3, r.latency_ms);
-  if (1000.0 / r.rate_hz < r.latency_ms - 1e-9)
-    throw std::invalid_argument("a detector rate of " + std::to_string(r.rate_hz) + " Hz is faster than its latency of " +
-                                std::to_string(r.latency_ms) + " ms allows with one frame in flight: lower --detector-rate-hz");
+  if (1000.0 / r.rate_hz < r.latency_ms - 1e-9) {
+    char text[200];
+    std::snprintf(text, sizeof text, "a detector rate of %g frames/s is faster than a latency of %g ms allows with one "
+                  "frame in flight (at most %g): lower --detector-rate-hz", r.rate_hz, r.latency_ms, 1000.0 / r.latency_ms);
+    throw std::invalid_argument(text);
+  }
   return r;
 }
 
@@ -212,7 +222,7 @@ Result run(const Options& options, const Progress& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   Result result;
   const bool real = static_cast<bool>(options.detector.make);
-  const int cv_threads = cv::getNumThreads();
+  const OpenCvThreads restore;
   std::unique_ptr<Detector> own_detector;  // this thread's, for the timing, the teach and its trials
   std::optional<DetectorInLoop> own;
   if (real) {
@@ -230,7 +240,8 @@ Result run(const Options& options, const Progress& progress) {
   if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir + "/trials");
   std::atomic<int> next{0}, done{0};
   std::mutex report;
-  const auto worker = [&](const DetectorInLoop* detector) {
+  std::exception_ptr failure;  // the first, rethrown once every worker has stopped
+  const auto trials = [&](const DetectorInLoop* detector) {
     for (int k = next++; k < options.trials; k = next++) {
       std::ofstream log;
       if (!options.out_dir.empty()) {
@@ -248,21 +259,26 @@ Result run(const Options& options, const Progress& progress) {
     }
   };
   const int jobs = std::max(1, options.jobs);
-  // J workers each running a CNN on OpenCV's thread pool would share the cores J times over:
-  // one thread each when there are several (set per thread, as some OpenCV backends keep it so).
-  if (real && jobs > 1) cv::setNumThreads(1);
-  std::vector<std::thread> pool;
-  for (int j = 1; j < jobs; ++j)
-    pool.emplace_back([&] {
-      if (!real) return worker(nullptr);
-      cv::setNumThreads(1);
+  const auto worker = [&](bool main) {
+    try {
+      // J workers each running a CNN on OpenCV's thread pool would share the cores J times
+      // over: one thread each when there are several (set per thread: some backends keep it so).
+      if (real && jobs > 1) cv::setNumThreads(1);
+      if (main || !real) return trials(own ? &*own : nullptr);
       const auto detector = options.detector.make();  // once per worker, not per trial
       const DetectorInLoop mine{*detector, own->timing};
-      worker(&mine);
-    });
-  worker(own ? &*own : nullptr);
+      trials(&mine);
+    } catch (...) {
+      std::lock_guard lock(report);
+      if (!failure) failure = std::current_exception();
+      next = options.trials;  // the other workers stop after their trial
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 1; j < jobs; ++j) pool.emplace_back(worker, false);
+  worker(true);
   for (auto& t : pool) t.join();
-  if (real) cv::setNumThreads(cv_threads);
+  if (failure) std::rethrow_exception(failure);
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }

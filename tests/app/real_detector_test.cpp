@@ -201,3 +201,18 @@ TEST_CASE("the worlds summary records the real detector and its frames", "[real_
   CHECK(experiment::summary_markdown(result, o).find("latency 100.0 ms, 4.0 frames/s (configured, medians)") !=
         std::string::npos);
 }
+
+TEST_CASE("a worker whose detector does not load fails the run with its message", "[real_detector]") {
+  experiment::Options o;
+  o.teach_world = o.repeat_world = short_arena();
+  o.trials = 2;
+  o.jobs = 2;
+  std::atomic<int> loaded{0};
+  o.detector.make = [&]() -> std::unique_ptr<Detector> {
+    if (loaded++ == 0) return std::make_unique<FrameCounter>();
+    throw DetectorError("detector model 'x.onnx' not found");
+  };
+  o.detector.latency_ms = 50;
+  o.detector.rate_hz = 5;
+  CHECK_THROWS_WITH(experiment::run(o), "detector model 'x.onnx' not found");
+}
