@@ -42,6 +42,20 @@ World short_arena() {
   return w;
 }
 
+// Teach and `trials` repeats there on 2 workers; a real detector at 50 ms and 5 frames/s whose
+// loads `make` counts in `loaded`.
+experiment::Options short_run(int trials, std::atomic<int>& loaded,
+                              std::function<std::unique_ptr<Detector>(int)> make) {
+  experiment::Options o;
+  o.teach_world = o.repeat_world = short_arena();
+  o.trials = trials;
+  o.jobs = 2;
+  o.detector.make = [&loaded, make] { return make(loaded++); };
+  o.detector.latency_ms = 50;
+  o.detector.rate_hz = 5;
+  return o;
+}
+
 }  // namespace
 
 TEST_CASE("with a real detector the mission reads each frame one latency after it was captured",
@@ -105,18 +119,9 @@ TEST_CASE("a teach and a trial with a real detector read frames at its rate and 
 }
 
 TEST_CASE("a run loads one detector per worker and records it in results.json", "[real_detector]") {
-  experiment::Options o;
-  o.teach_world = o.repeat_world = short_arena();
-  o.trials = 3;
-  o.jobs = 2;
   std::atomic<int> loaded{0};
-  o.detector.make = [&] {
-    ++loaded;
-    return std::make_unique<FrameCounter>();
-  };
+  auto o = short_run(3, loaded, [](int) { return std::make_unique<FrameCounter>(); });
   o.detector.config.confidence_threshold = 0.35f;
-  o.detector.latency_ms = 50;
-  o.detector.rate_hz = 5;
   const auto result = experiment::run(o);
   CHECK(loaded == 2);  // this thread's (the teach and its trials) and the other worker's
   const auto j = experiment::to_json(result, o);
@@ -203,16 +208,10 @@ TEST_CASE("the worlds summary records the real detector and its frames", "[real_
 }
 
 TEST_CASE("a worker whose detector does not load fails the run with its message", "[real_detector]") {
-  experiment::Options o;
-  o.teach_world = o.repeat_world = short_arena();
-  o.trials = 2;
-  o.jobs = 2;
   std::atomic<int> loaded{0};
-  o.detector.make = [&]() -> std::unique_ptr<Detector> {
-    if (loaded++ == 0) return std::make_unique<FrameCounter>();
+  const auto o = short_run(2, loaded, [](int n) -> std::unique_ptr<Detector> {
+    if (n == 0) return std::make_unique<FrameCounter>();
     throw DetectorError("detector model 'x.onnx' not found");
-  };
-  o.detector.latency_ms = 50;
-  o.detector.rate_hz = 5;
+  });
   CHECK_THROWS_WITH(experiment::run(o), "detector model 'x.onnx' not found");
 }
