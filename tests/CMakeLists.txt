@@ -5,18 +5,18 @@ target_link_libraries(semvtr_catch_main PUBLIC Catch2::Catch2)
 # copy the linker keeps for the whole program, and an uninstrumented one hides them from TSan.
 semvtr_options(semvtr_catch_main)
 
-# semvtr_test(NAME SOURCES... LIBS lib... [LABELS label...]): a test program whose cases ctest
-# runs one by one, with those ctest labels (`slow`: `ctest -LE slow` leaves it out).
+# semvtr_test(NAME SOURCES... LIBS lib... [PROPERTIES ctest properties...]): a test program whose
+# cases ctest runs one by one.
 function(semvtr_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;PROPERTIES" ${ARGN})
   add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:semvtr_catch_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 ${T_LIBS})
   target_compile_definitions(${name} PRIVATE
     SEMVTR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     SEMVTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   semvtr_options(${name})
-  if(T_LABELS)
-    catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES LABELS "${T_LABELS}")
+  if(T_PROPERTIES)
+    catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES ${T_PROPERTIES})
   else()
     catch_discover_tests(${name} TEST_PREFIX "${name}: ")
   endif()
@@ -51,6 +51,18 @@ semvtr_test(crash_tests
   LIBS semvtr_storage)
 target_compile_definitions(crash_tests PRIVATE SEMVTR_BINARY="$<TARGET_FILE:semvtr>")
 add_dependencies(crash_tests semvtr)
+
+# The experiment runner with a real detector in the loop: its timing model, a fake detector, the
+# progress line.
+semvtr_test(experiment_detector_tests
+  SOURCES app/detector_schedule_test.cpp app/real_detector_test.cpp app/progress_test.cpp
+  LIBS semvtr_experiment nlohmann_json::nlohmann_json)
+
+# The real CNN in the experiment loop: seconds of network time a case (`ctest -LE slow` skips it).
+semvtr_test(experiment_cnn_tests
+  SOURCES app/ssd_experiment_test.cpp
+  LIBS semvtr_experiment
+  PROPERTIES LABELS slow)
 
 semvtr_test(detector_tests
   SOURCES detector/decode_test.cpp detector/config_test.cpp detector/yolo_test.cpp
@@ -90,11 +102,4 @@ add_dependencies(server_tests semvtr)
 
 semvtr_test(experiment_tests
   SOURCES app/experiment_test.cpp app/lateral_estimate_test.cpp app/worlds_test.cpp
-          app/detector_schedule_test.cpp app/real_detector_test.cpp app/progress_test.cpp
-  LIBS semvtr_experiment nlohmann_json::nlohmann_json)
-
-# The real CNN in the experiment loop: seconds of network time a case.
-semvtr_test(experiment_cnn_tests
-  SOURCES app/ssd_experiment_test.cpp
-  LIBS semvtr_experiment
-  LABELS slow)
+  LIBS semvtr_experiment)
