@@ -15,13 +15,15 @@ namespace {
 constexpr const char* kFakeBebopHelp =
     "usage: semvtr fake-bebop [--world FILE|NAME] [--port N] [--seed N] [--no-video] [--fps N]\n"
     "                         [--drop SHARE] [--duplicate SHARE] [--reorder SHARE]\n"
-    "                         [--refuse STATUS]\n"
+    "                         [--refuse STATUS] [--print-pose MS]\n"
     "Behaves like a Parrot Bebop 2 on 127.0.0.1 only (handshake on TCP --port, default 44444;\n"
     "ARSDK3 commands and events over UDP; RTP/H.264 video of the simulated camera), flying the\n"
-    "simulator in --world (a world file, or a built-in name; default sfu-arena). Faults for\n"
-    "testing: --drop / --duplicate / --reorder a share (0..1) of datagrams, --refuse every\n"
-    "handshake with a status such as -3999. Connect with: semvtr serve --drone bebop\n"
-    "--bebop-address 127.0.0.1. Stops on Ctrl-C.\n";
+    "simulator in --world (a world file, or a built-in name; default sfu-arena). --port 0\n"
+    "picks a free port (printed). Faults for testing: --drop / --duplicate / --reorder a share\n"
+    "(0..1) of datagrams, --refuse every handshake with a status such as -3999. --print-pose\n"
+    "prints the true pose every MS milliseconds, as \"pose x=.. y=.. z=.. yaw=.. state=..\"\n"
+    "(metres, radians), for scripts that steer or judge a flight. Connect with: semvtr serve\n"
+    "--drone bebop --bebop-address 127.0.0.1. Stops on Ctrl-C.\n";
 
 double share(const std::string& flag, const std::string& v) {
   const double s = std::stod(v);
@@ -34,8 +36,14 @@ World world_named(const std::string& w) {
   return builtin_world(w);
 }
 
-bebop::FakeBebopOptions parse(const Args& args) {
-  bebop::FakeBebopOptions o;
+struct FakeBebopArgs {
+  bebop::FakeBebopOptions options;
+  int print_pose_ms = 0;  // 0: never
+};
+
+FakeBebopArgs parse(const Args& args) {
+  FakeBebopArgs out;
+  bebop::FakeBebopOptions& o = out.options;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     const auto value = [&]() -> const std::string& {
@@ -51,11 +59,34 @@ bebop::FakeBebopOptions parse(const Args& args) {
     else if (a == "--duplicate") o.duplicate_share = share(a, value());
     else if (a == "--reorder") o.reorder_share = share(a, value());
     else if (a == "--refuse") o.refuse_status = std::stoi(value());
+    else if (a == "--print-pose") out.print_pose_ms = std::stoi(value());
     else throw std::invalid_argument("unknown argument '" + a + "' (see --help)");
   }
-  if (o.port < 1 || o.port > 65535) throw std::invalid_argument("--port must be 1..65535");
+  if (o.port < 0 || o.port > 65535) throw std::invalid_argument("--port must be 0..65535");
+  if (out.print_pose_ms < 0) throw std::invalid_argument("--print-pose must be >= 0 milliseconds");
   if (o.video_fps < 1 || o.video_fps > 60) throw std::invalid_argument("--fps must be 1..60");
-  return o;
+  return out;
+}
+
+void print_pose(const bebop::FakeBebop& fake) {
+  const Pose p = fake.pose();
+  std::cout << "pose x=" << p.x << " y=" << p.y << " z=" << p.z << " yaw=" << p.yaw
+            << " state=" << to_string(fake.flying_state()) << std::endl;
+}
+
+// The next stop signal; meanwhile the pose every `print_pose_ms` when that is > 0.
+int wait_for_stop(const sigset_t& signals, const bebop::FakeBebop& fake, int print_pose_ms) {
+  if (print_pose_ms == 0) {
+    int signal = 0;
+    sigwait(&signals, &signal);
+    return signal;
+  }
+  const timespec period{print_pose_ms / 1000, (print_pose_ms % 1000) * 1'000'000L};
+  for (;;) {
+    const int signal = sigtimedwait(&signals, nullptr, &period);
+    if (signal > 0) return signal;
+    print_pose(fake);
+  }
 }
 
 }  // namespace
@@ -65,7 +96,8 @@ int run_fake_bebop(const Args& args) {
     std::cout << kFakeBebopHelp;
     return 0;
   }
-  const bebop::FakeBebopOptions options = parse(args);
+  const FakeBebopArgs parsed = parse(args);
+  const bebop::FakeBebopOptions& options = parsed.options;
   // Block the stop signals in every thread (the fake's threads inherit the mask), then wait.
   sigset_t stop_signals;
   sigemptyset(&stop_signals);
@@ -76,8 +108,7 @@ int run_fake_bebop(const Args& args) {
   fake.start();
   std::cout << "fake Bebop 2 flying '" << options.world.name << "' on 127.0.0.1:" << fake.port()
             << (options.video ? " with video" : "") << "; Ctrl-C stops it" << std::endl;
-  int signal = 0;
-  sigwait(&stop_signals, &signal);
+  wait_for_stop(stop_signals, fake, parsed.print_pose_ms);
   fake.stop();
   const auto s = fake.stats();
   std::cout << "fake Bebop stopped: " << s.handshakes << " handshakes, " << s.pcmds << " PCMDs, "

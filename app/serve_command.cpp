@@ -3,8 +3,12 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <fstream>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
+
+#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "options.hpp"
@@ -20,7 +24,7 @@ namespace {
 constexpr const char* kServeHelp =
     "usage: semvtr serve [--drone sim|bebop] [--world FILE] [--data DIR] [--bind ADDR]\n"
     "                    [--port N] [--web DIR] [--profile default|paper] [--bebop-address IP]\n"
-    "                    [detector options]\n"
+    "                    [--bebop-config FILE] [detector options]\n"
     "Runs the operator server: the browser console, the REST API for scripted missions and the\n"
     "live streams (docs/api.md). Prints the URL to open (with the operator token). SIGINT or\n"
     "SIGTERM stops the mission, hovers, lands and exits.\n\n"
@@ -31,21 +35,45 @@ constexpr const char* kServeHelp =
     "  --port N            TCP port (default 8080; 0 picks a free one)\n"
     "  --web DIR           the console's files (default: web/ of the source tree)\n"
     "  --profile NAME      configuration profile for teach and repeat (default \"default\")\n"
-    "  --bebop-address IP  the Bebop's address (default 192.168.42.1)\n\n"
-    "detector options (Bebop only; the simulator detects by itself):\n";
+    "  --bebop-address IP  the Bebop's address (default 192.168.42.1)\n"
+    "  --bebop-config FILE the link's settings as JSON (keys in docs/bebop.md, e.g. ports);\n"
+    "                      --bebop-address wins over its \"address\"\n\n"
+    "detector options: the Bebop's video always goes to the detector (SSD by default); the\n"
+    "simulator detects with its world's model unless --model is given, then its rendered\n"
+    "camera goes to that network instead:\n";
 
 struct ServeArgs {
   std::string drone = "sim";
-  std::string world_file, profile = "default", bebop_address = "192.168.42.1";
+  std::string world_file, profile = "default";
+  std::optional<std::string> bebop_address;
+  bebop::BebopConfig bebop;
   server::ServerConfig server;
   DetectorConfig detector;
+  bool model_given = false;     // --model: the simulator's camera goes to the network too
+  std::string detector_option;  // the first detector option given, for the error below
 };
+
+bebop::BebopConfig bebop_config_file(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw std::invalid_argument("--bebop-config: cannot open '" + file + "'");
+  try {
+    return bebop::bebop_config_from_json(nlohmann::json::parse(in));
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(file + ": not valid JSON: " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(file + ": " + e.what());
+  }
+}
 
 ServeArgs parse_serve_args(const Args& args) {
   ServeArgs out;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    if (parse_detector_option(args, i, out.detector)) continue;
+    if (parse_detector_option(args, i, out.detector)) {
+      out.model_given = out.model_given || a == "--model";
+      if (out.detector_option.empty()) out.detector_option = a;
+      continue;
+    }
     if (a == "--drone") out.drone = option_value(args, i);
     else if (a == "--world") out.world_file = option_value(args, i);
     else if (a == "--data") out.server.data_dir = option_value(args, i);
@@ -53,6 +81,7 @@ ServeArgs parse_serve_args(const Args& args) {
     else if (a == "--web") out.server.web_dir = option_value(args, i);
     else if (a == "--profile") out.profile = option_value(args, i);
     else if (a == "--bebop-address") out.bebop_address = option_value(args, i);
+    else if (a == "--bebop-config") out.bebop = bebop_config_file(option_value(args, i));
     else if (a == "--port") {
       const int port = int_value(args, i);
       if (port < 0 || port > 65535) throw std::invalid_argument("--port: expected 0..65535");
@@ -63,6 +92,9 @@ ServeArgs parse_serve_args(const Args& args) {
   }
   if (out.drone != "sim" && out.drone != "bebop") throw std::invalid_argument("--drone: expected sim or bebop");
   if (out.drone == "bebop" && !out.world_file.empty()) throw std::invalid_argument("--world is for --drone sim");
+  if (out.bebop_address) out.bebop.address = *out.bebop_address;
+  if (out.drone == "sim" && !out.detector_option.empty() && !out.model_given)
+    throw std::invalid_argument(out.detector_option + " is for a real detector: with --drone sim give --model too");
   out.server.pipeline.mission = Config::named(out.profile);
   return out;
 }
@@ -94,20 +126,24 @@ int run_serve(const Args& args) {
   std::shared_ptr<AsyncDetector> detector;
   if (parsed.drone == "sim") {
     world = parsed.world_file.empty() ? default_world() : load_world(parsed.world_file);
-    auto drone = std::make_shared<SimulatedDrone>(*world);
+    SimulatedDroneOptions options;
+    options.model_detections = !parsed.model_given;  // else the network reads the pictures
+    auto drone = std::make_shared<SimulatedDrone>(*world, options);
     drone->start();
     simulator = server::make_simulator_control(drone);
     vehicle = drone;
   } else {
-    bebop::BebopConfig config;
-    config.address = parsed.bebop_address;
-    auto link = std::make_shared<bebop::BebopLink>(config);
-    std::cout << "connecting to the Bebop 2 at " << config.address << " ...\n";
+    auto link = std::make_shared<bebop::BebopLink>(parsed.bebop);
+    std::cout << "connecting to the Bebop 2 at " << parsed.bebop.address << " ...\n";
     link->connect();
-    detector = std::make_shared<AsyncDetector>(make_detector(parsed.detector));
+    vehicle = link;
+  }
+  if (parsed.drone == "bebop" || parsed.model_given) {
+    auto network = make_detector(parsed.detector);
+    std::cout << "detector: " << network->describe() << std::endl;
+    detector = std::make_shared<AsyncDetector>(std::move(network));
     detector->start();
     detect = server::latest_result_detector(detector);
-    vehicle = link;
   }
 
   server::Server server(parsed.server, vehicle, world, std::move(simulator), std::move(detect));

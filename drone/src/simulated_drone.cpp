@@ -22,6 +22,8 @@ SimulatedDrone::SimulatedDrone(World world, SimulatedDroneOptions options)
       sim_(make_simulator(world_, options_)) {
   if (!(options_.time_scale > 0)) throw std::invalid_argument("SimulatedDrone: time_scale must be positive");
   if (options_.max_queued_frames == 0) throw std::invalid_argument("SimulatedDrone: max_queued_frames must be >= 1");
+  if (!options_.model_detections && !options_.render_images)
+    throw std::invalid_argument("SimulatedDrone: without model_detections the frames need render_images");
 }
 
 SimulatedDrone::~SimulatedDrone() { stop(); }
@@ -80,6 +82,7 @@ void SimulatedDrone::tick(std::chrono::steady_clock::time_point now) {
   }
   sim_.step(cmd, 1.0 / rate_hz_);
   frames_.push_back(sim_.frame(options_.render_images));
+  if (!options_.model_detections) frames_.back().detections.reset();
   while (frames_.size() > options_.max_queued_frames) frames_.pop_front();
   frame_ready_.notify_one();
 }

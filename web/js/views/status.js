@@ -3,7 +3,8 @@ import { $, fmt, fmtDuration } from '../util.js';
 
 const ACTIVE = new Set(['teaching', 'relocalizing', 'repeating']);
 
-// The detector's own rate and latency; null when frames come with their detections (simulator).
+// The detector's own rate and latency; null when frames come with their detections (the
+// simulator without --model).
 function showDetector(d) {
   if (d === undefined) return;
   const el = $('t-detector');

@@ -28,6 +28,9 @@ struct SimulatedDroneOptions {
   double rate_hz = 0;        // frames per second; 0 takes the world's detector.rate_hz
   double time_scale = 1.0;   // simulated seconds per wall-clock second (2: twice as fast)
   bool render_images = true; // attach the rendered camera picture to every frame
+  // Attach the world's detector model's detections; false sends the picture alone, as a real
+  // camera does, for a real detector to read (`serve --drone sim --model`).
+  bool model_detections = true;
   std::chrono::milliseconds command_timeout{500};  // a command older than this means hover
   std::size_t max_queued_frames = 2;  // frames waiting for next_frame; the oldest is dropped
   std::optional<Pose> start;          // landed at the teach start when empty
