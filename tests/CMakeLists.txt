@@ -5,16 +5,21 @@ target_link_libraries(semvtr_catch_main PUBLIC Catch2::Catch2)
 # copy the linker keeps for the whole program, and an uninstrumented one hides them from TSan.
 semvtr_options(semvtr_catch_main)
 
-# semvtr_test(NAME SOURCES... LIBS lib...): a test program whose cases ctest runs one by one.
+# semvtr_test(NAME SOURCES... LIBS lib... [PROPERTIES ctest properties...]): a test program whose
+# cases ctest runs one by one.
 function(semvtr_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;PROPERTIES" ${ARGN})
   add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:semvtr_catch_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 ${T_LIBS})
   target_compile_definitions(${name} PRIVATE
     SEMVTR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     SEMVTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   semvtr_options(${name})
-  catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+  if(T_PROPERTIES)
+    catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES ${T_PROPERTIES})
+  else()
+    catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+  endif()
 endfunction()
 
 semvtr_test(core_tests
@@ -72,7 +77,7 @@ endif()
 
 # The operator server over real sockets on 127.0.0.1 (Beast only in tests/server/client.cpp).
 semvtr_test(server_tests
-  SOURCES server/support.cpp server/client.cpp server/api_test.cpp server/stream_test.cpp
+  SOURCES server/support.cpp server/client.cpp server/child_process.cpp server/api_test.cpp server/stream_test.cpp
           server/mission_test.cpp server/bebop_e2e_test.cpp server/detector_telemetry_test.cpp
           server/connection_test.cpp server/boundary_test.cpp
           server/route_recorder_test.cpp server/fault_test.cpp
@@ -82,6 +87,16 @@ target_include_directories(server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/src
 # The full-disk test runs a real `semvtr serve` under a file-size limit.
 target_compile_definitions(server_tests PRIVATE SEMVTR_BINARY="$<TARGET_FILE:semvtr>")
 add_dependencies(server_tests semvtr)
+
+# The full stack as a user runs it: `semvtr fake-bebop` and `semvtr serve --drone bebop --model ssd`
+# as processes on 127.0.0.1, taught by sticks and repeated (minutes of CPU on both cores: serial).
+# ctest -L fullstack runs it alone.
+semvtr_test(fullstack_tests
+  SOURCES server/fullstack_test.cpp server/support.cpp server/client.cpp server/child_process.cpp
+  LIBS semvtr_server Boost::headers Threads::Threads opencv_core
+  PROPERTIES LABELS fullstack RUN_SERIAL TRUE TIMEOUT 1200)
+target_compile_definitions(fullstack_tests PRIVATE SEMVTR_BINARY="$<TARGET_FILE:semvtr>")
+add_dependencies(fullstack_tests semvtr)
 
 semvtr_test(experiment_tests
   SOURCES app/experiment_test.cpp app/lateral_estimate_test.cpp app/worlds_test.cpp

@@ -1,7 +1,8 @@
 // The detector's own rate, latency and skipped frames in the telemetry and the status: a real
 // AsyncDetector around a detector that takes 80 ms a frame, behind frames that come at 30 Hz
-// with images but no detections (as a real camera's do). Simulated frames come with their
-// detections: then the detector is not in use and "detector" is null.
+// with images but no detections (as a real camera's do), or behind the simulator told to leave
+// its world's detector model out (`serve --drone sim --model`). Simulated frames otherwise come
+// with their detections: then the detector is not in use and "detector" is null.
 
 #include <chrono>
 #include <thread>
@@ -9,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include "semvtr/detector/async_detector.hpp"
+#include "semvtr/drone/simulated_drone.hpp"
 #include "support.hpp"
 
 using namespace semvtr;
@@ -91,4 +93,28 @@ TEST_CASE("frames that come with detections leave the detector unused: null", "[
   CHECK((*telemetry)["flying_state"] == "landed");
   CHECK(http(s.port(), "GET", "/api/status", s.obs()).json()["detector"].is_null());
   CHECK(detector->stats().submitted == 0);
+}
+
+TEST_CASE("the simulator without its detector model feeds the detector its rendered camera", "[server][detector][sim]") {
+  auto detector = slow_async_detector();
+  SimulatedDroneOptions options;
+  options.model_detections = false;
+  options.rate_hz = 30;  // faster than the detector: frames are skipped
+  auto drone = std::make_shared<SimulatedDrone>(default_world(), options);
+  drone->start();
+  TestServer s(drone, {}, drone->world(), nullptr, server::latest_result_detector(detector));
+  REQUIRE(eventually([&] { return detector->stats().detected >= 8; }, 10s));
+
+  WsClient c(s.port(), {{"Authorization", s.obs()}});
+  REQUIRE(c.connected());
+  const auto telemetry = c.read_type("telemetry", 2s);
+  REQUIRE(telemetry);
+  check_sane((*telemetry)["detector"]);
+  check_sane(http(s.port(), "GET", "/api/status", s.obs()).json()["detector"]);
+  // Only the detector's chair, none of the world's modelled objects.
+  const auto d = c.read_type("detections", 2s);
+  REQUIRE(d);
+  REQUIRE((*d)["objects"].size() == 1);
+  CHECK((*d)["objects"][0]["class_name"] == "chair");
+  CHECK((*d)["objects"][0]["box"] == json::array({10, 10, 50, 50}));
 }

@@ -4,8 +4,6 @@
 
 #include <signal.h>
 #include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <limits>
@@ -13,6 +11,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "child_process.hpp"
 #include "support.hpp"
 
 using namespace semvtr;
@@ -23,19 +22,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-json status(std::uint16_t port, const std::string& auth) { return http(port, "GET", "/api/status", auth).json(); }
-
-// Polls the status until `done` or `timeout`; returns the last status.
-template <class F>
-json wait_status(std::uint16_t port, const std::string& auth, F&& done, std::chrono::seconds timeout) {
-  json last;
-  eventually([&] {
-    last = status(port, auth);
-    return done(last);
-  }, timeout);
-  return last;
-}
-
 bool in_state(const json& st, const char* state) { return st["mission"]["state"] == state; }
 
 // Teaching with at least `keyframes` keyframes on disk.
@@ -44,81 +30,17 @@ bool teaching_with(const json& st, int keyframes) {
          st["mission"]["route"]["keyframe_count"].get<int>() >= keyframes;
 }
 
-// A real `semvtr serve --drone sim` in a child process whose files cannot grow beyond
-// `max_file_bytes` (RLIMIT_FSIZE with SIGXFSZ ignored: write() fails with EFBIG, "File too large").
-class ServeProcess {
- public:
-  ServeProcess(const fs::path& data, const fs::path& web, rlim_t max_file_bytes) {
-    const std::vector<std::string> args = {SEMVTR_BINARY, "serve", "--drone", "sim", "--port", "0",
-                                           "--data", data.string(), "--web", web.string()};
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    int out[2];
-    REQUIRE(pipe(out) == 0);
-    pid_ = fork();
-    REQUIRE(pid_ >= 0);
-    if (pid_ == 0) {
-      dup2(out[1], STDOUT_FILENO);
-      dup2(out[1], STDERR_FILENO);
-      close(out[0]);
-      close(out[1]);
-      const rlimit limit{max_file_bytes, max_file_bytes};
-      setrlimit(RLIMIT_FSIZE, &limit);
-      signal(SIGXFSZ, SIG_IGN);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-    close(out[1]);
-    reader_ = std::thread([this, fd = out[0]] { read_output(fd); });
-  }
-  ~ServeProcess() {
-    if (pid_ > 0 && alive()) kill(pid_, SIGKILL);
-    if (pid_ > 0) waitpid(pid_, nullptr, 0);
-    if (reader_.joinable()) reader_.join();
-  }
-
-  // The port and operator token from the URL it prints, within `timeout`.
-  bool wait_ready(std::chrono::milliseconds timeout) {
-    return eventually([this] {
-      std::lock_guard lock(mutex_);
-      std::smatch m;
-      if (!std::regex_search(output_, m, std::regex(R"(operator: http://127\.0\.0\.1:(\d+)/\?token=(\w+))"))) return false;
-      port = static_cast<std::uint16_t>(std::stoi(m[1]));
-      token = "Bearer " + m[2].str();
-      return true;
-    }, timeout);
-  }
-  bool alive() { return waitpid(pid_, nullptr, WNOHANG) == 0; }
-  // SIGINT (the operator's Ctrl-C), then its exit status.
-  int interrupt() {
-    kill(pid_, SIGINT);
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
-  std::string output() const {
-    std::lock_guard lock(mutex_);
-    return output_;
-  }
-  std::uint16_t port = 0;
-  std::string token;
-
- private:
-  void read_output(int fd) {
-    char buffer[4096];
-    for (ssize_t n; (n = read(fd, buffer, sizeof buffer)) > 0;) {
-      std::lock_guard lock(mutex_);
-      output_.append(buffer, static_cast<std::size_t>(n));
-    }
-    close(fd);
-  }
-  pid_t pid_ = -1;
-  std::thread reader_;
-  mutable std::mutex mutex_;
-  std::string output_;
-};
+// A real `semvtr serve --drone sim` whose files cannot grow beyond `max_file_bytes`
+// (RLIMIT_FSIZE with SIGXFSZ ignored: write() fails with EFBIG, "File too large").
+ChildProcess serve_with_file_limit(const fs::path& data, const fs::path& web, rlim_t max_file_bytes) {
+  return ChildProcess({SEMVTR_BINARY, "serve", "--drone", "sim", "--port", "0", "--data", data.string(), "--web",
+                       web.string()},
+                      "", [max_file_bytes] {
+                        const rlimit limit{max_file_bytes, max_file_bytes};
+                        setrlimit(RLIMIT_FSIZE, &limit);
+                        signal(SIGXFSZ, SIG_IGN);
+                      });
+}
 
 // The number in "...; 143 keyframes kept".
 int kept_in(const std::string& reason) {
@@ -161,12 +83,13 @@ TEST_CASE("a full disk aborts an autopilot teach, keeps what was written, and th
           "[server][fault][sim]") {
   TempDir dir;
   fs::create_directories(dir.path / "web");
-  ServeProcess serve(dir.path / "data", dir.path / "web", kFullDiskBytes);
-  REQUIRE(serve.wait_ready(20s));
+  ChildProcess serve = serve_with_file_limit(dir.path / "data", dir.path / "web", kFullDiskBytes);
+  const auto address = wait_for_serve(serve, 20s);
   INFO(serve.output());
-  REQUIRE(http(serve.port, "POST", "/api/teach", serve.token, R"({"name": "Full disk", "pilot": "autopilot"})").status == 201);
+  REQUIRE(address);
+  REQUIRE(http(address->port, "POST", "/api/teach", address->token, R"({"name": "Full disk", "pilot": "autopilot"})").status == 201);
 
-  const json st = wait_status(serve.port, serve.token, [](const json& s) { return !in_state(s, "idle") && !in_state(s, "teaching"); }, 120s);
+  const json st = wait_status(address->port, address->token, [](const json& s) { return !in_state(s, "idle") && !in_state(s, "teaching"); }, 120s);
   INFO(st.dump());
   REQUIRE(in_state(st, "aborted"));
   const std::string reason = st["mission"]["reason"];
@@ -176,10 +99,10 @@ TEST_CASE("a full disk aborts an autopilot teach, keeps what was written, and th
   CHECK(kept > 0);
   CHECK(serve.alive());
 
-  CHECK(http(serve.port, "POST", "/api/drone/land", serve.token).status == 200);
-  CHECK(wait_status(serve.port, serve.token, [](const json& s) { return s["drone"]["flying_state"] == "landed"; }, 30s)
+  CHECK(http(address->port, "POST", "/api/drone/land", address->token).status == 200);
+  CHECK(wait_status(address->port, address->token, [](const json& s) { return s["drone"]["flying_state"] == "landed"; }, 30s)
             ["drone"]["flying_state"] == "landed");
-  const json route = http(serve.port, "GET", "/api/routes/full-disk", serve.token).json();
+  const json route = http(address->port, "GET", "/api/routes/full-disk", address->token).json();
   CHECK(route["keyframes"].size() == std::size_t(kept));
   CHECK(serve.interrupt() == 0);
 }

@@ -169,6 +169,10 @@ std::string RawConnection::read_slowly(std::size_t chunk, std::chrono::milliseco
 
 nlohmann::json HttpResult::json() const { return nlohmann::json::parse(body, nullptr, false); }
 
+nlohmann::json server_status(std::uint16_t port, const std::string& authorization) {
+  return http(port, "GET", "/api/status", authorization).json();
+}
+
 double percentile(std::vector<double> values, double p) {
   if (values.empty()) return 0;
   std::sort(values.begin(), values.end());

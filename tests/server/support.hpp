@@ -156,6 +156,20 @@ bool eventually(F&& f, std::chrono::milliseconds timeout) {
   return f();
 }
 
+// GET /api/status.
+nlohmann::json server_status(std::uint16_t port, const std::string& authorization);
+// Polls the status until `done(status)` or `timeout`; returns the last status.
+template <class F>
+nlohmann::json wait_status(std::uint16_t port, const std::string& authorization, F&& done,
+                           std::chrono::milliseconds timeout) {
+  nlohmann::json last;
+  eventually([&] {
+    last = server_status(port, authorization);
+    return done(last);
+  }, timeout);
+  return last;
+}
+
 double percentile(std::vector<double> values, double p);
 
 }  // namespace semvtr::test

@@ -54,6 +54,26 @@ TEST_CASE("a running simulated drone delivers frames one detector period apart",
   drone.stop();
 }
 
+TEST_CASE("without the detector model the frames carry the picture alone, as a camera's", "[simulated_drone]") {
+  SimulatedDroneOptions options = fast(4, true);
+  options.model_detections = false;
+  SimulatedDrone drone(default_world(), options);
+  drone.reset({2.5, 3.0, 1.5, std::numbers::pi / 2});  // facing objects the model would see
+  drone.start();
+  const auto f = drone.next_frame(1s);
+  REQUIRE(f);
+  CHECK_FALSE(f->detections.has_value());
+  CHECK(f->image.size() == cv::Size(856, 480));
+  CHECK(f->T_world_body.has_value());
+}
+
+TEST_CASE("the detector model can only be left out when the picture is rendered", "[simulated_drone]") {
+  SimulatedDroneOptions options = fast(1, false);
+  options.model_detections = false;
+  CHECK_THROWS_WITH(SimulatedDrone(default_world(), options),
+                    Catch::Contains("without model_detections the frames need render_images"));
+}
+
 TEST_CASE("next_frame waits at most its timeout and returns at once after stop", "[simulated_drone]") {
   SimulatedDrone drone(default_world(), fast(1));
   CHECK_FALSE(drone.next_frame(20ms));  // not started: nothing comes

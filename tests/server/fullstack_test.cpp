@@ -1,0 +1,171 @@
+// The whole stack as a user runs it, every real part but the airframe: `semvtr fake-bebop`
+// (ARSDK3 over UDP, the picture render as RTP/H.264) and `semvtr serve --drone bebop --model ssd`
+// (H.264 decoding, the CNN, the matcher, the controller, PCMD), two processes on 127.0.0.1. The
+// test is the operator: it takes off, teaches by stick messages over the WebSocket, flies back
+// towards the start by sticks, repeats, and the drone must finish at the end of the route.
+//
+// The sticks come from the world's teach path (TeachAutopilot) and the fake's true pose, which
+// it prints (--print-pose); the server never sees that pose.
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include <catch2/catch.hpp>
+
+#include "child_process.hpp"
+#include "semvtr/drone/teach_path.hpp"
+#include "semvtr/drone/world.hpp"
+#include "support.hpp"
+
+using namespace semvtr;
+using namespace semvtr::test;
+using nlohmann::json;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr auto kStickPeriod = 50ms;  // the console sends sticks at 10-20 Hz
+
+// The world flown; SEMVTR_FULLSTACK_WORLD names another (sfu-arena checks the plumbing).
+fs::path world_file() {
+  const char* other = std::getenv("SEMVTR_FULLSTACK_WORLD");
+  return other ? fs::path(other) : fs::path(SEMVTR_SHARED_DIR) / "worlds" / "photo-arena.json";
+}
+
+// The fake Bebop, printing its true pose every 100 ms.
+struct FakeBebopProcess {
+  explicit FakeBebopProcess(const fs::path& world)
+      : process({SEMVTR_BINARY, "fake-bebop", "--world", world.string(), "--port", "0", "--print-pose", "100"}) {}
+
+  int port(std::chrono::milliseconds timeout) {
+    const auto m = process.wait_for(std::regex(R"(on 127\.0\.0\.1:(\d+))"), timeout);
+    return m ? std::stoi((*m)[1]) : 0;
+  }
+  std::optional<Pose> pose() const {
+    static const std::regex line(R"(pose x=(\S+) y=(\S+) z=(\S+) yaw=(\S+) state=)");
+    const auto m = process.last_match(line);
+    if (!m) return std::nullopt;
+    return Pose{std::stod((*m)[1]), std::stod((*m)[2]), std::stod((*m)[3]), std::stod((*m)[4])};
+  }
+  ChildProcess process;
+};
+
+// `semvtr serve --drone bebop --model ssd` connected to the fake on `fake_port`; every port its
+// own free one. Runs in the source tree, where models/ is.
+ChildProcess serve_bebop(const fs::path& dir, int fake_port) {
+  const fs::path config = dir / "bebop.json";
+  std::ofstream(config) << json{{"address", "127.0.0.1"}, {"discovery_port", fake_port}, {"d2c_port", 0},
+                                {"video_port", 0}}.dump();
+  return ChildProcess({SEMVTR_BINARY, "serve", "--drone", "bebop", "--bebop-config", config.string(), "--model",
+                       "ssd", "--port", "0", "--data", (dir / "data").string()},
+                      SEMVTR_SOURCE_DIR);
+}
+
+void send_stick(WsClient& pilot, const VelocityCommand& c) {
+  pilot.send(json{{"type", "stick"}, {"forward", c.forward}, {"lateral", c.lateral}, {"vertical", c.vertical},
+                  {"yaw_rate", c.yaw_rate}}.dump());
+}
+
+double wrap(double angle) { return std::remainder(angle, 2 * M_PI); }
+double distance(const Pose& a, double x, double y) { return std::hypot(a.x - x, a.y - y); }
+
+// Sticks towards `goal` (position, altitude and heading), proportional, in body axes.
+VelocityCommand towards(const Pose& now, const Pose& goal) {
+  const double dx = goal.x - now.x, dy = goal.y - now.y;
+  const double c = std::cos(now.yaw), s = std::sin(now.yaw);
+  const auto clamp = [](double v, double limit) { return std::clamp(v, -limit, limit); };
+  return {clamp(0.5 * (c * dx + s * dy), 0.3), clamp(0.5 * (-s * dx + c * dy), 0.3), clamp(goal.z - now.z, 0.5),
+          clamp(1.0 * wrap(goal.yaw - now.yaw), 0.5)};
+}
+
+std::string mission_summary(const json& status) {
+  const json& m = status["mission"];
+  return "mission state '" + m["state"].get<std::string>() + "', reason '" + m["reason"].get<std::string>() +
+         "', keyframe " + m["keyframe"].dump() + ", progress " + status["mission"]["progress"].dump() +
+         ", detector " + status["detector"].dump();
+}
+
+}  // namespace
+
+TEST_CASE("taught by sticks against fake-bebop, the real detector repeats the route to its end",
+          "[fullstack][bebop][detector]") {
+  if (!fs::exists(fs::path(SEMVTR_SOURCE_DIR) / "models" / "ssd_mobilenet_v2_coco.onnx")) {
+    WARN("skipped: models/ssd_mobilenet_v2_coco.onnx is absent; run `bash scripts/setup-models.sh`");
+    return;
+  }
+  const World world = load_world(world_file().string());
+  TeachAutopilot teach(world);
+  const Pose start = teach.start_pose(), end = teach.path().pose_at(teach.path().length_m());
+  TempDir dir;
+
+  FakeBebopProcess fake(world_file());
+  const int fake_port = fake.port(10s);
+  INFO(fake.process.output());
+  REQUIRE(fake_port > 0);
+  ChildProcess serve = serve_bebop(dir.path, fake_port);
+  const auto server = wait_for_serve(serve, 60s);
+  INFO(serve.output());
+  REQUIRE(server);
+  const auto [port, op] = *server;
+  WsClient pilot(port, {{"Authorization", op}});
+  REQUIRE(pilot.connected());
+
+  REQUIRE(http(port, "POST", "/api/drone/takeoff", op).status / 100 == 2);
+  REQUIRE(wait_status(port, op, [](const json& s) { return s["drone"]["flying_state"] == "hovering"; }, 20s)
+              ["drone"]["flying_state"] == "hovering");
+
+  // Teach: the pilot flies the world's teach path by sticks, then stops the teach.
+  const auto taught = http(port, "POST", "/api/teach", op, R"({"name": "Full stack", "pilot": "manual"})");
+  REQUIRE(taught.status == 201);
+  const auto teach_deadline = std::chrono::steady_clock::now() +
+                              std::chrono::seconds(static_cast<int>(3 * teach.duration_s() + 30));
+  while (!teach.finished() && std::chrono::steady_clock::now() < teach_deadline) {
+    if (const auto pose = fake.pose()) send_stick(pilot, teach.command(*pose));
+    std::this_thread::sleep_for(kStickPeriod);
+  }
+  INFO("taught " << teach.progress_m() << " of " << teach.path().length_m() << " m");
+  REQUIRE(teach.finished());
+  send_stick(pilot, VelocityCommand::hover());
+  const auto stopped = http(port, "POST", "/api/teach/stop", op);
+  REQUIRE(stopped.status == 200);
+  const std::string route_id = stopped.json()["route"]["id"];
+  const json route = http(port, "GET", "/api/routes/" + route_id, op).json();
+  const std::size_t keyframes = route["keyframes"].size();
+  std::size_t seeing = 0;
+  for (const auto& k : route["keyframes"]) seeing += !k["objects"].empty();
+  INFO(keyframes << " keyframes, " << seeing << " with objects from the CNN");
+  REQUIRE(keyframes >= 10);
+  REQUIRE(seeing * 4 >= keyframes * 3);  // most keyframes: the pictures are readable after H.264
+
+  // Back towards the start by sticks, facing along the route.
+  const auto back_deadline = std::chrono::steady_clock::now() + 120s;
+  const auto near_start = [&] {
+    const auto p = fake.pose();
+    return p && distance(*p, start.x, start.y) < 0.3 && std::abs(wrap(p->yaw - start.yaw)) < 0.15;
+  };
+  while (!near_start() && std::chrono::steady_clock::now() < back_deadline) {
+    send_stick(pilot, towards(*fake.pose(), {start.x, start.y, world.teach.altitude_m, start.yaw}));
+    std::this_thread::sleep_for(kStickPeriod);
+  }
+  send_stick(pilot, VelocityCommand::hover());
+  REQUIRE(near_start());
+
+  // Repeat to the end; the time allowed is the world's limit on a repeat, plus relocalizing.
+  REQUIRE(http(port, "POST", "/api/repeat", op, json{{"route", route_id}}.dump()).status / 100 == 2);
+  const auto allowed = std::chrono::seconds(static_cast<int>(world.repeat.time_limit_factor * teach.duration_s() + 60));
+  const json last = wait_status(port, op, [](const json& s) {
+    return s["mission"]["state"] == "finished" || s["mission"]["state"] == "aborted";
+  }, allowed);
+  INFO(mission_summary(last));
+  REQUIRE(last["mission"]["state"] == "finished");
+  const Pose at = *fake.pose();
+  INFO("ended at (" << at.x << ", " << at.y << "), the route ends at (" << end.x << ", " << end.y << ")");
+  CHECK(distance(at, end.x, end.y) <= world.repeat.success_radius_m);
+
+  CHECK(http(port, "POST", "/api/drone/land", op).status == 200);
+  CHECK(serve.interrupt() == 0);
+  CHECK(fake.process.interrupt() == 0);
+}
