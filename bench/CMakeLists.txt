@@ -17,3 +17,9 @@ semvtr_options(detector_bench)
 add_executable(server_bench server_bench.cpp)
 target_link_libraries(server_bench PRIVATE semvtr_server Boost::headers Threads::Threads)
 semvtr_options(server_bench)
+
+# SSD on the fake Bebop's H.264 video against the raw render (not a timing: a table of counts).
+add_executable(video_detections video_detections.cpp)
+target_link_libraries(video_detections PRIVATE semvtr_bebop semvtr_detector)
+target_include_directories(video_detections PRIVATE ${PROJECT_SOURCE_DIR}/drone/src ${PROJECT_SOURCE_DIR}/detector/src)
+semvtr_options(video_detections)

@@ -58,6 +58,22 @@ void check_sane(const json& d) {
   CHECK(submitted <= accounted + 2);
 }
 
+// The telemetry and the status show the detector's figures, and the detections the pipeline
+// streams are its chair (at its box), nothing else.
+void check_detector_in_use(const TestServer& s) {
+  WsClient c(s.port(), {{"Authorization", s.obs()}});
+  REQUIRE(c.connected());
+  const auto telemetry = c.read_type("telemetry", 2s);
+  REQUIRE(telemetry);
+  check_sane((*telemetry)["detector"]);
+  check_sane(http(s.port(), "GET", "/api/status", s.obs()).json()["detector"]);
+  const auto d = c.read_type("detections", 2s);
+  REQUIRE(d);
+  REQUIRE((*d)["objects"].size() == 1);
+  CHECK((*d)["objects"][0]["class_name"] == "chair");
+  CHECK((*d)["objects"][0]["box"] == json::array({10, 10, 50, 50}));
+}
+
 }  // namespace
 
 TEST_CASE("a running detector reports its rate, latency and skipped frames", "[server][detector]") {
@@ -66,19 +82,7 @@ TEST_CASE("a running detector reports its rate, latency and skipped frames", "[s
                server::latest_result_detector(detector));
   REQUIRE(eventually([&] { return detector->stats().detected >= 8; }, 5s));
 
-  WsClient c(s.port(), {{"Authorization", s.obs()}});
-  REQUIRE(c.connected());
-  const auto telemetry = c.read_type("telemetry", 2s);
-  REQUIRE(telemetry);
-  check_sane((*telemetry)["detector"]);
-
-  const json status = http(s.port(), "GET", "/api/status", s.obs()).json();
-  check_sane(status["detector"]);
-  // The detections the pipeline streams are the detector's.
-  const auto d = c.read_type("detections", 2s);
-  REQUIRE(d);
-  REQUIRE((*d)["objects"].size() == 1);
-  CHECK((*d)["objects"][0]["class_name"] == "chair");
+  check_detector_in_use(s);
 }
 
 TEST_CASE("frames that come with detections leave the detector unused: null", "[server][detector]") {
@@ -105,16 +109,5 @@ TEST_CASE("the simulator without its detector model feeds the detector its rende
   TestServer s(drone, {}, drone->world(), nullptr, server::latest_result_detector(detector));
   REQUIRE(eventually([&] { return detector->stats().detected >= 8; }, 10s));
 
-  WsClient c(s.port(), {{"Authorization", s.obs()}});
-  REQUIRE(c.connected());
-  const auto telemetry = c.read_type("telemetry", 2s);
-  REQUIRE(telemetry);
-  check_sane((*telemetry)["detector"]);
-  check_sane(http(s.port(), "GET", "/api/status", s.obs()).json()["detector"]);
-  // Only the detector's chair, none of the world's modelled objects.
-  const auto d = c.read_type("detections", 2s);
-  REQUIRE(d);
-  REQUIRE((*d)["objects"].size() == 1);
-  CHECK((*d)["objects"][0]["class_name"] == "chair");
-  CHECK((*d)["objects"][0]["box"] == json::array({10, 10, 50, 50}));
+  check_detector_in_use(s);  // and none of the world's modelled objects
 }

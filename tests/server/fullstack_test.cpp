@@ -5,8 +5,10 @@
 // towards the start by sticks, repeats, and the drone must finish at the end of the route.
 //
 // The sticks come from the world's teach path (TeachAutopilot) and the fake's true pose, which
-// it prints (--print-pose); the server never sees that pose.
+// it prints (--print-pose); the server never sees that pose. And `serve --drone sim --model ssd`
+// as a process: the network, not the world's model, detects.
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -64,6 +66,13 @@ ChildProcess serve_bebop(const fs::path& dir, int fake_port) {
                       SEMVTR_SOURCE_DIR);
 }
 
+// Whether models/ has the SSD (with a WARN when not: `bash scripts/setup-models.sh` derives it).
+bool have_ssd() {
+  if (fs::exists(fs::path(SEMVTR_SOURCE_DIR) / "models" / "ssd_mobilenet_v2_coco.onnx")) return true;
+  WARN("skipped: models/ssd_mobilenet_v2_coco.onnx is absent; run `bash scripts/setup-models.sh`");
+  return false;
+}
+
 void send_stick(WsClient& pilot, const VelocityCommand& c) {
   pilot.send(json{{"type", "stick"}, {"forward", c.forward}, {"lateral", c.lateral}, {"vertical", c.vertical},
                   {"yaw_rate", c.yaw_rate}}.dump());
@@ -81,6 +90,25 @@ VelocityCommand towards(const Pose& now, const Pose& goal) {
           clamp(1.0 * wrap(goal.yaw - now.yaw), 0.5)};
 }
 
+std::string describe(const std::optional<Pose>& p) {
+  if (!p) return "(no pose yet)";
+  return "(" + std::to_string(p->x) + ", " + std::to_string(p->y) + ", " + std::to_string(p->z) + ") yaw " +
+         std::to_string(p->yaw);
+}
+
+// Flies `pilot`'s path by stick messages from the fake's true pose, at most `limit_s`; returns it
+// (finished() when it reached the end).
+TeachAutopilot fly_by_sticks(WsClient& pilot, const FakeBebopProcess& fake, TeachAutopilot autopilot,
+                             double limit_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(limit_s * 1000));
+  while (!autopilot.finished() && std::chrono::steady_clock::now() < deadline) {
+    if (const auto pose = fake.pose()) send_stick(pilot, autopilot.command(*pose));
+    std::this_thread::sleep_for(kStickPeriod);
+  }
+  send_stick(pilot, VelocityCommand::hover());
+  return autopilot;
+}
+
 std::string mission_summary(const json& status) {
   const json& m = status["mission"];
   return "mission state '" + m["state"].get<std::string>() + "', reason '" + m["reason"].get<std::string>() +
@@ -92,12 +120,9 @@ std::string mission_summary(const json& status) {
 
 TEST_CASE("taught by sticks against fake-bebop, the real detector repeats the route to its end",
           "[fullstack][bebop][detector]") {
-  if (!fs::exists(fs::path(SEMVTR_SOURCE_DIR) / "models" / "ssd_mobilenet_v2_coco.onnx")) {
-    WARN("skipped: models/ssd_mobilenet_v2_coco.onnx is absent; run `bash scripts/setup-models.sh`");
-    return;
-  }
+  if (!have_ssd()) return;
   const World world = load_world(world_file().string());
-  TeachAutopilot teach(world);
+  const TeachAutopilot teach(world);
   const Pose start = teach.start_pose(), end = teach.path().pose_at(teach.path().length_m());
   TempDir dir;
 
@@ -120,15 +145,10 @@ TEST_CASE("taught by sticks against fake-bebop, the real detector repeats the ro
   // Teach: the pilot flies the world's teach path by sticks, then stops the teach.
   const auto taught = http(port, "POST", "/api/teach", op, R"({"name": "Full stack", "pilot": "manual"})");
   REQUIRE(taught.status == 201);
-  const auto teach_deadline = std::chrono::steady_clock::now() +
-                              std::chrono::seconds(static_cast<int>(3 * teach.duration_s() + 30));
-  while (!teach.finished() && std::chrono::steady_clock::now() < teach_deadline) {
-    if (const auto pose = fake.pose()) send_stick(pilot, teach.command(*pose));
-    std::this_thread::sleep_for(kStickPeriod);
-  }
-  INFO("taught " << teach.progress_m() << " of " << teach.path().length_m() << " m");
-  REQUIRE(teach.finished());
-  send_stick(pilot, VelocityCommand::hover());
+  const TeachAutopilot taught_by = fly_by_sticks(pilot, fake, teach, 3 * teach.duration_s() + 30);
+  INFO("taught " << taught_by.progress_m() << " of " << teach.path().length_m() << " m, now at "
+                 << describe(fake.pose()));
+  REQUIRE(taught_by.finished());
   const auto stopped = http(port, "POST", "/api/teach/stop", op);
   REQUIRE(stopped.status == 200);
   const std::string route_id = stopped.json()["route"]["id"];
@@ -140,18 +160,23 @@ TEST_CASE("taught by sticks against fake-bebop, the real detector repeats the ro
   REQUIRE(keyframes >= 10);
   REQUIRE(seeing * 4 >= keyframes * 3);  // most keyframes: the pictures are readable after H.264
 
-  // Back towards the start by sticks, facing along the route.
-  const auto back_deadline = std::chrono::steady_clock::now() + 120s;
-  const auto near_start = [&] {
+  // Back to the start by sticks along the path reversed (the straight line may cross objects),
+  // then turn to face along the route.
+  World back_world = world;
+  std::reverse(back_world.teach.path.begin(), back_world.teach.path.end());
+  fly_by_sticks(pilot, fake, TeachAutopilot(back_world), 3 * teach.duration_s() + 30);
+  const auto facing_start = [&] {
     const auto p = fake.pose();
     return p && distance(*p, start.x, start.y) < 0.3 && std::abs(wrap(p->yaw - start.yaw)) < 0.15;
   };
-  while (!near_start() && std::chrono::steady_clock::now() < back_deadline) {
+  const auto turn_deadline = std::chrono::steady_clock::now() + 30s;
+  while (!facing_start() && std::chrono::steady_clock::now() < turn_deadline) {
     send_stick(pilot, towards(*fake.pose(), {start.x, start.y, world.teach.altitude_m, start.yaw}));
     std::this_thread::sleep_for(kStickPeriod);
   }
   send_stick(pilot, VelocityCommand::hover());
-  REQUIRE(near_start());
+  INFO("back at " << describe(fake.pose()) << ", the route starts at " << describe(start));
+  REQUIRE(facing_start());
 
   // Repeat to the end; the time allowed is the world's limit on a repeat, plus relocalizing.
   REQUIRE(http(port, "POST", "/api/repeat", op, json{{"route", route_id}}.dump()).status / 100 == 2);
@@ -160,12 +185,36 @@ TEST_CASE("taught by sticks against fake-bebop, the real detector repeats the ro
     return s["mission"]["state"] == "finished" || s["mission"]["state"] == "aborted";
   }, allowed);
   INFO(mission_summary(last));
+  INFO("semvtr serve said:\n" << serve.output());
   REQUIRE(last["mission"]["state"] == "finished");
   const Pose at = *fake.pose();
-  INFO("ended at (" << at.x << ", " << at.y << "), the route ends at (" << end.x << ", " << end.y << ")");
+  INFO("ended at " << describe(at) << ", the route ends at " << describe(end));
   CHECK(distance(at, end.x, end.y) <= world.repeat.success_radius_m);
 
   CHECK(http(port, "POST", "/api/drone/land", op).status == 200);
   CHECK(serve.interrupt() == 0);
   CHECK(fake.process.interrupt() == 0);
+}
+
+TEST_CASE("serve --drone sim --model ssd: the network reads the rendered camera, not the world's model",
+          "[fullstack][sim][detector]") {
+  if (!have_ssd()) return;
+  TempDir dir;
+  ChildProcess serve({SEMVTR_BINARY, "serve", "--drone", "sim", "--world", world_file().string(), "--model", "ssd",
+                      "--port", "0", "--data", (dir.path / "data").string()},
+                     SEMVTR_SOURCE_DIR);
+  const auto server = wait_for_serve(serve, 60s);
+  INFO(serve.output());
+  REQUIRE(server);
+  const json st = wait_status(server->port, server->token, [](const json& s) {
+    return s["detector"].is_object() && s["detector"]["detected"].get<int>() >= 10;
+  }, 30s);
+  INFO(st.dump());
+  CHECK(st["drone"]["simulator"] == true);
+  REQUIRE(st["detector"].is_object());  // null would mean the world's modelled detections
+  CHECK(st["detector"]["detected"].get<int>() >= 10);
+  CHECK(st["detector"]["rate_hz"].get<double>() > 0);
+  CHECK(st["detector"]["latency_ms"].get<double>() > 0);
+  CHECK(st["detector"]["failed"] == 0);
+  CHECK(serve.interrupt() == 0);
 }
