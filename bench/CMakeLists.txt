@@ -31,3 +31,9 @@ add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE semvtr_drone benchmark::benchmark)
 target_compile_definitions(render_bench PRIVATE SEMVTR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 semvtr_options(render_bench)
+
+# SSD on the fake Bebop's H.264 video against the raw render (not a timing: a table of counts).
+add_executable(video_detections video_detections.cpp)
+target_link_libraries(video_detections PRIVATE semvtr_bebop semvtr_detector)
+target_include_directories(video_detections PRIVATE ${PROJECT_SOURCE_DIR}/drone/src ${PROJECT_SOURCE_DIR}/detector/src)
+semvtr_options(video_detections)
