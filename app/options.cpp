@@ -16,10 +16,13 @@ void parse_size(const std::string& s, DetectorConfig& c) {
   }
 }
 
-// "ssd" / "nanodet": that model's defaults; anything else is the model file.
+// "ssd" / "ssd-float" / "nanodet": that model's defaults; anything else is the model file.
 void set_model(const std::string& value, DetectorConfig& c) {
   if (value == "ssd") c = detector_defaults(DetectorKind::ssd_onnx);
-  else if (value == "nanodet") c = detector_defaults(DetectorKind::nanodet_onnx);
+  else if (value == "ssd-float") {
+    c = detector_defaults(DetectorKind::ssd_onnx);
+    c.model_path = kSsdFloatModel;
+  } else if (value == "nanodet") c = detector_defaults(DetectorKind::nanodet_onnx);
   else c.model_path = value;
 }
 

@@ -10,11 +10,13 @@ namespace semvtr::app {
 
 // Help lines for the options below.
 inline constexpr const char* kDetectorOptionsHelp =
-    "  --model ssd|nanodet the models `bash scripts/setup-models.sh` derives: SSD MobileNet V2\n"
-    "                      (the default) or NanoDet (416x416, threshold 0.3); give it before\n"
-    "                      the options below, which override its defaults\n"
+    "  --model ssd|ssd-float|nanodet\n"
+    "                      the models `bash scripts/setup-models.sh` derives: SSD MobileNet V2\n"
+    "                      (the default: its lean graph, same detections, faster), the same\n"
+    "                      SSD as the plain float graph, or NanoDet (416x416, threshold 0.3);\n"
+    "                      give it before the options below, which override its defaults\n"
     "  --model FILE        the model file: an SSD .onnx (default\n"
-    "                      models/ssd_mobilenet_v2_coco.onnx) or Darknet .weights\n"
+    "                      models/ssd_mobilenet_v2_coco_lean.onnx) or Darknet .weights\n"
     "  --darknet-cfg FILE  a Darknet YOLO .cfg: --model then names its .weights\n"
     "  --labels FILE       class names, one a line (default models/coco_labels.txt)\n"
     "  --size WxH          network input size (default 300x300)\n"

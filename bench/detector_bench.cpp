@@ -1,9 +1,12 @@
 // Detector speed: frames per second and per-frame latency of each model and input size on a
-// real 768x576 photo, the whole detect() call (resize, network, decoding, NMS).
-// SSD MobileNet V2 and NanoDet need `bash scripts/setup-models.sh`; the YOLO network is
-// YOLOv3-tiny shaped with random weights (speed does not depend on the weights).
+// real 768x576 photo, the whole detect() call (resize, network, decoding, NMS), with the mean
+// wall time of each stage (prepare_ms, network_ms, decode_ms).
+// SSD MobileNet V2 (its lean and float graphs side by side) and NanoDet need
+// `bash scripts/setup-models.sh`; SEMVTR_MODELS_DIR=DIR reads them from DIR instead of models/.
+// The YOLO network is YOLOv3-tiny shaped with random weights (speed does not depend on them).
 
 #include <array>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -20,6 +23,13 @@ namespace {
 using namespace semvtr;
 
 const std::string kSource = SEMVTR_SOURCE_DIR;
+
+// A model file of setup-models.sh given as "models/NAME", in SEMVTR_MODELS_DIR if set.
+std::string model_file(const std::string& path) {
+  const char* dir = std::getenv("SEMVTR_MODELS_DIR");
+  if (!dir) return kSource + "/" + path;
+  return (std::filesystem::path(dir) / std::filesystem::path(path).filename()).string();
+}
 const std::filesystem::path kWork = std::filesystem::temp_directory_path() / "semvtr-detector-bench";
 
 cv::Mat photo() {
@@ -131,24 +141,36 @@ void run(benchmark::State& state, const DetectorConfig& config, int threads) {
     return state.SkipWithError(e.what());
   }
   detector->detect(frame);  // warm-up: the first run allocates
-  for (auto _ : state) benchmark::DoNotOptimize(detector->detect(frame));
+  StageTimes sum;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(detector->detect(frame));
+    const StageTimes t = detector->last_stage_times();
+    sum.prepare_ms += t.prepare_ms;
+    sum.network_ms += t.network_ms;
+    sum.decode_ms += t.decode_ms;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["prepare_ms"] = sum.prepare_ms / n;
+  state.counters["network_ms"] = sum.network_ms / n;
+  state.counters["decode_ms"] = sum.decode_ms / n;
   state.SetItemsProcessed(state.iterations());  // items/s = frames/s
   state.SetLabel(detector->describe() + ", " + std::to_string(threads) + " thread(s)");
 }
 
+// The same network as two graphs: 0 the lean one (the default), 1 the plain float one.
 void BM_SsdMobileNetV2(benchmark::State& state) {
   DetectorConfig c;
-  c.model_path = kSource + "/models/ssd_mobilenet_v2_coco.onnx";
-  c.labels_path = kSource + "/models/coco_labels.txt";
-  run(state, c, static_cast<int>(state.range(0)));
+  c.model_path = model_file(state.range(0) == 0 ? kSsdLeanModel : kSsdFloatModel);
+  c.labels_path = model_file(c.labels_path);
+  run(state, c, static_cast<int>(state.range(1)));
 }
-BENCHMARK(BM_SsdMobileNetV2)->ArgName("threads")->Arg(1)->Arg(2)
+BENCHMARK(BM_SsdMobileNetV2)->ArgNames({"float", "threads"})->ArgsProduct({{0, 1}, {1, 2}})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 // NanoDet's converted graph runs at any multiple of 32 (its resizes are by scale factors).
 void BM_NanoDet(benchmark::State& state) {
   DetectorConfig c = detector_defaults(DetectorKind::nanodet_onnx);
-  c.model_path = kSource + "/" + c.model_path;
+  c.model_path = model_file(c.model_path);
   c.input_width = c.input_height = static_cast<int>(state.range(0));
   run(state, c, static_cast<int>(state.range(1)));
 }

@@ -1,5 +1,6 @@
 // The only translation unit that includes OpenCV DNN (a heavy header).
 
+#include <chrono>
 #include <filesystem>
 #include <sstream>
 
@@ -56,6 +57,14 @@ cv::dnn::Net load_net(const DetectorConfig& c) {
 
 int ceil_div(int a, int b) { return (a + b - 1) / b; }
 
+// Milliseconds since `start`, which then moves to now.
+double lap_ms(std::chrono::steady_clock::time_point& start) {
+  const auto now = std::chrono::steady_clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(now - start).count();
+  start = now;
+  return ms;
+}
+
 // All kinds: load, resize the whole frame to the input (no letterbox), run, decode, finish.
 class OpenCvDetector : public Detector {
  public:
@@ -69,16 +78,23 @@ class OpenCvDetector : public Detector {
   std::vector<Detection> detect(const cv::Mat& bgr) override {
     if (bgr.empty() || bgr.type() != CV_8UC3)
       throw std::invalid_argument("detect: expected a non-empty 8-bit 3-channel BGR image");
+    auto start = std::chrono::steady_clock::now();
     net_.setInput(blob(bgr));
+    times_.prepare_ms = lap_ms(start);
     std::vector<cv::Mat> out;
     try {
       net_.forward(out, outputs_);
     } catch (const cv::Exception& e) {
       throw DetectorError(std::string("the network failed on this frame: ") + e.what());
     }
-    return detail::finish(decode(out), {&labels_, config_.ignore_classes, bgr.cols, bgr.rows,
-                                       config_.nms_iou, config_.max_detections});
+    times_.network_ms = lap_ms(start);
+    auto found = detail::finish(decode(out), {&labels_, config_.ignore_classes, bgr.cols,
+                                              bgr.rows, config_.nms_iou, config_.max_detections});
+    times_.decode_ms = lap_ms(start);
+    return found;
   }
+
+  StageTimes last_stage_times() const override { return times_; }
 
   std::string describe() const override {
     std::ostringstream s;
@@ -178,6 +194,7 @@ class OpenCvDetector : public Detector {
   cv::dnn::Net net_;
   std::vector<std::string> outputs_;
   std::vector<detail::Anchor> anchors_;
+  StageTimes times_;
 };
 
 }  // namespace

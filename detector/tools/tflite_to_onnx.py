@@ -7,7 +7,11 @@ The ONNX graph stops before TFLite_Detection_PostProcess: it outputs the raw box
 [1, 3, H, W] RGB scaled to [-1, 1]. The post-processing op's anchors (y, x, h, w normalised)
 are written as CSV beside the model so that the C++ anchor generator can be checked against them.
 
-Usage: tflite_to_onnx.py MODEL.tflite OUT.onnx [--anchors OUT.csv]
+With --lean the graph is rewritten where OpenCV 4.6's CPU kernels are slow, computing the same
+outputs (to float rounding): a stride-1 depthwise convolution narrower than OpenCV's vectorized
+depthwise kernel accepts is widened with zero columns on the right and cut back.
+
+Usage: tflite_to_onnx.py MODEL.tflite OUT.onnx [--anchors OUT.csv] [--lean]
 """
 
 import argparse
@@ -21,6 +25,10 @@ import tflite_schema as tfl
 
 # Opset 10: OpenCV 4.6 reads Clip bounds only as attributes (opset 11 made them inputs).
 OPSET = 10
+
+# OpenCV 4.6 runs a depthwise convolution whose output is narrower than this through its generic
+# kernel, about 5x slower per pixel (measured: 960 channels 10x10 1.0 ms, 10x18 0.2 ms).
+OPENCV_DEPTHWISE_MIN_WIDTH = 18
 
 
 def dequantize(tensor, data):
@@ -56,8 +64,9 @@ def same_pads(in_hw, kernel_hw, stride_hw, dilation_hw):
 
 
 class Converter:
-    def __init__(self, model):
+    def __init__(self, model, lean=False):
         self.model = model
+        self.lean = lean
         self.graph = model.subgraphs()[0]
         self.tensors = self.graph.tensors()
         self.buffers = model.buffers()
@@ -109,9 +118,15 @@ class Converter:
         kernel = list(weight.shape[2:])
         in_hw = self.tensors[x].shape()[1:3]
         pads = same_pads(in_hw, kernel, stride, dilation) if opt.byte(0) == 0 else [0, 0, 0, 0]
+        out_width = self.tensors[y].shape()[2]
+        widen = (OPENCV_DEPTHWISE_MIN_WIDTH - out_width
+                 if self.lean and depthwise and stride == [1, 1] else 0)
+        if widen > 0:  # zero columns on the right: the real columns see the same padding
+            pads = pads[:3] + [pads[3] + widen]
         # OpenCV inserts a slow Padding layer before a conv with asymmetric explicit pads, but
         # its SAME mode pads the TensorFlow way (the extra row / column at the end) in the conv.
-        padding = {"pads": pads} if pads[:2] == pads[2:] else {"auto_pad": "SAME_UPPER"}
+        same_upper = pads[:2] != pads[2:] and widen <= 0
+        padding = {"auto_pad": "SAME_UPPER"} if same_upper else {"pads": pads}
         group = self.tensors[x].shape()[3] if depthwise else 1
         name = self.tensors[y].name()
         inputs = [self.names[x], self.constant(name + "/W", weight),
@@ -119,7 +134,15 @@ class Converter:
         conv = self.node("Conv", inputs, name + "/conv", kernel_shape=kernel, strides=stride,
                          dilations=dilation, group=group, **padding)
         self.names[y] = self.clip_to_range(conv, y)
+        if widen > 0:
+            self.names[y] = self.columns(self.names[y], out_width, name + "/narrow")
         self.nchw.add(y)
+
+    def columns(self, value, width, name):
+        """The first `width` columns of an NCHW value."""
+        bounds = [self.constant(name + suffix, np.array([v], np.int64))
+                  for suffix, v in (("/starts", 0), ("/ends", width), ("/axes", 3))]
+        return self.node("Slice", [value] + bounds, name)
 
     def add(self, op):
         a, b = op.inputs()
@@ -204,8 +227,10 @@ def main(argv):
     parser.add_argument("tflite")
     parser.add_argument("onnx")
     parser.add_argument("--anchors", help="write the post-processing anchors (y,x,h,w) as CSV")
+    parser.add_argument("--lean", action="store_true",
+                        help="rewrite the graph where OpenCV's CPU kernels are slow (same outputs)")
     args = parser.parse_args(argv)
-    converter = Converter(tfl.load_model(args.tflite))
+    converter = Converter(tfl.load_model(args.tflite), lean=args.lean)
     model = converter.run()
     onnx.save(model, args.onnx)
     if args.anchors:

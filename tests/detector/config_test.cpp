@@ -27,7 +27,7 @@ TEST_CASE("DetectorConfig survives a JSON round trip") {
 TEST_CASE("missing JSON keys keep the documented defaults") {
   const DetectorConfig c = detector_config_from_json(json{{"confidence_threshold", 0.6}});
   CHECK(c.kind == DetectorKind::ssd_onnx);
-  CHECK(c.model_path == "models/ssd_mobilenet_v2_coco.onnx");
+  CHECK(c.model_path == "models/ssd_mobilenet_v2_coco_lean.onnx");
   CHECK(c.input_width == 300);
   CHECK(c.confidence_threshold == 0.6f);
 }

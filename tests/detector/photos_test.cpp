@@ -43,19 +43,23 @@ struct Model {
   DetectorKind kind;
   float min_confidence;  // NanoDet's IoU-aware scores run lower than the SSD's
   float min_iou;         // against the hand-measured boxes, which are loose by a few pixels
+  const char* model_path = nullptr;  // the kind's default when null
 };
 
 // NanoDet's zebra box leaves out the rump behind the giraffe's leg: IoU 0.59..0.63 with the
 // hand-measured box over the copies below (its other boxes reach 0.7).
 const Model kModels[] = {{"SSD MobileNet V2", DetectorKind::ssd_onnx, 0.5f, 0.7f},
+                         {"SSD MobileNet V2 float graph", DetectorKind::ssd_onnx, 0.5f, 0.7f,
+                          kSsdFloatModel},
                          {"NanoDet", DetectorKind::nanodet_onnx, 0.3f, 0.55f}};
 
 // One detector per model for the whole program: loading a graph takes a while. Null (with a
 // WARN) when setup-models.sh has not run.
 Detector* detector(const Model& m) {
-  static std::map<DetectorKind, std::unique_ptr<Detector>> loaded;
-  auto& d = loaded[m.kind];
+  static std::map<std::string, std::unique_ptr<Detector>> loaded;
+  auto& d = loaded[m.name];
   DetectorConfig c = detector_defaults(m.kind);
+  if (m.model_path) c.model_path = m.model_path;
   c.model_path = SEMVTR_SOURCE_DIR "/" + c.model_path;
   if (!c.labels_path.empty()) c.labels_path = SEMVTR_SOURCE_DIR "/" + c.labels_path;
   if (!d && std::filesystem::exists(c.model_path)) d = make_detector(c);

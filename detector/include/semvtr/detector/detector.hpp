@@ -2,7 +2,8 @@
 // Object detectors: a camera frame in, COCO detections out.
 //
 // Three kinds run through OpenCV DNN on the CPU (or CUDA when OpenCV has it and the config asks):
-//   ssd_onnx      SSD MobileNet V2 COCO as converted by scripts/setup-models.sh (the default);
+//   ssd_onnx      SSD MobileNet V2 COCO as converted by scripts/setup-models.sh (the default),
+//                 as the lean graph (the default file) or the plain float graph (kSsdFloatModel);
 //   nanodet_onnx  NanoDet COCO, also converted by scripts/setup-models.sh (for comparison);
 //   yolo_darknet  Darknet YOLO v2 / v3 / v4-tiny, .cfg + .weights that users bring.
 // Boxes are pixels of the frame given to detect(), origin top-left, clipped to the frame.
@@ -26,10 +27,16 @@ enum class DetectorKind {
   yolo_darknet,  // "yolo_darknet": cv::dnn::readNetFromDarknet(config_path, model_path)
 };
 
+// The two SSD files setup-models.sh derives from the same TFLite network, with the same outputs:
+// the lean graph (rewritten where OpenCV's CPU kernels are slow; the default) and the plain float
+// graph (`--model ssd-float`).
+inline constexpr const char* kSsdLeanModel = "models/ssd_mobilenet_v2_coco_lean.onnx";
+inline constexpr const char* kSsdFloatModel = "models/ssd_mobilenet_v2_coco.onnx";
+
 // The defaults are the SSD's; detector_defaults(DetectorKind::nanodet_onnx) gives NanoDet's.
 struct DetectorConfig {
   DetectorKind kind = DetectorKind::ssd_onnx;
-  std::string model_path = "models/ssd_mobilenet_v2_coco.onnx";  // .onnx or Darknet .weights
+  std::string model_path = kSsdLeanModel;        // .onnx or Darknet .weights
   std::string config_path;                       // Darknet .cfg (yolo_darknet only)
   // Lines "name" (id = line) or "id name"; empty: the 80 COCO classes in order (NanoDet's).
   std::string labels_path = "models/coco_labels.txt";
@@ -49,13 +56,22 @@ class DetectorError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Where the last detect() call spent its time, milliseconds of wall clock per stage.
+struct StageTimes {
+  double prepare_ms = 0;  // resizing and scaling the frame into the input blob
+  double network_ms = 0;  // the network's forward pass
+  double decode_ms = 0;   // boxes from the outputs, class mapping, NMS
+};
+
 class Detector {
  public:
   virtual ~Detector() = default;
   // Objects in an 8-bit BGR frame of any size, strongest first. Not thread-safe: one caller.
   virtual std::vector<Detection> detect(const cv::Mat& bgr) = 0;
-  // What runs, e.g. "ssd_onnx models/ssd_mobilenet_v2_coco.onnx 300x300 cpu".
+  // What runs, e.g. "ssd_onnx models/ssd_mobilenet_v2_coco_lean.onnx 300x300 cpu".
   virtual std::string describe() const = 0;
+  // The stages of the last detect() call; zeros before the first or when not measured.
+  virtual StageTimes last_stage_times() const { return {}; }
 };
 
 // The defaults of a kind: the SSD's are DetectorConfig{}; NanoDet's are models/nanodet.onnx,
