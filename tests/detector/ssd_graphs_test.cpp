@@ -2,9 +2,10 @@
 // Darknet's photos and on rendered-like frames (photos as posters on flat walls, with noise),
 // both find the same objects, with the same boxes and confidences.
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <memory>
-#include <random>
 
 #include <catch2/catch.hpp>
 #include <opencv2/core.hpp>
@@ -59,8 +60,8 @@ cv::Mat rendered(const std::vector<std::pair<std::string, int>>& posters, unsign
     x += scaled.cols + 20;
   }
   cv::Mat noise(frame.size(), CV_16SC3);
-  cv::theRNG().state = seed;
-  cv::randn(noise, 0, 4);
+  cv::RNG rng(seed);
+  rng.fill(noise, cv::RNG::NORMAL, 0, 4);
   cv::Mat noisy;
   frame.convertTo(noisy, CV_16SC3);
   noisy += noise;
@@ -112,7 +113,8 @@ TEST_CASE("the lean SSD graph finds what the float graph finds on Darknet's phot
 
 TEST_CASE("the lean SSD graph finds what the float graph finds on rendered-like frames") {
   SECTION("three posters of a room's height") {
-    check_same_detections(rendered({{"dog.jpg", 200}, {"person.jpg", 180}, {"giraffe.jpg", 200}}, 1), 2);
+    check_same_detections(
+        rendered({{"dog.jpg", 200}, {"person.jpg", 180}, {"giraffe.jpg", 200}}, 1), 2);
   }
   SECTION("small far posters") {
     check_same_detections(rendered({{"horses.jpg", 110}, {"dog.jpg", 90}, {"eagle.jpg", 80},
