@@ -122,7 +122,7 @@ class Converter:
         widen = (OPENCV_DEPTHWISE_MIN_WIDTH - out_width
                  if self.lean and depthwise and stride == [1, 1] else 0)
         if widen > 0:  # zero columns on the right: the real columns see the same padding
-            pads = pads[:3] + [pads[3] + widen]
+            pads = pads[:3] + [pads[3] + widen]  # OpenCV's Padding layer costs far less
         # OpenCV inserts a slow Padding layer before a conv with asymmetric explicit pads, but
         # its SAME mode pads the TensorFlow way (the extra row / column at the end) in the conv.
         same_upper = pads[:2] != pads[2:] and widen <= 0
