@@ -98,6 +98,10 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("end_max_lateral_m", c.end_max_lateral_m);
   f("max_heading_difference_deg", c.max_heading_difference_deg);
   f("lost_timeout_s", c.lost_timeout_s);
+  f("bridge_factor", c.bridge_factor);
+  f("bridge_max_s", c.bridge_max_s);
+  f("bridge_keyframes", c.bridge_keyframes);
+  f("bridge_track_s", c.bridge_track_s);
   f("search_timeout_s", c.search_timeout_s);
   f("recover_s", c.recover_s);
   f("recover_lead_keyframes", c.recover_lead_keyframes);
@@ -222,6 +226,7 @@ void check_sizes(const Config& c) {
            {mission.end_approach_keyframes, -(1 << 30), 1 << 30, "mission.end_approach_keyframes"},
            {mission.end_hold_keyframes, -kMaxKeyframes, kMaxKeyframes, "mission.end_hold_keyframes"},
            {mission.recover_lead_keyframes, -kMaxKeyframes, kMaxKeyframes, "mission.recover_lead_keyframes"},
+           {mission.bridge_keyframes, 0, kMaxKeyframes, "mission.bridge_keyframes"},
            {mission.end_confirm_frames, 1, kMaxObservations, "mission.end_confirm_frames"},
            {mission.end_scale_frames, -kMaxObservations, kMaxObservations, "mission.end_scale_frames"}})
     need(b.value >= b.lo && b.value <= b.hi, b.path,
@@ -263,6 +268,9 @@ void check_ranges(const Config& c) {
   need(c.mission.end_keyframes >= 1, "mission.end_keyframes", "must be >= 1");
   need(c.mission.end_max_lateral_m >= 0, "mission.end_max_lateral_m", "must be >= 0 (0: off)");
   need(c.mission.end_confirm_frames >= 1, "mission.end_confirm_frames", "must be >= 1");
+  need(c.mission.bridge_factor >= 0, "mission.bridge_factor", "must be >= 0 (0: off)");
+  need(c.mission.bridge_max_s >= 0, "mission.bridge_max_s", "must be >= 0");
+  need(c.mission.bridge_track_s >= 0, "mission.bridge_track_s", "must be >= 0");
   check_sizes(c);
 }
 
@@ -288,6 +296,7 @@ Config paper_profile() {
   c.matcher.relocalization_prior_sigma = 0.0;
   c.matcher.plateau_radius = 0;
   c.matcher.relocalize_min_objects = 0;
+  c.mission.bridge_factor = 0.0;
   c.controller.gain = 7.0;
   c.controller.funnel_weight = 0.55;
   c.controller.yaw_deadband = 0.05;

@@ -70,7 +70,8 @@ Scene end_scene(const Route& route, const Config& config) {
 }  // namespace
 
 Repeater::Repeater(std::shared_ptr<const Route> route, const Config& config)
-    : route_(std::move(route)), config_(config), end_scene_(end_scene(*route_, config)),
+    : route_(std::move(route)), config_(config), blind_(blind_stretches(*route_, config.mission)),
+      end_scene_(end_scene(*route_, config)),
       matcher_(route_, config.matcher, config.similarity),
       controller_(route_, config.controller, config.similarity), flicker_(config.flicker) {}
 
@@ -160,7 +161,7 @@ void hold_still(VelocityCommand& command, const VehicleState& vehicle, const Wor
 ControlOutput Repeater::search_control(double t_s, const VehicleState& vehicle) const {
   const auto& mission = config_.mission;
   const bool started = !last_localized_s_ && mission.recover_at_start;
-  const double since = last_localized_s_ ? t_s - *last_localized_s_ - mission.lost_timeout_s : t_s - *start_s_;
+  const double since = last_localized_s_ ? t_s - *last_localized_s_ - lost_allowance_s() : t_s - *start_s_;
   std::optional<double> turn;
   if (mission.recover_s > 0 && (keyframe_ || started) && since <= mission.recover_s)
     turn = turn_to_heading_ahead(*route_, keyframe_.value_or(KeyframeIndex{0}), mission.recover_lead_keyframes,
@@ -192,6 +193,23 @@ void Repeater::track_search_drift(double t_s, const VehicleState& vehicle, bool 
     moved_.y += vehicle.v_world->y * dt;
   }
   last_frame_s_ = t_s;
+}
+
+// How long a repeat may go unlocalized before it searches: lost_timeout_s, or near a blind
+// stretch as long as the teach took over it (MissionConfig::bridge_factor).
+double Repeater::lost_allowance_s() const {
+  const auto& m = config_.mission;
+  double allowance = m.lost_timeout_s;
+  if (!keyframe_ || m.bridge_factor <= 0 || !track_start_s_ || !last_localized_s_ ||
+      *last_localized_s_ - *track_start_s_ < m.bridge_track_s)
+    return allowance;
+  // Seeing nothing, the matcher's line runs on for up to a window at its fastest velocity.
+  const int run_on = static_cast<int>(std::ceil(config_.matcher.window * config_.matcher.velocity_max));
+  for (const BlindStretch& b : blind_)
+    if (keyframe_->value >= b.after.value - m.bridge_keyframes &&
+        keyframe_->value <= b.after.value + m.bridge_keyframes + run_on)
+      allowance = std::max(allowance, std::min(m.bridge_max_s, m.bridge_factor * (b.to_s - b.from_s)));
+  return allowance;
 }
 
 RepeatStep Repeater::finish(RepeatStep step, std::string event) {
@@ -230,6 +248,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
       last_localized_s_ = t_s;
       if (state_ == MissionState::relocalizing) {
         state_ = MissionState::repeating;
+        track_start_s_ = t_s;
         step.event = "localized";
       }
     }
@@ -241,8 +260,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
   }
   if (!observe_now) step.match = matcher_.last();
   // Localized, or lost only briefly: keep following what the camera sees against the last match.
-  const bool localized =
-      last_localized_s_ && keyframe_ && t_s - *last_localized_s_ <= config_.mission.lost_timeout_s;
+  const bool localized = last_localized_s_ && keyframe_ && t_s - *last_localized_s_ <= lost_allowance_s();
   if (!localized && state_ == MissionState::repeating) {
     state_ = MissionState::relocalizing;
     step.event = "lost";

@@ -330,3 +330,50 @@ TEST_CASE("an aborted teach hands over what was recorded and says why", "[missio
   CHECK(m.reason() == "cannot write keyframe 3: disk full");
   CHECK_THROWS(m.abort_teach("again"));
 }
+
+namespace {
+
+// The corridor taught with the detector blind for `blind_s` after keyframe 100: the keyframes
+// after it come that much later.
+std::shared_ptr<const Route> corridor_with_blind_stretch(const test::Corridor& corridor, double blind_s) {
+  Route route = corridor.teach(200);
+  for (std::size_t i = 101; i < route.keyframes.size(); ++i) route.keyframes[i].timestamp_s += blind_s;
+  return std::make_shared<const Route>(std::move(route));
+}
+
+// Repeats from keyframe `from` to 100 with the view, then sees nothing; returns how long after the
+// last view the mission still repeated (followed the route) before it began to search.
+double repeated_blind_for(const Config& c, int from) {
+  const auto corridor = test::make_corridor(200, 23);
+  Mission m(c);
+  m.start_repeat(corridor_with_blind_stretch(corridor, 6.0));
+  std::mt19937_64 rng(3);
+  int f = 0;
+  for (int s = from; s <= 100; ++s, ++f) m.observe(f * 0.2, objects(corridor.observe(s, rng, 1.0)));
+  REQUIRE(m.state() == MissionState::repeating);
+  const double last_view = (f - 1) * 0.2;
+  while (m.state() == MissionState::repeating && f < 200) {
+    const auto step = m.observe(f * 0.2, {});
+    if (step.state == MissionState::repeating) CHECK(step.command.forward > 0.0);
+    ++f;
+  }
+  return (f - 1) * 0.2 - last_view;
+}
+
+}  // namespace
+
+TEST_CASE("on a track into a stretch the teach saw nothing on, a repeat follows the route 1.5 times as long", "[mission]") {
+  Config c = fast_config();  // bridge: 1.5 x the 6 s the teach took, at most 12 s
+  const double bridged = repeated_blind_for(c, 70);  // 6 s of track before it
+  c.mission.bridge_factor = 0;
+  const double plain = repeated_blind_for(c, 70);
+  // Plain: the matcher's window (2 s) and the grace time (1 s); bridged: 9 s from the last fix.
+  CHECK(plain <= 3.4);
+  CHECK(bridged >= 9.0);
+  CHECK(bridged <= 9.0 + 2.0 + 0.4);
+}
+
+TEST_CASE("just relocalized next to a blind stretch, a repeat searches as anywhere else", "[mission]") {
+  const Config c = fast_config();  // the track must be 3 s old; this one is under 2 s
+  CHECK(repeated_blind_for(c, 88) <= 3.4);
+}

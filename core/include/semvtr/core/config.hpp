@@ -184,6 +184,17 @@ struct MissionConfig {
   // (Applied to every match it cost successes: at corners the match runs ahead of the turn.)
   double max_heading_difference_deg = 45.0;
   double lost_timeout_s = 1.0;        // repeating, not localized this long: stop and search
+  // Ours: lost within bridge_keyframes of a blind stretch (blind_stretches: the teach itself saw
+  // too little there), keep following the route, the last match's lane and the heading taught
+  // ahead, for bridge_factor times as long as the teach took over it (at most bridge_max_s)
+  // before searching: the view past it is what relocalizes, and the spot the teach saw nothing
+  // from is the worst place to search from (photo-arena with SSD: the end's last 1.4 m). 0: off.
+  double bridge_factor = 1.5;
+  double bridge_max_s = 12.0;
+  int bridge_keyframes = 6;           // keyframes before its start (or after, plus the matcher's run-on)
+  // ... and only on a track localized this long without a break: just relocalized, the match may
+  // be a look-alike, and flying on from it with nothing in view left the arena.
+  double bridge_track_s = 3.0;
   double search_timeout_s = 60.0;     // relocalizing this long without success: abort to hover
   // Ours: lost on the way (and the headings known), first turn to face the way the route was
   // taught a little ahead of where it was lost, and look there, before searching all round ...

@@ -87,15 +87,18 @@ class Repeater {
   ControlOutput search_control(double t_s, const VehicleState& vehicle) const;
   bool turning_at_start(double t_s, const VehicleState& vehicle) const;
   void track_search_drift(double t_s, const VehicleState& vehicle, bool localized);
+  double lost_allowance_s() const;
 
   std::shared_ptr<const Route> route_;
   Config config_;
+  std::vector<BlindStretch> blind_;  // where the teach saw too little
   Scene end_scene_;  // the last keyframe completed by the end zone's others: the end's size reference
   SequenceMatcher matcher_;
   FunnelController controller_;
   FlickerFilter flicker_;
   MissionState state_ = MissionState::relocalizing;
   std::optional<double> start_s_, last_observation_s_, last_localized_s_, last_frame_s_;
+  std::optional<double> track_start_s_;  // when the repeat last relocalized (its track began)
   WorldVelocity moved_;  // metres moved since the search began (own velocity, integrated)
   std::optional<KeyframeIndex> keyframe_;
   int end_streak_ = 0;
