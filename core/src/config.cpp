@@ -296,7 +296,6 @@ Config paper_profile() {
   c.matcher.relocalization_prior_sigma = 0.0;
   c.matcher.plateau_radius = 0;
   c.matcher.relocalize_min_objects = 0;
-  c.mission.bridge_factor = 0.0;
   c.controller.gain = 7.0;
   c.controller.funnel_weight = 0.55;
   c.controller.yaw_deadband = 0.05;

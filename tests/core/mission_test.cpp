@@ -363,7 +363,8 @@ double repeated_blind_for(const Config& c, int from) {
 }  // namespace
 
 TEST_CASE("on a track into a stretch the teach saw nothing on, a repeat follows the route 1.5 times as long", "[mission]") {
-  Config c = fast_config();  // bridge: 1.5 x the 6 s the teach took, at most 12 s
+  Config c = fast_config();
+  c.mission.bridge_factor = 1.5;  // 1.5 x the 6 s the teach took, at most 12 s
   const double bridged = repeated_blind_for(c, 70);  // 6 s of track before it
   c.mission.bridge_factor = 0;
   const double plain = repeated_blind_for(c, 70);
@@ -374,6 +375,7 @@ TEST_CASE("on a track into a stretch the teach saw nothing on, a repeat follows 
 }
 
 TEST_CASE("just relocalized next to a blind stretch, a repeat searches as anywhere else", "[mission]") {
-  const Config c = fast_config();  // the track must be 3 s old; this one is under 2 s
+  Config c = fast_config();  // the track must be 3 s old; this one is under 2 s
+  c.mission.bridge_factor = 1.5;
   CHECK(repeated_blind_for(c, 88) <= 3.4);
 }

@@ -188,8 +188,10 @@ struct MissionConfig {
   // too little there), keep following the route, the last match's lane and the heading taught
   // ahead, for bridge_factor times as long as the teach took over it (at most bridge_max_s)
   // before searching: the view past it is what relocalizes, and the spot the teach saw nothing
-  // from is the worst place to search from (photo-arena with SSD: the end's last 1.4 m). 0: off.
-  double bridge_factor = 1.5;
+  // from is the worst place to search from (photo-arena with SSD: the end's last 1.4 m). Off (0)
+  // by default until the end is also found with the real detector: bridged, drones flew on past
+  // an end they did not confirm (docs/experiments.md, "The real detector in the loop").
+  double bridge_factor = 0.0;
   double bridge_max_s = 12.0;
   int bridge_keyframes = 6;           // keyframes before its start (or after, plus the matcher's run-on)
   // ... and only on a track localized this long without a break: just relocalized, the match may
