@@ -31,11 +31,6 @@ double share(const std::string& flag, const std::string& v) {
   return s;
 }
 
-World world_named(const std::string& w) {
-  if (w.find('/') != std::string::npos || w.ends_with(".json")) return load_world(w);
-  return builtin_world(w);
-}
-
 struct FakeBebopArgs {
   bebop::FakeBebopOptions options;
   int print_pose_ms = 0;  // 0: never
