@@ -20,7 +20,10 @@ inline constexpr const char* kDetectorOptionsHelp =
     "  --darknet-cfg FILE  a Darknet YOLO .cfg: --model then names its .weights\n"
     "  --labels FILE       class names, one a line (default models/coco_labels.txt)\n"
     "  --size WxH          network input size (default 300x300)\n"
-    "  --threshold T       detector confidence threshold, 0..1 (default 0.4)\n";
+    "  --threshold T       detector confidence threshold, 0..1 (default 0.4)\n"
+    "  --tile PX           also read a PX x PX square of the frame's middle at the input size,\n"
+    "                      for far objects (default 0: off; costs a second pass per frame)\n"
+    "  --tile-center-y F   the tile's centre, 0 top .. 1 bottom of the frame (default 0.5)\n";
 
 // If args[i] is a detector option, applies it (consuming its value) and returns true.
 bool parse_detector_option(const Args& args, std::size_t& i, DetectorConfig& config);

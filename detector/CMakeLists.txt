@@ -3,6 +3,7 @@ add_library(semvtr_detector
   src/detector_config.cpp
   src/labels.cpp
   src/decode.cpp
+  src/tile.cpp
   src/opencv_detector.cpp
   src/stats.cpp
   src/async_detector.cpp

@@ -25,6 +25,8 @@ template <class Config, class Fn> void visit(Config& c, Fn&& f) {
   f("max_detections", c.max_detections);
   f("ignore_classes", c.ignore_classes);
   f("cuda", c.cuda);
+  f("tile_px", c.tile_px);
+  f("tile_center_y", c.tile_center_y);
 }
 
 constexpr std::array<std::pair<DetectorKind, const char*>, 3> kKindNames = {{
@@ -80,6 +82,8 @@ void check_ranges(const DetectorConfig& c) {
     bad("confidence_threshold", "must be within 0..1");
   if (c.nms_iou <= 0 || c.nms_iou > 1) bad("nms_iou", "must be within (0, 1]");
   if (c.max_detections < 1) bad("max_detections", "must be at least 1");
+  if (c.tile_px != 0 && c.tile_px < 16) bad("tile_px", "must be 0 (no tile) or at least 16 pixels");
+  if (c.tile_center_y < 0 || c.tile_center_y > 1) bad("tile_center_y", "must be within 0..1");
   if (c.kind == DetectorKind::nanodet_onnx && (c.input_width % 32 || c.input_height % 32))
     bad("input_width", "NanoDet's input must be a multiple of 32 pixels (strides 8, 16, 32)");
 }

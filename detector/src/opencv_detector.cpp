@@ -8,6 +8,7 @@
 
 #include "detail/decode.hpp"
 #include "detail/labels.hpp"
+#include "detail/tile.hpp"
 #include "semvtr/detector/detector.hpp"
 
 namespace semvtr {
@@ -78,20 +79,13 @@ class OpenCvDetector : public Detector {
   std::vector<Detection> detect(const cv::Mat& bgr) override {
     if (bgr.empty() || bgr.type() != CV_8UC3)
       throw std::invalid_argument("detect: expected a non-empty 8-bit 3-channel BGR image");
-    auto start = std::chrono::steady_clock::now();
-    net_.setInput(blob(bgr));
-    times_.prepare_ms = lap_ms(start);
-    std::vector<cv::Mat> out;
-    try {
-      net_.forward(out, outputs_);
-    } catch (const cv::Exception& e) {
-      throw DetectorError(std::string("the network failed on this frame: ") + e.what());
-    }
-    times_.network_ms = lap_ms(start);
-    auto found = detail::finish(decode(out), {&labels_, config_.ignore_classes, bgr.cols,
-                                              bgr.rows, config_.nms_iou, config_.max_detections});
-    times_.decode_ms = lap_ms(start);
-    return found;
+    times_ = {};
+    auto found = read(bgr);
+    if (config_.tile_px == 0) return found;
+    const auto r = detail::tile_rect(bgr.cols, bgr.rows, config_.tile_px, config_.tile_center_y);
+    const auto in_tile = read(bgr(cv::Rect(r.x, r.y, r.width, r.height)));
+    return detail::merge_tile(std::move(found), in_tile, r, bgr.cols, bgr.rows, config_.nms_iou,
+                              config_.max_detections);
   }
 
   StageTimes last_stage_times() const override { return times_; }
@@ -100,10 +94,29 @@ class OpenCvDetector : public Detector {
     std::ostringstream s;
     s << kind_name(config_.kind) << " " << config_.model_path << " " << config_.input_width
       << "x" << config_.input_height << " " << (use_cuda(config_) ? "cuda" : "cpu");
+    if (config_.tile_px) s << " + tile " << config_.tile_px << " px";
     return s.str();
   }
 
  private:
+  // One forward pass on `bgr` (a frame or a tile of one); its stage times add to times_.
+  std::vector<Detection> read(const cv::Mat& bgr) {
+    auto start = std::chrono::steady_clock::now();
+    net_.setInput(blob(bgr));
+    times_.prepare_ms += lap_ms(start);
+    std::vector<cv::Mat> out;
+    try {
+      net_.forward(out, outputs_);
+    } catch (const cv::Exception& e) {
+      throw DetectorError(std::string("the network failed on this frame: ") + e.what());
+    }
+    times_.network_ms += lap_ms(start);
+    auto found = detail::finish(decode(out), {&labels_, config_.ignore_classes, bgr.cols,
+                                              bgr.rows, config_.nms_iou, config_.max_detections});
+    times_.decode_ms += lap_ms(start);
+    return found;
+  }
+
   std::vector<std::string> output_names() const {
     if (config_.kind == DetectorKind::ssd_onnx) return {"boxes", "scores"};
     return net_.getUnconnectedOutLayersNames();

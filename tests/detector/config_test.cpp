@@ -17,7 +17,11 @@ TEST_CASE("DetectorConfig survives a JSON round trip") {
   c.config_path = "yolov4-tiny.cfg";
   c.nms_iou = 0.3f;
   c.ignore_classes = {"person"};
+  c.tile_px = 300;
+  c.tile_center_y = 0.6f;
   const DetectorConfig back = detector_config_from_json(to_json(c));
+  CHECK(back.tile_px == 300);
+  CHECK(back.tile_center_y == 0.6f);
   CHECK(back.kind == DetectorKind::yolo_darknet);
   CHECK(back.config_path == "yolov4-tiny.cfg");
   CHECK(back.nms_iou == 0.3f);
@@ -68,6 +72,10 @@ TEST_CASE("an unknown key, a wrong type or a bad value names the key") {
                     Catch::Contains("detector.input_width"));
   CHECK_THROWS_WITH(detector_config_from_json(json{{"nms_iou", 0}}),
                     Catch::Contains("detector.nms_iou"));
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"tile_px", 8}}),
+                    Catch::Contains("detector.tile_px"));
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"tile_center_y", 1.5}}),
+                    Catch::Contains("detector.tile_center_y"));
 }
 
 TEST_CASE("a missing SSD model says which command fetches it") {

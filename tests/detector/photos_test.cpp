@@ -178,3 +178,39 @@ TEST_CASE("a scaled photo gives the same objects, scaled by the same factor") {
     }
   });
 }
+
+// A photo scaled down into the middle of a camera-sized frame, as a far object looks.
+cv::Mat far_in_frame(const cv::Mat& photo, double scale, cv::Point& at) {
+  cv::Mat frame(480, 856, CV_8UC3, cv::Scalar::all(128));
+  cv::Mat small;
+  cv::resize(photo, small, cv::Size(), scale, scale, cv::INTER_AREA);
+  at = {(frame.cols - small.cols) / 2, (frame.rows - small.rows) / 2};
+  small.copyTo(frame(cv::Rect(at, small.size())));
+  return frame;
+}
+
+TEST_CASE("the far-field tile finds a far object the whole frame at 300x300 misses") {
+  DetectorConfig c;
+  c.model_path = SEMVTR_SOURCE_DIR "/" + c.model_path;
+  c.labels_path = SEMVTR_SOURCE_DIR "/" + c.labels_path;
+  if (!std::filesystem::exists(c.model_path)) {
+    WARN("skipped: " << c.model_path << " is absent; run `bash scripts/setup-models.sh`");
+    return;
+  }
+  const auto whole = make_detector(c);
+  c.tile_px = 300;
+  const auto tiled = make_detector(c);
+  const Photo& p = kPhotosSeen[2];  // giraffe.jpg
+  const double s = 0.28;  // the giraffe about 80x115 px of the frame, 28x40 of the network's input
+  cv::Point at;
+  const cv::Mat frame = far_in_frame(photo(p.file), s, at);
+  const auto move = [&](const Box& b) {
+    return Box{float(b.x1 * s + at.x), float(b.y1 * s + at.y), float(b.x2 * s + at.x),
+               float(b.y2 * s + at.y)};
+  };
+  const Seen& giraffe = p.objects[0];
+  CHECK_FALSE(best_match(whole->detect(frame), giraffe.classes, move(giraffe.box)).has_value());
+  const auto found = best_match(tiled->detect(frame), giraffe.classes, move(giraffe.box));
+  REQUIRE(found.has_value());
+  CHECK(detail::iou(found->box, move(giraffe.box)) >= 0.6f);
+}

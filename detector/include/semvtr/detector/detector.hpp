@@ -47,6 +47,13 @@ struct DetectorConfig {
   int max_detections = 100;                      // per frame, strongest first
   std::vector<std::string> ignore_classes;       // COCO names never reported
   bool cuda = false;                             // OpenCV's CUDA backend (falls back to CPU)
+  // The far-field tile (0: off): a square of this many frame pixels, centred on the frame's
+  // middle column at tile_center_y of its height, is read at the input size as well, and what
+  // it finds that the whole frame missed joins the frame's detections. Far objects lie near
+  // the middle when flying towards them and are a few pixels of a 300x300 input; the tile
+  // gives them frame_width / tile_px times more. Costs a second forward pass per frame.
+  int tile_px = 0;
+  float tile_center_y = 0.5f;                    // 0 top .. 1 bottom of the frame
 };
 
 // A model or labels file that is missing or unreadable, or a configuration that cannot work;

@@ -1,0 +1,29 @@
+#pragma once
+// The far-field tile: a second, closer look at the middle of the frame (DetectorConfig::tile_px).
+// Plain geometry on boxes, no OpenCV DNN.
+
+#include <vector>
+
+#include "semvtr/core/types.hpp"
+
+namespace semvtr::detail {
+
+struct PixelRect {
+  int x = 0, y = 0, width = 0, height = 0;
+  bool operator==(const PixelRect&) const = default;
+};
+
+// The square of `side` pixels (at most the frame's shorter side) centred on the frame's middle
+// column and at `center_y` (0 top .. 1 bottom) of its height, moved inside the frame.
+PixelRect tile_rect(int frame_width, int frame_height, int side, float center_y);
+
+// The whole frame's detections and those the tile adds: a tile detection (boxes in tile pixels)
+// is moved into the frame; it is left out when it touches a tile edge inside the frame (the
+// object is cut there, and the whole frame sees it bigger) or when it repeats a whole-frame
+// detection of its class (IoU above `max_iou`, or lying mostly inside it). Strongest first, at
+// most `max_keep`.
+std::vector<Detection> merge_tile(std::vector<Detection> whole, const std::vector<Detection>& tile,
+                                  const PixelRect& rect, int frame_width, int frame_height,
+                                  float max_iou, int max_keep);
+
+}  // namespace semvtr::detail

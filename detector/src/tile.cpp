@@ -1,0 +1,62 @@
+#include "detail/tile.hpp"
+
+#include <algorithm>
+
+#include "detail/decode.hpp"
+
+namespace semvtr::detail {
+namespace {
+
+// Pixels from a tile edge within which a box counts as cut by it.
+constexpr float kEdgePx = 2.0f;
+
+bool cut_by_tile(const Box& b, const PixelRect& r, int frame_width, int frame_height) {
+  const bool left = r.x > 0 && b.x1 <= r.x + kEdgePx;
+  const bool top = r.y > 0 && b.y1 <= r.y + kEdgePx;
+  const bool right = r.x + r.width < frame_width && b.x2 >= r.x + r.width - kEdgePx;
+  const bool bottom = r.y + r.height < frame_height && b.y2 >= r.y + r.height - kEdgePx;
+  return left || top || right || bottom;
+}
+
+float overlap_of_smaller(const Box& a, const Box& b) {
+  const Box both{std::max(a.x1, b.x1), std::max(a.y1, b.y1), std::min(a.x2, b.x2), std::min(a.y2, b.y2)};
+  const float smaller = std::min(a.area(), b.area());
+  return smaller > 0 ? both.area() / smaller : 0.0f;
+}
+
+// Against the first `count` of `whole`: the frame's own detections.
+bool repeats(const Detection& d, const std::vector<Detection>& whole, std::size_t count,
+             float max_iou) {
+  // Mostly inside: the tile's closer look may find a part of what the frame saw whole.
+  constexpr float kInside = 0.7f;
+  return std::any_of(whole.begin(), whole.begin() + count, [&](const Detection& w) {
+    return w.class_id == d.class_id &&
+           (iou(w.box, d.box) > max_iou || overlap_of_smaller(w.box, d.box) > kInside);
+  });
+}
+
+}  // namespace
+
+PixelRect tile_rect(int frame_width, int frame_height, int side, float center_y) {
+  side = std::clamp(side, 1, std::max(1, std::min(frame_width, frame_height)));
+  const int x = (frame_width - side) / 2;
+  const int y = static_cast<int>(center_y * frame_height - 0.5f * side + 0.5f);
+  return {x, std::clamp(y, 0, frame_height - side), side, side};
+}
+
+std::vector<Detection> merge_tile(std::vector<Detection> whole, const std::vector<Detection>& tile,
+                                  const PixelRect& rect, int frame_width, int frame_height,
+                                  float max_iou, int max_keep) {
+  const std::size_t from_whole = whole.size();
+  for (Detection d : tile) {
+    d.box = {d.box.x1 + rect.x, d.box.y1 + rect.y, d.box.x2 + rect.x, d.box.y2 + rect.y};
+    if (cut_by_tile(d.box, rect, frame_width, frame_height)) continue;
+    if (!repeats(d, whole, from_whole, max_iou)) whole.push_back(d);
+  }
+  std::stable_sort(whole.begin(), whole.end(),
+                   [](const Detection& a, const Detection& b) { return a.confidence > b.confidence; });
+  if (whole.size() > std::size_t(max_keep)) whole.resize(max_keep);
+  return whole;
+}
+
+}  // namespace semvtr::detail
