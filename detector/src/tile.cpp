@@ -24,14 +24,15 @@ float overlap_of_smaller(const Box& a, const Box& b) {
   return smaller > 0 ? both.area() / smaller : 0.0f;
 }
 
-// Against the first `count` of `whole`: the frame's own detections.
+// Against the first `count` of `whole`: the frame's own detections, of any class (a label the
+// closer look gives the same object is a flip, not another object).
 bool repeats(const Detection& d, const std::vector<Detection>& whole, std::size_t count,
              float max_iou) {
   // Mostly inside: the tile's closer look may find a part of what the frame saw whole.
   constexpr float kInside = 0.7f;
   return std::any_of(whole.begin(), whole.begin() + count, [&](const Detection& w) {
-    return w.class_id == d.class_id &&
-           (iou(w.box, d.box) > max_iou || overlap_of_smaller(w.box, d.box) > kInside);
+    return iou(w.box, d.box) > max_iou ||
+           (w.class_id == d.class_id && overlap_of_smaller(w.box, d.box) > kInside);
   });
 }
 

@@ -54,10 +54,19 @@ TEST_CASE("what the whole frame found already is not added again") {
   const auto whole = det(3, {400, 200, 480, 280}, 0.5f);
   const auto same = det(3, {124, 112, 200, 188}, 0.9f);        // IoU 0.9 with it in frame pixels
   const auto part = det(3, {130, 120, 160, 150}, 0.9f);        // inside it
-  const auto other_class = det(4, {124, 112, 200, 188}, 0.9f);  // the same place, another class
-  const auto merged = detail::merge_tile({whole}, {same, part, other_class}, r, 856, 480, 0.5f, 10);
+  const auto merged = detail::merge_tile({whole}, {same, part}, r, 856, 480, 0.5f, 10);
+  REQUIRE(merged.size() == 1);
+  CHECK(merged[0] == whole);
+}
+
+TEST_CASE("another label the tile gives an object the whole frame saw is left out") {
+  const PixelRect r{278, 90, 300, 300};
+  const auto whole = det(3, {400, 200, 480, 280}, 0.5f);
+  const auto flipped = det(4, {124, 112, 200, 188}, 0.9f);  // IoU 0.9, another class
+  const auto part = det(4, {130, 120, 160, 150}, 0.9f);     // inside it, another class: kept
+  const auto merged = detail::merge_tile({whole}, {flipped, part}, r, 856, 480, 0.5f, 10);
   REQUIRE(merged.size() == 2);
-  CHECK(merged[0].class_id == 4);  // strongest first
+  CHECK(merged[0].box == Box{408, 210, 438, 240});
   CHECK(merged[1] == whole);
 }
 

@@ -20,8 +20,8 @@ PixelRect tile_rect(int frame_width, int frame_height, int side, float center_y)
 // The whole frame's detections and those the tile adds: a tile detection (boxes in tile pixels)
 // is moved into the frame; it is left out when it touches a tile edge inside the frame (the
 // object is cut there, and the whole frame sees it bigger) or when it repeats a whole-frame
-// detection of its class (IoU above `max_iou`, or lying mostly inside it). Strongest first, at
-// most `max_keep`.
+// detection: of any class with an IoU above `max_iou` (another label for the same object), of
+// its class lying mostly inside it. Strongest first, at most `max_keep`.
 std::vector<Detection> merge_tile(std::vector<Detection> whole, const std::vector<Detection>& tile,
                                   const PixelRect& rect, int frame_width, int frame_height,
                                   float max_iou, int max_keep);
