@@ -6,6 +6,7 @@ add_library(semvtr_core
   src/one_to_one.cpp
   src/similarity.cpp
   src/flicker_filter.cpp
+  src/label_vote.cpp
   src/scene_index.cpp
   src/line_search.cpp
   src/sequence_matcher.cpp

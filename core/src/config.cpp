@@ -24,6 +24,12 @@ template <class Fn> void visit(FlickerConfig& c, Fn&& f) {
   f("grow", c.grow);
   f("min_overlap", c.min_overlap);
 }
+template <class Fn> void visit(LabelVoteConfig& c, Fn&& f) {
+  f("frames", c.frames);
+  f("grow", c.grow);
+  f("min_overlap", c.min_overlap);
+  f("max_missed", c.max_missed);
+}
 template <class Fn> void visit(SimilarityConfig& c, Fn&& f) {
   f("alpha", c.alpha);
   f("scene_score", c.scene_score);
@@ -114,6 +120,7 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
 template <class Fn> void visit_sections(Config& c, Fn&& f) {
   f("filter", c.filter);
   f("flicker", c.flicker);
+  f("labels", c.labels);
   f("similarity", c.similarity);
   f("matcher", c.matcher);
   f("controller", c.controller);
@@ -240,6 +247,10 @@ void check_ranges(const Config& c) {
   need(c.flicker.min_seen >= 1 && (c.flicker.frames <= 1 || c.flicker.min_seen <= c.flicker.frames), "flicker.min_seen",
        "must be 1..frames");
   need(c.flicker.grow > 0, "flicker.grow", "must be > 0");
+  need(c.labels.frames >= 0 && c.labels.frames <= 1000, "labels.frames", "must be 0..1000");
+  need(c.labels.grow > 0, "labels.grow", "must be > 0");
+  need(c.labels.min_overlap > 0 && c.labels.min_overlap <= 1, "labels.min_overlap", "must be within (0, 1]");
+  need(c.labels.max_missed >= 0 && c.labels.max_missed <= 1000, "labels.max_missed", "must be 0..1000");
   need(c.similarity.alpha > 0, "similarity.alpha", "must be > 0");
   need(c.matcher.window >= 1 && c.matcher.window <= 200, "matcher.window", "must be 1..200");
   need(c.matcher.cell_floor >= 0 && c.matcher.cell_floor < 1, "matcher.cell_floor", "must be within 0..1");

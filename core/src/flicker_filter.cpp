@@ -5,19 +5,6 @@
 
 namespace semvtr {
 
-namespace {
-
-// Overlap of two boxes grown by `grow` about their centres: the same object one frame later has
-// moved by a fraction of its size, even while the drone turns.
-float grown_iou(const Box& a, const Box& b, float grow) {
-  const Box ga = a.scaled(grow), gb = b.scaled(grow);
-  const float inter = intersection_area(ga, gb);
-  const float uni = ga.area() + gb.area() - inter;
-  return uni > 0 ? inter / uni : 0.0f;
-}
-
-}  // namespace
-
 FlickerFilter::FlickerFilter(FlickerConfig config) : config_(config) {}
 
 // The best-overlapping track of the same class not yet taken this frame (-1: none).

@@ -20,7 +20,7 @@ std::string_view to_string(MissionState state) {
 
 // ---------------------------------------------------------------------------------------------
 TeachRecorder::TeachRecorder(std::string name, CameraSize camera, const Config& config)
-    : config_(config) {
+    : config_(config), labels_(config.labels) {
   route_.name = std::move(name);
   route_.camera = camera;
 }
@@ -28,9 +28,10 @@ TeachRecorder::TeachRecorder(std::string name, CameraSize camera, const Config& 
 std::optional<Keyframe> TeachRecorder::observe(double t_s, const std::vector<Detection>& detections,
                                                const VehicleState& vehicle) {
   if (!start_s_) start_s_ = t_s;
+  // Every frame votes, keyframe or not: the names follow the objects between keyframes.
+  Scene scene = labels_.update(filter_detections(detections, config_.filter));
   if (last_keyframe_s_ && t_s - *last_keyframe_s_ < config_.mission.keyframe_interval_s - 1e-9)
     return std::nullopt;
-  Scene scene = filter_detections(detections, config_.filter);
   if (static_cast<int>(scene.objects.size()) < config_.mission.min_objects_per_keyframe)
     return std::nullopt;
   last_keyframe_s_ = t_s;
@@ -73,7 +74,8 @@ Repeater::Repeater(std::shared_ptr<const Route> route, const Config& config)
     : route_(std::move(route)), config_(config), blind_(blind_stretches(*route_, config.mission)),
       end_scene_(end_scene(*route_, config)),
       matcher_(route_, config.matcher, config.similarity),
-      controller_(route_, config.controller, config.similarity), flicker_(config.flicker) {}
+      controller_(route_, config.controller, config.similarity), flicker_(config.flicker),
+      labels_(config.labels) {}
 
 double Repeater::progress() const {
   if (!keyframe_ || route_->size() < 2) return state_ == MissionState::finished ? 1.0 : 0.0;
@@ -223,7 +225,7 @@ RepeatStep Repeater::finish(RepeatStep step, std::string event) {
 RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detections,
                              const VehicleState& vehicle) {
   RepeatStep step;
-  step.scene = filter_detections(detections, config_.filter);
+  step.scene = labels_.update(filter_detections(detections, config_.filter));
   // The funnel lane reads every frame: one object missed there pairs the others differently and
   // the yaw swings, so it gets the objects that stay.
   const Scene steady = flicker_.update(step.scene);

@@ -10,6 +10,13 @@ Box Box::scaled(float factor) const {
   return {cx - hw, cy - hh, cx + hw, cy + hh};
 }
 
+float grown_iou(const Box& a, const Box& b, float grow) {
+  const Box ga = a.scaled(grow), gb = b.scaled(grow);
+  const float inter = intersection_area(ga, gb);
+  const float uni = ga.area() + gb.area() - inter;
+  return uni > 0 ? inter / uni : 0.0f;
+}
+
 bool clear_x(const Box& b, CameraSize camera, double border_px) {
   return b.x1 > border_px && b.x2 < camera.width_px - border_px && b.width() > 0;
 }

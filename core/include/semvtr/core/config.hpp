@@ -31,6 +31,16 @@ struct FlickerConfig {
   float min_overlap = 0.2f; // grown boxes overlapping at least this (IoU) are the same object
 };
 
+// Ours: a real network calls one object by several names from frame to frame (a button "kite",
+// then "surfboard"; a jug "vase", then "kite"). Each object tracked over the frames keeps the
+// name with the most confidence behind it (label_vote.hpp), in the teach and in the repeat alike.
+struct LabelVoteConfig {
+  int frames = 0;           // a vote's weight halves over this many frames (0: off, names pass)
+  float grow = 2.0f;        // boxes grown about their centres before they are compared
+  float min_overlap = 0.3f; // grown boxes overlapping at least this (IoU) are the same object
+  int max_missed = 3;       // frames an object may go unseen before its votes are forgotten
+};
+
 enum class SceneScore {
   one_to_one,  // sum over a one-to-one same-class matching / larger object count (method.md)
   best_match,  // authors' code: each current object's best same-class score / current count
@@ -224,6 +234,7 @@ struct Config {
   std::string profile = "default";
   FilterConfig filter;
   FlickerConfig flicker;
+  LabelVoteConfig labels;
   SimilarityConfig similarity;
   MatcherConfig matcher;
   ControllerConfig controller;

@@ -12,6 +12,7 @@
 #include "semvtr/core/config.hpp"
 #include "semvtr/core/flicker_filter.hpp"
 #include "semvtr/core/funnel_controller.hpp"
+#include "semvtr/core/label_vote.hpp"
 #include "semvtr/core/sequence_matcher.hpp"
 #include "semvtr/core/similarity.hpp"
 #include "semvtr/core/types.hpp"
@@ -34,6 +35,7 @@ class TeachRecorder {
 
  private:
   Config config_;
+  LabelVote labels_;
   Route route_;
   std::optional<double> start_s_, last_keyframe_s_;
 };
@@ -96,6 +98,7 @@ class Repeater {
   SequenceMatcher matcher_;
   FunnelController controller_;
   FlickerFilter flicker_;
+  LabelVote labels_;
   MissionState state_ = MissionState::relocalizing;
   std::optional<double> start_s_, last_observation_s_, last_localized_s_, last_frame_s_;
   std::optional<double> track_start_s_;  // when the repeat last relocalized (its track began)

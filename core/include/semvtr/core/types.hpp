@@ -33,6 +33,10 @@ inline float intersection_area(const Box& a, const Box& b) {
   return (w > 0 && h > 0) ? w * h : 0.0f;
 }
 
+// IoU of two boxes grown by `grow` about their centres: the same object one frame later has
+// moved by a fraction of its size, even while the drone turns.
+float grown_iou(const Box& a, const Box& b, float grow);
+
 // One object reported by a detector: COCO class id (0..79, see coco.hpp) and name.
 struct Detection {
   int class_id = -1;
