@@ -104,7 +104,10 @@ void Repeater::measure_end_size(const MatchResult& match, const Scene& scene, co
   if (vehicle.altitude_m && taught_m)
     heights = ViewHeights{{lens.camera_hfov_deg, lens.camera_pitch_deg}, *vehicle.altitude_m, *taught_m};
   scale = median_scale_ratio(scene, end_scene_, route_->camera, config_.similarity, lens.border_px, heights);
-  at_end_size_ = scale && *scale >= mission.end_min_scale;
+  // A view that shows none of the end's objects says nothing of their size: a real network
+  // misses them now and then, and dropping the hold then let the drone fly on past the end.
+  if (!scale) return;
+  at_end_size_ = *scale >= mission.end_min_scale;
   scale_streak_ = at_end_size_ ? scale_streak_ + 1 : 0;  // one noisy frame can show the size
 }
 

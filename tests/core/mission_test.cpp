@@ -231,6 +231,24 @@ TEST_CASE("the end waits until the last keyframe's objects have their taught siz
   CHECK(m.state() == MissionState::finished);
 }
 
+TEST_CASE("a view that misses the end's objects keeps the drone holding at the end", "[mission]") {
+  const auto corridor = test::make_corridor(120, 17);
+  Mission m = repeating(corridor, 120);
+  std::mt19937_64 rng(5);
+  int f = 0;
+  for (double s = 100; s < 119; s += 1.0, ++f) m.observe(f * 0.2, objects(corridor.observe(s, rng)));
+  const Scene end = corridor.observe(119, rng);
+  REQUIRE(m.observe(f * 0.2, objects(end)).command.forward == 0.0);
+  // The network misses everything for a frame: no size to measure, not a smaller one.
+  const Mission::Step missed = m.observe(++f * 0.2, {});
+  REQUIRE(missed.repeat);
+  CHECK(missed.repeat->localized);
+  CHECK(missed.command.forward == 0.0);
+  // The end's objects again: the end confirms as if the frame had not been missed.
+  for (int k = 0; k < 6 && m.state() != MissionState::finished; ++k) m.observe(++f * 0.2, objects(end));
+  CHECK(m.state() == MissionState::finished);
+}
+
 TEST_CASE("matched short of the end with its objects at their taught size, the drone stops flying forward", "[mission]") {
   // Sixty keyframes: each its own landmark (all centred, so the funnel lane is quiet) and a tv
   // ahead that grows as it comes nearer. The view of keyframe 30 with the tv as large as at the

@@ -178,7 +178,7 @@ struct MissionConfig {
   // large relative to how they were taught (median_scale_ratio, which ignores cut-off sizes):
   // along the view axis the matcher is loose, object scale is not. 0 disables it (the paper).
   double end_min_scale = 0.95;
-  int end_scale_frames = 3;           // ... in this many consecutive observations
+  int end_scale_frames = 3;           // ... in this many observations that measure it, in a row
   // Ours: once there, stop flying forward while the end is confirmed (it otherwise overshot).
   bool end_hold = true;
   // ... and already when matched this many keyframes short of the end, facing the end's way: a
