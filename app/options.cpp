@@ -63,6 +63,7 @@ bool parse_detector_option(const Args& args, std::size_t& i, DetectorConfig& con
   } else if (a == "--size") parse_size(option_value(args, i), config);
   else if (a == "--threshold") config.confidence_threshold = float(number_value(args, i));
   else if (a == "--tile") config.tile_px = int_value(args, i);
+  else if (a == "--tiles") config.tile_count = int_value(args, i);
   else if (a == "--tile-center-y") config.tile_center_y = float(number_value(args, i));
   else return false;
   return true;

@@ -23,6 +23,7 @@ inline constexpr const char* kDetectorOptionsHelp =
     "  --threshold T       detector confidence threshold, 0..1 (default 0.4)\n"
     "  --tile PX           also read a PX x PX square of the frame's middle at the input size,\n"
     "                      for far objects (default 0: off; costs a second pass per frame)\n"
+    "  --tiles N           N such tiles in a row, each overlapping the next by half (default 1)\n"
     "  --tile-center-y F   the tile's centre, 0 top .. 1 bottom of the frame (default 0.5)\n";
 
 // If args[i] is a detector option, applies it (consuming its value) and returns true.

@@ -27,6 +27,7 @@ template <class Config, class Fn> void visit(Config& c, Fn&& f) {
   f("cuda", c.cuda);
   f("tile_px", c.tile_px);
   f("tile_center_y", c.tile_center_y);
+  f("tile_count", c.tile_count);
 }
 
 constexpr std::array<std::pair<DetectorKind, const char*>, 3> kKindNames = {{
@@ -84,6 +85,7 @@ void check_ranges(const DetectorConfig& c) {
   if (c.max_detections < 1) bad("max_detections", "must be at least 1");
   if (c.tile_px != 0 && c.tile_px < 16) bad("tile_px", "must be 0 (no tile) or at least 16 pixels");
   if (c.tile_center_y < 0 || c.tile_center_y > 1) bad("tile_center_y", "must be within 0..1");
+  if (c.tile_count < 1 || c.tile_count > 4) bad("tile_count", "must be 1..4");
   if (c.kind == DetectorKind::nanodet_onnx && (c.input_width % 32 || c.input_height % 32))
     bad("input_width", "NanoDet's input must be a multiple of 32 pixels (strides 8, 16, 32)");
 }

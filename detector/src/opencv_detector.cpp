@@ -82,10 +82,13 @@ class OpenCvDetector : public Detector {
     times_ = {};
     auto found = read(bgr);
     if (config_.tile_px == 0) return found;
-    const auto r = detail::tile_rect(bgr.cols, bgr.rows, config_.tile_px, config_.tile_center_y);
-    const auto in_tile = read(bgr(cv::Rect(r.x, r.y, r.width, r.height)));
-    return detail::merge_tile(std::move(found), in_tile, r, bgr.cols, bgr.rows, config_.nms_iou,
-                              config_.max_detections);
+    for (const auto& r : detail::tile_row(bgr.cols, bgr.rows, config_.tile_px, config_.tile_count,
+                                          config_.tile_center_y)) {
+      const auto in_tile = read(bgr(cv::Rect(r.x, r.y, r.width, r.height)));
+      found = detail::merge_tile(std::move(found), in_tile, r, bgr.cols, bgr.rows, config_.nms_iou,
+                                 config_.max_detections);
+    }
+    return found;
   }
 
   StageTimes last_stage_times() const override { return times_; }
@@ -94,7 +97,7 @@ class OpenCvDetector : public Detector {
     std::ostringstream s;
     s << kind_name(config_.kind) << " " << config_.model_path << " " << config_.input_width
       << "x" << config_.input_height << " " << (use_cuda(config_) ? "cuda" : "cpu");
-    if (config_.tile_px) s << " + tile " << config_.tile_px << " px";
+    if (config_.tile_px) s << " + " << config_.tile_count << " tile(s) of " << config_.tile_px << " px";
     return s.str();
   }
 

@@ -24,13 +24,12 @@ float overlap_of_smaller(const Box& a, const Box& b) {
   return smaller > 0 ? both.area() / smaller : 0.0f;
 }
 
-// Against the first `count` of `whole`: the frame's own detections, of any class (a label the
-// closer look gives the same object is a flip, not another object).
-bool repeats(const Detection& d, const std::vector<Detection>& whole, std::size_t count,
-             float max_iou) {
+// Against the detections so far, of any class (a label the closer look gives the same object is
+// a flip, not another object).
+bool repeats(const Detection& d, const std::vector<Detection>& whole, float max_iou) {
   // Mostly inside: the tile's closer look may find a part of what the frame saw whole.
   constexpr float kInside = 0.7f;
-  return std::any_of(whole.begin(), whole.begin() + count, [&](const Detection& w) {
+  return std::any_of(whole.begin(), whole.end(), [&](const Detection& w) {
     return iou(w.box, d.box) > max_iou ||
            (w.class_id == d.class_id && overlap_of_smaller(w.box, d.box) > kInside);
   });
@@ -45,14 +44,25 @@ PixelRect tile_rect(int frame_width, int frame_height, int side, float center_y)
   return {x, std::clamp(y, 0, frame_height - side), side, side};
 }
 
+std::vector<PixelRect> tile_row(int frame_width, int frame_height, int side, int count, float center_y) {
+  const PixelRect middle = tile_rect(frame_width, frame_height, side, center_y);
+  const int step = middle.width / 2;
+  std::vector<PixelRect> row;
+  for (int k = 0; k < count; ++k) {
+    PixelRect r = middle;
+    r.x = std::clamp(middle.x + (2 * k - (count - 1)) * step / 2, 0, frame_width - r.width);
+    row.push_back(r);
+  }
+  return row;
+}
+
 std::vector<Detection> merge_tile(std::vector<Detection> whole, const std::vector<Detection>& tile,
                                   const PixelRect& rect, int frame_width, int frame_height,
                                   float max_iou, int max_keep) {
-  const std::size_t from_whole = whole.size();
-  for (Detection d : tile) {
+  for (Detection d : tile) {  // strongest first: of two names for one object the stronger stays
     d.box = {d.box.x1 + rect.x, d.box.y1 + rect.y, d.box.x2 + rect.x, d.box.y2 + rect.y};
     if (cut_by_tile(d.box, rect, frame_width, frame_height)) continue;
-    if (!repeats(d, whole, from_whole, max_iou)) whole.push_back(d);
+    if (!repeats(d, whole, max_iou)) whole.push_back(d);
   }
   std::stable_sort(whole.begin(), whole.end(),
                    [](const Detection& a, const Detection& b) { return a.confidence > b.confidence; });

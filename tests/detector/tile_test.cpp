@@ -78,3 +78,39 @@ TEST_CASE("the merged detections are strongest first and at most max_keep") {
   CHECK(merged[0].confidence == 0.5f);
   CHECK(merged[1].confidence == 0.45f);
 }
+
+TEST_CASE("tiles in a row overlap by half a tile about the frame's middle") {
+  CHECK(detail::tile_row(856, 480, 300, 1, 0.5f) == std::vector<PixelRect>{{278, 90, 300, 300}});
+  CHECK(detail::tile_row(856, 480, 300, 2, 0.5f) ==
+        std::vector<PixelRect>{{203, 90, 300, 300}, {353, 90, 300, 300}});
+  CHECK(detail::tile_row(856, 480, 300, 3, 0.5f) ==
+        std::vector<PixelRect>{{128, 90, 300, 300}, {278, 90, 300, 300}, {428, 90, 300, 300}});
+}
+
+TEST_CASE("a row wider than the frame stays inside it") {
+  const auto row = detail::tile_row(856, 480, 400, 4, 0.5f);  // 400 + 3 x 200 = 1000 px
+  REQUIRE(row.size() == 4);
+  CHECK(row.front().x == 0);
+  CHECK(row.back().x == 456);
+}
+
+TEST_CASE("an object found by two overlapping tiles is added once") {
+  const auto row = detail::tile_row(856, 480, 300, 2, 0.5f);
+  const Box in_frame{400, 200, 450, 250};  // inside both tiles
+  const auto local = [&](const PixelRect& r) {
+    return det(5, {in_frame.x1 - r.x, in_frame.y1 - r.y, in_frame.x2 - r.x, in_frame.y2 - r.y}, 0.7f);
+  };
+  auto found = detail::merge_tile({}, {local(row[0])}, row[0], 856, 480, 0.5f, 10);
+  found = detail::merge_tile(std::move(found), {local(row[1])}, row[1], 856, 480, 0.5f, 10);
+  REQUIRE(found.size() == 1);
+  CHECK(found[0].box == in_frame);
+}
+
+TEST_CASE("of two names the tile gives one object, the stronger is kept") {
+  const PixelRect r{278, 90, 300, 300};
+  const auto kite = det(38, {100, 100, 160, 150}, 0.5f);
+  const auto surfboard = det(41, {102, 100, 162, 150}, 0.43f);
+  const auto merged = detail::merge_tile({}, {kite, surfboard}, r, 856, 480, 0.5f, 10);
+  REQUIRE(merged.size() == 1);
+  CHECK(merged[0].class_id == 38);
+}

@@ -54,6 +54,9 @@ struct DetectorConfig {
   // gives them frame_width / tile_px times more. Costs a second forward pass per frame.
   int tile_px = 0;
   float tile_center_y = 0.5f;                    // 0 top .. 1 bottom of the frame
+  // Tiles in a row about the middle, each overlapping the next by half its side (1..4): a wider
+  // band at full resolution, one more forward pass each.
+  int tile_count = 1;
 };
 
 // A model or labels file that is missing or unreadable, or a configuration that cannot work;
