@@ -16,6 +16,7 @@
 #include "semvtr/core/config.hpp"
 #include "semvtr/core/sequence_matcher.hpp"
 #include "semvtr/core/similarity.hpp"
+#include "semvtr/storage/data_dir_lock.hpp"
 #include "semvtr/storage/route_store.hpp"
 
 namespace semvtr::app {
@@ -26,7 +27,8 @@ constexpr const char* kRouteHelp =
     "       semvtr route localize --route ID (--video FILE | --frames DIR) [options]\n"
     "teach-frames builds a route from every K-th frame (scenes with too few objects are\n"
     "skipped) and stores it; localize prints, per K-th frame, the matched keyframe, score and\n"
-    "localized flag as JSON lines.\n\noptions:\n"
+    "localized flag as JSON lines. teach-frames locks DATA as `semvtr serve` does, so it is\n"
+    "refused while a server uses DATA; localize only reads and runs beside one.\n\noptions:\n"
     "  --every K           use every K-th frame (default 1)\n"
     "  --fps F             frame rate of an image folder, for timestamps (default 30)\n"
     "  --data DIR          data directory holding routes/ (default semvtr-data)\n"
@@ -93,8 +95,20 @@ std::vector<std::uint8_t> thumbnail(const cv::Mat& bgr) {
   return jpeg;
 }
 
+// A command that changes the store holds DATA's lock, as a server does: one writer per DATA.
+DataDirLock lock_data_dir(const std::string& data) {
+  try {
+    return DataDirLock(data);
+  } catch (const StoreError& e) {
+    if (e.kind != StoreError::Kind::in_use) throw;
+    throw StoreError(e.kind, std::string(e.what()) +
+                                 "; while `semvtr serve` runs, change its routes through its REST API (/api/routes)");
+  }
+}
+
 int teach_frames(const RouteArgs& r) {
   if (r.name.empty()) throw std::invalid_argument("teach-frames needs --name NAME");
+  const DataDirLock lock = lock_data_dir(r.data);  // first: refused before anything is written
   const Config config = load_config(r);
   RouteStore store(r.data);
   const std::string id = store.make_id(r.name);
@@ -122,6 +136,8 @@ int teach_frames(const RouteArgs& r) {
 int localize(const RouteArgs& r) {
   if (r.route.empty()) throw std::invalid_argument("localize needs --route ID");
   const Config config = load_config(r);
+  // No lock: it only reads, and reads are safe beside a writer (manifests are replaced by rename,
+  // a record being appended reads as a torn tail, a removed route as not found).
   const LoadedRoute loaded = RouteStore(r.data).load(r.route);
   for (const auto& w : loaded.warnings) std::cerr << "semvtr route localize: " << w << "\n";
   SequenceMatcher matcher(std::make_shared<const Route>(loaded.route), config.matcher,

@@ -74,7 +74,7 @@ target_include_directories(detector_tests PRIVATE ${PROJECT_SOURCE_DIR}/detector
 
 semvtr_test(detector_cli_tests
   SOURCES detector/route_frames_test.cpp
-  LIBS opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json)
+  LIBS semvtr_storage opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json)
 target_compile_definitions(detector_cli_tests PRIVATE SEMVTR_BINARY="$<TARGET_FILE:semvtr>")
 add_dependencies(detector_cli_tests semvtr)
 

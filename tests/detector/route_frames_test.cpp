@@ -2,6 +2,9 @@
 // across dog.jpg (the bicycle and the car are the landmarks) taught from an image folder and
 // relocalized from a video of the same pan at twice the speed.
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -10,6 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+
+#include "semvtr/storage/data_dir_lock.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -20,7 +25,7 @@ const std::string kModels = SEMVTR_SOURCE_DIR "/models/";
 constexpr int kFrames = 30, kStep = 8;  // 30 crops 8 px apart
 
 // Runs the semvtr binary; returns its standard output as lines and sets `status`.
-std::vector<std::string> semvtr(const std::string& args, int& status) {
+std::vector<std::string> run_semvtr(const std::string& args, int& status) {
   const std::string cmd = std::string(SEMVTR_BINARY) + " " + args + " --model " + kModels +
                           "ssd_mobilenet_v2_coco.onnx --labels " + kModels + "coco_labels.txt";
   FILE* pipe = popen(cmd.c_str(), "r");
@@ -38,6 +43,14 @@ std::vector<std::string> semvtr(const std::string& args, int& status) {
   }
   status = pclose(pipe);
   return lines;
+}
+
+// Every entry of a folder, hidden ones too (staging folders), sorted.
+std::vector<std::string> entries(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 cv::Mat pan_frame(const cv::Mat& photo, int i) {
@@ -75,7 +88,7 @@ TEST_CASE("a route taught from a folder pan relocalizes a video of the pan frame
   PanFixture pan("relocalize");
   const std::string data = " --data " + (pan.dir / "data").string();
   int status = -1;
-  const auto taught = semvtr("route teach-frames --name 'Porch pan' --frames " +
+  const auto taught = run_semvtr("route teach-frames --name 'Porch pan' --frames " +
                              (pan.dir / "frames").string() + data, status);
   REQUIRE(status == 0);
   REQUIRE(taught.size() == 1u);
@@ -83,7 +96,7 @@ TEST_CASE("a route taught from a folder pan relocalizes a video of the pan frame
   CHECK(summary["route"] == "porch-pan");
   CHECK(summary["keyframes"] == kFrames);
 
-  const auto lines = semvtr("route localize --route porch-pan --every 2 --video " +
+  const auto lines = run_semvtr("route localize --route porch-pan --every 2 --video " +
                             (pan.dir / "pan.avi").string() + data, status);
   REQUIRE(status == 0);
   REQUIRE(lines.size() == std::size_t(kFrames / 2));
@@ -105,8 +118,36 @@ TEST_CASE("localize names a route that does not exist") {
   if (!fs::exists(kModels + "ssd_mobilenet_v2_coco.onnx")) return;
   PanFixture pan("missing");
   int status = 0;
-  semvtr("route localize --route nowhere --frames " + (pan.dir / "frames").string() +
+  run_semvtr("route localize --route nowhere --frames " + (pan.dir / "frames").string() +
              " --data " + (pan.dir / "data").string() + " 2>&1",
          status);
   CHECK(status != 0);
+}
+
+TEST_CASE("route teach-frames is refused while another process holds DATA; localize reads it anyway") {
+  if (!fs::exists(kModels + "ssd_mobilenet_v2_coco.onnx")) return;
+  PanFixture pan("locked");
+  const fs::path data = pan.dir / "data";
+  const std::string frames = " --every 10 --frames " + (pan.dir / "frames").string() + " --data " + data.string();
+  int status = -1;
+  const auto taught = run_semvtr("route teach-frames --name 'Porch pan'" + frames, status);
+  REQUIRE(status == 0);  // nobody holds DATA: taught
+  REQUIRE(taught.size() == 1u);
+  CHECK(json::parse(taught[0])["keyframes"] == kFrames / 10);
+  const std::vector<std::string> before = entries(data / "routes");
+  REQUIRE(before == std::vector<std::string>{"porch-pan"});
+
+  const semvtr::DataDirLock server(data);  // as `semvtr serve` holds it
+  const auto refused = run_semvtr("route teach-frames --name 'Second pan'" + frames + " 2>&1", status);
+  CHECK(status != 0);
+  std::string output;
+  for (const auto& l : refused) output += l + "\n";
+  INFO(output);
+  CHECK(output.find("in use by another semvtr process (pid " + std::to_string(::getpid()) + ")") != std::string::npos);
+  CHECK(output.find("REST API") != std::string::npos);
+  CHECK(entries(data / "routes") == before);  // no route, no staging folder
+
+  const auto lines = run_semvtr("route localize --route porch-pan" + frames, status);
+  CHECK(status == 0);
+  CHECK(lines.size() == std::size_t(kFrames / 10));
 }
