@@ -94,7 +94,7 @@ semvtr_test(server_tests
   SOURCES server/support.cpp server/client.cpp server/child_process.cpp server/api_test.cpp server/stream_test.cpp
           server/mission_test.cpp server/bebop_e2e_test.cpp server/detector_telemetry_test.cpp
           server/connection_test.cpp server/boundary_test.cpp
-          server/route_recorder_test.cpp server/fault_test.cpp
+          server/route_recorder_test.cpp server/fault_test.cpp server/teach_start_test.cpp
   LIBS semvtr_server semvtr_bebop semvtr_detector Boost::headers Threads::Threads opencv_core)
 # boundary_test runs the io loop of server/src/detail directly.
 target_include_directories(server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/src)

@@ -451,6 +451,10 @@ RouteManifest Pipeline::wait_route_closed(std::unique_lock<std::mutex>& lock) {
 }
 
 void Pipeline::stop_mission_locked(const std::string& reason) {
+  if (starting_teach_ && !starting_teach_->cancelled) {
+    starting_teach_->cancelled = reason;
+    log("info", "teach cancelled while its route was being created: " + reason);
+  }
   if (pending_) {
     if (pending_->kind == Pending::Kind::teach) close_route_locked({{"cancelled", reason}}, "cancelled: " + reason, {});
     pending_.reset();
@@ -492,6 +496,8 @@ void Pipeline::ensure_idle_locked() const {
 }
 
 void Pipeline::ensure_no_mission_locked() const {
+  if (starting_teach_)
+    throw MissionError(MissionError::Kind::conflict, "a teach is starting (its route is being created): wait or stop it");
   if (pending_)
     throw MissionError(MissionError::Kind::conflict, "a mission is starting: stop it first");
   if (is_active(mission_.state()))
@@ -499,16 +505,49 @@ void Pipeline::ensure_no_mission_locked() const {
                        "the mission is " + std::string(to_string(mission_.state())) + ": stop it first");
 }
 
-RouteManifest Pipeline::teach(const std::string& name, Pilot pilot) {
-  std::lock_guard lock(mutex_);
+void Pipeline::ensure_can_teach_locked(Pilot pilot) const {
   ensure_idle_locked();
   if (pilot == Pilot::autopilot && !simulator_)
     throw MissionError(MissionError::Kind::conflict, "the teach autopilot needs the simulator (--drone sim)");
-  const std::string id = store_.make_id(name);
+}
+
+// The route folder is created (mkdir, writes, fsyncs) outside the lock, so that a slow disk
+// never stalls the control loop; starting_teach_ keeps other missions out meanwhile, and a stop
+// meanwhile cancels the teach before it takes off.
+RouteManifest Pipeline::teach(const std::string& name, Pilot pilot) {
+  {
+    std::lock_guard lock(mutex_);
+    ensure_can_teach_locked(pilot);
+    starting_teach_.emplace();
+  }
+  std::unique_ptr<RouteWriter> writer;
+  std::string id;
+  try {
+    id = store_.make_id(name);
+    {
+      std::lock_guard lock(mutex_);
+      starting_teach_->route_id = id;  // in use from now on: DELETE refuses it
+    }
+    writer = store_.create(id, name, camera_, to_json(config_.mission));
+  } catch (...) {
+    std::lock_guard lock(mutex_);
+    starting_teach_.reset();
+    throw;
+  }
+  std::unique_lock lock(mutex_);
+  const std::optional<std::string> cancelled = starting_teach_->cancelled;
+  starting_teach_.reset();
+  try {
+    if (cancelled) throw MissionError(MissionError::Kind::conflict, "teach cancelled before it started: " + *cancelled);
+    ensure_can_teach_locked(pilot);  // e.g. the server began shutting down or the drone crashed meanwhile
+  } catch (...) {
+    lock.unlock();
+    discard_new_route(std::move(writer), id);
+    throw;
+  }
   detail::RecorderConfig writing{config_.writer_queue_keyframes, config_.writer_queue_image_bytes,
                                  config_.thumbnail_width_px, config_.thumbnail_quality};
-  recorder_ = std::make_shared<detail::RouteRecorder>(store_.create(id, name, camera_, to_json(config_.mission)),
-                                                      store_, id, writing);
+  recorder_ = std::make_shared<detail::RouteRecorder>(std::move(writer), store_, id, writing);
   recorder_->start();
   RouteManifest manifest;
   manifest.id = id;
@@ -526,8 +565,24 @@ RouteManifest Pipeline::teach(const std::string& name, Pilot pilot) {
   return manifest;
 }
 
+// A route created for a teach that then could not start: removed, not left as an empty route.
+void Pipeline::discard_new_route(std::unique_ptr<RouteWriter> writer, const std::string& route_id) noexcept {
+  writer.reset();  // closes keyframes.bin and its lock first
+  try {
+    store_.remove(route_id);
+  } catch (const std::exception& e) {
+    log_fault("route " + route_id + ", created for a teach that did not start, could not be removed: " + e.what());
+  }
+}
+
 RouteManifest Pipeline::stop_teach() {
   std::unique_lock lock(mutex_);
+  if (starting_teach_) {  // teach() removes the route it is creating
+    RouteManifest cancelled;
+    cancelled.id = starting_teach_->route_id;
+    stop_mission_locked("stopped by the operator before take-off");
+    return cancelled;
+  }
   if (pending_ && pending_->kind == Pending::Kind::teach)
     stop_mission_locked("stopped by the operator before take-off");
   else if (mission_.state() != MissionState::teaching)
@@ -633,6 +688,7 @@ bool Pipeline::manual_allowed_locked() const {
 
 bool Pipeline::route_in_use(const std::string& route_id) const {
   std::lock_guard lock(mutex_);
+  if (starting_teach_ && starting_teach_->route_id == route_id) return true;
   return route_ && route_->id == route_id && (pending_ || is_active(mission_.state()));
 }
 
@@ -671,7 +727,8 @@ json Pipeline::status_locked() const {
   json mission = {{"state", std::string(to_string(state))},
                   {"reason", (state == MissionState::finished || state == MissionState::aborted) ? mission_.reason() : ""},
                   {"pilot", std::string(to_string(state == MissionState::teaching || pending_ ? pilot_ : Pilot::none))},
-                  {"starting", pending_ ? json(pending_->kind == Pending::Kind::teach ? "teach" : "repeat") : json(nullptr)},
+                  {"starting", pending_ ? json(pending_->kind == Pending::Kind::teach ? "teach" : "repeat")
+                                       : starting_teach_ ? json("teach") : json(nullptr)},
                   {"route", nullptr}, {"keyframe", nullptr}, {"score", nullptr},
                   {"localized", false}, {"progress", nullptr}, {"elapsed_s", nullptr}};
   if (route_)

@@ -95,6 +95,9 @@ class Pipeline {
   void shutdown_flight(std::chrono::milliseconds timeout);
 
   // Commands. Throw MissionError when not possible now.
+  // teach creates the route folder outside the lock (the tick never waits on that disk work);
+  // meanwhile other missions are refused, and a stop, land or emergency cancels the teach, which
+  // then removes its new route and throws.
   RouteManifest teach(const std::string& name, Pilot pilot);
   RouteManifest stop_teach();
   void repeat(const std::string& route_id, const std::optional<std::string>& profile,
@@ -144,6 +147,8 @@ class Pipeline {
   void ensure_taking_orders_locked() const;
   void ensure_idle_locked() const;
   void ensure_no_mission_locked() const;
+  void ensure_can_teach_locked(Pilot pilot) const;
+  void discard_new_route(std::unique_ptr<RouteWriter> writer, const std::string& route_id) noexcept;
   void publish_locked(const Frame& frame, const std::vector<Detection>* detections,
                       const std::optional<Mission::Step>& step);
   void publish_video(const Frame& frame, const std::vector<Detection>* detections);
@@ -170,6 +175,12 @@ class Pipeline {
   Mission mission_;
   Pilot pilot_ = Pilot::none;
   std::unique_ptr<Pending> pending_;
+  // A teach whose route folder teach() is creating outside the lock: other missions wait for it.
+  struct StartingTeach {
+    std::string route_id;                  // empty until the id is chosen
+    std::optional<std::string> cancelled;  // a stop meanwhile: why (the teach then does not start)
+  };
+  std::optional<StartingTeach> starting_teach_;
   std::shared_ptr<detail::RouteRecorder> recorder_;  // the route being taught (or about to be)
   std::vector<Closing> closing_;  // routes whose writer thread is still writing the manifest
   bool shutting_down_ = false;    // no new orders: only stop, land and emergency

@@ -118,6 +118,11 @@ class RouteStore {
  public:
   // Creates DATA/routes if missing. Throws StoreError(io) when the directory cannot be used.
   explicit RouteStore(std::filesystem::path data_dir);
+  virtual ~RouteStore() = default;
+  RouteStore(const RouteStore&) = default;
+  RouteStore& operator=(const RouteStore&) = default;
+  RouteStore(RouteStore&&) = default;
+  RouteStore& operator=(RouteStore&&) = default;
 
   // Sorted by creation time, then id. Entries whose manifest is missing or corrupt are skipped;
   // when `problems` is given, one message per skipped entry is appended to it.
@@ -128,7 +133,8 @@ class RouteStore {
   LoadedRoute load(const std::string& id) const;
   RouteManifest manifest(const std::string& id) const;
   // Starts a new route; throws already_exists if the id is taken. `config` must be an object.
-  std::unique_ptr<RouteWriter> create(const std::string& id, const std::string& name,
+  // Virtual so that a test can hold a caller inside this disk work (mkdir, writes, fsyncs).
+  virtual std::unique_ptr<RouteWriter> create(const std::string& id, const std::string& name,
                                       CameraSize camera, const nlohmann::json& config);
   // Saves a whole route at once (e.g. built offline); the manifest name is route.name.
   RouteManifest save(const std::string& id, const Route& route, const nlohmann::json& config,
