@@ -538,8 +538,8 @@ RouteManifest Pipeline::teach(const std::string& name, Pilot pilot) {
   const std::optional<std::string> cancelled = starting_teach_->cancelled;
   starting_teach_.reset();
   try {
+    ensure_can_teach_locked(pilot);  // e.g. the server began shutting down meanwhile (503 then)
     if (cancelled) throw MissionError(MissionError::Kind::conflict, "teach cancelled before it started: " + *cancelled);
-    ensure_can_teach_locked(pilot);  // e.g. the server began shutting down or the drone crashed meanwhile
   } catch (...) {
     lock.unlock();
     discard_new_route(std::move(writer), id);

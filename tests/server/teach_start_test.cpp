@@ -134,3 +134,31 @@ TEST_CASE("a land while a teach creates its route cancels the teach and removes 
   CHECK(held.pipeline.status()["mission"]["starting"].is_null());
   CHECK_NOTHROW(held.pipeline.teach("Lab loop", Pilot::manual));  // the next teach starts
 }
+
+TEST_CASE("a teach/stop while a teach creates its route cancels the teach and removes its route",
+          "[server][mission]") {
+  HeldTeach held;
+  RouteManifest stopped;
+  CHECK(held.answers([&] { stopped = held.pipeline.stop_teach(); }));
+  CHECK(stopped.id == "lab-loop");
+  CHECK(stopped.keyframe_count == 0);
+  held.store.open();
+  CHECK_THROWS_WITH(held.teach.get(), "teach cancelled before it started: stopped by the operator before take-off");
+  CHECK(std::filesystem::is_empty(held.dir.path / "routes"));
+  CHECK(held.vehicle->telemetry().flying_state == FlyingState::landed);
+}
+
+TEST_CASE("a shutdown while a teach creates its route refuses the teach as unavailable and removes its route",
+          "[server][mission]") {
+  HeldTeach held;
+  CHECK(held.answers([&] { held.pipeline.shutdown_flight(std::chrono::milliseconds(0)); }));
+  held.store.open();
+  try {
+    held.teach.get();
+    FAIL("the teach started during the shutdown");
+  } catch (const MissionError& e) {
+    CHECK(e.kind == MissionError::Kind::unavailable);  // 503, as every order during a shutdown
+  }
+  CHECK(std::filesystem::is_empty(held.dir.path / "routes"));
+  CHECK(held.vehicle->telemetry().flying_state == FlyingState::landed);
+}
