@@ -75,7 +75,7 @@ target_include_directories(detector_tests PRIVATE ${PROJECT_SOURCE_DIR}/detector
 
 semvtr_test(detector_cli_tests
   SOURCES detector/route_frames_test.cpp
-  LIBS opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json)
+  LIBS semvtr_storage opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json)
 target_compile_definitions(detector_cli_tests PRIVATE SEMVTR_BINARY="$<TARGET_FILE:semvtr>")
 add_dependencies(detector_cli_tests semvtr)
 
@@ -95,7 +95,7 @@ semvtr_test(server_tests
   SOURCES server/support.cpp server/client.cpp server/child_process.cpp server/api_test.cpp server/stream_test.cpp
           server/mission_test.cpp server/bebop_e2e_test.cpp server/detector_telemetry_test.cpp
           server/connection_test.cpp server/boundary_test.cpp
-          server/route_recorder_test.cpp server/fault_test.cpp
+          server/route_recorder_test.cpp server/fault_test.cpp server/teach_start_test.cpp
   LIBS semvtr_server semvtr_bebop semvtr_detector Boost::headers Threads::Threads opencv_core)
 # boundary_test runs the io loop of server/src/detail directly.
 target_include_directories(server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
