@@ -102,13 +102,14 @@ ApiFixture::ApiFixture(FlyingState vehicle_state)
 
 ApiFixture::~ApiFixture() = default;
 
-void check_response(const HttpResponse& r) {
+void check_response(const HttpResponse& r, std::string_view request) {
   FUZZ_CHECK(r.status >= 100 && r.status <= 599);
   for (const auto& [name, value] : r.headers) {
     FUZZ_CHECK(!name.empty() && !has_line_break(name) && !has_line_break(value));
     if (name == "Location") FUZZ_CHECK(value.starts_with('/') && !value.starts_with("//"));
   }
-  FUZZ_CHECK(r.body.find(kSecret) == std::string::npos);
+  // An error may quote the request's target: the secret's text there is the client's, not a leak.
+  FUZZ_CHECK(r.body.find(kSecret) == std::string::npos || request.find(kSecret) != std::string_view::npos);
   if (r.content_type != "application/json") return;
   const json body = json::parse(r.body, nullptr, false);
   FUZZ_CHECK(!body.is_discarded());

@@ -67,11 +67,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const FuzzRequest r = request_of(in);
   fuzz::ApiFixture fixture(r.flying ? FlyingState::hovering : FlyingState::landed);
   server::detail::Api& api = fixture.api();
-  fuzz::check_response(api.handle(r.http));
+  const std::string_view raw(reinterpret_cast<const char*>(data), size);
+  fuzz::check_response(api.handle(r.http), raw);
   if (!r.upgrade) return 0;
   // What the session does before it hands a connection to the WebSocket stream.
   const auto auth = api.authorize(r.http, server::detail::Role::observer, true);
-  if (auth.refusal) fuzz::check_response(*auth.refusal);
+  if (auth.refusal) fuzz::check_response(*auth.refusal, raw);
   else fuzz::check_stream_message(api.hello(auth.role));
   return 0;
 }

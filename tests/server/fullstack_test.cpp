@@ -55,14 +55,15 @@ struct FakeBebopProcess {
   ChildProcess process;
 };
 
-// `semvtr serve --drone bebop --model ssd` connected to the fake on `fake_port`; every port its
-// own free one. Runs in the source tree, where models/ is.
+// `semvtr serve --drone bebop --model ssd --tile 300 --tiles 2` (the far-field tiles: the SSD
+// reads photo-arena's last leg only with them, docs/experiments.md) connected to the fake on
+// `fake_port`; every port its own free one. Runs in the source tree, where models/ is.
 ChildProcess serve_bebop(const fs::path& dir, int fake_port) {
   const fs::path config = dir / "bebop.json";
   std::ofstream(config) << json{{"address", "127.0.0.1"}, {"discovery_port", fake_port}, {"d2c_port", 0},
                                 {"video_port", 0}}.dump();
   return ChildProcess({SEMVTR_BINARY, "serve", "--drone", "bebop", "--bebop-config", config.string(), "--model",
-                       "ssd", "--port", "0", "--data", (dir / "data").string()},
+                       "ssd", "--tile", "300", "--tiles", "2", "--port", "0", "--data", (dir / "data").string()},
                       SEMVTR_SOURCE_DIR);
 }
 
