@@ -34,7 +34,7 @@ class ApiFixture {
 // What every answer must be: a status in 100..599, a JSON body that parses when it says it is
 // JSON (an error with its code and message), header lines without line breaks, no open redirect,
 // nothing from outside the web folder.
-// `request`: the input's bytes, which the body may quote (e.g. the target in a 404).
+// `request`: what the request carried, which the body may quote (e.g. the target in a 404).
 void check_response(const server::detail::HttpResponse& response, std::string_view request);
 // A stream message: a JSON object with a string "type".
 void check_stream_message(std::string_view text);

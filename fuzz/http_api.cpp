@@ -60,6 +60,27 @@ FuzzRequest request_of(fuzz::Input& in) {
   return r;
 }
 
+// %XX decoded (the API decodes route ids and queries before it may quote them).
+std::string percent_decoded(const std::string& s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
+        std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
+      out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      out += s[i];
+    }
+  }
+  return out;
+}
+
+// What the request carried, as the API read it: a response may quote any of it.
+std::string carried(const HttpRequest& h) {
+  return h.method + "\n" + h.target + "\n" + percent_decoded(h.target) + "\n" + h.authorization + "\n" +
+         h.cookie + "\n" + h.content_type + "\n" + h.origin + "\n" + h.host + "\n" + h.body;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -67,12 +88,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const FuzzRequest r = request_of(in);
   fuzz::ApiFixture fixture(r.flying ? FlyingState::hovering : FlyingState::landed);
   server::detail::Api& api = fixture.api();
-  const std::string_view raw(reinterpret_cast<const char*>(data), size);
-  fuzz::check_response(api.handle(r.http), raw);
+  const std::string quoted = carried(r.http);
+  fuzz::check_response(api.handle(r.http), quoted);
   if (!r.upgrade) return 0;
   // What the session does before it hands a connection to the WebSocket stream.
   const auto auth = api.authorize(r.http, server::detail::Role::observer, true);
-  if (auth.refusal) fuzz::check_response(*auth.refusal, raw);
+  if (auth.refusal) fuzz::check_response(*auth.refusal, quoted);
   else fuzz::check_stream_message(api.hello(auth.role));
   return 0;
 }
