@@ -25,6 +25,13 @@ Mission repeating(const test::Corridor& corridor, int keyframes, const Config& c
   return m;
 }
 
+// Views of the 120-keyframe corridor from keyframe 100 to 118, one every 0.2 s; the next frame's number.
+int approach_the_end(Mission& m, const test::Corridor& corridor, std::mt19937_64& rng) {
+  int f = 0;
+  for (double s = 100; s < 119; s += 1.0, ++f) m.observe(f * 0.2, objects(corridor.observe(s, rng)));
+  return f;
+}
+
 }  // namespace
 
 TEST_CASE("teaching records one keyframe per interval and skips empty scenes", "[mission]") {
@@ -214,8 +221,7 @@ TEST_CASE("the end waits until the last keyframe's objects have their taught siz
   const auto corridor = test::make_corridor(120, 17);
   Mission m = repeating(corridor, 120);
   std::mt19937_64 rng(5);
-  int f = 0;
-  for (double s = 100; s < 119; s += 1.0, ++f) m.observe(f * 0.2, objects(corridor.observe(s, rng)));
+  int f = approach_the_end(m, corridor, rng);
   REQUIRE(m.state() == MissionState::repeating);
   // The end's view, every box shrunk to 0.8 about its centre: not there yet (0.8 < 0.95).
   Scene end = corridor.observe(119, rng);
@@ -235,8 +241,7 @@ TEST_CASE("a view that misses the end's objects keeps the drone holding at the e
   const auto corridor = test::make_corridor(120, 17);
   Mission m = repeating(corridor, 120);
   std::mt19937_64 rng(5);
-  int f = 0;
-  for (double s = 100; s < 119; s += 1.0, ++f) m.observe(f * 0.2, objects(corridor.observe(s, rng)));
+  int f = approach_the_end(m, corridor, rng);
   const Scene end = corridor.observe(119, rng);
   REQUIRE(m.observe(f * 0.2, objects(end)).command.forward == 0.0);
   // The network misses everything for a frame: no size to measure, not a smaller one.
