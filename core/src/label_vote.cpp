@@ -22,7 +22,7 @@ const LabelVote::Vote& LabelVote::leader(const Track& track) {
                            [](const Vote& a, const Vote& b) { return a.weight < b.weight; });
 }
 
-Scene LabelVote::update(const Scene& now) {
+Scene LabelVote::update(Scene now) {
   if (config_.frames <= 0) return now;
   // Pairs of (detection, track) by overlap, best first, each side taken once: across names.
   struct Pair {
@@ -43,23 +43,21 @@ Scene LabelVote::update(const Scene& now) {
       taken[p.track] = true;
     }
   for (std::size_t t = 0; t < tracks_.size(); ++t) tracks_[t].missed = taken[t] ? 0 : tracks_[t].missed + 1;
-  Scene out = now;
   for (std::size_t d = 0; d < now.objects.size(); ++d) {
-    const Detection& seen = now.objects[d];
+    Detection& seen = now.objects[d];
     if (track_of[d] < 0) {
       track_of[d] = static_cast<int>(tracks_.size());
       tracks_.push_back({seen.box, {}, 0});
-      taken.push_back(true);
     }
     Track& track = tracks_[static_cast<std::size_t>(track_of[d])];
     track.box = seen.box;
     add_vote(track, seen);
     const Vote& lead = leader(track);
-    out.objects[d].class_id = lead.class_id;
-    out.objects[d].class_name = lead.class_name;
+    seen.class_id = lead.class_id;
+    seen.class_name = lead.class_name;
   }
   std::erase_if(tracks_, [&](const Track& t) { return t.missed > config_.max_missed; });
-  return out;
+  return now;
 }
 
 }  // namespace semvtr

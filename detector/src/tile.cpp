@@ -19,9 +19,8 @@ bool cut_by_tile(const Box& b, const PixelRect& r, int frame_width, int frame_he
 }
 
 float overlap_of_smaller(const Box& a, const Box& b) {
-  const Box both{std::max(a.x1, b.x1), std::max(a.y1, b.y1), std::min(a.x2, b.x2), std::min(a.y2, b.y2)};
   const float smaller = std::min(a.area(), b.area());
-  return smaller > 0 ? both.area() / smaller : 0.0f;
+  return smaller > 0 ? intersection_area(a, b) / smaller : 0.0f;
 }
 
 // Against the detections so far, of any class (a label the closer look gives the same object is

@@ -20,7 +20,7 @@ class LabelVote {
   // The scene with each object renamed to its track's leading name (box and confidence as
   // seen). Each sighting adds its confidence to its own name's vote, after the track's votes
   // have decayed by 2^(-1/frames). frames == 0 passes the scene through.
-  Scene update(const Scene& now);
+  Scene update(Scene now);
 
  private:
   struct Vote {
