@@ -2,6 +2,7 @@
 
 #include <csignal>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -13,13 +14,17 @@ namespace semvtr::app {
 namespace {
 
 constexpr const char* kFakeBebopHelp =
-    "usage: semvtr fake-bebop [--world FILE|NAME] [--port N] [--seed N] [--no-video] [--fps N]\n"
+    "usage: semvtr fake-bebop [--world FILE|NAME] [--port N] [--c2d-port N] [--video-port N]\n"
+    "                         [--seed N] [--no-video] [--fps N] [--battery PERCENT]\n"
     "                         [--drop SHARE] [--duplicate SHARE] [--reorder SHARE]\n"
     "                         [--refuse STATUS] [--print-pose MS]\n"
-    "Behaves like a Parrot Bebop 2 on 127.0.0.1 only (handshake on TCP --port, default 44444;\n"
-    "ARSDK3 commands and events over UDP; RTP/H.264 video of the simulated camera), flying the\n"
-    "simulator in --world (a world file, or a built-in name; default sfu-arena). --port 0\n"
-    "picks a free port (printed). Faults for testing: --drop / --duplicate / --reorder a share\n"
+    "Behaves like a Parrot Bebop 2 on 127.0.0.1 only, on the drone's own ports: the handshake\n"
+    "on TCP --port (default 44444), the controller's ARSDK3 frames on UDP --c2d-port (default\n"
+    "54321), RTP/H.264 video of the simulated camera from UDP --video-port (default 5004; RTCP\n"
+    "on the next port) to the ports the controller asks for. Port 0 picks a free one (printed;\n"
+    "for running several fakes at once). Flies the simulator in --world (a world file, or a\n"
+    "built-in name; default sfu-arena). --battery pins the battery level (at 20 % or less the\n"
+    "low_battery alert). Faults for testing: --drop / --duplicate / --reorder a share\n"
     "(0..1) of datagrams, --refuse every handshake with a status such as -3999. --print-pose\n"
     "prints the true pose every MS milliseconds, as \"pose x=.. y=.. z=.. yaw=.. state=..\"\n"
     "(metres, radians), for scripts that steer or judge a flight. Connect with: semvtr serve\n"
@@ -34,7 +39,15 @@ double share(const std::string& flag, const std::string& v) {
 struct FakeBebopArgs {
   bebop::FakeBebopOptions options;
   int print_pose_ms = 0;  // 0: never
+  std::optional<double> battery_percent;
 };
+
+int port_value(const std::string& flag, const std::string& v, int highest = 65535) {
+  const int port = std::stoi(v);
+  if (port < 0 || port > highest)
+    throw std::invalid_argument(flag + " must be 0..." + std::to_string(highest) + ", got " + v);
+  return port;
+}
 
 FakeBebopArgs parse(const Args& args) {
   FakeBebopArgs out;
@@ -46,7 +59,16 @@ FakeBebopArgs parse(const Args& args) {
       return args[++i];
     };
     if (a == "--world") o.world = world_named(value());
-    else if (a == "--port") o.port = std::stoi(value());
+    else if (a == "--port") o.port = port_value(a, value());
+    else if (a == "--c2d-port") o.c2d_port = port_value(a, value());
+    else if (a == "--video-port") {
+      o.video_stream_port = port_value(a, value(), 65534);  // RTCP on the next one
+      o.video_control_port = o.video_stream_port == 0 ? 0 : o.video_stream_port + 1;
+    } else if (a == "--battery") {
+      out.battery_percent = std::stod(value());
+      if (*out.battery_percent < 0 || *out.battery_percent > 100)
+        throw std::invalid_argument("--battery must be 0..100 percent");
+    }
     else if (a == "--seed") o.seed = std::stoull(value());
     else if (a == "--no-video") o.video = false;
     else if (a == "--fps") o.video_fps = std::stoi(value());
@@ -57,7 +79,6 @@ FakeBebopArgs parse(const Args& args) {
     else if (a == "--print-pose") out.print_pose_ms = std::stoi(value());
     else throw std::invalid_argument("unknown argument '" + a + "' (see --help)");
   }
-  if (o.port < 0 || o.port > 65535) throw std::invalid_argument("--port must be 0..65535");
   if (out.print_pose_ms < 0) throw std::invalid_argument("--print-pose must be >= 0 milliseconds");
   if (o.video_fps < 1 || o.video_fps > 60) throw std::invalid_argument("--fps must be 1..60");
   return out;
@@ -101,12 +122,15 @@ int run_fake_bebop(const Args& args) {
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   bebop::FakeBebop fake(options);
   fake.start();
+  if (parsed.battery_percent) fake.set_battery(*parsed.battery_percent);
   std::cout << "fake Bebop 2 flying '" << options.world.name << "' on 127.0.0.1:" << fake.port()
+            << " (UDP " << fake.c2d_port() << " for the controller's frames)"
             << (options.video ? " with video" : "") << "; Ctrl-C stops it" << std::endl;
   wait_for_stop(stop_signals, fake, parsed.print_pose_ms);
   fake.stop();
   const auto s = fake.stats();
-  std::cout << "fake Bebop stopped: " << s.handshakes << " handshakes, " << s.pcmds << " PCMDs, "
+  std::cout << "fake Bebop stopped: " << s.handshakes << " handshakes, " << s.pcmds << " PCMDs ("
+            << s.nonzero_pcmds << " not hover), " << s.takeoffs << " take-offs, " << s.landings << " landings, "
             << s.video_frames_sent << " video frames sent" << std::endl;
   return 0;
 }

@@ -11,7 +11,7 @@ namespace semvtr::bebop::testing {
 
 inline FakeBebopOptions fake_options() {
   FakeBebopOptions o;
-  o.port = 0;  // any free loopback port
+  o.use_free_ports();  // several fakes run at once under ctest -j
   o.video = false;
   o.world.camera.width_px = 160;  // small pictures keep the video tests cheap
   o.world.camera.height_px = 96;

@@ -241,3 +241,35 @@ TEST_CASE("the emergency buffer retries forever and goes first", "[bebop][sequen
   for (int i = 1; i <= 20; ++i) CHECK(controller.flush(t0 + i * 150ms).size() == 1);
   CHECK(controller.stats().given_up == 0);
 }
+
+// The fake once dropped a ping whose sequence number repeated the last one (its filter ran
+// first); libARNetwork answers every ping, so a client counting on pongs saw them stop.
+TEST_CASE("every ping is answered, one repeating the last sequence number too", "[bebop][sequence]") {
+  NetworkEndpoint drone(drone_outputs(std::chrono::milliseconds(150), 5), drone_inputs());
+  const auto now = NetworkEndpoint::Clock::now();
+  const Bytes stamp{0xD2, 0x04, 0, 0, 0x00, 0x65, 0xCD, 0x1D};
+  const Bytes ping = frame(DataType::data, buffer_id::ping, 3, stamp);
+  CHECK(drone.receive(ping, now).empty());
+  CHECK(drone.receive(ping, now).empty());
+  const auto out = drone.flush(now);
+  REQUIRE(out.size() == 1);
+  CHECK(out[0] == cat(frame(DataType::data, buffer_id::pong, 1, stamp), frame(DataType::data, buffer_id::pong, 2, stamp)));
+  CHECK(drone.stats().pings_received == 2);
+}
+
+// The fake once acked and applied a command on any buffer; the drone reads only 10, 11 and 12
+// and drops the rest without an ack, so a client sending elsewhere flew the fake but not the drone.
+TEST_CASE("the drone neither acks nor delivers a command on a buffer it does not read", "[bebop][sequence]") {
+  NetworkEndpoint drone(drone_outputs(std::chrono::milliseconds(150), 5), drone_inputs());
+  const auto now = NetworkEndpoint::Clock::now();
+  CHECK(drone.receive(frame(DataType::data_with_ack, 13, 1, msg::take_off()), now).empty());
+  CHECK(drone.receive(frame(DataType::data, buffer_id::d2c_event, 1, msg::take_off()), now).empty());
+  CHECK(drone.flush(now).empty());
+  CHECK(drone.stats().foreign_frames == 2);
+  // The same command on an input buffer, acked or not, is delivered (and acked when asked).
+  CHECK(drone.receive(frame(DataType::data, buffer_id::c2d_non_ack, 1, msg::take_off()), now).size() == 1);
+  CHECK(drone.receive(acked(1, msg::take_off()), now).size() == 1);
+  const auto out = drone.flush(now);
+  REQUIRE(out.size() == 1);
+  CHECK(out[0] == frame(DataType::ack, buffer_id::ack_of(buffer_id::c2d_ack), 1, {1}));
+}

@@ -23,7 +23,7 @@ nlohmann::json drone_status(const TestServer& s) {
 
 TEST_CASE("the server takes off, flies, streams and lands the fake Bebop", "[server][bebop]") {
   bebop::FakeBebopOptions o;
-  o.port = 0;
+  o.use_free_ports();
   o.seed = 3;
   bebop::FakeBebop fake(o);
   fake.start();

@@ -40,7 +40,8 @@ fs::path world_file() {
 // The fake Bebop, printing its true pose every 100 ms.
 struct FakeBebopProcess {
   explicit FakeBebopProcess(const fs::path& world)
-      : process({SEMVTR_BINARY, "fake-bebop", "--world", world.string(), "--port", "0", "--print-pose", "100"}) {}
+      : process({SEMVTR_BINARY, "fake-bebop", "--world", world.string(), "--port", "0", "--c2d-port", "0",
+                 "--video-port", "0", "--print-pose", "100"}) {}
 
   int port(std::chrono::milliseconds timeout) {
     const auto m = process.wait_for(std::regex(R"(on 127\.0\.0\.1:(\d+))"), timeout);

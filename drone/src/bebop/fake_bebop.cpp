@@ -66,6 +66,7 @@ struct FakeBebop::Impl {
   void on_command(const NetFrame& f);
   void reply_settings();
   void reply_states();
+  bool update_battery_alert();
   void do_step();
   void send_navdata();
   void do_tick();
@@ -93,7 +94,7 @@ struct FakeBebop::Impl {
   asio::steady_timer tick{io}, step_timer{io}, navdata_timer{io}, ping_timer{io};
   std::thread thread, video_thread;
   std::atomic<bool> running{false};
-  int bound_port = 0;
+  int bound_port = 0, c2d_bound_port = 0;
   std::optional<Bytes> held;  // a datagram held back for reordering
 
   mutable std::mutex mu;  // guards everything below (the video thread renders the simulator)
@@ -168,9 +169,10 @@ void FakeBebop::Impl::on_handshake(std::shared_ptr<tcp::socket> s, std::shared_p
       session.emplace(Session{udp::endpoint(peer, static_cast<unsigned short>(request->d2c_port)),
                               std::nullopt,
                               NetworkEndpoint(drone_outputs(milliseconds(options.ack_timeout_ms),
-                                                            options.ack_retries)),
+                                                            options.ack_retries),
+                                              drone_inputs()),
                               Clock::now()});
-      reply.c2d_port = c2d.local_endpoint().port();
+      reply.c2d_port = c2d_bound_port;
       if (request->video_stream_port && options.video) {
         session->video = udp::endpoint(peer, static_cast<unsigned short>(*request->video_stream_port));
         reply.video_server_stream_port = video_socket.local_endpoint().port();
@@ -219,6 +221,7 @@ void FakeBebop::Impl::on_datagram(std::size_t n) {
   stats.pongs_received = session->net.stats().pongs_received;
   stats.pings_received = session->net.stats().pings_received;
   stats.duplicates_dropped = session->net.stats().duplicates_dropped;
+  stats.foreign_frames = session->net.stats().foreign_frames;
   flush();
 }
 
@@ -267,6 +270,9 @@ void FakeBebop::Impl::on_command(const NetFrame& f) {
     } else if (id == ids::video_enable) {
       stats.video_enabled = r.u8() != 0;
       event(msg::video_enable_changed(stats.video_enabled ? VideoStateCode::enabled : VideoStateCode::disabled));
+    } else if (id == ids::video_stream_mode) {
+      stats.video_stream_mode = r.i32();
+      event(msg::video_stream_mode_changed(stats.video_stream_mode));
     } else if (id == ids::camera_orientation_v2) {
       stats.camera_tilt_deg = r.f32();
     } else if (id == ids::current_date) {
@@ -294,9 +300,22 @@ void FakeBebop::Impl::reply_settings() {
   event(msg::all_settings_changed());
 }
 
+// A low battery raises its alert (once per level); true when the alert changed.
+bool FakeBebop::Impl::update_battery_alert() {
+  const double level = battery();
+  const AlertCode battery_alert = level <= 10 ? AlertCode::critical_battery
+                                  : level <= 20 ? AlertCode::low_battery
+                                                  : AlertCode::none;
+  if (battery_alert == AlertCode::none || battery_alert == alert) return false;
+  alert = battery_alert;
+  return true;
+}
+
 void FakeBebop::Impl::reply_states() {
+  update_battery_alert();  // the states are the current ones, even before the next step
+  reported_state = sim.flying_state();
   navdata(msg::battery_state_changed(battery_byte()));
-  event(msg::flying_state_changed(to_code(sim.flying_state())));
+  event(msg::flying_state_changed(to_code(reported_state)));
   event(msg::alert_state_changed(alert));
   event(msg::video_enable_changed(stats.video_enabled ? VideoStateCode::enabled : VideoStateCode::disabled));
   event(msg::all_states_changed());
@@ -311,14 +330,7 @@ void FakeBebop::Impl::do_step() {
     reported_state = sim.flying_state();
     event(msg::flying_state_changed(to_code(reported_state)));
   }
-  const double level = battery();
-  const AlertCode battery_alert = level <= 10 ? AlertCode::critical_battery
-                                  : level <= 20 ? AlertCode::low_battery
-                                                  : AlertCode::none;
-  if (battery_alert != AlertCode::none && battery_alert != alert) {
-    alert = battery_alert;
-    event(msg::alert_state_changed(alert));
-  }
+  if (update_battery_alert()) event(msg::alert_state_changed(alert));
   flush();
 }
 
@@ -414,23 +426,34 @@ void FakeBebop::start() {
   Impl& m = *impl_;
   if (m.running) return;
   const auto loopback = asio::ip::make_address("127.0.0.1");
+  // Names the port that is taken: the fixed ones clash with another fake (or a real controller).
+  const auto failure = [](const char* what, int port, const boost::system::system_error& e) {
+    return std::runtime_error(std::string("fake Bebop: cannot listen on 127.0.0.1:") + std::to_string(port) + " (" +
+                              what + "): " + e.code().message() + "; port 0 picks a free one");
+  };
   try {
     m.acceptor.open(tcp::v4());
     m.acceptor.set_option(tcp::acceptor::reuse_address(true));
     m.acceptor.bind(tcp::endpoint(loopback, static_cast<unsigned short>(m.options.port)));
     m.acceptor.listen();
     m.bound_port = m.acceptor.local_endpoint().port();
-    m.c2d.open(udp::v4());
-    m.c2d.bind(udp::endpoint(loopback, 0));
-    m.video_socket.open(udp::v4());
-    m.video_socket.bind(udp::endpoint(loopback, 0));
-    m.video_socket.set_option(asio::socket_base::send_buffer_size(4 << 20));
-    m.rtcp_socket.open(udp::v4());
-    m.rtcp_socket.bind(udp::endpoint(loopback, 0));
   } catch (const boost::system::system_error& e) {
-    throw std::runtime_error("fake Bebop: cannot listen on 127.0.0.1:" +
-                             std::to_string(m.options.port) + ": " + e.code().message());
+    throw failure("TCP handshake", m.options.port, e);
   }
+  const auto bind_udp = [&](udp::socket& s, int port, const char* what) {
+    try {
+      s.open(udp::v4());
+      s.bind(udp::endpoint(loopback, static_cast<unsigned short>(port)));
+      return static_cast<int>(s.local_endpoint().port());
+    } catch (const boost::system::system_error& e) {
+      throw failure(what, port, e);
+    }
+  };
+  m.c2d_bound_port = bind_udp(m.c2d, m.options.c2d_port, "UDP c2d");
+  bind_udp(m.video_socket, m.options.video_stream_port, "UDP video stream");
+  bind_udp(m.rtcp_socket, m.options.video_control_port, "UDP video control");
+  boost::system::error_code ignored;  // a smaller buffer only drops video packets under load
+  m.video_socket.set_option(asio::socket_base::send_buffer_size(4 << 20), ignored);
   m.running = true;
   m.do_accept();
   m.do_receive();
@@ -465,6 +488,7 @@ void FakeBebop::stop() {
 }
 
 int FakeBebop::port() const { return impl_->bound_port; }
+int FakeBebop::c2d_port() const { return impl_->c2d_bound_port; }
 
 void FakeBebop::set_silent(bool silent) {
   std::lock_guard lock(impl_->mu);

@@ -59,6 +59,8 @@ constexpr MessageSpec kTable[] = {
      "float float float", d2c_event},
     {"ardrone3", "MediaStreamingState", "VideoEnableChanged", ids::video_enable_changed, "enum",
      d2c_event},
+    {"ardrone3", "MediaStreamingState", "VideoStreamModeChanged", ids::video_stream_mode_changed,
+     "enum", d2c_event},
     {"ardrone3", "CameraState", "OrientationV2", ids::camera_orientation_v2_changed,
      "float float", d2c_navdata},
 };
@@ -154,6 +156,9 @@ Bytes setting_changed(CommandId id, float current, float min, float max) {
 }
 Bytes video_enable_changed(VideoStateCode s) {
   return CommandWriter(ids::video_enable_changed).enumeration(static_cast<std::int32_t>(s)).take();
+}
+Bytes video_stream_mode_changed(std::int32_t mode) {
+  return CommandWriter(ids::video_stream_mode_changed).enumeration(mode).take();
 }
 Bytes product_version_changed(std::string_view software, std::string_view hardware) {
   return CommandWriter(ids::product_version_changed).string(software).string(hardware).take();

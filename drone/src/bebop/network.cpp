@@ -1,5 +1,6 @@
 #include "semvtr/drone/bebop/network.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -48,7 +49,10 @@ std::vector<OutputBuffer> drone_outputs(std::chrono::milliseconds ack_timeout, i
                      {d2c_event, DataType::data_with_ack, ack_timeout, retries, 100}});
 }
 
-NetworkEndpoint::NetworkEndpoint(std::vector<OutputBuffer> outputs) {
+std::vector<std::uint8_t> drone_inputs() { return {c2d_non_ack, c2d_ack, c2d_emergency}; }
+
+NetworkEndpoint::NetworkEndpoint(std::vector<OutputBuffer> outputs, std::vector<std::uint8_t> inputs)
+    : inputs_(std::move(inputs)) {
   for (auto& o : outputs) outputs_[o.id].config = o;
 }
 
@@ -92,6 +96,22 @@ std::vector<NetFrame> NetworkEndpoint::receive(std::span<const std::uint8_t> dat
       handle_ack(f);
       continue;
     }
+    // Pings and pongs go by their buffer id, before any sequence filter (ARNETWORK_Receiver).
+    if (f.buffer == buffer_id::ping) {
+      ++stats_.pings_received;
+      control_.push_back(next_frame(outputs_.at(buffer_id::pong), DataType::data, f.payload));
+      continue;
+    }
+    if (f.buffer == buffer_id::pong) {
+      ++stats_.pongs_received;
+      if (auto sent = timespec_time(f.payload); sent && *sent <= now)
+        stats_.last_round_trip = std::chrono::duration_cast<std::chrono::microseconds>(now - *sent);
+      continue;
+    }
+    if (!inputs_.empty() && std::find(inputs_.begin(), inputs_.end(), f.buffer) == inputs_.end()) {
+      ++stats_.foreign_frames;
+      continue;
+    }
     if (f.type == DataType::data_with_ack) {  // acked even when it is a duplicate
       const std::uint8_t ack_id = ack_of(f.buffer);
       control_.push_back({DataType::ack, ack_id, ++ack_seq_[ack_id], Bytes{f.seq}});
@@ -100,16 +120,7 @@ std::vector<NetFrame> NetworkEndpoint::receive(std::span<const std::uint8_t> dat
       ++stats_.duplicates_dropped;
       continue;
     }
-    if (f.buffer == buffer_id::ping) {
-      ++stats_.pings_received;
-      control_.push_back(next_frame(outputs_.at(buffer_id::pong), DataType::data, f.payload));
-    } else if (f.buffer == buffer_id::pong) {
-      ++stats_.pongs_received;
-      if (auto sent = timespec_time(f.payload); sent && *sent <= now)
-        stats_.last_round_trip = std::chrono::duration_cast<std::chrono::microseconds>(now - *sent);
-    } else {
-      fresh.push_back(std::move(f));
-    }
+    fresh.push_back(std::move(f));
   }
   return fresh;
 }

@@ -1,5 +1,6 @@
 #pragma once
-// A process-local stand-in for a Bebop 2 on 127.0.0.1 only: it answers the handshake, acks,
+// A process-local stand-in for a Bebop 2 on 127.0.0.1 only, on the drone's own ports by default
+// (TCP 44444, UDP 54321, video from 5004/5005): it answers the handshake, acks,
 // pings, applies PCMD to a Simulator, sends telemetry events as the real drone does (fact sheet
 // §17), streams the simulator's camera view as RTP/H.264, and misbehaves on request so the
 // driver's fault handling can be tested. `semvtr fake-bebop` runs one.
@@ -23,7 +24,12 @@ namespace semvtr::bebop {
 struct FakeBebopOptions {
   World world = default_world();
   std::uint64_t seed = 1;
-  int port = kFakeDefaultPort;  // TCP handshake port on 127.0.0.1; 0 = any free port
+  // The real drone's fixed ports by default, since clients such as node-bebop hardcode them
+  // rather than read the handshake reply. On 127.0.0.1; 0 = any free port (see use_free_ports).
+  int port = kFakeDefaultPort;       // TCP handshake
+  int c2d_port = kC2dDefaultPort;    // UDP, the controller's frames (named in the reply)
+  int video_stream_port = 5004;      // UDP, RTP source of the video (named in the reply)
+  int video_control_port = 5005;     // UDP, RTCP (the controller's receiver reports)
   // Faults, each 0..1, drawn per datagram (seeded, so a test replays).
   double drop_share = 0;       // datagrams lost, in both directions
   double duplicate_share = 0;  // sent datagrams sent twice
@@ -39,11 +45,20 @@ struct FakeBebopOptions {
   int ack_timeout_ms = 150, ack_retries = 5;
 
   static constexpr int kFakeDefaultPort = 44444;
+  static constexpr int kC2dDefaultPort = 54321;
+
+  // Every port any free one, for tests that run several fakes at once.
+  FakeBebopOptions& use_free_ports() {
+    port = c2d_port = video_stream_port = video_control_port = 0;
+    return *this;
+  }
 };
 
 struct FakeBebopStats {
   int handshakes = 0, refusals = 0, sessions_ended = 0;
   int takeoffs = 0, landings = 0, emergencies = 0, flat_trims = 0;
+  int video_stream_mode = -1;       // the last VideoStreamMode asked for; -1 none
+  std::uint64_t foreign_frames = 0; // data frames on a buffer the drone does not read (dropped)
   int all_settings = 0, all_states = 0;
   std::uint64_t pcmds = 0;          // PCMD commands received
   std::uint64_t nonzero_pcmds = 0;  // of which not hover
@@ -69,7 +84,8 @@ class FakeBebop {
 
   void start();  // binds 127.0.0.1 (throws std::runtime_error when it cannot) and starts
   void stop();   // idempotent
-  int port() const;  // the handshake port actually bound
+  int port() const;      // the handshake port actually bound
+  int c2d_port() const;  // the UDP port actually bound for the controller's frames
 
   // Faults that tests switch while running.
   void set_silent(bool silent);  // neither sends nor reads anything while true

@@ -59,6 +59,7 @@ inline constexpr CommandId max_tilt_changed{1, 6, 1};
 inline constexpr CommandId max_vertical_speed_changed{1, 12, 0};
 inline constexpr CommandId max_rotation_speed_changed{1, 12, 1};
 inline constexpr CommandId video_enable_changed{1, 22, 0};
+inline constexpr CommandId video_stream_mode_changed{1, 22, 1};
 inline constexpr CommandId camera_orientation_v2_changed{1, 25, 2};
 }  // namespace ids
 
@@ -120,6 +121,7 @@ Bytes altitude_changed(double metres);
 Bytes position_changed(double latitude, double longitude, double altitude);
 Bytes setting_changed(CommandId id, float current, float min, float max);
 Bytes video_enable_changed(VideoStateCode state);
+Bytes video_stream_mode_changed(std::int32_t mode);
 Bytes product_version_changed(std::string_view software, std::string_view hardware);
 Bytes camera_settings_changed(float fov, float pan_max, float pan_min, float tilt_max,
                               float tilt_min);

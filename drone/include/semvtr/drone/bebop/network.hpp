@@ -28,6 +28,9 @@ struct OutputBuffer {
 // The Bebop 2 buffers each side sends on (fact sheet §6).
 std::vector<OutputBuffer> controller_outputs(std::chrono::milliseconds ack_timeout, int retries);
 std::vector<OutputBuffer> drone_outputs(std::chrono::milliseconds ack_timeout, int retries);
+// The data buffers the drone reads (10, 11, 12): libARNetwork drops, without an ack, a data frame
+// on a buffer it has no input for.
+std::vector<std::uint8_t> drone_inputs();
 
 struct NetworkStats {
   std::uint64_t frames_sent = 0, frames_received = 0;
@@ -36,6 +39,7 @@ struct NetworkStats {
   std::uint64_t acknowledged = 0;        // acked frames confirmed by the peer
   std::uint64_t duplicates_dropped = 0;  // received frames the sequence filter rejected
   std::uint64_t malformed = 0;           // datagrams with a bad tail
+  std::uint64_t foreign_frames = 0;      // data frames on a buffer not read (dropped, unacked)
   std::uint64_t pings_received = 0, pongs_received = 0;
   std::optional<std::chrono::microseconds> last_round_trip;  // from our ping to its pong
 };
@@ -44,7 +48,8 @@ class NetworkEndpoint {
  public:
   using Clock = std::chrono::steady_clock;
 
-  explicit NetworkEndpoint(std::vector<OutputBuffer> outputs);
+  // `inputs`: the data buffers read; empty reads data on every buffer.
+  explicit NetworkEndpoint(std::vector<OutputBuffer> outputs, std::vector<std::uint8_t> inputs = {});
 
   // Queues a message on an output buffer (throws std::invalid_argument for an unknown id).
   // `retry_forever` keeps an acked message retrying past the buffer's retries (XML RETRY).
@@ -52,8 +57,9 @@ class NetworkEndpoint {
   // Queues a ping on buffer 0 carrying `now` as a timespec (two u32, seconds and nanoseconds).
   void ping(Clock::time_point now);
 
-  // Takes one received datagram: acks what needs acking, answers pings, matches acks to what is
-  // in flight, and returns the new data frames (pings, pongs, acks and duplicates removed).
+  // Takes one received datagram: acks what needs acking, answers every ping (a repeated sequence
+  // number too, as libARNetwork does), matches acks to what is in flight, and returns the new
+  // data frames (pings, pongs, acks, duplicates and frames on buffers not read removed).
   std::vector<NetFrame> receive(std::span<const std::uint8_t> datagram, Clock::time_point now);
 
   // Everything due at `now` (acks, pongs, data, retransmissions), packed into datagrams of at
@@ -88,6 +94,7 @@ class NetworkEndpoint {
   void due_frames(Output& out, Clock::time_point now, std::vector<NetFrame>& due);
 
   std::map<std::uint8_t, Output> outputs_;
+  std::vector<std::uint8_t> inputs_;
   std::map<std::uint8_t, std::uint8_t> ack_seq_;      // our seq counter per ack buffer
   std::map<std::uint8_t, SequenceFilter> filters_;    // per received buffer
   std::vector<NetFrame> control_;                      // acks and pongs to send next
