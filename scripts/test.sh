@@ -7,6 +7,7 @@ preset="${1:-default}"
 bash scripts/install-deps.sh
 bash scripts/setup-models.sh
 bash tests/web/setup.sh
+bash tests/bebop/node_client/setup.sh
 cmake --preset "$preset"
 cmake --build --preset "$preset"
 ctest --preset "$preset"

@@ -90,6 +90,24 @@ if(SEMVTR_NODE AND SEMVTR_CHROMIUM)
   set_tests_properties(web_console PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1200 RUN_SERIAL TRUE)
 endif()
 
+# An independent client flies the fake: hybridgroup's node-bebop from npm (tests/bebop/node_client,
+# installed by its setup.sh, here as the fixture). node-bebop hardcodes the drone's ports (it
+# sends to UDP 54321 and listens on 43210) and the fake is on 44444 / 54321 / 5004-5005: one at a
+# time. The second run has the fake listen elsewhere and must fail as node-bebop's commands get lost.
+if(SEMVTR_NODE)
+  set(SEMVTR_NODE_CLIENT ${CMAKE_CURRENT_SOURCE_DIR}/bebop/node_client)
+  add_test(NAME node_bebop_setup COMMAND bash ${SEMVTR_NODE_CLIENT}/setup.sh)
+  set_tests_properties(node_bebop_setup PROPERTIES FIXTURES_SETUP node_bebop TIMEOUT 300)
+  add_test(NAME node_bebop_flight
+    COMMAND ${SEMVTR_NODE} ${SEMVTR_NODE_CLIENT}/flight.mjs $<TARGET_FILE:semvtr>)
+  add_test(NAME node_bebop_flight_fails_off_54321
+    COMMAND ${SEMVTR_NODE} ${SEMVTR_NODE_CLIENT}/flight.mjs $<TARGET_FILE:semvtr> --c2d-port 54322)
+  set_tests_properties(node_bebop_flight node_bebop_flight_fails_off_54321 PROPERTIES
+    FIXTURES_REQUIRED node_bebop RESOURCE_LOCK bebop_fixed_ports SKIP_RETURN_CODE 77 TIMEOUT 60)
+  set_tests_properties(node_bebop_flight_fails_off_54321 PROPERTIES
+    PASS_REGULAR_EXPRESSION "node-bebop flight FAILED: the fake never answered AllStates")
+endif()
+
 # The operator server over real sockets on 127.0.0.1 (Beast only in tests/server/client.cpp).
 semvtr_test(server_tests
   SOURCES server/support.cpp server/client.cpp server/child_process.cpp server/api_test.cpp server/stream_test.cpp
