@@ -1,5 +1,6 @@
 #include "semvtr/core/camera_geometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace semvtr {
@@ -7,6 +8,13 @@ namespace {
 
 constexpr double kMinDrop_m = 0.2;
 constexpr double kMinDownAngle_rad = 3.0 * M_PI / 180.0;
+// Bearings turned past this lie behind the image plane's usable part: pinned there, far outside.
+constexpr double kMaxBearing_rad = 80.0 * M_PI / 180.0;
+
+double turned_u(double u, double turn_rad, double cx, double focal) {
+  const double bearing = std::atan((u - cx) / focal) + turn_rad;  // right of the axis positive
+  return cx + focal * std::tan(std::clamp(bearing, -kMaxBearing_rad, kMaxBearing_rad));
+}
 
 }  // namespace
 
@@ -21,6 +29,18 @@ std::optional<double> range_from_top(const Box& box, double drop_m, CameraSize i
                       std::atan((box.y1 - 0.5 * image.height_px) / focal_px(image.width_px, lens));
   if (down < kMinDownAngle_rad) return std::nullopt;
   return drop_m / std::tan(down);
+}
+
+Scene turned_view(const Scene& scene, double turn_rad, CameraSize image, const CameraLens& lens) {
+  Scene out = scene;
+  if (image.width_px <= 0 || turn_rad == 0) return out;
+  const double cx = 0.5 * image.width_px, focal = focal_px(image.width_px, lens);
+  for (auto& o : out.objects) {
+    // Turning left (counter-clockwise) moves what the camera sees to the right.
+    o.box.x1 = static_cast<float>(turned_u(o.box.x1, turn_rad, cx, focal));
+    o.box.x2 = static_cast<float>(turned_u(o.box.x2, turn_rad, cx, focal));
+  }
+  return out;
 }
 
 }  // namespace semvtr

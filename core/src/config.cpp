@@ -71,6 +71,7 @@ template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("max_yaw", c.max_yaw);
   f("search_yaw", c.search_yaw);
   f("decouple", c.decouple);
+  f("pair_turned", c.pair_turned);
   f("heading_gain", c.heading_gain);
   f("heading_lead_keyframes", c.heading_lead_keyframes);
   f("lateral_control", c.lateral_control);
@@ -320,6 +321,7 @@ Config paper_profile() {
   c.flicker.frames = 1;
   c.mission.end_hold = false;
   c.controller.heading_gain = 0.0;
+  c.controller.pair_turned = false;
   c.controller.compare_max_heading_difference_deg = 0.0;
   c.controller.altitude_hold = false;
   c.mission.end_keyframes = 1;

@@ -1,5 +1,7 @@
 #include "semvtr/core/funnel_controller.hpp"
 
+#include "semvtr/core/camera_geometry.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -38,11 +40,12 @@ double image_height(const Route& route) {
   return route.camera.height_px > 0 ? route.camera.height_px : 1.0;
 }
 
-// theta_image(a, b): mean funnel response of the objects of `a` matched with those of `b`.
-double scene_theta(const Scene& a, const Scene& b, const Route& route, const ControllerConfig& cc,
-                   const SimilarityConfig& sc, int keyframe, int* matched,
+// theta_image(a, b): mean funnel response of the objects of `a` matched with those of `b`, paired
+// as `pairing` (a's objects, in order, as seen from elsewhere) lines up with b.
+double scene_theta(const Scene& a, const Scene& pairing, const Scene& b, const Route& route,
+                   const ControllerConfig& cc, const SimilarityConfig& sc, int keyframe, int* matched,
                    std::vector<ObjectContribution>* explanation) {
-  const SceneMatch m = match_scenes(a, b, sc);
+  const SceneMatch m = match_scenes(pairing, b, sc);
   double sum = 0;
   const double w = image_width(route), h = image_height(route);
   for (const auto& p : m.pairs) {
@@ -86,7 +89,7 @@ FunnelController::FunnelController(std::shared_ptr<const Route> route, Controlle
   virtual_count_.assign(kf.size() + 1, 0);
   for (std::size_t i = 0; i + 1 < kf.size(); ++i) {
     int matched = 0;
-    const double t = scene_theta(kf[i].scene, kf[i + 1].scene, *route_, config_, similarity_,
+    const double t = scene_theta(kf[i].scene, kf[i].scene, kf[i + 1].scene, *route_, config_, similarity_,
                                  static_cast<int>(i), &matched, nullptr);
     virtual_prefix_[i + 1] = virtual_prefix_[i] + t;
     virtual_count_[i + 1] = virtual_count_[i] + (matched > 0 ? 1 : 0);
@@ -104,9 +107,17 @@ bool FunnelController::faces_alike(const Keyframe& keyframe, std::optional<doubl
 }
 
 double FunnelController::image_theta(const Scene& current, KeyframeIndex i, int* matched_objects,
-                                     std::vector<ObjectContribution>* explanation) const {
-  return scene_theta(current, route_->at(i).scene, *route_, config_, similarity_, i.value,
-                     matched_objects, explanation);
+                                     std::vector<ObjectContribution>* explanation,
+                                     std::optional<double> heading_rad) const {
+  const Keyframe& keyframe = route_->at(i);
+  const double turn = heading_rad && keyframe.heading_rad ? heading_turn(*keyframe.heading_rad, *heading_rad) : 0.0;
+  if (!config_.pair_turned || turn == 0.0)
+    return scene_theta(current, current, keyframe.scene, *route_, config_, similarity_, i.value,
+                       matched_objects, explanation);
+  const auto& lens = config_.lateral_offset;
+  const Scene turned = turned_view(current, turn, route_->camera, CameraLens{lens.camera_hfov_deg, lens.camera_pitch_deg});
+  return scene_theta(current, turned, keyframe.scene, *route_, config_, similarity_, i.value, matched_objects,
+                     explanation);
 }
 
 double FunnelController::virtual_theta(KeyframeIndex matched) const {
@@ -129,7 +140,10 @@ ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matc
     if (i != matched.value && !faces_alike(route_->at(KeyframeIndex{i}), vehicle.heading_rad)) continue;
     int m = 0;
     auto* explain = i == matched.value ? &out.explanation : nullptr;
-    const double t = image_theta(current, KeyframeIndex{i}, &m, explain);
+    // The matched keyframe was taught facing about as the drone faces now: paired as seen, as the
+    // compass's error between the two flights does not move the pairs.
+    const auto heading = i == matched.value ? std::nullopt : vehicle.heading_rad;
+    const double t = image_theta(current, KeyframeIndex{i}, &m, explain, heading);
     if (m == 0) continue;
     sum += t;
     ++out.funnel_keyframes;

@@ -209,6 +209,30 @@ TEST_CASE("past a corner, keyframes taught facing away do not steer the funnel",
   CHECK(fc.control(now, KeyframeIndex{0}).theta_funnel == Approx(before_corner / 3));  // no heading: all 30
 }
 
+TEST_CASE("a keyframe ahead taught facing another way pairs the view turned to its heading", "[funnel]") {
+  // Both keyframes taught facing 30 deg left of the drone, a chair 120 px wide centred at u = 300
+  // (856 px, f = 510 px). The chair seen now at u = 500 overlaps it as seen (boxes grown 3x), but
+  // turned 30 deg left it would sit at u = 739-929: another chair. Only the matched keyframe,
+  // taught facing about as the drone faces, pairs as seen.
+  Route r;
+  r.camera = {856, 480};
+  for (int i = 0; i < 2; ++i) r.keyframes.push_back({Scene{{obj(300, 120)}}, i * 0.2, {}, M_PI / 6, {}});
+  FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{});
+  const Scene now{{obj(500, 120)}};
+  int as_seen = 0, turned = 0;
+  fc.image_theta(now, KeyframeIndex{1}, &as_seen);
+  fc.image_theta(now, KeyframeIndex{1}, &turned, nullptr, 0.0);
+  CHECK(as_seen == 1);
+  CHECK(turned == 0);
+  VehicleState vehicle;
+  vehicle.heading_rad = 0.0;
+  CHECK(fc.control(now, KeyframeIndex{0}, vehicle).funnel_keyframes == 1);  // the matched one alone
+  ControllerConfig paper = cfg();
+  paper.pair_turned = false;
+  CHECK(FunnelController(std::make_shared<const Route>(r), paper, {}).control(now, KeyframeIndex{0}, vehicle)
+            .funnel_keyframes == 2);
+}
+
 TEST_CASE("the lateral offset is measured against the keyframe completed by its neighbours", "[funnel]") {
   // Two chairs 0.8 m apart, 2 m ahead; the matched keyframe missed the left one, its neighbours
   // saw both. Now 0.8 m right of the path: the one chair taught pairs as well with either in view.

@@ -165,6 +165,25 @@ TEST_CASE("a box's top edge gives its object's distance", "[similarity]") {
   CHECK_FALSE(range_from_top({400, row_of(0.6, 30.0, image, lens), 500, 480}, 0.6, image, lens, 2.0));  // 1 deg down
 }
 
+TEST_CASE("a view turned left moves each box edge right by the change of its bearing", "[similarity]") {
+  const CameraLens lens;  // 80 deg: f = 428 / tan 40 deg = 510.07 px on 856 px
+  const CameraSize image{856, 480};
+  const double f = focal_px(856, lens), turn = 10 * M_PI / 180;
+  // Edges at the centre and 100 px right of it: bearings 0 and atan(100 / f).
+  const Scene seen{{det(56, 428, 200, 528, 300)}};
+  const Scene turned = turned_view(seen, turn, image, lens);
+  REQUIRE(turned.objects.size() == 1);
+  CHECK(turned.objects[0].box.x1 == Approx(428 + f * std::tan(turn)));
+  CHECK(turned.objects[0].box.x2 == Approx(428 + f * std::tan(std::atan(100 / f) + turn)));
+  CHECK(turned.objects[0].box.y1 == 200);  // rows stay (the tilt is neglected)
+  // Turned back, the view is as seen.
+  const Box back = turned_view(turned, -turn, image, lens).objects[0].box;
+  CHECK(back.x1 == Approx(428).margin(1e-3));
+  CHECK(back.x2 == Approx(528).margin(1e-3));
+  // Turned 90 deg, it is kept, in order, beyond the image's right edge.
+  CHECK(turned_view(seen, M_PI / 2, image, lens).objects[0].box.x1 > 856);
+}
+
 TEST_CASE("with the view heights the scale ratio is the distance its top edge gives", "[similarity]") {
   const SimilarityConfig cfg;
   const CameraSize image{856, 480};

@@ -22,4 +22,10 @@ double focal_px(int width_px, const CameraLens& lens);
 std::optional<double> range_from_top(const Box& box, double drop_m, CameraSize image, const CameraLens& lens,
                                      double border_px);
 
+// `scene` as the camera would see it turned by `turn_rad` (counter-clockwise positive) about its
+// vertical axis: each box's left and right edges move along the image row by the change of
+// their bearings (the camera's tilt is neglected). Every object is kept, in order; one turned
+// out of view lies beyond the image's edge.
+Scene turned_view(const Scene& scene, double turn_rad, CameraSize image, const CameraLens& lens);
+
 }  // namespace semvtr

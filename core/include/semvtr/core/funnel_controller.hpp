@@ -64,8 +64,11 @@ class FunnelController {
   double virtual_theta(KeyframeIndex matched) const;  // theta_virtual alone
   // theta_image(current, keyframe i): mean funnel response of the objects matched with i;
   // `matched_objects` receives how many matched (0: the value is 0 and carries no information).
+  // With the vehicle's heading (and the keyframe's), objects are paired as the camera would see
+  // them turned to the keyframe's heading (pair_turned).
   double image_theta(const Scene& current, KeyframeIndex i, int* matched_objects = nullptr,
-                     std::vector<ObjectContribution>* explanation = nullptr) const;
+                     std::vector<ObjectContribution>* explanation = nullptr,
+                     std::optional<double> heading_rad = std::nullopt) const;
 
  private:
   // Whether `keyframe` was taught facing within the compare window's heading limit of the camera.
