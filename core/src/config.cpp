@@ -100,6 +100,7 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("end_approach_keyframes", c.end_approach_keyframes);
   f("end_min_scale", c.end_min_scale);
   f("end_scale_frames", c.end_scale_frames);
+  f("end_scale_position_fraction", c.end_scale_position_fraction);
   f("end_hold", c.end_hold);
   f("end_hold_keyframes", c.end_hold_keyframes);
   f("end_max_lateral_m", c.end_max_lateral_m);
@@ -253,6 +254,8 @@ void check_ranges(const Config& c) {
   need(c.labels.min_overlap > 0 && c.labels.min_overlap <= 1, "labels.min_overlap", "must be within (0, 1]");
   need(c.labels.max_missed >= 0 && c.labels.max_missed <= 1000, "labels.max_missed", "must be 0..1000");
   need(c.similarity.alpha > 0, "similarity.alpha", "must be > 0");
+  need(c.mission.end_scale_position_fraction >= 0 && c.mission.end_scale_position_fraction <= 1,
+       "mission.end_scale_position_fraction", "must be within 0..1");
   need(c.matcher.window >= 1 && c.matcher.window <= 200, "matcher.window", "must be 1..200");
   need(c.matcher.cell_floor >= 0 && c.matcher.cell_floor < 1, "matcher.cell_floor", "must be within 0..1");
   need(c.matcher.velocity_step > 0, "matcher.velocity_step", "must be > 0");
@@ -328,6 +331,7 @@ Config paper_profile() {
   c.mission.end_confirm_frames = 1;  // the authors stopped on the first match of the last keyframe
   c.mission.end_approach_keyframes = 1 << 30;
   c.mission.end_min_scale = 0.0;
+  c.mission.end_scale_position_fraction = 0.0;
   c.mission.end_max_lateral_m = 0.0;
   c.mission.max_heading_difference_deg = 0.0;
   c.mission.recover_s = 0.0;

@@ -75,17 +75,30 @@ std::optional<double> size_ratio(const Detection& now, const Detection& taught, 
   return std::nullopt;
 }
 
+// Whether the pair's box sits where its size ratio puts it: moving along the view axis, an
+// image offset from the centre grows as the size does. Half the box's width is allowed besides,
+// as a box cut by the image's side has its centre shifted inwards.
+bool sits_as_its_size_says(const Box& now, const Box& taught, double ratio, CameraSize camera, double tolerance_px) {
+  const double cx = 0.5 * camera.width_px;
+  const double predicted = cx + ratio * (taught.center_x() - cx);
+  return std::abs(now.center_x() - predicted) <= tolerance_px + 0.5 * now.width();
+}
+
 }  // namespace
 
 std::optional<double> median_scale_ratio(const Scene& current, const Scene& taught, CameraSize camera,
                                          const SimilarityConfig& config, double border_px,
-                                         const std::optional<ViewHeights>& heights) {
+                                         const std::optional<ViewHeights>& heights, double position_tolerance_px) {
   const SceneMatch m = match_scenes(current, taught, config);
   std::vector<double> r;
   for (const auto& p : m.pairs) {
-    const auto ratio = size_ratio(current.objects[static_cast<std::size_t>(p.current)],
-                                  taught.objects[static_cast<std::size_t>(p.taught)], camera, border_px, heights);
-    if (ratio && *ratio > 0) r.push_back(*ratio);
+    const Detection& now = current.objects[static_cast<std::size_t>(p.current)];
+    const Detection& then = taught.objects[static_cast<std::size_t>(p.taught)];
+    const auto ratio = size_ratio(now, then, camera, border_px, heights);
+    if (!ratio || *ratio <= 0) continue;
+    if (position_tolerance_px > 0 && !sits_as_its_size_says(now.box, then.box, *ratio, camera, position_tolerance_px))
+      continue;
+    r.push_back(*ratio);
   }
   if (r.empty()) return std::nullopt;
   // The lower median: of two objects the smaller, so one that moved closer cannot end a route.

@@ -165,6 +165,19 @@ TEST_CASE("a box's top edge gives its object's distance", "[similarity]") {
   CHECK_FALSE(range_from_top({400, row_of(0.6, 30.0, image, lens), 500, 480}, 0.6, image, lens, 2.0));  // 1 deg down
 }
 
+TEST_CASE("with a position tolerance a bigger look-alike nearer the centre tells no size", "[similarity]") {
+  const SimilarityConfig cfg;
+  const CameraSize image{856, 480};
+  // Taught: a clock 60 px wide centred 228 px left of the centre (u = 200). Seen 1.2 times as
+  // large it sits at 428 - 1.2 * 228 = 154 if it is the same clock seen from nearer.
+  const Scene taught{{det(74, 170, 100, 230, 160)}};
+  const Scene nearer{{det(74, 118, 100, 190, 172)}};   // centre 154, 72 px wide
+  const Scene central{{det(74, 214, 100, 286, 172)}};  // centre 250: 96 px off (tolerance 43 + 36)
+  CHECK(median_scale_ratio(nearer, taught, image, cfg, 2.0, std::nullopt, 43.0) == Approx(1.2));
+  CHECK(median_scale_ratio(central, taught, image, cfg) == Approx(1.2));  // no tolerance: every pair
+  CHECK_FALSE(median_scale_ratio(central, taught, image, cfg, 2.0, std::nullopt, 43.0));
+}
+
 TEST_CASE("a view turned left moves each box edge right by the change of its bearing", "[similarity]") {
   const CameraLens lens;  // 80 deg: f = 428 / tan 40 deg = 510.07 px on 856 px
   const CameraSize image{856, 480};

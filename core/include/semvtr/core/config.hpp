@@ -184,6 +184,10 @@ struct MissionConfig {
   // along the view axis the matcher is loose, object scale is not. 0 disables it (the paper).
   double end_min_scale = 0.95;
   int end_scale_frames = 3;           // ... in this many observations that measure it, in a row
+  // ... from the pairs whose boxes sit as their size says, within this fraction of the image's
+  // width (median_scale_ratio): a corridor's end clocks, cut by the image's sides, paired with
+  // bigger clocks nearer the centre 0.7 m short. 0: every pair.
+  double end_scale_position_fraction = 0.1;
   // Ours: once there, stop flying forward while the end is confirmed (it otherwise overshot).
   bool end_hold = true;
   // ... and already when matched this many keyframes short of the end, facing the end's way: a

@@ -48,10 +48,14 @@ struct ViewHeights {
 // round the object: short of the arena's end its chairs, seen obliquely, looked as wide as
 // taught). Else the widths where both boxes are clear of the image's left and right edges (by
 // border_px; a far object's top edge lies too near the horizon to tell); else the heights where
-// both are clear of the top and bottom. Empty when no pair can tell.
+// both are clear of the top and bottom. With a position tolerance, a pair counts only where its
+// box sits as its ratio says, within that many pixels (plus half the box's width) of the taught
+// offset from the image's centre times the ratio: a bigger look-alike nearer the centre is not
+// the taught object seen from nearer. Empty when no pair can tell.
 std::optional<double> median_scale_ratio(const Scene& current, const Scene& taught, CameraSize camera,
                                          const SimilarityConfig& config, double border_px = 2.0,
-                                         const std::optional<ViewHeights>& heights = std::nullopt);
+                                         const std::optional<ViewHeights>& heights = std::nullopt,
+                                         double position_tolerance_px = 0.0);
 
 // `base` plus each object of `others` (in order) that no object gathered so far of its class
 // overlaps (unscaled Dice >= 0.5): the detector misses some objects in any one frame, so
