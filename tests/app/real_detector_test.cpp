@@ -160,9 +160,12 @@ TEST_CASE("an unconfigured detector is timed on frames of the world, one frame i
 }
 
 TEST_CASE("without a real detector the experiment's figures are those from before it existed", "[real_detector]") {
-  // sfu-arena, 3 trials, seed 1, computed before the real detector was added (commit f6f2eb6).
+  // sfu-arena, 3 trials, seed 1, computed before the real detector was added (commit f6f2eb6),
+  // with the method of that time: the mechanisms added since off.
   experiment::Options o;
   o.teach_world = o.repeat_world = load_world(SEMVTR_SHARED_DIR "/worlds/sfu-arena.json");
+  o.config.controller.pair_turned = false;
+  o.config.mission.end_scale_position_fraction = 0.0;
   o.trials = 3;
   o.jobs = 2;
   const auto result = experiment::run(o);
