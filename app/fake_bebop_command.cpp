@@ -17,7 +17,7 @@ constexpr const char* kFakeBebopHelp =
     "usage: semvtr fake-bebop [--world FILE|NAME] [--port N] [--c2d-port N] [--video-port N]\n"
     "                         [--seed N] [--no-video] [--fps N] [--battery PERCENT]\n"
     "                         [--drop SHARE] [--duplicate SHARE] [--reorder SHARE]\n"
-    "                         [--refuse STATUS] [--print-pose MS]\n"
+    "                         [--refuse STATUS] [--camera-v1] [--print-pose MS]\n"
     "Behaves like a Parrot Bebop 2 on 127.0.0.1 only, on the drone's own ports: the handshake\n"
     "on TCP --port (default 44444), the controller's ARSDK3 frames on UDP --c2d-port (default\n"
     "54321), RTP/H.264 video of the simulated camera from UDP --video-port (default 5004; RTCP\n"
@@ -25,7 +25,9 @@ constexpr const char* kFakeBebopHelp =
     "for running several fakes at once). Flies the simulator in --world (a world file, or a\n"
     "built-in name; default sfu-arena). --battery pins the battery level (at 20 % or less the\n"
     "low_battery alert). Faults for testing: --drop / --duplicate / --reorder a share\n"
-    "(0..1) of datagrams, --refuse every handshake with a status such as -3999. --print-pose\n"
+    "(0..1) of datagrams, --refuse every handshake with a status such as -3999. --camera-v1\n"
+    "reports only the V1 default camera orientation and ignores OrientationV2 (older\n"
+    "firmware). --print-pose\n"
     "prints the true pose every MS milliseconds, as \"pose x=.. y=.. z=.. yaw=.. state=..\"\n"
     "(metres, radians), for scripts that steer or judge a flight. Connect with: semvtr serve\n"
     "--drone bebop --bebop-address 127.0.0.1. Stops on Ctrl-C.\n";
@@ -76,6 +78,7 @@ FakeBebopArgs parse(const Args& args) {
     else if (a == "--duplicate") o.duplicate_share = share(a, value());
     else if (a == "--reorder") o.reorder_share = share(a, value());
     else if (a == "--refuse") o.refuse_status = std::stoi(value());
+    else if (a == "--camera-v1") o.camera_orientation_v2 = false;
     else if (a == "--print-pose") out.print_pose_ms = std::stoi(value());
     else throw std::invalid_argument("unknown argument '" + a + "' (see --help)");
   }

@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "options.hpp"
+#include "semvtr/core/config.hpp"
 #include "semvtr/detector/async_detector.hpp"
 #include "semvtr/drone/bebop/bebop_link.hpp"
 #include "semvtr/drone/simulated_drone.hpp"
@@ -24,7 +25,7 @@ namespace {
 constexpr const char* kServeHelp =
     "usage: semvtr serve [--drone sim|bebop] [--world FILE] [--data DIR] [--bind ADDR]\n"
     "                    [--port N] [--web DIR] [--profile default|paper] [--bebop-address IP]\n"
-    "                    [--bebop-config FILE] [detector options]\n"
+    "                    [--config FILE] [--bebop-config FILE] [detector options]\n"
     "Runs the operator server: the browser console, the REST API for scripted missions and the\n"
     "live streams (docs/api.md). Prints the URL to open (with the operator token). SIGINT or\n"
     "SIGTERM stops the mission, hovers, lands and exits.\n\n"
@@ -35,6 +36,9 @@ constexpr const char* kServeHelp =
     "  --port N            TCP port (default 8080; 0 picks a free one)\n"
     "  --web DIR           the console's files (default: web/ of the source tree)\n"
     "  --profile NAME      configuration profile for teach and repeat (default \"default\")\n"
+    "  --config FILE       configuration JSON applied on top of the profile; with --drone bebop\n"
+    "                      its \"bebop\" section sets the link (address, limits, camera tilt,\n"
+    "                      link timeouts: keys in docs/bebop.md)\n"
     "  --bebop-address IP  the Bebop's address (default 192.168.42.1)\n"
     "  --bebop-config FILE the link's settings as JSON (keys in docs/bebop.md, e.g. ports);\n"
     "                      --bebop-address wins over its \"address\"\n\n"
@@ -44,7 +48,8 @@ constexpr const char* kServeHelp =
 
 struct ServeArgs {
   std::string drone = "sim";
-  std::string world_file, profile = "default";
+  std::string world_file, profile = "default", config_file;
+  bool bebop_config_given = false;
   std::optional<std::string> bebop_address;
   bebop::BebopConfig bebop;
   server::ServerConfig server;
@@ -53,16 +58,37 @@ struct ServeArgs {
   std::string detector_option;  // the first detector option given, for the error below
 };
 
-bebop::BebopConfig bebop_config_file(const std::string& file) {
+// Runs `read` on the file's JSON; any error names the file.
+template <class Read> auto read_json_file(const std::string& flag, const std::string& file, Read read) {
   std::ifstream in(file);
-  if (!in) throw std::invalid_argument("--bebop-config: cannot open '" + file + "'");
+  if (!in) throw std::invalid_argument(flag + ": cannot open '" + file + "'");
   try {
-    return bebop::bebop_config_from_json(nlohmann::json::parse(in));
+    return read(nlohmann::json::parse(in));
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(file + ": not valid JSON: " + e.what());
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(file + ": " + e.what());
   }
+}
+
+bebop::BebopConfig bebop_config_file(const std::string& file) {
+  return read_json_file("--bebop-config", file, [](const nlohmann::json& j) { return bebop::bebop_config_from_json(j); });
+}
+
+// --config: the mission's sections on top of the profile, and the link's "bebop" section, each
+// with its strict reader (an unknown key or a wrong type names the key).
+void apply_config_file(ServeArgs& out) {
+  read_json_file("--config", out.config_file, [&](nlohmann::json j) {
+    if (j.is_object() && j.contains("bebop")) {
+      if (out.drone != "bebop") throw std::invalid_argument("the \"bebop\" section is for --drone bebop");
+      if (out.bebop_config_given)
+        throw std::invalid_argument("the \"bebop\" section and --bebop-config both set the link: give one");
+      out.bebop = bebop::bebop_config_from_json(j["bebop"]);
+      j.erase("bebop");
+    }
+    out.server.pipeline.mission = apply_config_patch(out.server.pipeline.mission, j);
+    return 0;
+  });
 }
 
 ServeArgs parse_serve_args(const Args& args) {
@@ -81,7 +107,10 @@ ServeArgs parse_serve_args(const Args& args) {
     else if (a == "--web") out.server.web_dir = option_value(args, i);
     else if (a == "--profile") out.profile = option_value(args, i);
     else if (a == "--bebop-address") out.bebop_address = option_value(args, i);
-    else if (a == "--bebop-config") out.bebop = bebop_config_file(option_value(args, i));
+    else if (a == "--bebop-config") {
+      out.bebop = bebop_config_file(option_value(args, i));
+      out.bebop_config_given = true;
+    } else if (a == "--config") out.config_file = option_value(args, i);
     else if (a == "--port") {
       const int port = int_value(args, i);
       if (port < 0 || port > 65535) throw std::invalid_argument("--port: expected 0..65535");
@@ -92,10 +121,11 @@ ServeArgs parse_serve_args(const Args& args) {
   }
   if (out.drone != "sim" && out.drone != "bebop") throw std::invalid_argument("--drone: expected sim or bebop");
   if (out.drone == "bebop" && !out.world_file.empty()) throw std::invalid_argument("--world is for --drone sim");
-  if (out.bebop_address) out.bebop.address = *out.bebop_address;
   if (out.drone == "sim" && !out.detector_option.empty() && !out.model_given)
     throw std::invalid_argument(out.detector_option + " is for a real detector: with --drone sim give --model too");
   out.server.pipeline.mission = Config::named(out.profile);
+  if (!out.config_file.empty()) apply_config_file(out);
+  if (out.bebop_address) out.bebop.address = *out.bebop_address;  // the flag wins over a file
   return out;
 }
 

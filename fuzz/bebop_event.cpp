@@ -58,7 +58,8 @@ bool finite(const SettingRange& s) {
 
 void check_finite(const DroneState& s) {
   const semvtr::Telemetry& t = s.telemetry;
-  for (double v : {t.battery_percent, t.roll_rad, t.pitch_rad, t.yaw_rad, t.speed_x_mps, t.speed_y_mps,
+  FUZZ_CHECK(!t.battery_percent || std::isfinite(*t.battery_percent));
+  for (double v : {t.roll_rad, t.pitch_rad, t.yaw_rad, t.speed_x_mps, t.speed_y_mps,
                    t.speed_z_mps, t.altitude_m})
     FUZZ_CHECK(std::isfinite(v));
   FUZZ_CHECK(std::abs(t.yaw_rad) <= 3.1416);

@@ -39,6 +39,7 @@ semvtr_test(sim_tests
 semvtr_test(bebop_tests
   SOURCES bebop/protocol_test.cpp bebop/xml_ids_test.cpp bebop/link_test.cpp
     bebop/video_test.cpp bebop/handshake_test.cpp bebop/fake_bebop_test.cpp
+    bebop/start_up_test.cpp bebop/reconnect_test.cpp
   LIBS semvtr_bebop Boost::headers opencv_core)
 
 semvtr_test(storage_tests

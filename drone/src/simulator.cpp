@@ -105,6 +105,7 @@ void Simulator::substep(const VelocityCommand& command, double h) {
   switch (state_) {
     case FlyingState::landed:
     case FlyingState::emergency:
+    case FlyingState::unknown:  // never the simulator's own state
       return;
     case FlyingState::takingoff:
       up_mps_ = kClimbRate_mps;
@@ -187,7 +188,8 @@ void Simulator::fail(std::string why) {
 
 Telemetry Simulator::telemetry() const {
   Telemetry t;
-  t.battery_percent = std::max(0.0, 100.0 * (1 - airborne_s_ / kBatteryLife_s));
+  const double battery = std::max(0.0, 100.0 * (1 - airborne_s_ / kBatteryLife_s));
+  t.battery_percent = battery;
   t.flying_state = state_;
   t.altitude_m = pose_.z;
   t.yaw_rad = std::remainder(pose_.yaw + heading_bias_rad_, 2 * M_PI);
@@ -196,7 +198,7 @@ Telemetry Simulator::telemetry() const {
   t.speed_x_mps = moving ? c * forward_mps_ - s * left_mps_ + drift_x_mps_ : 0;
   t.speed_y_mps = moving ? s * forward_mps_ + c * left_mps_ + drift_y_mps_ : 0;
   t.speed_z_mps = moving ? up_mps_ : 0;
-  if (t.battery_percent < 20) t.alerts.push_back("low_battery");
+  if (battery < 20) t.alerts.push_back("low_battery");
   if (failure_) t.alerts.push_back("cut_out");
   return t;
 }

@@ -10,8 +10,19 @@ std::string_view to_string(FlyingState state) {
     case FlyingState::flying: return "flying";
     case FlyingState::landing: return "landing";
     case FlyingState::emergency: return "emergency";
+    case FlyingState::unknown: return "unknown";
   }
   return "unknown";
+}
+
+std::string_view to_string(LinkState state) {
+  switch (state) {
+    case LinkState::connecting: return "connecting";
+    case LinkState::connected: return "connected";
+    case LinkState::lost: return "lost";
+    case LinkState::reconnecting: return "reconnecting";
+  }
+  return "lost";
 }
 
 VehicleState own_state(const Telemetry& telemetry, std::optional<Pose> T_world_body) {

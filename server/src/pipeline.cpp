@@ -486,9 +486,19 @@ void Pipeline::ensure_taking_orders_locked() const {
   if (shutting_down_) throw MissionError(MissionError::Kind::unavailable, "the server is shutting down");
 }
 
+// Nothing starts on a state the drone has not reported: it might already be flying.
+void Pipeline::ensure_state_known_locked() const {
+  if (!telemetry_.link_ok || telemetry_.flying_state == FlyingState::unknown)
+    throw MissionError(MissionError::Kind::conflict,
+                       "the drone's link is " + std::string(to_string(telemetry_.link)) +
+                           " and its state " + std::string(to_string(telemetry_.flying_state)) +
+                           ": wait until the link is connected");
+}
+
 void Pipeline::ensure_idle_locked() const {
   ensure_taking_orders_locked();
   ensure_no_mission_locked();
+  ensure_state_known_locked();
   if (telemetry_.flying_state == FlyingState::emergency)
     throw MissionError(MissionError::Kind::conflict,
                        simulator_ ? "the drone is in emergency: reset the simulator (POST /api/sim/reset)"
@@ -632,6 +642,7 @@ void Pipeline::stop_mission(const std::string& reason) {
 void Pipeline::takeoff() {
   std::lock_guard lock(mutex_);
   ensure_taking_orders_locked();
+  ensure_state_known_locked();
   if (telemetry_.flying_state == FlyingState::emergency)
     throw MissionError(MissionError::Kind::conflict, "the drone is in emergency");
   hold_commands_ = false;

@@ -23,6 +23,19 @@ TEST_CASE("the request carries our ports, and the video ports only with video", 
   CHECK(back.video_stream_port == 55004);
 }
 
+TEST_CASE("the request asks for QoS as libARDiscovery does and the reply's answer is read", "[bebop][handshake]") {
+  const auto j = nlohmann::json::parse(encode_request(HandshakeRequest{}));
+  CHECK(j["qos_mode"] == 1);
+  CHECK(decode_request(encode_request(HandshakeRequest{})).qos_mode == 1);
+  CHECK(decode_request(R"({"d2c_port":43210})").qos_mode == 0);  // pyparrot sends none
+  CHECK(decode_reply(R"({"status":0,"c2d_port":54321,"qos_mode":1})").qos_mode == 1);
+  CHECK(decode_reply(R"({"status":0,"c2d_port":54321})").qos_mode == 0);
+  HandshakeReply granted;
+  granted.c2d_port = 54321;
+  granted.qos_mode = 1;
+  CHECK(decode_reply(encode_reply(granted)).qos_mode == 1);
+}
+
 TEST_CASE("the reply ends with a NUL and is read with or without it", "[bebop][handshake]") {
   const std::string text = encode_reply({0, 54321, 5004, 5005});
   CHECK(text.back() == '\0');

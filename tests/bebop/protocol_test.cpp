@@ -143,6 +143,25 @@ TEST_CASE("a truncated datagram keeps its whole frames and reports the tail", "[
   CHECK(decode_datagram(Bytes{0x04, 0x0B, 0x01, 0x03, 0, 0, 0}).frames.empty());  // size < 7
 }
 
+TEST_CASE("a frame of an unknown data type is skipped and the frames after it still arrive", "[bebop][decoding]") {
+  // Type 9 does not exist; its size field (12) still says where the battery frame starts.
+  const Bytes unknown{0x09, 0x7F, 0x05, 0x0C, 0, 0, 0, 0x00, 0x05, 0x01, 0x00, 0x11};
+  const Bytes battery{0x02, 0x7F, 0x09, 0x0C, 0, 0, 0, 0x00, 0x05, 0x01, 0x00, 0x57};
+  const DecodedDatagram d = decode_datagram(cat(unknown, battery));
+  CHECK(d.error.empty());
+  CHECK(d.unknown_type_frames == 1);
+  REQUIRE(d.frames.size() == 1);
+  CHECK(d.frames[0].seq == 0x09);
+  DroneState s;
+  REQUIRE(apply_event(d.frames[0].payload, s));
+  CHECK(s.telemetry.battery_percent == 87);
+  // Through the endpoint: the battery event is delivered, the unknown frame only counted.
+  NetworkEndpoint controller(controller_outputs(std::chrono::milliseconds(150), 5));
+  CHECK(controller.receive(cat(unknown, battery), NetworkEndpoint::Clock::now()).size() == 1);
+  CHECK(controller.stats().unknown_type_frames == 1);
+  CHECK(controller.stats().malformed == 0);
+}
+
 TEST_CASE("a short event is a decode error, not a crash", "[bebop][decoding]") {
   DroneState s;
   CHECK_THROWS_AS(apply_event(Bytes{0x01, 0x04, 0x06, 0x00, 0, 0}, s), DecodeError);

@@ -142,7 +142,7 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
   const sim = {
     mission: { state: 'idle', reason: '', pilot: 'none', starting: null, route: null, keyframe: null, score: null, localized: false, progress: null, elapsed_s: null },
     drone: { description: 'simulator (mock sfu-arena)', simulator: true, flying_state: 'landed', battery_percent: 97,
-      altitude_m: 0, roll_rad: 0, pitch_rad: 0, yaw_rad: 0, speed_x_mps: 0, speed_y_mps: 0, speed_z_mps: 0, link_ok: true, alerts: [] },
+      altitude_m: 0, roll_rad: 0, pitch_rad: 0, yaw_rad: 0, speed_x_mps: 0, speed_y_mps: 0, speed_z_mps: 0, link_ok: true, link: 'connected', alerts: [] },
     pose: { x: 0, y: 0, z: 0, yaw: 0 }, s: 0, started: 0, teachRoute: null, repeatRoute: null, k: 0, history: [],
     stick: null, stickAt: 0, frame: null, objects: [],
   };

@@ -22,6 +22,8 @@ template <class C, class Fn> void visit(C& c, Fn&& f) {
   f("pcmd_interval_ms", c.pcmd_interval_ms);
   f("command_fresh_ms", c.command_fresh_ms);
   f("link_timeout_ms", c.link_timeout_ms);
+  f("reconnect_after_ms", c.reconnect_after_ms);
+  f("reconnect_interval_ms", c.reconnect_interval_ms);
   f("ack_timeout_ms", c.ack_timeout_ms);
   f("ack_retries", c.ack_retries);
   f("ping_interval_ms", c.ping_interval_ms);
@@ -69,6 +71,9 @@ void check(const BebopConfig& c) {
        "must be 5..100 (the drone expects 25..50)");
   need(c.command_fresh_ms > c.pcmd_interval_ms, "command_fresh_ms", "must exceed pcmd_interval_ms");
   need(c.link_timeout_ms > 0, "link_timeout_ms", "must be > 0");
+  need(c.reconnect_after_ms >= c.link_timeout_ms, "reconnect_after_ms",
+       "must be at least link_timeout_ms (the link is lost first, then shakes hands again)");
+  need(c.reconnect_interval_ms > 0, "reconnect_interval_ms", "must be > 0");
   need(c.ack_timeout_ms > 0, "ack_timeout_ms", "must be > 0");
   need(c.ack_retries >= 0, "ack_retries", "must be >= 0");
   need(c.ping_interval_ms > 0, "ping_interval_ms", "must be > 0");

@@ -1,6 +1,7 @@
 #include "semvtr/drone/bebop/bebop_link.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <array>
 #include <atomic>
 #include <condition_variable>
@@ -31,10 +32,12 @@ std::string local_time(const char* format) {
   return text.data();
 }
 
-// A TCP connection whose every step shares one deadline (the handshake's timeout).
+// A TCP connection whose every step shares one deadline (the handshake's timeout), and that
+// gives up at once when `cancel` turns true (close() during a reconnection).
 class TimedTcp {
  public:
-  explicit TimedTcp(Clock::time_point deadline) : deadline_(deadline) {}
+  TimedTcp(Clock::time_point deadline, const std::atomic<bool>& cancel)
+      : deadline_(deadline), cancel_(cancel) {}
   tcp::socket& socket() { return socket_; }
 
   // Starts `op(handler)` and runs it to completion; on timeout closes the socket and throws.
@@ -47,55 +50,84 @@ class TimedTcp {
       if (bytes) *bytes = n;
     });
     io_.restart();
-    while (!done && io_.run_one_until(deadline_) > 0) {
-    }
+    while (!done && !cancel_ && Clock::now() < deadline_)
+      io_.run_one_until(std::min(deadline_, Clock::now() + milliseconds(50)));
     if (done) return ec;
     boost::system::error_code ignored;
     socket_.close(ignored);
     io_.restart();
     io_.run();  // lets the cancelled operation finish before its handler's captures go
-    throw BebopError(timeout_message);
+    throw BebopError(cancel_ ? "the link was closed during the handshake" : timeout_message);
   }
 
  private:
   asio::io_context io_;
   tcp::socket socket_{io_};
   Clock::time_point deadline_;
+  const std::atomic<bool>& cancel_;
 };
+
+// libARDiscovery's QoS: IP precedence 6 (DSCP CS6) on the link's datagrams.
+constexpr int kTosCs6 = 0xC0;
 
 }  // namespace
 
 struct BebopLink::Impl {
   explicit Impl(BebopConfig c)
       : config(std::move(c)),
-        net(controller_outputs(milliseconds(config.ack_timeout_ms), config.ack_retries)) {}
+        net(new_network()),
+        max_tilt(config.max_tilt_deg),
+        max_vertical(config.max_vertical_speed_mps),
+        max_rotation(config.max_rotation_speed_dps),
+        camera_tilt(config.camera_tilt_deg),
+        camera_pan(config.camera_pan_deg),
+        video_on(config.video) {}
+
+  NetworkEndpoint new_network() const {
+    return NetworkEndpoint(controller_outputs(milliseconds(config.ack_timeout_ms), config.ack_retries));
+  }
 
   // --- connection ---------------------------------------------------------------------------
   std::string where() const {
     return config.address + ":" + std::to_string(config.discovery_port);
   }
+  // The TCP handshake; on success the drone's UDP endpoint is known. Any thread before the I/O
+  // thread runs, then the I/O thread only.
   HandshakeReply handshake();
   HandshakeRequest open_channels(const asio::ip::address& local);
+  // A new session on the I/O thread: fresh sequence numbers, the drone's state unknown, the
+  // start-up sequence from the beginning.
+  void begin_session(Clock::time_point now);
   void start_up_sequence();
+  void on_start_up_event(const CommandId& id);
+  void send_camera_orientation();
+  void set_link(LinkState s);  // with mu held
 
   // --- I/O thread only ----------------------------------------------------------------------
   void do_receive();
   void on_receive(std::size_t bytes);
   void on_event(const NetFrame& frame);
   void do_tick();
+  void try_reconnect(Clock::time_point now);
   void do_pcmd();
   void flush();
   void send(std::uint8_t buffer, Bytes payload, bool retry_forever = false) {
     net.send(buffer, std::move(payload), retry_forever);
     flush();
   }
-  // From any thread: queue a message through the I/O thread. Before connect() or after close()
-  // it is dropped: a take-off must not fire on a later connection.
+  // From any thread: queue a message through the I/O thread. Outside connect()..close(), and
+  // while the link is lost or reconnecting, it is dropped: a take-off must not fire on a later
+  // connection or session.
   void post(std::uint8_t buffer, Bytes payload, bool retry_forever = false) {
     if (!connected) return;
     asio::post(io, [this, buffer, p = std::move(payload), retry_forever]() mutable {
+      if (!link_carries_commands()) return;
       send(buffer, std::move(p), retry_forever);
     });
+  }
+  bool link_carries_commands() {
+    std::lock_guard lock(mu);
+    return session && (link == LinkState::connecting || link == LinkState::connected);
   }
   void on_picture(cv::Mat picture, double timestamp_s);
   Telemetry telemetry_locked() const;
@@ -109,11 +141,18 @@ struct BebopLink::Impl {
   std::thread thread;
   NetworkEndpoint net;
   std::array<std::uint8_t, 65536> rx{};
-  Clock::time_point connected_at, last_ping;
+  Clock::time_point connected_at, session_at, last_ping, next_attempt;
+  enum class StartUp { settings, states, done } start_up = StartUp::settings;
+  // What the start-up sequence sends; set_* change them so that a new session keeps them.
+  double max_tilt, max_vertical, max_rotation, camera_tilt, camera_pan;
+  bool video_on;
   Bytes camera_message;
   int camera_repeats = 0;  // libARController repeats an orientation for 10 PCMD cycles
   std::unique_ptr<detail::VideoReceiver> video;
+  asio::ip::address video_local;
   std::atomic<bool> connected{false};  // commands are dropped outside connect()..close()
+  std::atomic<bool> closing{false};    // cancels a handshake in progress
+  bool receiving = false;              // the receive loop runs (I/O thread)
   bool was_closed = false;             // an io_context once stopped is not restarted
 
   mutable std::mutex mu;  // guards everything below
@@ -121,7 +160,11 @@ struct BebopLink::Impl {
   DroneState state;
   VelocityCommand command = VelocityCommand::hover();
   Clock::time_point command_at{};
-  bool link_ok = true, link_lost = false;
+  bool session = false;  // a handshake stands: frames go to the drone
+  LinkState link = LinkState::connecting;
+  bool link_lost = false;
+  int reconnections = 0;
+  std::string last_reconnect_error;
   NetworkStats stats;
   std::optional<Frame> frame;  // latest, not yet taken
   std::uint64_t frames_decoded = 0;
@@ -131,19 +174,30 @@ struct BebopLink::Impl {
 
 HandshakeRequest BebopLink::Impl::open_channels(const asio::ip::address& local) {
   boost::system::error_code ec;
-  if (socket.is_open()) socket.close(ec);  // from an earlier, failed attempt
-  socket.open(local.is_v4() ? udp::v4() : udp::v6());
-  socket.bind(udp::endpoint(local, static_cast<unsigned short>(config.d2c_port)), ec);
-  if (ec)
-    throw BebopError("cannot listen on UDP port " + std::to_string(config.d2c_port) + ": " +
-                     ec.message());
+  // A reconnection keeps the sockets while the same local address reaches the drone.
+  const bool keep = socket.is_open() && socket.local_endpoint(ec).address() == local && !ec;
+  if (!keep) {
+    if (socket.is_open()) socket.close(ec);  // from an earlier session or a failed attempt
+    receiving = false;
+    socket.open(local.is_v4() ? udp::v4() : udp::v6());
+    socket.bind(udp::endpoint(local, static_cast<unsigned short>(config.d2c_port)), ec);
+    if (ec)
+      throw BebopError("cannot listen on UDP port " + std::to_string(config.d2c_port) + ": " +
+                       ec.message());
+  }
   HandshakeRequest request;
   request.d2c_port = socket.local_endpoint().port();
   request.controller_name = config.controller_name;
   if (config.video) {
-    video = std::make_unique<detail::VideoReceiver>(
-        local, config.video_port,
-        [this](cv::Mat picture, double t) { on_picture(std::move(picture), t); });
+    if (!video || video_local != local) {
+      const bool running = video != nullptr;
+      if (video) video->stop();
+      video = std::make_unique<detail::VideoReceiver>(
+          local, config.video_port,
+          [this](cv::Mat picture, double t) { on_picture(std::move(picture), t); });
+      video_local = local;
+      if (running) video->start();
+    }
     request.video_stream_port = video->rtp_port();
     request.video_control_port = video->rtp_port() + 1;
   }
@@ -154,7 +208,7 @@ HandshakeReply BebopLink::Impl::handshake() {
   boost::system::error_code ec;
   const auto address = asio::ip::make_address(config.address, ec);
   if (ec) throw BebopError("'" + config.address + "' is not an IP address");
-  TimedTcp conn(Clock::now() + milliseconds(config.handshake_timeout_ms));
+  TimedTcp conn(Clock::now() + milliseconds(config.handshake_timeout_ms), closing);
   tcp::socket& s = conn.socket();
   const tcp::endpoint target(address, static_cast<unsigned short>(config.discovery_port));
   ec = conn.step([&](auto h) { s.async_connect(target, h); },
@@ -188,24 +242,72 @@ HandshakeReply BebopLink::Impl::handshake() {
     throw BebopError("the Bebop at " + where() + " refused the connection: " +
                      describe_status(r.status));
   drone = udp::endpoint(s.remote_endpoint().address(), static_cast<unsigned short>(r.c2d_port));
+  if (r.qos_mode == 1 && drone.address().is_v4()) {
+    boost::system::error_code ignored;  // an unmarked datagram still arrives, just less favoured
+    socket.set_option(asio::detail::socket_option::integer<IPPROTO_IP, IP_TOS>(kTosCs6), ignored);
+  }
   if (video) video->set_report_target(drone.address(), r.video_server_control_port.value_or(5005));
   return r;
 }
 
+void BebopLink::Impl::set_link(LinkState s) {
+  link = s;
+  if (s == LinkState::lost) link_lost = true;
+}
+
+void BebopLink::Impl::begin_session(Clock::time_point now) {
+  net = new_network();
+  session_at = last_ping = now;
+  {
+    std::lock_guard lock(mu);
+    state = DroneState{};  // unknown until this session's AllSettings and AllStates say
+    session = true;
+    stats = net.stats();
+  }
+  start_up_sequence();
+}
+
 void BebopLink::Impl::start_up_sequence() {
   using namespace buffer_id;
-  // libARController's order: date, time, all settings, all states (the last two retry forever).
+  // libARController's order: date, time, AllSettings; AllStates only once AllSettingsChanged
+  // has come, and the link is ready on AllStatesChanged (both requests retry forever).
   net.send(c2d_ack, msg::current_date(local_time("%Y-%m-%d")));
   net.send(c2d_ack, msg::current_time(local_time("T%H%M%S%z")));
   net.send(c2d_ack, msg::all_settings(), true);
-  net.send(c2d_ack, msg::all_states(), true);
-  net.send(c2d_ack, msg::max_tilt(static_cast<float>(config.max_tilt_deg)));
-  net.send(c2d_ack, msg::max_vertical_speed(static_cast<float>(config.max_vertical_speed_mps)));
-  net.send(c2d_ack, msg::max_rotation_speed(static_cast<float>(config.max_rotation_speed_dps)));
-  if (config.video) net.send(c2d_ack, msg::video_stream_mode(0));  // low latency
-  net.send(c2d_ack, msg::video_enable(config.video));
-  camera_message = msg::camera_orientation_v2(static_cast<float>(config.camera_tilt_deg),
-                                              static_cast<float>(config.camera_pan_deg));
+  start_up = StartUp::settings;
+  camera_repeats = 0;
+}
+
+void BebopLink::Impl::on_start_up_event(const CommandId& id) {
+  using namespace buffer_id;
+  if (start_up == StartUp::settings && id == ids::all_settings_changed) {
+    start_up = StartUp::states;
+    net.send(c2d_ack, msg::all_states(), true);
+  } else if (start_up == StartUp::states && id == ids::all_states_changed) {
+    start_up = StartUp::done;
+    // The drone's state is known: our limits, the video and the camera (V1 or V2 as it said).
+    net.send(c2d_ack, msg::max_tilt(static_cast<float>(max_tilt)));
+    net.send(c2d_ack, msg::max_vertical_speed(static_cast<float>(max_vertical)));
+    net.send(c2d_ack, msg::max_rotation_speed(static_cast<float>(max_rotation)));
+    if (config.video) net.send(c2d_ack, msg::video_stream_mode(0));  // low latency
+    net.send(c2d_ack, msg::video_enable(video_on));
+    send_camera_orientation();
+    std::lock_guard lock(mu);
+    if (link != LinkState::lost) set_link(LinkState::connected);
+  }
+}
+
+void BebopLink::Impl::send_camera_orientation() {
+  bool v2 = false;
+  {
+    std::lock_guard lock(mu);
+    v2 = state.camera_orientation_v2;
+  }
+  const auto whole = [](double deg) {
+    return static_cast<std::int8_t>(std::lround(std::clamp(deg, -128.0, 127.0)));
+  };
+  camera_message = v2 ? msg::camera_orientation_v2(static_cast<float>(camera_tilt), static_cast<float>(camera_pan))
+                      : msg::camera_orientation(whole(camera_tilt), whole(camera_pan));
   camera_repeats = 10;
 }
 
@@ -217,9 +319,10 @@ void BebopLink::Impl::flush() {
 }
 
 void BebopLink::Impl::do_receive() {
+  receiving = true;
   socket.async_receive_from(asio::buffer(rx), sender,
                             [this](boost::system::error_code ec, std::size_t n) {
-                              if (ec == asio::error::operation_aborted) return;
+                              if (ec == asio::error::operation_aborted || !receiving) return;
                               if (!ec) on_receive(n);
                               do_receive();
                             });
@@ -227,41 +330,86 @@ void BebopLink::Impl::do_receive() {
 
 void BebopLink::Impl::on_receive(std::size_t bytes) {
   if (sender.address() != drone.address()) return;  // only the drone we shook hands with
+  {
+    std::lock_guard lock(mu);
+    if (!session) return;  // the old session's frames, while we shake hands again
+  }
   const auto frames = net.receive(std::span(rx.data(), bytes), Clock::now());
   for (const auto& f : frames) on_event(f);
   flush();  // acks and pongs at once
 }
 
 void BebopLink::Impl::on_event(const NetFrame& f) {
-  bool navdata = f.buffer == buffer_id::d2c_navdata;
-  std::lock_guard lock(mu);
-  try {
-    apply_event(f.payload, state);
-  } catch (const DecodeError&) {
-    return;  // a malformed event changes nothing
+  const bool navdata = f.buffer == buffer_id::d2c_navdata;
+  std::optional<CommandId> id;
+  {
+    std::lock_guard lock(mu);
+    try {
+      apply_event(f.payload, state);
+      if (auto r = CommandReader::open(f.payload)) id = r->id();
+    } catch (const DecodeError&) {
+      return;  // a malformed event changes nothing
+    }
+    if (navdata && !config.video) {
+      Frame fr;
+      fr.timestamp_s = std::chrono::duration<double>(Clock::now() - connected_at).count();
+      fr.telemetry = state.telemetry;
+      frame = std::move(fr);
+      frame_ready.notify_all();
+    }
   }
-  if (navdata && !config.video) {
-    Frame fr;
-    fr.timestamp_s = std::chrono::duration<double>(Clock::now() - connected_at).count();
-    fr.telemetry = state.telemetry;
-    frame = std::move(fr);
-    frame_ready.notify_all();
+  if (id) on_start_up_event(*id);
+}
+
+void BebopLink::Impl::try_reconnect(Clock::time_point now) {
+  try {
+    handshake();  // blocks this thread; nothing else is due without a session
+    begin_session(Clock::now());
+    if (!receiving) do_receive();
+    std::lock_guard lock(mu);
+    ++reconnections;
+    last_reconnect_error.clear();
+  } catch (const BebopError& e) {
+    next_attempt = now + milliseconds(config.reconnect_interval_ms);
+    std::lock_guard lock(mu);
+    last_reconnect_error = e.what();
   }
 }
 
 void BebopLink::Impl::do_tick() {
   const auto now = Clock::now();
-  if (now - last_ping >= milliseconds(config.ping_interval_ms)) {
-    net.ping(now);
-    last_ping = now;
-  }
-  flush();  // retransmissions
-  const auto last = net.last_receive().value_or(connected_at);
-  const bool ok = now - last < milliseconds(config.link_timeout_ms);
+  bool in_session = false;
   {
     std::lock_guard lock(mu);
-    link_ok = ok;
-    if (!ok) link_lost = true;
+    in_session = session;
+  }
+  if (!in_session && now >= next_attempt && !closing) try_reconnect(now);
+  {
+    std::lock_guard lock(mu);
+    in_session = session;
+  }
+  if (in_session) {
+    if (now - last_ping >= milliseconds(config.ping_interval_ms)) {
+      net.ping(now);
+      last_ping = now;
+    }
+    flush();  // retransmissions
+    const auto silence = now - net.last_receive().value_or(session_at);
+    std::lock_guard lock(mu);
+    if (silence >= milliseconds(config.reconnect_after_ms)) {
+      // The drone drops a silent controller after 5 s; we stop sending so that it does, and
+      // shake hands again. Until then the drone's state is not known.
+      session = false;
+      state = DroneState{};
+      set_link(LinkState::reconnecting);
+      next_attempt = now;
+    } else if (silence >= milliseconds(config.link_timeout_ms)) {
+      if (link != LinkState::lost) set_link(LinkState::lost);
+    } else if (link == LinkState::lost) {  // frames again on the same session
+      set_link(start_up == StartUp::done ? LinkState::connected
+               : reconnections > 0       ? LinkState::reconnecting
+                                         : LinkState::connecting);
+    }
     stats = net.stats();
   }
   tick.expires_after(milliseconds(10));
@@ -272,16 +420,22 @@ void BebopLink::Impl::do_tick() {
 
 void BebopLink::Impl::do_pcmd() {
   Pcmd p;
+  bool in_session = false;
   {
     std::lock_guard lock(mu);
-    if (Clock::now() - command_at < milliseconds(config.command_fresh_ms)) p = to_pcmd(command);
+    in_session = session;
+    // Only a ready link flies the command; otherwise the drone hovers (never blind).
+    if (link == LinkState::connected && Clock::now() - command_at < milliseconds(config.command_fresh_ms))
+      p = to_pcmd(command);
   }
-  net.send(buffer_id::c2d_non_ack, msg::pcmd(p));
-  if (camera_repeats > 0) {
-    --camera_repeats;
-    net.send(buffer_id::c2d_non_ack, camera_message);
+  if (in_session) {
+    net.send(buffer_id::c2d_non_ack, msg::pcmd(p));
+    if (camera_repeats > 0) {
+      --camera_repeats;
+      net.send(buffer_id::c2d_non_ack, camera_message);
+    }
+    flush();
   }
-  flush();
   // A steady cadence, but no burst of catch-up PCMDs after the thread was held up.
   const auto interval = milliseconds(config.pcmd_interval_ms);
   pcmd_timer.expires_at(std::max(pcmd_timer.expiry() + interval, Clock::now()));
@@ -312,8 +466,8 @@ void BebopLink::connect() {
   if (m.was_closed) throw BebopError("this link to " + m.where() + " was closed; make a new one");
   m.handshake();
   m.connected = true;
-  m.connected_at = m.last_ping = Clock::now();
-  m.start_up_sequence();
+  m.connected_at = Clock::now();
+  m.begin_session(m.connected_at);
   m.do_receive();
   m.tick.expires_after(milliseconds(0));
   m.tick.async_wait([&m](boost::system::error_code ec) {
@@ -330,11 +484,13 @@ void BebopLink::connect() {
 void BebopLink::close() {
   Impl& m = *impl_;
   if (!m.connected.exchange(false)) return;
+  m.closing = true;  // a reconnection's handshake gives up within 50 ms
   m.was_closed = true;
-  if (m.video) m.video->stop();
   asio::post(m.io, [&m] {
-    m.net.send(buffer_id::c2d_non_ack, msg::pcmd({}));  // a last hover
-    m.flush();
+    if (m.link_carries_commands()) {
+      m.net.send(buffer_id::c2d_non_ack, msg::pcmd({}));  // a last hover
+      m.flush();
+    }
     m.tick.cancel();
     m.pcmd_timer.cancel();
     boost::system::error_code ignored;
@@ -342,6 +498,7 @@ void BebopLink::close() {
     m.io.stop();  // a timer that fired before its cancel would otherwise re-arm
   });
   m.thread.join();
+  if (m.video) m.video->stop();  // after the I/O thread: a reconnection may have replaced it
   std::lock_guard lock(m.mu);
   m.closed = true;
   m.frame_ready.notify_all();
@@ -350,10 +507,7 @@ void BebopLink::close() {
 bool BebopLink::wait_ready(std::chrono::milliseconds timeout) {
   const auto deadline = Clock::now() + timeout;
   while (Clock::now() < deadline) {
-    {
-      std::lock_guard lock(impl_->mu);
-      if (impl_->state.all_settings_received && impl_->state.all_states_received) return true;
-    }
+    if (link_state() == LinkState::connected) return true;
     std::this_thread::sleep_for(milliseconds(10));
   }
   return false;
@@ -376,24 +530,44 @@ void BebopLink::command(const VelocityCommand& c) {
   impl_->command_at = Clock::now();
 }
 
+// A limit is remembered for the next session, and sent now when the link carries commands.
 void BebopLink::set_max_tilt(double degrees) {
-  impl_->post(buffer_id::c2d_ack, msg::max_tilt(static_cast<float>(degrees)));
+  if (!impl_->connected) return;
+  asio::post(impl_->io, [m = impl_.get(), degrees] {
+    m->max_tilt = degrees;
+    if (m->link_carries_commands()) m->send(buffer_id::c2d_ack, msg::max_tilt(static_cast<float>(degrees)));
+  });
 }
 void BebopLink::set_max_vertical_speed(double mps) {
-  impl_->post(buffer_id::c2d_ack, msg::max_vertical_speed(static_cast<float>(mps)));
+  if (!impl_->connected) return;
+  asio::post(impl_->io, [m = impl_.get(), mps] {
+    m->max_vertical = mps;
+    if (m->link_carries_commands()) m->send(buffer_id::c2d_ack, msg::max_vertical_speed(static_cast<float>(mps)));
+  });
 }
 void BebopLink::set_max_rotation_speed(double dps) {
-  impl_->post(buffer_id::c2d_ack, msg::max_rotation_speed(static_cast<float>(dps)));
+  if (!impl_->connected) return;
+  asio::post(impl_->io, [m = impl_.get(), dps] {
+    m->max_rotation = dps;
+    if (m->link_carries_commands()) m->send(buffer_id::c2d_ack, msg::max_rotation_speed(static_cast<float>(dps)));
+  });
 }
 void BebopLink::set_camera_orientation(double tilt_deg, double pan_deg) {
   if (!impl_->connected) return;
-  Bytes m = msg::camera_orientation_v2(static_cast<float>(tilt_deg), static_cast<float>(pan_deg));
-  asio::post(impl_->io, [this, m = std::move(m)]() mutable {
-    impl_->camera_message = std::move(m);
-    impl_->camera_repeats = 10;
+  asio::post(impl_->io, [m = impl_.get(), tilt_deg, pan_deg] {
+    m->camera_tilt = tilt_deg;
+    m->camera_pan = pan_deg;
+    // Before AllStatesChanged the drone has not said V1 or V2: the start-up sends it then.
+    if (m->start_up == Impl::StartUp::done) m->send_camera_orientation();
   });
 }
-void BebopLink::set_video(bool on) { impl_->post(buffer_id::c2d_ack, msg::video_enable(on)); }
+void BebopLink::set_video(bool on) {
+  if (!impl_->connected) return;
+  asio::post(impl_->io, [m = impl_.get(), on] {
+    m->video_on = on;
+    if (m->link_carries_commands()) m->send(buffer_id::c2d_ack, msg::video_enable(on));
+  });
+}
 
 std::optional<Frame> BebopLink::next_frame(std::chrono::milliseconds timeout) {
   std::unique_lock lock(impl_->mu);
@@ -406,13 +580,15 @@ std::optional<Frame> BebopLink::next_frame(std::chrono::milliseconds timeout) {
 
 Telemetry BebopLink::Impl::telemetry_locked() const {
   Telemetry t = state.telemetry;
-  t.link_ok = link_ok;
+  t.link = link;
+  t.link_ok = link == LinkState::connecting || link == LinkState::connected;
   t.alerts.clear();
   if (state.alert != AlertCode::none) t.alerts.emplace_back(alert_name(state.alert));
   // Every battery alert, and a low reading, also says "low_battery": the mission lands on it.
-  const bool low = is_battery_alert(state.alert) || t.battery_percent <= config.low_battery_percent;
+  const bool low = is_battery_alert(state.alert) ||
+                   (t.battery_percent && *t.battery_percent <= config.low_battery_percent);
   if (low && state.alert != AlertCode::low_battery) t.alerts.emplace_back("low_battery");
-  if (!link_ok) t.alerts.emplace_back("link_lost");
+  if (!t.link_ok) t.alerts.emplace_back("link_lost");
   return t;
 }
 
@@ -432,6 +608,21 @@ std::string BebopLink::describe() const { return "Bebop 2 at " + impl_->config.a
 bool BebopLink::link_lost() const {
   std::lock_guard lock(impl_->mu);
   return impl_->link_lost;
+}
+
+LinkState BebopLink::link_state() const {
+  std::lock_guard lock(impl_->mu);
+  return impl_->link;
+}
+
+int BebopLink::reconnections() const {
+  std::lock_guard lock(impl_->mu);
+  return impl_->reconnections;
+}
+
+std::string BebopLink::last_reconnect_error() const {
+  std::lock_guard lock(impl_->mu);
+  return impl_->last_reconnect_error;
 }
 
 DroneState BebopLink::state() const {

@@ -72,8 +72,9 @@ bool apply_event(std::span<const std::uint8_t> payload, DroneState& s) {
   if (id == ids::battery_state_changed) {
     t.battery_percent = r.u8();
   } else if (id == ids::flying_state_changed) {
-    s.flying_code = static_cast<FlyingStateCode>(r.enumeration());
-    t.flying_state = to_flying_state(s.flying_code);
+    const auto code = static_cast<FlyingStateCode>(r.enumeration());
+    s.flying_code = code;
+    t.flying_state = to_flying_state(code);
   } else if (id == ids::alert_state_changed) {
     s.alert = static_cast<AlertCode>(r.enumeration());
   } else if (id == ids::attitude_changed) {
@@ -103,6 +104,13 @@ bool apply_event(std::span<const std::uint8_t> payload, DroneState& s) {
     std::string software = r.string();
     s.hardware_version = r.string();
     s.software_version = std::move(software);
+  } else if (id == ids::default_camera_orientation_v2) {
+    f32(r);  // tilt and pan read first: a short event changes nothing
+    f32(r);
+    s.camera_orientation_v2 = true;
+  } else if (id == ids::default_camera_orientation) {
+    r.i8();
+    r.i8();
   } else if (id == ids::all_settings_changed) {
     s.all_settings_received = true;
   } else if (id == ids::all_states_changed) {

@@ -37,7 +37,8 @@ FlyingStateCode to_code(FlyingState s) {
     case FlyingState::hovering: return FlyingStateCode::hovering;
     case FlyingState::flying: return FlyingStateCode::flying;
     case FlyingState::landing: return FlyingStateCode::landing;
-    case FlyingState::emergency: return FlyingStateCode::emergency;
+    case FlyingState::emergency:
+    case FlyingState::unknown: return FlyingStateCode::emergency;
   }
   return FlyingStateCode::emergency;
 }
@@ -66,6 +67,8 @@ struct FakeBebop::Impl {
   void on_command(const NetFrame& f);
   void reply_settings();
   void reply_states();
+  // Runs `fn` (with mu held) start_up_reply_ms from now, if the session is still the same one.
+  template <class Fn> void later(Fn fn);
   bool update_battery_alert();
   void do_step();
   void send_navdata();
@@ -74,7 +77,7 @@ struct FakeBebop::Impl {
   void navdata(Bytes payload) { session->net.send(buffer_id::d2c_navdata, std::move(payload)); }
   void flush();
   void transmit(const Bytes& datagram);
-  double battery() const { return battery_override.value_or(sim.telemetry().battery_percent); }
+  double battery() const { return battery_override.value_or(sim.telemetry().battery_percent.value_or(0)); }
   std::uint8_t battery_byte() const {
     return static_cast<std::uint8_t>(std::lround(std::clamp(battery(), 0.0, 100.0)));
   }
@@ -101,6 +104,8 @@ struct FakeBebop::Impl {
   Simulator sim;
   std::mt19937_64 rng;
   std::optional<Session> session;
+  int session_number = 0;       // which handshake the session came from
+  bool settings_sent = false;   // AllSettingsChanged queued in this session
   FakeBebopStats stats;
   Clock::time_point pcmd_at{};
   bool silent = false;
@@ -109,6 +114,17 @@ struct FakeBebop::Impl {
   FlyingState reported_state = FlyingState::landed;
   SettingRange tilt = kTiltRange, vertical = kVerticalRange, rotation = kRotationRange;
 };
+
+template <class Fn> void FakeBebop::Impl::later(Fn fn) {
+  if (options.start_up_reply_ms <= 0) return fn();
+  auto timer = std::make_shared<asio::steady_timer>(io, milliseconds(options.start_up_reply_ms));
+  timer->async_wait([this, timer, number = session_number, fn](boost::system::error_code ec) {
+    std::lock_guard lock(mu);
+    if (ec || !session || session_number != number) return;
+    fn();
+    flush();
+  });
+}
 
 template <class Fn> void FakeBebop::Impl::every(asio::steady_timer& t, int ms, Fn fn) {
   t.expires_after(milliseconds(ms));
@@ -165,6 +181,10 @@ void FakeBebop::Impl::on_handshake(std::shared_ptr<tcp::socket> s, std::shared_p
     } else {
       ++stats.handshakes;
       stats.connected = true;
+      stats.qos_mode_requested = request->qos_mode;
+      reply.qos_mode = request->qos_mode == 1 ? 1 : 0;  // the drone echoes it
+      ++session_number;
+      settings_sent = false;
       const auto peer = s->remote_endpoint().address();
       session.emplace(Session{udp::endpoint(peer, static_cast<unsigned short>(request->d2c_port)),
                               std::nullopt,
@@ -274,17 +294,24 @@ void FakeBebop::Impl::on_command(const NetFrame& f) {
       stats.video_stream_mode = r.i32();
       event(msg::video_stream_mode_changed(stats.video_stream_mode));
     } else if (id == ids::camera_orientation_v2) {
-      stats.camera_tilt_deg = r.f32();
+      ++stats.camera_v2_commands;
+      const float tilt = r.f32(), pan = r.f32();
+      if (options.camera_orientation_v2) stats.camera_tilt_deg = tilt, stats.camera_pan_deg = pan;
+    } else if (id == ids::camera_orientation) {
+      ++stats.camera_v1_commands;
+      const float tilt = r.i8(), pan = r.i8();
+      stats.camera_tilt_deg = tilt, stats.camera_pan_deg = pan;
     } else if (id == ids::current_date) {
       stats.current_date = r.string();
     } else if (id == ids::current_time) {
       stats.current_time = r.string();
     } else if (id == ids::all_settings) {
       ++stats.all_settings;
-      reply_settings();
+      later([this] { reply_settings(); });
     } else if (id == ids::all_states) {
       ++stats.all_states;
-      reply_states();
+      if (!settings_sent) ++stats.all_states_early;
+      later([this] { reply_states(); });
     }
   } catch (const DecodeError&) {
     // a short command is ignored, like the real drone does
@@ -298,6 +325,7 @@ void FakeBebop::Impl::reply_settings() {
   event(msg::product_version_changed("4.7.1-fake", "HW_05"));
   event(msg::camera_settings_changed(static_cast<float>(options.world.camera.hfov_deg), 35, -35, 17, -83));
   event(msg::all_settings_changed());
+  settings_sent = true;
 }
 
 // A low battery raises its alert (once per level); true when the alert changed.
@@ -318,6 +346,8 @@ void FakeBebop::Impl::reply_states() {
   event(msg::flying_state_changed(to_code(reported_state)));
   event(msg::alert_state_changed(alert));
   event(msg::video_enable_changed(stats.video_enabled ? VideoStateCode::enabled : VideoStateCode::disabled));
+  event(msg::default_camera_orientation(0, 0));
+  if (options.camera_orientation_v2) event(msg::default_camera_orientation_v2(0, 0));
   event(msg::all_states_changed());
 }
 

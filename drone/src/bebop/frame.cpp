@@ -36,9 +36,10 @@ DecodedDatagram decode_datagram(std::span<const std::uint8_t> datagram) {
                   " bytes left";
       break;
     }
-    if (h[0] < 1 || h[0] > 4) {
-      out.error = "unknown data type " + std::to_string(h[0]);
-      break;
+    if (h[0] < 1 || h[0] > 4) {  // its size still says where the next frame starts
+      ++out.unknown_type_frames;
+      at += size;
+      continue;
     }
     NetFrame f;
     f.type = static_cast<DataType>(h[0]);

@@ -69,7 +69,8 @@ std::string name_in(const json& j, const char* key) {
 std::string encode_request(const HandshakeRequest& r) {
   json j{{"d2c_port", r.d2c_port},
          {"controller_type", r.controller_type},
-         {"controller_name", r.controller_name}};
+         {"controller_name", r.controller_name},
+         {"qos_mode", r.qos_mode}};
   if (r.video_stream_port && r.video_control_port) {
     j["arstream2_client_stream_port"] = *r.video_stream_port;
     j["arstream2_client_control_port"] = *r.video_control_port;
@@ -84,6 +85,7 @@ HandshakeRequest decode_request(std::string_view text) {
   r.d2c_port = port_in(j, "d2c_port", "request");
   r.controller_type = name_in(j, "controller_type");
   r.controller_name = name_in(j, "controller_name");
+  r.qos_mode = optional_int(j, "qos_mode").value_or(0);  // pyparrot and node-bebop send none
   if (j.contains("arstream2_client_stream_port") && j.contains("arstream2_client_control_port")) {
     r.video_stream_port = port_in(j, "arstream2_client_stream_port", "request");
     r.video_control_port = port_in(j, "arstream2_client_control_port", "request");
@@ -97,7 +99,7 @@ std::string encode_reply(const HandshakeReply& r) {
     j["c2d_port"] = r.c2d_port;
     j["c2d_update_port"] = 51;
     j["c2d_user_port"] = 21;
-    j["qos_mode"] = 0;
+    j["qos_mode"] = r.qos_mode;
     if (r.video_server_stream_port) j["arstream2_server_stream_port"] = *r.video_server_stream_port;
     if (r.video_server_control_port)
       j["arstream2_server_control_port"] = *r.video_server_control_port;
@@ -117,6 +119,7 @@ HandshakeReply decode_reply(std::string_view text) {
   r.c2d_port = port_in(j, "c2d_port", "reply");
   r.video_server_stream_port = optional_port(j, "arstream2_server_stream_port", "reply");
   r.video_server_control_port = optional_port(j, "arstream2_server_control_port", "reply");
+  r.qos_mode = optional_int(j, "qos_mode").value_or(0);
   return r;
 }
 

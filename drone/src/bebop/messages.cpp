@@ -61,8 +61,12 @@ constexpr MessageSpec kTable[] = {
      d2c_event},
     {"ardrone3", "MediaStreamingState", "VideoStreamModeChanged", ids::video_stream_mode_changed,
      "enum", d2c_event},
+    {"ardrone3", "CameraState", "defaultCameraOrientation", ids::default_camera_orientation,
+     "i8 i8", d2c_event},
     {"ardrone3", "CameraState", "OrientationV2", ids::camera_orientation_v2_changed,
      "float float", d2c_navdata},
+    {"ardrone3", "CameraState", "defaultCameraOrientationV2", ids::default_camera_orientation_v2,
+     "float float", d2c_event},
 };
 
 std::int8_t percent(double fraction) {
@@ -162,6 +166,12 @@ Bytes video_stream_mode_changed(std::int32_t mode) {
 }
 Bytes product_version_changed(std::string_view software, std::string_view hardware) {
   return CommandWriter(ids::product_version_changed).string(software).string(hardware).take();
+}
+Bytes default_camera_orientation(std::int8_t tilt_deg, std::int8_t pan_deg) {
+  return CommandWriter(ids::default_camera_orientation).i8(tilt_deg).i8(pan_deg).take();
+}
+Bytes default_camera_orientation_v2(float tilt_deg, float pan_deg) {
+  return CommandWriter(ids::default_camera_orientation_v2).f32(tilt_deg).f32(pan_deg).take();
 }
 Bytes camera_settings_changed(float fov, float pan_max, float pan_min, float tilt_max,
                               float tilt_min) {

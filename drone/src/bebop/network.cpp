@@ -88,6 +88,7 @@ std::vector<NetFrame> NetworkEndpoint::receive(std::span<const std::uint8_t> dat
                                                Clock::time_point now) {
   DecodedDatagram d = decode_datagram(datagram);
   if (!d.error.empty()) ++stats_.malformed;
+  stats_.unknown_type_frames += static_cast<std::uint64_t>(d.unknown_type_frames);
   std::vector<NetFrame> fresh;
   for (auto& f : d.frames) {
     ++stats_.frames_received;

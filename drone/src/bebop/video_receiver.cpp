@@ -128,7 +128,11 @@ VideoReceiver::~VideoReceiver() { stop(); }
 int VideoReceiver::rtp_port() const { return impl_->rtp.local_endpoint().port(); }
 
 void VideoReceiver::set_report_target(const asio::ip::address& drone, int control_port) {
-  impl_->report_target = udp::endpoint(drone, static_cast<unsigned short>(control_port));
+  // On the receiver's own thread (a reconnection changes it while reports go out); before
+  // start() it waits in the queue.
+  asio::post(impl_->io, [this, target = udp::endpoint(drone, static_cast<unsigned short>(control_port))] {
+    impl_->report_target = target;
+  });
 }
 
 void VideoReceiver::start() {

@@ -56,7 +56,7 @@ json camera_json(const CameraSize& c) { return {{"width_px", c.width_px}, {"heig
 
 json telemetry_json(const Telemetry& t) {
   return {{"flying_state", std::string(to_string(t.flying_state))},
-          {"battery_percent", number(t.battery_percent)},
+          {"battery_percent", t.battery_percent ? number(*t.battery_percent) : json(nullptr)},
           {"altitude_m", number(t.altitude_m)},
           {"roll_rad", number(t.roll_rad)},
           {"pitch_rad", number(t.pitch_rad)},
@@ -65,6 +65,7 @@ json telemetry_json(const Telemetry& t) {
           {"speed_y_mps", number(t.speed_y_mps)},
           {"speed_z_mps", number(t.speed_z_mps)},
           {"link_ok", t.link_ok},
+          {"link", std::string(to_string(t.link))},
           {"alerts", t.alerts}};
 }
 

@@ -79,7 +79,8 @@ export class ControlsView {
     const set = (id, on) => { $(id).disabled = observer || !(online && on); };
     const starting = Boolean(st?.mission?.starting);
     set('btn-takeoff', !active && !starting && fs === 'landed');
-    set('btn-land', airborne || fs === 'takingoff');  // always allowed: it stops any mission first
+    // Also when the state is unknown (a link coming back): the drone may be in the air.
+    set('btn-land', airborne || fs === 'takingoff' || fs === 'unknown');
     set('btn-sim-reset', !active && !starting && st?.drone?.simulator !== false);
     $('btn-sim-reset').hidden = st ? !st.drone?.simulator : false;
     set('btn-stop', true);

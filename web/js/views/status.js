@@ -38,7 +38,10 @@ export class StatusView {
     chip.className = `chip state-${m.state}`;
     $('t-mission').textContent = m.state + (m.reason ? ` — ${m.reason}` : '');
     $('t-route').textContent = m.route ? `${m.route.name} (${m.route.keyframe_count} kf)` : '—';
-    $('t-drone').textContent = d.description || '—';
+    // The link's state next to the drone while it is not connected (a Bebop coming back).
+    const link = d.link && d.link !== 'connected' ? ` · link ${d.link}` : '';
+    $('t-drone').textContent = (d.description || '—') + link;
+    $('t-drone').className = link ? (d.link === 'connecting' ? 'warn' : 'bad') : '';
     setLocalized(m);
     this.onTelemetry(d);
     showDetector(st.detector);
@@ -49,16 +52,20 @@ export class StatusView {
     if (!t || t.flying_state === undefined) return;
     const fs = t.flying_state;
     $('t-flying').textContent = fs;
-    $('t-flying').className = fs === 'emergency' ? 'bad' : fs === 'landed' ? '' : 'good';
+    // unknown: the drone has not reported it yet (a Bebop before its first state report).
+    const tone = fs === 'emergency' ? 'bad' : fs === 'unknown' ? 'warn' : fs === 'landed' ? '' : 'good';
+    $('t-flying').className = tone;
     const chip = $('chip-flying');
     chip.textContent = fs;
-    chip.className = `chip ${fs === 'emergency' ? 'bad' : fs === 'landed' ? '' : 'ok'}`;
+    chip.className = `chip ${tone === 'good' ? 'ok' : tone}`;
     const b = t.battery_percent;
-    $('t-battery').textContent = fmt(b, 0, ' %');
-    $('t-battery').className = b < 20 ? 'bad' : b < 40 ? 'warn' : '';
+    const known = typeof b === 'number';
+    $('t-battery').textContent = known ? fmt(b, 0, ' %') : 'unknown';
+    $('t-battery').className = !known ? 'warn' : b < 20 ? 'bad' : b < 40 ? 'warn' : '';
     $('t-altitude').textContent = fmt(t.altitude_m, 2, ' m');
-    $('t-link').textContent = t.link_ok ? 'ok' : 'LOST';
-    $('t-link').className = t.link_ok ? 'good' : 'bad';
+    const state = t.link ?? (t.link_ok ? 'connected' : 'lost');
+    $('t-link').textContent = t.link_ok ? (state === 'connected' ? 'ok' : state) : (state === 'lost' ? 'LOST' : state);
+    $('t-link').className = t.link_ok ? (state === 'connected' ? 'good' : 'warn') : 'bad';
     if (t.alerts && t.alerts.length) $('t-link').textContent += ` · ${t.alerts.join(', ')}`;
     if ('detector' in t) showDetector(t.detector);
   }

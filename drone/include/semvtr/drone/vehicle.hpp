@@ -14,17 +14,24 @@
 
 namespace semvtr {
 
-// The Bebop's own flying-state names.
-enum class FlyingState { landed, takingoff, hovering, flying, landing, emergency };
+// The Bebop's own flying-state names, and unknown until the vehicle has said.
+enum class FlyingState { landed, takingoff, hovering, flying, landing, emergency, unknown };
 std::string_view to_string(FlyingState state);
 
+// How the link to the vehicle stands. connecting: on the way to its first full state report;
+// lost: nothing heard for the link timeout; reconnecting: shaking hands and asking for the
+// states again. The simulator is always connected.
+enum class LinkState { connecting, connected, lost, reconnecting };
+std::string_view to_string(LinkState state);
+
 struct Telemetry {
-  double battery_percent = 100;
-  FlyingState flying_state = FlyingState::landed;
+  std::optional<double> battery_percent;  // unknown until the vehicle reports it
+  FlyingState flying_state = FlyingState::unknown;
   double altitude_m = 0;
   double roll_rad = 0, pitch_rad = 0, yaw_rad = 0;  // attitude
   double speed_x_mps = 0, speed_y_mps = 0, speed_z_mps = 0;  // world-frame velocity when known
-  bool link_ok = true;          // false once the vehicle stopped answering
+  bool link_ok = true;          // false while the link is lost or reconnecting
+  LinkState link = LinkState::connected;
   std::vector<std::string> alerts;  // e.g. "low_battery", "cut_out", "too_much_angle"
 };
 

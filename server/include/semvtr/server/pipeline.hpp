@@ -145,6 +145,7 @@ class Pipeline {
   void on_tick_fault(const std::string& what) noexcept;
   void log_fault(const std::string& message) noexcept;
   void ensure_taking_orders_locked() const;
+  void ensure_state_known_locked() const;
   void ensure_idle_locked() const;
   void ensure_no_mission_locked() const;
   void ensure_can_teach_locked(Pilot pilot) const;

@@ -8,10 +8,19 @@
 // connect() and close() is safe to call from any thread. Commands given before connect() or
 // after close() are dropped (a take-off must never fire later); a closed link stays closed.
 //
-// Safety: a command older than command_fresh_ms is replaced by hover; emergency() goes out on
-// its own buffer ahead of everything else and is retried until the drone acknowledges it; when
-// nothing has been received for link_timeout_ms the telemetry says link_ok = false and
-// link_lost() latches true, so a mission can abort (the drone itself hovers without a link).
+// Start-up (libARController's order): date and time, AllSettings; AllStates once the drone has
+// sent AllSettingsChanged; the link is ready (LinkState::connected) on AllStatesChanged, and
+// only then are our limits, the video and the camera orientation sent. Until the drone has
+// said, the telemetry's battery and flying state are unknown.
+//
+// Safety: a command older than command_fresh_ms is replaced by hover, and so is every command
+// while the link is not connected; emergency() goes out on its own buffer ahead of everything
+// else and is retried until the drone acknowledges it. When nothing has been received for
+// link_timeout_ms the link is lost: link_ok = false and link_lost() latches true, so a mission
+// aborts (the drone itself hovers without a link). Frames again within reconnect_after_ms
+// resume the session; after that the link shakes hands again every reconnect_interval_ms and
+// asks for the settings and states again. Commands given while lost or reconnecting are
+// dropped, never sent on the next session; nothing resumes a mission (the server's business).
 
 #include <chrono>
 #include <memory>
@@ -38,6 +47,8 @@ struct BebopConfig {
   int pcmd_interval_ms = 25;        // Parrot's controllers send PCMD every 25 ms
   int command_fresh_ms = 500;       // a command older than this is replaced by hover
   int link_timeout_ms = 2000;       // nothing received this long: link lost (ARNetworkAL: 5 s)
+  int reconnect_after_ms = 5000;    // silent this long: a new handshake (the drone's own 5 s)
+  int reconnect_interval_ms = 1000; // between handshake attempts while reconnecting
   int ack_timeout_ms = 150;         // resend an unacknowledged command after this long
   int ack_retries = 5;              // resends before a command is dropped (AllStates: forever)
   int ping_interval_ms = 500;       // our pings, for the round-trip time
@@ -62,13 +73,13 @@ class BebopLink final : public Vehicle {
   BebopLink(const BebopLink&) = delete;
   BebopLink& operator=(const BebopLink&) = delete;
 
-  // Handshake, UDP channels, then the start-up sequence (date and time, AllSettings,
-  // AllStates, the speed limits, camera orientation, video). Throws BebopError saying what
-  // failed: unreachable, no reply in time, refused (with the drone's reason), bad reply.
+  // Handshake, UDP channels, then the start-up sequence (above). Throws BebopError saying
+  // what failed: unreachable, no reply in time, refused (with the drone's reason), bad reply.
+  // Only the first handshake throws; later ones are the link's own (reconnection).
   void connect();
   // Sends a last hover, stops the threads and closes the sockets. Idempotent.
   void close();
-  // Waits until the drone has answered AllSettings and AllStates.
+  // Waits until the link is connected: the drone has answered AllSettings and AllStates.
   bool wait_ready(std::chrono::milliseconds timeout);
 
   // Vehicle
@@ -87,12 +98,17 @@ class BebopLink final : public Vehicle {
   void set_max_tilt(double degrees);
   void set_max_vertical_speed(double mps);
   void set_max_rotation_speed(double dps);
-  // Absolute virtual-camera angles (the drone saturates them to its limits).
+  // Absolute virtual-camera angles (the drone saturates them to its limits): OrientationV2 when
+  // the drone reported defaultCameraOrientationV2, else Orientation in whole degrees.
+  // These setters are remembered and sent again on every new session.
   void set_camera_orientation(double tilt_deg, double pan_deg);
   void set_video(bool on);
 
   // True once the link was lost since connect() (stays true: the mission must abort).
   bool link_lost() const;
+  LinkState link_state() const;
+  int reconnections() const;  // new sessions after a lost link
+  std::string last_reconnect_error() const;  // why the last attempt failed; empty once back
   DroneState state() const;
   NetworkStats network_stats() const;
   std::uint64_t frames_decoded() const;

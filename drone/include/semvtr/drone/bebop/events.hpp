@@ -26,13 +26,16 @@ struct SettingRange {
 
 struct DroneState {
   Telemetry telemetry;  // link_ok and alerts are filled in by the link, not here
-  FlyingStateCode flying_code = FlyingStateCode::landed;
+  std::optional<FlyingStateCode> flying_code;  // none until the drone reports it
   AlertCode alert = AlertCode::none;
   std::optional<SettingRange> max_tilt_deg, max_vertical_speed_mps, max_rotation_speed_dps;
   std::optional<VideoStateCode> video;
   std::optional<float> camera_hfov_deg;
   std::string software_version, hardware_version;
   bool all_settings_received = false, all_states_received = false;
+  // The drone reported CameraState.defaultCameraOrientationV2 (with AllStates): it reads
+  // Camera.OrientationV2; otherwise only the V1 Orientation (libARController's rule).
+  bool camera_orientation_v2 = false;
   bool drone_disconnected = false;  // the drone announced it is going away (off button, reset)
   int flat_trims = 0;               // FlatTrimChanged events seen
 };

@@ -43,6 +43,11 @@ struct FakeBebopOptions {
   bool video = true;              // stream when the controller asks for it
   int video_fps = 30;
   int ack_timeout_ms = 150, ack_retries = 5;
+  // AllStates reports CameraState.defaultCameraOrientationV2 (and the V1 default), as a Bebop 2
+  // on firmware 4 does; false: only the V1 default, and OrientationV2 is ignored, as by an
+  // older firmware.
+  bool camera_orientation_v2 = true;
+  int start_up_reply_ms = 0;  // answers AllSettings and AllStates this much later (a busy drone)
 
   static constexpr int kFakeDefaultPort = 44444;
   static constexpr int kC2dDefaultPort = 54321;
@@ -60,6 +65,9 @@ struct FakeBebopStats {
   int video_stream_mode = -1;       // the last VideoStreamMode asked for; -1 none
   std::uint64_t foreign_frames = 0; // data frames on a buffer the drone does not read (dropped)
   int all_settings = 0, all_states = 0;
+  int all_states_early = 0;  // AllStates that came before the fake had sent AllSettingsChanged
+  int qos_mode_requested = -1;  // the last handshake's qos_mode (0 when it had none)
+  int camera_v1_commands = 0, camera_v2_commands = 0;  // Orientation / OrientationV2 received
   std::uint64_t pcmds = 0;          // PCMD commands received
   std::uint64_t nonzero_pcmds = 0;  // of which not hover
   std::uint64_t pongs_received = 0, pings_received = 0;
@@ -69,7 +77,7 @@ struct FakeBebopStats {
   std::uint64_t receiver_reports = 0;    // RTCP receiver reports from the controller
   std::optional<Pcmd> last_pcmd;
   std::optional<float> max_tilt_deg, max_vertical_speed_mps, max_rotation_speed_dps;
-  std::optional<float> camera_tilt_deg;
+  std::optional<float> camera_tilt_deg, camera_pan_deg;  // as last applied
   std::string current_date, current_time;
   bool video_enabled = false;
   bool connected = false;

@@ -52,8 +52,11 @@ Bytes encode_frame(const NetFrame& frame);
 struct DecodedDatagram {
   std::vector<NetFrame> frames;  // every well-formed frame, in order
   std::string error;             // empty, or why the rest of the datagram was discarded
+  int unknown_type_frames = 0;   // frames of an unknown data type, skipped
 };
 // Splits a datagram into its frames; a truncated or malformed tail is reported, never read past.
+// A frame of an unknown data type is skipped by its size, as ARNETWORK_Receiver does (it logs
+// the type and reads on), so the frames after it still arrive.
 DecodedDatagram decode_datagram(std::span<const std::uint8_t> datagram);
 
 // The receiver's duplicate/old filter of libARNetwork (fact sheet §7): the first frame is new;

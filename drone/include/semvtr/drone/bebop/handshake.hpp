@@ -22,12 +22,16 @@ struct HandshakeRequest {
   std::string controller_name = "semvtr";
   std::optional<int> video_stream_port;  // RTP; with video_control_port announces ARStream2
   std::optional<int> video_control_port; // RTCP
+  // libARDiscovery asks for 1 (requested_qos_level = 1): the drone then marks its datagrams
+  // with IP precedence, and so do we once its reply echoes 1.
+  int qos_mode = 1;
 };
 
 struct HandshakeReply {
   int status = 0;    // 0 accepted; otherwise a libARDiscovery error code
   int c2d_port = 0;  // where the drone listens for the controller's frames
   std::optional<int> video_server_stream_port, video_server_control_port;
+  int qos_mode = 0;  // 1: mark our datagrams with DSCP CS6 as libARDiscovery does
 };
 
 std::string encode_request(const HandshakeRequest& request);

@@ -60,7 +60,9 @@ inline constexpr CommandId max_vertical_speed_changed{1, 12, 0};
 inline constexpr CommandId max_rotation_speed_changed{1, 12, 1};
 inline constexpr CommandId video_enable_changed{1, 22, 0};
 inline constexpr CommandId video_stream_mode_changed{1, 22, 1};
+inline constexpr CommandId default_camera_orientation{1, 25, 1};
 inline constexpr CommandId camera_orientation_v2_changed{1, 25, 2};
+inline constexpr CommandId default_camera_orientation_v2{1, 25, 3};
 }  // namespace ids
 
 // ardrone3.PilotingState.FlyingStateChanged.state, in XML order.
@@ -123,6 +125,8 @@ Bytes setting_changed(CommandId id, float current, float min, float max);
 Bytes video_enable_changed(VideoStateCode state);
 Bytes video_stream_mode_changed(std::int32_t mode);
 Bytes product_version_changed(std::string_view software, std::string_view hardware);
+Bytes default_camera_orientation(std::int8_t tilt_deg, std::int8_t pan_deg);
+Bytes default_camera_orientation_v2(float tilt_deg, float pan_deg);
 Bytes camera_settings_changed(float fov, float pan_max, float pan_min, float tilt_max,
                               float tilt_min);
 }  // namespace msg

@@ -39,6 +39,7 @@ struct NetworkStats {
   std::uint64_t acknowledged = 0;        // acked frames confirmed by the peer
   std::uint64_t duplicates_dropped = 0;  // received frames the sequence filter rejected
   std::uint64_t malformed = 0;           // datagrams with a bad tail
+  std::uint64_t unknown_type_frames = 0; // frames of an unknown data type (skipped)
   std::uint64_t foreign_frames = 0;      // data frames on a buffer not read (dropped, unacked)
   std::uint64_t pings_received = 0, pongs_received = 0;
   std::optional<std::chrono::microseconds> last_round_trip;  // from our ping to its pong
