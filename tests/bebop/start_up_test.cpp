@@ -145,16 +145,20 @@ TEST_CASE("OrientationV2 goes out only to a drone that reported defaultCameraOri
       REQUIRE(link.wait_ready(3s));
       CHECK(link.state().camera_orientation_v2 == v2);
       REQUIRE(eventually([&] { return fake.stats().camera_tilt_deg == -30.0f; }, 2s));
+      // Each orientation is repeated for 10 PCMD cycles: 10 at start-up, 10 after the change.
+      const auto sent = [&] {
+        const FakeBebopStats now = fake.stats();
+        return v2 ? now.camera_v2_commands : now.camera_v1_commands;
+      };
+      REQUIRE(eventually([&] { return sent() == 10; }, 2s));
       link.set_camera_orientation(-12.4, 5);
       REQUIRE(eventually([&] { return fake.stats().camera_pan_deg == 5.0f; }, 2s));
       const FakeBebopStats s = fake.stats();
       // V1 carries whole degrees: -12.4 goes as -12.
       CHECK(*s.camera_tilt_deg == Approx(v2 ? -12.4 : -12.0));
-      // Each orientation is repeated for 10 PCMD cycles: 10 at start-up, 10 after the change.
-      CHECK(eventually([&] {
-        const FakeBebopStats now = fake.stats();
-        return (v2 ? now.camera_v2_commands : now.camera_v1_commands) == 20;
-      }, 2s));
+      CHECK(eventually([&] { return sent() == 20; }, 2s));
+      std::this_thread::sleep_for(100ms);
+      CHECK(sent() == 20);  // and no more
       CHECK((v2 ? fake.stats().camera_v1_commands : fake.stats().camera_v2_commands) == 0);
     }
   }
