@@ -10,11 +10,16 @@ namespace {
 using namespace semvtr::bebop;
 using Clock = NetworkEndpoint::Clock;
 
-// The frames decoded are the datagram's bytes, up to the malformed tail if there is one.
+// The frames decoded are the datagram's bytes, up to the malformed tail if there is one; a
+// frame of unknown type is skipped, so then they are only shorter.
 void check_reencodes(const DecodedDatagram& d, std::span<const std::uint8_t> datagram) {
   Bytes again;
   for (const NetFrame& f : d.frames) append_frame(again, f);
   FUZZ_CHECK(again.size() <= datagram.size());
+  if (d.unknown_type_frames > 0) {
+    FUZZ_CHECK(again.size() + kFrameHeaderSize * static_cast<std::size_t>(d.unknown_type_frames) <= datagram.size());
+    return;
+  }
   FUZZ_CHECK(std::equal(again.begin(), again.end(), datagram.begin()));
   FUZZ_CHECK(d.error.empty() == (again.size() == datagram.size()));
 }

@@ -72,7 +72,7 @@ TEST_CASE("the server takes off, flies, streams and lands the fake Bebop", "[ser
   CHECK(eventually([&] { return drone_status(s)["flying_state"] == "landed"; }, 5s));
 }
 
-TEST_CASE("after a lost link the link comes back by itself and the mission stays aborted", "[server][bebop][reconnect]") {
+TEST_CASE("after a lost link the link comes back by itself and the mission stays ended", "[server][bebop][reconnect]") {
   bebop::FakeBebopOptions o;
   o.use_free_ports();
   o.video = false;
@@ -101,9 +101,10 @@ TEST_CASE("after a lost link the link comes back by itself and the mission stays
   const auto mission = [&] { return http(s.port(), "GET", "/api/status", s.obs()).json()["mission"]; };
   REQUIRE(eventually([&] { return mission()["state"] == "teaching"; }, 10s));
 
-  fake.reset();  // the drone is gone mid-teach
-  REQUIRE(eventually([&] { return mission()["state"] == "aborted"; }, 5s));
-  CHECK_THAT(mission()["reason"].get<std::string>(), Catch::Contains("lost the link"));
+  fake.reset();  // the drone is gone mid-teach: the teach ends there (its route is kept)
+  REQUIRE(eventually([&] { return mission()["state"] != "teaching"; }, 5s));
+  const auto ended = mission();
+  CHECK(ended["state"] == "idle");  // a teach ends by saving what it has, not as aborted
   REQUIRE(eventually([&] { return drone_status(s)["link"] == "reconnecting"; }, 5s));
   CHECK(drone_status(s)["link_ok"] == false);
   CHECK(drone_status(s)["battery_percent"].is_null());  // not known until the drone says again
@@ -117,7 +118,8 @@ TEST_CASE("after a lost link the link comes back by itself and the mission stays
   CHECK(drone_status(s)["link_ok"] == true);
   CHECK(eventually([&] { return drone_status(s)["flying_state"] == "landed"; }, 5s));
   std::this_thread::sleep_for(500ms);
-  CHECK(mission()["state"] == "aborted");  // the operator decides what happens next
+  CHECK(mission()["state"] == ended["state"]);  // the operator decides what happens next
+  CHECK(mission()["starting"].is_null());
   CHECK(back.stats().takeoffs == 0);        // never back in the air on its own
   CHECK(link->reconnections() == 1);
 }
