@@ -68,6 +68,17 @@ function startFake() {
   return fake;
 }
 
+// The drone's fixed ports lie in the kernel's ephemeral range, where another test's socket can
+// hold one for a moment: a fake that could not bind is started again, for up to 5 s.
+async function startFakeBound() {
+  for (let attempt = 1; ; ++attempt) {
+    const fake = startFake();
+    await until(() => fake.line(/on 127\.0\.0\.1:\d+/) || fake.exited, 5000, "the fake did not start");
+    if (!fake.exited || attempt >= 10) return fake;
+    await sleep(500);
+  }
+}
+
 // node-bebop's client, kept on loopback: its sockets would otherwise bind every interface.
 function connectClient() {
   const drone = bebop.createClient({ ip: "127.0.0.1" });
@@ -143,7 +154,7 @@ async function fly(fake) {
               `could not decode; ${summary}`);
 }
 
-const fake = startFake();
+const fake = await startFakeBound();
 let code = 0;
 try {
   await fly(fake);
