@@ -196,5 +196,6 @@ TEST_CASE("the driver reads the events after a frame of unknown type in the same
   datagram.insert(datagram.end(), battery.begin(), battery.end());
   drone.send(datagram);
   CHECK(eventually([&] { return link.telemetry().battery_percent == 42.0; }, 2s));
-  CHECK(link.network_stats().unknown_type_frames == 1);
+  // The link publishes its network counters on its 10 ms tick, not with each datagram.
+  CHECK(eventually([&] { return link.network_stats().unknown_type_frames == 1; }, 1s));
 }
