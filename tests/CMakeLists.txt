@@ -104,7 +104,7 @@ if(SEMVTR_NODE)
   add_test(NAME node_bebop_flight_fails_off_54321
     COMMAND ${SEMVTR_NODE} ${SEMVTR_NODE_CLIENT}/flight.mjs $<TARGET_FILE:semvtr> --c2d-port 54322)
   set_tests_properties(node_bebop_flight node_bebop_flight_fails_off_54321 PROPERTIES
-    FIXTURES_REQUIRED node_bebop RESOURCE_LOCK bebop_fixed_ports SKIP_RETURN_CODE 77 TIMEOUT 60)
+    FIXTURES_REQUIRED node_bebop RESOURCE_LOCK bebop_fixed_ports RUN_SERIAL TRUE SKIP_RETURN_CODE 77 TIMEOUT 60)
   set_tests_properties(node_bebop_flight_fails_off_54321 PROPERTIES
     PASS_REGULAR_EXPRESSION "node-bebop flight FAILED: the fake never answered AllStates")
 endif()
