@@ -114,8 +114,7 @@ double FunnelController::image_theta(const Scene& current, KeyframeIndex i, int*
   if (!config_.pair_turned || turn == 0.0)
     return scene_theta(current, current, keyframe.scene, *route_, config_, similarity_, i.value,
                        matched_objects, explanation);
-  const auto& lens = config_.lateral_offset;
-  const Scene turned = turned_view(current, turn, route_->camera, CameraLens{lens.camera_hfov_deg, lens.camera_pitch_deg});
+  const Scene turned = turned_view(current, turn, route_->camera, config_.lateral_offset.lens());
   return scene_theta(current, turned, keyframe.scene, *route_, config_, similarity_, i.value, matched_objects,
                      explanation);
 }
@@ -140,8 +139,8 @@ ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matc
     if (i != matched.value && !faces_alike(route_->at(KeyframeIndex{i}), vehicle.heading_rad)) continue;
     int m = 0;
     auto* explain = i == matched.value ? &out.explanation : nullptr;
-    // The matched keyframe was taught facing about as the drone faces now: paired as seen, as the
-    // compass's error between the two flights does not move the pairs.
+    // The matched keyframe was taught facing about as the drone faces now: paired as seen, so the
+    // compass's few degrees between the two flights do not move its pairs.
     const auto heading = i == matched.value ? std::nullopt : vehicle.heading_rad;
     const double t = image_theta(current, KeyframeIndex{i}, &m, explain, heading);
     if (m == 0) continue;

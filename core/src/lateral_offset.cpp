@@ -101,7 +101,7 @@ LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, Cam
                                       double heading_change_rad, const LateralOffsetConfig& config) {
   LateralOffset out;
   if (camera.width_px <= 0 || camera.height_px <= 0) return out;
-  const double focal = focal_px(camera.width_px, CameraLens{config.camera_hfov_deg, config.camera_pitch_deg});
+  const double focal = focal_px(camera.width_px, config.lens());
   const double c = std::cos(heading_change_rad), s = std::sin(heading_change_rad);
   std::vector<Candidate> candidates;
   std::vector<bool> placed(now.objects.size(), false);

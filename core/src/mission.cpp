@@ -100,10 +100,10 @@ void Repeater::measure_end_size(const MatchResult& match, const Scene& scene, co
   }
   std::optional<ViewHeights> heights;
   const auto& taught_m = route_->keyframes.back().altitude_m;
-  const auto& lens = config_.controller.lateral_offset;
+  const auto& camera = config_.controller.lateral_offset;
   if (vehicle.altitude_m && taught_m)
-    heights = ViewHeights{{lens.camera_hfov_deg, lens.camera_pitch_deg}, *vehicle.altitude_m, *taught_m};
-  scale = median_scale_ratio(scene, end_scene_, route_->camera, config_.similarity, lens.border_px, heights,
+    heights = ViewHeights{camera.lens(), *vehicle.altitude_m, *taught_m};
+  scale = median_scale_ratio(scene, end_scene_, route_->camera, config_.similarity, camera.border_px, heights,
                              mission.end_scale_position_fraction * route_->camera.width_px);
   // A view that shows none of the end's objects says nothing of their size: a real network
   // misses them now and then, and dropping the hold then let the drone fly on past the end.

@@ -28,7 +28,7 @@ std::string_view to_string(LinkState state) {
 VehicleState own_state(const Telemetry& telemetry, std::optional<Pose> T_world_body) {
   VehicleState v;
   v.T_world_body = T_world_body;
-  if (!telemetry.link_ok) return v;
+  if (!telemetry.link_ok()) return v;
   v.heading_rad = telemetry.yaw_rad;
   v.altitude_m = telemetry.altitude_m;
   v.v_world = WorldVelocity{telemetry.speed_x_mps, telemetry.speed_y_mps};

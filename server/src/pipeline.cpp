@@ -283,7 +283,7 @@ void Pipeline::process_locked(const Frame& frame, const std::vector<Detection>* 
   if (frame.T_world_body) pose_ = frame.T_world_body;
   start_pending_locked(telemetry_);
   poll_recorder_locked();
-  if (!telemetry_.link_ok && (is_active(mission_.state()) || pending_))
+  if (!telemetry_.link_ok() && (is_active(mission_.state()) || pending_))
     stop_mission_locked("lost the link to the drone");
 
   std::optional<Mission::Step> step;
@@ -488,7 +488,7 @@ void Pipeline::ensure_taking_orders_locked() const {
 
 // Nothing starts on a state the drone has not reported: it might already be flying.
 void Pipeline::ensure_state_known_locked() const {
-  if (!telemetry_.link_ok || telemetry_.flying_state == FlyingState::unknown)
+  if (!telemetry_.link_ok() || telemetry_.flying_state == FlyingState::unknown)
     throw MissionError(MissionError::Kind::conflict,
                        "the drone's link is " + std::string(to_string(telemetry_.link)) +
                            " and its state " + std::string(to_string(telemetry_.flying_state)) +

@@ -119,7 +119,7 @@ int free_udp_port() {
 }  // namespace
 
 // node-bebop sends to 54321 whatever the reply says; the fake once listened on a random port.
-TEST_CASE("by default the fake listens on the drone's own ports", "[bebop][fake]") {
+TEST_CASE("the fake's options default to the drone's own ports", "[bebop][fake]") {
   const FakeBebopOptions o;
   CHECK(o.port == 44444);
   CHECK(o.c2d_port == 54321);

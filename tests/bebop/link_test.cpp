@@ -125,17 +125,17 @@ TEST_CASE("a silent drone makes link_ok false within the configured time", "[beb
   BebopLink link(c);
   link.connect();
   REQUIRE(link.wait_ready(3s));
-  CHECK(link.telemetry().link_ok);
+  CHECK(link.telemetry().link_ok());
   fake.set_silent(true);
   const auto silent_at = std::chrono::steady_clock::now();
-  REQUIRE(eventually([&] { return !link.telemetry().link_ok; }, 2s));
+  REQUIRE(eventually([&] { return !link.telemetry().link_ok(); }, 2s));
   const auto after = std::chrono::steady_clock::now() - silent_at;
   CHECK(after >= 350ms);               // not before the timeout (less one tick)
   CHECK(after <= 400ms + 300ms);       // and soon after it
   CHECK(link.link_lost());
   CHECK(has_alert(link.telemetry(), "link_lost"));
   fake.set_silent(false);
-  CHECK(eventually([&] { return link.telemetry().link_ok; }, 2s));
+  CHECK(eventually([&] { return link.telemetry().link_ok(); }, 2s));
   CHECK(link.link_lost());  // latched for the mission
 }
 

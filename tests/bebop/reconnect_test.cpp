@@ -42,7 +42,7 @@ TEST_CASE("a drone that goes away and comes back on its ports is reconnected wit
 
   first.reset();  // the drone is gone
   REQUIRE(eventually([&] { return link.link_state() == LinkState::lost; }, 2s));
-  CHECK_FALSE(link.telemetry().link_ok);
+  CHECK_FALSE(link.telemetry().link_ok());
   CHECK(link.link_lost());
   REQUIRE(eventually([&] { return link.link_state() == LinkState::reconnecting; }, 2s));
   // While reconnecting the drone's state is not known, and nothing is sent for later.
@@ -62,7 +62,7 @@ TEST_CASE("a drone that goes away and comes back on its ports is reconnected wit
   CHECK(s.handshakes == 1);
   CHECK(s.all_settings == 1);
   CHECK(s.all_states == 1);
-  CHECK(link.telemetry().link_ok);
+  CHECK(link.telemetry().link_ok());
   CHECK(link.telemetry().flying_state == FlyingState::landed);  // from the new AllStates
   REQUIRE(eventually([&] { return second.stats().max_tilt_deg.has_value(); }, 2s));
   CHECK(*second.stats().max_tilt_deg == Approx(14));

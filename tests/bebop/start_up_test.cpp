@@ -116,7 +116,7 @@ TEST_CASE("AllStates waits for AllSettingsChanged and the link is ready only on 
   CHECK(link.link_state() == LinkState::connecting);
   CHECK_FALSE(early.battery_percent.has_value());
   CHECK(early.flying_state == FlyingState::unknown);
-  CHECK(early.link_ok);  // connecting is not lost
+  CHECK(early.link_ok());  // connecting is not lost
   CHECK_FALSE(link.wait_ready(250ms));
   REQUIRE(link.wait_ready(3s));
   const FakeBebopStats s = fake.stats();

@@ -22,6 +22,16 @@ nlohmann::json drone_status(const TestServer& s) {
   return http(s.port(), "GET", "/api/status", s.obs()).json()["drone"];
 }
 
+// The driver's settings for a fake on 127.0.0.1, our own ports free.
+bebop::BebopConfig link_to(const bebop::FakeBebop& fake) {
+  bebop::BebopConfig c;
+  c.address = "127.0.0.1";
+  c.discovery_port = fake.port();
+  c.d2c_port = 0;
+  c.video_port = 0;
+  return c;
+}
+
 }  // namespace
 
 TEST_CASE("the server takes off, flies, streams and lands the fake Bebop", "[server][bebop]") {
@@ -30,12 +40,7 @@ TEST_CASE("the server takes off, flies, streams and lands the fake Bebop", "[ser
   o.seed = 3;
   bebop::FakeBebop fake(o);
   fake.start();
-  bebop::BebopConfig c;
-  c.address = "127.0.0.1";
-  c.discovery_port = fake.port();
-  c.d2c_port = 0;
-  c.video_port = 0;
-  auto link = std::make_shared<bebop::BebopLink>(c);
+  auto link = std::make_shared<bebop::BebopLink>(link_to(fake));
   link->connect();
   REQUIRE(link->wait_ready(10s));
   TestServer s(link);
@@ -81,10 +86,7 @@ TEST_CASE("after a lost link the link comes back by itself and the mission stays
   bebop::FakeBebopOptions again = o;  // the same drone, switched off and on: the same ports
   again.port = fake->port();
   again.c2d_port = fake->c2d_port();
-  bebop::BebopConfig c;
-  c.address = "127.0.0.1";
-  c.discovery_port = fake->port();
-  c.d2c_port = 0;
+  bebop::BebopConfig c = link_to(*fake);
   c.video = false;
   c.link_timeout_ms = 400;
   c.reconnect_after_ms = 800;
@@ -166,9 +168,11 @@ TEST_CASE("serve --config names a bad key of its bebop section and does not star
                      SEMVTR_SOURCE_DIR);
   REQUIRE(serve.wait_for(std::regex("bebop\\.link_timeout"), 10s));
   CHECK(serve.output().find("unknown key") != std::string::npos);
+  CHECK(eventually([&] { return !serve.alive(); }, 10s));
   const auto sim = write_file(dir.path / "sim.json", R"({"bebop": {"max_tilt_deg": 12}})");
   ChildProcess wrong({SEMVTR_BINARY, "serve", "--drone", "sim", "--config", sim.string(), "--port", "0",
                       "--data", (dir.path / "data").string()},
                      SEMVTR_SOURCE_DIR);
   CHECK(wrong.wait_for(std::regex("is for --drone bebop"), 10s));
+  CHECK(eventually([&] { return !wrong.alive(); }, 10s));
 }

@@ -125,9 +125,18 @@ struct BebopLink::Impl {
       send(buffer, std::move(p), retry_forever);
     });
   }
+  // From any thread: `remember` stores a setting for the next session's start-up and returns its
+  // message, sent now when the link carries commands.
+  template <class Remember> void post_setting(Remember remember) {
+    if (!connected) return;
+    asio::post(io, [this, remember]() mutable {
+      Bytes message = remember();
+      if (link_carries_commands()) send(buffer_id::c2d_ack, std::move(message));
+    });
+  }
   bool link_carries_commands() {
     std::lock_guard lock(mu);
-    return session && (link == LinkState::connecting || link == LinkState::connected);
+    return session && semvtr::link_ok(link);
   }
   void on_picture(cv::Mat picture, double timestamp_s);
   Telemetry telemetry_locked() const;
@@ -170,6 +179,12 @@ struct BebopLink::Impl {
   std::uint64_t frames_decoded = 0;
   CameraSize camera{0, 0};
   bool closed = false;
+
+  // A copy of one of the members above, taken under the lock.
+  template <class T> T read(const T& member) const {
+    std::lock_guard lock(mu);
+    return member;
+  }
 };
 
 HandshakeRequest BebopLink::Impl::open_channels(const asio::ip::address& local) {
@@ -532,24 +547,21 @@ void BebopLink::command(const VelocityCommand& c) {
 
 // A limit is remembered for the next session, and sent now when the link carries commands.
 void BebopLink::set_max_tilt(double degrees) {
-  if (!impl_->connected) return;
-  asio::post(impl_->io, [m = impl_.get(), degrees] {
+  impl_->post_setting([m = impl_.get(), degrees] {
     m->max_tilt = degrees;
-    if (m->link_carries_commands()) m->send(buffer_id::c2d_ack, msg::max_tilt(static_cast<float>(degrees)));
+    return msg::max_tilt(static_cast<float>(degrees));
   });
 }
 void BebopLink::set_max_vertical_speed(double mps) {
-  if (!impl_->connected) return;
-  asio::post(impl_->io, [m = impl_.get(), mps] {
+  impl_->post_setting([m = impl_.get(), mps] {
     m->max_vertical = mps;
-    if (m->link_carries_commands()) m->send(buffer_id::c2d_ack, msg::max_vertical_speed(static_cast<float>(mps)));
+    return msg::max_vertical_speed(static_cast<float>(mps));
   });
 }
 void BebopLink::set_max_rotation_speed(double dps) {
-  if (!impl_->connected) return;
-  asio::post(impl_->io, [m = impl_.get(), dps] {
+  impl_->post_setting([m = impl_.get(), dps] {
     m->max_rotation = dps;
-    if (m->link_carries_commands()) m->send(buffer_id::c2d_ack, msg::max_rotation_speed(static_cast<float>(dps)));
+    return msg::max_rotation_speed(static_cast<float>(dps));
   });
 }
 void BebopLink::set_camera_orientation(double tilt_deg, double pan_deg) {
@@ -562,10 +574,9 @@ void BebopLink::set_camera_orientation(double tilt_deg, double pan_deg) {
   });
 }
 void BebopLink::set_video(bool on) {
-  if (!impl_->connected) return;
-  asio::post(impl_->io, [m = impl_.get(), on] {
+  impl_->post_setting([m = impl_.get(), on] {
     m->video_on = on;
-    if (m->link_carries_commands()) m->send(buffer_id::c2d_ack, msg::video_enable(on));
+    return msg::video_enable(on);
   });
 }
 
@@ -581,14 +592,13 @@ std::optional<Frame> BebopLink::next_frame(std::chrono::milliseconds timeout) {
 Telemetry BebopLink::Impl::telemetry_locked() const {
   Telemetry t = state.telemetry;
   t.link = link;
-  t.link_ok = link == LinkState::connecting || link == LinkState::connected;
   t.alerts.clear();
   if (state.alert != AlertCode::none) t.alerts.emplace_back(alert_name(state.alert));
   // Every battery alert, and a low reading, also says "low_battery": the mission lands on it.
   const bool low = is_battery_alert(state.alert) ||
                    (t.battery_percent && *t.battery_percent <= config.low_battery_percent);
   if (low && state.alert != AlertCode::low_battery) t.alerts.emplace_back("low_battery");
-  if (!t.link_ok) t.alerts.emplace_back("link_lost");
+  if (!t.link_ok()) t.alerts.emplace_back("link_lost");
   return t;
 }
 
@@ -605,39 +615,18 @@ CameraSize BebopLink::camera() const {
 
 std::string BebopLink::describe() const { return "Bebop 2 at " + impl_->config.address; }
 
-bool BebopLink::link_lost() const {
-  std::lock_guard lock(impl_->mu);
-  return impl_->link_lost;
-}
+bool BebopLink::link_lost() const { return impl_->read(impl_->link_lost); }
 
-LinkState BebopLink::link_state() const {
-  std::lock_guard lock(impl_->mu);
-  return impl_->link;
-}
+LinkState BebopLink::link_state() const { return impl_->read(impl_->link); }
 
-int BebopLink::reconnections() const {
-  std::lock_guard lock(impl_->mu);
-  return impl_->reconnections;
-}
+int BebopLink::reconnections() const { return impl_->read(impl_->reconnections); }
 
-std::string BebopLink::last_reconnect_error() const {
-  std::lock_guard lock(impl_->mu);
-  return impl_->last_reconnect_error;
-}
+std::string BebopLink::last_reconnect_error() const { return impl_->read(impl_->last_reconnect_error); }
 
-DroneState BebopLink::state() const {
-  std::lock_guard lock(impl_->mu);
-  return impl_->state;
-}
+DroneState BebopLink::state() const { return impl_->read(impl_->state); }
 
-NetworkStats BebopLink::network_stats() const {
-  std::lock_guard lock(impl_->mu);
-  return impl_->stats;
-}
+NetworkStats BebopLink::network_stats() const { return impl_->read(impl_->stats); }
 
-std::uint64_t BebopLink::frames_decoded() const {
-  std::lock_guard lock(impl_->mu);
-  return impl_->frames_decoded;
-}
+std::uint64_t BebopLink::frames_decoded() const { return impl_->read(impl_->frames_decoded); }
 
 }  // namespace semvtr::bebop

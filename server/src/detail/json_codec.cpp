@@ -64,7 +64,7 @@ json telemetry_json(const Telemetry& t) {
           {"speed_x_mps", number(t.speed_x_mps)},
           {"speed_y_mps", number(t.speed_y_mps)},
           {"speed_z_mps", number(t.speed_z_mps)},
-          {"link_ok", t.link_ok},
+          {"link_ok", t.link_ok()},
           {"link", std::string(to_string(t.link))},
           {"alerts", t.alerts}};
 }

@@ -135,14 +135,14 @@ struct ControllerConfig {
   // kept theta over the deadband, and the drone crept up to the end yawing to and fro (six seeds:
   // Experiment I 46-53 -> 40-42 s, the moved world +25 % -> +16 % at seed 4, successes alike).
   bool decouple = false;
-  // Ours: with both headings, steer also towards the heading taught a little ahead: at a corner
-  // with one object in view the funnel alone homes on that object (office loop: 55 -> 81 of
-  // 150 at seeds 1, 4, 7; 0.3 cost the spotlights 15). 0: off (the paper).
   // Ours: with both headings, pair the view's objects with those of the keyframes ahead of the
   // match as the camera would see them turned to each keyframe's heading (theta still from the
   // boxes as seen): at a corner, paired where they sit in the image, look-alikes steered away
   // from the turn (warehouse aisles). false: as seen (the paper).
   bool pair_turned = true;
+  // Ours: with both headings, steer also towards the heading taught a little ahead: at a corner
+  // with one object in view the funnel alone homes on that object (office loop: 55 -> 81 of
+  // 150 at seeds 1, 4, 7; 0.3 cost the spotlights 15). 0: off (the paper).
   double heading_gain = 0.15;      // theta per radian of heading error
   int heading_lead_keyframes = 10; // keyframes ahead of the match whose taught heading is used
   // Ours: strafe to cancel a sideways offset from the taught path, estimated from the matched

@@ -13,6 +13,7 @@
 
 #include <vector>
 
+#include "semvtr/core/camera_geometry.hpp"
 #include "semvtr/core/types.hpp"
 
 namespace semvtr {
@@ -29,6 +30,8 @@ struct LateralOffsetConfig {
   // seeds 1, 4, 7). Trusting any lone object paired chairs wrongly at the arena's end (seed 4:
   // 97 -> 76 of 100).
   bool trust_lone_object = true;
+
+  CameraLens lens() const { return {camera_hfov_deg, camera_pitch_deg}; }
 };
 
 struct LateralOffset {

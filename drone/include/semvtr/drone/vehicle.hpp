@@ -23,6 +23,8 @@ std::string_view to_string(FlyingState state);
 // states again. The simulator is always connected.
 enum class LinkState { connecting, connected, lost, reconnecting };
 std::string_view to_string(LinkState state);
+// Whether the vehicle hears us: connecting or connected, not lost or reconnecting.
+inline bool link_ok(LinkState state) { return state == LinkState::connecting || state == LinkState::connected; }
 
 struct Telemetry {
   std::optional<double> battery_percent;  // unknown until the vehicle reports it
@@ -30,8 +32,8 @@ struct Telemetry {
   double altitude_m = 0;
   double roll_rad = 0, pitch_rad = 0, yaw_rad = 0;  // attitude
   double speed_x_mps = 0, speed_y_mps = 0, speed_z_mps = 0;  // world-frame velocity when known
-  bool link_ok = true;          // false while the link is lost or reconnecting
   LinkState link = LinkState::connected;
+  bool link_ok() const { return semvtr::link_ok(link); }
   std::vector<std::string> alerts;  // e.g. "low_battery", "cut_out", "too_much_angle"
 };
 

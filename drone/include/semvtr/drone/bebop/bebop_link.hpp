@@ -16,7 +16,7 @@
 // Safety: a command older than command_fresh_ms is replaced by hover, and so is every command
 // while the link is not connected; emergency() goes out on its own buffer ahead of everything
 // else and is retried until the drone acknowledges it. When nothing has been received for
-// link_timeout_ms the link is lost: link_ok = false and link_lost() latches true, so a mission
+// link_timeout_ms the link is lost: link_ok() is false and link_lost() latches true, so a mission
 // aborts (the drone itself hovers without a link). Frames again within reconnect_after_ms
 // resume the session; after that the link shakes hands again every reconnect_interval_ms and
 // asks for the settings and states again. Commands given while lost or reconnecting are
