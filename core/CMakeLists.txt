@@ -1,6 +1,7 @@
 add_library(semvtr_core
   src/types.cpp
   src/coco.cpp
+  src/json_reader.cpp
   src/config.cpp
   src/assignment.cpp
   src/one_to_one.cpp
