@@ -1,10 +1,9 @@
 #include <array>
-#include <set>
-#include <stdexcept>
 #include <utility>
 
 #include <nlohmann/json.hpp>
 
+#include "semvtr/core/json_reader.hpp"
 #include "semvtr/detector/detector.hpp"
 
 namespace semvtr {
@@ -12,89 +11,39 @@ namespace {
 
 using nlohmann::json;
 
-// The fields are listed once; saving and loading both walk this list.
-template <class Config, class Fn> void visit(Config& c, Fn&& f) {
-  f("kind", c.kind);
-  f("model_path", c.model_path);
-  f("config_path", c.config_path);
-  f("labels_path", c.labels_path);
-  f("input_width", c.input_width);
-  f("input_height", c.input_height);
-  f("confidence_threshold", c.confidence_threshold);
-  f("nms_iou", c.nms_iou);
-  f("max_detections", c.max_detections);
-  f("ignore_classes", c.ignore_classes);
-  f("cuda", c.cuda);
-  f("tile_px", c.tile_px);
-  f("tile_center_y", c.tile_center_y);
-  f("tile_count", c.tile_count);
-}
-
 constexpr std::array<std::pair<DetectorKind, const char*>, 3> kKindNames = {{
     {DetectorKind::ssd_onnx, "ssd_onnx"},
     {DetectorKind::nanodet_onnx, "nanodet_onnx"},
     {DetectorKind::yolo_darknet, "yolo_darknet"},
 }};
+constexpr Range kPixels = Range::at_least(16);
+
+// The fields are listed once, with the values a number may take; saving and loading both walk
+// this list.
+template <class Config, class Fn> void visit(Config& c, Fn&& f) {
+  f("kind", c.kind, kKindNames);
+  f("model_path", c.model_path);
+  f("config_path", c.config_path);
+  f("labels_path", c.labels_path);
+  f("input_width", c.input_width, kPixels);
+  f("input_height", c.input_height, kPixels);
+  f("confidence_threshold", c.confidence_threshold, Range::within(0, 1));
+  f("nms_iou", c.nms_iou, Range::above(0, 1));
+  f("max_detections", c.max_detections, Range::at_least(1));
+  f("ignore_classes", c.ignore_classes);
+  f("cuda", c.cuda);
+  f("tile_px", c.tile_px, Range::at_least(0));
+  f("tile_center_y", c.tile_center_y, Range::within(0, 1));
+  f("tile_count", c.tile_count, Range::within(1, 4));
+}
 
 json value_to_json(const DetectorKind& k) { return kind_name(k); }
 template <class T> json value_to_json(const T& v) { return v; }
 
-[[noreturn]] void bad(const std::string& key, const std::string& what) {
-  throw std::invalid_argument("configuration key 'detector." + key + "': " + what);
-}
-
-void read_value(const json& j, const std::string& key, DetectorKind& out) {
-  for (const auto& [kind, name] : kKindNames)
-    if (j == name) {
-      out = kind;
-      return;
-    }
-  bad(key, "expected \"ssd_onnx\", \"nanodet_onnx\" or \"yolo_darknet\", got " + j.dump());
-}
-void read_value(const json& j, const std::string& key, std::string& out) {
-  if (!j.is_string()) bad(key, "expected a string, got " + j.dump());
-  out = j.get<std::string>();
-}
-void read_value(const json& j, const std::string& key, bool& out) {
-  if (!j.is_boolean()) bad(key, "expected true or false, got " + j.dump());
-  out = j.get<bool>();
-}
-void read_value(const json& j, const std::string& key, int& out) {
-  if (!j.is_number_integer()) bad(key, "expected an integer, got " + j.dump());
-  out = j.get<int>();
-}
-void read_value(const json& j, const std::string& key, float& out) {
-  if (!j.is_number()) bad(key, "expected a number, got " + j.dump());
-  out = j.get<float>();
-}
-void read_value(const json& j, const std::string& key, std::vector<std::string>& out) {
-  const auto all_strings = [&] {
-    for (const auto& e : j)
-      if (!e.is_string()) return false;
-    return true;
-  };
-  if (!j.is_array() || !all_strings()) bad(key, "expected an array of strings, got " + j.dump());
-  out = j.get<std::vector<std::string>>();
-}
-
-void check_ranges(const DetectorConfig& c) {
-  if (c.input_width < 16 || c.input_height < 16) bad("input_width", "must be at least 16 pixels");
-  if (c.confidence_threshold < 0 || c.confidence_threshold > 1)
-    bad("confidence_threshold", "must be within 0..1");
-  if (c.nms_iou <= 0 || c.nms_iou > 1) bad("nms_iou", "must be within (0, 1]");
-  if (c.max_detections < 1) bad("max_detections", "must be at least 1");
-  if (c.tile_px != 0 && c.tile_px < 16) bad("tile_px", "must be 0 (no tile) or at least 16 pixels");
-  if (c.tile_center_y < 0 || c.tile_center_y > 1) bad("tile_center_y", "must be within 0..1");
-  if (c.tile_count < 1 || c.tile_count > 4) bad("tile_count", "must be 1..4");
-  if (c.kind == DetectorKind::nanodet_onnx && (c.input_width % 32 || c.input_height % 32))
-    bad("input_width", "NanoDet's input must be a multiple of 32 pixels (strides 8, 16, 32)");
-}
-
-// The kind named in `j` (checked), the default kind when absent.
-DetectorKind kind_of(const json& j) {
-  DetectorKind kind = DetectorKind::ssd_onnx;
-  if (auto it = j.find("kind"); it != j.end()) read_value(*it, "kind", kind);
-  return kind;
+void check(const JsonReader& r, const DetectorConfig& c) {
+  r.check(c.tile_px == 0 || c.tile_px >= 16, "tile_px", "must be 0 (no tile) or at least 16 pixels");
+  r.check(c.kind != DetectorKind::nanodet_onnx || (c.input_width % 32 == 0 && c.input_height % 32 == 0),
+          "input_width", "NanoDet's input must be a multiple of 32 pixels (strides 8, 16, 32)");
 }
 
 }  // namespace
@@ -119,21 +68,19 @@ DetectorConfig detector_defaults(DetectorKind kind) {
 
 nlohmann::json to_json(const DetectorConfig& config) {
   json j = json::object();
-  visit(config, [&](const char* key, const auto& field) { j[key] = value_to_json(field); });
+  visit(config, [&](const char* key, const auto& field, const auto&...) { j[key] = value_to_json(field); });
   return j;
 }
 
 DetectorConfig detector_config_from_json(const nlohmann::json& j) {
-  if (!j.is_object()) throw std::invalid_argument("configuration key 'detector': expected an object");
-  DetectorConfig config = detector_defaults(kind_of(j));
-  std::set<std::string> known;
-  visit(config, [&](const char* key, auto& field) {
-    known.insert(key);
-    if (auto it = j.find(key); it != j.end()) read_value(*it, key, field);
-  });
-  for (const auto& [key, _] : j.items())
-    if (!known.count(key)) bad(key, "unknown key");
-  check_ranges(config);
+  const JsonReader r(j, "detector");
+  r.object();
+  DetectorKind kind = DetectorKind::ssd_onnx;  // the kind chooses the defaults of the other keys
+  r.read("kind", kind, kKindNames);
+  DetectorConfig config = detector_defaults(kind);
+  visit(config, [&](const char* key, auto& field, const auto&... how) { r.read(key, field, how...); });
+  r.reject_unknown();
+  check(r, config);
   return config;
 }
 
