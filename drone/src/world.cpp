@@ -1,151 +1,83 @@
 #include "semvtr/drone/world.hpp"
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
 #include "detail/picture.hpp"
 #include "semvtr/core/coco.hpp"
+#include "semvtr/core/json_reader.hpp"
 
 namespace semvtr {
 namespace {
 
 using nlohmann::json;
 
-// A JSON value with the key path that led to it, so that every error can name the key.
-class Node {
- public:
-  Node(const json& j, const std::string& source, std::string path)
-      : j_(j), source_(source), path_(std::move(path)) {}
+// Every value is read with the key path that led to it (JsonReader), so that an error names the
+// file and the key; the shapes below are a world's own.
+constexpr Range kPositive = Range::above(0);
+constexpr std::array<std::pair<Appearance::Facing, const char*>, 2> kFacings = {{
+    {Appearance::Facing::camera, "camera"},
+    {Appearance::Facing::yaw, "yaw"},
+}};
 
-  [[noreturn]] void fail(const std::string& what) const {
-    throw std::invalid_argument(source_ + ": " + (path_.empty() ? "(top level)" : path_) + ": " +
-                                what);
+std::vector<double> numbers(const JsonReader& n, std::size_t count) {
+  const std::string what = "expected an array of " + std::to_string(count) + " numbers";
+  if (!n.json().is_array() || n.json().size() != count) n.fail(what);
+  std::vector<double> out;
+  for (const auto& e : n.json()) {
+    if (!e.is_number()) n.fail(what);
+    out.push_back(e.get<double>());
   }
+  return out;
+}
+Point2 point2(const JsonReader& n) {
+  const auto v = numbers(n, 2);
+  return {v[0], v[1]};
+}
+Point3 point3(const JsonReader& n) {
+  const auto v = numbers(n, 3);
+  return {v[0], v[1], v[2]};
+}
+std::string coco_class(const JsonReader& n) {
+  std::string name = n.string();
+  if (!coco_class_id(name)) n.fail("\"" + name + "\" is not a COCO class name");
+  return name;
+}
 
-  bool has(const char* key) const { return j_.contains(key); }
-
-  Node at(const char* key) const {
-    const std::string path = path_.empty() ? key : path_ + "." + key;
-    if (!j_.contains(key)) throw std::invalid_argument(source_ + ": " + path + ": missing");
-    return Node(j_.at(key), source_, path);
-  }
-  Node at(std::size_t i) const {
-    return Node(j_.at(i), source_, path_ + "[" + std::to_string(i) + "]");
-  }
-
-  const json& value() const { return j_; }
-
-  Node object() const {
-    if (!j_.is_object()) fail("expected an object");
-    return *this;
-  }
-  std::size_t array_size() const {
-    if (!j_.is_array()) fail("expected an array");
-    return j_.size();
-  }
-  double number() const {
-    if (!j_.is_number()) fail("expected a number");
-    return j_.get<double>();
-  }
-  double number(double lo, double hi) const {
-    const double v = number();
-    if (!(v >= lo && v <= hi))
-      fail("expected a number in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(v));
-    return v;
-  }
-  double positive() const {
-    const double v = number();
-    if (!(v > 0)) fail("expected a positive number, got " + fmt(v));
-    return v;
-  }
-  double positive(double hi) const {
-    const double v = number();
-    if (!(v > 0 && v <= hi)) fail("expected a number in (0, " + fmt(hi) + "], got " + fmt(v));
-    return v;
-  }
-  int positive_integer() const {
-    if (!j_.is_number_integer() || j_.get<long long>() <= 0 || j_.get<long long>() > 100000)
-      fail("expected a positive integer");
-    return j_.get<int>();
-  }
-  bool boolean() const {
-    if (!j_.is_boolean()) fail("expected true or false");
-    return j_.get<bool>();
-  }
-  std::string string() const {
-    if (!j_.is_string()) fail("expected a string");
-    return j_.get<std::string>();
-  }
-  std::string coco_class() const {
-    std::string name = string();
-    if (!coco_class_id(name)) fail("\"" + name + "\" is not a COCO class name");
-    return name;
-  }
-  std::vector<double> numbers(std::size_t n) const {
-    const std::string what = "expected an array of " + std::to_string(n) + " numbers";
-    if (!j_.is_array() || j_.size() != n) fail(what);
-    std::vector<double> out;
-    for (const auto& e : j_) {
-      if (!e.is_number()) fail(what);
-      out.push_back(e.get<double>());
-    }
-    return out;
-  }
-  Point2 point2() const {
-    const auto v = numbers(2);
-    return {v[0], v[1]};
-  }
-  Point3 point3() const {
-    const auto v = numbers(3);
-    return {v[0], v[1], v[2]};
-  }
-
- private:
-  static std::string fmt(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-  }
-
-  const json& j_;
-  const std::string& source_;
-  std::string path_;
-};
-
-Arena read_arena(const Node& n) {
+Arena read_arena(const JsonReader& n) {
   Arena a;
-  a.min = n.at("min").point2();
-  a.max = n.at("max").point2();
+  a.min = point2(n.at("min"));
+  a.max = point2(n.at("max"));
   if (!(a.min.x < a.max.x && a.min.y < a.max.y)) n.at("max").fail("must exceed arena.min in x and y");
-  a.ceiling_m = n.at("ceiling_m").positive();
+  a.ceiling_m = n.at("ceiling_m").number(kPositive);
   return a;
 }
 
-Wall read_wall(const Node& n, std::size_t index) {
+Wall read_wall(const JsonReader& n, std::size_t index) {
   Wall w;
   w.id = n.has("id") ? n.at("id").string() : "walls[" + std::to_string(index) + "]";
-  w.from = n.at("from").point2();
-  w.to = n.at("to").point2();
-  w.height_m = n.at("height_m").positive();
+  w.from = point2(n.at("from"));
+  w.to = point2(n.at("to"));
+  w.height_m = n.at("height_m").number(kPositive);
   return w;
 }
 
-WorldObject read_object(const Node& n) {
+WorldObject read_object(const JsonReader& n) {
   WorldObject o;
   o.id = n.at("id").string();
-  o.class_name = n.at("class").coco_class();
+  o.class_name = coco_class(n.at("class"));
   o.class_id = *coco_class_id(o.class_name);
-  o.position = n.at("position").point3();
-  const Node size = n.at("size");
-  o.size = size.point3();
+  o.position = point3(n.at("position"));
+  const JsonReader size = n.at("size");
+  o.size = point3(size);
   if (!(o.size.x > 0 && o.size.y > 0 && o.size.z > 0)) size.fail("expected 3 positive numbers");
   o.yaw_deg = n.at("yaw_deg").number();
-  o.detectability = n.at("detectability").number(0, 1);
+  o.detectability = n.at("detectability").number(Range::within(0, 1));
   return o;
 }
 
@@ -164,7 +96,7 @@ constexpr PicturePackage kPicturePackages[] = {
 // Loads each picture file once per world: objects showing the same image share its pixels.
 using PictureCache = std::map<std::string, std::shared_ptr<const Picture>>;
 
-std::shared_ptr<const Picture> load_picture(const Node& n, const std::string& object_id, const std::string& source,
+std::shared_ptr<const Picture> load_picture(const JsonReader& n, const std::string& object_id, const std::string& source,
                                             PictureCache& cache) {
   const std::string spec = n.string();
   std::string path, install;
@@ -188,15 +120,11 @@ std::shared_ptr<const Picture> load_picture(const Node& n, const std::string& ob
   }
 }
 
-Appearance read_appearance(const Node& n, const std::string& object_id, const std::string& source,
+Appearance read_appearance(const JsonReader& n, const std::string& object_id, const std::string& source,
                            PictureCache& cache) {
   Appearance a;
   a.image = n.at("image").string();
-  const Node facing = n.at("facing");
-  const std::string f = facing.string();
-  if (f == "camera") a.facing = Appearance::Facing::camera;
-  else if (f == "yaw") a.facing = Appearance::Facing::yaw;
-  else facing.fail("expected \"camera\" or \"yaw\", got \"" + f + "\"");
+  a.facing = n.at("facing").choice(kFacings);
   a.picture = load_picture(n.at("image"), object_id, source, cache);
   return a;
 }
@@ -204,98 +132,98 @@ Appearance read_appearance(const Node& n, const std::string& object_id, const st
 // Bounds that catch typos (an exposure of 45 for 0.45) while allowing any plausible room.
 constexpr double kMaxLightGain = 20, kMaxNoiseSigma = 255;
 
-Lighting read_lighting(const Node& n) {
+Lighting read_lighting(const JsonReader& n) {
   Lighting l;
-  if (n.has("exposure")) l.exposure = n.at("exposure").positive(kMaxLightGain);
+  if (n.has("exposure")) l.exposure = n.at("exposure").number(Range::above(0, kMaxLightGain));
   if (n.has("tint")) {
-    const Node tint = n.at("tint");
-    tint.numbers(3);  // the shape, then each value's range
-    for (int i = 0; i < 3; ++i) l.tint[i] = tint.at(i).number(0, kMaxLightGain);
+    const JsonReader tint = n.at("tint");
+    numbers(tint, 3);  // the shape, then each value's range
+    for (int i = 0; i < 3; ++i) l.tint[i] = tint.at(i).number(Range::within(0, kMaxLightGain));
   }
   if (n.has("spots")) {
-    const Node list = n.at("spots");
-    for (std::size_t i = 0; i < list.array_size(); ++i) {
-      const Node s = list.at(i).object();
+    const JsonReader list = n.at("spots");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const JsonReader s = list.at(i).object();
       Spot spot;
-      spot.position = s.at("position").point2();
-      spot.radius_m = s.at("radius_m").positive();
-      spot.gain = s.at("gain").number(0, kMaxLightGain);
+      spot.position = point2(s.at("position"));
+      spot.radius_m = s.at("radius_m").number(kPositive);
+      spot.gain = s.at("gain").number(Range::within(0, kMaxLightGain));
       l.spots.push_back(spot);
     }
   }
-  if (n.has("noise_sigma")) l.noise_sigma = n.at("noise_sigma").number(0, kMaxNoiseSigma);
+  if (n.has("noise_sigma")) l.noise_sigma = n.at("noise_sigma").number(Range::within(0, kMaxNoiseSigma));
   return l;
 }
 
-CameraModel read_camera(const Node& n) {
+CameraModel read_camera(const JsonReader& n) {
   CameraModel c;
-  c.width_px = n.at("width_px").positive_integer();
-  c.height_px = n.at("height_px").positive_integer();
-  c.hfov_deg = n.at("hfov_deg").number(1, 179);
-  c.pitch_deg = n.at("pitch_deg").number(-90, 90);
-  c.fps = n.at("fps").positive();
+  c.width_px = n.at("width_px").integer(Range::within(1, 100000));
+  c.height_px = n.at("height_px").integer(Range::within(1, 100000));
+  c.hfov_deg = n.at("hfov_deg").number(Range::within(1, 179));
+  c.pitch_deg = n.at("pitch_deg").number(Range::within(-90, 90));
+  c.fps = n.at("fps").number(kPositive);
   return c;
 }
 
-DetectorModel read_detector(const Node& n) {
+DetectorModel read_detector(const JsonReader& n) {
   DetectorModel d;
-  d.rate_hz = n.at("rate_hz").positive();
-  d.recall = n.at("recall").number(0, 1);
-  d.min_box_px = n.at("min_box_px").number(0, 1e6);
-  d.min_visible_fraction = n.at("min_visible_fraction").number(0, 1);
-  d.bbox_sigma = n.at("bbox_sigma").number(0, 10);
-  const Node conf = n.at("confidence").object();
-  d.confidence.mean = conf.at("mean").number(0, 1);
-  d.confidence.sigma = conf.at("sigma").number(0, 10);
-  d.false_positives_per_frame = n.at("false_positives_per_frame").number(0, 1000);
+  d.rate_hz = n.at("rate_hz").number(kPositive);
+  d.recall = n.at("recall").number(Range::within(0, 1));
+  d.min_box_px = n.at("min_box_px").number(Range::within(0, 1e6));
+  d.min_visible_fraction = n.at("min_visible_fraction").number(Range::within(0, 1));
+  d.bbox_sigma = n.at("bbox_sigma").number(Range::within(0, 10));
+  const JsonReader conf = n.at("confidence").object();
+  d.confidence.mean = conf.at("mean").number(Range::within(0, 1));
+  d.confidence.sigma = conf.at("sigma").number(Range::within(0, 10));
+  d.false_positives_per_frame = n.at("false_positives_per_frame").number(Range::within(0, 1000));
   if (n.has("confusions")) {
-    const Node list = n.at("confusions");
-    for (std::size_t i = 0; i < list.array_size(); ++i) {
-      const Node c = list.at(i).object();
-      d.confusions.push_back({c.at("from").coco_class(), c.at("to").coco_class(), c.at("p").number(0, 1)});
+    const JsonReader list = n.at("confusions");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const JsonReader c = list.at(i).object();
+      d.confusions.push_back({coco_class(c.at("from")), coco_class(c.at("to")), c.at("p").number(Range::within(0, 1))});
     }
   }
   if (n.has("class_recall")) {
-    const Node map = n.at("class_recall").object();
-    for (const auto& [name, value] : map.value().items()) {
-      const Node entry = map.at(name.c_str());
+    const JsonReader map = n.at("class_recall").object();
+    for (const std::string& name : map.keys()) {
+      const JsonReader entry = map.at(name);
       if (!coco_class_id(name)) entry.fail("\"" + name + "\" is not a COCO class name");
-      d.class_recall[name] = entry.number(0, 1);
+      d.class_recall[name] = entry.number(Range::within(0, 1));
     }
   }
   return d;
 }
 
-VehicleModel read_vehicle(const Node& n) {
+VehicleModel read_vehicle(const JsonReader& n) {
   VehicleModel v;
-  v.max_speed_mps = n.at("max_speed_mps").positive();
-  v.max_yaw_rate_dps = n.at("max_yaw_rate_dps").positive();
-  v.response_time_s = n.at("response_time_s").number(0, 100);
-  v.drift_sigma_mps = n.at("drift_sigma_mps").number(0, 100);
-  v.radius_m = n.at("radius_m").number(0, 100);
+  v.max_speed_mps = n.at("max_speed_mps").number(kPositive);
+  v.max_yaw_rate_dps = n.at("max_yaw_rate_dps").number(kPositive);
+  v.response_time_s = n.at("response_time_s").number(Range::within(0, 100));
+  v.drift_sigma_mps = n.at("drift_sigma_mps").number(Range::within(0, 100));
+  v.radius_m = n.at("radius_m").number(Range::within(0, 100));
   return v;
 }
 
-TeachSpec read_teach(const Node& n) {
+TeachSpec read_teach(const JsonReader& n) {
   TeachSpec t;
-  const Node path = n.at("path");
-  for (std::size_t i = 0; i < path.array_size(); ++i) t.path.push_back(path.at(i).point2());
+  const JsonReader path = n.at("path");
+  for (std::size_t i = 0; i < path.size(); ++i) t.path.push_back(point2(path.at(i)));
   if (t.path.size() < 2) path.fail("expected at least 2 waypoints");
-  t.altitude_m = n.at("altitude_m").positive();
-  t.speed_mps = n.at("speed_mps").positive();
-  t.corner_radius_m = n.at("corner_radius_m").number(0, 1000);
+  t.altitude_m = n.at("altitude_m").number(kPositive);
+  t.speed_mps = n.at("speed_mps").number(kPositive);
+  t.corner_radius_m = n.at("corner_radius_m").number(Range::within(0, 1000));
   return t;
 }
 
-RepeatSpec read_repeat(const Node& n) {
+RepeatSpec read_repeat(const JsonReader& n) {
   RepeatSpec r;
-  r.start_radius_m = n.at("start_radius_m").number(0, 1e6);
-  const Node alts = n.at("altitudes_m");
-  for (std::size_t i = 0; i < alts.array_size(); ++i) r.altitudes_m.push_back(alts.at(i).positive());
+  r.start_radius_m = n.at("start_radius_m").number(Range::within(0, 1e6));
+  const JsonReader alts = n.at("altitudes_m");
+  for (std::size_t i = 0; i < alts.size(); ++i) r.altitudes_m.push_back(alts.at(i).number(kPositive));
   if (r.altitudes_m.empty()) alts.fail("expected at least one altitude");
   r.random_heading = n.at("random_heading").boolean();
-  r.success_radius_m = n.at("success_radius_m").positive();
-  r.time_limit_factor = n.at("time_limit_factor").positive();
+  r.success_radius_m = n.at("success_radius_m").number(kPositive);
+  r.time_limit_factor = n.at("time_limit_factor").number(kPositive);
   return r;
 }
 
@@ -314,7 +242,7 @@ bool World::has_pictures() const {
 }
 
 World parse_world(const json& j, std::string source) {
-  const Node root = Node(j, source, "").object();
+  const JsonReader root = JsonReader(j, "", source).object();
   World w;
   w.source = source;
   w.format = root.at("format").string();
@@ -324,13 +252,13 @@ World parse_world(const json& j, std::string source) {
   if (root.has("description")) w.description = root.at("description").string();
   w.arena = read_arena(root.at("arena").object());
   if (root.has("walls")) {
-    const Node walls = root.at("walls");
-    for (std::size_t i = 0; i < walls.array_size(); ++i) w.walls.push_back(read_wall(walls.at(i).object(), i));
+    const JsonReader walls = root.at("walls");
+    for (std::size_t i = 0; i < walls.size(); ++i) w.walls.push_back(read_wall(walls.at(i).object(), i));
   }
-  const Node objects = root.at("objects");
+  const JsonReader objects = root.at("objects");
   std::set<std::string> ids;
   PictureCache pictures;
-  for (std::size_t i = 0; i < objects.array_size(); ++i) {
+  for (std::size_t i = 0; i < objects.size(); ++i) {
     w.objects.push_back(read_object(objects.at(i).object()));
     if (objects.at(i).has("appearance"))
       w.objects.back().appearance = read_appearance(objects.at(i).at("appearance").object(),
@@ -344,7 +272,7 @@ World parse_world(const json& j, std::string source) {
   w.teach = read_teach(root.at("teach").object());
   w.repeat = read_repeat(root.at("repeat").object());
   if (root.has("render")) {
-    const Node render = root.at("render").object();
+    const JsonReader render = root.at("render").object();
     if (render.has("lighting")) w.render.lighting = read_lighting(render.at("lighting").object());
   }
   return w;
