@@ -24,11 +24,8 @@ struct LateralOffsetConfig {
   double camera_pitch_deg = -8.0;  // its tilt, negative looking down (the simulated worlds'), for the end's size
   double agreement_m = 0.25;       // answers this close agree
   int min_agreeing = 2;            // ... and this many must agree (one object may have moved)
-  // One placed object answers alone when its class is seen once in each view and nothing else
-  // can be placed, so the two boxes are the same object: the office loop's sides show one or two
-  // objects at a time, and without it the drone drifted into the block (77 -> 130 of 150 at
-  // seeds 1, 4, 7). Trusting any lone object paired chairs wrongly at the arena's end (seed 4:
-  // 97 -> 76 of 100).
+  // One placed object answers alone when its class is seen once in each view and nothing else can
+  // be placed (so the two boxes are the same object).
   bool trust_lone_object = true;
 
   CameraLens lens() const { return {camera_hfov_deg, camera_pitch_deg}; }
