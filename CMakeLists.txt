@@ -33,6 +33,7 @@ endif()
 include(cmake/semvtr_target.cmake)
 
 add_subdirectory(core)
+add_subdirectory(datafiles)
 add_subdirectory(storage)
 add_subdirectory(drone)
 add_subdirectory(detector)

@@ -23,7 +23,7 @@ add_executable(semvtr
   serve_command.cpp
   world_command.cpp
 )
-target_link_libraries(semvtr PRIVATE semvtr_core semvtr_experiment)
+target_link_libraries(semvtr PRIVATE semvtr_core semvtr_datafiles semvtr_experiment)
 target_link_libraries(semvtr PRIVATE semvtr_detector semvtr_storage opencv_imgcodecs opencv_videoio)
 target_link_libraries(semvtr PRIVATE semvtr_bebop)
 semvtr_options(semvtr)

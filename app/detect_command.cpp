@@ -29,7 +29,7 @@ DetectArgs parse_detect_args(const Args& args) {
     else out.images.push_back(args[i]);
   }
   if (out.images.empty()) throw std::invalid_argument("no image given (see --help)");
-  out.config = detector_config_from_json(to_json(out.config));  // checks the ranges
+  out.config = checked_detector_config(out.config);
   return out;
 }
 

@@ -136,7 +136,7 @@ Parsed parse(const Args& args) {
   }
   if (!p.model && !p.detector_option.empty())
     throw std::invalid_argument(p.detector_option + " needs --model (the real detector; see --help)");
-  if (p.model) p.detector = detector_config_from_json(to_json(p.detector));  // checks the ranges
+  if (p.model) p.detector = checked_detector_config(p.detector);
   return p;
 }
 

@@ -2,6 +2,10 @@
 
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
+#include "semvtr/datafiles/data_files.hpp"
+
 namespace semvtr::app {
 namespace {
 
@@ -38,7 +42,30 @@ template <class Parse> auto parsed_value(const Args& args, std::size_t& i, Parse
   throw std::invalid_argument(option + " expects a number, got '" + value + "'");
 }
 
+// The files the built-in kinds name, relative to a data place (the user's own are used as given).
+bool is_default_file(const std::string& path) {
+  const DetectorConfig ssd = detector_defaults(DetectorKind::ssd_onnx);
+  const DetectorConfig nanodet = detector_defaults(DetectorKind::nanodet_onnx);
+  return !path.empty() && (path == ssd.model_path || path == kSsdFloatModel || path == ssd.labels_path ||
+                           path == nanodet.model_path || path == nanodet.labels_path);
+}
+
+void find_default_file(std::string& path, const char* what) {
+  if (!is_default_file(path)) return;
+  path = find_data_file(path, what,
+                        "run `bash scripts/setup-models.sh` in the checkout (then `cmake --install`), set "
+                        "SEMVTR_DATA_DIR to a folder holding models/, or give the file (--model FILE, --labels FILE)")
+             .string();
+}
+
 }  // namespace
+
+DetectorConfig checked_detector_config(const DetectorConfig& config) {
+  DetectorConfig c = detector_config_from_json(to_json(config));
+  find_default_file(c.model_path, "detector model");
+  find_default_file(c.labels_path, "detector labels");
+  return c;
+}
 
 const std::string& option_value(const Args& args, std::size_t& i) {
   if (i + 1 >= args.size()) throw std::invalid_argument(args[i] + " needs a value");

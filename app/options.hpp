@@ -29,6 +29,11 @@ inline constexpr const char* kDetectorOptionsHelp =
 // If args[i] is a detector option, applies it (consuming its value) and returns true.
 bool parse_detector_option(const Args& args, std::size_t& i, DetectorConfig& config);
 
+// The configuration checked (ranges: std::invalid_argument naming the key) with its default
+// model and labels files (models/...) found in the data places (semvtr/datafiles/data_files.hpp);
+// files the user named are kept as given. Throws DataFileNotFound listing the places tried.
+DetectorConfig checked_detector_config(const DetectorConfig& config);
+
 // The value after option args[i] (consumed); throws std::invalid_argument naming the option
 // when there is none or it is not a number.
 const std::string& option_value(const Args& args, std::size_t& i);

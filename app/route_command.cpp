@@ -61,7 +61,7 @@ RouteArgs parse_route_args(const Args& args) {
     else throw std::invalid_argument("unknown argument '" + a + "' (see --help)");
   }
   if (r.every < 1) throw std::invalid_argument("--every must be at least 1");
-  r.detector = detector_config_from_json(to_json(r.detector));  // checks the ranges
+  r.detector = checked_detector_config(r.detector);
   return r;
 }
 

@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -22,6 +23,8 @@
 namespace semvtr::app {
 namespace {
 
+namespace fs = std::filesystem;
+
 constexpr const char* kServeHelp =
     "usage: semvtr serve [--drone sim|bebop] [--world FILE] [--data DIR] [--bind ADDR]\n"
     "                    [--port N] [--web DIR] [--profile default|paper] [--bebop-address IP]\n"
@@ -34,7 +37,8 @@ constexpr const char* kServeHelp =
     "  --data DIR          routes and tokens (default ./semvtr-data)\n"
     "  --bind ADDR         listen address (default 127.0.0.1; 0.0.0.0 exposes it to the network)\n"
     "  --port N            TCP port (default 8080; 0 picks a free one)\n"
-    "  --web DIR           the console's files (default: web/ of the source tree)\n"
+    "  --web DIR           the console's files (default: web/ in the first data place holding\n"
+    "                      it: $SEMVTR_DATA_DIR, next to the executable, ../share/semvtr, ...)\n"
     "  --profile NAME      configuration profile for teach and repeat (default \"default\")\n"
     "  --config FILE       configuration JSON applied on top of the profile; with --drone bebop\n"
     "                      its \"bebop\" section sets the link (address, limits, camera tilt,\n"
@@ -126,6 +130,12 @@ ServeArgs parse_serve_args(const Args& args) {
   out.server.pipeline.mission = Config::named(out.profile);
   if (!out.config_file.empty()) apply_config_file(out);
   if (out.bebop_address) out.bebop.address = *out.bebop_address;  // the flag wins over a file
+  // The files are found before anything connects, and every error names where it looked.
+  if (out.drone == "bebop" || out.model_given) out.detector = checked_detector_config(out.detector);
+  if (out.server.web_dir.empty()) out.server.web_dir = server::default_web_dir();
+  else if (!fs::exists(out.server.web_dir / "index.html"))  // used as given: the API still serves
+    std::cerr << "semvtr serve: --web '" << out.server.web_dir.string()
+              << "' has no index.html: the console will not load\n";
   return out;
 }
 

@@ -23,8 +23,7 @@ target_include_directories(semvtr_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(semvtr_server
   PUBLIC semvtr_core semvtr_storage semvtr_drone nlohmann_json::nlohmann_json
-  PRIVATE Boost::headers Threads::Threads opencv_imgproc opencv_imgcodecs)
+  PRIVATE semvtr_datafiles Boost::headers Threads::Threads opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(semvtr_server PRIVATE
-  SEMVTR_SOURCE_WEB_DIR="${PROJECT_SOURCE_DIR}/web"
   SEMVTR_VERSION="${PROJECT_VERSION}")
 semvtr_options(semvtr_server)

@@ -42,6 +42,10 @@ semvtr_test(bebop_tests
     bebop/start_up_test.cpp bebop/reconnect_test.cpp
   LIBS semvtr_bebop Boost::headers opencv_core)
 
+semvtr_test(datafiles_tests
+  SOURCES datafiles/data_files_test.cpp
+  LIBS semvtr_datafiles)
+
 semvtr_test(storage_tests
   SOURCES storage/store_fixtures.cpp storage/keyframe_codec_test.cpp storage/route_store_test.cpp
           storage/recovery_test.cpp storage/recover_test.cpp storage/lock_test.cpp

@@ -11,11 +11,9 @@
 #include "detail/io_loop.hpp"
 #include "detail/listener.hpp"
 #include "detail/tokens.hpp"
+#include "semvtr/datafiles/data_files.hpp"
 #include "semvtr/storage/data_dir_lock.hpp"
 
-#ifndef SEMVTR_SOURCE_WEB_DIR
-#define SEMVTR_SOURCE_WEB_DIR "web"
-#endif
 #ifndef SEMVTR_VERSION
 #define SEMVTR_VERSION "0.0.0"
 #endif
@@ -34,15 +32,9 @@ void detail::run_io(net::io_context& ioc) {
 
 fs::path default_web_dir() {
   if (const char* env = std::getenv("SEMVTR_WEB_DIR"); env && *env) return env;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    for (const fs::path& candidate : {exe.parent_path() / "web", exe.parent_path().parent_path() / "web",
-                                      exe.parent_path().parent_path().parent_path() / "web",
-                                      exe.parent_path().parent_path() / "share" / "semvtr" / "web"})
-      if (fs::exists(candidate / "index.html", ec)) return candidate;
-  }
-  return SEMVTR_SOURCE_WEB_DIR;
+  return find_data_file(fs::path("web") / "index.html", "the console",
+                        "set SEMVTR_DATA_DIR to a folder holding web/, or give --web DIR")
+      .parent_path();
 }
 
 struct Server::Impl {

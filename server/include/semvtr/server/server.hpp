@@ -79,8 +79,8 @@ class Server {
   std::unique_ptr<Impl> impl_;
 };
 
-// The console's folder: $SEMVTR_WEB_DIR, else web/ next to or above the executable's folder,
-// else the source tree's web/ compiled in.
+// The console's folder: $SEMVTR_WEB_DIR, else the first web/ (holding index.html) of the data
+// places (semvtr/datafiles/data_files.hpp); throws DataFileNotFound listing the places tried.
 std::filesystem::path default_web_dir();
 
 }  // namespace semvtr::server
