@@ -21,13 +21,13 @@ namespace semvtr::app {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: semvtr experiment --teach WORLD.json [--repeat WORLD.json] [--trials N] [--seed S]\n"
+    "usage: semvtr experiment --teach WORLD [--repeat WORLD] [--trials N] [--seed S]\n"
     "                         [--profile default|paper] [--config FILE] [--jobs J]\n"
     "                         [detector options] --out DIR\n"
-    "Teaches once in --teach (a world file, or builtin:NAME), then runs N repeat trials in\n"
-    "--repeat (default: the same world) from random starts, and writes DIR/results.json,\n"
-    "DIR/report.md, DIR/trajectories.png, DIR/times.png, DIR/teach.jsonl (one line per keyframe)\n"
-    "and DIR/trials/NNN.jsonl.\n"
+    "Teaches once in --teach (a world file, or a built-in NAME / builtin:NAME), then runs N\n"
+    "repeat trials in --repeat (default: the same world) from random starts, and writes\n"
+    "DIR/results.json, DIR/report.md, DIR/trajectories.png, DIR/times.png, DIR/teach.jsonl (one\n"
+    "line per keyframe) and DIR/trials/NNN.jsonl.\n"
     "\n"
     "       semvtr experiment --worlds KIND[,KIND...] [--count K] [--trials T] [--seed S]\n"
     "                         [--profile P] [--config FILE] [--jobs J] [--logs]\n"
@@ -50,11 +50,6 @@ constexpr const char* kTimingHelp =
     "  --detector-latency-ms L  the detector's latency (default: measured, the median of 20\n"
     "                      frames rendered in the world, single-threaded)\n"
     "  --detector-rate-hz R  frames/s it sustains, at most 1000 / L (default: 1000 / L)\n";
-
-World world_from(const std::string& spec) {
-  if (spec.rfind("builtin:", 0) == 0) return builtin_world(spec.substr(8));
-  return load_world(spec);
-}
 
 Config config_from(const std::string& profile, const std::string& file) {
   if (file.empty()) return Config::named(profile);
@@ -219,8 +214,8 @@ int run_one_experiment(const Parsed& p) {
   o.trials = p.trials < 0 ? 10 : p.trials;
   o.seed = p.seed;
   o.jobs = p.jobs;
-  o.teach_world = world_from(p.teach);
-  o.repeat_world = p.repeat.empty() ? o.teach_world : world_from(p.repeat);
+  o.teach_world = world_named(p.teach);
+  o.repeat_world = p.repeat.empty() ? o.teach_world : world_named(p.repeat);
   o.config = config_from(p.profile, p.config_file);
   o.out_dir = p.out;
   o.detector = real_detector(p);

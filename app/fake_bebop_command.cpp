@@ -23,7 +23,7 @@ constexpr const char* kFakeBebopHelp =
     "54321), RTP/H.264 video of the simulated camera from UDP --video-port (default 5004; RTCP\n"
     "on the next port) to the ports the controller asks for. Port 0 picks a free one (printed;\n"
     "for running several fakes at once). Flies the simulator in --world (a world file, or a\n"
-    "built-in name; default sfu-arena). --battery pins the battery level (at 20 % or less the\n"
+    "built-in NAME / builtin:NAME; default sfu-arena). --battery pins the battery level (at 20 % or less the\n"
     "low_battery alert). Faults for testing: --drop / --duplicate / --reorder a share\n"
     "(0..1) of datagrams, --refuse every handshake with a status such as -3999. --camera-v1\n"
     "reports only the V1 default camera orientation and ignores OrientationV2 (older\n"

@@ -26,14 +26,15 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kServeHelp =
-    "usage: semvtr serve [--drone sim|bebop] [--world FILE] [--data DIR] [--bind ADDR]\n"
+    "usage: semvtr serve [--drone sim|bebop] [--world FILE|NAME] [--data DIR] [--bind ADDR]\n"
     "                    [--port N] [--web DIR] [--profile default|paper] [--bebop-address IP]\n"
     "                    [--config FILE] [--bebop-config FILE] [detector options]\n"
     "Runs the operator server: the browser console, the REST API for scripted missions and the\n"
     "live streams (docs/api.md). Prints the URL to open (with the operator token). SIGINT or\n"
     "SIGTERM stops the mission, hovers, lands and exits.\n\n"
     "  --drone sim|bebop   the simulator (default) or a Parrot Bebop 2 over Wi-Fi\n"
-    "  --world FILE        simulator world file (default: the built-in sfu-arena)\n"
+    "  --world FILE|NAME   simulator world: a file, or a built-in NAME / builtin:NAME\n"
+    "                      (default: the built-in sfu-arena)\n"
     "  --data DIR          routes and tokens (default ./semvtr-data)\n"
     "  --bind ADDR         listen address (default 127.0.0.1; 0.0.0.0 exposes it to the network)\n"
     "  --port N            TCP port (default 8080; 0 picks a free one)\n"
@@ -165,7 +166,7 @@ int run_serve(const Args& args) {
   server::FrameDetector detect;
   std::shared_ptr<AsyncDetector> detector;
   if (parsed.drone == "sim") {
-    world = parsed.world_file.empty() ? default_world() : load_world(parsed.world_file);
+    world = parsed.world_file.empty() ? default_world() : world_named(parsed.world_file);
     SimulatedDroneOptions options;
     options.model_detections = !parsed.model_given;  // else the network reads the pictures
     auto drone = std::make_shared<SimulatedDrone>(*world, options);

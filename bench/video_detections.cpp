@@ -3,7 +3,7 @@
 // and the driver's decoder (a second of hovering: 30 frames, the last one decoded), and how many
 // of the raw detections the decoded picture keeps (same class, IoU >= 0.5).
 //
-// usage: video_detections WORLD.json [POSES] (run in the source tree, where models/ is)
+// usage: video_detections WORLD.json|NAME [POSES] (run in the source tree, where models/ is)
 
 #include <cstdio>
 #include <iostream>
@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
     std::cerr << "usage: video_detections WORLD.json [POSES]\n";
     return 2;
   }
-  const World world = load_world(argv[1]);
+  const World world = world_named(argv[1]);
   const int poses = argc > 2 ? std::stoi(argv[2]) : 8;
   auto detector = make_detector(detector_defaults(DetectorKind::ssd_onnx));
   TeachAutopilot teach(world);

@@ -16,7 +16,10 @@ std::vector<std::string> builtin_world_names() {
 World builtin_world(const std::string& name) {
   for (const auto& w : detail::builtin_world_texts())
     if (w.name == name) return parse_world(nlohmann::json::parse(w.json), "builtin:" + name);
-  throw std::invalid_argument("no built-in world named \"" + name + "\"");
+  std::string known;
+  for (const std::string& n : builtin_world_names()) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("no built-in world named \"" + name + "\" (built in: " + known +
+                              "; a world file needs a '/' or the .json ending)");
 }
 
 World default_world() { return builtin_world("sfu-arena"); }

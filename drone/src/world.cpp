@@ -362,9 +362,11 @@ World load_world(const std::string& path) {
   return parse_world(j, path);
 }
 
-World world_named(const std::string& file_or_name) {
-  if (file_or_name.find('/') != std::string::npos || file_or_name.ends_with(".json")) return load_world(file_or_name);
-  return builtin_world(file_or_name);
+World world_named(const std::string& spec) {
+  constexpr std::string_view prefix = "builtin:";
+  if (spec.starts_with(prefix)) return builtin_world(spec.substr(prefix.size()));
+  if (spec.find('/') != std::string::npos || spec.ends_with(".json")) return load_world(spec);
+  return builtin_world(spec);
 }
 
 }  // namespace semvtr

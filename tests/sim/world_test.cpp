@@ -71,6 +71,21 @@ TEST_CASE("the built-in default world is the shipped sfu-arena", "[world]") {
   CHECK_THROWS_AS(builtin_world("atlantis"), std::invalid_argument);
 }
 
+TEST_CASE("a built-in world is named with or without builtin:", "[world]") {
+  CHECK(world_named("builtin:sfu-arena").source == "builtin:sfu-arena");
+  CHECK(world_named("sfu-arena").source == "builtin:sfu-arena");
+}
+
+TEST_CASE("a world spec with a '/' or .json is a file", "[world]") {
+  CHECK(world_named(kWorlds + "/sfu-arena.json").source == kWorlds + "/sfu-arena.json");
+  CHECK_THROWS_WITH(world_named("no-such.json"), Catch::Contains("no-such.json: cannot open"));
+}
+
+TEST_CASE("an unknown built-in world lists the built-in ones", "[world]") {
+  CHECK_THROWS_WITH(world_named("builtin:atlantis"),
+                    Catch::Contains("no built-in world named \"atlantis\" (built in: sfu-arena;"));
+}
+
 TEST_CASE("a missing key is an error naming the file and the key", "[world]") {
   json j = arena_json();
   j["vehicle"].erase("radius_m");

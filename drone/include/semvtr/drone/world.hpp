@@ -178,9 +178,10 @@ World load_world(const std::string& path);
 // reads it back equal.
 nlohmann::json to_json(const World& world);
 
-// A world file when `file_or_name` contains a '/' or ends with ".json", else the built-in world of
-// that name.
-World world_named(const std::string& file_or_name);
+// The one spelling every command takes for a world: "builtin:NAME" or "NAME" is the built-in
+// world NAME, anything with a '/' or ending in ".json" a world file. An unknown name throws
+// std::invalid_argument listing the built-in worlds.
+World world_named(const std::string& spec);
 
 // Worlds compiled into the product, so that no file is needed at run time.
 std::vector<std::string> builtin_world_names();
