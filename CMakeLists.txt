@@ -40,6 +40,8 @@ add_subdirectory(detector)
 add_subdirectory(server)
 add_subdirectory(app)
 
+include(cmake/semvtr_install.cmake)
+
 if(SEMVTR_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
   include(CTest)

@@ -146,3 +146,14 @@ semvtr_test(world_render_tests
   LIBS semvtr_drone opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_compile_definitions(world_render_tests PRIVATE SEMVTR_BINARY="$<TARGET_FILE:semvtr>")
 add_dependencies(world_render_tests semvtr)
+
+# The .deb a user installs: cpack builds it, dpkg-deb unpacks it into a temporary root, and that
+# semvtr runs `detect` and `serve` from another folder (tests/install/install_test.sh).
+find_program(SEMVTR_DPKG_DEB dpkg-deb)
+find_program(SEMVTR_CURL curl)
+if(SEMVTR_DPKG_DEB AND SEMVTR_CURL)
+  add_test(NAME install_deb
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_CPACK_COMMAND}
+      ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_FULL_DATADIR}/semvtr)
+  set_tests_properties(install_deb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS install)
+endif()
