@@ -33,11 +33,14 @@ endif()
 include(cmake/semvtr_target.cmake)
 
 add_subdirectory(core)
+add_subdirectory(datafiles)
 add_subdirectory(storage)
 add_subdirectory(drone)
 add_subdirectory(detector)
 add_subdirectory(server)
 add_subdirectory(app)
+
+include(cmake/semvtr_install.cmake)
 
 if(SEMVTR_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)

@@ -42,6 +42,10 @@ semvtr_test(bebop_tests
     bebop/start_up_test.cpp bebop/reconnect_test.cpp
   LIBS semvtr_bebop Boost::headers opencv_core)
 
+semvtr_test(datafiles_tests
+  SOURCES datafiles/data_files_test.cpp
+  LIBS semvtr_datafiles)
+
 semvtr_test(storage_tests
   SOURCES storage/store_fixtures.cpp storage/keyframe_codec_test.cpp storage/route_store_test.cpp
           storage/recovery_test.cpp storage/recover_test.cpp storage/lock_test.cpp
@@ -142,3 +146,14 @@ semvtr_test(world_render_tests
   LIBS semvtr_drone opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_compile_definitions(world_render_tests PRIVATE SEMVTR_BINARY="$<TARGET_FILE:semvtr>")
 add_dependencies(world_render_tests semvtr)
+
+# The .deb a user installs: cpack builds it, dpkg-deb unpacks it into a temporary root, and that
+# semvtr runs `detect` and `serve` from another folder (tests/install/install_test.sh).
+find_program(SEMVTR_DPKG_DEB dpkg-deb)
+find_program(SEMVTR_CURL curl)
+if(SEMVTR_DPKG_DEB AND SEMVTR_CURL)
+  add_test(NAME install_deb
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_CPACK_COMMAND}
+      ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_FULL_DATADIR}/semvtr)
+  set_tests_properties(install_deb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS install)
+endif()
