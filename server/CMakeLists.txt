@@ -13,7 +13,7 @@ add_library(semvtr_server
   src/detail/connection_pools.cpp
   src/detail/guard.cpp
   src/detail/jpeg.cpp
-  src/detail/json_codec.cpp
+  src/detail/wire_codec.cpp
   src/detail/openapi.cpp
   src/detail/route_recorder.cpp
   src/detail/static_files.cpp

@@ -8,7 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "detail/jpeg.hpp"
-#include "detail/json_codec.hpp"
+#include "detail/wire_codec.hpp"
 #include "detail/route_recorder.hpp"
 #include "semvtr/core/similarity.hpp"
 
@@ -55,26 +55,6 @@ struct RateGate {
     return true;
   }
 };
-
-// The scene filter's rule, per detection, so the console can grey out what is ignored.
-bool kept(const Detection& d, const FilterConfig& filter) {
-  return d.confidence >= filter.min_confidence &&
-         std::find(filter.ignore_classes.begin(), filter.ignore_classes.end(), d.class_name) ==
-             filter.ignore_classes.end();
-}
-
-// What the manifest keeps of a taught route: who flew it, why it ended, how long, blind stretches.
-json teach_metadata(const Route& route, Pilot pilot, const std::string& why, const std::string& world,
-                    double length_m, const std::vector<BlindStretch>& blind) {
-  json metadata = {{"pilot", std::string(to_string(pilot))}, {"end", why}};
-  if (!world.empty()) metadata["world"] = world;
-  if (!route.keyframes.empty()) metadata["duration_s"] = route.keyframes.back().timestamp_s;
-  if (length_m > 0) metadata["length_m"] = length_m;
-  if (!blind.empty()) metadata["blind_stretches"] = json::array();
-  for (const auto& b : blind)
-    metadata["blind_stretches"].push_back({{"after_keyframe", b.after.value}, {"from_s", b.from_s}, {"to_s", b.to_s}});
-  return metadata;
-}
 
 // A control loop fault that repeats at once (e.g. a vehicle that keeps throwing) must not spin.
 constexpr auto kFaultPause = std::chrono::milliseconds(20);
@@ -368,7 +348,7 @@ std::int64_t Pipeline::kept_keyframes_locked() const {
 
 void Pipeline::end_teach_locked(const Route& route, const std::string& why, json metadata) {
   auto blind = blind_stretches(route, mission_.config().mission);
-  metadata.update(teach_metadata(route, pilot_, why, config_.world_name, teach_length_m_, blind));
+  metadata.update(detail::teach_metadata_json(route, pilot_, why, config_.world_name, teach_length_m_, blind));
   close_route_locked(std::move(metadata), why, std::move(blind));
   pilot_ = Pilot::none;
   stick_time_ = {};
@@ -733,46 +713,41 @@ json Pipeline::status() const {
 }
 
 json Pipeline::status_locked() const {
-  const MissionState state = mission_.state();
-  const bool repeating = state == MissionState::relocalizing || state == MissionState::repeating;
-  json mission = {{"state", std::string(to_string(state))},
-                  {"reason", (state == MissionState::finished || state == MissionState::aborted) ? mission_.reason() : ""},
-                  {"pilot", std::string(to_string(state == MissionState::teaching || pending_ ? pilot_ : Pilot::none))},
-                  {"starting", pending_ ? json(pending_->kind == Pending::Kind::teach ? "teach" : "repeat")
-                                       : starting_teach_ ? json("teach") : json(nullptr)},
-                  {"route", nullptr}, {"keyframe", nullptr}, {"score", nullptr},
-                  {"localized", false}, {"progress", nullptr}, {"elapsed_s", nullptr}};
-  if (route_)
-    mission["route"] = {{"id", route_->id}, {"name", route_->name}, {"keyframe_count", route_->keyframe_count},
-                        {"keyframes_queued", recorder_ ? recorder_->queued() : 0}, {"complete", route_->complete}};
-  if ((is_active(state)) && mission_start_)
-    mission["elapsed_s"] = std::chrono::duration<double>(Clock::now() - *mission_start_).count();
-  if (repeating || state == MissionState::finished) {
+  return detail::status_json(snapshot_locked(), detector_stats());
+}
+
+detail::MissionSnapshot Pipeline::snapshot_locked() const {
+  detail::MissionSnapshot s;
+  s.state = mission_.state();
+  const bool repeating = s.state == MissionState::relocalizing || s.state == MissionState::repeating;
+  if (s.state == MissionState::finished || s.state == MissionState::aborted) s.reason = mission_.reason();
+  if (s.state == MissionState::teaching || pending_) s.pilot = pilot_;
+  if (pending_) s.starting = pending_->kind == Pending::Kind::teach ? "teach" : "repeat";
+  else if (starting_teach_) s.starting = "teach";
+  s.route = route_;
+  if (recorder_) s.keyframes_queued = recorder_->queued();
+  if (is_active(s.state) && mission_start_)
+    s.elapsed_s = std::chrono::duration<double>(Clock::now() - *mission_start_).count();
+  if (repeating || s.state == MissionState::finished) {
     if (last_step_ && last_step_->repeat) {
       const RepeatStep& r = *last_step_->repeat;
-      if (r.keyframe) mission["keyframe"] = r.keyframe->value;
-      mission["localized"] = r.localized;
+      if (r.keyframe) s.keyframe = r.keyframe->value;
+      s.localized = r.localized;
     }
-    if (last_match_) mission["score"] = last_match_->score;
-    if (const Repeater* repeater = mission_.repeater()) mission["progress"] = repeater->progress();
+    if (last_match_) s.score = last_match_->score;
+    if (const Repeater* repeater = mission_.repeater()) s.progress = repeater->progress();
   }
-  json drone = detail::telemetry_json(telemetry_);
-  drone["description"] = description_;
-  drone["simulator"] = simulator_ != nullptr;
-  drone["pose"] = detail::pose_json(pose_);
-  return {{"mission", mission}, {"drone", drone}, {"camera", detail::camera_json(camera_)},
-          {"detector", detector_json()}};
+  s.telemetry = telemetry_;
+  s.pose = pose_;
+  s.description = description_;
+  s.simulator = simulator_ != nullptr;
+  s.camera = camera_;
+  return s;
 }
 
-json Pipeline::telemetry_message_locked() const {
-  json body = detail::telemetry_json(telemetry_);
-  body["detector"] = detector_json();
-  return body;
-}
-
-json Pipeline::detector_json() const {
-  if (!detector_used_ || !detector_.stats) return nullptr;
-  return detail::detector_stats_json(detector_.stats());
+std::optional<DetectorStats> Pipeline::detector_stats() const {
+  if (!detector_used_ || !detector_.stats) return std::nullopt;
+  return detector_.stats();
 }
 
 void Pipeline::publish(Channel channel, const char* type, const json& body) {
@@ -781,53 +756,8 @@ void Pipeline::publish(Channel channel, const char* type, const json& body) {
 
 void Pipeline::log(const std::string& level, const std::string& message) {
   std::clog << "semvtr serve: " << level << ": " << message << "\n";
-  publish(Channel::log, "log", {{"level", level}, {"message", message}});
+  publish(Channel::log, "log", detail::log_json(level, message));
 }
-
-namespace {
-
-json match_json(const RepeatStep& r, const Route& route, const std::string& route_id,
-                const SimilarityConfig& similarity) {
-  json out = {{"route", route_id}, {"route_size", route.size()}, {"localized", r.localized},
-              {"keyframe", nullptr}, {"current", detail::objects_json(r.scene.objects)},
-              {"taught", json::array()}, {"pairs", json::array()}, {"thumbnail", nullptr},
-              {"score", 0}, {"sequence_score", 0}, {"margin", nullptr}, {"velocity", 0},
-              {"local", false}, {"prior_applied", false}};
-  if (r.match) {
-    out["score"] = r.match->score;
-    out["sequence_score"] = r.match->sequence_score;
-    out["margin"] = std::isfinite(r.match->margin) ? json(r.match->margin) : json(nullptr);
-    out["velocity"] = r.match->velocity;
-    out["local"] = r.match->local;
-    out["prior_applied"] = r.match->prior_applied;
-  }
-  const auto k = r.keyframe ? std::optional(*r.keyframe) : (r.match ? std::optional(r.match->index) : std::nullopt);
-  if (k && k->value >= 0 && std::size_t(k->value) < route.size()) {
-    const Scene& taught = route.at(*k).scene;
-    out["keyframe"] = k->value;
-    out["taught"] = detail::objects_json(taught.objects);
-    out["thumbnail"] = "/api/routes/" + route_id + "/keyframes/" + std::to_string(k->value) + "/thumbnail.jpg";
-    for (const auto& p : match_scenes(r.scene, taught, similarity).pairs)
-      out["pairs"].push_back({{"current", p.current}, {"taught", p.taught}, {"score", p.score}});
-  }
-  return out;
-}
-
-json heatmap_json(const HeatmapWindow& h, std::size_t route_size) {
-  std::vector<int> values(h.values.size());
-  std::transform(h.values.begin(), h.values.end(), values.begin(),
-                 [](float v) { return int(std::lround(std::clamp(v, 0.0f, 1.0f) * 255)); });
-  json out = {{"route_size", route_size}, {"first_keyframe", h.first_keyframe}, {"rows", h.rows},
-              {"cols", h.cols}, {"bin", h.bin}, {"scale", 255}, {"values", values},
-              {"best", nullptr},
-              {"prior", {{"active", h.prior.active}, {"center", h.prior.center}, {"sigma", h.prior.sigma}}}};
-  if (h.best)
-    out["best"] = {{"keyframe", h.best->index.value}, {"velocity", h.best->velocity},
-                   {"score", h.best->score}, {"localized", h.best->localized}};
-  return out;
-}
-
-}  // namespace
 
 std::string_view Pipeline::source_name(Source source) {
   switch (source) {
@@ -853,48 +783,25 @@ void Pipeline::publish_locked(const Frame& frame, const std::vector<Detection>* 
   }
   if (rates_->state.due(now) || changed) publish(Channel::state, "state", status_locked());
   if (rates_->telemetry.due(now))
-    publish(Channel::telemetry, "telemetry", telemetry_message_locked());
+    publish(Channel::telemetry, "telemetry", detail::telemetry_message_json(telemetry_, detector_stats()));
   if (frame.T_world_body && rates_->pose.due(now)) {
-    json pose = detail::pose_json(frame.T_world_body);
-    pose["frame_t"] = frame.timestamp_s;
-    publish(Channel::pose, "pose", pose);
+    publish(Channel::pose, "pose", detail::pose_message_json(*frame.T_world_body, frame.timestamp_s));
   }
   if (rates_->control.due(now)) {
-    json control = {{"source", std::string(source_name(last_source_))},
-                    {"command", detail::command_json(last_command_)},
-                    {"theta_funnel", 0}, {"theta_virtual", 0}, {"theta_total", 0},
-                    {"vertical_error", 0}, {"funnel_keyframes", 0}, {"localized", false},
-                    {"explanation", json::array()}};
-    if (last_source_ == Source::mission && last_step_ && last_step_->repeat) {
-      const ControlOutput& c = last_step_->repeat->control;
-      control["theta_funnel"] = c.theta_funnel;
-      control["theta_virtual"] = c.theta_virtual;
-      control["theta_total"] = c.theta_total;
-      control["vertical_error"] = c.vertical_error;
-      control["funnel_keyframes"] = c.funnel_keyframes;
-      control["localized"] = c.localized;
-      for (const auto& e : c.explanation)
-        control["explanation"].push_back({{"current", e.current}, {"keyframe", e.keyframe},
-                                          {"taught", e.taught}, {"theta", e.theta}, {"vertical", e.vertical}});
-    }
-    publish(Channel::control, "control", control);
+    const bool repeat = last_source_ == Source::mission && last_step_ && last_step_->repeat;
+    publish(Channel::control, "control",
+            detail::control_json(source_name(last_source_), last_command_, repeat ? &last_step_->repeat->control : nullptr));
   }
   if (!detections || !rates_->vision.due(now)) return;
-  json objects = json::array();
-  for (const auto& d : *detections) {
-    json o = detail::object_json(d);
-    o["kept"] = kept(d, mission_.config().filter);
-    objects.push_back(std::move(o));
-  }
   publish(Channel::detections, "detections",
-          {{"frame_t", frame.timestamp_s}, {"camera", detail::camera_json(camera_)}, {"objects", objects}});
+          detail::detections_json(frame.timestamp_s, camera_, *detections, mission_.config().filter));
   const Repeater* repeater = mission_.repeater();
   if (!step || !step->repeat || !repeater || !route_) return;
-  json match = match_json(*step->repeat, repeater->route(), route_->id, mission_.config().similarity);
+  json match = detail::match_json(*step->repeat, repeater->route(), route_->id, mission_.config().similarity);
   match["frame_t"] = frame.timestamp_s;
   publish(Channel::match, "match", match);
   publish(Channel::heatmap, "heatmap",
-          heatmap_json(repeater->matcher().heatmap(config_.heatmap_max_rows), repeater->route().size()));
+          detail::heatmap_json(repeater->matcher().heatmap(config_.heatmap_max_rows), repeater->route().size()));
 }
 
 void Pipeline::publish_video(const Frame& frame, const std::vector<Detection>* detections) {

@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "detail/json_codec.hpp"
+#include "detail/wire_codec.hpp"
 #include "detail/static_files.hpp"
 
 namespace semvtr::server::detail {
@@ -139,11 +139,7 @@ std::string HttpRequest::query() const {
 }
 
 HttpResponse error_response(int status, std::string_view code, std::string_view message) {
-  return json_response(status, {{"error", {{"code", code}, {"message", message}}}});
-}
-
-std::string stream_error(std::string_view code, std::string_view message) {
-  return dump(detail::message("error", {{"code", code}, {"message", message}}));
+  return json_response(status, error_json(code, message));
 }
 
 HttpResponse json_response(int status, const json& body) {
@@ -253,17 +249,7 @@ Api::Api(Pipeline& pipeline, RouteStore& store, const Tokens& tokens, std::optio
     return json_response(200, {{"routes", routes}});
   });
   add("GET", "/api/routes/{id}", Role::observer, RouteDoc("A route: manifest, configuration and keyframes"), [this](R, P p, Role) {
-    const auto loaded = store_.load(route_id_param(p[0]));
-    json out = manifest_json(loaded.manifest);
-    out["config"] = loaded.manifest.config;
-    out["keyframes"] = json::array();
-    for (std::size_t k = 0; k < loaded.route.keyframes.size(); ++k)
-      out["keyframes"].push_back(keyframe_json(loaded.route.keyframes[k], std::int64_t(k)));
-    if (loaded.torn_tail) out["torn_tail"] = *loaded.torn_tail;
-    for (const DamagedRange& d : loaded.damaged)
-      out["damaged"].push_back({{"offset", d.offset}, {"size", d.size}, {"first_record", d.first_record},
-                                {"records_lost", d.records_lost}, {"message", d.message}});
-    return json_response(200, out);
+    return json_response(200, route_json(store_.load(route_id_param(p[0]))));
   });
   add("PATCH", "/api/routes/{id}", Role::operator_,
       RouteDoc("Rename a route").takes(body_schema({{"name", {{"type", "string"}}}}, {"name"})), [this](R r, P p, Role) {

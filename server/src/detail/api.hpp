@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "detail/tokens.hpp"
+#include "detail/wire_codec.hpp"
 #include "semvtr/drone/world.hpp"
 #include "semvtr/server/pipeline.hpp"
 #include "semvtr/storage/route_store.hpp"
@@ -36,8 +37,6 @@ struct HttpResponse {
 };
 
 HttpResponse error_response(int status, std::string_view code, std::string_view message);
-// The stream's error message: {"type": "error", "t": ..., "code": code, "message": message}.
-std::string stream_error(std::string_view code, std::string_view message);
 HttpResponse json_response(int status, const nlohmann::json& body);
 // The value of `key` in a query string ("a=1&token=x"), percent-decoded.
 std::optional<std::string> query_value(std::string_view query, std::string_view key);

@@ -1,7 +1,7 @@
 // The OpenAPI 3 document of the REST API, made from the routes the server serves (tests/server
 // checks it lists exactly those).
 #include "detail/api.hpp"
-#include "detail/json_codec.hpp"
+#include "detail/wire_codec.hpp"
 
 #include <cctype>
 

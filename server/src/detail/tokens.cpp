@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "detail/json_codec.hpp"
+#include "detail/wire_codec.hpp"
 #include "semvtr/storage/durable_file.hpp"
 
 namespace semvtr::server::detail {

@@ -31,6 +31,7 @@ namespace semvtr::server {
 
 namespace detail {
 class RouteRecorder;
+struct MissionSnapshot;
 }
 
 // A command the pipeline cannot carry out now; `kind` maps to an HTTP status in the API.
@@ -158,8 +159,8 @@ class Pipeline {
   void publish(Channel channel, const char* type, const nlohmann::json& body);
   bool manual_allowed_locked() const;
   nlohmann::json status_locked() const;
-  nlohmann::json detector_json() const;  // null unless the detector has been given frames
-  nlohmann::json telemetry_message_locked() const;  // the drone's telemetry and the detector's
+  detail::MissionSnapshot snapshot_locked() const;
+  std::optional<DetectorStats> detector_stats() const;  // none unless the detector has been given frames
   void record_tick(std::chrono::steady_clock::time_point start);
 
   std::shared_ptr<Vehicle> vehicle_;
