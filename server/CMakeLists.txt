@@ -18,6 +18,7 @@ add_library(semvtr_server
   src/detail/route_recorder.cpp
   src/detail/static_files.cpp
   src/detail/tokens.cpp
+  src/detail/video_encoder.cpp
 )
 target_include_directories(semvtr_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -5,11 +5,9 @@
 #include <cstdio>
 #include <iostream>
 
-#include <opencv2/imgproc.hpp>
-
-#include "detail/jpeg.hpp"
 #include "detail/wire_codec.hpp"
 #include "detail/route_recorder.hpp"
+#include "detail/video_encoder.hpp"
 #include "semvtr/core/similarity.hpp"
 
 namespace semvtr::server {
@@ -44,47 +42,10 @@ bool airborne(const Telemetry& t) {
   return t.flying_state == FlyingState::hovering || t.flying_state == FlyingState::flying;
 }
 
-// Fires at most `hz` times a second on average, however fast it is asked.
-struct RateGate {
-  double hz = 10;
-  Clock::time_point next{};
-  bool due(Clock::time_point now) {
-    if (hz <= 0 || now < next) return false;
-    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / hz));
-    next = (now - next > period) ? now + period : next + period;
-    return true;
-  }
-};
-
 // A control loop fault that repeats at once (e.g. a vehicle that keeps throwing) must not spin.
 constexpr auto kFaultPause = std::chrono::milliseconds(20);
 // The same fault is told to the operator again at most this often.
 constexpr auto kFaultReportInterval = std::chrono::seconds(5);
-
-void draw_detections(cv::Mat& image, const std::vector<Detection>& detections) {
-  for (const auto& d : detections) {
-    const cv::Point p1(int(d.box.x1), int(d.box.y1)), p2(int(d.box.x2), int(d.box.y2));
-    const cv::Scalar colour(40, 220, 60);
-    cv::rectangle(image, p1, p2, colour, 2);
-    char label[96];
-    std::snprintf(label, sizeof label, "%s %.2f", d.class_name.c_str(), d.confidence);
-    int baseline = 0;
-    const auto size = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &baseline);
-    const cv::Point at(p1.x, std::max(p1.y, size.height + 4));
-    cv::rectangle(image, at + cv::Point(0, -size.height - 4), at + cv::Point(size.width + 4, 0),
-                  colour, cv::FILLED);
-    cv::putText(image, label, at + cv::Point(2, -3), cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1,
-                cv::LINE_AA);
-  }
-}
-
-std::string mjpeg_part(const std::vector<std::uint8_t>& jpeg) {
-  std::string part = "--semvtrframe\r\nContent-Type: image/jpeg\r\nContent-Length: " +
-                     std::to_string(jpeg.size()) + "\r\n\r\n";
-  part.append(jpeg.begin(), jpeg.end());
-  part += "\r\n";
-  return part;
-}
 
 }  // namespace
 
@@ -97,7 +58,7 @@ struct Pipeline::Pending {
 };
 
 struct Pipeline::Rates {
-  RateGate state, telemetry, pose, control, vision, video;
+  detail::RateGate state, telemetry, pose, control, vision;
 };
 
 struct Pipeline::Closing {
@@ -119,13 +80,13 @@ Pipeline::Pipeline(std::shared_ptr<Vehicle> vehicle, RouteStore& store, Hub& hub
       camera_(vehicle_->camera()),
       description_(vehicle_->describe()),
       mission_(config_.mission),
-      rates_(std::make_unique<Rates>()) {
+      rates_(std::make_unique<Rates>()),
+      video_(std::make_unique<detail::VideoEncoder>(hub, detail::VideoEncoder::Config{config_.video_fps, config_.jpeg_quality})) {
   rates_->state.hz = config_.state_hz;
   rates_->telemetry.hz = config_.telemetry_hz;
   rates_->pose.hz = config_.pose_hz;
   rates_->control.hz = config_.control_hz;
   rates_->vision.hz = config_.vision_hz;
-  rates_->video.hz = config_.video_fps;
   telemetry_ = vehicle_->telemetry();
 }
 
@@ -136,16 +97,14 @@ Pipeline::~Pipeline() {
 
 void Pipeline::start() {
   if (running_.exchange(true)) return;
+  video_->start();
   thread_ = std::thread([this] { run(); });
-  video_thread_ = std::thread([this] { run_video(); });
 }
 
 void Pipeline::stop() {
   if (!running_.exchange(false)) return;
-  { std::lock_guard lock(video_mutex_); }  // the video thread is waiting or will see running_
-  video_cv_.notify_all();
   if (thread_.joinable()) thread_.join();
-  if (video_thread_.joinable()) video_thread_.join();
+  video_->stop();
   finish_writes();
 }
 
@@ -254,7 +213,7 @@ void Pipeline::tick(std::optional<Frame> frame) {
     std::lock_guard lock(mutex_);
     process_locked(*frame, detections);
   }
-  publish_video(*frame, detections);
+  video_->offer(frame->image, detections);
   record_tick(start);
 }
 
@@ -802,39 +761,6 @@ void Pipeline::publish_locked(const Frame& frame, const std::vector<Detection>* 
   publish(Channel::match, "match", match);
   publish(Channel::heatmap, "heatmap",
           detail::heatmap_json(repeater->matcher().heatmap(config_.heatmap_max_rows), repeater->route().size()));
-}
-
-void Pipeline::publish_video(const Frame& frame, const std::vector<Detection>* detections) {
-  if (frame.image.empty() || !hub_.has_subscribers(Channel::video)) return;
-  {
-    std::lock_guard lock(mutex_);
-    if (!rates_->video.due(Clock::now())) return;
-  }
-  {
-    std::lock_guard lock(video_mutex_);
-    video_slot_.emplace(frame.image, detections ? *detections : std::vector<Detection>{});
-  }
-  video_cv_.notify_one();
-}
-
-// Encodes video frames off the control loop: the newest frame waiting wins.
-void Pipeline::run_video() {
-  while (running_) {
-    std::optional<std::pair<cv::Mat, std::vector<Detection>>> job;
-    {
-      std::unique_lock lock(video_mutex_);
-      video_cv_.wait(lock, [&] { return video_slot_ || !running_; });
-      if (!running_) return;
-      job.swap(video_slot_);
-    }
-    try {
-      cv::Mat image = job->first.clone();
-      draw_detections(image, job->second);
-      hub_.publish(Channel::video, mjpeg_part(detail::encode_jpeg(image, config_.jpeg_quality)));
-    } catch (const std::exception& e) {  // a frame lost, never the thread
-      std::cerr << "semvtr serve: error: video frame not encoded: " << e.what() << "\n";
-    }
-  }
 }
 
 }  // namespace semvtr::server

@@ -7,7 +7,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -32,6 +31,7 @@ namespace semvtr::server {
 namespace detail {
 class RouteRecorder;
 struct MissionSnapshot;
+class VideoEncoder;
 }
 
 // A command the pipeline cannot carry out now; `kind` maps to an HTTP status in the API.
@@ -153,7 +153,6 @@ class Pipeline {
   void discard_new_route(std::unique_ptr<RouteWriter> writer, const std::string& route_id) noexcept;
   void publish_locked(const Frame& frame, const std::vector<Detection>* detections,
                       const std::optional<Mission::Step>& step);
-  void publish_video(const Frame& frame, const std::vector<Detection>* detections);
   void log(const std::string& level, const std::string& message);
   // One stream message to the hub, serialised once with invalid UTF-8 replaced.
   void publish(Channel channel, const char* type, const nlohmann::json& body);
@@ -212,13 +211,10 @@ class Pipeline {
   TickStats stats_;
   std::optional<std::chrono::steady_clock::time_point> last_tick_;
 
-  std::mutex video_mutex_;  // the video encoder's latest-wins slot
-  std::condition_variable video_cv_;
-  std::optional<std::pair<cv::Mat, std::vector<Detection>>> video_slot_;
-  void run_video();
+  std::unique_ptr<detail::VideoEncoder> video_;
 
   std::atomic<bool> running_{false};
-  std::thread thread_, video_thread_;
+  std::thread thread_;
 };
 
 }  // namespace semvtr::server
