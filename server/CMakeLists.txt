@@ -3,6 +3,7 @@
 add_library(semvtr_server
   src/hub.cpp
   src/simulator_control.cpp
+  src/mission_runner.cpp
   src/pipeline.cpp
   src/server.cpp
   src/listener.cpp
@@ -13,12 +14,13 @@ add_library(semvtr_server
   src/detail/connection_pools.cpp
   src/detail/guard.cpp
   src/detail/jpeg.cpp
-  src/detail/wire_codec.cpp
+  src/detail/live_streams.cpp
   src/detail/openapi.cpp
   src/detail/route_recorder.cpp
   src/detail/static_files.cpp
   src/detail/tokens.cpp
   src/detail/video_encoder.cpp
+  src/detail/wire_codec.cpp
 )
 target_include_directories(semvtr_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

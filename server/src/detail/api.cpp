@@ -94,7 +94,7 @@ HttpResponse store_error(const StoreError& e) {
 // A MissionError's HTTP status and error code, one table for the REST and the stream answers.
 std::pair<int, const char*> mission_error_code(MissionError::Kind kind) {
   switch (kind) {
-    case MissionError::Kind::bad_request: return {400, "bad_request"};
+    case MissionError::Kind::invalid: return {400, "bad_request"};
     case MissionError::Kind::not_found: return {404, "not_found"};
     case MissionError::Kind::conflict: return {409, "conflict"};
     case MissionError::Kind::unavailable: return {503, "unavailable"};

@@ -9,7 +9,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "detail/mission_snapshot.hpp"
 #include "semvtr/core/config.hpp"
 #include "semvtr/core/detector_stats.hpp"
 #include "semvtr/core/mission.hpp"
@@ -17,6 +16,7 @@
 #include "semvtr/core/types.hpp"
 #include "semvtr/drone/vehicle.hpp"
 #include "semvtr/drone/world.hpp"
+#include "semvtr/server/mission_runner.hpp"
 #include "semvtr/storage/route_store.hpp"
 
 namespace semvtr::server::detail {
