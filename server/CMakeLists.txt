@@ -11,6 +11,8 @@ add_library(semvtr_server
   src/websocket_session.cpp
   src/mjpeg_session.cpp
   src/detail/api.cpp
+  src/detail/api_errors.cpp
+  src/detail/api_routes.cpp
   src/detail/connection_pools.cpp
   src/detail/guard.cpp
   src/detail/jpeg.cpp

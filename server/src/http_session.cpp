@@ -1,5 +1,5 @@
-// HTTP/1.1 sessions: read a request, answer it through the Api, or hand the connection to a
-// WebSocket or MJPEG session.
+// HTTP/1.1 sessions: read a request and send the Api's answer, or hand the connection to the
+// WebSocket or MJPEG session the Api names.
 
 #include <iostream>
 
@@ -31,6 +31,7 @@ HttpRequest to_api_request(const http::request<http::string_body>& req) {
   r.origin = std::string(req[http::field::origin]);
   r.host = std::string(req[http::field::host]);
   r.body = req.body();
+  r.upgrade = beast::websocket::is_upgrade(req);
   return r;
 }
 
@@ -88,11 +89,11 @@ class http_session : public std::enable_shared_from_this<http_session> {
                                      std::to_string(context_->config.max_connections) + " authenticated at once"), true);
     // A stranger's connection ends with its answer: it holds no slot while idle.
     const bool close = !req.keep_alive() || !slot_->authenticated();
-    if (beast::websocket::is_upgrade(req)) return upgrade(req, request);
-    if (request.path() == "/api/video.mjpg" && req.method() == http::verb::get) return video(request, close);
-    HttpResponse response = context_->api.handle(request);
-    if (req.method() == http::verb::head) response.body.clear();
-    send(std::move(response), close, req.version());
+    ApiAnswer answer = context_->api.handle(request);
+    if (answer.handover) return hand_over(req, *answer.handover);
+    if (req.method() == http::verb::head) answer.body.clear();
+    const bool close_after = close || answer.close;
+    send(std::move(answer), close_after, req.version());
   }
 
   // A request with a valid token moves a stranger's connection to the authenticated pool; false
@@ -102,30 +103,12 @@ class http_session : public std::enable_shared_from_this<http_session> {
     return slot_->authenticate();
   }
 
-  void upgrade(http::request<http::string_body>& req, const HttpRequest& request) {
-    if (request.path() != "/api/stream")
-      return send(error_response(404, "not_found", "no WebSocket at " + request.path()), true);
-    const Authorization auth = context_->api.authorize(request, Role::observer, true);
-    if (auth.refusal) return send(*auth.refusal, true);
+  void hand_over(http::request<http::string_body>& req, const StreamHandover& to) {
+    handed_over_ = true;
+    if (to.session == StreamHandover::Session::mjpeg)
+      return start_mjpeg_session(std::move(stream_), context_, std::move(slot_), to.max_fps);
     stream_.expires_never();
-    handed_over_ = true;
-    start_websocket_session(std::move(stream_), std::move(req), context_, std::move(slot_), auth.role);
-  }
-
-  void video(const HttpRequest& request, bool close) {
-    const Authorization auth = context_->api.authorize(request, Role::observer, false);
-    if (auth.refusal) return send(*auth.refusal, close);
-    double fps = 30;
-    if (const auto value = query_value(request.query(), "fps")) {
-      try {
-        fps = std::stod(*value);
-      } catch (const std::exception&) {
-        fps = -1;
-      }
-      if (!(fps >= 1 && fps <= 30)) return send(error_response(400, "bad_request", "fps: expected a number in 1..30"), close);
-    }
-    handed_over_ = true;
-    start_mjpeg_session(std::move(stream_), context_, std::move(slot_), fps);
+    start_websocket_session(std::move(stream_), std::move(req), context_, std::move(slot_), to.role);
   }
 
   void send(HttpResponse r, bool close, unsigned version = 11) {

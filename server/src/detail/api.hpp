@@ -1,6 +1,8 @@
 #pragma once
-// The REST API and the stream protocol, free of any networking: a request in, a response out.
-// The sessions (Beast) translate to and from these plain values.
+// The REST API and the stream protocol, free of any networking: a request in, an answer out.
+// The answer is a response, or the connection handed to a streaming session (the WebSocket of
+// /api/stream, the MJPEG of /api/video.mjpg). The sessions (Beast) translate to and from
+// these plain values. The route table is built in api_routes.cpp, by what the routes serve.
 
 #include <filesystem>
 #include <functional>
@@ -25,6 +27,7 @@ struct HttpRequest {
   std::string target;   // as sent: path and query
   std::string authorization, cookie, content_type, origin, host;
   std::string body;
+  bool upgrade = false;  // a WebSocket upgrade
   std::string path() const;   // target before '?', still percent-encoded
   std::string query() const;  // after '?'
 };
@@ -34,6 +37,22 @@ struct HttpResponse {
   std::string content_type = "application/json";
   std::string body;
   std::vector<std::pair<std::string, std::string>> headers;
+};
+
+// A connection the API hands to a streaming session instead of answering it.
+struct StreamHandover {
+  enum class Session { websocket, mjpeg } session;
+  Role role;            // of the token presented
+  double max_fps = 30;  // MJPEG: the client's ?fps
+};
+
+// What the API makes of a request: the response to send, or (`handover`) the session to start;
+// its response part then says what that session sends (101, or the multipart stream).
+struct ApiAnswer : HttpResponse {
+  ApiAnswer(HttpResponse response) : HttpResponse(std::move(response)) {}  // NOLINT: implicit
+  explicit ApiAnswer(StreamHandover to);
+  std::optional<StreamHandover> handover;
+  bool close = false;  // the connection closes after the response, whatever keep-alive says
 };
 
 HttpResponse error_response(int status, std::string_view code, std::string_view message);
@@ -81,8 +100,9 @@ class Api {
   Api(Pipeline& pipeline, RouteStore& store, const Tokens& tokens, std::optional<World> world,
       std::filesystem::path web_dir, std::string version);
 
-  HttpResponse handle(const HttpRequest& request);
-  // For the WebSocket and MJPEG endpoints, handled by their sessions.
+  ApiAnswer handle(const HttpRequest& request);
+  // The refusal of a request without the `needed` role; `check_origin` refuses cross-origin
+  // requests even with a bearer token (the WebSocket: browsers do not guard it).
   Authorization authorize(const HttpRequest& request, Role needed, bool check_origin) const;
   // The role of the valid token the request presents (none without one), whatever it asks for;
   // a cookie counts only from the server's own origin.
@@ -97,12 +117,27 @@ class Api {
  private:
   using Params = std::vector<std::string>;
   using Handler = std::function<HttpResponse(const HttpRequest&, const Params&, Role)>;
+  using StreamStart = std::function<StreamHandover(const HttpRequest&, Role)>;
   struct Route {
     RouteSpec spec;
-    Handler handler;
+    Handler handler;     // answers the request, or
+    StreamStart stream;  // hands the connection to a streaming session
+    bool websocket = false;  // upgrade requests only, their Origin checked
   };
+  // The route table (api_routes.cpp), in the order the OpenAPI document and Allow list them.
+  void add_status_routes();
+  void add_route_store_routes();
+  void add_mission_routes();
+  void add_stream_routes();
   void add(std::string method, std::string pattern, Role role, RouteDoc doc, Handler handler);
-  HttpResponse dispatch(const HttpRequest& request);
+  void add_stream(std::string pattern, bool websocket, RouteDoc doc, StreamStart start);
+  HttpResponse status() const;  // GET /api/status, also the answer of most orders
+
+  ApiAnswer dispatch(const HttpRequest& request);
+  ApiAnswer upgrade(const HttpRequest& request);
+  ApiAnswer answer(const Route& route, const HttpRequest& request, const Params& params);
+  // The route at `path` for `method`; else none, with the methods the path has in `allowed`.
+  const Route* find(const std::string& path, const std::string& method, Params& params, std::string& allowed) const;
   std::optional<HttpResponse> token_redirect(const HttpRequest& request) const;
   HttpResponse serve_static(const HttpRequest& request) const;
 

@@ -153,6 +153,14 @@ json message(const char* type, json body) {
   return out;
 }
 
+json hello_json(std::string_view role, const std::string& version, const std::string& drone, bool simulator,
+                const CameraSize& camera, std::chrono::milliseconds deadman) {
+  return message("hello", {{"role", role}, {"version", version}, {"drone", drone}, {"simulator", simulator},
+                           {"camera", camera_json(camera)}, {"deadman_ms", deadman.count()}});
+}
+
+json pong_json(const json& id) { return message("pong", {{"id", id}}); }
+
 std::string stream_error(std::string_view code, std::string_view message) {
   return dump(detail::message("error", {{"code", code}, {"message", message}}));
 }

@@ -2,6 +2,7 @@
 // The wire codec: every JSON shape the server sends (REST bodies, stream messages, the route
 // metadata it stores), as docs/api.md describes them. One place, so the two never drift apart.
 
+#include <chrono>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -47,6 +48,11 @@ nlohmann::json error_json(std::string_view code, std::string_view message);
 
 // A message for the stream: {"type": type, "t": now} followed by the fields of `body`.
 nlohmann::json message(const char* type, nlohmann::json body = nlohmann::json::object());
+// The stream's first message: who the client is, what the server and its drone are.
+nlohmann::json hello_json(std::string_view role, const std::string& version, const std::string& drone,
+                          bool simulator, const CameraSize& camera, std::chrono::milliseconds deadman);
+// The answer to a ping, with its id.
+nlohmann::json pong_json(const nlohmann::json& id);
 // The stream's error message, serialised: {"type": "error", "t": ..., "code", "message"}.
 std::string stream_error(std::string_view code, std::string_view message);
 
