@@ -3,6 +3,8 @@
 add_library(semvtr_server
   src/hub.cpp
   src/simulator_control.cpp
+  src/teach_recording.cpp
+  src/mission_orders.cpp
   src/mission_runner.cpp
   src/pipeline.cpp
   src/server.cpp
