@@ -118,15 +118,6 @@ class MissionRunner {
   MissionRunner(const MissionRunner&) = delete;
   MissionRunner& operator=(const MissionRunner&) = delete;
 
-  // The control loop, once a frame (an empty Frame with the telemetry when none came in time):
-  // starts a pending mission, feeds the Mission, sends the command, tells the observer.
-  void step(const Frame& frame, const std::vector<Detection>* detections);
-  // The control loop's step threw: stops the mission (a teach is aborted, keeping what is on
-  // disk), hovers, and tells the operator (the same fault at most every few seconds).
-  void on_fault(const std::string& what) noexcept;
-  // Waits (bounded) for the routes being closed, then joins every writer thread.
-  void finish_writes();
-
   // Orders: MissionError when not possible now.
   // teach creates the route folder outside the lock (the tick never waits on that disk work);
   // meanwhile other missions are refused, and a stop, land or emergency cancels the teach, which
@@ -150,6 +141,16 @@ class MissionRunner {
   CameraSize camera() const { return camera_; }
   std::string describe() const { return description_; }
   const PipelineConfig& config() const { return config_; }
+
+ protected:  // for the control loop that drives the runner
+  // The control loop, once a frame (an empty Frame with the telemetry when none came in time):
+  // starts a pending mission, feeds the Mission, sends the command, tells the observer.
+  void step(const Frame& frame, const std::vector<Detection>* detections);
+  // The control loop's step threw: stops the mission (a teach is aborted, keeping what is on
+  // disk), hovers, and tells the operator (the same fault at most every few seconds).
+  void on_fault(const std::string& what) noexcept;
+  // Waits (bounded) for the routes being closed, then joins every writer thread.
+  void finish_writes();
 
  private:
   struct Pending;
