@@ -3,6 +3,9 @@
 add_library(semvtr_server
   src/hub.cpp
   src/simulator_control.cpp
+  src/teach_recording.cpp
+  src/mission_orders.cpp
+  src/mission_runner.cpp
   src/pipeline.cpp
   src/server.cpp
   src/listener.cpp
@@ -10,14 +13,18 @@ add_library(semvtr_server
   src/websocket_session.cpp
   src/mjpeg_session.cpp
   src/detail/api.cpp
+  src/detail/api_errors.cpp
+  src/detail/api_routes.cpp
   src/detail/connection_pools.cpp
   src/detail/guard.cpp
   src/detail/jpeg.cpp
-  src/detail/json_codec.cpp
+  src/detail/live_streams.cpp
   src/detail/openapi.cpp
   src/detail/route_recorder.cpp
   src/detail/static_files.cpp
   src/detail/tokens.cpp
+  src/detail/video_encoder.cpp
+  src/detail/wire_codec.cpp
 )
 target_include_directories(semvtr_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
