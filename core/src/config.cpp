@@ -122,6 +122,7 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("end_approach_keyframes", c.end_approach_keyframes, kFromAnywhere);
   f("end_min_scale", c.end_min_scale);
   f("end_scale_frames", c.end_scale_frames, kObservationCount);
+  f("end_scale_window", c.end_scale_window, Range::within(1, 32));
   f("end_scale_position_fraction", c.end_scale_position_fraction, Range::within(0, 1));
   f("end_hold", c.end_hold);
   f("end_hold_keyframes", c.end_hold_keyframes, kKeyframeCount);
@@ -171,6 +172,9 @@ void check(const JsonReader& r, const MatcherConfig& m) {
   r.check((m.velocity_max - m.velocity_min) * m.window <= kMaxLineSpan, "window",
           "(velocity_max - velocity_min) * window must be at most " + std::to_string(int(kMaxLineSpan)) +
               " keyframes");
+}
+void check(const JsonReader& r, const MissionConfig& m) {
+  r.check(m.end_scale_frames <= 32, "end_scale_frames", "must be at most 32 (observations remembered)");
 }
 template <class Section> void check(const JsonReader&, const Section&) {}
 

@@ -1,5 +1,6 @@
 #include "semvtr/core/mission.hpp"
 
+#include <bit>
 #include <cmath>
 
 #include <stdexcept>
@@ -94,7 +95,7 @@ void Repeater::measure_end_size(const MatchResult& match, const Scene& scene, co
   const bool near = match.localized && match.index.value >= n - reach &&
                     facing_as_taught(KeyframeIndex{n - 1}, vehicle.heading_rad);
   if (!near || mission.end_min_scale <= 0) {
-    scale_streak_ = 0;
+    scale_seen_ = 0;
     at_end_size_ = false;
     return;
   }
@@ -109,7 +110,7 @@ void Repeater::measure_end_size(const MatchResult& match, const Scene& scene, co
   // misses them now and then, and dropping the hold then let the drone fly on past the end.
   if (!scale) return;
   at_end_size_ = *scale >= mission.end_min_scale;
-  scale_streak_ = at_end_size_ ? scale_streak_ + 1 : 0;  // one noisy frame can show the size
+  scale_seen_ = (scale_seen_ << 1) | (at_end_size_ ? 1u : 0u);  // one noisy frame can show the size
 }
 
 // The end counts only after several consecutive observations in the end zone, never going
@@ -127,7 +128,10 @@ bool Repeater::end_confirmed(const MatchResult& match) {
   if (end_streak_ == 0 && last_before_end_ < zone - config_.mission.end_approach_keyframes) return false;
   ++end_streak_;
   if (end_streak_ < config_.mission.end_confirm_frames) return false;
-  return config_.mission.end_min_scale <= 0 || scale_streak_ >= config_.mission.end_scale_frames;
+  const auto& mission = config_.mission;
+  const int last = std::max(mission.end_scale_window, mission.end_scale_frames);
+  const std::uint32_t window = last >= 32 ? ~0u : (1u << last) - 1u;
+  return mission.end_min_scale <= 0 || std::popcount(scale_seen_ & window) >= mission.end_scale_frames;
 }
 
 // The end is only where we are if the camera faces the way it was taught there (both headings

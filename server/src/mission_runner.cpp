@@ -11,6 +11,7 @@
 namespace semvtr::server {
 
 using detail::airborne;
+using detail::battery_low;
 using detail::is_active;
 using nlohmann::json;
 
@@ -58,6 +59,8 @@ void MissionRunner::step(const Frame& frame, const std::vector<Detection>* detec
   poll_recorder_locked();
   if (!telemetry_.link_ok() && (is_active(mission_.state()) || pending_))
     stop_mission_locked("lost the link to the drone");
+  if (battery_low(telemetry_) && airborne(telemetry_) && (is_active(mission_.state()) || pending_))
+    land_on_low_battery_locked();
   std::optional<Mission::Step> step;
   if (is_active(mission_.state()) && detections) observe_locked(frame, *detections, step);
   choose_command_locked(step);
@@ -108,6 +111,14 @@ void MissionRunner::report_step_locked(const Frame& frame, const std::vector<Det
   const std::function<MissionSnapshot()> snapshot = [this] { return snapshot_locked(); };
   observer_->on_step({frame, detections, step, changed, last_source_, last_command_,
                      repeat ? &last_step_->repeat->control : nullptr, mission_, route_, snapshot});
+}
+
+// A mission does not fly on a low battery: it ends, and the drone lands where it is.
+void MissionRunner::land_on_low_battery_locked() {
+  stop_mission_safely_locked("the battery is low: landing");
+  hold_commands_ = true;  // no hover commands fighting the landing
+  vehicle_->land();
+  log("warn", "the battery is low: the mission stopped and the drone is landing");
 }
 
 void MissionRunner::on_fault(const std::string& what) noexcept {

@@ -166,6 +166,7 @@ TEST_CASE("without a real detector the experiment's figures are those from befor
   o.teach_world = o.repeat_world = load_world(SEMVTR_SHARED_DIR "/worlds/sfu-arena.json");
   o.config.controller.pair_turned = false;
   o.config.mission.end_scale_position_fraction = 0.0;
+  o.config.mission.end_scale_window = 3;
   o.trials = 3;
   o.jobs = 2;
   const auto result = experiment::run(o);

@@ -237,6 +237,27 @@ TEST_CASE("the end waits until the last keyframe's objects have their taught siz
   CHECK(m.state() == MissionState::finished);
 }
 
+TEST_CASE("with a window, the end's size need not show in every observation in a row", "[mission]") {
+  const auto corridor = test::make_corridor(120, 17);
+  std::mt19937_64 rng(5);
+  const Scene end = corridor.observe(119, rng);
+  Scene smaller = end;
+  for (auto& d : smaller.objects) d.box = d.box.scaled(0.8f);
+  // Every other view at the taught size (a sparse view whose one other pair reads small).
+  const auto alternating = [&](int window) {
+    Config c = fast_config();
+    c.mission.end_scale_window = window;
+    Mission m = repeating(corridor, 120, c);
+    std::mt19937_64 approach_rng(5);
+    int f = approach_the_end(m, corridor, approach_rng);
+    for (int k = 0; k < 12 && m.state() != MissionState::finished; ++k, ++f)
+      m.observe(f * 0.2, objects(k % 2 == 0 ? end : smaller));
+    return m.state();
+  };
+  CHECK(alternating(3) == MissionState::repeating);  // 3 of the last 3: never
+  CHECK(alternating(5) == MissionState::finished);   // 3 of the last 5 (the default)
+}
+
 TEST_CASE("a view that misses the end's objects keeps the drone holding at the end", "[mission]") {
   const auto corridor = test::make_corridor(120, 17);
   Mission m = repeating(corridor, 120);

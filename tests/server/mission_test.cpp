@@ -3,6 +3,7 @@
 // route, while a WebSocket client watches the heatmap, detections and matches.
 
 #include <cmath>
+#include <thread>
 
 #include <catch2/catch.hpp>
 
@@ -138,4 +139,28 @@ TEST_CASE("manual teaching records keyframes and saves them on stop", "[server][
   CHECK(http(s.port(), "PATCH", "/api/routes/manual-one", s.op(), R"({"name": "Renamed"})").json()["name"] == "Renamed");
   CHECK(http(s.port(), "DELETE", "/api/routes/manual-one", s.op()).status == 200);
   CHECK(http(s.port(), "GET", "/api/routes/manual-one", s.obs()).status == 404);
+}
+
+TEST_CASE("a low battery ends a teach and lands the drone", "[server][mission]") {
+  auto vehicle = std::make_shared<FakeVehicle>();
+  vehicle->set_flying_state(FlyingState::hovering);
+  TestServer s(vehicle);
+  REQUIRE(http(s.port(), "POST", "/api/teach", s.op(), R"({"name": "low", "pilot": "manual"})").status == 201);
+  REQUIRE(wait_status(s, [](const json& st) { return st["mission"]["state"] == "teaching"; }, 5s)["mission"]["state"] ==
+          "teaching");
+  vehicle->set_alerts({"low_battery"});
+  const json st = wait_status(s, [](const json& st) { return st["drone"]["flying_state"] == "landed"; }, 5s);
+  CHECK(st["drone"]["flying_state"] == "landed");
+  CHECK(st["mission"]["state"] == "idle");
+  // The teach's keyframes are kept, as on a stop.
+  CHECK(http(s.port(), "GET", "/api/routes/low", s.obs()).status == 200);
+}
+
+TEST_CASE("a low battery on the ground changes nothing", "[server][mission]") {
+  auto vehicle = std::make_shared<FakeVehicle>();
+  vehicle->set_alerts({"low_battery"});
+  TestServer s(vehicle);
+  std::this_thread::sleep_for(200ms);
+  CHECK(vehicle->telemetry().flying_state == FlyingState::landed);
+  CHECK(http(s.port(), "GET", "/api/status", s.obs()).json()["mission"]["state"] == "idle");
 }

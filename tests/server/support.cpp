@@ -51,10 +51,16 @@ void FakeVehicle::set_flying_state(FlyingState state) {
   state_ = state;
 }
 
+void FakeVehicle::set_alerts(std::vector<std::string> alerts) {
+  std::lock_guard lock(mutex_);
+  alerts_ = std::move(alerts);
+}
+
 Telemetry FakeVehicle::telemetry() const {
   std::lock_guard lock(mutex_);
   Telemetry t;
   t.flying_state = state_;
+  t.alerts = alerts_;
   t.altitude_m = state_ == FlyingState::hovering ? 1.0 : 0.0;
   return t;
 }

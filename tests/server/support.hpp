@@ -43,12 +43,14 @@ class FakeVehicle : public Vehicle {
   std::uint64_t commands() const;
   int emergencies() const { return emergencies_; }
   void set_flying_state(FlyingState state);
+  void set_alerts(std::vector<std::string> alerts);
 
  private:
   const double rate_hz_;
   const bool with_image_, with_detections_;
   mutable std::mutex mutex_;
   FlyingState state_ = FlyingState::landed;
+  std::vector<std::string> alerts_;
   VelocityCommand last_;
   std::uint64_t commands_ = 0;
   std::atomic<int> emergencies_{0};

@@ -3,6 +3,7 @@
 // the orders; teach_recording.cpp: the route being written): its internal records and the
 // mission's state tests.
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,6 +34,10 @@ inline bool is_active(MissionState s) {
   return s == MissionState::teaching || s == MissionState::relocalizing || s == MissionState::repeating;
 }
 
+// The vehicle reports a low battery (the Bebop link adds "low_battery" for every battery alert).
+inline bool battery_low(const Telemetry& t) {
+  return std::find(t.alerts.begin(), t.alerts.end(), "low_battery") != t.alerts.end();
+}
 inline bool airborne(const Telemetry& t) {
   return t.flying_state == FlyingState::hovering || t.flying_state == FlyingState::flying;
 }

@@ -134,7 +134,8 @@ struct MissionConfig {
   int end_approach_keyframes = 25;
   // ours: ... once the end's objects look at least this large against taught (0: off)
   double end_min_scale = 0.95;
-  int end_scale_frames = 3;           // ... in this many measuring observations in a row
+  int end_scale_frames = 3;           // ... in this many measuring observations ...
+  int end_scale_window = 5;           // ... of the last this many (end_scale_frames: in a row)
   // ... of pairs sitting as their size says, within this of the image width (0: all)
   double end_scale_position_fraction = 0.1;
   bool end_hold = true;               // ours: no forward command while the end is confirmed

@@ -105,7 +105,7 @@ class Repeater {
   WorldVelocity moved_;  // metres moved since the search began (own velocity, integrated)
   std::optional<KeyframeIndex> keyframe_;
   int end_streak_ = 0;
-  int scale_streak_ = 0;  // consecutive observations near the end at its taught size
+  std::uint32_t scale_seen_ = 0;  // newest in bit 0: measuring observations near the end at its taught size
   bool at_end_size_ = false;  // the last observation was one of them
   int last_before_end_ = -1;  // the last localized index short of the end zone
   LateralOffset last_lateral_;  // the controller's last lateral offset estimate
