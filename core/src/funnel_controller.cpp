@@ -101,9 +101,7 @@ FunnelController::FunnelController(std::shared_ptr<const Route> route, Controlle
 }
 
 bool FunnelController::faces_alike(const Keyframe& keyframe, std::optional<double> heading_rad) const {
-  const double limit = config_.compare_max_heading_difference_deg * M_PI / 180.0;
-  if (limit <= 0 || !heading_rad || !keyframe.heading_rad) return true;
-  return std::abs(heading_turn(*keyframe.heading_rad, *heading_rad)) <= limit;
+  return faces_within(heading_rad, keyframe.heading_rad, config_.compare_max_heading_difference_deg);
 }
 
 double FunnelController::image_theta(const Scene& current, KeyframeIndex i, int* matched_objects,

@@ -137,10 +137,7 @@ bool Repeater::end_confirmed(const MatchResult& match) {
 // The end is only where we are if the camera faces the way it was taught there (both headings
 // known); a look-alike of it elsewhere on the route was usually seen facing another way.
 bool Repeater::facing_as_taught(KeyframeIndex i, std::optional<double> heading_rad) const {
-  const auto& taught = route_->at(i).heading_rad;
-  if (!heading_rad || !taught || config_.mission.max_heading_difference_deg <= 0) return true;
-  const double difference = std::abs(heading_turn(*heading_rad, *taught));
-  return difference <= config_.mission.max_heading_difference_deg * M_PI / 180.0;
+  return faces_within(heading_rad, route_->at(i).heading_rad, config_.mission.max_heading_difference_deg);
 }
 
 // The last lateral offset the view gave puts the drone farther than allowed beside the taught path.

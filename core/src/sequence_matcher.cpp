@@ -78,11 +78,10 @@ struct SequenceMatcher::Impl {
   SparseColumn score(const Observation& obs, int lo, int hi) const {
     SparseColumn col = index.score(obs.scene, lo, hi);
     if (!obs.heading_rad || config.max_heading_difference_deg <= 0) return col;
-    const double gate = config.max_heading_difference_deg * M_PI / 180.0;
     std::size_t kept = 0;
     for (std::size_t j = 0; j < col.index.size(); ++j) {
       const auto& taught = route->keyframes[static_cast<std::size_t>(col.index[j])].heading_rad;
-      if (taught && std::abs(heading_turn(*obs.heading_rad, *taught)) > gate) continue;
+      if (!faces_within(obs.heading_rad, taught, config.max_heading_difference_deg)) continue;
       col.index[kept] = col.index[j], col.score[kept] = col.score[j], ++kept;
     }
     col.index.resize(kept), col.score.resize(kept);

@@ -257,3 +257,13 @@ TEST_CASE("the lateral offset is measured against the keyframe completed by its 
   const auto turned = std::make_shared<const Route>(r);
   CHECK_FALSE(FunnelController(turned, wide_cfg(), {}).control(now, KeyframeIndex{1}, vehicle).lateral.valid);
 }
+
+TEST_CASE("a heading gate lets through headings within its limit, either way round", "[heading]") {
+  const double deg = M_PI / 180.0;
+  CHECK(faces_within(10 * deg, 50 * deg, 45.0));        // 40 deg apart
+  CHECK_FALSE(faces_within(10 * deg, 60 * deg, 45.0));  // 50 deg apart
+  CHECK_FALSE(faces_within(60 * deg, 10 * deg, 45.0));
+  CHECK(faces_within(170 * deg, -170 * deg, 45.0));     // 20 deg apart across +-180
+  CHECK(faces_within(std::nullopt, 90 * deg, 45.0));    // unknown: no gate
+  CHECK(faces_within(0.0, M_PI, 0.0));                  // limit 0: off
+}

@@ -75,6 +75,13 @@ struct VehicleState {
 // The turn from heading `from` to heading `to`, radians in [-pi, pi], counter-clockwise positive.
 inline double heading_turn(double to, double from) { return std::remainder(to - from, 2 * M_PI); }
 
+// Whether a keyframe taught facing `taught` faces within limit_deg of `now`: true when either
+// heading is unknown or the limit is off (<= 0). The one test behind every heading gate.
+inline bool faces_within(std::optional<double> now, std::optional<double> taught, double limit_deg) {
+  if (limit_deg <= 0 || !now || !taught) return true;
+  return std::abs(heading_turn(*now, *taught)) <= limit_deg * M_PI / 180.0;
+}
+
 // Strong index into a route's keyframes.
 struct KeyframeIndex {
   std::int32_t value = 0;
