@@ -144,10 +144,14 @@ void MissionRunner::takeoff() {
 
 void MissionRunner::land() {
   std::lock_guard lock(mutex_);
-  stop_mission_safely_locked("landing");
+  land_locked("landing");
+  log("info", "landing requested");
+}
+
+void MissionRunner::land_locked(const std::string& reason) {
+  stop_mission_safely_locked(reason);
   hold_commands_ = true;  // no hover commands fighting the landing
   vehicle_->land();
-  log("info", "landing requested");
 }
 
 void MissionRunner::emergency() {

@@ -115,9 +115,7 @@ void MissionRunner::report_step_locked(const Frame& frame, const std::vector<Det
 
 // A mission does not fly on a low battery: it ends, and the drone lands where it is.
 void MissionRunner::land_on_low_battery_locked() {
-  stop_mission_safely_locked("the battery is low: landing");
-  hold_commands_ = true;  // no hover commands fighting the landing
-  vehicle_->land();
+  land_locked("the battery is low: landing");
   log("warn", "the battery is low: the mission stopped and the drone is landing");
 }
 

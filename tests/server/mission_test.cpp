@@ -156,11 +156,12 @@ TEST_CASE("a low battery ends a teach and lands the drone", "[server][mission]")
   CHECK(http(s.port(), "GET", "/api/routes/low", s.obs()).status == 200);
 }
 
-TEST_CASE("a low battery on the ground changes nothing", "[server][mission]") {
+TEST_CASE("a low battery with no mission lands nothing: flown by hand it is only shown", "[server][mission]") {
   auto vehicle = std::make_shared<FakeVehicle>();
+  vehicle->set_flying_state(FlyingState::hovering);
   vehicle->set_alerts({"low_battery"});
   TestServer s(vehicle);
   std::this_thread::sleep_for(200ms);
-  CHECK(vehicle->telemetry().flying_state == FlyingState::landed);
+  CHECK(vehicle->telemetry().flying_state == FlyingState::hovering);
   CHECK(http(s.port(), "GET", "/api/status", s.obs()).json()["mission"]["state"] == "idle");
 }

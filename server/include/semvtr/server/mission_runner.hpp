@@ -180,6 +180,7 @@ class MissionRunner {
   void send_command_locked(const VelocityCommand& command, CommandSource source);
   void stop_mission_locked(const std::string& reason);
   void stop_mission_safely_locked(const std::string& reason) noexcept;
+  void land_locked(const std::string& reason);
   void land_on_low_battery_locked();
   void report_fault_locked(const std::string& reason);
   void log(const std::string& level, const std::string& message);
