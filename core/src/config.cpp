@@ -124,6 +124,7 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("end_scale_frames", c.end_scale_frames, kObservationCount);
   f("end_scale_window", c.end_scale_window, Range::within(1, 32));
   f("end_scale_position_fraction", c.end_scale_position_fraction, Range::within(0, 1));
+  f("end_reference_keyframes", c.end_reference_keyframes, Range::within(1, kMaxKeyframes));
   f("end_hold", c.end_hold);
   f("end_hold_keyframes", c.end_hold_keyframes, kKeyframeCount);
   f("end_max_lateral_m", c.end_max_lateral_m, kOffAtZero);

@@ -58,15 +58,19 @@ std::vector<BlindStretch> blind_stretches(const Route& route, const MissionConfi
 // ---------------------------------------------------------------------------------------------
 namespace {
 
-// The last keyframe with the objects the detector missed there but saw in the rest of the end
-// zone (taught a few centimetres earlier): one object, moved or turned, then cannot end a route.
+// The last keyframe, its boxes steadied over the last end_reference_keyframes, with the objects
+// the detector missed there but saw in the rest of the end zone (taught a few centimetres
+// earlier): one object, moved or turned, then cannot end a route.
 Scene end_scene(const Route& route, const Config& config) {
   if (route.keyframes.empty()) throw std::invalid_argument("cannot repeat a route with no keyframes");
   const int n = static_cast<int>(route.size());
-  std::vector<const Scene*> others;
-  for (int i = n - 2; i >= std::max(0, n - config.mission.end_keyframes); --i)
-    others.push_back(&route.keyframes[static_cast<std::size_t>(i)].scene);
-  return merge_scenes(route.keyframes.back().scene, others);
+  auto before = [&](int count) {
+    std::vector<const Scene*> scenes;
+    for (int i = n - 2; i >= std::max(0, n - count); --i) scenes.push_back(&route.keyframes[static_cast<std::size_t>(i)].scene);
+    return scenes;
+  };
+  const Scene& last = route.keyframes.back().scene;
+  return merge_scenes(median_boxes(last, before(config.mission.end_reference_keyframes)), before(config.mission.end_keyframes));
 }
 
 }  // namespace

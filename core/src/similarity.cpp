@@ -119,6 +119,29 @@ Scene merge_scenes(Scene base, const std::vector<const Scene*>& others) {
   return base;
 }
 
+namespace {
+float median_of(std::vector<float> v) {
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  if (v.size() % 2 == 1) return *mid;
+  return 0.5f * (*mid + *std::max_element(v.begin(), mid));
+}
+}  // namespace
+
+Scene median_boxes(Scene base, const std::vector<const Scene*>& others) {
+  for (auto& b : base.objects) {
+    std::vector<float> x1{b.box.x1}, y1{b.box.y1}, x2{b.box.x2}, y2{b.box.y2};
+    for (const Scene* other : others)
+      for (const auto& o : other->objects)
+        if (object_similarity(o, b, 1.0f) >= 0.5f) {
+          x1.push_back(o.box.x1), y1.push_back(o.box.y1), x2.push_back(o.box.x2), y2.push_back(o.box.y2);
+          break;
+        }
+    b.box = Box{median_of(x1), median_of(y1), median_of(x2), median_of(y2)};
+  }
+  return base;
+}
+
 Scene filter_detections(const std::vector<Detection>& detections, const FilterConfig& config) {
   Scene scene;
   for (const auto& d : detections) {

@@ -306,6 +306,34 @@ TEST_CASE("matched short of the end with its objects at their taught size, the d
   CHECK(forward_at_30(50) == 0.0); // within 50 keyframes of the end
 }
 
+TEST_CASE("one jittered box in the last keyframe does not end the route short of the end", "[mission]") {
+  // Sixty keyframes, each its own centred landmark, and a tv ahead growing keyframe by keyframe
+  // (half size 20 + i px), but the last keyframe's tv box came out at half 60 instead of 79.
+  // Short of the end, the drone sees the tv at half 62: against that one box it looks taught.
+  Route route;
+  route.camera = {856, 480};
+  const auto centred = [](int cls, float half) {
+    return Detection{cls, std::string(coco_class_name(cls)), {428 - half, 240 - half, 428 + half, 240 + half}, 0.9f};
+  };
+  const int tv = 62;
+  for (int i = 0; i < 60; ++i)
+    route.keyframes.push_back({Scene{{centred(24 + i % 30, 30), centred(tv, i == 59 ? 60.0f : 20.0f + i)}}, i * 0.2, {}, {}, {}});
+  const auto state_after = [&](int reference_keyframes, float tv_half) {
+    Config c = fast_config();
+    c.mission.end_reference_keyframes = reference_keyframes;
+    Mission m(c);
+    m.start_repeat(std::make_shared<const Route>(route));
+    int f = 0;
+    for (int i = 40; i < 59; ++i, ++f) m.observe(f * 0.2, route.keyframes[static_cast<std::size_t>(i)].scene.objects);
+    const std::vector<Detection> view{centred(24 + 59 % 30, 30), centred(tv, tv_half)};
+    for (int k = 0; k < 10 && m.state() == MissionState::repeating; ++k, ++f) m.observe(f * 0.2, view);
+    return m.state();
+  };
+  CHECK(state_after(1, 62) == MissionState::finished);    // the last keyframe's box alone: too early
+  CHECK(state_after(5, 62) == MissionState::repeating);   // the median of the last five: half 76
+  CHECK(state_after(5, 78) == MissionState::finished);    // at the end it finishes
+}
+
 TEST_CASE("the end does not count while the view puts the drone beside the path", "[mission]") {
   // Sixty keyframes facing one way, each with its own landmark 1 m beyond two chairs 0.4 m either
   // side of the path, all nearer keyframe by keyframe. At the end they are seen from 0.6 m to the

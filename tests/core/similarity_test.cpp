@@ -142,6 +142,19 @@ TEST_CASE("merging takes an object once however many views saw it", "[similarity
   CHECK(merge_scenes(Scene{}, {}).objects.empty());
 }
 
+TEST_CASE("a box steadied over neighbouring views takes each side's median", "[similarity]") {
+  // The last view's chair top jumped 30 px up; two neighbours saw it where it was. The vase
+  // only the base saw keeps its box, and a second chair far to the left is another object.
+  const Scene base{{det(56, 460, 270, 590, 470), det(75, 720, 380, 820, 460)}};
+  const Scene a{{det(56, 464, 300, 594, 472), det(56, 100, 300, 230, 470)}}, b{{det(56, 456, 302, 590, 468)}};
+  const Scene steady = median_boxes(base, {&a, &b});
+  REQUIRE(steady.objects.size() == 2);
+  CHECK(steady.objects[0].box == Box{460, 300, 590, 470});
+  CHECK(steady.objects[1] == base.objects[1]);
+  // Of two views, the mean of the two middle values.
+  CHECK(median_boxes(base, {&a}).objects[0].box == Box{462, 285, 592, 471});
+}
+
 namespace {
 
 // The image row of a point `drop_m` below a camera tilted by `lens.pitch_deg`, `range_m` ahead.

@@ -138,6 +138,8 @@ struct MissionConfig {
   int end_scale_window = 5;           // ... of the last this many (end_scale_frames: in a row)
   // ... of pairs sitting as their size says, within this of the image width (0: all)
   double end_scale_position_fraction = 0.1;
+  // ours: the end's size reference is each box's median over the last N keyframes (1: the last)
+  int end_reference_keyframes = 5;
   bool end_hold = true;               // ours: no forward command while the end is confirmed
   int end_hold_keyframes = 50;        // ... from this many keyframes short of the end, facing its way
   // ours: metres beside the path beyond which the end does not count (0: off)

@@ -62,6 +62,11 @@ std::optional<double> median_scale_ratio(const Scene& current, const Scene& taug
 // keyframes a few centimetres apart complete each other's view.
 Scene merge_scenes(Scene base, const std::vector<const Scene*>& others);
 
+// `base` with each object's box replaced by the per-side median of its own and those of the
+// objects of `others` it overlaps (same class, unscaled Dice >= 0.5): one keyframe's box jitters
+// by tens of pixels, the median of a few taken centimetres apart does not.
+Scene median_boxes(Scene base, const std::vector<const Scene*>& others);
+
 // The detections a scene descriptor keeps: confidence >= threshold, class not ignored.
 Scene filter_detections(const std::vector<Detection>& detections, const FilterConfig& config);
 
