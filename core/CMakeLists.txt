@@ -15,6 +15,7 @@ add_library(semvtr_core
   src/lateral_offset.cpp
   src/funnel_controller.cpp
   src/mission.cpp
+  src/route_audit.cpp
 )
 target_include_directories(semvtr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(semvtr_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -134,4 +134,18 @@ SparseColumn SceneIndex::score(const Scene& scene, int lo, int hi) const {
   return out;
 }
 
+SparseColumn SceneIndex::score(const Scene& scene, int lo, int hi, std::optional<double> heading_rad,
+                               double max_heading_difference_deg) const {
+  SparseColumn col = score(scene, lo, hi);
+  if (!heading_rad || max_heading_difference_deg <= 0) return col;
+  std::size_t kept = 0;
+  for (std::size_t j = 0; j < col.index.size(); ++j) {
+    const auto& taught = route_->keyframes[static_cast<std::size_t>(col.index[j])].heading_rad;
+    if (!faces_within(heading_rad, taught, max_heading_difference_deg)) continue;
+    col.index[kept] = col.index[j], col.score[kept] = col.score[j], ++kept;
+  }
+  col.index.resize(kept), col.score.resize(kept);
+  return col;
+}
+
 }  // namespace semvtr::detail

@@ -73,19 +73,8 @@ struct SequenceMatcher::Impl {
     }
   }
 
-  // Keyframes taught facing farther from where the camera faces now than the gate show other
-  // things, however alike the boxes look: their cells carry no evidence.
   SparseColumn score(const Observation& obs, int lo, int hi) const {
-    SparseColumn col = index.score(obs.scene, lo, hi);
-    if (!obs.heading_rad || config.max_heading_difference_deg <= 0) return col;
-    std::size_t kept = 0;
-    for (std::size_t j = 0; j < col.index.size(); ++j) {
-      const auto& taught = route->keyframes[static_cast<std::size_t>(col.index[j])].heading_rad;
-      if (!faces_within(obs.heading_rad, taught, config.max_heading_difference_deg)) continue;
-      col.index[kept] = col.index[j], col.score[kept] = col.score[j], ++kept;
-    }
-    col.index.resize(kept), col.score.resize(kept);
-    return col;
+    return index.score(obs.scene, lo, hi, obs.heading_rad, config.max_heading_difference_deg);
   }
 
   MatchResult run(int lo, int hi, const PriorBand& band, bool local) {

@@ -3,6 +3,7 @@
 // class with it, and the resulting sparse score column.
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "detail/one_to_one.hpp"
@@ -26,6 +27,11 @@ class SceneIndex {
   SceneIndex(const Route& route, SimilarityConfig similarity, double floor);
   // Scores `scene` against keyframes [lo, hi) (clamped to the route).
   SparseColumn score(const Scene& scene, int lo, int hi) const;
+  // The sequence matcher's cells: as above, and keyframes taught facing farther than
+  // max_heading_difference_deg from `heading_rad` score 0 (faces_within): they show other
+  // things, however alike the boxes look. The route audit scores keyframes with this too.
+  SparseColumn score(const Scene& scene, int lo, int hi, std::optional<double> heading_rad,
+                     double max_heading_difference_deg) const;
   int size() const { return keyframes_; }
 
  private:
