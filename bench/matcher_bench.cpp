@@ -9,6 +9,7 @@
 #include <random>
 
 #include "detail/line_search.hpp"
+#include "semvtr/core/route_audit.hpp"
 #include "semvtr/core/sequence_matcher.hpp"
 #include "semvtr/core/similarity.hpp"
 #include "synthetic.hpp"
@@ -92,8 +93,18 @@ void BM_BruteForce(benchmark::State& state) {
   }
 }
 
+// The route audit (route_audit.hpp): the whole self-similarity of a route, each keyframe scored
+// against every other as the matcher scores an observation, and the findings. Few classes make
+// the columns dense (every keyframe shares a class with every other): the worst case.
+void BM_Audit(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Route route = test::make_corridor(n, 42, static_cast<int>(state.range(1))).teach(n);
+  for (auto _ : state) benchmark::DoNotOptimize(audit_route(route, Config{}));
+}
+
 }  // namespace
 
+BENCHMARK(BM_Audit)->Args({290, 50})->Args({3000, 50})->Args({3000, 3})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Global)->Arg(290)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Local)->Arg(290)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BruteForce)->Arg(290)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);

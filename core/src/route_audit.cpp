@@ -55,6 +55,7 @@ template <class C, class Fn> void visit(C& c, Fn&& f) {
   f("few_min_keyframes", c.few_min_keyframes, Range::within(1, 1000000));
   f("few_severe_keyframes", c.few_severe_keyframes, Range::within(1, 1000000));
   f("blind_severe_s", c.blind_severe_s, Range::at_least(0));
+  f("full_resolution_keyframes", c.full_resolution_keyframes, Range::within(1, 1000000));
   f("matrix_cells", c.matrix_cells, Range::within(1, 2000).because("the picture's cells per side"));
 }
 
@@ -80,56 +81,78 @@ std::vector<std::pair<int, int>> runs(const std::vector<int>& level, int gap) {
 }
 
 // Per keyframe as an observation: the neighbours' and the best far place's velocity-1 line
-// scores, with the matcher's cells; fills the picture on the way. Keeps only the last `window`
-// columns: memory O(window x keyframes), time O(keyframes x (keyframes + window x cells)).
+// scores, with the matcher's cells; fills the picture on the way. A long route is read at every
+// stride-th keyframe (rows and columns alike), each sample standing for the stride keyframes from
+// it: the far line then samples every stride-th cell of the matcher's line. The neighbours' lines
+// are always cell by cell. Memory O(window x keyframes / stride), time O((keyframes / stride)^2).
 void self_similarity(const Route& route, const Config& config, const RouteAudit::Config& audit, RouteAudit& out) {
   const int n = static_cast<int>(route.size());
   const int window = std::max(1, config.matcher.window);
-  const detail::SceneIndex index(route, config.similarity, config.matcher.cell_floor);
+  const double gate = config.matcher.max_heading_difference_deg;
+  const int stride = std::max(1, (n + audit.full_resolution_keyframes - 1) / audit.full_resolution_keyframes);
+  Route samples;
+  samples.camera = route.camera;
+  for (int k = 0; k < n; k += stride) samples.keyframes.push_back(route.keyframes[static_cast<std::size_t>(k)]);
+  const int m_rows = static_cast<int>(samples.size());
+  const int sample_window = std::max(1, (window + stride - 1) / stride);
+  const int separation = (audit.min_separation_keyframes + stride - 1) / stride;
+  const detail::SceneIndex whole(route, config.similarity, config.matcher.cell_floor);
+  const detail::SceneIndex sampled(samples, config.similarity, config.matcher.cell_floor);
+
   SelfSimilarity& m = out.matrix;
   m.keyframes = n;
-  m.bin = std::max(1, (n + audit.matrix_cells - 1) / audit.matrix_cells);
+  m.bin = std::max({1, stride, (n + audit.matrix_cells - 1) / audit.matrix_cells});
   m.cells = (n + m.bin - 1) / m.bin;
   m.values.assign(static_cast<std::size_t>(m.cells) * static_cast<std::size_t>(m.cells), 0.0f);
   out.neighbour_score.assign(static_cast<std::size_t>(n), 0.0f);
   out.far_score.assign(static_cast<std::size_t>(n), 0.0f);
   out.far_keyframe.assign(static_cast<std::size_t>(n), -1);
 
-  std::deque<detail::SparseColumn> columns;  // newest first: columns[t] is keyframe j - t's
-  std::vector<float> line(static_cast<std::size_t>(n));
-  for (int j = 0; j < n; ++j) {
-    const Keyframe& kf = route.keyframes[static_cast<std::size_t>(j)];
-    columns.push_front(index.score(kf.scene, 0, n, kf.heading_rad, config.matcher.max_heading_difference_deg));
-    if (static_cast<int>(columns.size()) > window) columns.pop_back();
+  std::deque<detail::SparseColumn> columns;  // newest first: columns[t] is sample b - t's
+  std::vector<float> line(static_cast<std::size_t>(m_rows));
+  for (int b = 0; b < m_rows; ++b) {
+    const int j = b * stride;
+    const Keyframe& kf = samples.keyframes[static_cast<std::size_t>(b)];
+    columns.push_front(sampled.score(kf.scene, 0, m_rows, kf.heading_rad, gate));
+    if (static_cast<int>(columns.size()) > sample_window) columns.pop_back();
     const auto& col = columns.front();
     for (std::size_t e = 0; e < col.index.size(); ++e) {
-      float& cell = m.values[static_cast<std::size_t>(col.index[e] / m.bin) * static_cast<std::size_t>(m.cells) +
+      float& cell = m.values[static_cast<std::size_t>(col.index[e] * stride / m.bin) * static_cast<std::size_t>(m.cells) +
                              static_cast<std::size_t>(j / m.bin)];
       cell = std::max(cell, col.score[e]);
     }
-    // line[i]: the sum along the line ending at (i, j), whose cell t back is (i - t, j - t).
+    // line[a]: the sum along the line ending at (a, b), whose cell t back is (a - t, b - t).
     std::fill(line.begin(), line.end(), 0.0f);
     for (int t = 0; t < static_cast<int>(columns.size()); ++t) {
       const auto& c = columns[static_cast<std::size_t>(t)];
       for (std::size_t e = 0; e < c.index.size(); ++e) {
-        const int i = c.index[e] + t;
-        if (i < n) line[static_cast<std::size_t>(i)] += c.score[e];
+        const int a = c.index[e] + t;
+        if (a < m_rows) line[static_cast<std::size_t>(a)] += c.score[e];
       }
     }
     const float terms = static_cast<float>(columns.size());
-    float near = 0;
-    if (j > 0) near = std::max(near, line[static_cast<std::size_t>(j - 1)] / terms);
-    if (j + 1 < n) near = std::max(near, line[static_cast<std::size_t>(j + 1)] / terms);
     float far = 0;
     int at = -1;
-    for (int i = 0; i < n; ++i) {
-      if (std::abs(i - j) < audit.min_separation_keyframes) continue;
-      const float s = line[static_cast<std::size_t>(i)] / terms;
-      if (s > far) far = s, at = i;
+    for (int a = 0; a < m_rows; ++a) {
+      if (std::abs(a - b) < separation) continue;
+      const float v = line[static_cast<std::size_t>(a)] / terms;
+      if (v > far) far = v, at = a * stride;
     }
-    out.neighbour_score[static_cast<std::size_t>(j)] = near;
-    out.far_score[static_cast<std::size_t>(j)] = far;
-    out.far_keyframe[static_cast<std::size_t>(j)] = at;
+    // The neighbours' lines, (j -+ 1 - t, j - t), each observation scored on its three rows.
+    float before = 0, after = 0;
+    const int near_terms = std::min(window, j + 1);
+    for (int t = 0; t < near_terms; ++t) {
+      const int q = j - t;
+      const Keyframe& o = route.keyframes[static_cast<std::size_t>(q)];
+      const auto c = whole.score(o.scene, q - 1, q + 2, o.heading_rad, gate);
+      before += c.at(q - 1), after += c.at(q + 1);
+    }
+    const float near = std::max(j > 0 ? before : 0.0f, j + 1 < n ? after : 0.0f) / static_cast<float>(near_terms);
+    for (int k = j; k < std::min(n, j + stride); ++k) {
+      out.neighbour_score[static_cast<std::size_t>(k)] = near;
+      out.far_score[static_cast<std::size_t>(k)] = far;
+      out.far_keyframe[static_cast<std::size_t>(k)] = at < 0 ? -1 : std::min(n - 1, at + (k - j));
+    }
   }
 }
 
@@ -202,6 +225,7 @@ void few_objects(const Route& route, const Config& config, const RouteAudit::Con
       const int c = static_cast<int>(route.keyframes[static_cast<std::size_t>(k)].scene.objects.size());
       objects += c, lone += c < lone_below;
     }
+    if (objects >= audit.few_objects * length) continue;  // joined across richer keyframes: not few on average
     AuditFinding f;
     f.kind = AuditFindingKind::few_objects;
     f.first = first, f.last = last;
@@ -279,8 +303,15 @@ json to_json(const RouteAudit& audit) {
   std::vector<int> values(audit.matrix.values.size());
   std::transform(audit.matrix.values.begin(), audit.matrix.values.end(), values.begin(),
                  [](float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); });
+  const auto rounded = [](const std::vector<float>& v) {
+    json a = json::array();
+    for (float x : v) a.push_back(std::round(x * 1000.0f) / 1000.0f);
+    return a;
+  };
   const auto worst = audit.worst();
   return {{"keyframes", audit.matrix.keyframes},
+          {"scores", {{"neighbour", rounded(audit.neighbour_score)}, {"far", rounded(audit.far_score)},
+                      {"far_keyframe", audit.far_keyframe}}},
           {"worst", worst ? json(to_string(*worst)) : json(nullptr)},
           {"findings", std::move(findings)},
           {"matrix", {{"keyframes", audit.matrix.keyframes}, {"bin", audit.matrix.bin},

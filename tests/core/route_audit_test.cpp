@@ -173,10 +173,12 @@ TEST_CASE("a look-alike stretch needs min_stretch_keyframes keyframes at its sev
 }
 
 TEST_CASE("a stretch of keyframes with few objects is reported, graded by lone objects and length", "[audit]") {
-  const auto with_few = [](int from, int to, int objects) {
+  const auto with_few = [](int from, int to, int objects, int few = 2) {
     Route r = distinct_route(200);
     for (int k = from; k <= to; ++k) r.keyframes[static_cast<std::size_t>(k)] = distinct(k, objects);
-    return of_kind(audit_route(r, Config{}), AuditFindingKind::few_objects);
+    RouteAudit::Config a;
+    a.few_objects = few;
+    return of_kind(audit_route(r, Config{}, a), AuditFindingKind::few_objects);
   };
   // 15 keyframes of one object each: under relocalize_min_objects 2, shorter than 50: warning.
   const auto lone = with_few(20, 34, 1);
@@ -185,8 +187,9 @@ TEST_CASE("a stretch of keyframes with few objects is reported, graded by lone o
   CHECK(lone[0].last == 34);
   CHECK(lone[0].score == Approx(1.0));
   CHECK(lone[0].severity == AuditSeverity::warning);
-  // Two objects each: few (under 3) but the matcher can relocalize: info.
-  const auto pairs = with_few(20, 34, 2);
+  // Two objects each: few when few_objects is 3, but the matcher can relocalize: info.
+  CHECK(with_few(20, 34, 2).empty());
+  const auto pairs = with_few(20, 34, 2, 3);
   REQUIRE(pairs.size() == 1);
   CHECK(pairs[0].severity == AuditSeverity::info);
   // 60 keyframes of one object: severe.
@@ -241,4 +244,31 @@ TEST_CASE("the audit's configuration is read strictly from JSON", "[audit]") {
   CHECK_THROWS_WITH(audit_config_from_json(nlohmann::json{{"few_objects", 0}}), Catch::Contains("few_objects"));
   CHECK_THROWS_WITH(audit_config_from_json(nlohmann::json{{"info_ratio", 1.5}}), Catch::Contains("info_ratio"));
   CHECK(audit_config_from_json(to_json(RouteAudit::Config{})).info_ratio == Approx(0.75));
+}
+
+TEST_CASE("a long route is audited at every stride-th keyframe and still finds its look-alike", "[audit]") {
+  // 3000 keyframes of one object each, class k % 80 at grid cell k / 80 (unlike each other);
+  // 2000-2099 seen as 100-199. Past 750 keyframes every 4th is read: samples 500-524 against 25-49.
+  Route r;
+  r.camera = {856, 480};
+  for (int k = 0; k < 3000; ++k) {
+    const int c = k >= 2000 && k < 2100 ? k - 1900 : k;
+    const float x = 20.0f + 40.0f * static_cast<float>((c / 80) % 20), y = 20.0f + 40.0f * static_cast<float>(c / 1600);
+    Keyframe kf;
+    kf.timestamp_s = 0.18 * k;
+    kf.scene.objects.push_back({c % 80, "object", {x - 5, y - 5, x + 5, y + 5}, 0.9f});
+    r.keyframes.push_back(std::move(kf));
+  }
+  RouteAudit::Config a;
+  a.few_objects = 1;
+  const RouteAudit audit = audit_route(r, Config{}, a);
+  const auto found = look_alike_at(audit, 2050);
+  REQUIRE(found);
+  CHECK(found->first <= 2004);
+  CHECK(found->last >= 2099);
+  CHECK(found->like_first <= 104);
+  CHECK(found->like_last >= 199);
+  CHECK(found->severity == AuditSeverity::severe);
+  CHECK(audit.matrix.bin == 15);
+  CHECK(audit.findings.size() == 2);  // and 100-199 like 2000-2099
 }

@@ -68,8 +68,8 @@ struct RouteAudit {
     // keyframes, at least min_stretch_keyframes of them at the stretch's severity.
     int merge_gap_keyframes = 5;
     int min_stretch_keyframes = 3;
-    // Keyframes with fewer objects than this count as few ...
-    int few_objects = 3;
+    // Keyframes with fewer objects than this count as few (2: lone objects) ...
+    int few_objects = 2;
     // ... in a run of at least this many keyframes (~1.8 s at the default keyframe interval).
     int few_min_keyframes = 10;
     // A few-object stretch is a warning when most of its keyframes have fewer objects than
@@ -78,6 +78,9 @@ struct RouteAudit {
     int few_severe_keyframes = 50;
     // A blind stretch is a warning, severe from this long (seconds of teach time).
     double blind_severe_s = 10.0;
+    // Routes up to this many keyframes are audited cell by cell; a longer one at every
+    // ceil(keyframes / this)-th keyframe (3000 keyframes: every 4th), to bound the O(N^2) work.
+    int full_resolution_keyframes = 750;
     // Cells per side of the matrix for the picture, at most (the route binned to fit).
     int matrix_cells = 200;
   };
@@ -96,7 +99,8 @@ struct RouteAudit {
 
 // Audits `route` as a repeat with `config` would fly it. The line through taught keyframe i
 // and keyframe j (as the newest observation) is the matcher's velocity-1 line: the mean of the
-// cells (i - t, j - t), t < matcher.window (fewer near the route's start).
+// cells (i - t, j - t), t < matcher.window (fewer near the route's start); past
+// full_resolution_keyframes, of every stride-th of those cells.
 RouteAudit audit_route(const Route& route, const Config& config, const RouteAudit::Config& audit = {});
 
 // Strict JSON: every key optional, an unknown key, a wrong type or a value out of range throws
