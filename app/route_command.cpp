@@ -14,6 +14,7 @@
 #include "options.hpp"
 #include "frame_source.hpp"
 #include "semvtr/core/config.hpp"
+#include "semvtr/core/route_audit.hpp"
 #include "semvtr/core/sequence_matcher.hpp"
 #include "semvtr/core/similarity.hpp"
 #include "semvtr/storage/data_dir_lock.hpp"
@@ -25,20 +26,28 @@ namespace {
 constexpr const char* kRouteHelp =
     "usage: semvtr route teach-frames --name NAME (--video FILE | --frames DIR) [options]\n"
     "       semvtr route localize --route ID (--video FILE | --frames DIR) [options]\n"
+    "       semvtr route audit ID [--data DIR] [--profile NAME] [--config FILE] [--audit-config FILE] [--json]\n"
     "teach-frames builds a route from every K-th frame (scenes with too few objects are\n"
     "skipped) and stores it; localize prints, per K-th frame, the matched keyframe, score and\n"
-    "localized flag as JSON lines. teach-frames locks DATA as `semvtr serve` does, so it is\n"
+    "localized flag as JSON lines. audit prints the route's weak stretches before it is flown\n"
+    "(blind, few objects, look-alikes of a far part of the route; docs/api.md, Route audit), one\n"
+    "line each, or with --json the whole audit with its self-similarity matrix; it exits 3 when a\n"
+    "finding is severe (a repeat may fix on the wrong place). teach-frames locks DATA as `semvtr serve` does, so it is\n"
     "refused while a server uses DATA; localize only reads and runs beside one.\n\noptions:\n"
     "  --every K           use every K-th frame (default 1)\n"
     "  --fps F             frame rate of an image folder, for timestamps (default 30)\n"
     "  --data DIR          data directory holding routes/ (default semvtr-data)\n"
     "  --profile NAME      configuration profile, default or paper (default default)\n"
-    "  --config FILE       configuration JSON applied on top of the profile\n";
+    "  --config FILE       configuration JSON applied on top of the profile\n"
+    "  --audit-config FILE the audit's thresholds (JSON, keys of RouteAudit::Config)\n"
+    "  --json              audit: the whole audit as one JSON object\n";
 
 constexpr int kThumbnailWidth = 160;
 
 struct RouteArgs {
   std::string name, route, video, frames, data = "semvtr-data", profile = "default", config_file;
+  std::string audit_config_file;
+  bool json = false;
   int every = 1;
   double fps = 30;
   DetectorConfig detector;
@@ -56,6 +65,8 @@ RouteArgs parse_route_args(const Args& args) {
     else if (a == "--data") r.data = option_value(args, i);
     else if (a == "--profile") r.profile = option_value(args, i);
     else if (a == "--config") r.config_file = option_value(args, i);
+    else if (a == "--audit-config") r.audit_config_file = option_value(args, i);
+    else if (a == "--json") r.json = true;
     else if (a == "--every") r.every = int_value(args, i);
     else if (a == "--fps") r.fps = number_value(args, i);
     else throw std::invalid_argument("unknown argument '" + a + "' (see --help)");
@@ -153,6 +164,36 @@ int localize(const RouteArgs& r) {
   return 0;
 }
 
+int audit(const RouteArgs& r) {
+  if (r.route.empty()) throw std::invalid_argument("audit needs a route id: semvtr route audit ID");
+  const Config config = load_config(r);
+  RouteAudit::Config thresholds;
+  if (!r.audit_config_file.empty()) {
+    std::ifstream in(r.audit_config_file);
+    if (!in) throw std::invalid_argument("cannot read the audit configuration '" + r.audit_config_file + "'");
+    thresholds = audit_config_from_json(nlohmann::json::parse(in), r.audit_config_file);
+  }
+  // No lock: it only reads, as localize.
+  const LoadedRoute loaded = RouteStore(r.data).load(r.route);
+  for (const auto& w : loaded.warnings) std::cerr << "semvtr route audit: " << w << "\n";
+  if (loaded.torn_tail) std::cerr << "semvtr route audit: " << *loaded.torn_tail << "\n";
+  for (const auto& d : loaded.damaged) std::cerr << "semvtr route audit: " << d.message << "\n";
+  const RouteAudit a = audit_route(loaded.route, config, thresholds);
+  if (r.json) {
+    nlohmann::json out = to_json(a);
+    out["route"] = loaded.manifest.id;
+    std::cout << out.dump() << "\n";
+  } else {
+    const auto worst = a.worst();
+    std::cout << "route " << loaded.manifest.id << ": " << loaded.route.size() << " keyframes, "
+              << a.findings.size() << " findings" << (worst ? ", worst " + std::string(to_string(*worst)) : "") << "\n";
+    for (const auto& f : a.findings)
+      std::cout << to_string(f.severity) << " " << to_string(f.kind) << " " << f.first << "-" << f.last << ": "
+                << f.what << "; " << f.action << "\n";
+  }
+  return a.severe() ? 3 : 0;
+}
+
 }  // namespace
 
 int run_route(const Args& args) {
@@ -163,6 +204,15 @@ int run_route(const Args& args) {
   const Args rest(args.begin() + 1, args.end());
   if (args[0] == "teach-frames") return teach_frames(parse_route_args(rest));
   if (args[0] == "localize") return localize(parse_route_args(rest));
+  if (args[0] == "audit") {
+    // The id is the first argument after "audit" (not an option).
+    Args options = rest;
+    std::string id;
+    if (!options.empty() && !options[0].starts_with("--")) id = options[0], options.erase(options.begin());
+    RouteArgs parsed = parse_route_args(options);
+    if (!id.empty()) parsed.route = id;
+    return audit(parsed);
+  }
   throw std::invalid_argument("unknown route command '" + args[0] + "' (see --help)");
 }
 

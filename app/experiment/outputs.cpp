@@ -11,6 +11,7 @@
 #include "experiment.hpp"
 #include "stats.hpp"
 #include "semvtr/core/mission.hpp"
+#include "semvtr/core/route_audit.hpp"
 
 namespace semvtr::experiment {
 namespace {
@@ -256,6 +257,8 @@ void write_teach_log(const Route& route, const std::string& path) {
 void write_outputs(const Result& result, const Options& options) {
   const std::string& dir = options.out_dir;
   write_teach_log(result.teach.route, dir + "/teach.jsonl");
+  // The taught route's audit, to set its look-alikes against where the repeats ended wrongly.
+  std::ofstream(dir + "/audit.json") << semvtr::to_json(audit_route(result.teach.route, options.config)).dump() << '\n';
   std::ofstream(dir + "/results.json") << to_json(result, options).dump(2) << '\n';
   std::ofstream(dir + "/report.md") << report_markdown(result, options);
   plot_trajectories(result, options.repeat_world, dir + "/trajectories.png");

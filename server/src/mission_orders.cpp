@@ -94,8 +94,8 @@ RouteManifest MissionRunner::stop_teach() {
   return wait_route_closed(lock);
 }
 
-void MissionRunner::repeat(const std::string& route_id, const std::optional<std::string>& profile,
-                      const json& patch) {
+bool MissionRunner::repeat(const std::string& route_id, const std::optional<std::string>& profile,
+                           const json& patch, const RepeatApproval& approve) {
   if (!is_valid_route_id(route_id))
     throw MissionError(MissionError::Kind::invalid, "route: '" + route_id + "' is not a valid route id");
   Config config = config_.mission;
@@ -115,6 +115,7 @@ void MissionRunner::repeat(const std::string& route_id, const std::optional<std:
   }
   if (loaded.route.keyframes.empty())
     throw MissionError(MissionError::Kind::conflict, "route " + route_id + " has no keyframes");
+  if (approve && !approve(loaded.route, config)) return false;
   std::lock_guard lock(mutex_);
   ensure_idle_locked();
   route_ = loaded.manifest;
@@ -124,6 +125,7 @@ void MissionRunner::repeat(const std::string& route_id, const std::optional<std:
       Pending{Pending::Kind::repeat, loaded.manifest.name, std::move(route), config, Clock::now()});
   if (!airborne(telemetry_)) vehicle_->takeoff();
   hold_commands_ = false;
+  return true;
 }
 
 void MissionRunner::stop_mission(const std::string& reason) {

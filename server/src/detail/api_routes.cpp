@@ -137,6 +137,29 @@ void Api::add_route_store_routes() {
     store_.remove(id);
     return json_response(200, {{"deleted", id}});
   });
+  add("GET", "/api/routes/{id}/audit", Role::observer,
+      RouteDoc("The route's weak stretches before flight: blind, few objects, look-alikes, and its self-similarity")
+          .query_param("profile", profile_schema())
+          .error(404),
+      [this](R r, P p, Role) {
+    const std::string id = route_id_param(p[0]);
+    const auto profile = query_value(r.query(), "profile");
+    Config config;
+    try {
+      config = profile ? Config::named(*profile) : pipeline_.config().mission;
+    } catch (const std::invalid_argument& e) {
+      fail(400, "bad_request", std::string("profile: ") + e.what());
+    }
+    LoadedRoute loaded;
+    try {
+      loaded = store_.load(id);
+    } catch (const StoreError& e) {
+      // Damaged beyond reading: the audit says so (the operator's answer), it is no server fault.
+      if (e.kind != StoreError::Kind::corrupt) throw;
+      return json_response(200, unreadable_route_audit_json(id, e.what()));
+    }
+    return json_response(200, route_audit_json(loaded, audit_route(loaded.route, config)));
+  });
   add("GET", "/api/routes/{id}/keyframes/{k}", Role::observer, RouteDoc("One keyframe: time, pose, objects"), [this](R, P p, Role) {
     const std::string id = route_id_param(p[0]);
     const std::int64_t k = index_param(p[1]);
@@ -185,15 +208,37 @@ void Api::add_mission_routes() {
   });
   add("POST", "/api/repeat", Role::operator_,
       RouteDoc("Relocalize and repeat a route (takes off if needed)")
-          .takes(body_schema({{"route", {{"type", "string"}}}, {"profile", profile_schema()}, {"config", {{"type", "object"}}}}, {"route"})),
+          .takes(body_schema({{"route", {{"type", "string"}}}, {"profile", profile_schema()}, {"config", {{"type", "object"}}},
+                              {"confirm_audit", {{"type", "boolean"}}}}, {"route"}))
+          .error(409),
       [this](R r, P, Role) {
     const json body = parse_object(r, false);
-    only_fields(body, {"route", "profile", "config"});
+    only_fields(body, {"route", "profile", "config", "confirm_audit"});
     const std::string route = *string_field(body, "route", true, 64);
     const auto profile = string_field(body, "profile", false, 64);
     if (body.contains("config") && !body["config"].is_object())
       fail(400, "bad_request", "body.config: expected an object");
-    pipeline_.repeat(route, profile, body.value("config", json::object()));
+    if (body.contains("confirm_audit") && !body["confirm_audit"].is_boolean())
+      fail(400, "bad_request", "body.confirm_audit: expected true or false");
+    // confirm_audit false: audit first and refuse a route with a severe finding; absent (the
+    // clients before the audit) or true: repeat as asked.
+    json refused;
+    const auto approve = [&](const semvtr::Route& taught, const Config& config) {
+      const RouteAudit audit = audit_route(taught, config);
+      if (!audit.severe()) return true;
+      refused = to_json(audit);
+      refused["route"] = route;
+      refused.erase("matrix");  // the findings say what to confirm; GET .../audit has the picture
+      return false;
+    };
+    const bool check = body.contains("confirm_audit") && !body["confirm_audit"].get<bool>();
+    if (!pipeline_.repeat(route, profile, body.value("config", json::object()),
+                          check ? MissionRunner::RepeatApproval(approve) : MissionRunner::RepeatApproval{})) {
+      json out = error_json("audit_unconfirmed", "route " + route +
+                                                     " has severe audit findings: repeat with \"confirm_audit\": true to fly it anyway");
+      out["audit"] = std::move(refused);
+      return json_response(409, out);
+    }
     return status();
   });
   const auto command = [this](std::string pattern, std::string summary, std::function<void()> action) {

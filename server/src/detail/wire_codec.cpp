@@ -130,17 +130,39 @@ json world_json(const World& w) {
             {"success_radius_m", w.repeat.success_radius_m}}}};
 }
 
+namespace {
+// What loading skipped: "torn_tail" and "damaged", absent when nothing was.
+void add_damage(json& out, const LoadedRoute& loaded) {
+  if (loaded.torn_tail) out["torn_tail"] = *loaded.torn_tail;
+  for (const DamagedRange& d : loaded.damaged)
+    out["damaged"].push_back({{"offset", d.offset}, {"size", d.size}, {"first_record", d.first_record},
+                              {"records_lost", d.records_lost}, {"message", d.message}});
+}
+}  // namespace
+
 json route_json(const LoadedRoute& loaded) {
   json out = manifest_json(loaded.manifest);
   out["config"] = loaded.manifest.config;
   out["keyframes"] = json::array();
   for (std::size_t k = 0; k < loaded.route.keyframes.size(); ++k)
     out["keyframes"].push_back(keyframe_json(loaded.route.keyframes[k], std::int64_t(k)));
-  if (loaded.torn_tail) out["torn_tail"] = *loaded.torn_tail;
-  for (const DamagedRange& d : loaded.damaged)
-    out["damaged"].push_back({{"offset", d.offset}, {"size", d.size}, {"first_record", d.first_record},
-                              {"records_lost", d.records_lost}, {"message", d.message}});
+  add_damage(out, loaded);
   return out;
+}
+
+json route_audit_json(const LoadedRoute& loaded, const RouteAudit& audit) {
+  json out = to_json(audit);
+  out["route"] = loaded.manifest.id;
+  out["readable"] = true;
+  add_damage(out, loaded);
+  return out;
+}
+
+json unreadable_route_audit_json(const std::string& id, const std::string& why) {
+  return {{"route", id}, {"readable", false}, {"keyframes", 0}, {"worst", "severe"}, {"matrix", nullptr},
+          {"findings", json::array({{{"kind", "unreadable"}, {"severity", "severe"}, {"keyframes", nullptr},
+                                     {"what", why},
+                                     {"action", "teach the route again: its files cannot be read"}}})}};
 }
 
 json error_json(std::string_view code, std::string_view message) {

@@ -13,6 +13,7 @@
 #include "semvtr/core/config.hpp"
 #include "semvtr/core/detector_stats.hpp"
 #include "semvtr/core/mission.hpp"
+#include "semvtr/core/route_audit.hpp"
 #include "semvtr/core/sequence_matcher.hpp"
 #include "semvtr/core/types.hpp"
 #include "semvtr/drone/vehicle.hpp"
@@ -43,6 +44,11 @@ nlohmann::json keyframe_json(const Keyframe& keyframe, std::int64_t index);
 nlohmann::json world_json(const World& world);
 // GET /api/routes/{id}: the manifest, its configuration, every keyframe and what was damaged.
 nlohmann::json route_json(const LoadedRoute& loaded);
+// GET /api/routes/{id}/audit: the audit (to_json of route_audit.hpp) with the route's id,
+// "readable": true and what loading skipped; for a route whose files cannot be read, a report
+// of one severe "unreadable" finding saying why.
+nlohmann::json route_audit_json(const LoadedRoute& loaded, const RouteAudit& audit);
+nlohmann::json unreadable_route_audit_json(const std::string& id, const std::string& why);
 // {"error": {"code": code, "message": message}}: every REST refusal.
 nlohmann::json error_json(std::string_view code, std::string_view message);
 

@@ -124,8 +124,12 @@ class MissionRunner {
   // then removes its new route and throws.
   RouteManifest teach(const std::string& name, Pilot pilot);
   RouteManifest stop_teach();
-  void repeat(const std::string& route_id, const std::optional<std::string>& profile,
-              const nlohmann::json& config_patch);
+  // `approve`, when given, sees the loaded route and the repeat's configuration before the
+  // repeat starts (outside the lock); false refuses it and repeat returns false (the route audit
+  // asking the operator to confirm).
+  using RepeatApproval = std::function<bool(const Route& route, const Config& config)>;
+  bool repeat(const std::string& route_id, const std::optional<std::string>& profile,
+              const nlohmann::json& config_patch, const RepeatApproval& approve = {});
   void stop_mission(const std::string& reason);
   void takeoff();
   void land();
