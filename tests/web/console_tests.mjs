@@ -17,6 +17,14 @@ async function status(ctx) {
   return res.json();
 }
 
+// Accepts the confirmation a repeat of a route with severe audit findings asks for (the real
+// server's taught route may have none); returns the function that stops accepting.
+function acceptAuditConfirmations(page) {
+  const accept = (d) => { if (/severe audit findings/.test(d.message())) d.accept(); };
+  page.on('dialog', accept);
+  return () => page.off('dialog', accept);
+}
+
 async function screenshot(ctx, page, name) {
   if (!ctx.screenshots) return;
   await page.screenshot({ path: `${ctx.screenshots}/${name}.png` });
@@ -88,7 +96,10 @@ export function defineTests(h, { mock }) {
     await page.click('#btn-sim-reset');
     await waitFor('the repeat button enabled', async () => page.isEnabled('#btn-repeat'), { timeout: 30000 });
     await page.selectOption('#repeat-route', ctx.routeId);
+    const stopAccepting = acceptAuditConfirmations(page);
     await page.click('#btn-repeat');
+    await waitFor('the repeat to start', async () => /relocalizing|repeating|finished/.test(await missionState(page)), { timeout: 30000 })
+      .finally(stopAccepting);
     const shares = new Set();
     const states = [];  // the mission's transitions, for the failure message
     const sampler = setInterval(async () => {
@@ -146,6 +157,42 @@ export function defineTests(h, { mock }) {
     await screenshot(ctx, page, 'route-library');
     await page.evaluate(() => window.scrollTo(0, 0));
   });
+
+  h.test('an opened route shows its audit: the self-similarity picture and its weak stretches', async (ctx) => {
+    const page = ctx.page;
+    await waitFor('the audit', async () => /worst|no findings/.test(await page.textContent('#audit-worst')), { timeout: 20000 });
+    const picture = await pixelStats(page, '#audit-matrix');
+    assert(picture.colours > 8, `the audit picture is blank: ${JSON.stringify(picture)}`);
+    const findings = await page.$$eval('#audit-findings li', (lis) => lis.map((li) => li.textContent));
+    assert(findings.length >= 1, 'the findings list is empty');
+    if (mock) {  // the mock's route has a severe look-alike: listed, and marked on the strip
+      assert(findings.some((f) => /severe/.test(f) && /look-alike/.test(f)), `findings: ${findings.join(' | ')}`);
+      const marked = await page.$$eval('#rd-strip img', (imgs) => imgs.filter((i) => i.style.outline).length);
+      assert(marked > 0, 'no keyframe of the strip is marked');
+    }
+    await page.locator('#audit').scrollIntoViewIfNeeded();
+    await screenshot(ctx, page, 'route-audit');
+    await page.evaluate(() => window.scrollTo(0, 0));
+    assert(page.errors.length === 0, `console errors: ${page.errors.join('; ')}`);
+  });
+
+  if (mock) {
+    h.test('a repeat of a route with severe audit findings asks to confirm, and is not flown when declined', async (ctx) => {
+      const page = ctx.page;
+      await waitFor('the repeat button enabled', async () => page.isEnabled('#btn-repeat'), { timeout: 30000 });
+      await page.selectOption('#repeat-route', ctx.routeId);
+      const repeats = () => ctx.target.received().filter((r) => r.path === '/api/repeat').length;
+      const before = repeats();
+      let asked = '';
+      page.once('dialog', (d) => { asked = d.message(); d.dismiss(); });
+      await page.click('#btn-repeat');
+      await waitFor('the refusal', async () => /severe audit findings/.test(await page.textContent('#control-msg')));
+      assert(/score like/.test(asked) && /landmark/.test(asked), `the question: ${asked}`);
+      assert(!/relocalizing|repeating/.test(await missionState(page)), 'the repeat started although declined');
+      assert(repeats() === before, 'a repeat was sent although declined');
+      assert(page.errors.length === 0, `console errors: ${page.errors.join('; ')}`);
+    });
+  }
 
   h.test('observer mode hides every control and the server refuses an observer', async (ctx) => {
     const obs = await launch();

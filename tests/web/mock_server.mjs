@@ -153,6 +153,21 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
   const status = () => ({ mission: { ...sim.mission }, drone: { ...sim.drone }, camera: CAM, detector: null });
   const broadcast = (msg) => { const s = JSON.stringify({ t: now(), ...msg }); for (const c of clients) c.send(s); };
   const logMsg = (level, message) => broadcast({ type: 'log', level, message });
+  // GET /api/routes/{id}/audit of a mock route: a diagonal, its first fifth alike to its middle
+  // (a severe look-alike), as docs/api.md shapes it.
+  const mockAudit = (r) => {
+    const n = r.keyframes.length, cells = Math.min(n, 60), bin = Math.max(1, Math.ceil(n / 60));
+    const values = [];
+    for (let i = 0; i < cells; i++) for (let j = 0; j < cells; j++) values.push(Math.max(0, 255 - 40 * Math.abs(i - j)) || ((i + j) % 7) * 9);
+    const a = Math.floor(n / 5), mid = Math.floor(n / 2);
+    const findings = n < 10 ? [] : [
+      { kind: 'look_alike', severity: 'severe', keyframes: [0, a], like: [mid, mid + a], score: 0.9, reference: 0.8,
+        what: `keyframes 0-${a} score like keyframes ${mid}-${mid + a}`, action: 'add a landmark there' },
+      { kind: 'few_objects', severity: 'warning', keyframes: [a + 1, a + 3], score: 1, reference: 2,
+        what: `keyframes ${a + 1}-${a + 3} see 1.0 objects on average`, action: 'teach past more objects here' }];
+    return { route: r.id, readable: true, keyframes: n, worst: findings.length ? 'severe' : null, findings,
+      matrix: { keyframes: n, bin, cells, scale: 255, values } };
+  };
   const manifest = (r) => ({ id: r.id, name: r.name, created_utc: r.created_utc, keyframe_count: r.keyframes.length, camera: CAM, metadata: r.metadata });
   const routeRef = (r) => (r ? { id: r.id, name: r.name, keyframe_count: r.keyframes.length } : null);
   const active = () => ['teaching', 'relocalizing', 'repeating'].includes(sim.mission.state);
@@ -322,6 +337,11 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
       }
       return fail(res, 405, 'method_not_allowed', M);
     }
+    if (M === 'GET' && (m = /^\/api\/routes\/([A-Za-z0-9_.-]+)\/audit$/.exec(p))) {
+      const r = routes.get(m[1]);
+      if (!r) return fail(res, 404, 'not_found', `no route ${m[1]}`);
+      return send(res, 200, mockAudit(r));
+    }
     if ((m = /^\/api\/routes\/([A-Za-z0-9_.-]+)\/keyframes\/(\d+)(\/thumbnail\.jpg)?$/.exec(p))) {
       const kf = routes.get(m[1])?.keyframes[Number(m[2])];
       if (!kf) return fail(res, 404, 'not_found', 'no such keyframe');
@@ -357,6 +377,10 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
         const r = routes.get(body?.route);
         if (!r) return fail(res, 404, 'not_found', `no route ${body?.route}`);
         if (!r.keyframes.length) return fail(res, 409, 'conflict', 'the route has no keyframes');
+        if (body?.confirm_audit === false && mockAudit(r).worst === 'severe') {
+          const { matrix, ...audit } = mockAudit(r);
+          return send(res, 409, { error: { code: 'audit_unconfirmed', message: `route ${r.id} has severe audit findings: repeat with "confirm_audit": true to fly it anyway` }, audit });
+        }
         airborne();
         sim.repeatRoute = r; sim.started = now(); sim.k = 0; sim.history = [];
         Object.assign(sim.pose, { x: 0.2, y: -0.1 });

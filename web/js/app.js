@@ -10,6 +10,7 @@ import { ControlsView } from './views/controls.js';
 import { ManualView } from './views/manual.js';
 import { RoutesView } from './views/routes.js';
 import { LogView } from './views/log.js';
+import { AuditView } from './audit.js';
 
 const conn = new Connection();
 const log = new LogView();
@@ -17,13 +18,14 @@ const camera = new CameraView(conn);
 const match = new MatchView(conn, $('camera-img'));
 const heatmap = new HeatmapView();
 const map = new MapView();
+const audit = new AuditView(conn, log, { map, container: $('route-detail'), strip: $('rd-strip') });
 const status = new StatusView();
 const controls = new ControlsView(conn, log);
 const manual = new ManualView(conn, (source) => emergency(source));
 const routes = new RoutesView(conn, log, {
   onRepeat: (id) => { controls.selectRoute(id); $('repeat-form').requestSubmit(); },
   onList: (list) => { status.setRoutes(list); controls.setRoutes(list); },
-  onOpen: (route) => { if (!mission.route || mission.state === 'idle') map.setRoute(route); },
+  onOpen: (route) => { if (!mission.route || mission.state === 'idle') map.setRoute(route); audit.show(route); },
 });
 
 let role = null;

@@ -5,10 +5,11 @@ const STICK_PERIOD_MS = 100;          // 10 Hz while any input is held; the dead
 const BACKOFF_MS = [250, 500, 1000, 2000, 4000, 8000];
 
 export class ApiError extends Error {
-  constructor(status, code, message) {
+  constructor(status, code, message, body = null) {
     super(message || code);
     this.status = status;
     this.code = code;
+    this.body = body;  // the whole answer, e.g. the audit of a refused repeat
   }
 }
 
@@ -52,7 +53,7 @@ export class Connection extends EventTarget {
     try { json = text ? JSON.parse(text) : null; } catch { json = null; }
     if (!res.ok) {
       const err = json && json.error ? json.error : { code: String(res.status), message: text };
-      throw new ApiError(res.status, err.code, err.message);
+      throw new ApiError(res.status, err.code, err.message, json);
     }
     return json;
   }
@@ -66,7 +67,12 @@ export class Connection extends EventTarget {
   deleteRoute(id) { return this.request('DELETE', `/api/routes/${encodeURIComponent(id)}`); }
   teach(name, pilot) { return this.request('POST', '/api/teach', { name, pilot }); }
   teachStop() { return this.request('POST', '/api/teach/stop', {}); }
-  repeat(route) { return this.request('POST', '/api/repeat', { route }); }
+  // confirmAudit false: refused (409 audit_unconfirmed, with the audit) when the route has a
+  // severe finding; true: flown anyway; undefined: not asked (the server does not audit).
+  repeat(route, { confirmAudit } = {}) {
+    return this.request('POST', '/api/repeat', confirmAudit === undefined ? { route } : { route, confirm_audit: confirmAudit });
+  }
+  routeAudit(id) { return this.request('GET', `/api/routes/${encodeURIComponent(id)}/audit`); }
   stop() { return this.request('POST', '/api/stop', {}); }
   takeoff() { return this.request('POST', '/api/drone/takeoff', {}); }
   land() { return this.request('POST', '/api/drone/land', {}); }

@@ -2,6 +2,7 @@
 // reflect the state so the obvious mistakes are not offered.
 import { $, el } from '../util.js';
 import { isActive } from './status.js';
+import { repeatWithAudit } from '../audit.js';
 
 export class ControlsView {
   constructor(conn, log) {
@@ -26,7 +27,7 @@ export class ControlsView {
       ev.preventDefault();
       const id = $('repeat-route').value;
       if (!id) { this.say('error', 'pick a route to repeat'); return; }
-      this.run('repeat', () => conn.repeat(id));
+      this.run('repeat', () => repeatWithAudit(conn, id));
     });
   }
 

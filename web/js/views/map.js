@@ -11,6 +11,8 @@ export class MapView {
     this.world = null;
     this.missing = '';
     this.routePath = null;  // [[x, y], ...] keyframe poses of the active route
+    this.routeId = null;
+    this.layers = [];  // (ctx, X, Y) => void, drawn over the taught path (the audit's weak stretches)
     this.pose = null;
     this.trail = [];
     this.pending = false;
@@ -23,6 +25,7 @@ export class MapView {
   setRoute(route) {
     const pts = (route?.keyframes || []).filter((k) => k.pose).map((k) => [k.pose.x, k.pose.y]);
     this.routePath = pts.length > 1 ? pts : null;
+    this.routeId = route?.id ?? null;
     this.draw();
   }
   resetTrail() { this.trail = []; this.draw(); }
@@ -105,6 +108,7 @@ export class MapView {
       ctx.lineWidth = 2.5;
       polyline(ctx, this.routePath, X, Y);
     }
+    for (const layer of this.layers) layer(ctx, X, Y);
     // start: the taught path's first point; the faint circle is where a repeat may start
     if (planned.length) {
       const [sx0, sy0] = planned[0];
