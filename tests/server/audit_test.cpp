@@ -1,5 +1,8 @@
 // GET /api/routes/{id}/audit and the repeat's audit confirmation, over real sockets on 127.0.0.1.
 
+#include <sys/wait.h>
+
+#include <cstdio>
 #include <fstream>
 
 #include <catch2/catch.hpp>
@@ -128,4 +131,38 @@ TEST_CASE("a repeat asking for the audit of a route without severe findings star
   CHECK(http(s.port(), "POST", "/api/repeat", s.op(), R"({"route": "once", "confirm_audit": false})").status == 200);
   CHECK(http(s.port(), "POST", "/api/stop", s.op()).status == 200);
   CHECK(http(s.port(), "POST", "/api/repeat", s.op(), R"({"route": "once", "confirm_audit": 1})").status == 400);
+}
+
+namespace {
+
+// `semvtr ARGS` with stderr joined: its exit status and output.
+std::pair<int, std::string> run_semvtr(const std::string& args) {
+  FILE* pipe = popen((std::string(SEMVTR_BINARY) + " " + args + " 2>&1").c_str(), "r");
+  REQUIRE(pipe);
+  std::string out;
+  char buf[4096];
+  while (std::size_t got = std::fread(buf, 1, sizeof buf, pipe)) out.append(buf, got);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+}  // namespace
+
+TEST_CASE("semvtr route audit prints the findings and exits 3 on a severe one", "[audit][cli]") {
+  TempDir dir;
+  RouteStore store(dir.path);
+  store.save("twice", grid_route(true), json::object());
+  store.save("once", grid_route(false), json::object());
+  const auto [status, text] = run_semvtr("route audit twice --data " + dir.path.string());
+  CHECK(status == 3);
+  CHECK(text.find("severe look_alike 0-") != std::string::npos);
+  const auto [clean, clean_text] = run_semvtr("route audit once --json --data " + dir.path.string());
+  CHECK(clean == 0);
+  const json a = json::parse(clean_text);
+  CHECK(a["route"] == "once");
+  CHECK(a["findings"].empty());
+  const auto [missing, missing_text] = run_semvtr("route audit nope --data " + dir.path.string());
+  CHECK(missing != 0);
+  CHECK(missing != 3);
+  CHECK(missing_text.find("nope") != std::string::npos);
 }
