@@ -26,7 +26,7 @@ semvtr_test(core_tests
   SOURCES core/json_reader_test.cpp core/config_test.cpp core/similarity_test.cpp core/sequence_matcher_test.cpp
           core/line_search_test.cpp core/scene_index_test.cpp
           core/funnel_controller_test.cpp core/lateral_offset_test.cpp core/mission_test.cpp
-          core/flicker_filter_test.cpp core/label_vote_test.cpp
+          core/flicker_filter_test.cpp core/label_vote_test.cpp core/route_audit_test.cpp
   LIBS semvtr_core)
 target_include_directories(core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 
@@ -119,7 +119,7 @@ semvtr_test(server_tests
           server/mission_test.cpp server/bebop_e2e_test.cpp server/detector_telemetry_test.cpp
           server/connection_test.cpp server/boundary_test.cpp
           server/route_recorder_test.cpp server/fault_test.cpp server/teach_start_test.cpp
-          server/api_dispatch_test.cpp
+          server/api_dispatch_test.cpp server/audit_test.cpp
   LIBS semvtr_server semvtr_bebop semvtr_detector Boost::headers Threads::Threads opencv_core)
 # boundary_test runs the io loop of server/src/detail directly.
 target_include_directories(server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
