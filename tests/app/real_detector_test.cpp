@@ -167,6 +167,7 @@ TEST_CASE("without a real detector the experiment's figures are those from befor
   o.config.controller.pair_turned = false;
   o.config.mission.end_scale_position_fraction = 0.0;
   o.config.mission.end_scale_window = 3;
+  o.config.mission.end_reference_keyframes = 1;
   o.trials = 3;
   o.jobs = 2;
   const auto result = experiment::run(o);
