@@ -18,7 +18,6 @@
 #include "semvtr/drone/bebop/bebop_link.hpp"
 #include "semvtr/drone/simulated_drone.hpp"
 #include "semvtr/server/server.hpp"
-#include "semvtr/server/simulator_control.hpp"
 
 namespace semvtr::app {
 namespace {
@@ -161,17 +160,14 @@ int run_serve(const Args& args) {
   const sigset_t signals = block_stop_signals();
 
   std::shared_ptr<Vehicle> vehicle;
-  std::optional<World> world;
-  std::unique_ptr<server::SimulatorControl> simulator;
   server::FrameDetector detect;
   std::shared_ptr<AsyncDetector> detector;
   if (parsed.drone == "sim") {
-    world = parsed.world_file.empty() ? default_world() : world_named(parsed.world_file);
+    const World world = parsed.world_file.empty() ? default_world() : world_named(parsed.world_file);
     SimulatedDroneOptions options;
     options.model_detections = !parsed.model_given;  // else the network reads the pictures
-    auto drone = std::make_shared<SimulatedDrone>(*world, options);
+    auto drone = std::make_shared<SimulatedDrone>(world, options);
     drone->start();
-    simulator = server::make_simulator_control(drone);
     vehicle = drone;
   } else {
     auto link = std::make_shared<bebop::BebopLink>(parsed.bebop);
@@ -187,7 +183,7 @@ int run_serve(const Args& args) {
     detect = server::latest_result_detector(detector);
   }
 
-  server::Server server(parsed.server, vehicle, world, std::move(simulator), std::move(detect));
+  server::Server server(parsed.server, vehicle, std::move(detect));
   server.start();
   std::cout << "semvtr serve: " << vehicle->describe() << "\n"
             << "  operator: " << server.operator_url() << "\n"

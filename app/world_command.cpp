@@ -3,7 +3,6 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
-#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -12,6 +11,7 @@
 
 #include "commands.hpp"
 #include "options.hpp"
+#include "semvtr/core/angles.hpp"
 #include "semvtr/drone/simulator.hpp"
 #include "semvtr/drone/world_generator.hpp"
 
@@ -72,7 +72,7 @@ Pose pose_value(const std::string& text) {
   if (!(in >> v[0] >> comma[0] >> v[1] >> comma[1] >> v[2] >> comma[2] >> v[3]) || !(in >> std::ws).eof() ||
       comma[0] != ',' || comma[1] != ',' || comma[2] != ',')
     throw std::invalid_argument("--at expects X,Y,Z,YAW_DEG (4 numbers), got '" + text + "'");
-  return {v[0], v[1], v[2], v[3] * std::numbers::pi / 180};
+  return {v[0], v[1], v[2], deg_to_rad(v[3])};
 }
 
 int render(const Args& args) {

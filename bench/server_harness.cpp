@@ -16,7 +16,6 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/websocket.hpp>
 
-#include "semvtr/server/simulator_control.hpp"
 
 extern char** environ;
 
@@ -129,7 +128,7 @@ std::unique_ptr<server::Server> make_server(const std::filesystem::path& data, d
   config.port = 0;
   config.data_dir = data;
   config.io_threads = 1;
-  auto server = std::make_unique<server::Server>(config, drone, world, server::make_simulator_control(drone));
+  auto server = std::make_unique<server::Server>(config, drone);
   server->start();
   return server;
 }

@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "fuzz_support.hpp"
-#include "semvtr/drone/world.hpp"
+#include "semvtr/drone/simulator_control.hpp"
 
 namespace semvtr::fuzz {
 namespace {
@@ -15,8 +15,9 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using server::detail::HttpResponse;
 
-// Answers like a drone on the ground (or in the air), and does nothing: the pipeline never runs.
-class IdleVehicle : public Vehicle {
+// Answers like a simulated drone on the ground (or in the air), and does nothing: the pipeline
+// never runs. A simulator, so that the world map and the simulator's orders are reached too.
+class IdleVehicle : public Vehicle, public SimulatorControl {
  public:
   explicit IdleVehicle(FlyingState state) { telemetry_.flying_state = state; }
   void takeoff() override {}
@@ -27,9 +28,16 @@ class IdleVehicle : public Vehicle {
   Telemetry telemetry() const override { return telemetry_; }
   CameraSize camera() const override { return {320, 240}; }
   std::string describe() const override { return "fuzz vehicle"; }
+  SimulatorControl* simulator() override { return this; }
+  const World& world() const override { return world_; }
+  void start_autopilot() override {}
+  bool autopilot_active() const override { return false; }
+  void stop_autopilot() override {}
+  void reset_to_start() override {}
 
  private:
   Telemetry telemetry_;
+  const World world_ = default_world();
 };
 
 void write_file(const fs::path& path, std::string_view text) {
@@ -57,7 +65,6 @@ struct Scratch {
   }
   fs::path root;
   server::detail::Tokens tokens;
-  const World world = default_world();
 };
 
 Scratch& scratch() {
@@ -97,8 +104,8 @@ ApiFixture::ApiFixture(FlyingState vehicle_state)
     : store_(fresh_store(scratch().root / "data")),
       pipeline_(std::make_unique<server::Pipeline>(std::make_shared<IdleVehicle>(vehicle_state),
                                                    *store_, hub_, server::PipelineConfig{})),
-      api_(std::make_unique<server::detail::Api>(*pipeline_, *store_, scratch().tokens, scratch().world,
-                                                 scratch().root / "web", "fuzz")) {}
+      api_(std::make_unique<server::detail::Api>(*pipeline_, *store_, scratch().tokens, scratch().root / "web",
+                                                 "fuzz")) {}
 
 ApiFixture::~ApiFixture() = default;
 

@@ -2,7 +2,6 @@
 # (listener, http_session, websocket_session, mjpeg_session, server).
 add_library(semvtr_server
   src/hub.cpp
-  src/simulator_control.cpp
   src/teach_recording.cpp
   src/mission_orders.cpp
   src/mission_runner.cpp

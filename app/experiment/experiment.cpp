@@ -13,6 +13,7 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "semvtr/core/angles.hpp"
 #include "semvtr/core/mission.hpp"
 #include "semvtr/drone/repeat_start.hpp"
 #include "semvtr/drone/simulator.hpp"
@@ -69,11 +70,11 @@ VehicleState own_state(const Simulator& sim, bool with_pose) {
 }
 
 nlohmann::json pose_json(const Pose& p) {
-  return {{"x", p.x}, {"y", p.y}, {"z", p.z}, {"yaw_deg", p.yaw * 180.0 / M_PI}};
+  return {{"x", p.x}, {"y", p.y}, {"z", p.z}, {"yaw_deg", rad_to_deg(p.yaw)}};
 }
 
 void log_tick(std::ostream& log, double t, const Pose& pose, double heading_rad, const Mission::Step& step) {
-  nlohmann::json j = {{"t", t}, {"pose", pose_json(pose)}, {"heading_deg", heading_rad * 180 / M_PI},
+  nlohmann::json j = {{"t", t}, {"pose", pose_json(pose)}, {"heading_deg", rad_to_deg(heading_rad)},
                       {"state", to_string(step.state)}};
   j["command"] = {{"forward", step.command.forward}, {"lateral", step.command.lateral},
                   {"vertical", step.command.vertical}, {"yaw_rate", step.command.yaw_rate}};

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "experiment.hpp"
+#include "semvtr/core/angles.hpp"
 #include "stats.hpp"
 #include "semvtr/core/mission.hpp"
 
@@ -50,7 +51,7 @@ double teach_heading_bias_deg(const Route& route) {
   if (route.keyframes.empty()) return 0.0;
   const auto& k = route.keyframes.front();
   if (!k.heading_rad || !k.T_world_body) return 0.0;
-  return std::remainder(*k.heading_rad - k.T_world_body->yaw, 2 * M_PI) * 180 / M_PI;
+  return rad_to_deg(heading_turn(*k.heading_rad, k.T_world_body->yaw));
 }
 
 nlohmann::json detector_json(const Result& result, const Options& options) {
@@ -87,7 +88,7 @@ nlohmann::json to_json(const Result& result, const Options& options) {
   for (const auto& t : result.trials) {
     trials.push_back({{"seed", t.seed},
                       {"start", {{"x", t.start.x}, {"y", t.start.y}, {"z", t.start.z},
-                                 {"yaw_deg", t.start.yaw * 180.0 / M_PI}}},
+                                 {"yaw_deg", rad_to_deg(t.start.yaw)}}},
                       {"outcome", t.outcome},
                       {"detail", t.detail},
                       {"endpoint_error_m", t.endpoint_error_m},
@@ -147,7 +148,7 @@ std::string report_markdown(const Result& result, const Options& options) {
   for (std::size_t i = 0; i < result.trials.size(); ++i) {
     const auto& t = result.trials[i];
     md << "| " << i << " | " << t.seed << " | (" << t.start.x << ", " << t.start.y << ", " << t.start.z
-       << ", " << std::lround(t.start.yaw * 180.0 / M_PI) << "°) | " << t.outcome
+       << ", " << std::lround(rad_to_deg(t.start.yaw)) << "°) | " << t.outcome
        << (t.detail.empty() ? "" : " (" + t.detail + ")") << " | " << t.endpoint_error_m << " | "
        << t.completion_time_s << " | " << t.relocalized_after_s << " | "
        << std::lround(100 * t.route_fraction) << " % | " << t.detector_frames << " | " << t.detections << " |\n";
@@ -243,8 +244,8 @@ void write_teach_log(const Route& route, const std::string& path) {
     nlohmann::json j = {{"index", i}, {"t", kf.timestamp_s}};
     if (kf.T_world_body)
       j["pose"] = {{"x", kf.T_world_body->x}, {"y", kf.T_world_body->y}, {"z", kf.T_world_body->z},
-                   {"yaw_deg", kf.T_world_body->yaw * 180.0 / M_PI}};
-    if (kf.heading_rad) j["heading_deg"] = *kf.heading_rad * 180.0 / M_PI;
+                   {"yaw_deg", rad_to_deg(kf.T_world_body->yaw)}};
+    if (kf.heading_rad) j["heading_deg"] = rad_to_deg(*kf.heading_rad);
     if (kf.altitude_m) j["altitude_m"] = *kf.altitude_m;
     j["objects"] = nlohmann::json::array();
     for (const auto& o : kf.scene.objects)

@@ -3,13 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "semvtr/core/angles.hpp"
+
 namespace semvtr {
 namespace {
 
 constexpr double kMinDrop_m = 0.2;
-constexpr double kMinDownAngle_rad = 3.0 * M_PI / 180.0;
+constexpr double kMinDownAngle_rad = deg_to_rad(3.0);
 // Bearings turned past this lie behind the image plane's usable part: pinned there, far outside.
-constexpr double kMaxBearing_rad = 80.0 * M_PI / 180.0;
+constexpr double kMaxBearing_rad = deg_to_rad(80.0);
 
 double turned_u(double u, double turn_rad, double cx, double focal) {
   const double bearing = std::atan((u - cx) / focal) + turn_rad;  // right of the axis positive
@@ -19,13 +21,13 @@ double turned_u(double u, double turn_rad, double cx, double focal) {
 }  // namespace
 
 double focal_px(int width_px, const CameraLens& lens) {
-  return 0.5 * width_px / std::tan(0.5 * lens.hfov_deg * M_PI / 180.0);
+  return 0.5 * width_px / std::tan(deg_to_rad(0.5 * lens.hfov_deg));
 }
 
 std::optional<double> range_from_top(const Box& box, double drop_m, CameraSize image, const CameraLens& lens,
                                      double border_px) {
   if (box.y1 <= border_px || drop_m < kMinDrop_m || image.width_px <= 0) return std::nullopt;
-  const double down = -lens.pitch_deg * M_PI / 180.0 +
+  const double down = deg_to_rad(-lens.pitch_deg) +
                       std::atan((box.y1 - 0.5 * image.height_px) / focal_px(image.width_px, lens));
   if (down < kMinDownAngle_rad) return std::nullopt;
   return drop_m / std::tan(down);

@@ -1,5 +1,6 @@
 #include "semvtr/core/funnel_controller.hpp"
 
+#include "semvtr/core/angles.hpp"
 #include "semvtr/core/camera_geometry.hpp"
 
 #include <algorithm>
@@ -97,7 +98,7 @@ FunnelController::FunnelController(std::shared_ptr<const Route> route, Controlle
   lateral_reference_.reserve(kf.size());
   for (std::size_t i = 0; i < kf.size(); ++i)
     lateral_reference_.push_back(completed_scene(*route_, static_cast<int>(i), config_.lateral_reference_keyframes,
-                                                 config_.lateral_reference_max_turn_deg * M_PI / 180.0));
+                                                 deg_to_rad(config_.lateral_reference_max_turn_deg)));
 }
 
 bool FunnelController::faces_alike(const Keyframe& keyframe, std::optional<double> heading_rad) const {

@@ -187,7 +187,7 @@ bool Repeater::turning_at_start(double t_s, const VehicleState& vehicle) const {
       !start_s_ || t_s - *start_s_ > mission.recover_s)
     return false;
   const auto turn = turn_to_heading_ahead(*route_, KeyframeIndex{0}, mission.recover_lead_keyframes, vehicle.heading_rad);
-  return turn && std::abs(*turn) > mission.start_settle_deg * M_PI / 180.0;
+  return turn && std::abs(*turn) > deg_to_rad(mission.start_settle_deg);
 }
 
 // How far the vehicle has moved (its own velocity, integrated) since it last was localized.

@@ -2,20 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
+
+#include "semvtr/core/angles.hpp"
 
 namespace semvtr::detail {
-namespace {
-constexpr double kDegToRad = std::numbers::pi / 180.0;
-}
 
 PinholeCamera::PinholeCamera(const CameraModel& model, const Pose& T_world_body)
     : eye_{T_world_body.x, T_world_body.y, T_world_body.z},
       cos_yaw_(std::cos(T_world_body.yaw)),
       sin_yaw_(std::sin(T_world_body.yaw)),
-      cos_pitch_(std::cos(model.pitch_deg * kDegToRad)),
-      sin_pitch_(std::sin(model.pitch_deg * kDegToRad)),
-      f_(0.5 * model.width_px / std::tan(0.5 * model.hfov_deg * kDegToRad)),
+      cos_pitch_(std::cos(model.pitch_deg * kRadiansPerDegree)),
+      sin_pitch_(std::sin(model.pitch_deg * kRadiansPerDegree)),
+      f_(0.5 * model.width_px / std::tan(0.5 * model.hfov_deg * kRadiansPerDegree)),
       cx_(0.5 * model.width_px),
       cy_(0.5 * model.height_px),
       width_(model.width_px),
@@ -57,7 +55,7 @@ std::vector<Point3> clip_near(const std::vector<Point3>& poly, double near_m) {
 
 Point3 box_point(const WorldObject& o, double fx, double fy, double fz) {
   const double lx = (fx - 0.5) * o.size.x, ly = (fy - 0.5) * o.size.y;
-  const double c = std::cos(o.yaw_deg * kDegToRad), s = std::sin(o.yaw_deg * kDegToRad);
+  const double c = std::cos(o.yaw_deg * kRadiansPerDegree), s = std::sin(o.yaw_deg * kRadiansPerDegree);
   return {o.position.x + c * lx - s * ly, o.position.y + s * lx + c * ly, o.position.z + fz * o.size.z};
 }
 
@@ -84,7 +82,7 @@ double distance_to_segment(const Point2& p, const Point2& a, const Point2& b) {
 
 double distance_to_footprint(const Point2& p, const WorldObject& o) {
   // In the object's own frame the footprint is an axis-aligned rectangle.
-  const double c = std::cos(o.yaw_deg * kDegToRad), s = std::sin(o.yaw_deg * kDegToRad);
+  const double c = std::cos(o.yaw_deg * kRadiansPerDegree), s = std::sin(o.yaw_deg * kRadiansPerDegree);
   const double dx = p.x - o.position.x, dy = p.y - o.position.y;
   const double lx = std::abs(c * dx + s * dy) - 0.5 * o.size.x;
   const double ly = std::abs(-s * dx + c * dy) - 0.5 * o.size.y;

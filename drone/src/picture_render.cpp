@@ -10,11 +10,11 @@
 
 #include "detail/picture.hpp"
 #include "detail/random.hpp"
+#include "semvtr/core/angles.hpp"
 
 namespace semvtr::detail {
 namespace {
 
-constexpr double kDegToRad = std::numbers::pi / 180;
 constexpr double kMinArea_px2 = 1;  // a picture projecting smaller than this (edge-on) is not drawn
 
 Point3 add(const Point3& a, const Point3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
@@ -29,7 +29,7 @@ struct Quad {
 Quad picture_quad(const WorldObject& o, const Picture& picture, const Point3& eye) {
   const double scale = std::min(o.size.x / picture.width(), o.size.z / picture.height());
   const double w = scale * picture.width(), h = scale * picture.height();
-  double rx = std::cos(o.yaw_deg * kDegToRad), ry = std::sin(o.yaw_deg * kDegToRad);
+  double rx = std::cos(o.yaw_deg * kRadiansPerDegree), ry = std::sin(o.yaw_deg * kRadiansPerDegree);
   const double dx = o.position.x - eye.x, dy = o.position.y - eye.y, d = std::hypot(dx, dy);
   if (o.appearance->facing == Appearance::Facing::camera && d > 1e-9) rx = dy / d, ry = -dx / d;  // the eye's right
   return {{o.position.x - 0.5 * w * rx, o.position.y - 0.5 * w * ry, o.position.z + h}, {w * rx, w * ry, 0}, {0, 0, -h}};

@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <numbers>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
 
 #include "detail/geometry.hpp"
 #include "detail/picture_render.hpp"
+#include "semvtr/core/angles.hpp"
 #include "semvtr/drone/simulator.hpp"
 
 namespace semvtr {
@@ -102,7 +102,7 @@ void draw_wall(Painter& paint, const Wall& w, const Point3& eye) {
 
 void draw_object(Painter& paint, cv::Mat& image, const detail::PinholeCamera& camera, const WorldObject& o,
                  bool with_name) {
-  const double c = std::cos(o.yaw_deg * std::numbers::pi / 180), s = std::sin(o.yaw_deg * std::numbers::pi / 180);
+  const double c = std::cos(deg_to_rad(o.yaw_deg)), s = std::sin(deg_to_rad(o.yaw_deg));
   const auto corner = [&](int i, int j, int k) { return detail::box_point(o, i, j, k); };
   struct Face {
     std::array<int, 12> ijk;  // four corners, (i, j, k) each

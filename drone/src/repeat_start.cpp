@@ -8,6 +8,7 @@
 
 #include "detail/geometry.hpp"
 #include "detail/random.hpp"
+#include "semvtr/drone/teach_path.hpp"
 
 namespace semvtr {
 
@@ -78,7 +79,7 @@ Pose sample_repeat_start(const World& world, std::mt19937_64& rng) {
   if (path.empty() || rep.altitudes_m.empty())
     throw std::invalid_argument(world.source + ": repeat starts need teach.path and repeat.altitudes_m");
   const Reachable reachable(world);
-  const double along = path.size() > 1 ? std::atan2(path[1].y - path[0].y, path[1].x - path[0].x) : 0.0;
+  const double along = teach_start_pose(world.teach).yaw;
   for (int i = 0; i < kTries; ++i) {
     const double radius = rep.start_radius_m * std::sqrt(detail::uniform01(rng));  // uniform in area
     const double angle = detail::uniform(rng, -kPi, kPi);

@@ -150,6 +150,8 @@ Pose SimulatedDrone::reset_to_repeat_start() {
   return start;
 }
 
+void SimulatedDrone::reset_to_start() { reset(teach_start_pose(world_.teach), FlyingState::hovering); }
+
 void SimulatedDrone::start_autopilot() {
   std::lock_guard lock(mutex_);
   autopilot_.emplace(world_);

@@ -8,11 +8,12 @@
 #include "detail/geometry.hpp"
 #include "detail/picture_render.hpp"
 #include "detail/random.hpp"
+#include "semvtr/core/angles.hpp"
+#include "semvtr/drone/teach_path.hpp"
 
 namespace semvtr {
 namespace {
 
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kBatteryLife_s = 20 * 60;  // a Bebop 2 flies about 20 minutes
 constexpr double kMovingCommand = 0.01;     // |command| above this counts as flying
 constexpr double kMovingSpeed_mps = 0.05;
@@ -28,7 +29,7 @@ bool airborne(FlyingState s) {
          s == FlyingState::landing;
 }
 
-constexpr double kHeadingBiasSigma_rad = 2.0 * M_PI / 180.0;
+constexpr double kHeadingBiasSigma_rad = deg_to_rad(2.0);
 
 // Fraction of the way a first-order lag of time constant tau moves towards its target in h.
 double lag_gain(double h, double tau) { return tau > 0 ? 1 - std::exp(-h / tau) : 1.0; }
@@ -50,11 +51,7 @@ Simulator::Simulator(World world, std::uint64_t seed)
   std::set<int> classes;
   for (const auto& o : world_.objects) classes.insert(o.class_id);
   world_classes_.assign(classes.begin(), classes.end());
-  const auto& path = world_.teach.path;
-  Pose start;
-  if (!path.empty()) start = {path[0].x, path[0].y, 0, 0};
-  if (path.size() >= 2) start.yaw = std::atan2(path[1].y - path[0].y, path[1].x - path[0].x);
-  reset(start, FlyingState::landed);
+  reset(teach_start_pose(world_.teach), FlyingState::landed);
 }
 
 void Simulator::reset(const Pose& start, FlyingState state) {
@@ -139,7 +136,7 @@ void Simulator::fly(const VelocityCommand& command, double h) {
   forward_mps_ += a * (clamp1(command.forward) * v.max_speed_mps - forward_mps_);
   left_mps_ += a * (clamp1(command.lateral) * v.max_speed_mps - left_mps_);
   up_mps_ += a * (clamp1(command.vertical) * v.max_speed_mps - up_mps_);
-  yaw_rate_rps_ += a * (clamp1(command.yaw_rate) * v.max_yaw_rate_dps * kDegToRad - yaw_rate_rps_);
+  yaw_rate_rps_ += a * (clamp1(command.yaw_rate) * v.max_yaw_rate_dps * kRadiansPerDegree - yaw_rate_rps_);
 
   if (v.drift_sigma_mps > 0) {
     // Ornstein-Uhlenbeck: exact discretisation, stationary std drift_sigma_mps.
@@ -192,7 +189,7 @@ Telemetry Simulator::telemetry() const {
   t.battery_percent = battery;
   t.flying_state = state_;
   t.altitude_m = pose_.z;
-  t.yaw_rad = std::remainder(pose_.yaw + heading_bias_rad_, 2 * M_PI);
+  t.yaw_rad = std::remainder(pose_.yaw + heading_bias_rad_, 2 * std::numbers::pi);
   const double c = std::cos(pose_.yaw), s = std::sin(pose_.yaw);
   const bool moving = airborne(state_);
   t.speed_x_mps = moving ? c * forward_mps_ - s * left_mps_ + drift_x_mps_ : 0;

@@ -6,6 +6,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "semvtr/core/angles.hpp"
+
 namespace semvtr {
 namespace {
 
@@ -128,11 +130,21 @@ std::vector<Pose> TeachPath::sample(double spacing_m) const {
   return out;
 }
 
+Pose teach_start_pose(const TeachSpec& teach) {
+  const auto& path = teach.path;
+  const bool has_segment = std::any_of(path.begin(), path.end(), [&](const Point2& p) {
+    return std::hypot(p.x - path[0].x, p.y - path[0].y) > kTiny;  // as TeachPath drops repeats
+  });
+  if (has_segment) return TeachPath(teach).pose_at(0);
+  const Point2 first = path.empty() ? Point2{} : path[0];
+  return {first.x, first.y, teach.altitude_m, 0};
+}
+
 TeachAutopilot::TeachAutopilot(const World& world)
     : path_(world.teach),
       speed_mps_(world.teach.speed_mps),
       max_speed_mps_(world.vehicle.max_speed_mps),
-      max_yaw_rate_rps_(world.vehicle.max_yaw_rate_dps * kPi / 180),
+      max_yaw_rate_rps_(deg_to_rad(world.vehicle.max_yaw_rate_dps)),
       response_time_s_(world.vehicle.response_time_s) {}
 
 VelocityCommand TeachAutopilot::command(const Pose& T) {

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <stdexcept>
 
 #include "detail/geometry.hpp"
 #include "detail/random.hpp"
 #include "generator/layout.hpp"
+#include "semvtr/core/angles.hpp"
 #include "semvtr/drone/repeat_start.hpp"
 #include "semvtr/drone/simulator.hpp"
 #include "semvtr/drone/teach_path.hpp"
@@ -69,7 +69,7 @@ bool mend_at(World& w, const Layout& layout, const Pose& at, Simulator& sim, con
     const double cx = std::cos(at.yaw), sy = std::sin(at.yaw);
     o.position.x = at.x + ahead * cx - lateral * sy;
     o.position.y = at.y + ahead * sy + lateral * cx;
-    o.yaw_deg = at.yaw * 180 / std::numbers::pi + (detail::uniform01(rng) < 0.5 ? 0 : 90);
+    o.yaw_deg = rad_to_deg(at.yaw) + (detail::uniform01(rng) < 0.5 ? 0 : 90);
     o.id = generator::object_id(w, name);
     if (expected_detection(sim, o) <= 0 || !generator::placeable(w, o, clearance_of(w, c))) continue;
     w.objects.push_back(o);

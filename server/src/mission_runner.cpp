@@ -38,11 +38,11 @@ std::string_view to_string(CommandSource source) {
 constexpr auto kFaultReportInterval = std::chrono::seconds(5);
 
 MissionRunner::MissionRunner(std::shared_ptr<Vehicle> vehicle, RouteStore& store, PipelineConfig config,
-                             std::unique_ptr<SimulatorControl> simulator, std::unique_ptr<MissionObserver> observer)
+                             std::unique_ptr<MissionObserver> observer)
     : vehicle_(std::move(vehicle)),
       store_(store),
       config_(std::move(config)),
-      simulator_(std::move(simulator)),
+      simulator_(vehicle_->simulator()),
       observer_(std::move(observer)),
       camera_(vehicle_->camera()),
       description_(vehicle_->describe()),
@@ -87,7 +87,7 @@ void MissionRunner::choose_command_locked(const std::optional<Mission::Step>& st
     send_command_locked(step ? step->command : last_command_, CommandSource::mission);
   } else if (state == MissionState::teaching && pilot_ == Pilot::autopilot) {
     last_source_ = CommandSource::autopilot;
-    if (simulator_ && !simulator_->teach_autopilot_active())
+    if (simulator_ && !simulator_->autopilot_active())
       finish_teach_locked("the autopilot reached the end of the teach path");
   } else if (airborne(telemetry_) && !hold_commands_) {
     const bool fresh = manual_allowed_locked() && Clock::now() - stick_time_ < config_.deadman;

@@ -10,9 +10,8 @@ namespace semvtr::server {
 constexpr auto kFaultPause = std::chrono::milliseconds(20);
 
 Pipeline::Pipeline(std::shared_ptr<Vehicle> vehicle, RouteStore& store, Hub& hub,
-                   PipelineConfig config, std::unique_ptr<SimulatorControl> simulator,
-                   FrameDetector detector)
-    : MissionRunner(vehicle, store, config, std::move(simulator),
+                   PipelineConfig config, FrameDetector detector)
+    : MissionRunner(vehicle, store, config,
                     // detector_stats() is asked only by steps, once the pipeline is whole
                     std::make_unique<detail::LiveStreams>(hub, config, vehicle->camera(),
                                                           [this] { return detector_stats(); })),

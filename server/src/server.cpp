@@ -38,16 +38,13 @@ fs::path default_web_dir() {
 }
 
 struct Server::Impl {
-  Impl(ServerConfig c, std::shared_ptr<Vehicle> vehicle, std::optional<World> world,
-       std::unique_ptr<SimulatorControl> simulator, FrameDetector detector)
+  Impl(ServerConfig c, std::shared_ptr<Vehicle> vehicle, FrameDetector detector)
       : config(std::move(c)),
         data_lock(config.data_dir),
         store(recovered_store(config.data_dir)),
         tokens(detail::Tokens::load_or_create(config.data_dir)),
-        pipeline(std::move(vehicle), store, hub, with_world(config.pipeline, world), std::move(simulator),
-                 std::move(detector)),
-        api(pipeline, store, tokens, std::move(world), config.web_dir.empty() ? default_web_dir() : config.web_dir,
-            SEMVTR_VERSION),
+        pipeline(vehicle, store, hub, with_world(config.pipeline, vehicle->simulator()), std::move(detector)),
+        api(pipeline, store, tokens, config.web_dir.empty() ? default_web_dir() : config.web_dir, SEMVTR_VERSION),
         context(std::make_shared<detail::ServerContext>(api, hub, config)) {}
 
   // Recovery runs here, before the pipeline exists, so no teach of this process is under way.
@@ -57,8 +54,8 @@ struct Server::Impl {
     return store;
   }
 
-  static PipelineConfig with_world(PipelineConfig p, const std::optional<World>& world) {
-    if (world && p.world_name.empty()) p.world_name = world->name;
+  static PipelineConfig with_world(PipelineConfig p, const SimulatorControl* simulator) {
+    if (simulator && p.world_name.empty()) p.world_name = simulator->world().name;
     return p;
   }
 
@@ -76,10 +73,8 @@ struct Server::Impl {
   bool started = false, stopped = false;
 };
 
-Server::Server(ServerConfig config, std::shared_ptr<Vehicle> vehicle, std::optional<World> world,
-               std::unique_ptr<SimulatorControl> simulator, FrameDetector detector)
-    : impl_(std::make_unique<Impl>(std::move(config), std::move(vehicle), std::move(world), std::move(simulator),
-                                   std::move(detector))) {}
+Server::Server(ServerConfig config, std::shared_ptr<Vehicle> vehicle, FrameDetector detector)
+    : impl_(std::make_unique<Impl>(std::move(config), std::move(vehicle), std::move(detector))) {}
 
 Server::~Server() { stop(); }
 

@@ -59,7 +59,7 @@ RouteManifest MissionRunner::start_teach_locked(const std::string& id, const std
   pilot_ = pilot;
   pending_ = std::make_unique<Pending>(Pending{Pending::Kind::teach, name, nullptr, {}, Clock::now()});
   if (pilot == Pilot::autopilot)
-    simulator_->start_teach_autopilot();  // puts the drone hovering at the start of the path
+    simulator_->start_autopilot();  // puts the drone hovering at the start of the path
   else if (!airborne(telemetry_))
     vehicle_->takeoff();
   hold_commands_ = false;
@@ -79,13 +79,13 @@ void MissionRunner::finish_writes() {
 }
 
 void MissionRunner::finish_teach_locked(const std::string& why) {
-  if (pilot_ == Pilot::autopilot && simulator_) simulator_->stop_teach_autopilot();
+  if (pilot_ == Pilot::autopilot && simulator_) simulator_->stop_autopilot();
   end_teach_locked(mission_.finish_teach(), why, json::object());
 }
 
 // A fault ends the teach as aborted; every keyframe written before it stays in the route.
 void MissionRunner::abort_teach_locked(const std::string& fault) {
-  if (pilot_ == Pilot::autopilot && simulator_) simulator_->stop_teach_autopilot();
+  if (pilot_ == Pilot::autopilot && simulator_) simulator_->stop_autopilot();
   const std::string reason =
       "teach aborted: " + fault + "; " + std::to_string(kept_keyframes_locked()) + " keyframes kept";
   end_teach_locked(mission_.abort_teach(reason), "aborted", {{"aborted", reason}});

@@ -1,10 +1,12 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <numbers>
 #include <memory>
 
 #include "pinhole.hpp"
 #include "semvtr/core/funnel_controller.hpp"
+#include "semvtr/core/angles.hpp"
 
 using namespace semvtr;
 
@@ -196,7 +198,7 @@ TEST_CASE("past a corner, keyframes taught facing away do not steer the funnel",
   r.camera = {1000, 500};
   for (int i = 0; i < 30; ++i) {
     const bool turned = i >= 10;
-    r.keyframes.push_back({Scene{{obj(turned ? 200.0f : 350.0f)}}, i * 0.2, {}, turned ? -M_PI / 3 : 0.0, {}});
+    r.keyframes.push_back({Scene{{obj(turned ? 200.0f : 350.0f)}}, i * 0.2, {}, turned ? -std::numbers::pi / 3 : 0.0, {}});
   }
   FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{});
   const Scene now{{obj(300)}};
@@ -216,7 +218,7 @@ TEST_CASE("a keyframe ahead taught facing another way pairs the view turned to i
   // taught facing about as the drone faces, pairs as seen.
   Route r;
   r.camera = {856, 480};
-  for (int i = 0; i < 2; ++i) r.keyframes.push_back({Scene{{obj(300, 120)}}, i * 0.2, {}, M_PI / 6, {}});
+  for (int i = 0; i < 2; ++i) r.keyframes.push_back({Scene{{obj(300, 120)}}, i * 0.2, {}, std::numbers::pi / 6, {}});
   FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{});
   const Scene now{{obj(500, 120)}};
   int as_seen = 0, turned = 0;
@@ -253,17 +255,17 @@ TEST_CASE("the lateral offset is measured against the keyframe completed by its 
   alone.lateral_reference_keyframes = 0;
   CHECK_FALSE(FunnelController(route, alone, {}).control(now, KeyframeIndex{1}, vehicle).lateral.valid);
   // A neighbour taught facing 10 degrees away does not complete it.
-  r.keyframes[0].heading_rad = r.keyframes[2].heading_rad = 10 * M_PI / 180;
+  r.keyframes[0].heading_rad = r.keyframes[2].heading_rad = deg_to_rad(10);
   const auto turned = std::make_shared<const Route>(r);
   CHECK_FALSE(FunnelController(turned, wide_cfg(), {}).control(now, KeyframeIndex{1}, vehicle).lateral.valid);
 }
 
 TEST_CASE("a heading gate lets through headings within its limit, either way round", "[heading]") {
-  const double deg = M_PI / 180.0;
+  const double deg = deg_to_rad(1);
   CHECK(faces_within(10 * deg, 50 * deg, 45.0));        // 40 deg apart
   CHECK_FALSE(faces_within(10 * deg, 60 * deg, 45.0));  // 50 deg apart
   CHECK_FALSE(faces_within(60 * deg, 10 * deg, 45.0));
   CHECK(faces_within(170 * deg, -170 * deg, 45.0));     // 20 deg apart across +-180
   CHECK(faces_within(std::nullopt, 90 * deg, 45.0));    // unknown: no gate
-  CHECK(faces_within(0.0, M_PI, 0.0));                  // limit 0: off
+  CHECK(faces_within(0.0, std::numbers::pi, 0.0));      // limit 0: off
 }

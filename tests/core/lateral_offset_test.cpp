@@ -4,6 +4,7 @@
 
 #include "pinhole.hpp"
 #include "semvtr/core/lateral_offset.hpp"
+#include "semvtr/core/angles.hpp"
 
 using namespace semvtr;
 
@@ -51,7 +52,7 @@ TEST_CASE("lateral offset with the heading: each object places the camera", "[la
   const test::Pinhole cam;  // f = W / 2: a 90 degree field of view
   auto config = pinhole_config();
   // 0.35 m right, 0.4 m ahead, turned 4 degrees clockwise: known heading, exact answer.
-  const double turn = 4 * M_PI / 180;
+  const double turn = deg_to_rad(4);
   auto views = view(cam, 0.35, 0.4, turn);
   const auto est = estimate(views, cam, -turn, config);
   REQUIRE(est.valid);

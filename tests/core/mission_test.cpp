@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <numbers>
 
 #include "semvtr/core/mission.hpp"
 #include "pinhole.hpp"
@@ -115,12 +116,12 @@ TEST_CASE("a lost localization stops forward flight once the grace time is over"
 TEST_CASE("lost on the way, the drone first faces where the route went on, then searches all round", "[mission]") {
   const auto corridor = test::make_corridor(200, 23);
   Route route = corridor.teach(200);
-  for (std::size_t i = 0; i < route.keyframes.size(); ++i) route.keyframes[i].heading_rad = i < 100 ? 0.0 : M_PI / 2;
+  for (std::size_t i = 0; i < route.keyframes.size(); ++i) route.keyframes[i].heading_rad = i < 100 ? 0.0 : std::numbers::pi / 2;
   Config c = fast_config();  // grace 1 s, recovery 6 s, 10 keyframes ahead, gain 0.6
   Mission m(c);
   m.start_repeat(std::make_shared<const Route>(std::move(route)));
   std::mt19937_64 rng(1);
-  const VehicleState east{{}, 0.0, {}, {}}, north{{}, M_PI / 2, {}, {}};
+  const VehicleState east{{}, 0.0, {}, {}}, north{{}, std::numbers::pi / 2, {}, {}};
   int f = 0;
   for (; f < 15; ++f) m.observe(f * 0.2, objects(corridor.observe(78 + f, rng, 1.0)), east);
   REQUIRE(m.state() == MissionState::repeating);
@@ -141,11 +142,11 @@ TEST_CASE("lost on the way, the drone first faces where the route went on, then 
 TEST_CASE("a repeat first faces the way the route was taught from its start, then searches all round", "[mission]") {
   const auto corridor = test::make_corridor(60, 2);
   Route route = corridor.teach(60);
-  for (auto& k : route.keyframes) k.heading_rad = M_PI / 2;  // taught facing north
+  for (auto& k : route.keyframes) k.heading_rad = std::numbers::pi / 2;  // taught facing north
   Config c = fast_config();  // recovery 6 s, gain 0.6
   Mission m(c);
   m.start_repeat(std::make_shared<const Route>(route));
-  const VehicleState east{{}, 0.0, {}, {}}, north{{}, M_PI / 2, {}, {}};
+  const VehicleState east{{}, 0.0, {}, {}}, north{{}, std::numbers::pi / 2, {}, {}};
   // Facing east, 90 deg right of it: turn left at 0.6 * pi / 2, clamped to max_yaw.
   CHECK(m.observe(0.0, {}, east).command.yaw_rate == Approx(c.controller.max_yaw));
   CHECK(m.observe(0.2, {}, north).command == VelocityCommand::hover());  // facing it: look
@@ -163,7 +164,7 @@ TEST_CASE("while it turns to face the route at the start, what it sees is not ma
   // A drone turning on the spot looks like one flying a corner of the route.
   const auto corridor = test::make_corridor(60, 2);
   Route route = corridor.teach(60);
-  for (auto& k : route.keyframes) k.heading_rad = M_PI / 2;  // taught facing north
+  for (auto& k : route.keyframes) k.heading_rad = std::numbers::pi / 2;  // taught facing north
   std::mt19937_64 rng(3);
   const auto view = objects(corridor.observe(5, rng));
   const auto matched_while = [&](double heading_rad, double settle_deg) {
@@ -174,7 +175,7 @@ TEST_CASE("while it turns to face the route at the start, what it sees is not ma
     return m.observe(0.0, view, VehicleState{{}, heading_rad, {}, {}}).repeat->observation;
   };
   CHECK_FALSE(matched_while(0.0, 20.0));           // 90 deg to turn
-  CHECK(matched_while(M_PI / 2 - 0.3, 20.0));      // 17 deg: it looks
+  CHECK(matched_while(std::numbers::pi / 2 - 0.3, 20.0));  // 17 deg: it looks
   CHECK(matched_while(0.0, 0.0));                  // off: it looks while it turns
 }
 
@@ -183,7 +184,7 @@ TEST_CASE("while it searches, the drone commands against its own drift", "[missi
   Config c = fast_config();  // hold gain 1 command per m/s
   Mission m = repeating(corridor, 60, c);
   // Facing north (heading pi/2), drifting 0.02 m/s east and 0.01 m/s north: east is its right.
-  VehicleState drifting{{}, M_PI / 2, {}, WorldVelocity{0.02, 0.01}};
+  VehicleState drifting{{}, std::numbers::pi / 2, {}, WorldVelocity{0.02, 0.01}};
   const auto step = m.observe(0.0, {}, drifting);
   CHECK(step.command.forward == Approx(-0.01).margin(1e-9));
   CHECK(step.command.lateral == Approx(0.02).margin(1e-9));  // left positive: back to the west
@@ -196,7 +197,7 @@ TEST_CASE("while it searches, the drone commands back to where the search began"
   const auto corridor = test::make_corridor(60, 2);
   Config c = fast_config();  // 1 command per m/s, 3 m/s per metre moved
   Mission m = repeating(corridor, 60, c);
-  const VehicleState drifting{{}, M_PI / 2, {}, WorldVelocity{0.02, 0.0}};  // north-facing, going east
+  const VehicleState drifting{{}, std::numbers::pi / 2, {}, WorldVelocity{0.02, 0.0}};  // north-facing, going east
   m.observe(0.0, {}, drifting);
   // 0.5 s later it is 0.01 m east: against 0.02 m/s and 3 * 0.01 m, west (its left) at 0.05.
   const auto step = m.observe(0.5, {}, drifting);

@@ -1,11 +1,13 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <numbers>
 #include <memory>
 
 #include "semvtr/core/sequence_matcher.hpp"
 #include "semvtr/core/similarity.hpp"
 #include "synthetic.hpp"
+#include "semvtr/core/angles.hpp"
 
 using namespace semvtr;
 
@@ -125,7 +127,7 @@ namespace {
 std::shared_ptr<const Route> lookalike_route_with_headings(const test::Corridor& corridor) {
   Route route = corridor.teach(300);
   for (std::size_t i = 0; i < route.keyframes.size(); ++i)
-    route.keyframes[i].heading_rad = i >= 190 && i < 250 ? M_PI / 2 : 0.0;
+    route.keyframes[i].heading_rad = i >= 190 && i < 250 ? std::numbers::pi / 2 : 0.0;
   return std::make_shared<const Route>(std::move(route));
 }
 
@@ -146,7 +148,7 @@ TEST_CASE("with the heading the look-alike taught facing another way scores noth
     for (const double error_deg : {0.0, 15.0}) {
       SequenceMatcher matcher(route, config(), SimilarityConfig{});
       std::mt19937_64 rng(4);
-      const double facing = (start > 100 ? M_PI / 2 : 0.0) + error_deg * M_PI / 180;
+      const double facing = (start > 100 ? std::numbers::pi / 2 : 0.0) + deg_to_rad(error_deg);
       const MatchResult r = fly_facing(matcher, corridor, start, facing, rng);
       INFO("start " << start << " compass error " << error_deg << " matched " << r.index.value);
       CHECK(r.localized);

@@ -1,9 +1,11 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <numbers>
 
 #include "semvtr/core/coco.hpp"
 #include "semvtr/core/similarity.hpp"
+#include "semvtr/core/angles.hpp"
 
 using namespace semvtr;
 
@@ -146,7 +148,7 @@ namespace {
 
 // The image row of a point `drop_m` below a camera tilted by `lens.pitch_deg`, `range_m` ahead.
 float row_of(double drop_m, double range_m, CameraSize image, const CameraLens& lens) {
-  const double below_axis = std::atan(drop_m / range_m) + lens.pitch_deg * M_PI / 180.0;
+  const double below_axis = std::atan(drop_m / range_m) + deg_to_rad(lens.pitch_deg);
   return static_cast<float>(0.5 * image.height_px + focal_px(image.width_px, lens) * std::tan(below_axis));
 }
 
@@ -155,7 +157,7 @@ float row_of(double drop_m, double range_m, CameraSize image, const CameraLens& 
 TEST_CASE("a box's top edge gives its object's distance", "[similarity]") {
   const CameraLens lens;  // 80 degrees wide, tilted 8 degrees down
   const CameraSize image{856, 480};
-  CHECK(focal_px(856, lens) == Approx(428 / std::tan(40 * M_PI / 180)));
+  CHECK(focal_px(856, lens) == Approx(428 / std::tan(deg_to_rad(40))));
   // A chair top 0.6 m below the camera, 2 m ahead.
   const Box box{400, row_of(0.6, 2.0, image, lens), 500, 480};
   REQUIRE(range_from_top(box, 0.6, image, lens, 2.0));
@@ -181,7 +183,7 @@ TEST_CASE("with a position tolerance a bigger look-alike nearer the centre tells
 TEST_CASE("a view turned left moves each box edge right by the change of its bearing", "[similarity]") {
   const CameraLens lens;  // 80 deg: f = 428 / tan 40 deg = 510.07 px on 856 px
   const CameraSize image{856, 480};
-  const double f = focal_px(856, lens), turn = 10 * M_PI / 180;
+  const double f = focal_px(856, lens), turn = deg_to_rad(10);
   // Edges at the centre and 100 px right of it: bearings 0 and atan(100 / f).
   const Scene seen{{det(56, 428, 200, 528, 300)}};
   const Scene turned = turned_view(seen, turn, image, lens);
@@ -194,7 +196,7 @@ TEST_CASE("a view turned left moves each box edge right by the change of its bea
   CHECK(back.x1 == Approx(428).margin(1e-3));
   CHECK(back.x2 == Approx(528).margin(1e-3));
   // Turned 90 deg, it is kept, in order, beyond the image's right edge.
-  CHECK(turned_view(seen, M_PI / 2, image, lens).objects[0].box.x1 > 856);
+  CHECK(turned_view(seen, std::numbers::pi / 2, image, lens).objects[0].box.x1 > 856);
 }
 
 TEST_CASE("with the view heights the scale ratio is the distance its top edge gives", "[similarity]") {

@@ -21,7 +21,7 @@ struct ApiOverIdlePipeline {
   server::detail::Tokens tokens = server::detail::Tokens::load_or_create(dir.path);
   server::Hub hub;
   server::Pipeline pipeline{std::make_shared<FakeVehicle>(), store, hub, server::PipelineConfig{}};
-  Api api{pipeline, store, tokens, std::nullopt, dir.path / "web", "test"};
+  Api api{pipeline, store, tokens, dir.path / "web", "test"};
 
   HttpRequest get(std::string target, bool upgrade = false) const {
     HttpRequest r;

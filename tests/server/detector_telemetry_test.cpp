@@ -78,7 +78,7 @@ void check_detector_in_use(const TestServer& s) {
 
 TEST_CASE("a running detector reports its rate, latency and skipped frames", "[server][detector]") {
   auto detector = slow_async_detector();
-  TestServer s(std::make_shared<FakeVehicle>(30, true, false), {}, {}, nullptr,
+  TestServer s(std::make_shared<FakeVehicle>(30, true, false), {},
                server::latest_result_detector(detector));
   REQUIRE(eventually([&] { return detector->stats().detected >= 8; }, 5s));
 
@@ -87,7 +87,7 @@ TEST_CASE("a running detector reports its rate, latency and skipped frames", "[s
 
 TEST_CASE("frames that come with detections leave the detector unused: null", "[server][detector]") {
   auto detector = slow_async_detector();
-  TestServer s(nullptr, {}, {}, nullptr, server::latest_result_detector(detector));
+  TestServer s(nullptr, {}, server::latest_result_detector(detector));
   WsClient c(s.port(), {{"Authorization", s.obs()}});
   REQUIRE(c.connected());
   const auto telemetry = c.read_type("telemetry", 2s);
@@ -106,7 +106,7 @@ TEST_CASE("the simulator without its detector model feeds the detector its rende
   options.rate_hz = 30;  // faster than the detector: frames are skipped
   auto drone = std::make_shared<SimulatedDrone>(default_world(), options);
   drone->start();
-  TestServer s(drone, {}, drone->world(), nullptr, server::latest_result_detector(detector));
+  TestServer s(drone, {}, server::latest_result_detector(detector));
   REQUIRE(eventually([&] { return detector->stats().detected >= 8; }, 10s));
 
   check_detector_in_use(s);  // and none of the world's modelled objects

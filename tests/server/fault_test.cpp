@@ -136,7 +136,7 @@ TEST_CASE("an exception in a tick aborts the teach, hovers, and the control loop
     if (*failing) throw std::runtime_error("detector exploded");
     return std::vector<Detection>{{56, "chair", {40, 100, 90, 200}, 0.9f}};
   }, {}};
-  TestServer s(vehicle, {}, {}, nullptr, detector);
+  TestServer s(vehicle, {}, detector);
   REQUIRE(http(s.port(), "POST", "/api/teach", s.op(), R"({"name": "First"})").status == 201);
   REQUIRE(teaching_with(wait_status(s.port(), s.obs(), [](const json& st) { return teaching_with(st, 3); }, 10s), 3));
 

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -80,7 +81,7 @@ void send_stick(WsClient& pilot, const VelocityCommand& c) {
                   {"yaw_rate", c.yaw_rate}}.dump());
 }
 
-double wrap(double angle) { return std::remainder(angle, 2 * M_PI); }
+double wrap(double angle) { return std::remainder(angle, 2 * std::numbers::pi); }
 double distance(const Pose& a, double x, double y) { return std::hypot(a.x - x, a.y - y); }
 
 // Sticks towards `goal` (position, altitude and heading), proportional, in body axes.

@@ -8,7 +8,6 @@
 #include <catch2/catch.hpp>
 
 #include "semvtr/drone/simulated_drone.hpp"
-#include "semvtr/server/simulator_control.hpp"
 #include "support.hpp"
 
 using namespace semvtr;
@@ -27,8 +26,7 @@ struct SimServer {
     options.time_scale = kTimeScale;
     drone = std::make_shared<SimulatedDrone>(world, options);
     drone->start();
-    auto sim = server::make_simulator_control(drone);
-    server = std::make_unique<TestServer>(drone, nullptr, world, std::move(sim));
+    server = std::make_unique<TestServer>(drone);
   }
   std::shared_ptr<SimulatedDrone> drone;
   std::unique_ptr<TestServer> server;

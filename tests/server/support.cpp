@@ -111,14 +111,12 @@ server::ServerConfig test_config(const std::filesystem::path& data_dir) {
   return c;
 }
 
-TestServer::TestServer(std::shared_ptr<Vehicle> v, Tweak tweak, std::optional<World> world,
-                       std::unique_ptr<server::SimulatorControl> sim, server::FrameDetector detector)
+TestServer::TestServer(std::shared_ptr<Vehicle> v, Tweak tweak, server::FrameDetector detector)
     : vehicle(v ? std::move(v) : std::make_shared<FakeVehicle>()) {
   server::ServerConfig config = test_config(dir.path);
   if (tweak) tweak(config);
   std::filesystem::create_directories(config.web_dir);
-  server = std::make_unique<server::Server>(config, vehicle, std::move(world), std::move(sim),
-                                            std::move(detector));
+  server = std::make_unique<server::Server>(config, vehicle, std::move(detector));
   server->start();
 }
 

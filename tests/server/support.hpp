@@ -71,7 +71,6 @@ server::ServerConfig test_config(const std::filesystem::path& data_dir);
 struct TestServer {
   using Tweak = std::function<void(server::ServerConfig&)>;
   explicit TestServer(std::shared_ptr<Vehicle> vehicle = nullptr, Tweak tweak = {},
-                      std::optional<World> world = {}, std::unique_ptr<server::SimulatorControl> sim = nullptr,
                       server::FrameDetector detector = {});
   ~TestServer();
   TempDir dir;

@@ -13,6 +13,7 @@
 
 #include "picture_fixtures.hpp"
 #include "semvtr/drone/simulator.hpp"
+#include "semvtr/core/angles.hpp"
 
 using namespace semvtr;
 using namespace semvtr::test;
@@ -22,7 +23,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 // The default camera: 856 x 480, hfov 80 deg.
-const double kFocal = 428 / std::tan(40 * kPi / 180);
+const double kFocal = 428 / std::tan(deg_to_rad(40));
 const Pose kFacingEast{2, 3, 1, 0};  // level with the picture centres below
 
 cv::Mat render(const World& w, const Pose& at, std::uint64_t seed = 1) {

@@ -8,6 +8,7 @@
 #include "semvtr/core/coco.hpp"
 #include "semvtr/drone/simulator.hpp"
 #include "semvtr/drone/world.hpp"
+#include "semvtr/core/angles.hpp"
 
 using namespace semvtr;
 
@@ -196,7 +197,7 @@ TEST_CASE("a candidate needs min_visible_fraction of its grid and min_box_px eac
   World far = exact_world({make_object("c", "tv", {8.0, 0.0, 0.9}, {0.2, 0.2, 0.2})}, 0);
   const Pose level{0, 0, 1, 0};
   const Box box = hovering(far, level).view_of(far.objects[0]).box;
-  CHECK(box.width() == Approx(428 / std::tan(40 * kPi / 180) * 0.2 / 7.9).epsilon(1e-4));
+  CHECK(box.width() == Approx(428 / std::tan(deg_to_rad(40)) * 0.2 / 7.9).epsilon(1e-4));
   far.detector.min_box_px = 14;
   CHECK(hovering(far, level).detect().empty());
   far.detector.min_box_px = 12;
@@ -206,7 +207,7 @@ TEST_CASE("a candidate needs min_visible_fraction of its grid and min_box_px eac
 TEST_CASE("an object projects where the pinhole maths puts it", "[simulator][detector]") {
   // Box x 3.9..4.1, y -0.5..0.5, z 0.5..1.5, seen level from (0, 0, 1): f = 428 / tan 40 deg,
   // nearest face at 3.9 m, so every edge sits f * 0.5 / 3.9 = 65.39 px from the image centre.
-  const double f = 428 / std::tan(40 * kPi / 180), e = f * 0.5 / 3.9;
+  const double f = 428 / std::tan(deg_to_rad(40)), e = f * 0.5 / 3.9;
   const Box expected{float(428 - e), float(240 - e), float(428 + e), float(240 + e)};
   SECTION("facing east") {
     Simulator sim = hovering(exact_world({make_object("b", "tv", {4, 0, 0.5}, {0.2, 1.0, 1.0})}, 0), {0, 0, 1, 0});
@@ -235,7 +236,7 @@ TEST_CASE("an object projects where the pinhole maths puts it", "[simulator][det
                              {0, 0, 1, 0});
     const Box b = sim.view_of(sim.world().objects[0]).box;
     CHECK(b.center_x() == Approx(428).margin(0.5));
-    CHECK(b.center_y() == Approx(240 - f * std::tan(10 * kPi / 180)).margin(0.5));
+    CHECK(b.center_y() == Approx(240 - f * std::tan(deg_to_rad(10))).margin(0.5));
   }
 }
 
@@ -294,7 +295,7 @@ TEST_CASE("velocity follows a command with a first-order lag of response_time_s"
 
   Simulator turn = hovering(w, {2.0, 3.0, 1.5, 0.0});
   turn.step({0, 0, 0, 0.5}, 2.0);  // 50 deg/s once settled, minus the lag's 0.25 s
-  CHECK(turn.pose().yaw == Approx((2.0 - 0.25) * 50 * kPi / 180).margin(0.01));
+  CHECK(turn.pose().yaw == Approx(deg_to_rad((2.0 - 0.25) * 50)).margin(0.01));
 }
 
 TEST_CASE("takeoff climbs to 1 m through takingoff, land returns to the floor", "[simulator][dynamics]") {

@@ -9,6 +9,7 @@
 
 #include "semvtr/drone/world.hpp"
 #include "semvtr/drone/world_generator.hpp"
+#include "semvtr/core/angles.hpp"
 
 using namespace semvtr;
 
@@ -40,7 +41,7 @@ World reloaded(WorldKind kind, std::uint64_t seed) {
 
 // All four corners of the turned footprint inside the arena.
 bool footprint_inside(const World& w, const WorldObject& o) {
-  const double c = std::cos(o.yaw_deg * M_PI / 180), s = std::sin(o.yaw_deg * M_PI / 180);
+  const double c = std::cos(deg_to_rad(o.yaw_deg)), s = std::sin(deg_to_rad(o.yaw_deg));
   for (double fx : {-0.5, 0.5})
     for (double fy : {-0.5, 0.5}) {
       const double x = o.position.x + c * fx * o.size.x - s * fy * o.size.y;

@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <numbers>
 
 #include "detail/geometry.hpp"
 #include "detail/random.hpp"
 #include "generator/layout.hpp"
+#include "semvtr/core/angles.hpp"
 #include "semvtr/drone/teach_path.hpp"
 
 namespace semvtr::generator {
@@ -18,7 +18,7 @@ constexpr double kWallStep_m = 0.03;   // walls are checked against footprints t
 
 // The footprint's corners, its edges' midpoints and its centre.
 std::vector<Point2> outline(const WorldObject& o) {
-  const double c = std::cos(o.yaw_deg * std::numbers::pi / 180), s = std::sin(o.yaw_deg * std::numbers::pi / 180);
+  const double c = std::cos(deg_to_rad(o.yaw_deg)), s = std::sin(deg_to_rad(o.yaw_deg));
   std::vector<Point2> out;
   for (double fx : {-0.5, 0.0, 0.5})
     for (double fy : {-0.5, 0.0, 0.5}) {
@@ -103,7 +103,7 @@ void place_lanes(World& world, const std::vector<Lane>& lanes, double clearance_
       const double along = t + o.size.x / 2, out = lane.gap_m + o.size.y / 2;
       o.position.x = lane.from.x + ux * along - uy * out;
       o.position.y = lane.from.y + uy * along + ux * out;
-      o.yaw_deg = std::atan2(uy, ux) * 180 / std::numbers::pi;
+      o.yaw_deg = rad_to_deg(std::atan2(uy, ux));
       o.id = object_id(world, name);
       if (placeable(world, o, clearance_m)) world.objects.push_back(o);
       t += o.size.x + detail::uniform(rng, lane.spacing_min_m, lane.spacing_max_m);

@@ -117,12 +117,11 @@ Authorization Api::authorize(const HttpRequest& r, Role needed, bool check_origi
   return out;
 }
 
-Api::Api(Pipeline& pipeline, RouteStore& store, const Tokens& tokens, std::optional<World> world,
-         std::filesystem::path web_dir, std::string version)
+Api::Api(Pipeline& pipeline, RouteStore& store, const Tokens& tokens, std::filesystem::path web_dir,
+         std::string version)
     : pipeline_(pipeline),
       store_(store),
       tokens_(tokens),
-      world_(std::move(world)),
       web_dir_(std::move(web_dir)),
       version_(std::move(version)) {
   add_status_routes();
@@ -263,7 +262,7 @@ HttpResponse Api::serve_static(const HttpRequest& request) const {
 }
 
 std::string Api::hello(Role role) const {
-  return dump(hello_json(to_string(role), version_, pipeline_.describe(), pipeline_.has_simulator(),
+  return dump(hello_json(to_string(role), version_, pipeline_.describe(), pipeline_.simulator() != nullptr,
                          pipeline_.camera(), pipeline_.config().deadman));
 }
 

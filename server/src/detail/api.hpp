@@ -16,7 +16,6 @@
 
 #include "detail/tokens.hpp"
 #include "detail/wire_codec.hpp"
-#include "semvtr/drone/world.hpp"
 #include "semvtr/server/pipeline.hpp"
 #include "semvtr/storage/route_store.hpp"
 
@@ -97,8 +96,8 @@ struct RouteSpec {
 
 class Api {
  public:
-  Api(Pipeline& pipeline, RouteStore& store, const Tokens& tokens, std::optional<World> world,
-      std::filesystem::path web_dir, std::string version);
+  Api(Pipeline& pipeline, RouteStore& store, const Tokens& tokens, std::filesystem::path web_dir,
+      std::string version);
 
   ApiAnswer handle(const HttpRequest& request);
   // The refusal of a request without the `needed` role; `check_origin` refuses cross-origin
@@ -144,7 +143,6 @@ class Api {
   Pipeline& pipeline_;
   RouteStore& store_;
   const Tokens& tokens_;
-  std::optional<World> world_;
   std::filesystem::path web_dir_;
   std::string version_;
   std::vector<Route> routes_;

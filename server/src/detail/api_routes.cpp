@@ -109,8 +109,9 @@ void Api::add_status_routes() {
     }
   });
   add("GET", "/api/world", Role::observer, RouteDoc("Top-down map of the simulated world (simulator only, else 404)"), [this](R, P, Role) {
-    if (!world_) fail(404, "not_found", "there is no world map: the drone is not the simulator");
-    return json_response(200, world_json(*world_));
+    const SimulatorControl* simulator = pipeline_.simulator();
+    if (!simulator) fail(404, "not_found", "there is no world map: the drone is not the simulator");
+    return json_response(200, world_json(simulator->world()));
   });
 }
 

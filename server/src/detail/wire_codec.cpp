@@ -99,35 +99,10 @@ json keyframe_json(const Keyframe& k, std::int64_t index) {
           {"objects", objects_json(k.scene.objects)}};
 }
 
-static json point(const Point2& p) { return json::array({p.x, p.y}); }
-
 json world_json(const World& w) {
-  json walls = json::array(), objects = json::array(), path = json::array();
-  for (const auto& wall : w.walls)
-    walls.push_back({{"id", wall.id}, {"from", point(wall.from)}, {"to", point(wall.to)},
-                     {"height_m", wall.height_m}});
-  for (const auto& o : w.objects)
-    objects.push_back({{"id", o.id},
-                       {"class", o.class_name},
-                       {"class_id", o.class_id},
-                       {"position", json::array({o.position.x, o.position.y, o.position.z})},
-                       {"size", json::array({o.size.x, o.size.y, o.size.z})},
-                       {"yaw_deg", o.yaw_deg}});
-  for (const auto& p : w.teach.path) path.push_back(point(p));
-  return {{"name", w.name},
-          {"description", w.description},
-          {"arena",
-           {{"min", point(w.arena.min)}, {"max", point(w.arena.max)}, {"ceiling_m", w.arena.ceiling_m}}},
-          {"walls", walls},
-          {"objects", objects},
-          {"teach",
-           {{"path", path},
-            {"altitude_m", w.teach.altitude_m},
-            {"speed_mps", w.teach.speed_mps},
-            {"corner_radius_m", w.teach.corner_radius_m}}},
-          {"repeat",
-           {{"start_radius_m", w.repeat.start_radius_m},
-            {"success_radius_m", w.repeat.success_radius_m}}}};
+  json out = to_json(w);
+  for (std::size_t i = 0; i < w.objects.size(); ++i) out["objects"][i]["class_id"] = w.objects[i].class_id;
+  return out;
 }
 
 json route_json(const LoadedRoute& loaded) {

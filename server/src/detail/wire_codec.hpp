@@ -40,6 +40,7 @@ nlohmann::json telemetry_json(const Telemetry& telemetry);
 nlohmann::json detector_stats_json(const DetectorStats& stats);
 nlohmann::json manifest_json(const RouteManifest& manifest);
 nlohmann::json keyframe_json(const Keyframe& keyframe, std::int64_t index);
+// GET /api/world: the world file's JSON (to_json, drone/world.hpp) with each object's COCO class_id.
 nlohmann::json world_json(const World& world);
 // GET /api/routes/{id}: the manifest, its configuration, every keyframe and what was damaged.
 nlohmann::json route_json(const LoadedRoute& loaded);

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "semvtr/core/angles.hpp"
+
 namespace semvtr {
 
 // An axis-aligned image box in pixels; x1 <= x2 and y1 <= y2 for a valid box.
@@ -73,13 +75,13 @@ struct VehicleState {
 };
 
 // The turn from heading `from` to heading `to`, radians in [-pi, pi], counter-clockwise positive.
-inline double heading_turn(double to, double from) { return std::remainder(to - from, 2 * M_PI); }
+inline double heading_turn(double to, double from) { return std::remainder(to - from, 2 * std::numbers::pi); }
 
 // Whether a keyframe taught facing `taught` faces within limit_deg of `now`: true when either
 // heading is unknown or the limit is off (<= 0). The one test behind every heading gate.
 inline bool faces_within(std::optional<double> now, std::optional<double> taught, double limit_deg) {
   if (limit_deg <= 0 || !now || !taught) return true;
-  return std::abs(heading_turn(*now, *taught)) <= limit_deg * M_PI / 180.0;
+  return std::abs(heading_turn(*now, *taught)) <= deg_to_rad(limit_deg);
 }
 
 // Strong index into a route's keyframes.

@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "semvtr/drone/simulator.hpp"
+#include "semvtr/drone/simulator_control.hpp"
 #include "semvtr/drone/teach_path.hpp"
 #include "semvtr/drone/vehicle.hpp"
 #include "semvtr/drone/world.hpp"
@@ -36,7 +37,7 @@ struct SimulatedDroneOptions {
   std::optional<Pose> start;          // landed at the teach start when empty
 };
 
-class SimulatedDrone : public Vehicle {
+class SimulatedDrone : public Vehicle, public SimulatorControl {
  public:
   explicit SimulatedDrone(World world, SimulatedDroneOptions options = {});
   ~SimulatedDrone() override;  // stop()s
@@ -55,6 +56,7 @@ class SimulatedDrone : public Vehicle {
   Telemetry telemetry() const override;
   CameraSize camera() const override;
   std::string describe() const override;  // "simulator (sfu-arena)"
+  SimulatorControl* simulator() override { return this; }
 
   // Starts a new trial at `start` (see Simulator::reset); ends the autopilot, drops queued frames.
   void reset(const Pose& start, FlyingState state = FlyingState::hovering);
@@ -63,16 +65,17 @@ class SimulatedDrone : public Vehicle {
   Pose reset_to_repeat_start();
   // The simulated pilot teaches: the vehicle is put at the teach start, hovering at the teach
   // altitude, and flies the world's teach path (TeachAutopilot) until the end, then hovers.
-  void start_autopilot();
-  void stop_autopilot();  // hover where it is
-  bool autopilot_active() const;
+  void start_autopilot() override;
+  void stop_autopilot() override;  // hover where it is
+  bool autopilot_active() const override;
+  void reset_to_start() override;  // reset(teach_start_pose(world().teach), hovering)
   // Metres flown along the teach path, when the autopilot has run since the last reset.
   std::optional<double> autopilot_progress_m() const;
 
   Pose ground_truth() const;  // T_world_body now
   std::optional<std::string> failure() const;
   double time_s() const;  // simulated clock
-  const World& world() const { return world_; }
+  const World& world() const override { return world_; }
 
  private:
   void run();

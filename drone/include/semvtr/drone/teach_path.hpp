@@ -50,6 +50,11 @@ class TeachPath {
   double altitude_m_ = 0;
 };
 
+// Where a teach starts, the one answer for the simulator, the autopilot, the experiment and the
+// server's reset: the first waypoint at the teach altitude, facing along the path (TeachPath's
+// pose at 0). Without two distinct waypoints: the first one (or the origin), facing +x.
+Pose teach_start_pose(const TeachSpec& teach);
+
 // Flies a world's teach path at its speed and altitude, facing along it, by closed-loop velocity
 // commands from the ground-truth pose (simulator only): feed-forward of the path's curvature
 // looked ahead by the response time, plus feedback on lateral, heading and altitude error.
@@ -66,7 +71,7 @@ class TeachAutopilot {
   explicit TeachAutopilot(const World& world);
 
   const TeachPath& path() const { return path_; }
-  Pose start_pose() const { return path_.pose_at(0); }
+  Pose start_pose() const { return path_.pose_at(0); }  // teach_start_pose of the world's teach
   // How long the teach flight takes at the teach speed, seconds.
   double duration_s() const { return path_.length_m() / speed_mps_; }
   // The command for the vehicle at T_world_body; hover once finished.

@@ -14,6 +14,8 @@
 
 namespace semvtr {
 
+class SimulatorControl;  // simulator_control.hpp
+
 // The Bebop's own flying-state names, and unknown until the vehicle has said.
 enum class FlyingState { landed, takingoff, hovering, flying, landing, emergency, unknown };
 std::string_view to_string(FlyingState state);
@@ -67,6 +69,9 @@ class Vehicle {
   virtual CameraSize camera() const = 0;
   // A short human name: "simulator (sfu-arena)", "Bebop 2 at 192.168.42.1".
   virtual std::string describe() const = 0;
+  // The simulator's own controls when this vehicle is one, else none (a real drone). Lives as
+  // long as the vehicle.
+  virtual SimulatorControl* simulator() { return nullptr; }
 };
 
 }  // namespace semvtr

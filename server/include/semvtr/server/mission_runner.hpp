@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "semvtr/core/mission.hpp"
+#include "semvtr/drone/simulator_control.hpp"
 #include "semvtr/drone/vehicle.hpp"
 #include "semvtr/server/pipeline_config.hpp"
 #include "semvtr/storage/route_store.hpp"
@@ -48,16 +49,6 @@ struct MissionError : std::runtime_error {
 
 enum class Pilot { none, manual, autopilot };
 std::string_view to_string(Pilot pilot);
-
-// What only a simulator can do: fly the world's teach path by itself, and put the drone back.
-class SimulatorControl {
- public:
-  virtual ~SimulatorControl() = default;
-  virtual void start_teach_autopilot() = 0;  // fly the teach path from where the drone is
-  virtual bool teach_autopilot_active() const = 0;  // false once the end of the path is reached
-  virtual void stop_teach_autopilot() = 0;
-  virtual void reset_to_start() = 0;  // landed at the start of the teach path
-};
 
 // What the runner reports of itself, as plain values: the body of GET /api/status and of the
 // state stream before the wire codec renders it (docs/api.md).
@@ -112,8 +103,9 @@ class MissionRunner {
  public:
   using Clock = std::chrono::steady_clock;
 
+  // The simulator's controls (the autopilot, reset) are the vehicle's own, when it has them.
   MissionRunner(std::shared_ptr<Vehicle> vehicle, RouteStore& store, PipelineConfig config,
-                std::unique_ptr<SimulatorControl> simulator, std::unique_ptr<MissionObserver> observer);
+                std::unique_ptr<MissionObserver> observer);
   virtual ~MissionRunner();  // finish_writes()
   MissionRunner(const MissionRunner&) = delete;
   MissionRunner& operator=(const MissionRunner&) = delete;
@@ -137,7 +129,7 @@ class MissionRunner {
 
   MissionSnapshot snapshot() const;
   bool route_in_use(const std::string& route_id) const;
-  bool has_simulator() const { return simulator_ != nullptr; }
+  const SimulatorControl* simulator() const { return simulator_; }  // none with a real drone
   CameraSize camera() const { return camera_; }
   std::string describe() const { return description_; }
   const PipelineConfig& config() const { return config_; }
@@ -200,7 +192,7 @@ class MissionRunner {
   std::shared_ptr<Vehicle> vehicle_;
   RouteStore& store_;
   const PipelineConfig config_;
-  const std::unique_ptr<SimulatorControl> simulator_;  // none without a simulator
+  SimulatorControl* const simulator_;  // the vehicle's, none without a simulator
   const std::unique_ptr<MissionObserver> observer_;
   const CameraSize camera_;
   const std::string description_;

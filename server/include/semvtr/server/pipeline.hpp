@@ -40,7 +40,7 @@ struct TickStats {
 class Pipeline : public MissionRunner {
  public:
   Pipeline(std::shared_ptr<Vehicle> vehicle, RouteStore& store, Hub& hub, PipelineConfig config,
-           std::unique_ptr<SimulatorControl> simulator = nullptr, FrameDetector detector = {});
+           FrameDetector detector = {});
   ~Pipeline() override;  // stop()
 
   void start();  // starts the control loop and the video encoder

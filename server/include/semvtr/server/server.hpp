@@ -13,7 +13,6 @@
 #include <vector>
 
 #include "semvtr/drone/vehicle.hpp"
-#include "semvtr/drone/world.hpp"
 #include "semvtr/server/hub.hpp"
 #include "semvtr/server/pipeline.hpp"
 
@@ -50,8 +49,8 @@ struct ServerConfig {
 
 class Server {
  public:
-  Server(ServerConfig config, std::shared_ptr<Vehicle> vehicle, std::optional<World> world = {},
-         std::unique_ptr<SimulatorControl> simulator = nullptr, FrameDetector detector = {});
+  // A simulator vehicle (Vehicle::simulator()) brings its world map and controls with it.
+  Server(ServerConfig config, std::shared_ptr<Vehicle> vehicle, FrameDetector detector = {});
   ~Server();  // stop()
   Server(const Server&) = delete;
   Server& operator=(const Server&) = delete;
