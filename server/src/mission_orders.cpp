@@ -187,6 +187,19 @@ void MissionRunner::reset_simulator() {
   log("info", "simulator reset: hovering at the start of the teach path");
 }
 
+RouteManifest MissionRunner::rename_route(const std::string& route_id, const std::string& name) {
+  RouteManifest renamed = store_.rename(route_id, name);
+  observer_->on_routes_changed("renamed", route_id);
+  return renamed;
+}
+
+void MissionRunner::delete_route(const std::string& route_id) {
+  if (route_in_use(route_id))
+    throw MissionError(MissionError::Kind::conflict, "route " + route_id + " is in use by the mission: stop it first");
+  store_.remove(route_id);
+  observer_->on_routes_changed("deleted", route_id);
+}
+
 bool MissionRunner::route_in_use(const std::string& route_id) const {
   std::lock_guard lock(mutex_);
   if (starting_teach_ && starting_teach_->route_id == route_id) return true;

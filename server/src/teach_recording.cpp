@@ -35,6 +35,7 @@ std::pair<std::string, std::unique_ptr<RouteWriter>> MissionRunner::create_route
       starting_teach_->route_id = id;  // in use from now on: DELETE refuses it
     }
     auto writer = store_.create(id, name, camera_, to_json(config_.mission));
+    observer_->on_routes_changed("created", id);
     return {std::move(id), std::move(writer)};
   } catch (...) {
     std::lock_guard lock(mutex_);
@@ -158,6 +159,7 @@ void MissionRunner::report_closed_locked(const Closing& c) {
   if (route_ && route_->id == manifest.id) route_ = manifest;
   log("info", "route '" + manifest.name + "' saved as " + manifest.id + ": " +
                   std::to_string(manifest.keyframe_count) + " keyframes (" + c.why + ")");
+  observer_->on_routes_changed("saved", manifest.id);
   for (const auto& b : c.blind)
     log("warn", "route '" + manifest.name + "': almost nothing seen for " + format_seconds(b.to_s - b.from_s) +
                     " after keyframe " + std::to_string(b.after.value) +
@@ -186,6 +188,7 @@ void MissionRunner::discard_new_route(std::unique_ptr<RouteWriter> writer, const
   writer.reset();  // closes keyframes.bin and its lock first
   try {
     store_.remove(route_id);
+    observer_->on_routes_changed("deleted", route_id);
   } catch (const std::exception& e) {
     log_fault("route " + route_id + ", created for a teach that did not start, could not be removed: " + e.what());
   }

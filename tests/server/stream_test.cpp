@@ -213,3 +213,48 @@ TEST_CASE("shutdown lands the drone and closes the clients", "[server][shutdown]
   CHECK(v->telemetry().flying_state == FlyingState::landed);
   CHECK(eventually([&] { return c.closed_by_server(); }, 2s));
 }
+
+namespace {
+
+// The next routes_changed message within 3 s, as {change, route}; empty when none came.
+std::pair<std::string, std::string> next_routes_changed(WsClient& c) {
+  const auto m = c.read_type("routes_changed", 3s);
+  if (!m) return {};
+  return {(*m)["change"].get<std::string>(), (*m)["route"].get<std::string>()};
+}
+
+}  // namespace
+
+TEST_CASE("the stream says routes_changed when a teach creates its route and when it is saved",
+          "[server][stream][routes]") {
+  TestServer s;
+  WsClient c(s.port(), {{"Authorization", s.obs()}});
+  REQUIRE(c.connected());
+  REQUIRE(http(s.port(), "POST", "/api/teach", s.op(), R"({"name": "Lab loop"})").status == 201);
+  CHECK(next_routes_changed(c) == std::pair<std::string, std::string>{"created", "lab-loop"});
+  REQUIRE(http(s.port(), "POST", "/api/teach/stop", s.op()).status == 200);
+  CHECK(next_routes_changed(c) == std::pair<std::string, std::string>{"saved", "lab-loop"});
+}
+
+TEST_CASE("the stream says routes_changed when a route is renamed or deleted over REST", "[server][stream][routes]") {
+  TestServer s;
+  REQUIRE(http(s.port(), "POST", "/api/teach", s.op(), R"({"name": "Lab loop"})").status == 201);
+  REQUIRE(http(s.port(), "POST", "/api/teach/stop", s.op()).status == 200);
+  WsClient c(s.port(), {{"Authorization", s.obs()}});
+  REQUIRE(c.connected());
+  REQUIRE(http(s.port(), "PATCH", "/api/routes/lab-loop", s.op(), R"({"name": "Renamed"})").status == 200);
+  CHECK(next_routes_changed(c) == std::pair<std::string, std::string>{"renamed", "lab-loop"});
+  REQUIRE(http(s.port(), "DELETE", "/api/routes/lab-loop", s.op()).status == 200);
+  CHECK(next_routes_changed(c) == std::pair<std::string, std::string>{"deleted", "lab-loop"});
+}
+
+TEST_CASE("a refused delete says nothing on the stream", "[server][stream][routes]") {
+  TestServer s;
+  WsClient c(s.port(), {{"Authorization", s.obs()}});
+  REQUIRE(c.connected());
+  REQUIRE(http(s.port(), "POST", "/api/teach", s.op(), R"({"name": "Lab loop"})").status == 201);
+  REQUIRE(next_routes_changed(c).first == "created");
+  CHECK(http(s.port(), "DELETE", "/api/routes/lab-loop", s.op()).status == 409);  // being taught
+  CHECK(http(s.port(), "DELETE", "/api/routes/no-such", s.op()).status == 404);
+  CHECK(next_routes_changed(c).first.empty());
+}

@@ -147,6 +147,24 @@ export function defineTests(h, { mock }) {
     await page.evaluate(() => window.scrollTo(0, 0));
   });
 
+  h.test('a route deleted over REST leaves the library without a reload', async (ctx) => {
+    const page = ctx.page;
+    const headers = { Authorization: `Bearer ${ctx.target.tokens.operator}`, 'Content-Type': 'application/json' };
+    const post = (path) => fetch(`${ctx.target.base}${path}`, { method: 'POST', headers, body: JSON.stringify(path === '/api/teach' ? { name: 'Doomed', pilot: 'manual' } : {}) });
+    const taught = await post('/api/teach');
+    assert(taught.status === 201, `POST /api/teach answered ${taught.status}`);
+    const { route } = await taught.json();
+    await waitFor('teaching', async () => (await status(ctx)).mission.state === 'teaching', { timeout: 60000 });
+    const stopped = await post('/api/teach/stop');
+    assert(stopped.ok, `POST /api/teach/stop answered ${stopped.status}`);
+    const row = `#routes-body tr[data-route="${route.id}"]`;
+    await page.waitForSelector(row, { timeout: 10000 });
+    const deleted = await fetch(`${ctx.target.base}/api/routes/${route.id}`, { method: 'DELETE', headers });
+    assert(deleted.ok, `DELETE answered ${deleted.status}`);
+    await page.waitForSelector(row, { state: 'detached', timeout: 5000 });
+    assert(await page.$(`#routes-body tr[data-route="${ctx.routeId}"]`), 'the other route went too');
+  });
+
   h.test('observer mode hides every control and the server refuses an observer', async (ctx) => {
     const obs = await launch();
     try {

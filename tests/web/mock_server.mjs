@@ -153,6 +153,7 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
   const status = () => ({ mission: { ...sim.mission }, drone: { ...sim.drone }, camera: CAM, detector: null });
   const broadcast = (msg) => { const s = JSON.stringify({ t: now(), ...msg }); for (const c of clients) c.send(s); };
   const logMsg = (level, message) => broadcast({ type: 'log', level, message });
+  const routesChanged = (change, route) => broadcast({ type: 'routes_changed', change, route });
   const manifest = (r) => ({ id: r.id, name: r.name, created_utc: r.created_utc, keyframe_count: r.keyframes.length, camera: CAM, metadata: r.metadata });
   const routeRef = (r) => (r ? { id: r.id, name: r.name, keyframe_count: r.keyframes.length } : null);
   const active = () => ['teaching', 'relocalizing', 'repeating'].includes(sim.mission.state);
@@ -180,6 +181,7 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
     sim.drone.flying_state = 'hovering';
     sim.teachRoute = null;
     logMsg('info', `route ${r.id} saved (${r.keyframes.length} keyframes)`);
+    routesChanged('saved', r.id);
     return r;
   }
 
@@ -313,11 +315,13 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
       if (M === 'PATCH') {
         if (typeof body?.name !== 'string' || !body.name.length) return fail(res, 400, 'bad_request', 'body.name: expected a string');
         r.name = body.name;
+        routesChanged('renamed', r.id);
         return send(res, 200, manifest(r));
       }
       if (M === 'DELETE') {
         if (active() && sim.mission.route?.id === r.id) return fail(res, 409, 'conflict', 'the route is in use');
         routes.delete(r.id);
+        routesChanged('deleted', r.id);
         return send(res, 200, { deleted: r.id });
       }
       return fail(res, 405, 'method_not_allowed', M);
@@ -344,6 +348,7 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
         if (pilot === 'autopilot') Object.assign(sim.pose, { x: 0, y: 0 });
         sim.mission = { state: 'teaching', reason: '', pilot, route: routeRef(r), keyframe: null, score: null, localized: false, progress: null, elapsed_s: 0 };
         logMsg('info', `teaching ${r.id} (${pilot})`);
+        routesChanged('created', r.id);
         broadcast({ type: 'state', ...status() });
         return send(res, 201, { route: manifest(r), status: status() });
       }

@@ -1,5 +1,7 @@
-// The console: wires the protocol's events to the views. Only protocol.js talks to the server.
+// The console: writes the protocol's events into the store and wires the rest to the views. Only
+// protocol.js talks to the server; the mission's state lives in store.js alone.
 import { Connection } from './protocol.js';
+import { Store, isActive } from './store.js';
 import { $ } from './util.js';
 import { CameraView } from './views/camera.js';
 import { MatchView } from './views/match.js';
@@ -12,29 +14,27 @@ import { RoutesView } from './views/routes.js';
 import { LogView } from './views/log.js';
 
 const conn = new Connection();
+const store = new Store();
 const log = new LogView();
 const camera = new CameraView(conn);
 const match = new MatchView(conn, $('camera-img'));
 const heatmap = new HeatmapView();
 const map = new MapView();
-const status = new StatusView();
-const controls = new ControlsView(conn, log);
+const status = new StatusView(store);
+const controls = new ControlsView(conn, store, log);
 const manual = new ManualView(conn, (source) => emergency(source));
-const routes = new RoutesView(conn, log, {
+const routes = new RoutesView(conn, store, log, {
   onRepeat: (id) => { controls.selectRoute(id); $('repeat-form').requestSubmit(); },
-  onList: (list) => { status.setRoutes(list); controls.setRoutes(list); },
-  onOpen: (route) => { if (!mission.route || mission.state === 'idle') map.setRoute(route); },
+  onOpen: (route) => { if (!store.mission?.route || store.missionState === 'idle') map.setRoute(route); },
 });
 
-let role = null;
 let lastListRefresh = 0;
 let noToken = false;  // then the banner keeps saying so instead of "reconnecting"
-let mission = { state: null, route: null, count: null };
-window.semvtrConsole = { conn };  // for debugging from the browser's console
+window.semvtrConsole = { conn, store };  // for debugging from the browser's console
 
 function setRole(r) {
-  if (r === role) return;
-  role = r;
+  if (r === store.role) return;
+  store.setRole(r);
   const observer = r !== 'operator';
   document.body.classList.toggle('observer', observer);
   $('observer-note').hidden = !observer;
@@ -42,8 +42,6 @@ function setRole(r) {
   $('chip-role').className = `chip ${observer ? 'warn' : 'ok'}`;
   for (const e of document.querySelectorAll('.ctl')) if (observer) e.disabled = true;
   manual.setEnabled(!observer);
-  controls.update();
-  routes.render();
 }
 
 async function emergency(source) {
@@ -60,34 +58,30 @@ async function emergency(source) {
 }
 $('btn-emergency').addEventListener('click', () => emergency('button'));
 
-function onState(st) {
-  if (!st || !st.mission) return;
-  status.onState(st);
-  controls.onState(st);
+const onState = (st) => store.setState(st);
+
+store.subscribe((what, s, { before }) => {
+  if (what !== 'state') return;
+  const st = s.state, m = s.mission;
   if (st.camera) { camera.setCamera(st.camera); match.setCamera(st.camera); }
   if (st.drone?.pose && !map.pose) map.onPose(st.drone.pose);  // before the first pose message
-  const m = st.mission;
-  const changed = m.state !== mission.state || m.route?.id !== mission.route?.id;
-  if (changed) onMissionChange(mission, m);
+  if (m.state !== before?.state || m.route?.id !== before?.route?.id) onMissionChange(before, m);
   // The route being taught grows in the library too, refreshed at most every 3 s.
-  if (m.state === 'teaching' && m.route && m.route.keyframe_count !== mission.count && Date.now() - lastListRefresh > 3000) {
+  if (m.state === 'teaching' && m.route && m.route.keyframe_count !== (before?.route?.keyframe_count ?? null) &&
+      Date.now() - lastListRefresh > 3000) {
     lastListRefresh = Date.now();
     routes.refresh();
   }
-  mission = { state: m.state, route: m.route, count: m.route?.keyframe_count ?? null };
-  routes.setActive(['teaching', 'relocalizing', 'repeating'].includes(m.state) ? m.route?.id : null);
-}
+});
 
 function onMissionChange(before, m) {
-  if (before.state !== null) log.add('info', `mission ${before.state ?? '—'} → ${m.state}${m.reason ? ` (${m.reason})` : ''}`);
-  const ACTIVE = ['teaching', 'relocalizing', 'repeating'];
-  if (ACTIVE.includes(m.state) && !ACTIVE.includes(before.state)) map.resetTrail();  // a new mission
+  if (before) log.add('info', `mission ${before.state ?? '—'} → ${m.state}${m.reason ? ` (${m.reason})` : ''}`);
+  if (isActive(m.state) && !isActive(before?.state)) map.resetTrail();  // a new mission
   if (m.state === 'teaching') { map.setRoute(null); match.clear(); heatmap.clear(); }
   if (m.state === 'idle') { match.clear(); heatmap.clear(); }
   if ((m.state === 'relocalizing' || m.state === 'repeating') && m.route?.id) {
     conn.route(m.route.id).then((r) => map.setRoute(r)).catch(() => {});
   }
-  routes.refresh();
 }
 
 async function refreshAll() {
@@ -123,8 +117,8 @@ conn.on('open', () => {
   $('chip-link').textContent = 'online';
   $('chip-link').className = 'chip ok';
   camera.play();
+  store.setOnline(true);
   refreshAll();
-  controls.update();
 });
 conn.on('close', () => {
   showBanner('Disconnected from the server.', 'Reconnecting…');
@@ -133,7 +127,7 @@ conn.on('close', () => {
   $('chip-link').className = 'chip bad';
   camera.stopVideo();
   manual.releaseAll();
-  controls.update();
+  store.setOnline(false);
   log.add('warn', 'stream closed; reconnecting');
 });
 conn.on('retry', ({ attempt, delay_ms }) => {
@@ -143,6 +137,7 @@ conn.on('retry', ({ attempt, delay_ms }) => {
   }
 });
 conn.on('hello', (h) => {
+  store.setHello(h);
   setRole(h.role);
   camera.setCamera(h.camera);
   match.setCamera(h.camera);
@@ -150,16 +145,14 @@ conn.on('hello', (h) => {
   log.add('info', `connected to semvtr ${h.version ?? ''} (${h.drone ?? 'drone'}) as ${h.role}`);
 });
 conn.on('state', onState);
-conn.on('telemetry', (t) => status.onTelemetry(t));
+conn.on('telemetry', (t) => store.setTelemetry(t));
 conn.on('control', (c) => status.onControl(c));
 conn.on('detections', (d) => camera.onDetections(d));
 conn.on('match', (m) => match.onMatch(m));
 conn.on('heatmap', (h) => heatmap.onHeatmap(h));
 conn.on('pose', (p) => map.onPose(p));
-conn.on('log', (l) => {
-  log.add(l.level, l.message, l.t);
-  if (/saved|deleted|renamed/i.test(l.message)) routes.refresh();
-});
+conn.on('log', (l) => log.add(l.level, l.message, l.t));
+conn.on('routes_changed', () => routes.refresh());
 let lastError = 0;
 conn.on('error', (e) => {
   if (Date.now() - lastError < 1000) return;  // a held stick can be refused ten times a second

@@ -130,12 +130,11 @@ void Api::add_route_store_routes() {
     const std::string id = route_id_param(p[0]);
     const json body = parse_object(r, false);
     only_fields(body, {"name"});
-    return json_response(200, manifest_json(store_.rename(id, *string_field(body, "name", true))));
+    return json_response(200, manifest_json(pipeline_.rename_route(id, *string_field(body, "name", true))));
   });
   add("DELETE", "/api/routes/{id}", Role::operator_, RouteDoc("Delete a route (409 while in use)"), [this](R, P p, Role) {
     const std::string id = route_id_param(p[0]);
-    if (pipeline_.route_in_use(id)) fail(409, "conflict", "route " + id + " is in use by the mission: stop it first");
-    store_.remove(id);
+    pipeline_.delete_route(id);
     return json_response(200, {{"deleted", id}});
   });
   add("GET", "/api/routes/{id}/keyframes/{k}", Role::observer, RouteDoc("One keyframe: time, pose, objects"), [this](R, P p, Role) {

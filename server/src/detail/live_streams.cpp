@@ -23,6 +23,11 @@ void LiveStreams::on_log(const std::string& level, const std::string& message) {
   publish(Channel::log, "log", log_json(level, message));
 }
 
+// On the log's channel: in order, and never replaced by a newer one.
+void LiveStreams::on_routes_changed(std::string_view change, const std::string& route_id) {
+  publish(Channel::log, "routes_changed", routes_changed_json(change, route_id));
+}
+
 void LiveStreams::on_step(const StepView& v) {
   const auto now = RateGate::Clock::now();
   if (state_.due(now) || v.state_changed) publish(Channel::state, "state", status_json(v.snapshot(), detector_()));

@@ -1,7 +1,7 @@
 #pragma once
 // The live streams of docs/api.md: after each step of the mission runner, the state, telemetry,
 // pose, control, detections, match and heatmap messages, each at most at its rate, and the
-// operator's log, published to the hub. Every message is serialised once, invalid UTF-8
+// operator's log and the route library's changes (routes_changed), published to the hub. Every message is serialised once, invalid UTF-8
 // replaced; a slow client costs nothing here (the hub's queues are bounded, latest-wins).
 
 #include <functional>
@@ -25,6 +25,7 @@ class LiveStreams : public MissionObserver {
 
   void on_log(const std::string& level, const std::string& message) override;
   void on_step(const StepView& view) override;
+  void on_routes_changed(std::string_view change, const std::string& route_id) override;
 
  private:
   void publish_vision(const StepView& view);  // detections, and the repeat's match and heatmap

@@ -185,6 +185,10 @@ json log_json(const std::string& level, const std::string& message) {
   return {{"level", level}, {"message", message}};
 }
 
+json routes_changed_json(std::string_view change, const std::string& route_id) {
+  return {{"change", change}, {"route", route_id}};
+}
+
 json control_json(std::string_view source, const VelocityCommand& command, const ControlOutput* c) {
   json control = {{"source", std::string(source)}, {"command", command_json(command)},
                   {"theta_funnel", 0}, {"theta_virtual", 0}, {"theta_total", 0},

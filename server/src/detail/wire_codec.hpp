@@ -65,6 +65,8 @@ nlohmann::json telemetry_message_json(const Telemetry& telemetry, const std::opt
 nlohmann::json pose_message_json(const Pose& pose, double frame_t);
 // The log stream: one line of the operator's log ("info", "warn" or "error").
 nlohmann::json log_json(const std::string& level, const std::string& message);
+// The route library changed: how, and which route.
+nlohmann::json routes_changed_json(std::string_view change, const std::string& route_id);
 // The control stream: who decided the command, and the repeat's control terms when it did.
 nlohmann::json control_json(std::string_view source, const VelocityCommand& command, const ControlOutput* control);
 // The detections stream; each object says whether the scene filter keeps it.

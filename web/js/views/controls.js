@@ -1,15 +1,14 @@
 // Mission and drone controls. The server is the judge of what is allowed; the buttons only
-// reflect the state so the obvious mistakes are not offered.
+// reflect the store's predicates so the obvious mistakes are not offered.
 import { $, el } from '../util.js';
-import { isActive } from './status.js';
 
 export class ControlsView {
-  constructor(conn, log) {
+  constructor(conn, store, log) {
     this.conn = conn;
+    this.store = store;
     this.log = log;
     this.msg = $('control-msg');
-    this.status = null;
-    this.routes = [];
+    store.subscribe((what) => { if (what === 'routes') this.setRoutes(store.routes); else this.update(); });
     this.bind('btn-takeoff', () => conn.takeoff(), 'take off');
     this.bind('btn-land', () => conn.land(), 'land');
     this.bind('btn-stop', () => conn.stop(), 'stop');
@@ -54,7 +53,6 @@ export class ControlsView {
   }
 
   setRoutes(routes) {
-    this.routes = routes;
     const sel = $('repeat-route');
     const keep = sel.value;
     sel.replaceChildren();
@@ -66,28 +64,18 @@ export class ControlsView {
 
   selectRoute(id) { $('repeat-route').value = id; this.update(); }
 
-  onState(st) { this.status = st; this.update(); }
-
   update() {
-    const st = this.status;
-    const online = this.conn.connected;
-    const state = st?.mission?.state ?? 'idle';
-    const fs = st?.drone?.flying_state ?? 'landed';
-    const active = isActive(state);
-    const airborne = ['takingoff', 'hovering', 'flying'].includes(fs);
-    const observer = document.body.classList.contains('observer');
-    const set = (id, on) => { $(id).disabled = observer || !(online && on); };
-    const starting = Boolean(st?.mission?.starting);
-    set('btn-takeoff', !active && !starting && fs === 'landed');
-    // Also when the state is unknown (a link coming back): the drone may be in the air.
-    set('btn-land', airborne || fs === 'takingoff' || fs === 'unknown');
-    set('btn-sim-reset', !active && !starting && st?.drone?.simulator !== false);
-    $('btn-sim-reset').hidden = st ? !st.drone?.simulator : false;
+    const s = this.store;
+    const set = (id, on) => { $(id).disabled = s.observer || !(s.online && on); };
+    set('btn-takeoff', s.canTakeoff);
+    set('btn-land', s.canLand);
+    set('btn-sim-reset', s.canResetSimulator);
+    $('btn-sim-reset').hidden = s.simulator === false;
     set('btn-stop', true);
-    set('btn-teach', !active && !starting);
-    set('btn-teach-stop', state === 'teaching');
-    set('btn-repeat', !active && !starting && this.routes.length > 0);
-    for (const id of ['teach-name', 'teach-pilot', 'repeat-route', 'btn-emergency']) $(id).disabled = observer;
-    $('teach-pilot').querySelector('option[value=autopilot]').disabled = st ? !st.drone?.simulator : false;
+    set('btn-teach', s.canTeach);
+    set('btn-teach-stop', s.canStopTeach);
+    set('btn-repeat', s.canRepeat);
+    for (const id of ['teach-name', 'teach-pilot', 'repeat-route', 'btn-emergency']) $(id).disabled = s.observer;
+    $('teach-pilot').querySelector('option[value=autopilot]').disabled = s.simulator === false;
   }
 }

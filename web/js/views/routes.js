@@ -3,9 +3,9 @@
 import { $, el, fitCanvas, drawBox, classColor, objectLabel, fmt } from '../util.js';
 
 export class RoutesView {
-  constructor(conn, log, { onRepeat, onOpen, onList } = {}) {
-    this.onList = onList;
+  constructor(conn, store, log, { onRepeat, onOpen } = {}) {
     this.conn = conn;
+    this.store = store;
     this.log = log;
     this.onRepeat = onRepeat;
     this.onOpen = onOpen;
@@ -13,6 +13,11 @@ export class RoutesView {
     this.detail = null;
     this.k = 0;
     this.activeId = null;
+    store.subscribe((what) => {
+      if (what === 'routes') this.setRoutes(store.routes);
+      else if (what === 'state') this.setActive(store.activeRouteId);
+      else if (what === 'role') this.render();
+    });
     this.thumb = new Image();
     this.thumb.onload = () => this.drawKeyframe();
     this.thumb.onerror = () => this.drawKeyframe();
@@ -29,7 +34,6 @@ export class RoutesView {
 
   setRoutes(routes) {
     this.routes = routes;
-    this.onList?.(routes);
     this.render();
     if (this.detail && !routes.some((r) => r.id === this.detail.id)) this.close();
   }
@@ -60,7 +64,7 @@ export class RoutesView {
           el('button', { type: 'button', class: 'ctl', onclick: () => this.rename(r) }, 'rename'),
           ' ',
           el('button', { type: 'button', class: 'ctl', onclick: () => this.remove(r) }, 'delete')));
-      if (document.body.classList.contains('observer')) for (const b of tr.querySelectorAll('.ctl')) b.disabled = true;
+      if (this.store.observer) for (const b of tr.querySelectorAll('.ctl')) b.disabled = true;
       body.append(tr);
     }
   }
@@ -68,7 +72,7 @@ export class RoutesView {
   async refresh() {
     try {
       const routes = await this.conn.routes();
-      this.setRoutes(routes);
+      this.store.setRoutes(routes);
       return routes;
     } catch (e) {
       this.log.add('error', `routes: ${e.message}`);

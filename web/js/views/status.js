@@ -1,7 +1,6 @@
 // Mission state, telemetry, the controller's command and the progress along the route.
 import { $, fmt, fmtDuration } from '../util.js';
-
-const ACTIVE = new Set(['teaching', 'relocalizing', 'repeating']);
+import { isActive } from '../store.js';
 
 // The detector's own rate and latency; null when frames come with their detections (the
 // simulator without --model).
@@ -20,9 +19,13 @@ function showDetector(d) {
 }
 
 export class StatusView {
-  constructor() {
-    this.status = null;
+  constructor(store) {
     this.lengths = new Map();  // route id -> length in metres, from the library
+    store.subscribe((what) => {
+      if (what === 'state') this.onState(store.state);
+      else if (what === 'telemetry') this.onTelemetry(store.telemetry);
+      else if (what === 'routes') this.setRoutes(store.routes);
+    });
   }
 
   setRoutes(routes) {
@@ -30,7 +33,6 @@ export class StatusView {
   }
 
   onState(st) {
-    this.status = st;
     const m = st.mission || {}, d = st.drone || {};
     const chip = $('chip-mission');
     chip.textContent = m.state + (m.pilot && m.pilot !== 'none' ? ` · ${m.pilot}` : '') +
@@ -109,7 +111,7 @@ export class StatusView {
       const eta = m.state === 'repeating' && p > 0.02 && m.elapsed_s ? (m.elapsed_s * (1 - p)) / p : null;
       $('p-eta').textContent = m.state === 'finished' ? '0 s' : fmtDuration(eta);
     }
-    $('p-elapsed').textContent = ACTIVE.has(m.state) || m.elapsed_s ? fmtDuration(m.elapsed_s) : '—';
+    $('p-elapsed').textContent = isActive(m.state) || m.elapsed_s ? fmtDuration(m.elapsed_s) : '—';
   }
 }
 
@@ -132,4 +134,3 @@ function bar(id, v) {
   $(`${id}-v`).textContent = x.toFixed(2);
 }
 
-export function isActive(state) { return ACTIVE.has(state); }

@@ -14,8 +14,8 @@
 
 namespace semvtr::server {
 
-// One live stream. `log` and `reply` keep their order (bounded in bytes); every other channel
-// keeps only its newest message.
+// One live stream. `log` (the operator's log and the routes_changed events) and `reply` keep
+// their order (bounded in bytes); every other channel keeps only its newest message.
 enum class Channel : int { state, telemetry, detections, match, heatmap, control, pose, log, reply, video };
 constexpr int kChannelCount = 10;
 std::string_view to_string(Channel channel);

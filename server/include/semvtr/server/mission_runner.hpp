@@ -97,6 +97,9 @@ class MissionObserver {
   virtual void on_log(const std::string& level, const std::string& message) = 0;
   // After each step, under the runner's lock: never blocks.
   virtual void on_step(const StepView& view) = 0;
+  // The route library changed: `change` is "created" (a teach began it), "saved", "renamed" or
+  // "deleted". From any thread, often under the runner's lock: never blocks.
+  virtual void on_routes_changed(std::string_view change, const std::string& route_id) = 0;
 };
 
 class MissionRunner {
@@ -124,6 +127,10 @@ class MissionRunner {
   void emergency();
   void stick(const VelocityCommand& command);
   void reset_simulator();
+  // The library's orders, each told to the observer: the store's StoreError when it cannot; a
+  // route being taught or repeated cannot be deleted (MissionError conflict).
+  RouteManifest rename_route(const std::string& route_id, const std::string& name);
+  void delete_route(const std::string& route_id);
   // Stops any mission, hovers, lands and waits until landed (or `timeout`).
   void shutdown_flight(std::chrono::milliseconds timeout);
 
