@@ -11,6 +11,7 @@ option(SEMVTR_TSAN "Build with ThreadSanitizer" OFF)
 option(SEMVTR_BUILD_FUZZ "Build the libFuzzer harnesses (clang only: the fuzz preset)" OFF)
 option(SEMVTR_BUILD_TESTS "Build the Catch2 test suites" ON)
 option(SEMVTR_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(SEMVTR_WERROR "Warnings are errors (the ci preset; off for users' builds)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

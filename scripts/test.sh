@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds everything and runs every test.
-# Usage: scripts/test.sh [default|asan|tsan]   (tsan: the server, storage and Bebop suites)
+# Usage: scripts/test.sh [default|ci|asan|tsan]   (ci: default with warnings as errors, what
+# .ci/run builds; tsan: the server, storage and Bebop suites)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 preset="${1:-default}"
