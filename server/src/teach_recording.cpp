@@ -35,6 +35,7 @@ std::pair<std::string, std::unique_ptr<RouteWriter>> MissionRunner::create_route
       starting_teach_->route_id = id;  // in use from now on: DELETE refuses it
     }
     auto writer = store_.create(id, name, camera_, to_json(config_.mission));
+    observer_->on_routes_changed("created", id);
     return {std::move(id), std::move(writer)};
   } catch (...) {
     std::lock_guard lock(mutex_);
@@ -59,7 +60,7 @@ RouteManifest MissionRunner::start_teach_locked(const std::string& id, const std
   pilot_ = pilot;
   pending_ = std::make_unique<Pending>(Pending{Pending::Kind::teach, name, nullptr, {}, Clock::now()});
   if (pilot == Pilot::autopilot)
-    simulator_->start_teach_autopilot();  // puts the drone hovering at the start of the path
+    simulator_->start_autopilot();  // puts the drone hovering at the start of the path
   else if (!airborne(telemetry_))
     vehicle_->takeoff();
   hold_commands_ = false;
@@ -79,13 +80,13 @@ void MissionRunner::finish_writes() {
 }
 
 void MissionRunner::finish_teach_locked(const std::string& why) {
-  if (pilot_ == Pilot::autopilot && simulator_) simulator_->stop_teach_autopilot();
+  if (pilot_ == Pilot::autopilot && simulator_) simulator_->stop_autopilot();
   end_teach_locked(mission_.finish_teach(), why, json::object());
 }
 
 // A fault ends the teach as aborted; every keyframe written before it stays in the route.
 void MissionRunner::abort_teach_locked(const std::string& fault) {
-  if (pilot_ == Pilot::autopilot && simulator_) simulator_->stop_teach_autopilot();
+  if (pilot_ == Pilot::autopilot && simulator_) simulator_->stop_autopilot();
   const std::string reason =
       "teach aborted: " + fault + "; " + std::to_string(kept_keyframes_locked()) + " keyframes kept";
   end_teach_locked(mission_.abort_teach(reason), "aborted", {{"aborted", reason}});
@@ -158,6 +159,7 @@ void MissionRunner::report_closed_locked(const Closing& c) {
   if (route_ && route_->id == manifest.id) route_ = manifest;
   log("info", "route '" + manifest.name + "' saved as " + manifest.id + ": " +
                   std::to_string(manifest.keyframe_count) + " keyframes (" + c.why + ")");
+  observer_->on_routes_changed("saved", manifest.id);
   for (const auto& b : c.blind)
     log("warn", "route '" + manifest.name + "': almost nothing seen for " + format_seconds(b.to_s - b.from_s) +
                     " after keyframe " + std::to_string(b.after.value) +
@@ -186,6 +188,7 @@ void MissionRunner::discard_new_route(std::unique_ptr<RouteWriter> writer, const
   writer.reset();  // closes keyframes.bin and its lock first
   try {
     store_.remove(route_id);
+    observer_->on_routes_changed("deleted", route_id);
   } catch (const std::exception& e) {
     log_fault("route " + route_id + ", created for a teach that did not start, could not be removed: " + e.what());
   }

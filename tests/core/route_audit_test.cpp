@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <numbers>
+
 #include <nlohmann/json.hpp>
 
 #include "semvtr/core/json_reader.hpp"
@@ -131,7 +133,7 @@ TEST_CASE("places nearer than the separation are one place, not look-alikes", "[
 TEST_CASE("keyframes taught facing away from each other are not look-alikes", "[audit]") {
   // The matcher's heading gate (70 degrees): the second pass flown the other way scores 0.
   Route r = repeated_stretch();
-  for (int k = 0; k < 100; ++k) r.keyframes[static_cast<std::size_t>(k)].heading_rad = k < 30 ? 0.0 : M_PI;
+  for (int k = 0; k < 100; ++k) r.keyframes[static_cast<std::size_t>(k)].heading_rad = k < 30 ? 0.0 : std::numbers::pi;
   CHECK(of_kind(audit_route(r, one_cell_lines(), separated_by(20)), AuditFindingKind::look_alike).empty());
 }
 

@@ -109,8 +109,9 @@ void Api::add_status_routes() {
     }
   });
   add("GET", "/api/world", Role::observer, RouteDoc("Top-down map of the simulated world (simulator only, else 404)"), [this](R, P, Role) {
-    if (!world_) fail(404, "not_found", "there is no world map: the drone is not the simulator");
-    return json_response(200, world_json(*world_));
+    const SimulatorControl* simulator = pipeline_.simulator();
+    if (!simulator) fail(404, "not_found", "there is no world map: the drone is not the simulator");
+    return json_response(200, world_json(simulator->world()));
   });
 }
 
@@ -129,12 +130,11 @@ void Api::add_route_store_routes() {
     const std::string id = route_id_param(p[0]);
     const json body = parse_object(r, false);
     only_fields(body, {"name"});
-    return json_response(200, manifest_json(store_.rename(id, *string_field(body, "name", true))));
+    return json_response(200, manifest_json(pipeline_.rename_route(id, *string_field(body, "name", true))));
   });
   add("DELETE", "/api/routes/{id}", Role::operator_, RouteDoc("Delete a route (409 while in use)"), [this](R, P p, Role) {
     const std::string id = route_id_param(p[0]);
-    if (pipeline_.route_in_use(id)) fail(409, "conflict", "route " + id + " is in use by the mission: stop it first");
-    store_.remove(id);
+    pipeline_.delete_route(id);
     return json_response(200, {{"deleted", id}});
   });
   add("GET", "/api/routes/{id}/audit", Role::observer,

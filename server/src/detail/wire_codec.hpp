@@ -41,6 +41,7 @@ nlohmann::json telemetry_json(const Telemetry& telemetry);
 nlohmann::json detector_stats_json(const DetectorStats& stats);
 nlohmann::json manifest_json(const RouteManifest& manifest);
 nlohmann::json keyframe_json(const Keyframe& keyframe, std::int64_t index);
+// GET /api/world: the world file's JSON (to_json, drone/world.hpp) with each object's COCO class_id.
 nlohmann::json world_json(const World& world);
 // GET /api/routes/{id}: the manifest, its configuration, every keyframe and what was damaged.
 nlohmann::json route_json(const LoadedRoute& loaded);
@@ -70,6 +71,8 @@ nlohmann::json telemetry_message_json(const Telemetry& telemetry, const std::opt
 nlohmann::json pose_message_json(const Pose& pose, double frame_t);
 // The log stream: one line of the operator's log ("info", "warn" or "error").
 nlohmann::json log_json(const std::string& level, const std::string& message);
+// The route library changed: how, and which route.
+nlohmann::json routes_changed_json(std::string_view change, const std::string& route_id);
 // The control stream: who decided the command, and the repeat's control terms when it did.
 nlohmann::json control_json(std::string_view source, const VelocityCommand& command, const ControlOutput* control);
 // The detections stream; each object says whether the scene filter keeps it.
