@@ -58,6 +58,19 @@ void find_default_file(std::string& path, const char* what) {
              .string();
 }
 
+// A named choice of the detector's JSON (`key`, e.g. "denoise") set from an option's value: the
+// JSON reader knows the names and says which are allowed.
+template <class T>
+void set_choice(const Args& args, std::size_t& i, const char* key, T DetectorConfig::*field, DetectorConfig& c) {
+  const std::string& option = args[i];
+  const std::string& value = option_value(args, i);
+  try {
+    c.*field = detector_config_from_json(nlohmann::json{{key, value}}).*field;
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(option + ": " + e.what());
+  }
+}
+
 }  // namespace
 
 DetectorConfig checked_detector_config(const DetectorConfig& config) {
@@ -92,6 +105,13 @@ bool parse_detector_option(const Args& args, std::size_t& i, DetectorConfig& con
   else if (a == "--tile") config.tile_px = int_value(args, i);
   else if (a == "--tiles") config.tile_count = int_value(args, i);
   else if (a == "--tile-center-y") config.tile_center_y = float(number_value(args, i));
+  else if (a == "--denoise") set_choice(args, i, "denoise", &DetectorConfig::denoise, config);
+  else if (a == "--denoise-px") config.denoise_px = float(number_value(args, i));
+  else if (a == "--denoise-level") config.denoise_level = float(number_value(args, i));
+  else if (a == "--denoise-min-noise") config.denoise_min_noise = float(number_value(args, i));
+  else if (a == "--white-balance") set_choice(args, i, "white_balance", &DetectorConfig::white_balance, config);
+  else if (a == "--white-percentile") config.white_percentile = float(number_value(args, i));
+  else if (a == "--target-mean") config.target_mean = float(number_value(args, i));
   else return false;
   return true;
 }

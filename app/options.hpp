@@ -24,7 +24,20 @@ inline constexpr const char* kDetectorOptionsHelp =
     "  --tile PX           also read a PX x PX square of the frame's middle at the input size,\n"
     "                      for far objects (default 0: off; costs a second pass per frame)\n"
     "  --tiles N           N such tiles in a row, each overlapping the next by half (default 1)\n"
-    "  --tile-center-y F   the tile's centre, 0 top .. 1 bottom of the frame (default 0.5)\n";
+    "  --tile-center-y F   the tile's centre, 0 top .. 1 bottom of the frame (default 0.5)\n"
+    "  corrections before the network (all off by default; for frames taken in other light):\n"
+    "  --white-balance off|gray_world|percentile\n"
+    "                      make the channels' means (or --white-percentile P levels, default 99)\n"
+    "                      equal, as a camera's auto white balance does\n"
+    "  --target-mean M     scale the frame to a mean level of M, 1..255 (default 0: keep)\n"
+    "  --denoise off|gaussian|median|bilateral\n"
+    "                      filter the frame first: --denoise-px PX (default 1; the Gaussian's\n"
+    "                      sigma, the median's radius, the bilateral's spatial sigma) and\n"
+    "                      --denoise-level L (bilateral colour sigma, default 40)\n"
+    "  --denoise-min-noise N  denoise only frames with noise of at least N levels after the\n"
+    "                      gains (estimated per frame; default 0: every frame)\n"
+    "  (photo-arena-dim reads with --white-balance gray_world --target-mean 110\n"
+    "   --denoise bilateral --denoise-px 2: docs/detector.md)\n";
 
 // If args[i] is a detector option, applies it (consuming its value) and returns true.
 bool parse_detector_option(const Args& args, std::size_t& i, DetectorConfig& config);

@@ -10,7 +10,8 @@ target_link_libraries(storage_bench PRIVATE semvtr_storage benchmark::benchmark)
 semvtr_options(storage_bench)
 
 add_executable(detector_bench detector_bench.cpp)
-target_link_libraries(detector_bench PRIVATE semvtr_detector opencv_imgcodecs benchmark::benchmark)
+target_link_libraries(detector_bench PRIVATE semvtr_detector opencv_imgcodecs opencv_imgproc benchmark::benchmark)
+target_include_directories(detector_bench PRIVATE ${PROJECT_SOURCE_DIR}/detector/src)
 target_compile_definitions(detector_bench PRIVATE SEMVTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 semvtr_options(detector_bench)
 
@@ -37,3 +38,9 @@ add_executable(video_detections video_detections.cpp)
 target_link_libraries(video_detections PRIVATE semvtr_bebop semvtr_detector)
 target_include_directories(video_detections PRIVATE ${PROJECT_SOURCE_DIR}/drone/src ${PROJECT_SOURCE_DIR}/detector/src)
 semvtr_options(video_detections)
+
+# The detector on one world's render against another light's at the same poses (counts, not a timing).
+add_executable(lighting_detections lighting_detections.cpp)
+target_link_libraries(lighting_detections PRIVATE semvtr_drone semvtr_detector nlohmann_json::nlohmann_json opencv_imgcodecs)
+target_include_directories(lighting_detections PRIVATE ${PROJECT_SOURCE_DIR}/detector/src)
+semvtr_options(lighting_detections)

@@ -15,7 +15,9 @@
 #include <benchmark/benchmark.h>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
+#include "detail/preprocess.hpp"
 #include "semvtr/detector/detector.hpp"
 
 namespace {
@@ -181,6 +183,42 @@ void BM_YoloV3Tiny(benchmark::State& state) {
   run(state, yolov3_tiny(static_cast<int>(state.range(0))), static_cast<int>(state.range(1)));
 }
 BENCHMARK(BM_YoloV3Tiny)->ArgNames({"size", "threads"})->ArgsProduct({{224, 320, 416}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+
+// The corrections before the network (detail/preprocess.hpp) alone, on dog.jpg as an 856x480
+// camera frame (the Bebop's), clean (0) or under photo-arena-dim's light (1: exposure 0.45, a
+// warm tint, noise of 6 levels); one thread. Corrections: 0 gray world + level 110, 1 Gaussian
+// sigma 1, 2 median 3x3, 3 bilateral 2 px / 40, 4 all of photo-arena-dim's (gray world, level
+// 110, bilateral 2 px / 40 from noise 5: on a clean frame the noise estimate skips the filter).
+void BM_Corrections(benchmark::State& state) {
+  cv::setNumThreads(1);
+  if (photo().empty()) return state.SkipWithError("/usr/share/darknet/data/dog.jpg is missing");
+  cv::Mat frame;
+  cv::resize(photo(), frame, cv::Size(856, 480), 0, 0, cv::INTER_AREA);
+  if (state.range(1)) {
+    cv::Mat f, noise(frame.size(), CV_32FC3);
+    frame.convertTo(f, CV_32FC3);
+    cv::randn(noise, cv::Scalar::all(0), cv::Scalar::all(6));
+    cv::Mat(f.mul(cv::Scalar(0.45 * 0.75, 0.45 * 0.95, 0.45 * 1.1)) + noise).convertTo(frame, CV_8UC3);
+  }
+  DetectorConfig c;
+  const auto which = state.range(0);
+  if (which == 0 || which == 4) {
+    c.white_balance = WhiteBalance::gray_world;
+    c.target_mean = 110;
+  }
+  if (which == 1) c.denoise = Denoise::gaussian;
+  if (which == 2) c.denoise = Denoise::median;
+  if (which >= 3) {
+    c.denoise = Denoise::bilateral;
+    c.denoise_px = 2;
+    c.denoise_level = 40;
+  }
+  if (which == 4) c.denoise_min_noise = 5;
+  for (auto _ : state) benchmark::DoNotOptimize(detail::preprocess(frame, c));
+  state.SetLabel(detail::describe_preprocess(c) + (state.range(1) ? ", dim frame" : ", clean frame"));
+}
+BENCHMARK(BM_Corrections)->ArgNames({"correction", "dim"})->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 }  // namespace

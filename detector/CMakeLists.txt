@@ -4,6 +4,7 @@ add_library(semvtr_detector
   src/labels.cpp
   src/decode.cpp
   src/tile.cpp
+  src/preprocess.cpp
   src/opencv_detector.cpp
   src/stats.cpp
   src/async_detector.cpp

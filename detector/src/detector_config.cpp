@@ -16,6 +16,11 @@ constexpr std::array<std::pair<DetectorKind, const char*>, 3> kKindNames = {{
     {DetectorKind::nanodet_onnx, "nanodet_onnx"},
     {DetectorKind::yolo_darknet, "yolo_darknet"},
 }};
+constexpr std::array<std::pair<Denoise, const char*>, 4> kDenoiseNames = {{
+    {Denoise::off, "off"}, {Denoise::gaussian, "gaussian"}, {Denoise::median, "median"},
+    {Denoise::bilateral, "bilateral"}}};
+constexpr std::array<std::pair<WhiteBalance, const char*>, 3> kWhiteBalanceNames = {{
+    {WhiteBalance::off, "off"}, {WhiteBalance::gray_world, "gray_world"}, {WhiteBalance::percentile, "percentile"}}};
 constexpr Range kPixels = Range::at_least(16);
 
 // The fields are listed once, with the values a number may take; saving and loading both walk
@@ -35,9 +40,24 @@ template <class Config, class Fn> void visit(Config& c, Fn&& f) {
   f("tile_px", c.tile_px, Range::at_least(0));
   f("tile_center_y", c.tile_center_y, Range::within(0, 1));
   f("tile_count", c.tile_count, Range::within(1, 4));
+  f("denoise", c.denoise, kDenoiseNames);
+  f("denoise_px", c.denoise_px, Range::within(0.5, 5));
+  f("denoise_level", c.denoise_level, Range::within(0, 255));
+  f("denoise_min_noise", c.denoise_min_noise, Range::within(0, 255));
+  f("white_balance", c.white_balance, kWhiteBalanceNames);
+  f("white_percentile", c.white_percentile, Range::within(50, 100));
+  f("target_mean", c.target_mean, Range::within(0, 255));
+}
+
+template <class E, std::size_t N> const char* name_of(E value, const std::array<std::pair<E, const char*>, N>& names) {
+  for (const auto& [v, name] : names)
+    if (v == value) return name;
+  return "?";
 }
 
 json value_to_json(const DetectorKind& k) { return kind_name(k); }
+json value_to_json(const Denoise& d) { return name_of(d, kDenoiseNames); }
+json value_to_json(const WhiteBalance& w) { return name_of(w, kWhiteBalanceNames); }
 template <class T> json value_to_json(const T& v) { return v; }
 
 void check(const JsonReader& r, const DetectorConfig& c) {
@@ -48,11 +68,7 @@ void check(const JsonReader& r, const DetectorConfig& c) {
 
 }  // namespace
 
-const char* kind_name(DetectorKind kind) {
-  for (const auto& [k, name] : kKindNames)
-    if (k == kind) return name;
-  return "?";
-}
+const char* kind_name(DetectorKind kind) { return name_of(kind, kKindNames); }
 
 DetectorConfig detector_defaults(DetectorKind kind) {
   DetectorConfig c;

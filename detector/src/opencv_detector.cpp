@@ -8,6 +8,7 @@
 
 #include "detail/decode.hpp"
 #include "detail/labels.hpp"
+#include "detail/preprocess.hpp"
 #include "detail/tile.hpp"
 #include "semvtr/detector/detector.hpp"
 
@@ -80,11 +81,14 @@ class OpenCvDetector : public Detector {
     if (bgr.empty() || bgr.type() != CV_8UC3)
       throw std::invalid_argument("detect: expected a non-empty 8-bit 3-channel BGR image");
     times_ = {};
-    auto found = read(bgr);
+    auto start = std::chrono::steady_clock::now();
+    const cv::Mat frame = detail::preprocess(bgr, config_);
+    times_.preprocess_ms = lap_ms(start);
+    auto found = read(frame);
     if (config_.tile_px == 0) return found;
-    for (const auto& r : detail::tile_row(bgr.cols, bgr.rows, config_.tile_px, config_.tile_count,
+    for (const auto& r : detail::tile_row(frame.cols, frame.rows, config_.tile_px, config_.tile_count,
                                           config_.tile_center_y)) {
-      const auto in_tile = read(bgr(cv::Rect(r.x, r.y, r.width, r.height)));
+      const auto in_tile = read(frame(cv::Rect(r.x, r.y, r.width, r.height)));
       found = detail::merge_tile(std::move(found), in_tile, r, bgr.cols, bgr.rows, config_.nms_iou,
                                  config_.max_detections);
     }
@@ -98,6 +102,7 @@ class OpenCvDetector : public Detector {
     s << kind_name(config_.kind) << " " << config_.model_path << " " << config_.input_width
       << "x" << config_.input_height << " " << (use_cuda(config_) ? "cuda" : "cpu");
     if (config_.tile_px) s << " + " << config_.tile_count << " tile(s) of " << config_.tile_px << " px";
+    if (detail::preprocesses(config_)) s << " + corrections " << detail::describe_preprocess(config_);
     return s.str();
   }
 

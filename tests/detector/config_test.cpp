@@ -78,6 +78,45 @@ TEST_CASE("an unknown key, a wrong type or a bad value names the key") {
                     Catch::Contains("detector.tile_center_y"));
 }
 
+TEST_CASE("the corrections before the network are off by default and survive a round trip") {
+  const DetectorConfig d;
+  CHECK(d.denoise == Denoise::off);
+  CHECK(d.white_balance == WhiteBalance::off);
+  CHECK(d.target_mean == 0);
+  DetectorConfig c;
+  c.denoise = Denoise::bilateral;
+  c.denoise_px = 2;
+  c.denoise_level = 40;
+  c.denoise_min_noise = 5;
+  c.white_balance = WhiteBalance::gray_world;
+  c.target_mean = 110;
+  const json j = to_json(c);
+  CHECK(j.at("denoise") == "bilateral");
+  CHECK(j.at("white_balance") == "gray_world");
+  const DetectorConfig back = detector_config_from_json(j);
+  CHECK(back.denoise == Denoise::bilateral);
+  CHECK(back.denoise_px == 2);
+  CHECK(back.denoise_level == 40);
+  CHECK(back.denoise_min_noise == 5);
+  CHECK(back.white_balance == WhiteBalance::gray_world);
+  CHECK(back.target_mean == 110);
+}
+
+TEST_CASE("a bad correction value names its key") {
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"denoise", "blur"}}),
+                    Catch::Contains("detector.denoise") && Catch::Contains("bilateral"));
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"white_balance", "auto"}}),
+                    Catch::Contains("detector.white_balance") && Catch::Contains("gray_world"));
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"denoise_px", 0}}), Catch::Contains("detector.denoise_px"));
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"denoise_level", -1}}),
+                    Catch::Contains("detector.denoise_level"));
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"denoise_min_noise", 300}}),
+                    Catch::Contains("detector.denoise_min_noise"));
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"target_mean", 256}}), Catch::Contains("detector.target_mean"));
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"target_mean", "bright"}}),
+                    Catch::Contains("detector.target_mean"));
+}
+
 TEST_CASE("a missing SSD model says which command fetches it") {
   DetectorConfig c;
   c.model_path = "/nonexistent/ssd.onnx";

@@ -214,3 +214,61 @@ TEST_CASE("the far-field tile finds a far object the whole frame at 300x300 miss
   REQUIRE(found.has_value());
   CHECK(detail::iou(found->box, move(giraffe.box)) >= 0.6f);
 }
+
+// The photo under photo-arena-dim's light (render.lighting): exposure 0.45, a warm tint
+// [1.1, 0.95, 0.75] (R, G, B) and Gaussian sensor noise of 6 levels, drawn from a fixed seed.
+cv::Mat in_dim_light(const cv::Mat& photo) {
+  cv::Mat f;
+  photo.convertTo(f, CV_32FC3);
+  f = f.mul(cv::Scalar(0.45 * 0.75, 0.45 * 0.95, 0.45 * 1.1));
+  cv::Mat noise(photo.size(), CV_32FC3);
+  cv::theRNG().state = 7;
+  cv::randn(noise, cv::Scalar::all(0), cv::Scalar::all(6));
+  cv::Mat out;
+  cv::Mat(f + noise).convertTo(out, CV_8UC3);
+  return out;
+}
+
+// The corrections that read photo-arena-dim (docs/detector.md, "Before the network").
+DetectorConfig corrected(DetectorConfig c) {
+  c.white_balance = WhiteBalance::gray_world;
+  c.target_mean = 110;
+  c.denoise = Denoise::bilateral;
+  c.denoise_px = 2;
+  c.denoise_level = 40;
+  c.denoise_min_noise = 5;
+  return c;
+}
+
+int count_of(const std::vector<Detection>& dets, const std::string& name, float min_confidence) {
+  return static_cast<int>(std::count_if(dets.begin(), dets.end(), [&](const Detection& d) {
+    return d.class_name == name && d.confidence >= min_confidence;
+  }));
+}
+
+TEST_CASE("in a dim, warm, noisy light the corrections give back what the photo shows") {
+  DetectorConfig c;
+  c.model_path = SEMVTR_SOURCE_DIR "/" + c.model_path;
+  c.labels_path = SEMVTR_SOURCE_DIR "/" + c.labels_path;
+  if (!std::filesystem::exists(c.model_path)) {
+    WARN("skipped: " << c.model_path << " is absent; run `bash scripts/setup-models.sh`");
+    return;
+  }
+  const auto as_is = make_detector(c);
+  const auto with_corrections = make_detector(corrected(c));
+  SECTION("dog.jpg: the car behind the bicycle") {
+    const Seen& car = kPhotosSeen[0].objects[2];
+    const cv::Mat dim = in_dim_light(photo("dog.jpg"));
+    CHECK_FALSE(best_match(as_is->detect(dim), car.classes, car.box).has_value());
+    const auto found = best_match(with_corrections->detect(dim), car.classes, car.box);
+    REQUIRE(found.has_value());
+    CHECK(detail::iou(found->box, car.box) >= 0.7f);
+  }
+  SECTION("kite.jpg: the kites in the sky") {
+    const cv::Mat bright = photo("kite.jpg");
+    const cv::Mat dim = in_dim_light(bright);
+    CHECK(count_of(as_is->detect(bright), "kite", 0.5f) == 4);
+    CHECK(count_of(as_is->detect(dim), "kite", 0.5f) == 1);
+    CHECK(count_of(with_corrections->detect(dim), "kite", 0.5f) == 3);
+  }
+}

@@ -33,6 +33,19 @@ enum class DetectorKind {
 inline constexpr const char* kSsdLeanModel = "models/ssd_mobilenet_v2_coco_lean.onnx";
 inline constexpr const char* kSsdFloatModel = "models/ssd_mobilenet_v2_coco.onnx";
 
+// Corrections of the frame before the network (DetectorConfig below; docs/detector.md).
+enum class Denoise {
+  off,       // "off"
+  gaussian,  // "gaussian": a Gaussian blur of sigma denoise_px
+  median,    // "median": a median of (2 denoise_px + 1)^2 pixels, denoise_px rounded
+  bilateral, // "bilateral": edge-keeping, spatial sigma denoise_px, range sigma denoise_level
+};
+enum class WhiteBalance {
+  off,         // "off"
+  gray_world,  // "gray_world": every channel's mean made the same
+  percentile,  // "percentile": every channel's white_percentile level made the same
+};
+
 // The defaults are the SSD's; detector_defaults(DetectorKind::nanodet_onnx) gives NanoDet's.
 struct DetectorConfig {
   DetectorKind kind = DetectorKind::ssd_onnx;
@@ -57,6 +70,17 @@ struct DetectorConfig {
   // Tiles in a row about the middle, each overlapping the next by half its side (1..4): a wider
   // band at full resolution, one more forward pass each.
   int tile_count = 1;
+  // Before the network, in this order (off by default): denoise, white balance, level. A
+  // camera's own pipeline does this for frames taken in other light (a dim, warm, noisy room).
+  Denoise denoise = Denoise::off;
+  float denoise_px = 1.0f;                       // frame pixels (Gaussian sigma, median radius)
+  float denoise_level = 40.0f;                   // 0..255 levels (bilateral: colour sigma)
+  // Denoise only frames whose noise (estimated, after the gains) is at least this, in 0..255
+  // levels: a clean frame stays sharp. 0: every frame.
+  float denoise_min_noise = 0;
+  WhiteBalance white_balance = WhiteBalance::off;
+  float white_percentile = 99.0f;                // percent of pixels darker, for "percentile"
+  float target_mean = 0;                         // 0: keep; else the mean level after it, 1..255
 };
 
 // A model or labels file that is missing or unreadable, or a configuration that cannot work;
@@ -68,6 +92,7 @@ class DetectorError : public std::runtime_error {
 
 // Where the last detect() call spent its time, milliseconds of wall clock per stage.
 struct StageTimes {
+  double preprocess_ms = 0;  // the corrections before the network (denoise, white balance)
   double prepare_ms = 0;  // resizing and scaling the frame into the input blob
   double network_ms = 0;  // the network's forward pass
   double decode_ms = 0;   // boxes from the outputs, class mapping, NMS
