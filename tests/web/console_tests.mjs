@@ -81,10 +81,14 @@ export function defineTests(h, { mock }) {
     await page.waitForTimeout(2000);
     await screenshot(ctx, page, 'teaching');
     await waitFor('the autopilot to finish the path', async () => !(await missionState(page)).startsWith('teaching'), { timeout: 240000, interval: 500 });
-    const row = await waitFor('the route in the library', async () => {
+    // The library lists the route from the teach's start (0 keyframes) and follows routes_changed
+    // when it is saved: wait for the saved one, not the first row.
+    let last;
+    const row = await waitFor('the taught route in the library with its keyframes', async () => {
       const rows = await page.$$eval('#routes-body tr[data-route]', (trs) => trs.map((tr) => ({ id: tr.dataset.route, name: tr.cells[0].textContent, kf: Number(tr.cells[1].textContent) })));
-      return rows.find((r) => r.name === 'Browser loop');
-    });
+      last = rows.find((r) => r.name === 'Browser loop');
+      return last && last.kf > 5 ? last : null;
+    }).catch((e) => { throw new Error(`${e.message}; the library shows ${JSON.stringify(last)}`); });
     assert(row.kf > 5, `the taught route has ${row.kf} keyframes`);
     ctx.routeId = row.id;
   });
