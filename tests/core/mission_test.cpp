@@ -33,6 +33,24 @@ int approach_the_end(Mission& m, const test::Corridor& corridor, std::mt19937_64
   return f;
 }
 
+// A centred box of class `cls`, half size `half` px, in an 856x480 image.
+Detection centred(int cls, float half) {
+  return Detection{cls, std::string(coco_class_name(cls)), {428 - half, 240 - half, 428 + half, 240 + half}, 0.9f};
+}
+
+constexpr int kTv = 62;
+
+// Sixty keyframes, each with its own centred landmark (the funnel lane stays quiet) and a tv
+// ahead of half size 20 + i px, growing as it comes nearer; the last one's tv at `last_tv_half`.
+Route landmarks_and_a_growing_tv(float last_tv_half = 79.0f) {
+  Route route;
+  route.camera = {856, 480};
+  for (int i = 0; i < 60; ++i)
+    route.keyframes.push_back(
+        {Scene{{centred(24 + i % 30, 30), centred(kTv, i == 59 ? last_tv_half : 20.0f + i)}}, i * 0.2, {}, {}, {}});
+  return route;
+}
+
 }  // namespace
 
 TEST_CASE("teaching records one keyframe per interval and skips empty scenes", "[mission]") {
@@ -280,14 +298,7 @@ TEST_CASE("matched short of the end with its objects at their taught size, the d
   // Sixty keyframes: each its own landmark (all centred, so the funnel lane is quiet) and a tv
   // ahead that grows as it comes nearer. The view of keyframe 30 with the tv as large as at the
   // end: the matcher still says 30, and the drone flew on past the end; now it holds.
-  Route route;
-  route.camera = {856, 480};
-  const auto centred = [](int cls, float half) {
-    return Detection{cls, std::string(coco_class_name(cls)), {428 - half, 240 - half, 428 + half, 240 + half}, 0.9f};
-  };
-  const int tv = 62;
-  for (int i = 0; i < 60; ++i)
-    route.keyframes.push_back({Scene{{centred(24 + i % 30, 30), centred(tv, 20.0f + i)}}, i * 0.2, {}, {}, {}});
+  const Route route = landmarks_and_a_growing_tv();
   const auto forward_at_30 = [&](int hold_keyframes) {
     Config c = fast_config();
     c.mission.end_hold_keyframes = hold_keyframes;
@@ -297,7 +308,7 @@ TEST_CASE("matched short of the end with its objects at their taught size, the d
     for (int i = 20; i <= 30; ++i) step = m.observe((i - 20) * 0.2, route.keyframes[static_cast<std::size_t>(i)].scene.objects);
     REQUIRE(step.state == MissionState::repeating);
     auto view = route.keyframes[30].scene.objects;
-    view[1] = centred(tv, 20.0f + 59);
+    view[1] = centred(kTv, 20.0f + 59);
     for (int k = 0; k < 3; ++k) step = m.observe((11 + k) * 0.2, view);
     REQUIRE(step.repeat);
     CHECK(step.repeat->keyframe->value < 45);
@@ -311,14 +322,7 @@ TEST_CASE("one jittered box in the last keyframe does not end the route short of
   // Sixty keyframes, each its own centred landmark, and a tv ahead growing keyframe by keyframe
   // (half size 20 + i px), but the last keyframe's tv box came out at half 60 instead of 79.
   // Short of the end, the drone sees the tv at half 62: against that one box it looks taught.
-  Route route;
-  route.camera = {856, 480};
-  const auto centred = [](int cls, float half) {
-    return Detection{cls, std::string(coco_class_name(cls)), {428 - half, 240 - half, 428 + half, 240 + half}, 0.9f};
-  };
-  const int tv = 62;
-  for (int i = 0; i < 60; ++i)
-    route.keyframes.push_back({Scene{{centred(24 + i % 30, 30), centred(tv, i == 59 ? 60.0f : 20.0f + i)}}, i * 0.2, {}, {}, {}});
+  const Route route = landmarks_and_a_growing_tv(60.0f);
   const auto state_after = [&](int reference_keyframes, float tv_half) {
     Config c = fast_config();
     c.mission.end_reference_keyframes = reference_keyframes;
@@ -326,7 +330,7 @@ TEST_CASE("one jittered box in the last keyframe does not end the route short of
     m.start_repeat(std::make_shared<const Route>(route));
     int f = 0;
     for (int i = 40; i < 59; ++i, ++f) m.observe(f * 0.2, route.keyframes[static_cast<std::size_t>(i)].scene.objects);
-    const std::vector<Detection> view{centred(24 + 59 % 30, 30), centred(tv, tv_half)};
+    const std::vector<Detection> view{centred(24 + 59 % 30, 30), centred(kTv, tv_half)};
     for (int k = 0; k < 10 && m.state() == MissionState::repeating; ++k, ++f) m.observe(f * 0.2, view);
     return m.state();
   };

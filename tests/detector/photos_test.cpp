@@ -189,14 +189,21 @@ cv::Mat far_in_frame(const cv::Mat& photo, double scale, cv::Point& at) {
   return frame;
 }
 
-TEST_CASE("the far-field tile finds a far object the whole frame at 300x300 misses") {
+// The default model's configuration with its files in the source tree; empty (with a WARN) when
+// setup-models.sh has not run.
+std::optional<DetectorConfig> default_model_config() {
   DetectorConfig c;
   c.model_path = SEMVTR_SOURCE_DIR "/" + c.model_path;
   c.labels_path = SEMVTR_SOURCE_DIR "/" + c.labels_path;
-  if (!std::filesystem::exists(c.model_path)) {
-    WARN("skipped: " << c.model_path << " is absent; run `bash scripts/setup-models.sh`");
-    return;
-  }
+  if (std::filesystem::exists(c.model_path)) return c;
+  WARN("skipped: " << c.model_path << " is absent; run `bash scripts/setup-models.sh`");
+  return std::nullopt;
+}
+
+TEST_CASE("the far-field tile finds a far object the whole frame at 300x300 misses") {
+  const auto source = default_model_config();
+  if (!source) return;
+  DetectorConfig c = *source;
   const auto whole = make_detector(c);
   c.tile_px = 300;
   const auto tiled = make_detector(c);
@@ -247,13 +254,9 @@ int count_of(const std::vector<Detection>& dets, const std::string& name, float 
 }
 
 TEST_CASE("in a dim, warm, noisy light the corrections give back what the photo shows") {
-  DetectorConfig c;
-  c.model_path = SEMVTR_SOURCE_DIR "/" + c.model_path;
-  c.labels_path = SEMVTR_SOURCE_DIR "/" + c.labels_path;
-  if (!std::filesystem::exists(c.model_path)) {
-    WARN("skipped: " << c.model_path << " is absent; run `bash scripts/setup-models.sh`");
-    return;
-  }
+  const auto source = default_model_config();
+  if (!source) return;
+  DetectorConfig c = *source;
   const auto as_is = make_detector(c);
   const auto with_corrections = make_detector(corrected(c));
   SECTION("dog.jpg: the car behind the bicycle") {
