@@ -132,7 +132,10 @@ int teach_frames(const RouteArgs& r) {
       ++skipped;
       return;
     }
-    writer->append(Keyframe{std::move(scene), f.t_s, std::nullopt, std::nullopt, std::nullopt}, thumbnail(f.bgr));
+    Keyframe keyframe;  // a video knows no pose, heading, altitude or path length
+    keyframe.scene = std::move(scene);
+    keyframe.timestamp_s = f.t_s;
+    writer->append(keyframe, thumbnail(f.bgr));
   });
   if (!writer) throw std::invalid_argument("the source has no frame");
   const nlohmann::json source = {{"video", r.video}, {"frames", r.frames}, {"every", r.every},

@@ -14,6 +14,7 @@ add_library(semvtr_core
   src/camera_geometry.cpp
   src/lateral_offset.cpp
   src/funnel_controller.cpp
+  src/odometer.cpp
   src/mission.cpp
   src/route_audit.cpp
 )

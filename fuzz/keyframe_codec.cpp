@@ -44,6 +44,7 @@ Keyframe keyframe_of(fuzz::Input& in) {
   if (flags & 1) k.T_world_body = Pose{number<double>(in), number<double>(in), number<double>(in), number<double>(in)};
   if (flags & 2) k.heading_rad = number<double>(in);
   if (flags & 4) k.altitude_m = number<double>(in);
+  if (flags & 8) k.odometer_m = number<double>(in);
   while (!in.empty()) {
     Detection d;
     d.class_id = number<std::int16_t>(in);
@@ -56,7 +57,7 @@ Keyframe keyframe_of(fuzz::Input& in) {
 
 bool storable(const Keyframe& k) {
   bool ok = std::isfinite(k.timestamp_s) && (!k.heading_rad || std::isfinite(*k.heading_rad)) &&
-            (!k.altitude_m || std::isfinite(*k.altitude_m));
+            (!k.altitude_m || std::isfinite(*k.altitude_m)) && (!k.odometer_m || std::isfinite(*k.odometer_m));
   if (const auto& p = k.T_world_body)
     ok = ok && std::isfinite(p->x) && std::isfinite(p->y) && std::isfinite(p->z) && std::isfinite(p->yaw);
   for (const Detection& d : k.scene.objects)
@@ -90,7 +91,8 @@ void check_encode(fuzz::Input& in) {
   FUZZ_CHECK(storable(k));
   const Keyframe out = decode_keyframe(payload.data(), payload.size());
   FUZZ_CHECK(out.timestamp_s == k.timestamp_s && out.T_world_body == k.T_world_body &&
-             out.heading_rad == k.heading_rad && out.altitude_m == k.altitude_m);
+             out.heading_rad == k.heading_rad && out.altitude_m == k.altitude_m &&
+             out.odometer_m == k.odometer_m);
   FUZZ_CHECK(out.scene.objects.size() == k.scene.objects.size());
   for (std::size_t i = 0; i < k.scene.objects.size(); ++i) check_object(out.scene.objects[i], k.scene.objects[i]);
 }

@@ -248,6 +248,7 @@ void write_teach_log(const Route& route, const std::string& path) {
                    {"yaw_deg", rad_to_deg(kf.T_world_body->yaw)}};
     if (kf.heading_rad) j["heading_deg"] = rad_to_deg(*kf.heading_rad);
     if (kf.altitude_m) j["altitude_m"] = *kf.altitude_m;
+    if (kf.odometer_m) j["odometer_m"] = *kf.odometer_m;
     j["objects"] = nlohmann::json::array();
     for (const auto& o : kf.scene.objects)
       j["objects"].push_back({{"class", o.class_name}, {"box", {o.box.x1, o.box.y1, o.box.x2, o.box.y2}}});

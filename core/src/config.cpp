@@ -80,6 +80,7 @@ template <class Fn> void visit(MatcherConfig& c, Fn&& f) {
   f("local_collapse", c.local_collapse);
   f("max_heading_difference_deg", c.max_heading_difference_deg);
   f("relocalization_prior_sigma", c.relocalization_prior_sigma);
+  f("prior_odometry", c.prior_odometry);
 }
 template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("gain", c.gain);
@@ -142,6 +143,7 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("start_settle_deg", c.start_settle_deg);
   f("search_hold_gain", c.search_hold_gain);
   f("search_hold_position_gain", c.search_hold_position_gain);
+  f("odometer_turn_m_per_rad", c.odometer_turn_m_per_rad, Range::at_least(0));
 }
 template <class Fn> void visit_sections(Config& c, Fn&& f) {
   f("filter", c.filter);
@@ -206,6 +208,7 @@ Config paper_profile() {
   c.matcher.local_search = false;
   c.matcher.max_heading_difference_deg = 0.0;
   c.matcher.relocalization_prior_sigma = 0.0;
+  c.matcher.prior_odometry = false;
   c.matcher.plateau_radius = 0;
   c.matcher.relocalize_min_objects = 0;
   c.controller.gain = 7.0;

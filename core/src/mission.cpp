@@ -21,7 +21,7 @@ std::string_view to_string(MissionState state) {
 
 // ---------------------------------------------------------------------------------------------
 TeachRecorder::TeachRecorder(std::string name, CameraSize camera, const Config& config)
-    : config_(config), labels_(config.labels) {
+    : config_(config), labels_(config.labels), odometer_(config.mission.odometer_turn_m_per_rad) {
   route_.name = std::move(name);
   route_.camera = camera;
 }
@@ -29,6 +29,7 @@ TeachRecorder::TeachRecorder(std::string name, CameraSize camera, const Config& 
 std::optional<Keyframe> TeachRecorder::observe(double t_s, const std::vector<Detection>& detections,
                                                const VehicleState& vehicle) {
   if (!start_s_) start_s_ = t_s;
+  odometer_.advance(t_s, vehicle);
   // Every frame votes, keyframe or not: the names follow the objects between keyframes.
   Scene scene = labels_.update(filter_detections(detections, config_.filter));
   if (last_keyframe_s_ && t_s - *last_keyframe_s_ < config_.mission.keyframe_interval_s - 1e-9)
@@ -36,7 +37,8 @@ std::optional<Keyframe> TeachRecorder::observe(double t_s, const std::vector<Det
   if (static_cast<int>(scene.objects.size()) < config_.mission.min_objects_per_keyframe)
     return std::nullopt;
   last_keyframe_s_ = t_s;
-  Keyframe kf{std::move(scene), t_s - *start_s_, vehicle.T_world_body, vehicle.heading_rad, vehicle.altitude_m};
+  Keyframe kf{std::move(scene), t_s - *start_s_, vehicle.T_world_body, vehicle.heading_rad, vehicle.altitude_m,
+              odometer_.path_m()};
   route_.keyframes.push_back(kf);
   return kf;
 }
@@ -80,7 +82,7 @@ Repeater::Repeater(std::shared_ptr<const Route> route, const Config& config)
       end_scene_(end_scene(*route_, config)),
       matcher_(route_, config.matcher, config.similarity),
       controller_(route_, config.controller, config.similarity), flicker_(config.flicker),
-      labels_(config.labels) {}
+      labels_(config.labels), odometer_(config.mission.odometer_turn_m_per_rad) {}
 
 double Repeater::progress() const {
   if (!keyframe_ || route_->size() < 2) return state_ == MissionState::finished ? 1.0 : 0.0;
@@ -123,8 +125,12 @@ void Repeater::measure_end_size(const MatchResult& match, const Scene& scene, co
 bool Repeater::end_confirmed(const MatchResult& match) {
   const int zone = static_cast<int>(route_->size()) - config_.mission.end_keyframes;
   const int i = match.index.value;
-  if (match.localized && i < zone) last_before_end_ = i;
-  if (!match.localized || i < zone) {
+  // By the path flown since the recent matches the drone may be in the zone while one match
+  // jitters out of it: that match does not break the streak.
+  const auto along = matcher_.along_track();
+  const bool in_zone = i >= zone || (along && *along >= zone);
+  if (match.localized && !in_zone) last_before_end_ = i;
+  if (!match.localized || !in_zone) {
     end_streak_ = 0;
     return false;
   }
@@ -239,6 +245,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
   // the yaw swings, so it gets the objects that stay.
   const Scene steady = flicker_.update(step.scene);
   if (!start_s_) start_s_ = t_s;
+  odometer_.advance(t_s, vehicle);
   if (state_ == MissionState::finished || state_ == MissionState::aborted) {
     step.state = state_;
     step.keyframe = keyframe_;
@@ -249,7 +256,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
       !turning_at_start(t_s, vehicle);
   if (observe_now) {
     last_observation_s_ = t_s;
-    MatchResult m = matcher_.add_observation(step.scene, vehicle.heading_rad);
+    MatchResult m = matcher_.add_observation(step.scene, vehicle.heading_rad, odometer_.path_m());
     step.match = m;
     step.observation = true;
     measure_end_size(m, step.scene, vehicle, step.end_scale);

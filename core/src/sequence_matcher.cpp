@@ -26,14 +26,28 @@ struct SequenceMatcher::Impl {
     SparseColumn column;
   };
   std::deque<Observation> window;  // oldest first
-  std::deque<int> history;         // last matched indices (localized only)
+  struct Fix {
+    int index;                         // the matched keyframe
+    std::optional<double> odometer_m;  // the vehicle's path length then
+  };
+  std::deque<Fix> history;           // last matches (localized only)
+  std::vector<double> teach_path;    // each keyframe's odometer reading; empty unless all have one
+  std::optional<double> odometer_m;  // the newest observation's
   std::optional<MatchResult> last;
   int misses = 0;
   int last_index = 0;  // the last localized keyframe since the reset (the route's start before)
 
   Impl(std::shared_ptr<const Route> r, MatcherConfig m, SimilarityConfig s)
       : route(std::move(r)), config(m), similarity(s), index(*route, s, m.cell_floor),
-        search(static_cast<int>(route->size()), m) {}
+        search(static_cast<int>(route->size()), m) {
+    for (const Keyframe& k : route->keyframes) {
+      if (!k.odometer_m) {
+        teach_path.clear();
+        break;
+      }
+      teach_path.push_back(*k.odometer_m);
+    }
+  }
 
   int size() const { return static_cast<int>(route->size()); }
 
@@ -43,15 +57,46 @@ struct SequenceMatcher::Impl {
       if (config.relocalization_prior_sigma > 0) band = {true, static_cast<double>(last_index), config.relocalization_prior_sigma};
       return band;
     }
+    const double n = static_cast<double>(history.size());
     const double mean =
-        std::accumulate(history.begin(), history.end(), 0.0) / static_cast<double>(history.size());
+        std::accumulate(history.begin(), history.end(), 0.0, [](double a, const Fix& f) { return a + f.index; }) / n;
     const double v = last ? last->velocity : 0.0;
     band.active = true;
-    band.center = config.prior_predict
-                      ? mean + v * (static_cast<double>(history.size()) + 1.0) / 2.0
-                      : mean + config.prior_lead;
+    if (const auto along = odometry_center()) band.center = *along;
+    else band.center = config.prior_predict ? mean + v * (n + 1.0) / 2.0 : mean + config.prior_lead;
     band.sigma = config.prior_sigma;
     return band;
+  }
+
+  bool odometry_on() const { return config.prior_odometry && !teach_path.empty() && odometer_m.has_value(); }
+
+  // Whether the newest observation itself scores at (or next to) keyframe k: a line carried by
+  // older observations through a blind one is no fix for the odometer to count from.
+  bool seen_where_matched(int k) const {
+    const SparseColumn& newest = window.back().column;
+    return newest.at(k - 1) > 0 || newest.at(k) > 0 || newest.at(k + 1) > 0;
+  }
+
+  // Where the path flown since each recent match puts the newest observation, averaged over the
+  // matches: the teach's odometer reading at the match plus what was flown since, as a keyframe.
+  std::optional<double> odometry_center() const {
+    if (!odometry_on() || history.empty()) return std::nullopt;
+    double sum = 0;
+    for (const Fix& f : history) {
+      if (!f.odometer_m) return std::nullopt;
+      sum += teach_path[static_cast<std::size_t>(f.index)] - *f.odometer_m;
+    }
+    return keyframe_at_path(sum / static_cast<double>(history.size()) + *odometer_m);
+  }
+
+  // The fractional keyframe whose teach odometer reading is path_m (the route's ends beyond it).
+  double keyframe_at_path(double path_m) const {
+    const auto it = std::lower_bound(teach_path.begin(), teach_path.end(), path_m);
+    if (it == teach_path.begin()) return 0.0;
+    if (it == teach_path.end()) return static_cast<double>(teach_path.size() - 1);
+    const double hi = *it, lo = *(it - 1);
+    const double j = static_cast<double>(it - teach_path.begin());
+    return hi > lo ? j - 1 + (path_m - lo) / (hi - lo) : j;
   }
 
   // Rows a column may be read at while it stays in the window and the search follows the route.
@@ -90,7 +135,8 @@ struct SequenceMatcher::Impl {
     return r;
   }
 
-  MatchResult add(const Scene& scene, std::optional<double> heading_rad) {
+  MatchResult add(const Scene& scene, std::optional<double> heading_rad, std::optional<double> odometer) {
+    odometer_m = odometer;
     const PriorBand band = prior();
     const bool local = band.active && config.local_search && last && last->localized;
     int lo = 0, hi = size();
@@ -111,7 +157,7 @@ struct SequenceMatcher::Impl {
     if (r.localized) {
       misses = 0;
       last_index = r.index.value;
-      history.push_back(r.index.value);
+      if (!odometry_on() || seen_where_matched(r.index.value)) history.push_back({r.index.value, odometer});
       while (static_cast<int>(history.size()) > config.prior_history) history.pop_front();
     } else if (++misses >= config.window) {
       history.clear();  // lost for a whole window: the prior no longer means anything
@@ -154,8 +200,9 @@ SequenceMatcher::~SequenceMatcher() = default;
 SequenceMatcher::SequenceMatcher(SequenceMatcher&&) noexcept = default;
 SequenceMatcher& SequenceMatcher::operator=(SequenceMatcher&&) noexcept = default;
 
-MatchResult SequenceMatcher::add_observation(const Scene& scene, std::optional<double> heading_rad) {
-  return impl_->add(scene, heading_rad);
+MatchResult SequenceMatcher::add_observation(const Scene& scene, std::optional<double> heading_rad,
+                                             std::optional<double> odometer_m) {
+  return impl_->add(scene, heading_rad, odometer_m);
 }
 
 void SequenceMatcher::reset() {
@@ -164,10 +211,12 @@ void SequenceMatcher::reset() {
   impl_->last.reset();
   impl_->misses = 0;
   impl_->last_index = 0;
+  impl_->odometer_m.reset();
 }
 
 std::optional<MatchResult> SequenceMatcher::last() const { return impl_->last; }
 PriorBand SequenceMatcher::prior() const { return impl_->prior(); }
+std::optional<double> SequenceMatcher::along_track() const { return impl_->odometry_center(); }
 HeatmapWindow SequenceMatcher::heatmap(int max_rows) const { return impl_->heatmap(max_rows); }
 const Route& SequenceMatcher::route() const { return *impl_->route; }
 

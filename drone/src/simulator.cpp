@@ -30,6 +30,7 @@ bool airborne(FlyingState s) {
 }
 
 constexpr double kHeadingBiasSigma_rad = deg_to_rad(2.0);
+constexpr double kSpeedScaleSigma = 0.05;  // optical flow reads speed through the altitude it measures
 
 // Fraction of the way a first-order lag of time constant tau moves towards its target in h.
 double lag_gain(double h, double tau) { return tau > 0 ? 1 - std::exp(-h / tau) : 1.0; }
@@ -41,10 +42,18 @@ double heading_bias(std::uint64_t seed) {
   return kHeadingBiasSigma_rad * detail::normal(rng);
 }
 
+// The factor between the speed the vehicle reports and its true speed, for one flight: its own
+// generator too, so adding it changed no other draw.
+double speed_scale(std::uint64_t seed) {
+  std::mt19937_64 rng(seed ^ 0xbb67ae8584caa73bULL);
+  return 1.0 + kSpeedScaleSigma * detail::normal(rng);
+}
+
 }  // namespace
 
 Simulator::Simulator(World world, std::uint64_t seed)
-    : world_(std::move(world)), rng_(seed), seed_(seed), heading_bias_rad_(heading_bias(seed)) {
+    : world_(std::move(world)), rng_(seed), seed_(seed), heading_bias_rad_(heading_bias(seed)),
+      speed_scale_(speed_scale(seed)) {
   if (world_.render.lighting && world_.render.lighting->noise_sigma > 0)
     noise_ = std::make_shared<const detail::NoiseBank>(cv::Size(world_.camera.width_px, world_.camera.height_px),
                                                        world_.render.lighting->noise_sigma, seed);
@@ -192,8 +201,8 @@ Telemetry Simulator::telemetry() const {
   t.yaw_rad = std::remainder(pose_.yaw + heading_bias_rad_, 2 * std::numbers::pi);
   const double c = std::cos(pose_.yaw), s = std::sin(pose_.yaw);
   const bool moving = airborne(state_);
-  t.speed_x_mps = moving ? c * forward_mps_ - s * left_mps_ + drift_x_mps_ : 0;
-  t.speed_y_mps = moving ? s * forward_mps_ + c * left_mps_ + drift_y_mps_ : 0;
+  t.speed_x_mps = moving ? speed_scale_ * (c * forward_mps_ - s * left_mps_ + drift_x_mps_) : 0;
+  t.speed_y_mps = moving ? speed_scale_ * (s * forward_mps_ + c * left_mps_ + drift_y_mps_) : 0;
   t.speed_z_mps = moving ? up_mps_ : 0;
   if (battery < 20) t.alerts.push_back("low_battery");
   if (failure_) t.alerts.push_back("cut_out");

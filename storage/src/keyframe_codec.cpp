@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -17,6 +18,32 @@ using detail::ByteReader;
 constexpr std::uint8_t kFlagPose = 0x01;
 constexpr std::uint8_t kFlagHeading = 0x02;  // the vehicle's own yaw estimate follows the pose
 constexpr std::uint8_t kFlagAltitude = 0x04; // then its own altitude estimate
+constexpr std::uint8_t kFlagOdometer = 0x08; // then its own path length since the teach began
+constexpr std::uint8_t kKnownFlags = kFlagPose | kFlagHeading | kFlagAltitude | kFlagOdometer;
+
+// The optional numbers after the pose, in file order: each present when its flag is set.
+struct OptionalScalar {
+  std::uint8_t flag;
+  std::optional<double> Keyframe::*field;
+  const char* what;
+};
+constexpr std::array<OptionalScalar, 3> kScalars = {{{kFlagHeading, &Keyframe::heading_rad, "heading"},
+                                                     {kFlagAltitude, &Keyframe::altitude_m, "altitude"},
+                                                     {kFlagOdometer, &Keyframe::odometer_m, "odometer"}}};
+
+std::uint8_t flags_of(const Keyframe& k) {
+  std::uint8_t flags = k.T_world_body ? kFlagPose : 0;
+  for (const auto& s : kScalars)
+    if (k.*s.field) flags |= s.flag;
+  return flags;
+}
+
+std::size_t head_size(std::uint8_t flags) {
+  std::size_t n = 1 + 8 + (flags & kFlagPose ? 32 : 0);
+  for (const auto& s : kScalars)
+    if (flags & s.flag) n += 8;
+  return n;
+}
 constexpr std::size_t kObjectBytes = 10;
 
 // Round half up of a non-negative value: bounded by half a step like lround, without its call.
@@ -42,8 +69,8 @@ void check_storable(const Keyframe& k) {
   require_finite(k.timestamp_s, "timestamp");
   if (k.T_world_body && !is_finite(*k.T_world_body))
     throw std::invalid_argument("keyframe pose is not finite");
-  if (k.heading_rad) require_finite(*k.heading_rad, "heading");
-  if (k.altitude_m) require_finite(*k.altitude_m, "altitude");
+  for (const auto& s : kScalars)
+    if (k.*s.field) require_finite(*(k.*s.field), s.what);
   if (k.scene.objects.size() > kMaxObjectsPerKeyframe)
     throw std::invalid_argument("keyframe has " + std::to_string(k.scene.objects.size()) +
                                 " objects, at most " + std::to_string(kMaxObjectsPerKeyframe) + " can be stored");
@@ -72,14 +99,13 @@ Detection decode_object(ByteReader& in) {
 }
 
 std::size_t payload_size(const Keyframe& k) {
-  return 1 + 8 + (k.T_world_body ? 32 : 0) + (k.heading_rad ? 8 : 0) + (k.altitude_m ? 8 : 0) + 2 + kObjectBytes * k.scene.objects.size();
+  return head_size(flags_of(k)) + 2 + kObjectBytes * k.scene.objects.size();
 }
 
 // Writes the payload of `k` at `out`, which has payload_size(k) bytes.
 void write_payload(const Keyframe& k, std::uint8_t* out) {
   detail::ByteWriter w(out);
-  w.u8(static_cast<std::uint8_t>((k.T_world_body ? kFlagPose : 0) | (k.heading_rad ? kFlagHeading : 0) |
-                                 (k.altitude_m ? kFlagAltitude : 0)));
+  w.u8(flags_of(k));
   w.f64(k.timestamp_s);
   if (const auto& p = k.T_world_body) {
     w.f64(p->x);
@@ -87,8 +113,8 @@ void write_payload(const Keyframe& k, std::uint8_t* out) {
     w.f64(p->z);
     w.f64(p->yaw);
   }
-  if (k.heading_rad) w.f64(*k.heading_rad);
-  if (k.altitude_m) w.f64(*k.altitude_m);
+  for (const auto& s : kScalars)
+    if (k.*s.field) w.f64(*(k.*s.field));
   w.u16(static_cast<std::uint16_t>(k.scene.objects.size()));
   for (const Detection& d : k.scene.objects) {
     w.u8(static_cast<std::uint8_t>(d.class_id));
@@ -128,7 +154,7 @@ Keyframe decode_keyframe(const std::uint8_t* data, std::size_t size) {
   ByteReader in(data, size);
   Keyframe k;
   const std::uint8_t flags = in.u8();
-  if (flags & ~(kFlagPose | kFlagHeading | kFlagAltitude)) corrupt("unknown flag bits in flags byte " + std::to_string(flags));
+  if (flags & ~kKnownFlags) corrupt("unknown flag bits in flags byte " + std::to_string(flags));
   k.timestamp_s = in.f64();
   if (flags & kFlagPose) {
     Pose p;
@@ -138,8 +164,8 @@ Keyframe decode_keyframe(const std::uint8_t* data, std::size_t size) {
     p.yaw = in.f64();
     k.T_world_body = p;
   }
-  if (flags & kFlagHeading) k.heading_rad = in.f64();
-  if (flags & kFlagAltitude) k.altitude_m = in.f64();
+  for (const auto& s : kScalars)
+    if (flags & s.flag) k.*s.field = in.f64();
   const std::size_t count = in.u16();
   if (!in.ok()) corrupt("payload of " + std::to_string(size) + " bytes is too short for its header");
   if (in.remaining() != count * kObjectBytes)
@@ -147,18 +173,16 @@ Keyframe decode_keyframe(const std::uint8_t* data, std::size_t size) {
             std::to_string(in.remaining()) + " bytes for them");
   if (!std::isfinite(k.timestamp_s)) corrupt("timestamp is not finite");
   if (k.T_world_body && !is_finite(*k.T_world_body)) corrupt("pose is not finite");
-  if (k.heading_rad && !std::isfinite(*k.heading_rad)) corrupt("heading is not finite");
-  if (k.altitude_m && !std::isfinite(*k.altitude_m)) corrupt("altitude is not finite");
+  for (const auto& s : kScalars)
+    if (k.*s.field && !std::isfinite(*(k.*s.field))) corrupt(std::string(s.what) + " is not finite");
   k.scene.objects.reserve(count);
   for (std::size_t i = 0; i < count; ++i) k.scene.objects.push_back(decode_object(in));
   return k;
 }
 
 std::size_t implied_payload_size(const std::uint8_t* data, std::size_t size) {
-  if (size < 1 || (data[0] & ~(kFlagPose | kFlagHeading | kFlagAltitude))) return 0;
-  const std::uint8_t flags = data[0];
-  const std::size_t head = 1 + 8 + (flags & kFlagPose ? 32 : 0) + (flags & kFlagHeading ? 8 : 0) +
-                           (flags & kFlagAltitude ? 8 : 0);
+  if (size < 1 || (data[0] & ~kKnownFlags)) return 0;
+  const std::size_t head = head_size(data[0]);
   if (size < head + 2) return 0;
   const std::size_t count = std::size_t{data[head]} | std::size_t{data[head + 1]} << 8;
   return head + 2 + kObjectBytes * count;

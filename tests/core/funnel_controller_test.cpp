@@ -4,6 +4,7 @@
 #include <numbers>
 #include <memory>
 
+#include "keyframes.hpp"
 #include "pinhole.hpp"
 #include "semvtr/core/funnel_controller.hpp"
 #include "semvtr/core/angles.hpp"
@@ -20,7 +21,7 @@ Detection obj(float cx, float w = 40, int cls = 56) {
 std::shared_ptr<const Route> still_route(float cx, int keyframes = 40) {
   Route r;
   r.camera = {1000, 500};
-  for (int i = 0; i < keyframes; ++i) r.keyframes.push_back({Scene{{obj(cx)}}, i * 0.2, {}, {}, {}});
+  for (int i = 0; i < keyframes; ++i) r.keyframes.push_back(test::keyframe(Scene{{obj(cx)}}, i * 0.2));
   return std::make_shared<const Route>(r);
 }
 
@@ -86,7 +87,7 @@ TEST_CASE("the virtual funnel anticipates a turn the taught path makes ahead", "
   // The taught path turns right: objects slide left through the keyframes.
   Route r;
   r.camera = {1000, 500};
-  for (int i = 0; i < 60; ++i) r.keyframes.push_back({Scene{{obj(900.0f - 10.0f * i)}}, i * 0.2, {}, {}, {}});
+  for (int i = 0; i < 60; ++i) r.keyframes.push_back(test::keyframe(Scene{{obj(900.0f - 10.0f * i)}}, i * 0.2));
   FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{});
   // Keyframe i (x = 0.4 - 0.01 i) vs i + 1: c > d > 0 while right of centre: theta > 0.
   CHECK(fc.virtual_theta(KeyframeIndex{0}) > 0);
@@ -124,7 +125,7 @@ ControllerConfig wide_cfg() {
 FunnelController taught_standing(const test::Pinhole& cam, const Scene& taught, double heading_rad) {
   Route r;
   r.camera = cam.size();
-  for (int i = 0; i < 10; ++i) r.keyframes.push_back({taught, i * 0.2, {}, heading_rad, {}});
+  for (int i = 0; i < 10; ++i) r.keyframes.push_back(test::keyframe(taught, i * 0.2, heading_rad));
   return FunnelController(std::make_shared<const Route>(r), wide_cfg(), SimilarityConfig{});
 }
 
@@ -198,7 +199,8 @@ TEST_CASE("past a corner, keyframes taught facing away do not steer the funnel",
   r.camera = {1000, 500};
   for (int i = 0; i < 30; ++i) {
     const bool turned = i >= 10;
-    r.keyframes.push_back({Scene{{obj(turned ? 200.0f : 350.0f)}}, i * 0.2, {}, turned ? -std::numbers::pi / 3 : 0.0, {}});
+    r.keyframes.push_back(test::keyframe(Scene{{obj(turned ? 200.0f : 350.0f)}}, i * 0.2,
+                                         turned ? -std::numbers::pi / 3 : 0.0));
   }
   FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{});
   const Scene now{{obj(300)}};
@@ -218,7 +220,7 @@ TEST_CASE("a keyframe ahead taught facing another way pairs the view turned to i
   // taught facing about as the drone faces, pairs as seen.
   Route r;
   r.camera = {856, 480};
-  for (int i = 0; i < 2; ++i) r.keyframes.push_back({Scene{{obj(300, 120)}}, i * 0.2, {}, std::numbers::pi / 6, {}});
+  for (int i = 0; i < 2; ++i) r.keyframes.push_back(test::keyframe(Scene{{obj(300, 120)}}, i * 0.2, std::numbers::pi / 6));
   FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{});
   const Scene now{{obj(500, 120)}};
   int as_seen = 0, turned = 0;
@@ -243,7 +245,7 @@ TEST_CASE("the lateral offset is measured against the keyframe completed by its 
   Route r;
   r.camera = cam.size();
   for (int i = 0; i < 3; ++i)
-    r.keyframes.push_back({i == 1 ? Scene{{at(0.4)}} : Scene{{at(-0.4), at(0.4)}}, i * 0.2, {}, 0.0, {}});
+    r.keyframes.push_back(test::keyframe(i == 1 ? Scene{{at(0.4)}} : Scene{{at(-0.4), at(0.4)}}, i * 0.2, 0.0));
   const auto route = std::make_shared<const Route>(r);
   const Scene now{{at(-1.2), at(-0.4)}};
   VehicleState vehicle;

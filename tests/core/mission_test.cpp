@@ -47,7 +47,7 @@ Route landmarks_and_a_growing_tv(float last_tv_half = 79.0f) {
   route.camera = {856, 480};
   for (int i = 0; i < 60; ++i)
     route.keyframes.push_back(
-        {Scene{{centred(24 + i % 30, 30), centred(kTv, i == 59 ? last_tv_half : 20.0f + i)}}, i * 0.2, {}, {}, {}});
+        test::keyframe(Scene{{centred(24 + i % 30, 30), centred(kTv, i == 59 ? last_tv_half : 20.0f + i)}}, i * 0.2));
   return route;
 }
 
@@ -61,6 +61,20 @@ TEST_CASE("teaching records one keyframe per interval and skips empty scenes", "
     if (rec.observe(f / 15.0, f == 3 ? std::vector<Detection>{} : one)) ++made;
   CHECK(made == 10);
   CHECK(rec.route().keyframes.front().timestamp_s == 0.0);
+}
+
+TEST_CASE("each taught keyframe carries the path flown to it by the vehicle's own estimates", "[mission]") {
+  Config c = fast_config();
+  c.mission.odometer_turn_m_per_rad = 0.5;
+  TeachRecorder rec("r", {856, 480}, c);
+  std::vector<Detection> one = {{56, "chair", {0, 0, 10, 10}, 0.9f}};
+  VehicleState v;
+  v.v_world = WorldVelocity{0.3, 0.0};
+  v.heading_rad = 0.0;
+  for (int f = 0; f < 30; ++f) rec.observe(f / 15.0, one, v);  // 0.3 m/s for 2 s, no turn
+  const auto& kf = rec.route().keyframes;
+  REQUIRE(kf.size() == 10);
+  for (const Keyframe& k : kf) CHECK(k.odometer_m.value_or(-1) == Approx(0.3 * k.timestamp_s).margin(1e-9));
 }
 
 TEST_CASE("a mission repeats a corridor to its end and finishes there", "[mission]") {
@@ -353,7 +367,7 @@ TEST_CASE("the end does not count while the view puts the drone beside the path"
   };
   Route route;
   route.camera = cam.size();
-  for (int i = 0; i < 60; ++i) route.keyframes.push_back({Scene{view(i, 0.0)}, i * 0.2, {}, 0.0, {}});
+  for (int i = 0; i < 60; ++i) route.keyframes.push_back(test::keyframe(Scene{view(i, 0.0)}, i * 0.2, 0.0));
   Config c = fast_config();
   c.controller.lateral_offset.camera_hfov_deg = 90;  // the pinhole's
   VehicleState vehicle;
@@ -381,7 +395,7 @@ TEST_CASE("a taught stretch with keyframes far apart is reported blind", "[missi
   // Keyframes every 0.2 s, then 1, 2.5 and 1.5 s apart with one quick pair between (a false
   // detection), then every 0.2 s again: blind from 4 s to 9.2 s after keyframe 20.
   Route route;
-  const auto add = [&](double t) { route.keyframes.push_back({Scene{}, t, {}, {}, {}}); };
+  const auto add = [&](double t) { route.keyframes.push_back(test::keyframe(Scene{}, t)); };
   for (int i = 0; i <= 20; ++i) add(0.2 * i);
   for (double t : {5.0, 7.5, 7.7, 9.2}) add(t);
   for (int i = 1; i <= 10; ++i) add(9.2 + 0.2 * i);

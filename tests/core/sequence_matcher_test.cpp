@@ -305,3 +305,57 @@ TEST_CASE("relocalizing, a view of one object does not give the first fix", "[ma
   one.objects.resize(1);
   CHECK(matcher.add_observation(one).localized);
 }
+
+namespace {
+
+// The corridor's route with each keyframe's odometer reading: 0.05 m per keyframe.
+std::shared_ptr<const Route> route_with_odometer(const test::Corridor& corridor, int keyframes) {
+  Route route = corridor.teach(keyframes);
+  for (std::size_t i = 0; i < route.keyframes.size(); ++i) route.keyframes[i].odometer_m = 0.05 * static_cast<double>(i);
+  return std::make_shared<const Route>(std::move(route));
+}
+
+// Localizes at 1 keyframe per observation from keyframe 50 with the vehicle's odometer reading
+// 3 m more than the teach's there, then sees nothing for 6 observations while it flies on
+// `blind_speed` keyframes per observation by its odometer. Returns the last true position.
+double localize_then_fly_blind(SequenceMatcher& matcher, const test::Corridor& corridor, double blind_speed) {
+  std::mt19937_64 rng(7);
+  double s = 50;
+  for (int t = 0; t < 15; ++t, s += 1) matcher.add_observation(corridor.observe(s, rng, 2.0, 0.9), {}, 3.0 + 0.05 * s);
+  REQUIRE(matcher.last()->localized);
+  s -= 1;
+  for (int t = 0; t < 6; ++t) {
+    s += blind_speed;
+    matcher.add_observation(Scene{}, {}, 3.0 + 0.05 * s);
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("with the vehicle's odometer the prior follows the path flown, not the matched velocity", "[matcher]") {
+  const auto corridor = test::make_corridor(290, 7);
+  SequenceMatcher matcher(route_with_odometer(corridor, 290), config(), SimilarityConfig{});
+  // Seeing nothing, it flew 3 keyframes per observation: 18 keyframes beyond its last match.
+  const double truth = localize_then_fly_blind(matcher, corridor, 3.0);
+  REQUIRE(matcher.prior().active);
+  CHECK(matcher.prior().center == Approx(truth).margin(2.0));
+}
+
+TEST_CASE("without odometer readings in the route the prior goes by the matched velocity", "[matcher]") {
+  const auto corridor = test::make_corridor(290, 7);
+  SequenceMatcher matcher(std::make_shared<const Route>(corridor.teach(290)), config(), SimilarityConfig{});
+  const double truth = localize_then_fly_blind(matcher, corridor, 3.0);
+  REQUIRE(matcher.prior().active);
+  // The line carried on at about 1 keyframe per observation: well short of the 18 flown.
+  INFO("prior at " << matcher.prior().center << ", truth " << truth);
+  CHECK(matcher.prior().center < truth - 8);
+}
+
+TEST_CASE("an odometer reading off by a constant does not move the prior", "[matcher]") {
+  // The teach's odometer starts at 0, the repeat's at 3 m: only differences since a match count.
+  const auto corridor = test::make_corridor(290, 7);
+  SequenceMatcher matcher(route_with_odometer(corridor, 290), config(), SimilarityConfig{});
+  const double truth = localize_then_fly_blind(matcher, corridor, 1.0);
+  CHECK(matcher.prior().center == Approx(truth).margin(2.0));
+}

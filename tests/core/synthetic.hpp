@@ -7,6 +7,7 @@
 #include <random>
 #include <vector>
 
+#include "keyframes.hpp"
 #include "semvtr/core/coco.hpp"
 #include "semvtr/core/types.hpp"
 
@@ -60,7 +61,7 @@ struct Corridor {
     r.camera = camera;
     std::mt19937_64 rng(1);
     for (int i = 0; i < keyframes; ++i)
-      r.keyframes.push_back({observe(i * step, rng), i * 0.2, std::nullopt, std::nullopt, std::nullopt});
+      r.keyframes.push_back(keyframe(observe(i * step, rng), i * 0.2));
     return r;
   }
 };

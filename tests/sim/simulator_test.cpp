@@ -60,6 +60,14 @@ Simulator hovering(World world, const Pose& at, std::uint64_t seed = 1) {
   return sim;
 }
 
+// The true velocity (world frame) under `command`, from the pose a tenth of a millisecond later.
+Point2 true_velocity(const Simulator& sim, const VelocityCommand& command) {
+  Simulator probe = sim;
+  constexpr double h = 1e-4;
+  probe.step(command, h);
+  return {(probe.pose().x - sim.pose().x) / h, (probe.pose().y - sim.pose().y) / h};
+}
+
 double mean(const std::vector<double>& v) {
   double s = 0;
   for (double x : v) s += x;
@@ -281,17 +289,37 @@ TEST_CASE("leaving the arena, the ceiling and objects end the trial", "[simulato
   }
 }
 
+TEST_CASE("the reported speed is the true one scaled by a per-flight error of about 5 %", "[simulator][telemetry]") {
+  World w = default_world();
+  w.vehicle.drift_sigma_mps = 0;
+  std::vector<double> scales;
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    Simulator sim = hovering(w, {2.0, 3.0, 1.5, 0.3}, seed);
+    sim.step({1.0, 0.2, 0, 0}, 2.0);
+    const Point2 v = true_velocity(sim, {1.0, 0.2, 0, 0});
+    const Telemetry t = sim.telemetry();
+    const double scale = t.speed_x_mps / v.x;
+    CHECK(t.speed_y_mps / v.y == Approx(scale).epsilon(1e-3));  // one factor, the direction kept
+    scales.push_back(scale);
+  }
+  const double m = mean(scales);
+  double var = 0;
+  for (double s : scales) var += (s - m) * (s - m);
+  CHECK(m == Approx(1.0).margin(0.01));                                         // 3 standard errors of 0.05 / 20
+  CHECK(std::sqrt(var / (scales.size() - 1)) == Approx(0.05).margin(0.008));  // ~4.5 standard errors
+}
+
 TEST_CASE("velocity follows a command with a first-order lag of response_time_s", "[simulator][dynamics]") {
   World w = default_world();
   w.vehicle.drift_sigma_mps = 0;
   Simulator sim = hovering(w, {2.0, 3.0, 1.5, 0.0});
   sim.step({1.0, 0, 0, 0}, w.vehicle.response_time_s);
-  CHECK(sim.telemetry().speed_x_mps == Approx(1.0 * (1 - std::exp(-1.0))).margin(0.005));
+  CHECK(true_velocity(sim, {1.0, 0, 0, 0}).x == Approx(1.0 * (1 - std::exp(-1.0))).margin(0.005));
   CHECK(sim.flying_state() == FlyingState::flying);
 
   Simulator left = hovering(w, {2.0, 3.0, 1.5, 0.0});
   left.step({0, 0.5, 0, 0}, 5 * w.vehicle.response_time_s);
-  CHECK(left.telemetry().speed_y_mps == Approx(0.5).margin(0.01));  // lateral is left-positive
+  CHECK(true_velocity(left, {0, 0.5, 0, 0}).y == Approx(0.5).margin(0.01));  // lateral is left-positive
 
   Simulator turn = hovering(w, {2.0, 3.0, 1.5, 0.0});
   turn.step({0, 0, 0, 0.5}, 2.0);  // 50 deg/s once settled, minus the lag's 0.25 s

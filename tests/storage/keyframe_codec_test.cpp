@@ -128,6 +128,22 @@ TEST_CASE("the vehicle's heading and altitude survive a round trip with or witho
   CHECK_THROWS_WITH(encode_keyframe(k), Catch::Contains("heading"));
 }
 
+TEST_CASE("the vehicle's odometer reading survives a round trip in 8 more bytes", "[storage][codec]") {
+  Keyframe k = grid_keyframe(1, 8, true);
+  k.heading_rad = 0.5;
+  k.altitude_m = 1.5;
+  k.odometer_m = 12.375;
+  CHECK(encode_record(k).size() == 155);  // 147 + 8: still under the paper's 160 bytes
+  const Keyframe back = decode(encode_keyframe(k));
+  CHECK(back.odometer_m == k.odometer_m);
+  CHECK(back.heading_rad == k.heading_rad);
+  CHECK(back.altitude_m == k.altitude_m);
+  k.odometer_m.reset();
+  CHECK_FALSE(decode(encode_keyframe(k)).odometer_m.has_value());
+  k.odometer_m = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_WITH(encode_keyframe(k), Catch::Contains("odometer"));
+}
+
 TEST_CASE("box coordinates outside the storable range are clamped to it", "[storage][codec]") {
   const Keyframe back = decode(encode_keyframe(one_object(Box{-5000, -10.25f, 1e9f, 640}, 2.0f)));
   const Detection& d = back.scene.objects.at(0);

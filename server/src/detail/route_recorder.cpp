@@ -45,6 +45,7 @@ std::optional<Keyframe> storable_keyframe(Keyframe k, std::vector<std::string>& 
   }
   drop_if_not_finite(k.heading_rad, "heading", notes);
   drop_if_not_finite(k.altitude_m, "altitude", notes);
+  drop_if_not_finite(k.odometer_m, "odometer", notes);
   const std::size_t before = k.scene.objects.size();
   std::erase_if(k.scene.objects, [](const Detection& d) { return !storable(d); });
   if (k.scene.objects.size() != before)

@@ -84,6 +84,9 @@ struct MatcherConfig {
   double max_heading_difference_deg = 70.0;
   // ours: keyframes, the prior about the last fix (or the start) before there is one (0: off)
   double relocalization_prior_sigma = 100.0;
+  // ours: centre the bump where the vehicle's own path length since its matches puts it, on
+  // routes taught with one (mission.odometer_turn_m_per_rad); else where the velocity puts it
+  bool prior_odometry = true;
 };
 
 // Funnel lane + virtual funnel lane heading controller (Chen & Birchfield 2009, extended).
@@ -165,6 +168,7 @@ struct MissionConfig {
   // ours: searching, command per m/s against the vehicle's own velocity (0: off)
   double search_hold_gain = 1.0;
   double search_hold_position_gain = 3.0;  // ... and m/s per metre moved since the search began
+  double odometer_turn_m_per_rad = 0.5;   // ours: metres of path a radian of turn counts as (odometer.hpp)
 };
 
 struct Config {

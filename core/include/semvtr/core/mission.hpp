@@ -13,6 +13,7 @@
 #include "semvtr/core/flicker_filter.hpp"
 #include "semvtr/core/funnel_controller.hpp"
 #include "semvtr/core/label_vote.hpp"
+#include "semvtr/core/odometer.hpp"
 #include "semvtr/core/sequence_matcher.hpp"
 #include "semvtr/core/similarity.hpp"
 #include "semvtr/core/types.hpp"
@@ -36,6 +37,7 @@ class TeachRecorder {
  private:
   Config config_;
   LabelVote labels_;
+  Odometer odometer_;
   Route route_;
   std::optional<double> start_s_, last_keyframe_s_;
 };
@@ -99,6 +101,7 @@ class Repeater {
   FunnelController controller_;
   FlickerFilter flicker_;
   LabelVote labels_;
+  Odometer odometer_;
   MissionState state_ = MissionState::relocalizing;
   std::optional<double> start_s_, last_observation_s_, last_localized_s_, last_frame_s_;
   std::optional<double> track_start_s_;  // when the repeat last relocalized (its track began)

@@ -58,13 +58,19 @@ class SequenceMatcher {
   // Adds one observation (a filtered scene) and searches. Returns the best line, localized or
   // not; before the window has min(N, 2) observations it is never localized. With the camera's
   // heading, keyframes taught facing another way (MatcherConfig::max_heading_difference_deg)
-  // score nothing for this observation.
-  MatchResult add_observation(const Scene& scene, std::optional<double> heading_rad = {});
+  // score nothing for this observation. With the vehicle's odometer reading (odometer.hpp) on
+  // a route taught with one, the prior is centred where the path flown since the last matches
+  // puts it (MatcherConfig::prior_odometry), not where the matched velocity does.
+  MatchResult add_observation(const Scene& scene, std::optional<double> heading_rad = {},
+                              std::optional<double> odometer_m = {});
   // Forgets observations and the prior (e.g. after a kidnap is detected or a new repeat).
   void reset();
 
   std::optional<MatchResult> last() const;
   PriorBand prior() const;
+  // Where the newest observation is by the path flown since the recent matches (a fractional
+  // keyframe), with the odometer on a route taught with one (MatcherConfig::prior_odometry).
+  std::optional<double> along_track() const;
   // The matrix window around the last match (or the whole route if not localized), binned to
   // at most `max_rows` rows.
   HeatmapWindow heatmap(int max_rows = 120) const;

@@ -96,6 +96,7 @@ struct Keyframe {
   std::optional<Pose> T_world_body; // pose when known, else empty
   std::optional<double> heading_rad; // the vehicle's own yaw estimate (AHRS), when it reported one
   std::optional<double> altitude_m;  // the vehicle's own altitude estimate, when it reported one
+  std::optional<double> odometer_m;  // its own path length since the teach began (odometer.hpp), when known
   bool operator==(const Keyframe&) const = default;
 };
 

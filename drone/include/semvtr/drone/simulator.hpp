@@ -20,6 +20,8 @@
 // and correlation time kDriftCorrelation_s) models air currents and imperfect position hold.
 // Takeoff climbs to kTakeoffAltitude_m at kClimbRate_mps (takingoff, then hovering); landing
 // descends at the same rate. The vehicle is "flying" while commanded or moving, else "hovering".
+// Telemetry is the vehicle's own estimate, with per-flight errors: the heading a bias (sigma 2
+// degrees, like an AHRS), the horizontal speed a scale (sigma 5 %, like optical flow).
 
 #include <cstdint>
 #include <memory>
@@ -110,6 +112,7 @@ class Simulator {
   std::uint64_t seed_;   // for the render's own noise
   std::shared_ptr<const detail::NoiseBank> noise_;  // sensor noise drawn once; null without noise
   double heading_bias_rad_ = 0;  // this flight's AHRS heading error (telemetry yaw - true yaw)
+  double speed_scale_ = 1;       // this flight's reported horizontal speed / true speed
   std::vector<int> world_classes_;  // distinct object class ids, ascending (false positives)
   Pose pose_;
   FlyingState state_ = FlyingState::landed;

@@ -5,11 +5,13 @@
 //   header  16 bytes: magic "SVTRKF01", u32 version (1), u32 reserved (0)
 //   record  u32 payload length, u32 CRC32 (IEEE, as zlib) of the payload, payload
 // Payload (version 1):
-//   u8  flags          bit 0: a pose follows; bit 1: a heading; bit 2: an altitude; others 0
+//   u8  flags          bit 0: a pose follows; bit 1: a heading; bit 2: an altitude; bit 3: an
+//                      odometer reading (files without it read as before); others 0
 //   f64 timestamp_s
 //   4 x f64 pose       x, y, z, yaw; only when flags bit 0 is set
 //   f64 heading_rad    the vehicle's own yaw estimate; only when flags bit 1 is set
 //   f64 altitude_m     the vehicle's own altitude estimate; only when flags bit 2 is set
+//   f64 odometer_m     the vehicle's own path length since the teach began; only when bit 3 is set
 //   u16 object count
 //   per object, 10 bytes:
 //     u8  class id      COCO id; the name is not stored, decoding fills coco_class_name(id)
@@ -17,7 +19,7 @@
 //     4 x u16 box       x1, y1, x2, y2 as round((v + 2048) * 2): half-pixel steps, so decoding
 //                       is off by at most 0.25 px; values clamp to [-2048, 30719.5] px
 // A keyframe of 8 objects with a pose takes 8 + 123 = 131 bytes on disk, 147 with a heading and
-// an altitude too (the paper's budget: 160).
+// an altitude too, 155 with an odometer reading (the paper's budget: 160).
 
 #include <cstddef>
 #include <cstdint>
