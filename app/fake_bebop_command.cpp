@@ -15,7 +15,8 @@ namespace {
 
 constexpr const char* kFakeBebopHelp =
     "usage: semvtr fake-bebop [--world FILE|NAME] [--port N] [--c2d-port N] [--video-port N]\n"
-    "                         [--seed N] [--no-video] [--fps N] [--battery PERCENT]\n"
+    "                         [--seed N] [--no-video] [--fps N] [--video-refresh intra|idr]\n"
+    "                         [--key-interval N] [--video-skip N] [--battery PERCENT]\n"
     "                         [--drop SHARE] [--duplicate SHARE] [--reorder SHARE]\n"
     "                         [--refuse STATUS] [--camera-v1] [--print-pose MS]\n"
     "Behaves like a Parrot Bebop 2 on 127.0.0.1 only, on the drone's own ports: the handshake\n"
@@ -23,7 +24,11 @@ constexpr const char* kFakeBebopHelp =
     "54321), RTP/H.264 video of the simulated camera from UDP --video-port (default 5004; RTCP\n"
     "on the next port) to the ports the controller asks for. Port 0 picks a free one (printed;\n"
     "for running several fakes at once). Flies the simulator in --world (a world file, or a\n"
-    "built-in NAME / builtin:NAME; default sfu-arena). --battery pins the battery level (at 20 % or less the\n"
+    "built-in NAME / builtin:NAME; default sfu-arena). --video-refresh intra (default) streams as\n"
+    "the Bebop: one IDR, then waves of intra refresh with recovery point SEIs; idr sends an IDR\n"
+    "picture instead; either every --key-interval pictures (default: --fps, one second).\n"
+    "--video-skip N leaves out each session's first N pictures (joining a stream under way).\n"
+    "--battery pins the battery level (at 20 % or less the\n"
     "low_battery alert). Faults for testing: --drop / --duplicate / --reorder a share\n"
     "(0..1) of datagrams, --refuse every handshake with a status such as -3999. --camera-v1\n"
     "reports only the V1 default camera orientation and ignores OrientationV2 (older\n"
@@ -51,6 +56,18 @@ int port_value(const std::string& flag, const std::string& v, int highest = 6553
   return port;
 }
 
+bebop::VideoRefresh refresh_value(const std::string& v) {
+  if (v == "intra") return bebop::VideoRefresh::intra;
+  if (v == "idr") return bebop::VideoRefresh::idr;
+  throw std::invalid_argument("--video-refresh expects intra or idr, got " + v);
+}
+
+int count_value(const std::string& flag, const std::string& v, int lowest) {
+  const int n = std::stoi(v);
+  if (n < lowest) throw std::invalid_argument(flag + " must be at least " + std::to_string(lowest) + ", got " + v);
+  return n;
+}
+
 FakeBebopArgs parse(const Args& args) {
   FakeBebopArgs out;
   bebop::FakeBebopOptions& o = out.options;
@@ -74,6 +91,9 @@ FakeBebopArgs parse(const Args& args) {
     else if (a == "--seed") o.seed = std::stoull(value());
     else if (a == "--no-video") o.video = false;
     else if (a == "--fps") o.video_fps = std::stoi(value());
+    else if (a == "--video-refresh") o.video_refresh = refresh_value(value());
+    else if (a == "--key-interval") o.video_key_interval = count_value(a, value(), 1);
+    else if (a == "--video-skip") o.video_skip_frames = count_value(a, value(), 0);
     else if (a == "--drop") o.drop_share = share(a, value());
     else if (a == "--duplicate") o.duplicate_share = share(a, value());
     else if (a == "--reorder") o.reorder_share = share(a, value());

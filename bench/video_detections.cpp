@@ -23,7 +23,8 @@ constexpr int kFps = 30;  // FakeBebopOptions::video_fps
 
 // The picture as the server decodes it after `kFps` encodings of it.
 cv::Mat through_h264(const cv::Mat& picture) {
-  bebop::detail::H264Encoder encoder(picture.cols & ~1, picture.rows & ~1, kFps, kFps);
+  bebop::detail::H264Encoder encoder(
+      {.width = picture.cols & ~1, .height = picture.rows & ~1, .fps = kFps, .key_interval = kFps});
   bebop::detail::H264Decoder decoder;
   std::optional<cv::Mat> decoded;
   for (int i = 0; i < kFps; ++i) {

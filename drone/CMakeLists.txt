@@ -53,6 +53,7 @@ add_library(semvtr_bebop
   src/bebop/rtp.cpp
   src/bebop/video_receiver.cpp
   src/bebop/detail/h264_codec.cpp
+  src/bebop/detail/h264_nal.cpp
   src/bebop/fake_bebop.cpp
 )
 target_include_directories(semvtr_bebop PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -261,7 +261,7 @@ HandshakeReply BebopLink::Impl::handshake() {
     boost::system::error_code ignored;  // an unmarked datagram still arrives, just less favoured
     socket.set_option(asio::detail::socket_option::integer<IPPROTO_IP, IP_TOS>(kTosCs6), ignored);
   }
-  if (video) video->set_report_target(drone.address(), r.video_server_control_port.value_or(5005));
+  if (video) video->begin_stream(drone.address(), r.video_server_control_port.value_or(5005));
   return r;
 }
 

@@ -45,6 +45,14 @@ FlyingStateCode to_code(FlyingState s) {
 
 float clamp_to(const SettingRange& r, float v) { return std::min(std::max(v, r.min), r.max); }
 
+detail::H264Encoder::Config encoder_config(const FakeBebopOptions& o, const cv::Mat& picture) {
+  return {.width = picture.cols & ~1,
+          .height = picture.rows & ~1,
+          .fps = o.video_fps,
+          .key_interval = o.video_key_interval > 0 ? o.video_key_interval : o.video_fps,
+          .intra_refresh = o.video_refresh == VideoRefresh::intra};
+}
+
 struct Session {
   udp::endpoint d2c;
   std::optional<udp::endpoint> video;
@@ -419,6 +427,7 @@ void FakeBebop::Impl::video_loop() {
   std::unique_ptr<detail::H264Encoder> encoder;
   std::uint16_t seq = 0;
   std::uint32_t frame_index = 0;
+  int streamed_session = 0, skip = 0;
   const auto period = std::chrono::microseconds(1'000'000 / std::max(1, options.video_fps));
   auto next = Clock::now();
   while (running) {
@@ -431,14 +440,18 @@ void FakeBebop::Impl::video_loop() {
       if (!session || !session->video || !stats.video_enabled || silent) continue;
       target = session->video;
       picture = sim.render();
+      if (streamed_session != session_number) skip = options.video_skip_frames;
+      streamed_session = session_number;
     }
     if (picture.empty()) continue;
-    if (!encoder)
-      encoder = std::make_unique<detail::H264Encoder>(picture.cols & ~1, picture.rows & ~1,
-                                                      options.video_fps, options.video_fps);
-    const Bytes unit = encoder->encode(picture);
+    if (!encoder) encoder = std::make_unique<detail::H264Encoder>(encoder_config(options, picture));
+    const Bytes unit = encoder->encode(picture);  // the stream goes on while pictures are skipped
     const auto timestamp = static_cast<std::uint32_t>(std::uint64_t{frame_index++} * kRtpClockHz /
                                                       static_cast<std::uint32_t>(options.video_fps));
+    if (skip > 0) {
+      --skip;
+      continue;
+    }
     for (const Bytes& packet : packetize_h264(unit, seq, timestamp, kBebopSsrc)) {
       boost::system::error_code ignored;
       video_socket.send_to(asio::buffer(packet), *target, 0, ignored);

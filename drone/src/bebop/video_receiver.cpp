@@ -72,6 +72,15 @@ struct VideoReceiver::Impl {
   static constexpr std::uint32_t kReceiverSsrc = 0x53454D56;  // "SEMV"
 
   void bind(const asio::ip::address& local, int port);
+  // The decoder's references are the last session's pictures: a P picture would be drawn on them.
+  void restart(const udp::endpoint& target) {
+    report_target = target;
+    decoder.restart();
+    depacketizer = H264Depacketizer();
+    reorder = RtpReorderBuffer();
+    source_ssrc.reset();
+    cycles = base_seq = received = expected_prior = received_prior = 0;
+  }
   void do_receive() {
     rtp.async_receive_from(asio::buffer(rx), sender, [this](boost::system::error_code ec, std::size_t n) {
       if (ec == asio::error::operation_aborted) return;
@@ -127,11 +136,11 @@ VideoReceiver::~VideoReceiver() { stop(); }
 
 int VideoReceiver::rtp_port() const { return impl_->rtp.local_endpoint().port(); }
 
-void VideoReceiver::set_report_target(const asio::ip::address& drone, int control_port) {
-  // On the receiver's own thread (a reconnection changes it while reports go out); before
-  // start() it waits in the queue.
+void VideoReceiver::begin_stream(const asio::ip::address& drone, int control_port) {
+  // On the receiver's own thread (a reconnection comes while pictures arrive); before start()
+  // it waits in the queue.
   asio::post(impl_->io, [this, target = udp::endpoint(drone, static_cast<unsigned short>(control_port))] {
-    impl_->report_target = target;
+    impl_->restart(target);
   });
 }
 

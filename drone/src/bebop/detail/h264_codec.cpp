@@ -1,5 +1,7 @@
 #include "bebop/detail/h264_codec.hpp"
 
+#include <string>
+
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavutil/imgutils.h>
@@ -9,6 +11,7 @@ extern "C" {
 
 #include <opencv2/imgproc.hpp>
 
+#include "bebop/detail/h264_nal.hpp"
 #include "semvtr/drone/bebop/handshake.hpp"
 
 namespace semvtr::bebop::detail {
@@ -38,28 +41,52 @@ struct H264Decoder::Impl {
   FramePtr picture{av_frame_alloc()};
   PacketPtr packet{av_packet_alloc()};
   ScalePtr scale;
+  RecoveryGate gate;
+  bool parameters = false;  // an SPS came: before it FFmpeg decodes nothing and logs each unit
 };
 
-H264Decoder::H264Decoder() : impl_(std::make_unique<Impl>()) {
+namespace {
+
+CodecPtr open_decoder() {
   av_log_set_level(AV_LOG_ERROR);  // FFmpeg logs per process; x264 statistics are noise here
   const AVCodec* c = avcodec_find_decoder(AV_CODEC_ID_H264);
   if (!c) throw BebopError("this FFmpeg has no H.264 decoder");
-  impl_->codec.reset(avcodec_alloc_context3(c));
-  impl_->codec->flags |= AV_CODEC_FLAG_LOW_DELAY;
-  impl_->codec->thread_count = 1;  // frame threading would add a frame of latency per thread
-  if (avcodec_open2(impl_->codec.get(), c, nullptr) < 0)
-    throw BebopError("cannot open the H.264 decoder");
+  CodecPtr codec(avcodec_alloc_context3(c));
+  codec->flags |= AV_CODEC_FLAG_LOW_DELAY;
+  // Every picture comes out, our RecoveryGate decides which are whole (FFmpeg's own
+  // heuristics differ between versions).
+  codec->flags |= AV_CODEC_FLAG_OUTPUT_CORRUPT;
+  codec->flags2 |= AV_CODEC_FLAG2_SHOW_ALL;
+  codec->thread_count = 1;  // frame threading would add a frame of latency per thread
+  if (avcodec_open2(codec.get(), c, nullptr) < 0) throw BebopError("cannot open the H.264 decoder");
+  return codec;
 }
 
+}  // namespace
+
+H264Decoder::H264Decoder() : impl_(std::make_unique<Impl>()) { impl_->codec = open_decoder(); }
+
 H264Decoder::~H264Decoder() = default;
+
+bool H264Decoder::synchronised() const { return impl_->gate.open(); }
+
+void H264Decoder::restart() {
+  impl_->codec = open_decoder();  // a fresh context holds no reference picture
+  impl_->gate.reset();
+  impl_->parameters = false;
+}
 
 std::optional<cv::Mat> H264Decoder::decode(std::span<const std::uint8_t> unit) {
   Impl& m = *impl_;
   m.packet->data = const_cast<std::uint8_t*>(unit.data());  // FFmpeg does not write to it
   m.packet->size = static_cast<int>(unit.size());
+  const bool whole = m.gate.admit(unit);  // every unit is decoded: later ones refer to it
+  m.parameters = m.parameters || contains(unit, nal_type::sps);
+  if (!m.parameters) return std::nullopt;
   if (avcodec_send_packet(m.codec.get(), m.packet.get()) < 0) return std::nullopt;
   std::optional<cv::Mat> out;
   while (avcodec_receive_frame(m.codec.get(), m.picture.get()) == 0) {  // latest wins
+    if (!whole) continue;
     AVFrame* f = m.picture.get();
     m.scale.reset(sws_getCachedContext(m.scale.release(), f->width, f->height,
                                        static_cast<AVPixelFormat>(f->format), f->width, f->height,
@@ -84,25 +111,27 @@ struct H264Encoder::Impl {
   std::int64_t pts = 0;
 };
 
-H264Encoder::H264Encoder(int width, int height, int fps, int keyframe_interval)
-    : impl_(std::make_unique<Impl>()) {
+H264Encoder::H264Encoder(const Config& config) : impl_(std::make_unique<Impl>()) {
   av_log_set_level(AV_LOG_ERROR);
   const AVCodec* c = avcodec_find_encoder_by_name("libx264");
   if (!c) c = avcodec_find_encoder(AV_CODEC_ID_H264);
   if (!c) throw BebopError("this FFmpeg has no H.264 encoder (Debian's uses libx264)");
   AVCodecContext* ctx = avcodec_alloc_context3(c);
   impl_->codec.reset(ctx);
+  const int width = config.width, height = config.height;
   ctx->width = width;
   ctx->height = height;
-  ctx->time_base = AVRational{1, fps};
-  ctx->framerate = AVRational{fps, 1};
+  ctx->time_base = AVRational{1, config.fps};
+  ctx->framerate = AVRational{config.fps, 1};
   ctx->pix_fmt = AV_PIX_FMT_YUV420P;
-  ctx->gop_size = keyframe_interval;
+  ctx->gop_size = config.key_interval;  // x264's keyint: with intra refresh, the wave period
   ctx->max_b_frames = 0;
   ctx->bit_rate = 2'000'000;
   ctx->thread_count = 1;
   av_opt_set(ctx->priv_data, "preset", "ultrafast", 0);
   av_opt_set(ctx->priv_data, "tune", "zerolatency", 0);
+  if (config.intra_refresh && av_opt_set(ctx->priv_data, "intra-refresh", "1", 0) < 0)
+    throw BebopError(std::string("the H.264 encoder ") + c->name + " has no intra refresh");
   if (avcodec_open2(ctx, c, nullptr) < 0) throw BebopError("cannot open the H.264 encoder");
   AVFrame* f = impl_->picture.get();
   f->format = AV_PIX_FMT_YUV420P;

@@ -15,9 +15,12 @@ class H264Decoder {
  public:
   H264Decoder();  // throws BebopError when libavcodec has no H.264 decoder
   ~H264Decoder();
-  // Decodes one Annex-B access unit; a BGR picture when one is complete. Corrupt input gives
-  // nothing (the decoder recovers at the next key frame).
+  // Decodes one Annex-B access unit; a BGR picture when one is complete and whole: nothing
+  // until the first IDR or the end of the first intra refresh (RecoveryGate), so that no
+  // half-grey picture reaches the detector. Corrupt input gives nothing.
   std::optional<cv::Mat> decode(std::span<const std::uint8_t> access_unit);
+  bool synchronised() const;  // a whole picture has been seen since the start (or restart)
+  void restart();             // a new stream: forget the pictures, wait for a whole one
 
  private:
   struct Impl;
@@ -26,8 +29,15 @@ class H264Decoder {
 
 class H264Encoder {
  public:
-  // Low-latency settings, a key frame (with SPS/PPS) every `keyframe_interval` pictures.
-  H264Encoder(int width, int height, int fps, int keyframe_interval);
+  struct Config {
+    int width = 0, height = 0, fps = 30;
+    int key_interval = 30;  // pictures from one key frame (or refresh wave start) to the next
+    // x264's periodic intra refresh, as the Bebop streams: one IDR at the start, then waves of
+    // intra macroblock columns announced by recovery point SEIs; else an IDR every interval.
+    bool intra_refresh = false;
+  };
+  // Low-latency settings; SPS/PPS before every key frame or refresh wave.
+  explicit H264Encoder(const Config& config);
   ~H264Encoder();
   // One BGR picture of the configured size in, one Annex-B access unit out (empty while the
   // encoder buffers, which the low-latency settings avoid).

@@ -19,8 +19,10 @@ class VideoReceiver {
   VideoReceiver(const boost::asio::ip::address& local, int port, OnPicture on_picture);
   ~VideoReceiver();
   int rtp_port() const;
-  // Where to send our RTCP receiver reports (the drone's control port); none until set.
-  void set_report_target(const boost::asio::ip::address& drone, int control_port);
+  // A new session with the drone: our RTCP receiver reports go to its control port from now on
+  // (none until then), and the stream starts afresh: the pictures of an earlier session are
+  // forgotten, the first one shown comes from the next IDR or the end of the next refresh.
+  void begin_stream(const boost::asio::ip::address& drone, int control_port);
   void start();
   void stop();  // idempotent
 

@@ -21,6 +21,13 @@
 
 namespace semvtr::bebop {
 
+// How the video stream lets a receiver start (and recover from a lost picture).
+enum class VideoRefresh {
+  intra,  // as the Bebop: one IDR at the stream's start, then waves of intra refresh, each
+          // announced by a recovery point SEI (x264 --intra-refresh); no IDR after the first
+  idr,    // an IDR picture every key interval
+};
+
 struct FakeBebopOptions {
   World world = default_world();
   std::uint64_t seed = 1;
@@ -42,6 +49,11 @@ struct FakeBebopOptions {
   int step_interval_ms = 20;      // simulator step
   bool video = true;              // stream when the controller asks for it
   int video_fps = 30;
+  VideoRefresh video_refresh = VideoRefresh::intra;  // the drone's way by default
+  int video_key_interval = 0;  // pictures from one IDR or refresh wave to the next; 0: one second
+  // Each session's first pictures are encoded but not sent: the controller joins a stream under
+  // way (with intra refresh, possibly in the middle of a wave), as it does on the drone.
+  int video_skip_frames = 0;
   int ack_timeout_ms = 150, ack_retries = 5;
   // AllStates reports CameraState.defaultCameraOrientationV2 (and the V1 default), as a Bebop 2
   // on firmware 4 does; false: only the V1 default, and OrientationV2 is ignored, as by an

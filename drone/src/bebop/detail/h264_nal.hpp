@@ -1,0 +1,39 @@
+#pragma once
+// Just enough H.264 bitstream reading to know when a decoded picture is whole: NAL unit types
+// and the recovery point SEI (ITU-T H.264 D.1.8) that announces the end of an intra refresh.
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+namespace semvtr::bebop::detail {
+
+namespace nal_type {
+constexpr int slice = 1, idr_slice = 5, sei = 6, sps = 7, pps = 8;
+}
+
+// The NAL units of an Annex-B access unit, each from its header byte on.
+std::vector<std::span<const std::uint8_t>> nal_units(std::span<const std::uint8_t> access_unit);
+inline int type_of(std::span<const std::uint8_t> nal) { return nal.empty() ? -1 : nal[0] & 0x1F; }
+bool contains(std::span<const std::uint8_t> access_unit, int type);  // a NAL unit of that type
+
+// recovery_frame_cnt of the recovery point message in an SEI NAL unit; none when it has none
+// (or is damaged).
+std::optional<int> recovery_frame_count(std::span<const std::uint8_t> sei_nal);
+
+// Decides, access unit by access unit in decoding order, whether the decoder's picture is whole
+// (as libARStream2 synchronises): from an IDR on, or from the recovery point, recovery_frame_cnt
+// pictures after the SEI that announced it. Before that the picture still has grey parts.
+class RecoveryGate {
+ public:
+  bool admit(std::span<const std::uint8_t> access_unit);  // true: this unit's picture is whole
+  bool open() const { return open_; }
+  void reset() { *this = RecoveryGate(); }  // a new stream: wait again
+
+ private:
+  bool open_ = false;
+  std::optional<int> remaining_;  // units until the announced recovery point
+};
+
+}  // namespace semvtr::bebop::detail
