@@ -1,11 +1,15 @@
 #pragma once
 // A fake Bebop and a driver talking to it over 127.0.0.1, for the link tests.
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
+#include <opencv2/core.hpp>
+
 #include "semvtr/drone/bebop/bebop_link.hpp"
 #include "semvtr/drone/bebop/fake_bebop.hpp"
+#include "semvtr/drone/simulator.hpp"
 
 namespace semvtr::bebop::testing {
 
@@ -27,6 +31,19 @@ inline BebopConfig link_config(const FakeBebop& fake) {
   c.video = false;
   c.handshake_timeout_ms = 2000;
   return c;
+}
+
+// How far a decoded picture is from the simulator's view at the fake's true pose: the largest
+// mean absolute difference of a colour channel (0..255); coding loss alone stays well under 12.
+inline double difference_from_view(const FakeBebopOptions& o, const FakeBebop& fake, const cv::Mat& picture) {
+  Simulator reference(o.world, o.seed);
+  reference.set_pose(fake.pose());
+  const cv::Mat expected = reference.render();
+  if (expected.size() != picture.size()) return 255;
+  cv::Mat diff;
+  cv::absdiff(expected, picture, diff);
+  const cv::Scalar m = cv::mean(diff);
+  return std::max({m[0], m[1], m[2]});
 }
 
 // Polls `done` every 10 ms until it holds or `timeout` passes.

@@ -2,6 +2,8 @@
 // again; nothing it was told while the link was down is sent on the new session.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include "loopback.hpp"
 
 using namespace semvtr;
@@ -103,4 +105,40 @@ TEST_CASE("close() during a reconnection returns promptly", "[bebop][link][recon
   const auto start = std::chrono::steady_clock::now();
   link.close();
   CHECK(std::chrono::steady_clock::now() - start < 1s);
+}
+
+TEST_CASE("after a reconnection the video flows again, its first picture whole from the new drone's next refresh", "[bebop][link][reconnect][video]") {
+  FakeBebopOptions o = fake_options();
+  o.video = true;
+  o.video_fps = 15;              // a refresh wave every second
+  o.video_skip_frames = 15 + 3;  // each session joins three pictures into a wave
+  auto first = std::make_unique<FakeBebop>(o);
+  first->start();
+  FakeBebopOptions again = same_ports(*first);
+  again.video = true;
+  again.video_fps = o.video_fps;
+  again.video_skip_frames = o.video_skip_frames;
+  // It starts at the route's other end, facing back: a picture drawn on the first drone's
+  // pictures (the decoder's old references) would not look like its view.
+  std::reverse(again.world.teach.path.begin(), again.world.teach.path.end());
+  BebopConfig c = quick_reconnect(*first);
+  c.video = true;
+  BebopLink link(c);
+  link.connect();
+  REQUIRE(eventually([&] { return link.frames_decoded() >= 3; }, 5s));
+
+  first.reset();
+  REQUIRE(eventually([&] { return link.link_state() == LinkState::reconnecting; }, 3s));
+  link.next_frame(0ms);  // the first drone's last picture
+  FakeBebop second(again);
+  second.start();
+  REQUIRE(link.wait_ready(5s));
+  std::optional<Frame> frame;
+  REQUIRE(eventually([&] {
+    frame = link.next_frame(5ms);
+    return frame && !frame->image.empty();
+  }, 5s));
+  CHECK(second.stats().video_frames_sent >= 30 - 18 + 1);  // from the wave at picture 30
+  CHECK(difference_from_view(again, second, frame->image) < 12);
+  CHECK(eventually([&] { return second.stats().receiver_reports >= 1; }, 3s));  // reports follow
 }

@@ -5,7 +5,6 @@
 
 #include "loopback.hpp"
 #include "semvtr/drone/bebop/rtp.hpp"
-#include "semvtr/drone/simulator.hpp"
 
 using namespace semvtr;
 using namespace semvtr::bebop;
@@ -120,18 +119,37 @@ TEST_CASE("the fake's camera view arrives as H.264 and decodes into frames", "[b
   CHECK(eventually([&] { return fake.stats().receiver_reports >= 1; }, 3s));
 
   // The picture is the simulator's view from the fake's pose, up to coding loss.
-  Simulator reference(o.world, o.seed);
-  reference.set_pose(fake.pose());
   frame = link.next_frame(1s);
   REQUIRE(frame);
-  REQUIRE_FALSE(frame->image.empty());
-  const cv::Mat expected = reference.render();
-  REQUIRE(expected.size() == frame->image.size());
-  cv::Mat diff;
-  cv::absdiff(expected, frame->image, diff);
-  CHECK(cv::mean(diff)[0] < 12);
-  CHECK(cv::mean(diff)[1] < 12);
-  CHECK(cv::mean(diff)[2] < 12);
+  CHECK(difference_from_view(o, fake, frame->image) < 12);
+}
+
+TEST_CASE("joined in the middle of an intra refresh, the first picture is whole and within two refresh periods", "[bebop][video]") {
+  FakeBebopOptions o = fake_options();
+  o.video = true;
+  o.video_fps = 15;  // a refresh wave every second, 15 pictures
+  o.video_refresh = VideoRefresh::intra;
+  o.video_skip_frames = 15 + 3;  // three pictures into the second wave
+  FakeBebop fake(o);
+  fake.start();
+  BebopConfig c = link_config(fake);
+  c.video = true;
+  BebopLink link(c);
+  link.connect();
+  REQUIRE(eventually([&] { return fake.stats().video_frames_sent >= 1; }, 5s));
+  const auto joined = std::chrono::steady_clock::now();
+  std::optional<Frame> frame;
+  REQUIRE(eventually([&] {
+    frame = link.next_frame(5ms);
+    return frame && !frame->image.empty();
+  }, 5s));
+  const std::chrono::duration<double> waited = std::chrono::steady_clock::now() - joined;
+  const auto sent = fake.stats().video_frames_sent;
+  INFO("first picture " << waited.count() << " s and " << sent << " pictures after joining");
+  CHECK(sent >= 30 - 18 + 1);  // not before the next wave (at picture 30) has begun ...
+  CHECK(sent <= 2 * 15 + 1);   // ... and by the end of it (a wave is shorter than its period)
+  CHECK(waited < 2.5s);        // two periods and some slack for a loaded machine
+  CHECK(difference_from_view(o, fake, frame->image) < 12);
 }
 
 TEST_CASE("reordered RTP datagrams come out in sequence; a lasting gap is skipped", "[bebop][video]") {
