@@ -44,3 +44,8 @@ add_executable(lighting_detections lighting_detections.cpp)
 target_link_libraries(lighting_detections PRIVATE semvtr_drone semvtr_detector nlohmann_json::nlohmann_json opencv_imgcodecs)
 target_include_directories(lighting_detections PRIVATE ${PROJECT_SOURCE_DIR}/detector/src)
 semvtr_options(lighting_detections)
+
+# Time to the first picture when the driver joins the fake's video under way (intra refresh or IDR).
+add_executable(video_first_picture video_first_picture.cpp)
+target_link_libraries(video_first_picture PRIVATE semvtr_bebop)
+semvtr_options(video_first_picture)

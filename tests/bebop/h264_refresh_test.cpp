@@ -101,6 +101,15 @@ TEST_CASE("the gate opens at an IDR, or recovery_frame_cnt units after a recover
   CHECK(gate.admit(annex_b({{0x67, 0x42}, {0x68, 0xCE}, {0x65, 0x88}})));  // an IDR at once
 }
 
+TEST_CASE("a stream that announces no refresh is shown a fallback's pictures after its SPS", "[bebop][video][h264]") {
+  const Bytes p_slice = annex_b({{0x41, 0x9A}});
+  RecoveryGate gate(4);
+  CHECK_FALSE(gate.admit(p_slice));  // no SPS yet: the count has not begun
+  CHECK_FALSE(gate.admit(annex_b({{0x67, 0x42}, {0x68, 0xCE}, {0x41, 0x9A}})));
+  for (int i = 1; i < 4; ++i) CHECK_FALSE(gate.admit(p_slice));
+  CHECK(gate.admit(p_slice));  // the 4th after the SPS
+}
+
 TEST_CASE("an intra-refresh stream has one IDR, at its start, and a recovery point at each wave", "[bebop][video][h264]") {
   const auto units = encode_clip(true);
   for (int i = 0; i < kFrames; ++i) {

@@ -22,6 +22,14 @@ inline FakeBebopOptions fake_options() {
   return o;
 }
 
+// The fake with its camera on, at `fps` pictures a second.
+inline FakeBebopOptions video_options(int fps) {
+  FakeBebopOptions o = fake_options();
+  o.video = true;
+  o.video_fps = fps;
+  return o;
+}
+
 inline BebopConfig link_config(const FakeBebop& fake) {
   BebopConfig c;
   c.address = "127.0.0.1";  // never the real drone's address in a test
@@ -30,6 +38,13 @@ inline BebopConfig link_config(const FakeBebop& fake) {
   c.video_port = 0;
   c.video = false;
   c.handshake_timeout_ms = 2000;
+  return c;
+}
+
+// A link that asks the fake for its video.
+inline BebopConfig video_link_config(const FakeBebop& fake) {
+  BebopConfig c = link_config(fake);
+  c.video = true;
   return c;
 }
 
@@ -54,6 +69,16 @@ template <class Pred> bool eventually(Pred done, std::chrono::milliseconds timeo
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return true;
+}
+
+// The next decoded picture (not a telemetry-only frame), or none within `timeout`.
+inline std::optional<Frame> next_picture(BebopLink& link, std::chrono::milliseconds timeout) {
+  std::optional<Frame> frame;
+  const bool got = eventually([&] {
+    frame = link.next_frame(std::chrono::milliseconds(5));
+    return frame && !frame->image.empty();
+  }, timeout);
+  return got ? frame : std::nullopt;
 }
 
 }  // namespace semvtr::bebop::testing

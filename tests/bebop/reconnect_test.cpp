@@ -108,10 +108,8 @@ TEST_CASE("close() during a reconnection returns promptly", "[bebop][link][recon
 }
 
 TEST_CASE("after a reconnection the video flows again, its first picture whole from the new drone's next refresh", "[bebop][link][reconnect][video]") {
-  FakeBebopOptions o = fake_options();
-  o.video = true;
-  o.video_fps = 15;              // a refresh wave every second
-  o.video_skip_frames = 15 + 3;  // each session joins three pictures into a wave
+  FakeBebopOptions o = video_options(15);  // a refresh wave every second
+  o.video_skip_frames = 15 + 3;            // each session joins three pictures into a wave
   auto first = std::make_unique<FakeBebop>(o);
   first->start();
   FakeBebopOptions again = same_ports(*first);
@@ -133,11 +131,8 @@ TEST_CASE("after a reconnection the video flows again, its first picture whole f
   FakeBebop second(again);
   second.start();
   REQUIRE(link.wait_ready(5s));
-  std::optional<Frame> frame;
-  REQUIRE(eventually([&] {
-    frame = link.next_frame(5ms);
-    return frame && !frame->image.empty();
-  }, 5s));
+  const auto frame = next_picture(link, 5s);
+  REQUIRE(frame);
   CHECK(second.stats().video_frames_sent >= 30 - 18 + 1);  // from the wave at picture 30
   CHECK(difference_from_view(again, second, frame->image) < 12);
   CHECK(eventually([&] { return second.stats().receiver_reports >= 1; }, 3s));  // reports follow

@@ -96,20 +96,13 @@ TEST_CASE("an empty NAL unit in a STAP-A packet is skipped", "[bebop][video]") {
 }
 
 TEST_CASE("the fake's camera view arrives as H.264 and decodes into frames", "[bebop][video]") {
-  FakeBebopOptions o = fake_options();
-  o.video = true;
-  o.video_fps = 15;
+  const FakeBebopOptions o = video_options(15);
   FakeBebop fake(o);
   fake.start();
-  BebopConfig c = link_config(fake);
-  c.video = true;
-  BebopLink link(c);
+  BebopLink link(video_link_config(fake));
   link.connect();
-  std::optional<Frame> frame;
-  REQUIRE(eventually([&] {
-    frame = link.next_frame(100ms);
-    return frame && !frame->image.empty();
-  }, 5s));
+  auto frame = next_picture(link, 5s);
+  REQUIRE(frame);
   CHECK(frame->image.cols == 160);
   CHECK(frame->image.rows == 96);
   CHECK(frame->image.type() == CV_8UC3);
@@ -125,24 +118,17 @@ TEST_CASE("the fake's camera view arrives as H.264 and decodes into frames", "[b
 }
 
 TEST_CASE("joined in the middle of an intra refresh, the first picture is whole and within two refresh periods", "[bebop][video]") {
-  FakeBebopOptions o = fake_options();
-  o.video = true;
-  o.video_fps = 15;  // a refresh wave every second, 15 pictures
+  FakeBebopOptions o = video_options(15);  // a refresh wave every second, 15 pictures
   o.video_refresh = VideoRefresh::intra;
   o.video_skip_frames = 15 + 3;  // three pictures into the second wave
   FakeBebop fake(o);
   fake.start();
-  BebopConfig c = link_config(fake);
-  c.video = true;
-  BebopLink link(c);
+  BebopLink link(video_link_config(fake));
   link.connect();
   REQUIRE(eventually([&] { return fake.stats().video_frames_sent >= 1; }, 5s));
   const auto joined = std::chrono::steady_clock::now();
-  std::optional<Frame> frame;
-  REQUIRE(eventually([&] {
-    frame = link.next_frame(5ms);
-    return frame && !frame->image.empty();
-  }, 5s));
+  const auto frame = next_picture(link, 5s);
+  REQUIRE(frame);
   const std::chrono::duration<double> waited = std::chrono::steady_clock::now() - joined;
   const auto sent = fake.stats().video_frames_sent;
   INFO("first picture " << waited.count() << " s and " << sent << " pictures after joining");
@@ -185,9 +171,7 @@ TEST_CASE("video at the Bebop's own 856 x 480 decodes into whole pictures", "[be
   o.video_fps = 10;
   FakeBebop fake(o);
   fake.start();
-  BebopConfig c = link_config(fake);
-  c.video = true;
-  BebopLink link(c);
+  BebopLink link(video_link_config(fake));
   link.connect();
   REQUIRE(eventually([&] { return link.frames_decoded() >= 3; }, 10s));
   const auto frame = link.next_frame(1s);

@@ -80,13 +80,15 @@ std::optional<int> recovery_frame_count(std::span<const std::uint8_t> nal) {
 bool RecoveryGate::admit(std::span<const std::uint8_t> unit) {
   if (open_) return true;
   if (remaining_) --*remaining_;
+  if (since_parameters_) ++*since_parameters_;
   for (const auto nal : nal_units(unit)) {
     if (type_of(nal) == nal_type::idr_slice) return open_ = true;
+    if (type_of(nal) == nal_type::sps && !since_parameters_) since_parameters_ = 0;
     // A wave announced while waiting for another: the sooner end counts.
     if (const auto count = recovery_frame_count(nal))
       remaining_ = std::min(remaining_.value_or(*count), *count);
   }
-  open_ = remaining_ && *remaining_ <= 0;
+  open_ = (remaining_ && *remaining_ <= 0) || (since_parameters_ && *since_parameters_ >= fallback_);
   return open_;
 }
 

@@ -22,18 +22,25 @@ bool contains(std::span<const std::uint8_t> access_unit, int type);  // a NAL un
 // (or is damaged).
 std::optional<int> recovery_frame_count(std::span<const std::uint8_t> sei_nal);
 
-// Decides, access unit by access unit in decoding order, whether the decoder's picture is whole
-// (as libARStream2 synchronises): from an IDR on, or from the recovery point, recovery_frame_cnt
-// pictures after the SEI that announced it. Before that the picture still has grey parts.
+// Decides, access unit by access unit in decoding order, whether the decoder's picture is whole:
+// from an IDR on, or from the recovery point, recovery_frame_cnt pictures after the SEI that
+// announced it. Before that the picture still has grey parts. A stream that announces neither
+// (the drone's is not confirmed) is shown `fallback_units` pictures after its first SPS, by when
+// any refresh of a shorter period has passed.
 class RecoveryGate {
  public:
+  explicit RecoveryGate(int fallback_units = kFallbackUnits) : fallback_(fallback_units) {}
   bool admit(std::span<const std::uint8_t> access_unit);  // true: this unit's picture is whole
   bool open() const { return open_; }
-  void reset() { *this = RecoveryGate(); }  // a new stream: wait again
+  void reset() { *this = RecoveryGate(fallback_); }  // a new stream: wait again
+
+  static constexpr int kFallbackUnits = 150;  // 5 s at the Bebop's 30 pictures a second
 
  private:
+  int fallback_;
   bool open_ = false;
-  std::optional<int> remaining_;  // units until the announced recovery point
+  std::optional<int> remaining_;         // units until the announced recovery point
+  std::optional<int> since_parameters_;  // units since the first SPS
 };
 
 }  // namespace semvtr::bebop::detail
