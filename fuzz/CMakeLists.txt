@@ -37,7 +37,8 @@ endfunction()
 semvtr_fuzz_harness(bebop_frame SOURCES bebop_frame.cpp LIBS semvtr_bebop)
 semvtr_fuzz_harness(bebop_event SOURCES bebop_event.cpp LIBS semvtr_bebop)
 semvtr_fuzz_harness(bebop_handshake SOURCES bebop_handshake.cpp LIBS semvtr_bebop nlohmann_json::nlohmann_json)
-semvtr_fuzz_harness(rtp_h264 SOURCES rtp_h264.cpp LIBS semvtr_bebop)
+semvtr_fuzz_harness(rtp_h264 SOURCES rtp_h264.cpp LIBS semvtr_bebop
+  INCLUDES ${PROJECT_SOURCE_DIR}/drone/src)
 semvtr_fuzz_harness(keyframe_codec SOURCES keyframe_codec.cpp LIBS semvtr_storage)
 semvtr_fuzz_harness(route_file SOURCES route_file.cpp LIBS semvtr_storage
   INCLUDES ${PROJECT_SOURCE_DIR}/storage/src)

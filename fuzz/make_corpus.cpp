@@ -67,6 +67,19 @@ void rtp_seeds() {
   std::swap(datagrams[1], datagrams[2]);  // one out of order
   for (const Bytes& d : datagrams) append_chunk(input, d);
   seed("rtp_h264", "fragments", input);
+
+  // An intra refresh wave's start, no IDR: SPS, PPS, a recovery point SEI (recovery_frame_cnt
+  // ue "011" = 2) and a P slice; then two P pictures, the second of them whole.
+  const Bytes wave = {0, 0, 0, 1, 0x67, 0x42, 0x00, 0x1F, 0, 0, 0, 1, 0x68, 0xCE, 0x3C, 0x80,
+                      0, 0, 0, 1, 0x06, 0x06, 0x01, 0x71, 0x80, 0, 0, 0, 1, 0x41, 0x9A, 0x11};
+  const Bytes p_picture = {0, 0, 0, 1, 0x41, 0x9A, 0x22};
+  Bytes refresh{200};  // max_payload: every NAL unit in one datagram
+  append_chunk(refresh, wave);
+  refresh.push_back(16);
+  for (std::uint32_t i = 0; i < 3; ++i)
+    for (const Bytes& d : packetize_h264(i == 0 ? wave : p_picture, seq, 9000 + 3000 * i, kBebopSsrc, 200))
+      append_chunk(refresh, d);
+  seed("rtp_h264", "refresh", refresh);
 }
 
 Keyframe keyframe(double t, bool all_fields) {

@@ -1,7 +1,9 @@
 // The video path of the Bebop link (rtp.hpp) on datagrams from the fuzz input: parse_rtp, the
-// reorder buffer and the H.264 depacketizer, as video_receiver.cpp chains them. Every access unit
-// out is Annex-B; and an access unit packetized and depacketized again keeps its NAL units.
+// reorder buffer and the H.264 depacketizer, as video_receiver.cpp chains them, and the recovery
+// point reading of the decoder's gate (h264_nal.hpp). Every access unit out is Annex-B; and an
+// access unit packetized and depacketized again keeps its NAL units.
 
+#include "bebop/detail/h264_nal.hpp"
 #include "fuzz_support.hpp"
 #include "semvtr/drone/bebop/rtp.hpp"
 
@@ -21,15 +23,21 @@ NalList nal_units(std::span<const std::uint8_t> stream) {
   return out;
 }
 
-void check_access_unit(const Bytes& unit) {
+void check_access_unit(const Bytes& unit, semvtr::bebop::detail::RecoveryGate& gate) {
   FUZZ_CHECK(unit.size() > sizeof kStartCode);
   FUZZ_CHECK(std::equal(std::begin(kStartCode), std::end(kStartCode), unit.begin()));
+  for (const auto nal : split_annex_b(unit))
+    if (const auto count = semvtr::bebop::detail::recovery_frame_count(nal)) FUZZ_CHECK(*count >= 0);
+  const bool was_open = gate.open();
+  FUZZ_CHECK(gate.admit(unit) == gate.open());
+  FUZZ_CHECK(!was_open || gate.open());  // once whole, the stream stays shown
 }
 
 // Chunks of the input as received datagrams, through reordering and depacketization.
 void check_receive(semvtr::fuzz::Input& in) {
   RtpReorderBuffer reorder(in.u8() % 32 + 1);
   H264Depacketizer depacketizer;
+  semvtr::bebop::detail::RecoveryGate gate(4);  // a short fallback, so that it is reached
   std::uint64_t lost = 0;
   for (int i = 0; i < 64 && !in.empty(); ++i) {
     const auto bytes = in.chunk();
@@ -40,7 +48,7 @@ void check_receive(semvtr::fuzz::Input& in) {
     for (const Bytes& datagram : reorder.push(first->seq, Bytes(bytes.begin(), bytes.end()))) {
       const auto packet = parse_rtp(datagram);
       FUZZ_CHECK(packet.has_value());
-      if (auto unit = depacketizer.push(*packet)) check_access_unit(*unit);
+      if (auto unit = depacketizer.push(*packet)) check_access_unit(*unit, gate);
       FUZZ_CHECK(depacketizer.lost_packets() >= lost);
       lost = depacketizer.lost_packets();
     }

@@ -8,6 +8,7 @@
 
 #include "bebop/detail/h264_codec.hpp"
 #include "bebop/detail/h264_nal.hpp"
+#include "semvtr/drone/bebop/rtp.hpp"
 
 using namespace semvtr::bebop;
 using namespace semvtr::bebop::detail;
@@ -61,7 +62,7 @@ std::vector<int> shown_from(H264Decoder& decoder, const std::vector<Bytes>& unit
 }
 
 std::optional<int> recovery_point(const Bytes& unit) {
-  for (const auto nal : nal_units(unit))
+  for (const auto nal : split_annex_b(unit))
     if (auto count = recovery_frame_count(nal)) return count;
   return std::nullopt;
 }

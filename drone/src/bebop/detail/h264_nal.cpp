@@ -1,6 +1,9 @@
 #include "bebop/detail/h264_nal.hpp"
 
 #include <algorithm>
+#include <vector>
+
+#include "semvtr/drone/bebop/rtp.hpp"
 
 namespace semvtr::bebop::detail {
 namespace {
@@ -43,22 +46,8 @@ std::optional<std::size_t> read_sum(std::span<const std::uint8_t> rbsp, std::siz
 
 }  // namespace
 
-std::vector<std::span<const std::uint8_t>> nal_units(std::span<const std::uint8_t> unit) {
-  std::vector<std::span<const std::uint8_t>> out;
-  const std::uint8_t code[] = {0, 0, 1};
-  auto at = std::search(unit.begin(), unit.end(), std::begin(code), std::end(code));
-  while (at != unit.end()) {
-    const auto begin = at + 3;
-    at = std::search(begin, unit.end(), std::begin(code), std::end(code));
-    auto end = at;
-    while (end != begin && at != unit.end() && *(end - 1) == 0) --end;  // the next 4-byte code
-    if (end != begin) out.emplace_back(begin, end);
-  }
-  return out;
-}
-
 bool contains(std::span<const std::uint8_t> unit, int type) {
-  const auto units = nal_units(unit);
+  const auto units = split_annex_b(unit);
   return std::any_of(units.begin(), units.end(), [type](auto nal) { return type_of(nal) == type; });
 }
 
@@ -81,7 +70,7 @@ bool RecoveryGate::admit(std::span<const std::uint8_t> unit) {
   if (open_) return true;
   if (remaining_) --*remaining_;
   if (since_parameters_) ++*since_parameters_;
-  for (const auto nal : nal_units(unit)) {
+  for (const auto nal : split_annex_b(unit)) {
     if (type_of(nal) == nal_type::idr_slice) return open_ = true;
     if (type_of(nal) == nal_type::sps && !since_parameters_) since_parameters_ = 0;
     // A wave announced while waiting for another: the sooner end counts.

@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <optional>
 #include <span>
-#include <vector>
 
 namespace semvtr::bebop::detail {
 
@@ -13,8 +12,7 @@ namespace nal_type {
 constexpr int slice = 1, idr_slice = 5, sei = 6, sps = 7, pps = 8;
 }
 
-// The NAL units of an Annex-B access unit, each from its header byte on.
-std::vector<std::span<const std::uint8_t>> nal_units(std::span<const std::uint8_t> access_unit);
+// Of a NAL unit as split_annex_b (rtp.hpp) gives it, from its header byte on.
 inline int type_of(std::span<const std::uint8_t> nal) { return nal.empty() ? -1 : nal[0] & 0x1F; }
 bool contains(std::span<const std::uint8_t> access_unit, int type);  // a NAL unit of that type
 
