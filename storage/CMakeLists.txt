@@ -2,12 +2,19 @@
 add_library(semvtr_storage
   src/data_dir_lock.cpp
   src/durable_file.cpp
+  src/flight.cpp
+  src/flight_reader.cpp
+  src/flight_recorder.cpp
+  src/flight_replay.cpp
+  src/flight_store.cpp
   src/keyframe_codec.cpp
   src/recovery.cpp
   src/route_id.cpp
   src/route_store.cpp
   src/detail/file_io.cpp
   src/detail/file_route_writer.cpp
+  src/detail/flight_codec.cpp
+  src/detail/flight_records.cpp
   src/detail/keyframe_file.cpp
   src/detail/manifest_json.cpp
   src/detail/record_numbers.cpp

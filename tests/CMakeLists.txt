@@ -49,7 +49,7 @@ semvtr_test(datafiles_tests
 semvtr_test(storage_tests
   SOURCES storage/store_fixtures.cpp storage/keyframe_codec_test.cpp storage/route_store_test.cpp
           storage/recovery_test.cpp storage/recover_test.cpp storage/lock_test.cpp
-          storage/durable_file_test.cpp
+          storage/durable_file_test.cpp storage/flight_test.cpp
   LIBS semvtr_storage)
 
 # kill -9 of a real `semvtr serve` mid-teach, then a restart (the store reads what is on disk).

@@ -23,6 +23,7 @@ class ByteWriter {
     for (int shift = 0; shift < 64; shift += 8) *p_++ = static_cast<std::uint8_t>(v >> shift);
   }
   void f64(double v) { u64(std::bit_cast<std::uint64_t>(v)); }
+  void f32(float v) { u32(std::bit_cast<std::uint32_t>(v)); }
 
  private:
   std::uint8_t* p_;
@@ -48,6 +49,10 @@ class ByteReader {
     return v;
   }
   double f64() { return std::bit_cast<double>(u64()); }
+  std::uint32_t u32() { return take(4) ? get_u32(p_ - 4) : 0; }
+  float f32() { return std::bit_cast<float>(u32()); }
+  // The next n bytes, or nullptr (and !ok()) when fewer remain.
+  const std::uint8_t* bytes(std::size_t n) { return take(n) ? p_ - n : nullptr; }
 
  private:
   bool take(std::size_t n) {

@@ -1,0 +1,111 @@
+#pragma once
+// The flights of a data directory: one file per teach or repeat (format in flight.hpp).
+//
+//   DATA/flights/<id>.flight   id = start time and kind, "20261222-115500-123-repeat" (a "-2"
+//                              suffix when taken): sorting ids sorts flights oldest first
+//
+// A size budget bounds the folder: starting a flight, and every MiB a flight grows, removes the
+// oldest flights until the others fit, never one being recorded. A flight that alone outgrows
+// the budget stops recording (its recorder reports it). The recorder holds an flock(2) on its
+// file while recording, so any process sees that a flight is being recorded.
+// Reading streams the file: a summary or a page of ticks never holds the whole flight.
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "semvtr/storage/flight.hpp"
+#include "semvtr/storage/flight_recorder.hpp"
+#include "semvtr/storage/store_error.hpp"
+
+namespace semvtr {
+
+namespace detail {
+class FlightRecords;
+}
+
+struct FlightStoreConfig {
+  std::uint64_t budget_bytes = std::uint64_t(1) << 30;  // 1 GiB: ~40 hours of ticks, ~15 of ticks and 1 Hz JPEGs
+  double image_hz = 1.0;                               // camera JPEGs per second of flight
+};
+
+// Where a repeat relocalized or lost itself.
+struct FlightEvent {
+  std::int64_t tick = 0;
+  double t_s = 0;
+  std::optional<std::int32_t> keyframe;  // the repeat's keyframe at that tick
+};
+
+struct FlightSummary {
+  std::string id;
+  FlightHeader header;
+  std::string outcome;  // the end record's; "recording" while recorded, "interrupted" without one
+  std::string reason;
+  double duration_s = 0;  // from the first tick to the last
+  std::int64_t ticks = 0, images = 0;
+  std::uint64_t bytes = 0;  // of the file
+  bool recording = false;
+  std::vector<FlightEvent> relocalized, lost;
+  std::vector<std::string> problems;  // damaged records skipped, a torn tail
+};
+
+// Reads one flight front to back. Throws StoreError: not_found, io, or corrupt (not a flight
+// file, no whole header record, a route keyframe that does not decode).
+class FlightReader {
+ public:
+  explicit FlightReader(const std::filesystem::path& file);
+  ~FlightReader();
+  FlightReader(FlightReader&&) noexcept;
+  FlightReader& operator=(FlightReader&&) noexcept;
+
+  const FlightHeader& header() const { return header_; }
+  const Route& route() const { return route_; }  // a repeat's; empty for a teach
+  // The next tick (images are counted and skipped), or nullopt after the last.
+  std::optional<FlightTick> next_tick();
+  std::int64_t images() const { return images_; }
+  const std::optional<FlightEnd>& end() const { return end_; }  // known once next_tick ended
+  const std::vector<std::string>& problems() const;
+
+ private:
+  std::unique_ptr<detail::FlightRecords> records_;
+  FlightHeader header_;
+  Route route_;
+  std::optional<FlightTick> first_tick_;  // read while reading the route
+  std::int64_t images_ = 0;
+  std::optional<FlightEnd> end_;
+};
+
+class FlightStore {
+ public:
+  // Creates DATA/flights if missing; throws StoreError(io) when it cannot.
+  FlightStore(const std::filesystem::path& data_dir, FlightStoreConfig config = {});
+
+  // Starts recording a flight (pruning first); throws StoreError(io) when the file cannot be
+  // created. `route`: a repeat's, stored in the flight so that a replay needs nothing else.
+  // An empty header.started_utc is set to now.
+  std::unique_ptr<FlightRecorder> start(FlightHeader header, const Route* route = nullptr) const;
+  // Oldest first. Unreadable files are skipped, with a message in `problems` when given.
+  std::vector<FlightSummary> list(std::vector<std::string>* problems = nullptr) const;
+  // Throws bad_id, not_found, corrupt, io.
+  FlightSummary summary(const std::string& id) const;
+  // Ticks with index in [from, to), at most `limit`, in order.
+  std::vector<FlightTick> ticks(const std::string& id, std::int64_t from, std::int64_t to, std::size_t limit) const;
+  // Throws not_found, or in_use for a flight being recorded.
+  void remove(const std::string& id) const;
+  // Removes the oldest flights not being recorded until the folder fits the budget (never
+  // `keep`); returns their ids.
+  std::vector<std::string> prune(const std::string& keep = {}) const;
+
+  std::filesystem::path path(const std::string& id) const;  // validates the id
+  const std::filesystem::path& dir() const { return dir_; }
+  const FlightStoreConfig& config() const { return config_; }
+
+ private:
+  std::filesystem::path dir_;
+  FlightStoreConfig config_;
+};
+
+}  // namespace semvtr

@@ -1,0 +1,333 @@
+// The flight recorder and store: records read back bit for bit, a torn or damaged record loses
+// only itself, a failing disk stops the recording and not the caller, the size budget prunes
+// the oldest flights.
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+
+#include "semvtr/storage/flight_store.hpp"
+#include "semvtr/storage/keyframe_codec.hpp"
+#include "store_fixtures.hpp"
+
+namespace semvtr {
+namespace {
+
+using test::TempDir;
+
+Detection detection(int class_id, float x, std::string name = {}) {
+  Detection d;
+  d.class_id = class_id;
+  d.class_name = name.empty() ? "person" : name;
+  d.box = {x, 20.125f, x + 33.3f, 91.7f};
+  d.confidence = 0.61803f;
+  return d;
+}
+
+Mission::Step repeat_step(int keyframe, std::string event) {
+  Mission::Step s;
+  s.state = MissionState::repeating;
+  s.command = {0.1 / 3, -0.2, 0.0, 1e-17};
+  RepeatStep r;
+  r.state = MissionState::repeating;
+  r.command = s.command;
+  r.observation = true;
+  r.localized = true;
+  r.keyframe = KeyframeIndex{keyframe};
+  r.match = MatchResult{true, KeyframeIndex{keyframe}, 0.97, 0.5, 0.25, std::numeric_limits<double>::infinity(),
+                        true, false, 7};
+  r.event = std::move(event);
+  r.control.theta_funnel = 0.01;
+  r.control.explanation = {{0, keyframe, 1, 0.125, -0.5, 0.75}};
+  s.repeat = r;
+  return s;
+}
+
+FlightHeader repeat_header() {
+  FlightHeader h;
+  h.kind = FlightKind::repeat;
+  h.route_id = "lab";
+  h.route_name = "Lab loop";
+  h.config = {{"profile", "default"}};
+  h.camera = {640, 480};
+  h.started_utc = "2026-12-22T11:55:00.000Z";
+  h.software_version = "test";
+  return h;
+}
+
+// A sink into memory that fails from its `fail_at`-th append on (0: never).
+struct MemorySink : FlightSink {
+  std::vector<std::uint8_t>* bytes;
+  int fail_at = 0, appends = 0;
+  explicit MemorySink(std::vector<std::uint8_t>* out, int fail = 0) : bytes(out), fail_at(fail) {}
+  void append(const std::vector<std::uint8_t>& b) override {
+    if (fail_at > 0 && ++appends >= fail_at) throw StoreError(StoreError::Kind::io, "flight.bin: write: No space left on device");
+    bytes->insert(bytes->end(), b.begin(), b.end());
+  }
+  void sync() override {}
+};
+
+VehicleState full_vehicle() {
+  return {Pose{1.0 / 3, 2, 3, -0.5}, 0.25, 1.2, WorldVelocity{0.3, -0.1}};
+}
+
+// A repeat flight of three ticks (localized at tick 1, lost at tick 2) and an end; `before_end`
+// (optional) receives the size before the end record.
+std::vector<std::uint8_t> three_tick_flight(const Route& route, std::size_t* before_end = nullptr) {
+  std::vector<std::uint8_t> bytes;
+  FlightRecorder recorder(std::make_unique<MemorySink>(&bytes), repeat_header(), &route);
+  recorder.tick(0.5, {detection(0, 10.1f)}, full_vehicle(), repeat_step(0, ""));
+  recorder.tick(0.6, {detection(0, 11.1f), detection(200, 5, "drone")}, full_vehicle(), repeat_step(1, "localized"));
+  recorder.tick(0.7, {}, {}, repeat_step(2, "lost"));
+  if (before_end) *before_end = bytes.size();
+  recorder.finish("finished", "reached the end");
+  return bytes;
+}
+
+Route two_keyframe_route() {
+  Route route;
+  route.name = "Lab loop";
+  route.camera = {640, 480};
+  route.keyframes = {test::grid_keyframe(1, 3), test::grid_keyframe(2, 2, false)};
+  route.keyframes[0].scene.objects[0].box.x1 = 1.0f / 3;  // off the keyframe file's grid
+  for (Keyframe& k : route.keyframes) k = test::with_coco_names(k);
+  return route;
+}
+
+std::vector<FlightTick> all_ticks(FlightReader& reader) {
+  std::vector<FlightTick> out;
+  while (auto t = reader.next_tick()) out.push_back(std::move(*t));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("a flight reads back bit for bit: header, route, inputs and decisions") {
+  TempDir dir;
+  const Route route = two_keyframe_route();
+  test::write_bytes(dir.path() / "f.flight", three_tick_flight(route));
+  FlightReader reader(dir.path() / "f.flight");
+  CHECK(reader.header().route_id == "lab");
+  CHECK(reader.header().camera == CameraSize{640, 480});
+  CHECK(reader.route().keyframes == route.keyframes);
+  const auto ticks = all_ticks(reader);
+  REQUIRE(ticks.size() == 3);
+  CHECK(ticks[1].index == 1);
+  CHECK(ticks[1].t_s == 0.6);
+  CHECK(ticks[1].detections == std::vector<Detection>{detection(0, 11.1f), detection(200, 5, "drone")});
+  CHECK(ticks[0].vehicle.T_world_body == Pose{1.0 / 3, 2, 3, -0.5});
+  CHECK(ticks[0].vehicle.v_world->y == -0.1);
+  CHECK_FALSE(ticks[2].vehicle.heading_rad.has_value());
+  CHECK(decision_fields(ticks[1].step) == decision_fields(repeat_step(1, "localized")));
+  CHECK(ticks[1].step.repeat->match->margin == std::numeric_limits<double>::infinity());
+  REQUIRE(reader.end().has_value());
+  CHECK(reader.end()->outcome == "finished");
+  CHECK(reader.problems().empty());
+}
+
+TEST_CASE("a teach tick of two COCO detections and a heading takes 118 bytes") {
+  // 8 record header + 1 type + 4 index + 8 t + 2 count + 2 x (4 class + 5 x 4 floats + 2 name)
+  // + 1 vehicle flags + 8 heading + 1 state + 32 command + 1 flags = 118
+  std::vector<std::uint8_t> bytes;
+  FlightHeader header = repeat_header();
+  header.kind = FlightKind::teach;
+  FlightRecorder recorder(std::make_unique<MemorySink>(&bytes), header, nullptr);
+  const std::uint64_t before = recorder.bytes();
+  Mission::Step step;
+  step.state = MissionState::teaching;
+  recorder.tick(1.0, {detection(0, 1), detection(2, 3, "car")}, {std::nullopt, 0.5, std::nullopt, std::nullopt}, step);
+  CHECK(recorder.bytes() - before == 118);
+  CHECK(bytes.size() == recorder.bytes());
+}
+
+TEST_CASE("a flight torn anywhere inside its last record keeps every record before it") {
+  TempDir dir;
+  std::size_t before_end = 0;
+  const std::vector<std::uint8_t> whole = three_tick_flight(two_keyframe_route(), &before_end);
+  REQUIRE(whole.size() - before_end > 8);
+  for (std::size_t cut = before_end + 1; cut < whole.size(); ++cut) {
+    test::write_bytes(dir.path() / "f.flight",
+                      std::vector<std::uint8_t>(whole.begin(), whole.begin() + static_cast<std::ptrdiff_t>(cut)));
+    FlightReader reader(dir.path() / "f.flight");
+    CHECK(all_ticks(reader).size() == 3);
+    CHECK_FALSE(reader.end().has_value());
+    REQUIRE(reader.problems().size() == 1);
+    CHECK_THAT(reader.problems()[0], Catch::Contains("truncated") && Catch::Contains("the flight ends there"));
+  }
+}
+
+TEST_CASE("a tick record that fails its CRC is skipped and the ticks after it are kept") {
+  TempDir dir;
+  std::vector<std::uint8_t> bytes = three_tick_flight(two_keyframe_route());
+  // Flip a byte in the middle tick: find it by its t_s (0.6) bytes.
+  const double t = 0.6;
+  std::uint8_t pattern[8];
+  std::memcpy(pattern, &t, 8);
+  const auto at = std::search(bytes.begin(), bytes.end(), pattern, pattern + 8);
+  REQUIRE(at != bytes.end());
+  *(at + 20) ^= 0x40;
+  test::write_bytes(dir.path() / "f.flight", bytes);
+  FlightReader reader(dir.path() / "f.flight");
+  const auto ticks = all_ticks(reader);
+  REQUIRE(ticks.size() == 2);
+  CHECK(ticks[0].index == 0);
+  CHECK(ticks[1].index == 2);
+  CHECK(reader.end().has_value());
+  REQUIRE(reader.problems().size() == 1);
+  CHECK_THAT(reader.problems()[0], Catch::Contains("fails its CRC check"));
+}
+
+TEST_CASE("a file that is not a flight is refused with the reason") {
+  TempDir dir;
+  test::write_text(dir.path() / "f.flight", "{\"not\": \"a flight\"}");
+  CHECK_THROWS_WITH(FlightReader(dir.path() / "f.flight"), Catch::Contains("not a semvtr flight file"));
+  test::write_bytes(dir.path() / "g.flight", {});
+  CHECK_THROWS_AS(FlightReader(dir.path() / "g.flight"), StoreError);
+  std::vector<std::uint8_t> bytes = three_tick_flight(two_keyframe_route());
+  bytes[16 + 8 + 3] ^= 0xFF;  // inside the header record's payload
+  test::write_bytes(dir.path() / "h.flight", bytes);
+  CHECK_THROWS_WITH(FlightReader(dir.path() / "h.flight"), Catch::Contains("no whole header record"));
+  CHECK_THROWS_AS(FlightReader(dir.path() / "missing.flight"), StoreError);
+}
+
+TEST_CASE("a failing disk stops the recording, is reported once, and never throws") {
+  std::vector<std::uint8_t> bytes;
+  FlightRecorder recorder(std::make_unique<MemorySink>(&bytes, 4), repeat_header(), nullptr);  // 3 appends pass
+  for (int i = 0; i < 5; ++i) recorder.tick(0.1 * i, {detection(0, 1)}, {}, repeat_step(i, ""));
+  CHECK(recorder.ticks() == 2);  // header, tick 0, tick 1; tick 2 failed
+  CHECK_FALSE(recorder.recording());
+  const auto error = recorder.take_error();
+  REQUIRE(error.has_value());
+  CHECK_THAT(*error, Catch::Contains("No space left on device"));
+  CHECK_FALSE(recorder.take_error().has_value());
+  recorder.image(1.0, {0xFF, 0xD8});
+  recorder.finish("finished", "");
+  CHECK(recorder.bytes() == bytes.size());
+}
+
+TEST_CASE("images are due at image_hz of flight time") {
+  std::vector<std::uint8_t> bytes;
+  FlightRecorderConfig config;
+  config.image_hz = 2;
+  FlightRecorder recorder(std::make_unique<MemorySink>(&bytes), repeat_header(), nullptr, config);
+  CHECK(recorder.wants_image(10.0));
+  recorder.image(10.0, {0xFF, 0xD8, 0x00});
+  CHECK_FALSE(recorder.wants_image(10.49));
+  CHECK(recorder.wants_image(10.5));
+}
+
+TEST_CASE("the store summarises a flight: outcome, duration, relocalizations and losses") {
+  TempDir dir;
+  FlightStore store(dir.path());
+  const Route route = two_keyframe_route();
+  std::string id;
+  {
+    auto recorder = store.start(repeat_header(), &route);
+    id = recorder->id();
+    recorder->tick(0.5, {}, {}, repeat_step(0, ""));
+    recorder->tick(2.0, {}, {}, repeat_step(3, "localized"));
+    CHECK(store.summary(id).outcome == "recording");
+    recorder->tick(4.25, {}, {}, repeat_step(5, "lost"));
+    recorder->finish("aborted", "lost for too long");
+  }
+  const FlightSummary s = store.summary(id);
+  CHECK_THAT(id, Catch::EndsWith("-repeat"));
+  CHECK(s.outcome == "aborted");
+  CHECK(s.reason == "lost for too long");
+  CHECK(s.ticks == 3);
+  CHECK(s.duration_s == 3.75);
+  REQUIRE(s.relocalized.size() == 1);
+  CHECK(s.relocalized[0].tick == 1);
+  CHECK(s.relocalized[0].t_s == 2.0);
+  CHECK(s.relocalized[0].keyframe == 3);
+  REQUIRE(s.lost.size() == 1);
+  CHECK(s.lost[0].keyframe == 5);
+  CHECK(s.bytes == std::filesystem::file_size(store.path(id)));
+  CHECK_FALSE(s.recording);
+}
+
+TEST_CASE("a page of ticks is the indices in [from, to), at most the limit") {
+  TempDir dir;
+  FlightStore store(dir.path());
+  std::string id;
+  {
+    auto recorder = store.start(repeat_header());
+    id = recorder->id();
+    for (int i = 0; i < 10; ++i) recorder->tick(i, {}, {}, repeat_step(i, ""));
+  }
+  const auto page = store.ticks(id, 3, 7, 100);
+  REQUIRE(page.size() == 4);
+  CHECK(page.front().index == 3);
+  CHECK(page.back().index == 6);
+  CHECK(store.ticks(id, 3, 7, 2).size() == 2);
+  CHECK(store.ticks(id, 20, 30, 100).empty());
+}
+
+TEST_CASE("a flight being recorded cannot be deleted; a finished one can") {
+  TempDir dir;
+  FlightStore store(dir.path());
+  auto recorder = store.start(repeat_header());
+  const std::string id = recorder->id();
+  CHECK_THROWS_MATCHES(store.remove(id), StoreError,
+                       Catch::Predicate<StoreError>([](const StoreError& e) { return e.kind == StoreError::Kind::in_use; }));
+  recorder.reset();
+  store.remove(id);
+  CHECK_FALSE(std::filesystem::exists(store.path(id)));
+  CHECK_THROWS_MATCHES(store.remove(id), StoreError,
+                       Catch::Predicate<StoreError>([](const StoreError& e) { return e.kind == StoreError::Kind::not_found; }));
+  CHECK_THROWS_AS(store.remove("../x"), StoreError);
+}
+
+TEST_CASE("starting a flight prunes the oldest until the folder fits the budget, never one being recorded") {
+  TempDir dir;
+  const std::vector<std::uint8_t> filler(1000, 0);
+  std::filesystem::create_directories(dir.path() / "flights");
+  for (const char* id : {"20260101-000000-000-repeat", "20260102-000000-000-repeat", "20260103-000000-000-teach"})
+    test::write_bytes(dir.path() / "flights" / (std::string(id) + ".flight"), filler);
+  FlightStoreConfig config;
+  config.budget_bytes = 2500;  // three files of 1000 bytes: the oldest goes
+  const FlightStore store(dir.path(), config);
+  auto recording = store.start(repeat_header());
+  CHECK_FALSE(std::filesystem::exists(store.path("20260101-000000-000-repeat")));
+  CHECK(std::filesystem::exists(store.path("20260102-000000-000-repeat")));
+  config.budget_bytes = 0;
+  const FlightStore tight(dir.path(), config);
+  CHECK(tight.prune() == std::vector<std::string>{"20260102-000000-000-repeat", "20260103-000000-000-teach"});
+  CHECK(std::filesystem::exists(store.path(recording->id())));
+}
+
+TEST_CASE("a flight that alone outgrows the budget stops recording and says so") {
+  TempDir dir;
+  FlightStoreConfig config;
+  config.budget_bytes = 1 << 20;
+  const FlightStore store(dir.path(), config);
+  auto recorder = store.start(repeat_header());
+  const std::vector<std::uint8_t> jpeg(300000, 0xD8);
+  for (int i = 0; i < 5 && recorder->recording(); ++i) recorder->image(i, jpeg);
+  CHECK_FALSE(recorder->recording());
+  const auto error = recorder->take_error();
+  REQUIRE(error.has_value());
+  CHECK_THAT(*error, Catch::Contains("outgrew the flights' budget of 1048576 bytes"));
+}
+
+TEST_CASE("the store lists flights oldest first and skips unreadable files with a message") {
+  TempDir dir;
+  FlightStore store(dir.path());
+  std::string first, second;
+  first = store.start(repeat_header())->id();
+  second = store.start(repeat_header())->id();
+  test::write_text(store.dir() / "20200101-000000-000-teach.flight", "garbage");
+  std::vector<std::string> problems;
+  const auto flights = store.list(&problems);
+  REQUIRE(flights.size() == 2);
+  CHECK(flights[0].id == first);
+  CHECK(flights[1].id == second);
+  CHECK(flights[0].outcome == "interrupted");
+  REQUIRE(problems.size() == 1);
+  CHECK_THAT(problems[0], Catch::Contains("20200101-000000-000-teach.flight"));
+}
+
+}  // namespace semvtr
