@@ -9,8 +9,9 @@ add_library(semvtr_experiment
   experiment/worlds_report.cpp
 )
 target_include_directories(semvtr_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(semvtr_experiment PUBLIC semvtr_core semvtr_drone semvtr_detector PRIVATE opencv_imgproc opencv_imgcodecs Threads::Threads)
+target_link_libraries(semvtr_experiment PUBLIC semvtr_core semvtr_drone semvtr_detector semvtr_storage PRIVATE opencv_imgproc opencv_imgcodecs Threads::Threads)
 semvtr_options(semvtr_experiment)
+target_compile_definitions(semvtr_experiment PRIVATE SEMVTR_VERSION="${PROJECT_VERSION}")
 
 add_executable(semvtr
   main.cpp
@@ -20,6 +21,7 @@ add_executable(semvtr
   route_command.cpp
   frame_source.cpp
   options.cpp
+  replay_command.cpp
   serve_command.cpp
   world_command.cpp
 )

@@ -23,12 +23,14 @@ namespace {
 constexpr const char* kUsage =
     "usage: semvtr experiment --teach WORLD [--repeat WORLD] [--trials N] [--seed S]\n"
     "                         [--profile default|paper] [--config FILE] [--jobs J]\n"
-    "                         [detector options] --out DIR\n"
+    "                         [--record DIR] [detector options] --out DIR\n"
     "Teaches once in --teach (a world file, or a built-in NAME / builtin:NAME), then runs N\n"
     "repeat trials in --repeat (default: the same world) from random starts, and writes\n"
     "DIR/results.json, DIR/report.md, DIR/trajectories.png, DIR/times.png, DIR/teach.jsonl (one\n"
     "line per keyframe), DIR/audit.json (the taught route's audit, as `semvtr route audit --json`)\n"
-    "and DIR/trials/NNN.jsonl.\n"
+    "and DIR/trials/NNN.jsonl. --record FLIGHTS records each trial as a flight in\n"
+    "FLIGHTS/flights/ (`semvtr replay` checks it or replays it under another configuration;\n"
+    "results.json names each trial's flight).\n"
     "\n"
     "       semvtr experiment --worlds KIND[,KIND...] [--count K] [--trials T] [--seed S]\n"
     "                         [--profile P] [--config FILE] [--jobs J] [--logs]\n"
@@ -54,14 +56,7 @@ constexpr const char* kTimingHelp =
 
 Config config_from(const std::string& profile, const std::string& file) {
   if (file.empty()) return Config::named(profile);
-  std::ifstream in(file);
-  if (!in) throw std::invalid_argument("cannot open configuration file '" + file + "'");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(file + ": not valid JSON: " + e.what());
-  }
+  nlohmann::json j = read_json_file(file);
   if (!j.contains("profile")) j["profile"] = profile;
   try {
     return config_from_json(j);
@@ -83,7 +78,7 @@ int to_int(const std::string& flag, const std::string& v) {
 
 // Every option of both forms (one world pair, or generated worlds).
 struct Parsed {
-  std::string teach, repeat, profile = "default", config_file, out, worlds;
+  std::string teach, repeat, profile = "default", config_file, out, worlds, record;
   int trials = -1, count = 20, jobs = 1;
   std::uint64_t seed = 1;
   bool logs = false;
@@ -128,6 +123,7 @@ Parsed parse(const Args& args) {
     else if (a == "--config") p.config_file = v;
     else if (a == "--jobs") p.jobs = std::max(1, to_int(a, v));
     else if (a == "--out") p.out = v;
+    else if (a == "--record") p.record = v;
     else throw std::invalid_argument("unknown option '" + a + "' (see --help)");
   }
   if (!p.model && !p.detector_option.empty())
@@ -219,6 +215,7 @@ int run_one_experiment(const Parsed& p) {
   o.repeat_world = p.repeat.empty() ? o.teach_world : world_named(p.repeat);
   o.config = config_from(p.profile, p.config_file);
   o.out_dir = p.out;
+  o.record_dir = p.record;
   o.detector = real_detector(p);
   const std::string& out = p.out;
   std::cerr << "teaching in " << o.teach_world.name << ", repeating " << o.trials << " trials in "
@@ -252,6 +249,7 @@ int run_experiment(const Args& args) {
     if (a == "--help" || a == "-h") return std::cout << kUsage << "\ndetector options:\n" << kDetectorOptionsHelp << kTimingHelp, 0;
   const Parsed p = parse(args);
   if (p.out.empty()) throw std::invalid_argument("--out is required (see --help)");
+  if (!p.worlds.empty() && !p.record.empty()) throw std::invalid_argument("--record is for one world (--teach)");
   if (!p.worlds.empty()) {
     if (!p.teach.empty() || !p.repeat.empty()) throw std::invalid_argument("--worlds takes no --teach or --repeat");
     return run_worlds_experiment(p);

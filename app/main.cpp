@@ -40,6 +40,7 @@ const Command kCommands[] = {
     {"experiment", "teach once in a simulated world, repeat N trials, measure", run_experiment},
     {"detect", "print the objects the detector finds in images", run_detect},
     {"fake-bebop", "a fake Bebop 2 on 127.0.0.1 flying the simulator (tests)", run_fake_bebop},
+    {"replay", "replay a recorded flight: are its decisions reproduced? under another configuration?", run_replay},
     {"route", "teach-frames / localize / audit: routes from recorded video or images, checked before flight", run_route},
     {"serve", "the operator server: browser console, REST API, live streams", run_serve},
     {"world", "generate worlds of six kinds (room, hall, corridor, ...) from a seed", run_world},

@@ -1,5 +1,6 @@
 #include "options.hpp"
 
+#include <fstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -114,6 +115,16 @@ bool parse_detector_option(const Args& args, std::size_t& i, DetectorConfig& con
   else if (a == "--target-mean") config.target_mean = float(number_value(args, i));
   else return false;
   return true;
+}
+
+nlohmann::json read_json_file(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw std::invalid_argument("cannot open '" + file + "'");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(file + ": not valid JSON: " + e.what());
+  }
 }
 
 }  // namespace semvtr::app

@@ -3,6 +3,8 @@
 
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "commands.hpp"
 #include "semvtr/detector/detector.hpp"
 
@@ -51,6 +53,8 @@ DetectorConfig checked_detector_config(const DetectorConfig& config);
 // when there is none or it is not a number.
 const std::string& option_value(const Args& args, std::size_t& i);
 int int_value(const Args& args, std::size_t& i);
+// A JSON file's contents; std::invalid_argument naming the file when it cannot be read or parsed.
+nlohmann::json read_json_file(const std::string& file);
 double number_value(const Args& args, std::size_t& i);
 
 }  // namespace semvtr::app

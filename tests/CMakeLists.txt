@@ -138,7 +138,7 @@ target_compile_definitions(fullstack_tests PRIVATE SEMVTR_BINARY="$<TARGET_FILE:
 add_dependencies(fullstack_tests semvtr)
 
 semvtr_test(experiment_tests
-  SOURCES app/experiment_test.cpp app/lateral_estimate_test.cpp app/worlds_test.cpp
+  SOURCES app/experiment_test.cpp app/lateral_estimate_test.cpp app/worlds_test.cpp app/replay_test.cpp
   LIBS semvtr_experiment)
 
 # semvtr world render through the binary, and the real SSD reading the picture world it renders.

@@ -18,6 +18,7 @@
 #include "semvtr/drone/repeat_start.hpp"
 #include "semvtr/drone/simulator.hpp"
 #include "semvtr/drone/teach_path.hpp"
+#include "semvtr/storage/flight_store.hpp"
 
 namespace semvtr::experiment {
 namespace {
@@ -108,6 +109,19 @@ struct OpenCvThreads {
   ~OpenCvThreads() { cv::setNumThreads(saved); }
 };
 
+// Trial k's flight recorder (Options::record_dir), or none.
+std::unique_ptr<FlightRecorder> start_flight(const Options& options, const Route& route, int k, std::uint64_t seed) {
+  if (options.record_dir.empty()) return nullptr;
+  FlightHeader header;
+  header.kind = FlightKind::repeat;
+  header.route_name = route.name;
+  header.config = to_json(options.config);
+  header.camera = route.camera;
+  header.software_version = SEMVTR_VERSION;
+  header.metadata = {{"world", options.repeat_world.name}, {"trial", k}, {"seed", seed}};
+  return FlightStore(options.record_dir).start(header, &route);
+}
+
 DetectorTiming timing_of(const DetectorRecord& r) {
   return {r.latency_ms / 1000.0, 1.0 / r.rate_hz};
 }
@@ -160,7 +174,7 @@ TeachResult teach(const World& world, const Config& config, std::uint64_t seed, 
 }
 
 TrialResult run_trial(const World& world, const Route& route, const Config& config,
-                      std::uint64_t seed, std::ostream* log, const DetectorInLoop* real) {
+                      std::uint64_t seed, std::ostream* log, const DetectorInLoop* real, FlightRecorder* flight) {
   TrialResult out;
   out.seed = seed;
   std::mt19937_64 start_rng(mix(seed));
@@ -181,7 +195,11 @@ TrialResult run_trial(const World& world, const Route& route, const Config& conf
   while (true) {
     const double t = sim.time_s();
     const auto detections = feed.next(sim);
-    if (detections) step = mission.observe(t, *detections, own_state(sim, false));
+    if (detections) {
+      const VehicleState vehicle = own_state(sim, false);
+      step = mission.observe(t, *detections, vehicle);
+      if (flight) flight->tick(t, *detections, vehicle, step);
+    }
     out.path.push_back(sim.pose());
     progress.update(sim.pose());
     if (detections && log) log_tick(*log, t, sim.pose(), sim.telemetry().yaw_rad, step);
@@ -216,6 +234,7 @@ TrialResult run_trial(const World& world, const Route& route, const Config& conf
   out.route_fraction = progress.fraction();
   out.detector_frames = feed.frames();
   out.detections = feed.detections();
+  if (flight) flight->finish(out.outcome, out.detail);
   return out;
 }
 
@@ -250,9 +269,12 @@ Result run(const Options& options, const Progress& progress) {
         std::snprintf(name, sizeof name, "/trials/%03d.jsonl", k);
         log.open(options.out_dir + name);
       }
-      TrialResult r = run_trial(options.repeat_world, result.teach.route, options.config,
-                                options.seed + 1000 + static_cast<std::uint64_t>(k),
-                                log.is_open() ? &log : nullptr, detector);
+      const std::uint64_t seed = options.seed + 1000 + static_cast<std::uint64_t>(k);
+      const auto flight = start_flight(options, result.teach.route, k, seed);
+      TrialResult r = run_trial(options.repeat_world, result.teach.route, options.config, seed,
+                                log.is_open() ? &log : nullptr, detector, flight.get());
+      if (flight) r.flight = flight->id();
+      if (const auto error = flight ? flight->take_error() : std::nullopt) r.flight += " (incomplete: " + *error + ")";
       result.trials[static_cast<std::size_t>(k)] = std::move(r);
       const int d = ++done;
       std::lock_guard lock(report);

@@ -16,6 +16,7 @@
 #include "semvtr/core/types.hpp"
 #include "semvtr/detector/detector.hpp"
 #include "semvtr/drone/world.hpp"
+#include "semvtr/storage/flight_recorder.hpp"
 #include "experiment/detector_feed.hpp"
 
 namespace semvtr::experiment {
@@ -46,13 +47,15 @@ struct TrialResult {
   std::vector<Pose> path;  // true poses, one per tick
   int detector_frames = 0;  // frames the detector read
   long detections = 0;      // objects it reported in them
+  std::string flight;        // the recorded flight's id (Options::record_dir), else empty
 };
 
 // One repeat trial; `log` (optional) receives one JSON line per mission observation (per tick
-// with the world's detector model); `real` as for teach().
+// with the world's detector model); `real` as for teach(); `flight` (optional) records every
+// observation and the outcome (no camera images: the world's model renders none).
 TrialResult run_trial(const World& world, const Route& route, const Config& config,
                       std::uint64_t seed, std::ostream* log = nullptr,
-                      const DetectorInLoop* real = nullptr);
+                      const DetectorInLoop* real = nullptr, FlightRecorder* flight = nullptr);
 
 // A real detector in the loop (`semvtr experiment --model`): each detector frame is rendered
 // and read by it, on the timing of detector_schedule.hpp, instead of the world's model.
@@ -85,6 +88,8 @@ struct Options {
   int jobs = 1;
   std::string out_dir;  // empty: write nothing
   RealDetectorOptions detector;
+  // Non-empty: each trial is recorded as a flight in record_dir/flights/ (semvtr replay).
+  std::string record_dir;
 };
 
 struct Result {

@@ -98,6 +98,7 @@ nlohmann::json to_json(const Result& result, const Options& options) {
                       {"route_fraction", t.route_fraction},
                       {"detector_frames", t.detector_frames},
                       {"detections", t.detections}});
+    if (!t.flight.empty()) trials.back()["flight"] = t.flight;
   }
   nlohmann::json blind = nlohmann::json::array();
   for (const auto& b : blind_stretches(result.teach.route, options.config.mission))

@@ -1,0 +1,110 @@
+// Deterministic replay of a recorded simulated repeat: under its own configuration every decision
+// comes back exactly; under another, the first difference is named; a damaged flight is read
+// as far as it is whole or refused with the reason.
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "experiment/experiment.hpp"
+#include "semvtr/storage/flight_replay.hpp"
+#include "semvtr/storage/flight_store.hpp"
+
+using namespace semvtr;
+
+namespace {
+
+struct TempDir {
+  std::filesystem::path path = std::filesystem::temp_directory_path() /
+                               ("semvtr-replay-test-" + std::to_string(std::random_device{}()));
+  TempDir() { std::filesystem::create_directories(path); }
+  ~TempDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path, ignored);
+  }
+};
+
+const experiment::TeachResult& taught() {
+  static const experiment::TeachResult t = experiment::teach(default_world(), Config{}, 1);
+  return t;
+}
+
+Config tuned() {
+  Config c;
+  c.controller.gain = 9.0;  // not the default (8): the recorded configuration must be the one replayed
+  return c;
+}
+
+// Records trial `seed` of the default world under `config`; returns the flight's file.
+std::filesystem::path record_trial(const TempDir& dir, const Config& config, std::uint64_t seed,
+                                   experiment::TrialResult* trial = nullptr, std::int64_t* ticks = nullptr) {
+  const FlightStore store(dir.path);
+  FlightHeader header;
+  header.route_name = taught().route.name;
+  header.config = to_json(config);
+  header.camera = taught().route.camera;
+  auto recorder = store.start(header, &taught().route);
+  const auto result = experiment::run_trial(default_world(), taught().route, config, seed, nullptr, nullptr,
+                                            recorder.get());
+  if (trial) *trial = result;
+  if (ticks) *ticks = recorder->ticks();
+  return store.path(recorder->id());
+}
+
+}  // namespace
+
+TEST_CASE("a recorded repeat replays with every decision identical", "[replay]") {
+  TempDir dir;
+  experiment::TrialResult trial;
+  std::int64_t ticks = 0;
+  const auto flight = record_trial(dir, tuned(), 1006, &trial, &ticks);
+  REQUIRE(trial.outcome == "success");
+  const ReplayResult result = replay_flight(flight);
+  CHECK(result.ticks == ticks);
+  CHECK(result.ticks == trial.detector_frames);  // one observation per detector frame
+  CHECK(result.identical());
+  CHECK(result.differing_ticks == 0);
+  CHECK(result.problems.empty());
+  const FlightSummary summary = FlightStore(dir.path).summary(flight.stem().string());
+  CHECK(summary.outcome == "success");
+  REQUIRE_FALSE(summary.relocalized.empty());
+  CHECK(summary.relocalized.front().t_s == trial.relocalized_after_s);
+}
+
+TEST_CASE("replayed under another gain, the first difference is the forward command after the start", "[replay]") {
+  TempDir dir;
+  const auto flight = record_trial(dir, tuned(), 1006);
+  Config other = tuned();
+  other.controller.gain = 12.0;
+  const ReplayResult result = replay_flight(flight, other);
+  REQUIRE_FALSE(result.identical());
+  // The gain acts once the repeat has localized: never on the first tick, on the command (the
+  // forward speed is slowed by the yaw it asks for, and comes first).
+  CHECK(result.first->tick > 0);
+  INFO(result.first->field << ": " << result.first->recorded << " -> " << result.first->replayed);
+  CHECK(result.first->field == "command.forward");
+  CHECK(result.first->recorded != result.first->replayed);
+  CHECK(result.differing_ticks > 0);
+  CHECK(result.differing_ticks <= result.ticks - result.first->tick);
+}
+
+TEST_CASE("a flight cut in the middle of a tick replays the ticks before it, identical", "[replay]") {
+  TempDir dir;
+  const auto flight = record_trial(dir, tuned(), 1006);
+  const auto size = std::filesystem::file_size(flight);
+  std::filesystem::resize_file(flight, size / 2);
+  const ReplayResult result = replay_flight(flight);
+  CHECK(result.identical());
+  CHECK(result.ticks > 0);
+  REQUIRE(result.problems.size() == 1);
+  CHECK_THAT(result.problems[0], Catch::Contains("the flight ends there"));
+}
+
+TEST_CASE("a file that is not a flight is refused with the reason, not a crash", "[replay]") {
+  TempDir dir;
+  std::ofstream(dir.path / "x.flight") << "SVTRKF01 not a flight";
+  CHECK_THROWS_WITH(replay_flight(dir.path / "x.flight"), Catch::Contains("not a semvtr flight file"));
+  CHECK_THROWS_AS(replay_flight(dir.path / "missing.flight"), StoreError);
+}
