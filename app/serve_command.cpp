@@ -27,7 +27,8 @@ namespace fs = std::filesystem;
 constexpr const char* kServeHelp =
     "usage: semvtr serve [--drone sim|bebop] [--world FILE|NAME] [--data DIR] [--bind ADDR]\n"
     "                    [--port N] [--web DIR] [--profile default|paper] [--bebop-address IP]\n"
-    "                    [--config FILE] [--bebop-config FILE] [detector options]\n"
+    "                    [--config FILE] [--bebop-config FILE] [--flights-budget-mb MB]\n"
+    "                    [--flight-image-hz HZ] [detector options]\n"
     "Runs the operator server: the browser console, the REST API for scripted missions and the\n"
     "live streams (docs/api.md). Prints the URL to open (with the operator token). SIGINT or\n"
     "SIGTERM stops the mission, hovers, lands and exits.\n\n"
@@ -45,7 +46,11 @@ constexpr const char* kServeHelp =
     "                      link timeouts: keys in docs/bebop.md)\n"
     "  --bebop-address IP  the Bebop's address (default 192.168.42.1)\n"
     "  --bebop-config FILE the link's settings as JSON (keys in docs/bebop.md, e.g. ports);\n"
-    "                      --bebop-address wins over its \"address\"\n\n"
+    "                      --bebop-address wins over its \"address\"\n"
+    "  --flights-budget-mb MB  every teach and repeat is recorded to DATA/flights/ (semvtr\n"
+    "                      replay, GET /api/flights); the oldest go when they pass MB\n"
+    "                      (default 1024; 0 records none)\n"
+    "  --flight-image-hz HZ    camera JPEGs per second in a flight (default 1; 0: none)\n\n"
     "detector options: the Bebop's video always goes to the detector (SSD by default); the\n"
     "simulator detects with its world's model unless --model is given, then its rendered\n"
     "camera goes to that network instead:\n";
@@ -61,6 +66,12 @@ struct ServeArgs {
   bool model_given = false;     // --model: the simulator's camera goes to the network too
   std::string detector_option;  // the first detector option given, for the error below
 };
+
+void set_flights_budget(server::PipelineConfig& pipeline, double mb) {
+  if (!(mb >= 0 && mb <= 1e7)) throw std::invalid_argument("--flights-budget-mb: expected 0..10000000");
+  pipeline.record_flights = mb > 0;
+  pipeline.flights.budget_bytes = static_cast<std::uint64_t>(mb * 1024 * 1024);
+}
 
 // Runs `read` on the file's JSON; any error names the file.
 template <class Read> auto read_json_file(const std::string& flag, const std::string& file, Read read) {
@@ -115,6 +126,12 @@ ServeArgs parse_serve_args(const Args& args) {
       out.bebop = bebop_config_file(option_value(args, i));
       out.bebop_config_given = true;
     } else if (a == "--config") out.config_file = option_value(args, i);
+    else if (a == "--flights-budget-mb") set_flights_budget(out.server.pipeline, number_value(args, i));
+    else if (a == "--flight-image-hz") {
+      const double hz = number_value(args, i);
+      if (!(hz >= 0 && hz <= 30)) throw std::invalid_argument("--flight-image-hz: expected 0..30");
+      out.server.pipeline.flights.image_hz = hz;
+    }
     else if (a == "--port") {
       const int port = int_value(args, i);
       if (port < 0 || port > 65535) throw std::invalid_argument("--port: expected 0..65535");

@@ -3,6 +3,7 @@
 add_library(semvtr_server
   src/hub.cpp
   src/teach_recording.cpp
+  src/flight_recording.cpp
   src/mission_orders.cpp
   src/mission_runner.cpp
   src/pipeline.cpp
@@ -13,6 +14,7 @@ add_library(semvtr_server
   src/mjpeg_session.cpp
   src/detail/api.cpp
   src/detail/api_errors.cpp
+  src/detail/api_flights.cpp
   src/detail/api_routes.cpp
   src/detail/connection_pools.cpp
   src/detail/guard.cpp

@@ -119,7 +119,7 @@ semvtr_test(server_tests
           server/mission_test.cpp server/bebop_e2e_test.cpp server/detector_telemetry_test.cpp
           server/connection_test.cpp server/boundary_test.cpp
           server/route_recorder_test.cpp server/fault_test.cpp server/teach_start_test.cpp
-          server/api_dispatch_test.cpp server/audit_test.cpp
+          server/api_dispatch_test.cpp server/audit_test.cpp server/flights_test.cpp
   LIBS semvtr_server semvtr_bebop semvtr_detector Boost::headers Threads::Threads opencv_core)
 # boundary_test runs the io loop of server/src/detail directly.
 target_include_directories(server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/src)

@@ -47,7 +47,8 @@ MissionRunner::MissionRunner(std::shared_ptr<Vehicle> vehicle, RouteStore& store
       camera_(vehicle_->camera()),
       description_(vehicle_->describe()),
       mission_(config_.mission),
-      telemetry_(vehicle_->telemetry()) {}
+      telemetry_(vehicle_->telemetry()),
+      flights_(store.data_dir(), config_.flights) {}
 
 MissionRunner::~MissionRunner() { finish_writes(); }
 
@@ -65,6 +66,7 @@ void MissionRunner::step(const Frame& frame, const std::vector<Detection>* detec
   if (is_active(mission_.state()) && detections) observe_locked(frame, *detections, step);
   choose_command_locked(step);
   report_step_locked(frame, detections, step);
+  end_flight_locked();
 }
 
 void MissionRunner::observe_locked(const Frame& frame, const std::vector<Detection>& detections,
@@ -74,7 +76,9 @@ void MissionRunner::observe_locked(const Frame& frame, const std::vector<Detecti
                                   frame.T_world_body->y - last_pose_->y,
                                   frame.T_world_body->z - last_pose_->z);
   if (frame.T_world_body) last_pose_ = frame.T_world_body;
-  step = mission_.observe(frame.timestamp_s, detections, own_state(frame.telemetry, frame.T_world_body));
+  const VehicleState vehicle = own_state(frame.telemetry, frame.T_world_body);
+  step = mission_.observe(frame.timestamp_s, detections, vehicle);
+  record_tick_locked(frame, detections, vehicle, *step);
   if (step->keyframe && recorder_) record_keyframe_locked(*step->keyframe, frame.image);
   last_step_ = step;
   if (step->repeat && step->repeat->match) last_match_ = step->repeat->match;
@@ -177,11 +181,13 @@ void MissionRunner::start_pending_locked(const Telemetry& telemetry) {
   last_match_.reset();
   if (pending_->kind == Pending::Kind::teach) {
     mission_.start_teach(pending_->name, camera_);
+    start_flight_locked(FlightKind::teach, mission_.config(), *pending_);
     teach_length_m_ = 0;
     last_pose_.reset();
     log("info", "teaching '" + pending_->name + "' (" + std::string(to_string(pilot_)) + " pilot)");
   } else {
     mission_.start_repeat(pending_->route, pending_->config);
+    start_flight_locked(FlightKind::repeat, pending_->config, *pending_);
     log("info", "repeating '" + pending_->name + "' (" + std::to_string(pending_->route->size()) +
                     " keyframes)");
   }
@@ -212,6 +218,7 @@ void MissionRunner::stop_mission_locked(const std::string& reason) {
     log("warn", "mission stopped: " + reason);
   }
   stick_time_ = {};
+  end_flight_locked();
   if (airborne(telemetry_)) send_command_locked(VelocityCommand::hover(), CommandSource::hover);
 }
 

@@ -102,6 +102,7 @@ void MissionRunner::end_teach_locked(const Route& route, const std::string& why,
   auto blind = blind_stretches(route, mission_.config().mission);
   metadata.update(detail::teach_metadata_json(route, pilot_, why, config_.world_name, teach_length_m_, blind));
   close_route_locked(std::move(metadata), why, std::move(blind));
+  end_flight_locked();
   pilot_ = Pilot::none;
   stick_time_ = {};
   send_command_locked(VelocityCommand::hover(), CommandSource::hover);

@@ -81,11 +81,7 @@ std::string id_of(const fs::path& file) { return file.stem().string(); }
 }  // namespace
 
 FlightStore::FlightStore(const fs::path& data_dir, FlightStoreConfig config)
-    : dir_(data_dir / "flights"), config_(config) {
-  std::error_code ec;
-  fs::create_directories(dir_, ec);
-  if (ec) throw StoreError(StoreError::Kind::io, dir_.string() + ": cannot create: " + ec.message());
-}
+    : dir_(data_dir / "flights"), config_(config) {}
 
 fs::path FlightStore::path(const std::string& id) const {
   detail::check_route_id(id);
@@ -94,6 +90,9 @@ fs::path FlightStore::path(const std::string& id) const {
 
 std::unique_ptr<FlightRecorder> FlightStore::start(FlightHeader header, const Route* route) const {
   if (header.started_utc.empty()) header.started_utc = detail::now_utc_iso();
+  std::error_code ec;
+  fs::create_directories(dir_, ec);
+  if (ec) throw StoreError(StoreError::Kind::io, dir_.string() + ": cannot create: " + ec.message());
   prune();
   std::string id;
   detail::File file = create_flight_file(*this, header, id);
@@ -120,6 +119,7 @@ std::vector<FlightSummary> FlightStore::list(std::vector<std::string>* problems)
   std::vector<FlightSummary> out;
   std::error_code ec;
   std::vector<fs::path> files;
+  if (!fs::exists(dir_, ec)) return out;
   for (const auto& entry : fs::directory_iterator(dir_, ec))
     if (entry.path().extension() == kExtension) files.push_back(entry.path());
   if (ec) throw StoreError(StoreError::Kind::io, dir_.string() + ": cannot list: " + ec.message());

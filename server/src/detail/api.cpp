@@ -126,6 +126,7 @@ Api::Api(Pipeline& pipeline, RouteStore& store, const Tokens& tokens, std::files
       version_(std::move(version)) {
   add_status_routes();
   add_route_store_routes();
+  add_flight_routes();
   add_mission_routes();
   add_stream_routes();
   openapi_ = openapi_document(routes());

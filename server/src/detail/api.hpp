@@ -126,6 +126,7 @@ class Api {
   // The route table (api_routes.cpp), in the order the OpenAPI document and Allow list them.
   void add_status_routes();
   void add_route_store_routes();
+  void add_flight_routes();  // api_flights.cpp
   void add_mission_routes();
   void add_stream_routes();
   void add(std::string method, std::string pattern, Role role, RouteDoc doc, Handler handler);

@@ -21,6 +21,7 @@ ApiError http_error(const StoreError& e) {
     case StoreError::Kind::bad_id: return {400, "bad_request", e.what()};
     case StoreError::Kind::not_found: return {404, "not_found", e.what()};
     case StoreError::Kind::already_exists: return {409, "conflict", e.what()};
+    case StoreError::Kind::in_use: return {409, "conflict", e.what()};  // a flight being recorded
     default: return {500, "internal", e.what()};
   }
 }

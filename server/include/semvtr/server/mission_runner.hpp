@@ -26,6 +26,7 @@
 #include "semvtr/drone/simulator_control.hpp"
 #include "semvtr/drone/vehicle.hpp"
 #include "semvtr/server/pipeline_config.hpp"
+#include "semvtr/storage/flight_store.hpp"
 #include "semvtr/storage/route_store.hpp"
 
 namespace semvtr::server {
@@ -144,6 +145,9 @@ class MissionRunner {
   CameraSize camera() const { return camera_; }
   std::string describe() const { return description_; }
   const PipelineConfig& config() const { return config_; }
+  // The recorded flights (DATA/flights/), and the id of the one being recorded, if any.
+  const FlightStore& flights() const { return flights_; }
+  std::optional<std::string> recording_flight() const;
 
  protected:  // for the control loop that drives the runner
   // The control loop, once a frame (an empty Frame with the telemetry when none came in time):
@@ -199,6 +203,12 @@ class MissionRunner {
   void discard_new_route(std::unique_ptr<RouteWriter> writer, const std::string& route_id) noexcept;
   bool manual_allowed_locked() const;
   MissionSnapshot snapshot_locked() const;
+  // The flight recording (flight_recording.cpp): started with the mission, one tick per
+  // observation, ended when the mission is no longer active. A failing disk only stops it.
+  void start_flight_locked(FlightKind kind, const Config& config, const Pending& pending);
+  void record_tick_locked(const Frame& frame, const std::vector<Detection>& detections,
+                          const VehicleState& vehicle, const Mission::Step& step);
+  void end_flight_locked();
 
   std::shared_ptr<Vehicle> vehicle_;
   RouteStore& store_;
@@ -235,6 +245,8 @@ class MissionRunner {
   std::optional<Pose> pose_;               // of the last frame, when known
   MissionState reported_state_ = MissionState::idle;  // as the last step told the observer
   std::string reported_reason_;
+  FlightStore flights_;
+  std::unique_ptr<FlightRecorder> flight_;  // the mission's, while it is active
 };
 
 }  // namespace semvtr::server

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "semvtr/core/config.hpp"
+#include "semvtr/storage/flight_store.hpp"
 
 namespace semvtr::server {
 
@@ -28,6 +29,12 @@ struct PipelineConfig {
   std::size_t writer_queue_image_bytes = std::size_t(64) << 20;
   std::chrono::milliseconds route_close_timeout{5000};  // teach/stop waits this long for the manifest
   std::string world_name;          // stored in route metadata when known
+  // Every teach and repeat is recorded to DATA/flights/ (flight_store.hpp): its budget and
+  // camera JPEG rate, and the JPEGs' size.
+  bool record_flights = true;
+  FlightStoreConfig flights;
+  int flight_image_width_px = 320;
+  int flight_image_quality = 60;
 };
 
 }  // namespace semvtr::server

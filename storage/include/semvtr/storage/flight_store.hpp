@@ -80,11 +80,11 @@ class FlightReader {
 
 class FlightStore {
  public:
-  // Creates DATA/flights if missing; throws StoreError(io) when it cannot.
+  // Touches no file: start() creates DATA/flights when missing.
   FlightStore(const std::filesystem::path& data_dir, FlightStoreConfig config = {});
 
-  // Starts recording a flight (pruning first); throws StoreError(io) when the file cannot be
-  // created. `route`: a repeat's, stored in the flight so that a replay needs nothing else.
+  // Starts recording a flight (pruning first); throws StoreError(io) when DATA/flights or the
+  // file cannot be created. `route`: a repeat's, stored in the flight so that a replay needs nothing else.
   // An empty header.started_utc is set to now.
   std::unique_ptr<FlightRecorder> start(FlightHeader header, const Route* route = nullptr) const;
   // Oldest first. Unreadable files are skipped, with a message in `problems` when given.
