@@ -9,6 +9,10 @@ add_executable(storage_bench storage_bench.cpp)
 target_link_libraries(storage_bench PRIVATE semvtr_storage benchmark::benchmark)
 semvtr_options(storage_bench)
 
+add_executable(flight_bench flight_bench.cpp)
+target_link_libraries(flight_bench PRIVATE semvtr_storage benchmark::benchmark)
+semvtr_options(flight_bench)
+
 add_executable(detector_bench detector_bench.cpp)
 target_link_libraries(detector_bench PRIVATE semvtr_detector opencv_imgcodecs opencv_imgproc benchmark::benchmark)
 target_include_directories(detector_bench PRIVATE ${PROJECT_SOURCE_DIR}/detector/src)

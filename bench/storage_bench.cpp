@@ -7,6 +7,7 @@
 #include <random>
 #include <string>
 
+#include "scratch_dir.hpp"
 #include "semvtr/storage/route_store.hpp"
 
 namespace {
@@ -23,19 +24,7 @@ Keyframe sample_keyframe(int seed, int objects) {
   return k;
 }
 
-// A data directory for one benchmark run, deleted afterwards.
-class ScratchDir {
- public:
-  ScratchDir() : path_(fs::temp_directory_path() / ("semvtr-storage-bench-" + std::to_string(std::random_device{}()))) {}
-  ~ScratchDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using bench::ScratchDir;
 
 void BM_EncodeKeyframe8(benchmark::State& state) {
   const Keyframe k = sample_keyframe(1, 8);
@@ -57,7 +46,7 @@ void BM_Crc32(benchmark::State& state) {
 BENCHMARK(BM_Crc32)->Arg(131)->Arg(1 << 20);
 
 void BM_LoadRoute(benchmark::State& state) {
-  ScratchDir dir;
+  ScratchDir dir("storage-bench");
   RouteStore store(dir.path());
   Route route;
   route.camera = {856, 480};
@@ -72,7 +61,7 @@ BENCHMARK(BM_LoadRoute)->Arg(290)->Arg(10'000)->Unit(benchmark::kMillisecond);
 // The console fetching every thumbnail of a route, one request each; `fresh` makes a new store
 // per request (nothing remembered between requests: what every request cost before the cache).
 void all_thumbnails(benchmark::State& state, bool fresh) {
-  ScratchDir dir;
+  ScratchDir dir("storage-bench");
   RouteStore store(dir.path());
   auto writer = store.create("thumbs", "thumbs", {856, 480}, nlohmann::json::object());
   std::vector<std::uint8_t> thumb(4000, 0xD8);  // 4 kB, starting with the JPEG SOI marker
@@ -91,7 +80,7 @@ BENCHMARK(BM_AllThumbnailsUncached)->Arg(300)->Arg(3000)->Unit(benchmark::kMilli
 
 // One teach-time append: encode, write, fdatasync. Dominated by the file system.
 void BM_AppendDurable(benchmark::State& state) {
-  ScratchDir dir;
+  ScratchDir dir("storage-bench");
   RouteStore store(dir.path());
   auto writer = store.create("teach", "teach", {856, 480}, nlohmann::json::object());
   const Keyframe k = sample_keyframe(3, 8);

@@ -140,6 +140,9 @@ add_dependencies(fullstack_tests semvtr)
 semvtr_test(experiment_tests
   SOURCES app/experiment_test.cpp app/lateral_estimate_test.cpp app/worlds_test.cpp app/replay_test.cpp
   LIBS semvtr_experiment)
+# replay_test.cpp also runs `semvtr replay` for its exit codes.
+target_compile_definitions(experiment_tests PRIVATE SEMVTR_BINARY="$<TARGET_FILE:semvtr>")
+add_dependencies(experiment_tests semvtr)
 
 # semvtr world render through the binary, and the real SSD reading the picture world it renders.
 semvtr_test(world_render_tests

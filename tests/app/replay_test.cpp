@@ -4,6 +4,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <sys/wait.h>
+
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -107,4 +110,40 @@ TEST_CASE("a file that is not a flight is refused with the reason, not a crash",
   std::ofstream(dir.path / "x.flight") << "SVTRKF01 not a flight";
   CHECK_THROWS_WITH(replay_flight(dir.path / "x.flight"), Catch::Contains("not a semvtr flight file"));
   CHECK_THROWS_AS(replay_flight(dir.path / "missing.flight"), StoreError);
+}
+
+namespace {
+
+// Runs `semvtr replay ARGS`; returns its exit code, its stdout and stderr in `out`.
+int semvtr_replay(const std::string& args, std::string& out) {
+  const std::string command = std::string(SEMVTR_BINARY) + " replay " + args + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  char buffer[4096];
+  out.clear();
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
+  const int status = ::pclose(pipe);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+TEST_CASE("semvtr replay exits 0 when identical, 1 at a difference, 2 for what it cannot read", "[replay][cli]") {
+  TempDir dir;
+  const auto flight = record_trial(dir, tuned(), 1006);
+  std::string out;
+  CHECK(semvtr_replay(flight.string(), out) == 0);
+  CHECK_THAT(out, Catch::StartsWith("identical: ") && Catch::Contains(" ticks replayed"));
+  std::ofstream(dir.path / "gain.json") << R"({"controller": {"gain": 12}})";
+  CHECK(semvtr_replay(flight.string() + " --config " + (dir.path / "gain.json").string(), out) == 1);
+  CHECK_THAT(out, Catch::StartsWith("different: first at tick ") && Catch::Contains("command.forward recorded "));
+  CHECK(semvtr_replay(flight.stem().string() + " --data " + dir.path.string() + " --json", out) == 0);
+  CHECK(nlohmann::json::parse(out)["identical"] == true);
+  std::ofstream(dir.path / "bad.json") << R"({"controller": {"gian": 12}})";
+  CHECK(semvtr_replay(flight.string() + " --config " + (dir.path / "bad.json").string(), out) == 2);
+  CHECK_THAT(out, Catch::Contains("gian"));
+  CHECK(semvtr_replay((dir.path / "gain.json").string(), out) == 2);
+  CHECK_THAT(out, Catch::Contains("not a semvtr flight file"));
+  CHECK(semvtr_replay("no-such-flight --data " + dir.path.string(), out) == 2);
+  CHECK_THAT(out, Catch::Contains("no such flight file"));
 }
