@@ -1,4 +1,5 @@
-// Faults that must never kill a flight or lose a route: a full disk under a real `semvtr serve`,
+// Faults that must never kill a flight or lose a route: a full disk under a real `semvtr serve`
+// (its flight recording stops first, the teach flies on),
 // a route removed by another process, an exception inside a tick, non-finite telemetry, and
 // orders arriving while the server shuts down.
 
@@ -104,6 +105,9 @@ TEST_CASE("a full disk aborts an autopilot teach, keeps what was written, and th
   const int kept = kept_in(reason);
   CHECK(kept > 0);
   CHECK(serve.alive());
+  // The teach's flight recording hit the limit first: it stopped, told once, and the teach flew on.
+  CHECK(occurrences(serve.output(), "flight recording stopped (the mission goes on)") == 1);
+  CHECK(occurrences(serve.output(), "recording stopped (the mission goes on): " + (dir.path / "data" / "flights").string()) == 1);
 
   CHECK(http(address->port, "POST", "/api/drone/land", address->token).status == 200);
   CHECK(wait_status(address->port, address->token, [](const json& s) { return s["drone"]["flying_state"] == "landed"; }, 30s)

@@ -1,6 +1,7 @@
 // A scripted mission in the simulator entirely over HTTP: teach with the autopilot, list the
 // route, put the drone back at the start, repeat, and the mission finishes near the end of the
-// route, while a WebSocket client watches the heatmap, detections and matches.
+// route, while a WebSocket client watches the heatmap, detections and matches; both missions are
+// recorded as flights.
 
 #include <cmath>
 #include <thread>
@@ -8,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include "semvtr/drone/simulated_drone.hpp"
+#include "semvtr/storage/flight_replay.hpp"
 #include "support.hpp"
 
 using namespace semvtr;
@@ -102,6 +104,16 @@ TEST_CASE("a scripted teach and repeat in the simulator over HTTP finishes near 
   const Point2 last = world.teach.path.back();
   CHECK(std::hypot(pose.x - last.x, pose.y - last.y) < 2 * world.repeat.success_radius_m);
   CHECK(end["mission"]["progress"].get<double>() > 0.9);
+
+  // Both missions were recorded: the repeat's flight ended finished, relocalized, and replays exactly.
+  const json flights = http(s.port(), "GET", "/api/flights", s.obs()).json()["flights"];
+  REQUIRE(flights.size() == 2);
+  CHECK(flights[0]["kind"] == "teach");
+  const std::string flight = flights[1]["id"];
+  const json summary = http(s.port(), "GET", "/api/flights/" + flight, s.obs()).json();
+  CHECK(summary["outcome"] == "finished");
+  CHECK_FALSE(summary["relocalized"].empty());
+  CHECK(replay_flight(s.dir.path / "data" / "flights" / (flight + ".flight")).identical());
 
   REQUIRE(http(s.port(), "POST", "/api/drone/land", s.op()).status == 200);
 }
