@@ -93,14 +93,18 @@ void BM_FlightReadPage(benchmark::State& state) {
 }
 BENCHMARK(BM_FlightReadPage)->Unit(benchmark::kMillisecond);
 
-// GET /api/flights/{id}: the summary reads the whole flight (here 10,000 ticks, 11 minutes at 15 Hz).
+// GET /api/flights/{id}: the first summary reads the whole flight (here 10,000 ticks, 11
+// minutes at 15 Hz); later ones (`remembered`), and each row of GET /api/flights, only stat it.
 void BM_FlightSummary(benchmark::State& state) {
   ScratchDir dir("flight-bench");
-  const FlightStore store(dir.path());
-  const std::string id = record_flight(store, 10000);
-  for (auto _ : state) benchmark::DoNotOptimize(store.summary(id));
+  const std::string id = record_flight(FlightStore(dir.path()), 10000);
+  const FlightStore remembering(dir.path());
+  for (auto _ : state) {
+    if (state.range(0)) benchmark::DoNotOptimize(remembering.summary(id));
+    else benchmark::DoNotOptimize(FlightStore(dir.path()).summary(id));  // a fresh store remembers nothing
+  }
 }
-BENCHMARK(BM_FlightSummary)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FlightSummary)->ArgName("remembered")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

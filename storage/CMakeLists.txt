@@ -15,6 +15,7 @@ add_library(semvtr_storage
   src/detail/file_route_writer.cpp
   src/detail/flight_codec.cpp
   src/detail/flight_records.cpp
+  src/detail/flight_summaries.cpp
   src/detail/keyframe_file.cpp
   src/detail/manifest_json.cpp
   src/detail/record_numbers.cpp

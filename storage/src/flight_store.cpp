@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "detail/file_io.hpp"
+#include "detail/flight_summaries.hpp"
 #include "detail/route_layout.hpp"
 #include "semvtr/storage/route_store.hpp"
 
@@ -78,10 +79,29 @@ void add_tick(FlightSummary& s, const FlightTick& t, double& first_s) {
 
 std::string id_of(const fs::path& file) { return file.stem().string(); }
 
+// Oldest first: by id, which a "-2" suffix sorts after its first (not so the file names: '-' < '.').
+bool older(const fs::path& a, const fs::path& b) { return id_of(a) < id_of(b); }
+
+// The whole file read once; the outcome stays empty without an end record.
+FlightSummary read_summary(const fs::path& file, const std::string& id) {
+  FlightReader reader(file);
+  FlightSummary s;
+  s.id = id;
+  s.header = reader.header();
+  double first_s = 0;
+  while (const std::optional<FlightTick> t = reader.next_tick()) add_tick(s, *t, first_s);
+  s.images = reader.images();
+  if (reader.end()) s.outcome = reader.end()->outcome, s.reason = reader.end()->reason;
+  std::error_code ec;
+  s.bytes = fs::file_size(file, ec);
+  s.problems = reader.problems();
+  return s;
+}
+
 }  // namespace
 
 FlightStore::FlightStore(const fs::path& data_dir, FlightStoreConfig config)
-    : dir_(data_dir / "flights"), config_(config) {}
+    : dir_(data_dir / "flights"), config_(config), summaries_(std::make_shared<detail::FlightSummaries>()) {}
 
 fs::path FlightStore::path(const std::string& id) const {
   detail::check_route_id(id);
@@ -123,7 +143,7 @@ std::vector<FlightSummary> FlightStore::list(std::vector<std::string>* problems)
   for (const auto& entry : fs::directory_iterator(dir_, ec))
     if (entry.path().extension() == kExtension) files.push_back(entry.path());
   if (ec) throw StoreError(StoreError::Kind::io, dir_.string() + ": cannot list: " + ec.message());
-  std::sort(files.begin(), files.end());
+  std::sort(files.begin(), files.end(), older);
   for (const fs::path& file : files) {
     try {
       out.push_back(summary(id_of(file)));
@@ -136,19 +156,11 @@ std::vector<FlightSummary> FlightStore::list(std::vector<std::string>* problems)
 
 FlightSummary FlightStore::summary(const std::string& id) const {
   const fs::path file = path(id);
-  FlightReader reader(file);
-  FlightSummary s;
-  s.id = id;
-  s.header = reader.header();
-  double first_s = 0;
-  while (const std::optional<FlightTick> t = reader.next_tick()) add_tick(s, *t, first_s);
-  s.images = reader.images();
-  s.recording = being_recorded(file);
-  s.outcome = reader.end() ? reader.end()->outcome : s.recording ? "recording" : "interrupted";
-  if (reader.end()) s.reason = reader.end()->reason;
-  std::error_code ec;
-  s.bytes = fs::file_size(file, ec);
-  s.problems = reader.problems();
+  // Whether it is being recorded is asked anew each time; the rest is remembered while the file is unchanged.
+  const bool recording = being_recorded(file);
+  FlightSummary s = summaries_->of(file, [&] { return read_summary(file, id); });
+  s.recording = recording;
+  if (s.outcome.empty()) s.outcome = recording ? "recording" : "interrupted";
   return s;
 }
 
@@ -183,7 +195,7 @@ std::vector<std::string> FlightStore::prune(const std::string& keep) const {
     total += size;
     if (entry.path().extension() == kExtension) files.emplace_back(entry.path(), size);
   }
-  std::sort(files.begin(), files.end());
+  std::sort(files.begin(), files.end(), [](const auto& a, const auto& b) { return older(a.first, b.first); });
   std::vector<std::string> removed;
   for (const auto& [file, size] : files) {
     if (total <= config_.budget_bytes) break;

@@ -331,3 +331,23 @@ TEST_CASE("the store lists flights oldest first and skips unreadable files with 
 }
 
 }  // namespace semvtr
+
+namespace semvtr {
+
+TEST_CASE("a flight started in the same millisecond as another lists after it", "[flights]") {
+  TempDir dir;
+  FlightStore store(dir.path());
+  const std::string id = store.start(repeat_header())->id();
+  // The second id of a millisecond takes "-2": its file name sorts first ('-' < '.'), its id after.
+  std::filesystem::copy_file(store.path(id), store.path("20260101-000000-000-repeat-2"));
+  std::filesystem::rename(store.path(id), store.path("20260101-000000-000-repeat"));
+  const auto flights = store.list();
+  REQUIRE(flights.size() == 2);
+  CHECK(flights[0].id == "20260101-000000-000-repeat");
+  CHECK(flights[1].id == "20260101-000000-000-repeat-2");
+  FlightStoreConfig none;
+  none.budget_bytes = 0;
+  CHECK(FlightStore(dir.path(), none).prune().front() == "20260101-000000-000-repeat");
+}
+
+}  // namespace semvtr

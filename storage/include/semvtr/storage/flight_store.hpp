@@ -25,6 +25,7 @@ namespace semvtr {
 
 namespace detail {
 class FlightRecords;
+class FlightSummaries;
 }
 
 struct FlightStoreConfig {
@@ -89,7 +90,8 @@ class FlightStore {
   std::unique_ptr<FlightRecorder> start(FlightHeader header, const Route* route = nullptr) const;
   // Oldest first. Unreadable files are skipped, with a message in `problems` when given.
   std::vector<FlightSummary> list(std::vector<std::string>* problems = nullptr) const;
-  // Throws bad_id, not_found, corrupt, io.
+  // Throws bad_id, not_found, corrupt, io. Reads the whole flight the first time, and again
+  // only once the file has changed.
   FlightSummary summary(const std::string& id) const;
   // Ticks with index in [from, to), at most `limit`, in order.
   std::vector<FlightTick> ticks(const std::string& id, std::int64_t from, std::int64_t to, std::size_t limit) const;
@@ -106,6 +108,7 @@ class FlightStore {
  private:
   std::filesystem::path dir_;
   FlightStoreConfig config_;
+  std::shared_ptr<detail::FlightSummaries> summaries_;  // shared by copies of this store
 };
 
 }  // namespace semvtr
