@@ -82,9 +82,29 @@ std::string id_of(const fs::path& file) { return file.stem().string(); }
 // Oldest first: by id, which a "-2" suffix sorts after its first (not so the file names: '-' < '.').
 bool older(const fs::path& a, const fs::path& b) { return id_of(a) < id_of(b); }
 
+// A flight file that is not one, or lost its header: listed, so that the operator sees it and
+// can delete it.
+FlightSummary unreadable(const fs::path& file, const std::string& id, const std::string& why) {
+  FlightSummary s;
+  s.id = id;
+  s.outcome = "unreadable";
+  s.reason = why;
+  s.problems = {why};
+  std::error_code ec;
+  s.bytes = fs::file_size(file, ec);
+  return s;
+}
+
 // The whole file read once; the outcome stays empty without an end record.
 FlightSummary read_summary(const fs::path& file, const std::string& id) {
-  FlightReader reader(file);
+  std::optional<FlightReader> opened;
+  try {
+    opened.emplace(file);
+  } catch (const StoreError& e) {
+    if (e.kind != StoreError::Kind::corrupt) throw;
+    return unreadable(file, id, e.what());
+  }
+  FlightReader& reader = *opened;
   FlightSummary s;
   s.id = id;
   s.header = reader.header();

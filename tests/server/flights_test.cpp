@@ -3,6 +3,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <fstream>
+
 #include "semvtr/storage/flight_replay.hpp"
 #include "support.hpp"
 
@@ -103,4 +105,21 @@ TEST_CASE("the server's teach and repeat flights replay with every decision iden
     CHECK(replay.ticks == http(s.port(), "GET", "/api/flights/" + id, s.obs()).json()["ticks"].get<std::int64_t>());
     CHECK(replay.ticks > 0);
   }
+}
+
+TEST_CASE("a file in the flights folder that is not a flight is listed as unreadable and can be deleted", "[server][flights]") {
+  TestServer s;
+  std::filesystem::create_directories(s.dir.path / "data" / "flights");
+  std::ofstream(flight_file(s, "20200101-000000-000-teach")) << "not a flight";
+  const json listed = flights(s);
+  REQUIRE(listed.size() == 1);
+  CHECK(listed[0]["outcome"] == "unreadable");
+  const auto summary = http(s.port(), "GET", "/api/flights/20200101-000000-000-teach", s.obs());
+  CHECK(summary.status == 200);
+  CHECK_THAT(summary.json()["reason"].get<std::string>(), Catch::Contains("not a semvtr flight file"));
+  const auto ticks = http(s.port(), "GET", "/api/flights/20200101-000000-000-teach/ticks", s.obs());
+  CHECK(ticks.status == 422);
+  CHECK(ticks.json()["error"]["code"] == "unreadable");
+  CHECK(http(s.port(), "DELETE", "/api/flights/20200101-000000-000-teach", s.op()).status == 200);
+  CHECK(flights(s).empty());
 }

@@ -313,21 +313,24 @@ TEST_CASE("a flight that alone outgrows the budget stops recording and says so")
   CHECK_THAT(*error, Catch::Contains("outgrew the flights' budget of 1048576 bytes"));
 }
 
-TEST_CASE("the store lists flights oldest first and skips unreadable files with a message") {
+TEST_CASE("the store lists flights oldest first, a file that is not a flight as unreadable") {
   TempDir dir;
   FlightStore store(dir.path());
   std::string first, second;
   first = store.start(repeat_header())->id();
   second = store.start(repeat_header())->id();
   test::write_text(store.dir() / "20200101-000000-000-teach.flight", "garbage");
-  std::vector<std::string> problems;
-  const auto flights = store.list(&problems);
-  REQUIRE(flights.size() == 2);
-  CHECK(flights[0].id == first);
-  CHECK(flights[1].id == second);
-  CHECK(flights[0].outcome == "interrupted");
-  REQUIRE(problems.size() == 1);
-  CHECK_THAT(problems[0], Catch::Contains("20200101-000000-000-teach.flight"));
+  const auto flights = store.list();
+  REQUIRE(flights.size() == 3);
+  CHECK(flights[0].id == "20200101-000000-000-teach");
+  CHECK(flights[0].outcome == "unreadable");
+  CHECK_THAT(flights[0].reason, Catch::Contains("not a semvtr flight file"));
+  CHECK(flights[0].bytes == 7);
+  CHECK(flights[1].id == first);
+  CHECK(flights[2].id == second);
+  CHECK(flights[1].outcome == "interrupted");
+  store.remove(flights[0].id);
+  CHECK(store.list().size() == 2);
 }
 
 }  // namespace semvtr

@@ -55,6 +55,17 @@ std::int64_t tick_param(const HttpRequest& r, const char* name, std::int64_t fal
   return value;
 }
 
+// A damaged flight is the operator's to delete, not a server fault.
+std::vector<FlightTick> page_of_ticks(const FlightStore& flights, const std::string& id, std::int64_t from,
+                                      std::int64_t to) {
+  try {
+    return flights.ticks(id, from, to, kMaxTicksPage);
+  } catch (const StoreError& e) {
+    if (e.kind != StoreError::Kind::corrupt) throw;
+    fail(422, "unreadable", e.what());
+  }
+}
+
 }  // namespace
 
 void Api::add_flight_routes() {
@@ -70,14 +81,15 @@ void Api::add_flight_routes() {
       RouteDoc("A page of a flight's ticks [from, to): inputs and decisions, at most 500")
           .query_param("from", {{"type", "integer"}, {"minimum", 0}})
           .query_param("to", {{"type", "integer"}, {"minimum", 0}})
-          .error(404),
+          .error(404)
+          .error(422),
       [this](R r, P p, Role) {
     const std::int64_t from = tick_param(r, "from", 0);
     const std::int64_t to = tick_param(r, "to", from + kMaxTicksPage);
     if (to < from) fail(400, "bad_request", "to: must not be before from (" + std::to_string(from) + ")");
     const std::int64_t end = std::min(to, from + kMaxTicksPage);
     json ticks = json::array();
-    for (const FlightTick& t : pipeline_.flights().ticks(p[0], from, end, kMaxTicksPage)) ticks.push_back(to_json(t));
+    for (const FlightTick& t : page_of_ticks(pipeline_.flights(), p[0], from, end)) ticks.push_back(to_json(t));
     const bool more = end < to && std::int64_t(ticks.size()) == end - from;
     return json_response(200, {{"id", p[0]}, {"from", from}, {"to", end}, {"ticks", ticks},
                                {"next", more ? json(end) : json()}});

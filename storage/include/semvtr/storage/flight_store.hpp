@@ -43,7 +43,9 @@ struct FlightEvent {
 struct FlightSummary {
   std::string id;
   FlightHeader header;
-  std::string outcome;  // the end record's; "recording" while recorded, "interrupted" without one
+  // The end record's; "recording" while recorded, "interrupted" without one (a crash),
+  // "unreadable" for a file that is not a flight or lost its header (`reason` says why).
+  std::string outcome;
   std::string reason;
   double duration_s = 0;  // from the first tick to the last
   std::int64_t ticks = 0, images = 0;
@@ -88,10 +90,11 @@ class FlightStore {
   // file cannot be created. `route`: a repeat's, stored in the flight so that a replay needs nothing else.
   // An empty header.started_utc is set to now.
   std::unique_ptr<FlightRecorder> start(FlightHeader header, const Route* route = nullptr) const;
-  // Oldest first. Unreadable files are skipped, with a message in `problems` when given.
+  // Oldest first, unreadable files too (outcome "unreadable"). Files that vanish or cannot be
+  // read (io) meanwhile are left out, with a message in `problems` when given.
   std::vector<FlightSummary> list(std::vector<std::string>* problems = nullptr) const;
-  // Throws bad_id, not_found, corrupt, io. Reads the whole flight the first time, and again
-  // only once the file has changed.
+  // Throws bad_id, not_found, io. Reads the whole flight the first time, and again only once
+  // the file has changed.
   FlightSummary summary(const std::string& id) const;
   // Ticks with index in [from, to), at most `limit`, in order.
   std::vector<FlightTick> ticks(const std::string& id, std::int64_t from, std::int64_t to, std::size_t limit) const;
