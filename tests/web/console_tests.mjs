@@ -198,6 +198,29 @@ export function defineTests(h, { mock }) {
     });
   }
 
+  h.test('the flights panel lists the recorded flights, opens one and deletes one', async (ctx) => {
+    const page = ctx.page;
+    await page.click('#btn-flights-refresh');
+    const rows = 'tr[data-flight]';
+    await page.waitForSelector(`#flights-body ${rows}`, { timeout: 10000 });
+    const listed = await page.$$eval(`#flights-body ${rows}`, (trs) => trs.map((tr) => ({ id: tr.dataset.flight, outcome: tr.cells[1].textContent, recording: tr.classList.contains('active') })));
+    assert(listed.length >= 2, `flights listed: ${JSON.stringify(listed)}`);  // the teach and the repeat before
+    const done = listed.find((f) => !f.recording);
+    await page.click(`#flights-body tr[data-flight="${done.id}"] button:has-text("open")`);
+    await waitFor('the flight summary', async () => /relocalized at/.test(await page.textContent('#fd-info')));
+    assert((await page.textContent('#fd-title')).includes(done.outcome), `title: ${await page.textContent('#fd-title')}`);
+    assert((await page.textContent('#fd-info')).includes(`semvtr replay ${done.id}`), 'no replay command');
+    const accept = (d) => { if (/Delete the flight/.test(d.message())) d.accept(); };
+    page.on('dialog', accept);
+    try {
+      await page.click(`#flights-body tr[data-flight="${done.id}"] button:has-text("delete")`);
+      await page.waitForSelector(`#flights-body tr[data-flight="${done.id}"]`, { state: 'detached', timeout: 5000 });
+    } finally {
+      page.off('dialog', accept);
+    }
+    assert((await page.$$(`#flights-body ${rows}`)).length === listed.length - 1, 'another flight went too');
+  });
+
   h.test('a route deleted over REST leaves the library without a reload', async (ctx) => {
     const page = ctx.page;
     const headers = { Authorization: `Bearer ${ctx.target.tokens.operator}`, 'Content-Type': 'application/json' };

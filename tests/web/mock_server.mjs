@@ -139,6 +139,15 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
   const tok = tokens || { operator: 'op-' + crypto.randomBytes(8).toString('hex'), observer: 'ob-' + crypto.randomBytes(8).toString('hex') };
   const received = [];  // every control call and stream message, for the tests
   const routes = new Map();
+  // Two recorded flights (GET /api/flights), oldest first.
+  const flights = [
+    { id: '20261222-100000-000-teach', kind: 'teach', route_id: 'mock-loop', route_name: 'Mock loop', started_utc: '2026-12-22T10:00:00.000Z',
+      duration_s: 42, ticks: 630, outcome: 'taught', recording: false, bytes: 310000, reason: 'teaching finished', images: 42,
+      relocalized: [], lost: [], problems: [] },
+    { id: '20261222-101000-000-repeat', kind: 'repeat', route_id: 'mock-loop', route_name: 'Mock loop', started_utc: '2026-12-22T10:10:00.000Z',
+      duration_s: 51.5, ticks: 772, outcome: 'finished', recording: false, bytes: 560000, reason: 'reached the end', images: 52,
+      relocalized: [{ tick: 31, t_s: 2.1, keyframe: 4 }], lost: [{ tick: 400, t_s: 26.7, keyframe: 88 }], problems: [] },
+  ];
   const sim = {
     mission: { state: 'idle', reason: '', pilot: 'none', starting: null, route: null, keyframe: null, score: null, localized: false, progress: null, elapsed_s: null },
     drone: { description: 'simulator (mock sfu-arena)', simulator: true, flying_state: 'landed', battery_percent: 97,
@@ -322,6 +331,16 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
     if (M === 'GET' && p === '/api/world') return send(res, 200, WORLD);
     if (M === 'GET' && p === '/api/config') return send(res, 200, { matcher: {}, controller: {} });
     if (M === 'GET' && p === '/api/routes') return send(res, 200, { routes: [...routes.values()].map(manifest) });
+    if (M === 'GET' && p === '/api/flights') return send(res, 200, { flights: flights.map(({ reason, images, relocalized, lost, problems, ...row }) => row) });
+    if ((m = /^\/api\/flights\/([A-Za-z0-9_.-]+)$/.exec(p))) {
+      const at = flights.findIndex((f) => f.id === m[1]);
+      if (at < 0) return fail(res, 404, 'not_found', `no flight ${m[1]}`);
+      if (M === 'GET') return send(res, 200, flights[at]);
+      if (operatorOnly()) return;
+      if (M !== 'DELETE') return fail(res, 405, 'method_not_allowed', M);
+      flights.splice(at, 1);
+      return send(res, 200, { deleted: m[1] });
+    }
     if ((m = /^\/api\/routes\/([A-Za-z0-9_.-]+)$/.exec(p))) {
       const r = routes.get(m[1]);
       if (!r) return fail(res, 404, 'not_found', `no route ${m[1]}`);

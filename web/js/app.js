@@ -11,6 +11,7 @@ import { StatusView } from './views/status.js';
 import { ControlsView } from './views/controls.js';
 import { ManualView } from './views/manual.js';
 import { RoutesView } from './views/routes.js';
+import { FlightsView } from './views/flights.js';
 import { LogView } from './views/log.js';
 import { AuditView } from './audit.js';
 
@@ -29,6 +30,7 @@ const routes = new RoutesView(conn, store, log, {
   onRepeat: (id) => { controls.selectRoute(id); $('repeat-form').requestSubmit(); },
   onOpen: (route) => { if (!store.mission?.route || store.missionState === 'idle') map.setRoute(route); audit.show(route); },
 });
+const flights = new FlightsView(conn, store, log);
 
 let lastListRefresh = 0;
 let noToken = false;  // then the banner keeps saying so instead of "reconnecting"
@@ -77,6 +79,7 @@ store.subscribe((what, s, { before }) => {
 });
 
 function onMissionChange(before, m) {
+  if (isActive(m.state) !== isActive(before?.state)) flights.refresh();  // a flight began or ended
   if (before) log.add('info', `mission ${before.state ?? '—'} → ${m.state}${m.reason ? ` (${m.reason})` : ''}`);
   if (isActive(m.state) && !isActive(before?.state)) map.resetTrail();  // a new mission
   if (m.state === 'teaching') { map.setRoute(null); match.clear(); heatmap.clear(); }
@@ -100,6 +103,7 @@ async function refreshAll() {
   }
   try { onState(await conn.status()); } catch (e) { log.add('warn', `status: ${e.message}`); }
   await routes.refresh();
+  flights.refresh();
   try {
     map.setWorld(await conn.world());
   } catch (e) {
@@ -162,6 +166,7 @@ conn.on('error', (e) => {
   log.add('warn', `server: ${e.code}: ${e.message}`);
 });
 $('btn-routes-refresh').addEventListener('click', () => routes.refresh());
+$('btn-flights-refresh').addEventListener('click', () => flights.refresh());
 
 showBanner('Connecting to the server…', '');
 refreshAll();

@@ -73,6 +73,9 @@ export class Connection extends EventTarget {
     return this.request('POST', '/api/repeat', confirmAudit === undefined ? { route } : { route, confirm_audit: confirmAudit });
   }
   routeAudit(id) { return this.request('GET', `/api/routes/${encodeURIComponent(id)}/audit`); }
+  flights() { return this.request('GET', '/api/flights').then((r) => r.flights); }
+  flight(id) { return this.request('GET', `/api/flights/${encodeURIComponent(id)}`); }
+  deleteFlight(id) { return this.request('DELETE', `/api/flights/${encodeURIComponent(id)}`); }
   stop() { return this.request('POST', '/api/stop', {}); }
   takeoff() { return this.request('POST', '/api/drone/takeoff', {}); }
   land() { return this.request('POST', '/api/drone/land', {}); }
