@@ -92,3 +92,13 @@ export function el(tag, attrs = {}, ...children) {
   for (const c of children) e.append(c instanceof Node ? c : document.createTextNode(String(c)));
   return e;
 }
+
+// Empties the table body `id`; with no rows to come, puts `emptyText` across its `columns` and
+// returns null, else returns the body to fill.
+export function tableBody(id, rows, columns, emptyText) {
+  const body = $(id);
+  body.replaceChildren();
+  if (rows.length) return body;
+  body.append(el('tr', {}, el('td', { colspan: columns, class: 'muted' }, emptyText)));
+  return null;
+}

@@ -1,7 +1,7 @@
 // The recorded flights (GET /api/flights): each teach and repeat with its outcome, duration and
 // size; open one for where it relocalized and where it lost itself; delete (confirmed). The
 // one being recorded cannot be deleted (the server answers 409).
-import { $, el, fmt } from '../util.js';
+import { $, el, fmt, tableBody } from '../util.js';
 
 const kB = (bytes) => (bytes >= 1e6 ? fmt(bytes / 1e6, 1, ' MB') : fmt(bytes / 1e3, 0, ' kB'));
 const events = (list) => (list.length ? list.map((e) => `${fmt(e.t_s, 1, ' s')} (keyframe ${e.keyframe ?? '—'})`).join(', ') : 'none');
@@ -25,12 +25,8 @@ export class FlightsView {
   }
 
   render() {
-    const body = $('flights-body');
-    body.replaceChildren();
-    if (!this.flights.length) {
-      body.append(el('tr', {}, el('td', { colspan: 6, class: 'muted' }, 'no flights yet — every teach and repeat is recorded')));
-      return;
-    }
+    const body = tableBody('flights-body', this.flights, 6, 'no flights yet — every teach and repeat is recorded');
+    if (!body) return;
     for (const f of this.flights) {
       const tr = el('tr', { 'data-flight': f.id, class: f.recording ? 'active' : '' },
         el('td', { title: f.id }, `${f.kind} ${f.route_name || f.route_id || ''}`),

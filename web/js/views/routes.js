@@ -1,6 +1,6 @@
 // The route library: list, rename, delete (confirmed), and open one to scrub its keyframes as
 // a strip of thumbnails with their objects.
-import { $, el, fitCanvas, drawBox, classColor, objectLabel, fmt } from '../util.js';
+import { $, el, fitCanvas, drawBox, classColor, objectLabel, fmt, tableBody } from '../util.js';
 
 export class RoutesView {
   constructor(conn, store, log, { onRepeat, onOpen } = {}) {
@@ -39,12 +39,8 @@ export class RoutesView {
   }
 
   render() {
-    const body = $('routes-body');
-    body.replaceChildren();
-    if (!this.routes.length) {
-      body.append(el('tr', {}, el('td', { colspan: 5, class: 'muted' }, 'no routes yet — teach one')));
-      return;
-    }
+    const body = tableBody('routes-body', this.routes, 5, 'no routes yet — teach one');
+    if (!body) return;
     for (const r of [...this.routes].reverse()) {
       const len = r.metadata?.length_m;
       const date = r.created_utc ? new Date(r.created_utc) : null;
