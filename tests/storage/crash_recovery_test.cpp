@@ -1,5 +1,6 @@
 // kill -9 of a real `semvtr serve --drone sim` mid-teach, then a restart: the route comes back
-// finished, with the keyframes that reached the disk (plain POSIX sockets, no Beast).
+// finished, with the keyframes that reached the disk, and the teach's flight reads as
+// interrupted, replaying exactly up to the kill (plain POSIX sockets, no Beast).
 
 #include <catch2/catch.hpp>
 
@@ -19,6 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "semvtr/storage/flight_replay.hpp"
 #include "semvtr/storage/route_store.hpp"
 #include "store_fixtures.hpp"
 
@@ -175,6 +177,17 @@ TEST_CASE("a teach killed with SIGKILL comes back finished after a restart, with
   CHECK(RouteStore(data).manifest(id).complete);
   CHECK_THAT(second.stderr_text(),
              Catch::Contains("semvtr serve: recovered route " + id + ": the teach was interrupted"));
+  // The teach's flight ends where the kill cut it: no end record, at most the last record torn,
+  // and every tick before replays exactly.
+  const json flights = http(second.port(), "GET", "/api/flights", second.bearer()).body["flights"];
+  REQUIRE(flights.size() == 1);
+  CHECK(flights[0]["outcome"] == "interrupted");
+  CHECK(flights[0]["route_id"] == id);
+  const ReplayResult replay = replay_flight(data / "flights" / (flights[0]["id"].get<std::string>() + ".flight"));
+  CHECK(replay.identical());
+  CHECK(replay.ticks == flights[0]["ticks"].get<std::int64_t>());
+  CHECK(replay.ticks > 0);
+  CHECK(replay.problems.size() <= 1);
   second.kill(SIGKILL);  // the restarted server never flew: nothing to land
 }
 
