@@ -50,7 +50,7 @@ semvtr_test(datafiles_tests
 semvtr_test(storage_tests
   SOURCES storage/store_fixtures.cpp storage/keyframe_codec_test.cpp storage/route_store_test.cpp
           storage/recovery_test.cpp storage/recover_test.cpp storage/lock_test.cpp
-          storage/durable_file_test.cpp
+          storage/durable_file_test.cpp storage/flight_test.cpp
   LIBS semvtr_storage)
 
 # kill -9 of a real `semvtr serve` mid-teach, then a restart (the store reads what is on disk).
@@ -120,7 +120,7 @@ semvtr_test(server_tests
           server/mission_test.cpp server/bebop_e2e_test.cpp server/detector_telemetry_test.cpp
           server/connection_test.cpp server/boundary_test.cpp
           server/route_recorder_test.cpp server/fault_test.cpp server/teach_start_test.cpp
-          server/api_dispatch_test.cpp server/audit_test.cpp
+          server/api_dispatch_test.cpp server/audit_test.cpp server/flights_test.cpp
   LIBS semvtr_server semvtr_bebop semvtr_detector Boost::headers Threads::Threads opencv_core)
 # boundary_test runs the io loop of server/src/detail directly.
 target_include_directories(server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
@@ -139,8 +139,11 @@ target_compile_definitions(fullstack_tests PRIVATE SEMVTR_BINARY="$<TARGET_FILE:
 add_dependencies(fullstack_tests semvtr)
 
 semvtr_test(experiment_tests
-  SOURCES app/experiment_test.cpp app/lateral_estimate_test.cpp app/worlds_test.cpp
+  SOURCES app/experiment_test.cpp app/lateral_estimate_test.cpp app/worlds_test.cpp app/replay_test.cpp
   LIBS semvtr_experiment)
+# replay_test.cpp also runs `semvtr replay` for its exit codes.
+target_compile_definitions(experiment_tests PRIVATE SEMVTR_BINARY="$<TARGET_FILE:semvtr>")
+add_dependencies(experiment_tests semvtr)
 
 # semvtr world render through the binary, and the real SSD reading the picture world it renders.
 semvtr_test(world_render_tests
