@@ -161,20 +161,22 @@ TEST_CASE("an unconfigured detector is timed on frames of the world, one frame i
 
 TEST_CASE("without a real detector the experiment's figures are those from before it existed", "[real_detector]") {
   // sfu-arena, 3 trials, seed 1, computed before the real detector was added (commit f6f2eb6),
-  // with the method of that time: the mechanisms added since off.
+  // with the method of that time: the mechanisms added since off. Computed again when the
+  // simulator's reported speed got its per-flight scale error (session 13).
   experiment::Options o;
   o.teach_world = o.repeat_world = load_world(SEMVTR_SHARED_DIR "/worlds/sfu-arena.json");
   o.config.controller.pair_turned = false;
   o.config.mission.end_scale_position_fraction = 0.0;
   o.config.mission.end_scale_window = 3;
   o.config.mission.end_reference_keyframes = 1;
+  o.config.matcher.prior_odometry = false;
   o.trials = 3;
   o.jobs = 2;
   const auto result = experiment::run(o);
   CHECK(result.teach.route.size() == 265);
   CHECK(result.teach.duration_s == Approx(53.0).margin(1e-9));
   CHECK(result.teach.detector_frames == 795);  // 53 s at 15 Hz
-  const double errors[] = {0.1589986689076589, 0.18195559858343208, 0.14143862989128161};
+  const double errors[] = {0.1590481514804303, 0.18196051448073478, 0.141429490889293};
   const double times[] = {34.4666666666667, 49.20000000000076, 46.133333333333944};
   REQUIRE(result.trials.size() == 3);
   for (std::size_t i = 0; i < 3; ++i) {
