@@ -1,21 +1,9 @@
 // The console's behaviours in a real browser, against a target server (the mock or a real
 // `semvtr serve`): each test is one behaviour and can fail.
-import { launch, openPage, pixelStats, waitFor, assert } from './lib.mjs';
+import { launch, openPage, operatorPage, status, pixelStats, waitFor, assert } from './lib.mjs';
 
 const missionState = (page) => page.textContent('#chip-mission');
 const sentOf = (page, type) => page.sent.filter((m) => m.type === type);
-
-async function operatorPage(ctx) {
-  const page = await openPage(ctx.browser, ctx.target.operatorUrl);
-  await waitFor('the stream to connect', async () => (await page.textContent('#chip-link')) === 'online');
-  await waitFor('the operator role', async () => (await page.textContent('#chip-role')) === 'operator');
-  return page;
-}
-
-async function status(ctx) {
-  const res = await fetch(`${ctx.target.base}/api/status`, { headers: { Authorization: `Bearer ${ctx.target.tokens.operator}` } });
-  return res.json();
-}
 
 // Accepts the confirmation a repeat of a route with severe audit findings asks for (the real
 // server's taught route may have none); returns the function that stops accepting.

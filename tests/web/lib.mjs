@@ -4,8 +4,8 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { chromium } from 'playwright-core';
+import { CHROMIUM } from './preflight.mjs';
 
-export const CHROMIUM = process.env.SEMVTR_CHROMIUM || '/usr/bin/chromium';
 const ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
   '--disable-background-networking', '--disable-component-update', '--disable-sync'];
 
@@ -34,6 +34,20 @@ export async function openPage(context, url) {
   }));
   if (url) await page.goto(url);
   return page;
+}
+
+// The target's console as its operator, once the stream is up.
+export async function operatorPage(ctx) {
+  const page = await openPage(ctx.browser, ctx.target.operatorUrl);
+  await waitFor('the stream to connect', async () => (await page.textContent('#chip-link')) === 'online');
+  await waitFor('the operator role', async () => (await page.textContent('#chip-role')) === 'operator');
+  return page;
+}
+
+// GET /api/status of the target, as its operator.
+export async function status(ctx) {
+  const res = await fetch(`${ctx.target.base}/api/status`, { headers: { Authorization: `Bearer ${ctx.target.tokens.operator}` } });
+  return res.json();
 }
 
 // Distinct colours and the brightness spread of a canvas, or of an <img> drawn into one.

@@ -8,6 +8,12 @@ const AIRBORNE = new Set(['takingoff', 'hovering', 'flying']);
 
 export function isActive(state) { return ACTIVE.has(state); }
 
+// The drone link's state in a telemetry message or a state's drone (connecting, connected, lost,
+// reconnecting); from link_ok alone when a server sends no `link`.
+export function linkOf(t) { return t?.link ?? (t?.link_ok === false ? 'lost' : 'connected'); }
+// Whether the drone hears us; when it does not, its last reported state is stale.
+export function linkUp(link) { return link === 'connecting' || link === 'connected'; }
+
 export class Store {
   constructor() {
     this.hello = null;
@@ -17,6 +23,8 @@ export class Store {
     this.role = null;
     this.routes = [];
     this.flying = null;  // the newest flying state, from a state or a telemetry message
+    this.link = null;  // the drone link's state, from the same
+    this.linkDownSince = null;  // Date.now() when this page saw the link go down, while it is
     this.listeners = new Set();
   }
 
@@ -34,13 +42,22 @@ export class Store {
     if (!st || !st.mission) return;
     const before = this.state?.mission ?? null;
     this.state = st;
-    if (st.drone?.flying_state !== undefined) this.flying = st.drone.flying_state;
+    this.observeDrone(st.drone);
     this.notify('state', { before });
   }
   setTelemetry(t) {
     this.telemetry = t;
-    if (t?.flying_state !== undefined) this.flying = t.flying_state;
+    this.observeDrone(t);
     this.notify('telemetry');
+  }
+  // The flying state is unknown while the link is down: the drone may have landed or drifted.
+  observeDrone(t) {
+    if (t?.flying_state === undefined) return;
+    const link = linkOf(t);
+    if (!linkUp(link) && (this.link === null || linkUp(this.link))) this.linkDownSince = Date.now();
+    if (linkUp(link)) this.linkDownSince = null;
+    this.link = link;
+    this.flying = linkUp(link) ? t.flying_state : 'unknown';
   }
   setOnline(online) { this.online = online; this.notify('online'); }
   setRole(role) {
@@ -57,6 +74,8 @@ export class Store {
   // The route being taught or repeated, while a mission is under way.
   get activeRouteId() { return this.active ? this.mission?.route?.id ?? null : null; }
   get flyingState() { return this.flying ?? 'landed'; }
+  // Whole seconds since this page saw the drone link go down; null while it is up.
+  get linkDownSeconds() { return this.linkDownSince === null ? null : Math.floor((Date.now() - this.linkDownSince) / 1000); }
   get airborne() { return AIRBORNE.has(this.flyingState); }
   get observer() { return this.role !== 'operator'; }
   // true or false once the server said, null before.

@@ -1,6 +1,6 @@
 // Mission state, telemetry, the controller's command and the progress along the route.
 import { $, fmt, fmtDuration } from '../util.js';
-import { isActive } from '../store.js';
+import { isActive, linkOf, linkUp } from '../store.js';
 
 // The detector's own rate and latency; null when frames come with their detections (the
 // simulator without --model).
@@ -21,8 +21,10 @@ function showDetector(d) {
 export class StatusView {
   constructor(store) {
     this.lengths = new Map();  // route id -> length in metres, from the library
+    this.store = store;
     store.subscribe((what) => {
       if (what === 'state') this.onState(store.state);
+      else if (what === 'online') this.onOnline(store.online);
       else if (what === 'telemetry') this.onTelemetry(store.telemetry);
       else if (what === 'routes') this.setRoutes(store.routes);
     });
@@ -50,9 +52,11 @@ export class StatusView {
     this.progress(m);
   }
 
+  // While the link is down the drone's last report is stale: its state shows as unknown.
   onTelemetry(t) {
     if (!t || t.flying_state === undefined) return;
-    const fs = t.flying_state;
+    const fresh = linkUp(linkOf(t));
+    const fs = fresh ? t.flying_state : 'unknown';
     $('t-flying').textContent = fs;
     // unknown: the drone has not reported it yet (a Bebop before its first state report).
     const tone = fs === 'emergency' ? 'bad' : fs === 'unknown' ? 'warn' : fs === 'landed' ? '' : 'good';
@@ -60,16 +64,20 @@ export class StatusView {
     const chip = $('chip-flying');
     chip.textContent = fs;
     chip.className = `chip ${tone === 'good' ? 'ok' : tone}`;
-    const b = t.battery_percent;
+    const b = fresh ? t.battery_percent : null;
     const known = typeof b === 'number';
     $('t-battery').textContent = known ? fmt(b, 0, ' %') : 'unknown';
     $('t-battery').className = !known ? 'warn' : b < 20 ? 'bad' : b < 40 ? 'warn' : '';
-    $('t-altitude').textContent = fmt(t.altitude_m, 2, ' m');
-    const state = t.link ?? (t.link_ok ? 'connected' : 'lost');
-    $('t-link').textContent = t.link_ok ? (state === 'connected' ? 'ok' : state) : (state === 'lost' ? 'LOST' : state);
-    $('t-link').className = t.link_ok ? (state === 'connected' ? 'good' : 'warn') : 'bad';
-    if (t.alerts && t.alerts.length) $('t-link').textContent += ` · ${t.alerts.join(', ')}`;
+    $('t-altitude').textContent = fresh ? fmt(t.altitude_m, 2, ' m') : 'unknown';
+    showLink(linkOf(t), this.store.linkDownSeconds, (t.alerts || []).filter((a) => a !== 'link_lost'));
     if ('detector' in t) showDetector(t.detector);
+  }
+
+  // The stream is down: nothing is known of the drone's link.
+  onOnline(online) {
+    if (online) return;
+    $('chip-drone-link').textContent = 'drone —';
+    $('chip-drone-link').className = 'chip';
   }
 
   onControl(c) {
@@ -113,6 +121,18 @@ export class StatusView {
     }
     $('p-elapsed').textContent = isActive(m.state) || m.elapsed_s ? fmtDuration(m.elapsed_s) : '—';
   }
+}
+
+// The drone link in the telemetry panel and as a chip in the top bar: green connected, amber on
+// its way (connecting, reconnecting), red lost; with how long this page has seen it down.
+function showLink(link, downSeconds, alerts) {
+  const tone = link === 'connected' ? 'good' : link === 'lost' ? 'bad' : 'warn';
+  const word = link === 'connected' ? 'ok' : link === 'lost' ? 'LOST' : link;
+  const text = word + (downSeconds === null ? '' : ` for ${downSeconds} s`);
+  $('t-link').textContent = text + (alerts.length ? ` · ${alerts.join(', ')}` : '');
+  $('t-link').className = tone;
+  $('chip-drone-link').textContent = `drone ${link === 'connected' ? 'connected' : text}`;
+  $('chip-drone-link').className = `chip ${tone === 'good' ? 'ok' : tone}`;
 }
 
 function setLocalized(m) {
