@@ -57,16 +57,16 @@ async function waitForDown(page, state) {
 }
 
 function defineLinkTests(h) {
+  // The setup first, so that a failed check here leaves the next tests their repeat under way.
   h.test('the console shows the drone link connected, with the drone\'s telemetry', async (ctx) => {
     const page = ctx.page = await operatorPage(ctx);
+    await post(ctx, '/api/repeat', { route: ctx.routeId, confirm_audit: true });
+    await waitFor('the repeat under way', async () => /relocalizing|repeating/.test(await text(page, 'chip-mission')), { timeout: 20000 });
+    await waitFor('hovering', async () => (await text(page, 'chip-flying')) === 'hovering', { timeout: 20000 });
     await waitFor('the link chip connected', async () => (await linkChip(page)) === 'drone connected');
     assert(/\bok\b/.test(await chipClass(page, 'chip-drone-link')), 'the link chip is not green');
     assert((await text(page, 't-link')) === 'ok', `the link row says ${await text(page, 't-link')}`);
     await waitFor('the battery', async () => (await text(page, 't-battery')) === `${BATTERY_BEFORE} %`);
-    await waitFor('the drone on the ground', async () => (await text(page, 'chip-flying')) === 'landed');
-    await post(ctx, '/api/repeat', { route: ctx.routeId, confirm_audit: true });
-    await waitFor('the repeat under way', async () => /relocalizing|repeating/.test(await text(page, 'chip-mission')), { timeout: 20000 });
-    await waitFor('hovering', async () => (await text(page, 'chip-flying')) === 'hovering', { timeout: 20000 });
   });
 
   h.test('the fake killed: the link lost, the mission aborted, the drone\'s state unknown', async (ctx) => {
@@ -83,12 +83,15 @@ function defineLinkTests(h) {
 
   h.test('without a drone the link shakes hands again: reconnecting, still counting', async (ctx) => {
     const { page } = ctx;
-    const s = await waitForDown(page, 'reconnecting');
-    // Lost after 2 s of silence, a new handshake after 5 s (BebopConfig's defaults).
-    assert(s >= ctx.lostSeconds + 2, `down ${s} s when reconnecting, ${ctx.lostSeconds} s when lost`);
-    assert(/\bwarn\b/.test(await chipClass(page, 'chip-drone-link')), 'the reconnecting link chip is not amber');
-    assert((await text(page, 'chip-flying')) === 'unknown', `flying shows ${await text(page, 'chip-flying')}`);
-    ctx.fake = await startFake(ctx.bin, ctx.fakePort, BATTERY_AFTER);
+    try {
+      const s = await waitForDown(page, 'reconnecting');
+      // Lost after 2 s of silence, a new handshake after 5 s (BebopConfig's defaults).
+      assert(s >= ctx.lostSeconds + 2, `down ${s} s when reconnecting, ${ctx.lostSeconds} s when lost`);
+      assert(/\bwarn\b/.test(await chipClass(page, 'chip-drone-link')), 'the reconnecting link chip is not amber');
+      assert((await text(page, 'chip-flying')) === 'unknown', `flying shows ${await text(page, 'chip-flying')}`);
+    } finally {
+      ctx.fake = await startFake(ctx.bin, ctx.fakePort, BATTERY_AFTER);  // the next tests need it
+    }
   });
 
   h.test('the drone back: connected, its telemetry fresh, the mission still aborted', async (ctx) => {
