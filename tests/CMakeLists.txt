@@ -15,11 +15,13 @@ function(semvtr_test name)
     SEMVTR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     SEMVTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   semvtr_options(${name})
+  # -w NoTests: a ctest entry that matches no case fails instead of passing with nothing run (a
+  # ';' in a case's name splits it into two such entries: CMake reads the list of names).
+  set(properties)
   if(T_PROPERTIES)
-    catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES ${T_PROPERTIES})
-  else()
-    catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+    set(properties PROPERTIES ${T_PROPERTIES})
   endif()
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests ${properties})
 endfunction()
 
 semvtr_test(core_tests
@@ -85,6 +87,13 @@ semvtr_test(detector_cli_tests
 target_compile_definitions(detector_cli_tests PRIVATE SEMVTR_BINARY="$<TARGET_FILE:semvtr>")
 add_dependencies(detector_cli_tests semvtr)
 
+# Every Catch2 case of every semvtr_test program is a ctest test (scripts/check_test_discovery.py).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME test_discovery
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_test_discovery.py ${PROJECT_BINARY_DIR} ${CMAKE_CTEST_COMMAND})
+endif()
+
 # The browser console's tests (tests/web/run.mjs, npm packages from tests/web/setup.sh): against
 # the mock server, and end to end against `semvtr serve` in the simulator. Only where node and
 # chromium are installed; exit code 77 means skipped.
@@ -94,6 +103,10 @@ if(SEMVTR_NODE AND SEMVTR_CHROMIUM)
   add_test(NAME web_console
     COMMAND ${SEMVTR_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web/run.mjs $<TARGET_FILE:semvtr>)
   set_tests_properties(web_console PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1200 RUN_SERIAL TRUE)
+  # The console while `semvtr fake-bebop` goes and comes back (tests/web/link.mjs; free ports).
+  add_test(NAME web_bebop_link
+    COMMAND ${SEMVTR_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web/link.mjs $<TARGET_FILE:semvtr>)
+  set_tests_properties(web_bebop_link PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 endif()
 
 # An independent client flies the fake: hybridgroup's node-bebop from npm (tests/bebop/node_client,

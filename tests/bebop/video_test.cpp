@@ -138,7 +138,7 @@ TEST_CASE("joined in the middle of an intra refresh, the first picture is whole 
   CHECK(difference_from_view(o, fake, frame->image) < 12);
 }
 
-TEST_CASE("reordered RTP datagrams come out in sequence; a lasting gap is skipped", "[bebop][video]") {
+TEST_CASE("reordered RTP datagrams come out in sequence, and a lasting gap is skipped", "[bebop][video]") {
   RtpReorderBuffer r(3);
   const auto d = [](std::uint8_t tag) { return Bytes{tag}; };
   CHECK(r.push(65535, d(1)) == std::vector<Bytes>{d(1)});

@@ -36,7 +36,7 @@ TEST_CASE("missing JSON keys keep the documented defaults") {
   CHECK(c.confidence_threshold == 0.6f);
 }
 
-TEST_CASE("kind nanodet_onnx brings NanoDet's defaults; given keys still win") {
+TEST_CASE("kind nanodet_onnx brings NanoDet's defaults, and given keys still win") {
   const DetectorConfig c = detector_config_from_json(json{{"kind", "nanodet_onnx"}});
   CHECK(c.kind == DetectorKind::nanodet_onnx);
   CHECK(c.model_path == "models/nanodet.onnx");

@@ -124,7 +124,7 @@ TEST_CASE("localize names a route that does not exist") {
   CHECK(status != 0);
 }
 
-TEST_CASE("route teach-frames is refused while another process holds DATA; localize reads it anyway") {
+TEST_CASE("route teach-frames is refused while another process holds DATA, and localize reads it anyway") {
   if (!fs::exists(kModels + "ssd_mobilenet_v2_coco.onnx")) return;
   PanFixture pan("locked");
   const fs::path data = pan.dir / "data";
