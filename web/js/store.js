@@ -24,7 +24,7 @@ export class Store {
     this.routes = [];
     this.flying = null;  // the newest flying state, from a state or a telemetry message
     this.link = null;  // the drone link's state, from the same
-    this.linkDownSince = null;  // Date.now() when this page saw the link go down, while it is
+    this.linkDownSince = null;  // Date.now() when this page saw the link go down; null while up
     this.listeners = new Set();
   }
 
