@@ -93,6 +93,7 @@ Route two_keyframe_route() {
   route.camera = {640, 480};
   route.keyframes = {test::grid_keyframe(1, 3), test::grid_keyframe(2, 2, false)};
   route.keyframes[0].scene.objects[0].box.x1 = 1.0f / 3;  // off the keyframe file's grid
+  route.keyframes[1].odometer_m = 0.1 + 0.2;                // the matcher's prior reads it
   for (Keyframe& k : route.keyframes) k = test::with_coco_names(k);
   return route;
 }

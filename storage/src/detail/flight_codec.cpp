@@ -122,8 +122,8 @@ bool bit(std::uint8_t flags, int n) { return (flags >> n) & 1; }
 
 void put(Encoder& e, const Keyframe& k) {
   e.f64(k.timestamp_s);
-  e.flag_bits({k.T_world_body.has_value(), k.heading_rad.has_value(), k.altitude_m.has_value()});
-  put(e, k.T_world_body), put(e, k.heading_rad), put(e, k.altitude_m);
+  e.flag_bits({k.T_world_body.has_value(), k.heading_rad.has_value(), k.altitude_m.has_value(), k.odometer_m.has_value()});
+  put(e, k.T_world_body), put(e, k.heading_rad), put(e, k.altitude_m), put(e, k.odometer_m);
   put(e, k.scene.objects);
 }
 Keyframe get_keyframe(Decoder& d) {
@@ -133,6 +133,7 @@ Keyframe get_keyframe(Decoder& d) {
   k.T_world_body = get_pose(d, bit(flags, 0));
   k.heading_rad = get_value(d, bit(flags, 1));
   k.altitude_m = get_value(d, bit(flags, 2));
+  k.odometer_m = get_value(d, bit(flags, 3));
   k.scene.objects = get_detections(d);
   return k;
 }
