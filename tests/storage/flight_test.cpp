@@ -250,7 +250,7 @@ TEST_CASE("the store summarises a flight: outcome, duration, relocalizations and
   CHECK_FALSE(s.recording);
 }
 
-TEST_CASE("a page of ticks is the indices in [from, to), at most the limit") {
+TEST_CASE("a page of ticks runs from its first index up to but not including its last, at most the limit") {
   TempDir dir;
   FlightStore store(dir.path());
   std::string id;
@@ -267,7 +267,7 @@ TEST_CASE("a page of ticks is the indices in [from, to), at most the limit") {
   CHECK(store.ticks(id, 20, 30, 100).empty());
 }
 
-TEST_CASE("a flight being recorded cannot be deleted; a finished one can") {
+TEST_CASE("a flight being recorded cannot be deleted, and a finished one can") {
   TempDir dir;
   FlightStore store(dir.path());
   auto recorder = store.start(repeat_header());
