@@ -18,6 +18,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "detail/decode.hpp"
+#include "kept_detections.hpp"
 #include "detail/preprocess.hpp"
 #include "semvtr/detector/detector.hpp"
 #include "semvtr/drone/simulator.hpp"
@@ -28,17 +29,7 @@ using namespace semvtr;
 
 namespace {
 
-// Detections of `seen` with one of `reference` of the same class overlapping by IoU >= 0.5.
-int kept(const std::vector<Detection>& reference, const std::vector<Detection>& seen) {
-  int n = 0;
-  for (const auto& r : reference)
-    for (const auto& d : seen)
-      if (d.class_id == r.class_id && detail::iou(r.box, d.box) >= 0.5f) {
-        ++n;
-        break;
-      }
-  return n;
-}
+using bench::kept;
 
 std::string classes(const std::vector<Detection>& dets) {
   std::string s;

@@ -10,6 +10,7 @@
 
 #include "bebop/detail/h264_codec.hpp"
 #include "detail/decode.hpp"
+#include "kept_detections.hpp"
 #include "semvtr/detector/detector.hpp"
 #include "semvtr/drone/simulator.hpp"
 #include "semvtr/drone/teach_path.hpp"
@@ -34,17 +35,7 @@ cv::Mat through_h264(const cv::Mat& picture) {
   return decoded ? *decoded : cv::Mat();
 }
 
-// Raw detections with a decoded one of the same class overlapping by IoU >= 0.5.
-int kept(const std::vector<Detection>& raw, const std::vector<Detection>& decoded) {
-  int n = 0;
-  for (const auto& r : raw)
-    for (const auto& d : decoded)
-      if (d.class_id == r.class_id && detail::iou(r.box, d.box) >= 0.5f) {
-        ++n;
-        break;
-      }
-  return n;
-}
+using bench::kept;
 
 }  // namespace
 
