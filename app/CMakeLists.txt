@@ -1,10 +1,12 @@
 # The experiment runner, a library so that tests can drive it.
 add_library(semvtr_experiment
+  experiment/change_truth.cpp
   experiment/detector_feed.cpp
   experiment/detector_schedule.cpp
   experiment/experiment.cpp
   experiment/outputs.cpp
   experiment/progress.cpp
+  experiment/sequence.cpp
   experiment/worlds.cpp
   experiment/worlds_report.cpp
 )
@@ -18,6 +20,7 @@ add_executable(semvtr
   experiment_command.cpp
   detect_command.cpp
   fake_bebop_command.cpp
+  flight_command.cpp
   route_command.cpp
   frame_source.cpp
   options.cpp

@@ -24,9 +24,12 @@ DetectArgs parse_detect_args(const Args& args) {
   DetectArgs out;
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (parse_detector_option(args, i, out.config)) continue;
-    if (args[i] == "--json") out.json = true;
-    else if (args[i].starts_with("--")) throw std::invalid_argument("unknown option '" + args[i] + "'");
-    else out.images.push_back(args[i]);
+    if (args[i] == "--json")
+      out.json = true;
+    else if (args[i].starts_with("--"))
+      throw std::invalid_argument("unknown option '" + args[i] + "'");
+    else
+      out.images.push_back(args[i]);
   }
   if (out.images.empty()) throw std::invalid_argument("no image given (see --help)");
   out.config = checked_detector_config(out.config);
@@ -34,16 +37,17 @@ DetectArgs parse_detect_args(const Args& args) {
 }
 
 nlohmann::json detection_json(const Detection& d) {
-  return {{"class_id", d.class_id}, {"class", d.class_name}, {"confidence", d.confidence},
+  return {{"class_id", d.class_id},
+          {"class", d.class_name},
+          {"confidence", d.confidence},
           {"box", {d.box.x1, d.box.y1, d.box.x2, d.box.y2}}};
 }
 
 void print_text(const std::string& image, const std::vector<Detection>& dets) {
   std::cout << image << ": " << dets.size() << " objects\n" << std::fixed;
   for (const auto& d : dets)
-    std::cout << "  " << d.class_name << " " << std::setprecision(2) << d.confidence
-              << " box " << std::setprecision(0) << d.box.x1 << " " << d.box.y1 << " "
-              << d.box.x2 << " " << d.box.y2 << "\n";
+    std::cout << "  " << d.class_name << " " << std::setprecision(2) << d.confidence << " box " << std::setprecision(0)
+              << d.box.x1 << " " << d.box.y1 << " " << d.box.x2 << " " << d.box.y2 << "\n";
 }
 
 }  // namespace
@@ -72,8 +76,8 @@ int run_detect(const Args& args) {
       print_text(image, dets);
       continue;
     }
-    nlohmann::json j = {{"image", image}, {"width", bgr.cols}, {"height", bgr.rows},
-                        {"detections", nlohmann::json::array()}};
+    nlohmann::json j = {
+        {"image", image}, {"width", bgr.cols}, {"height", bgr.rows}, {"detections", nlohmann::json::array()}};
     for (const auto& d : dets) j["detections"].push_back(detection_json(d));
     std::cout << j.dump() << "\n";
   }

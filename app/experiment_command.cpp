@@ -1,10 +1,12 @@
 // semvtr experiment: teach once in a simulated world, repeat N trials, measure.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 
 #include <unistd.h>
@@ -14,6 +16,7 @@
 #include "commands.hpp"
 #include "experiment/experiment.hpp"
 #include "experiment/progress.hpp"
+#include "experiment/sequence.hpp"
 #include "experiment/worlds.hpp"
 #include "options.hpp"
 
@@ -23,14 +26,28 @@ namespace {
 constexpr const char* kUsage =
     "usage: semvtr experiment --teach WORLD [--repeat WORLD] [--trials N] [--seed S]\n"
     "                         [--profile default|paper] [--config FILE] [--jobs J]\n"
-    "                         [--record DIR] [detector options] --out DIR\n"
+    "                         [--record DIR] [--camera-latency-ms MS] [detector options] --out DIR\n"
     "Teaches once in --teach (a world file, or a built-in NAME / builtin:NAME), then runs N\n"
     "repeat trials in --repeat (default: the same world) from random starts, and writes\n"
     "DIR/results.json, DIR/report.md, DIR/trajectories.png, DIR/times.png, DIR/teach.jsonl (one\n"
     "line per keyframe), DIR/audit.json (the taught route's audit, as `semvtr route audit --json`)\n"
     "and DIR/trials/NNN.jsonl. --record FLIGHTS records each trial as a flight in\n"
     "FLIGHTS/flights/ (`semvtr replay` checks it or replays it under another configuration;\n"
-    "results.json names each trial's flight).\n"
+    "results.json names each trial's flight). --camera-latency-ms MS (also with --days) sets\n"
+    "the worlds' camera latency: the mission sees each frame MS later (the Bebop 2's video\n"
+    "takes about 200 ms); default the world's `camera.latency_ms`, none in the built-in worlds.\n"
+    "\n"
+    "       semvtr experiment --teach WORLD --days D [--repeat WORLD] [--trials T] [--seed S] [--profile P]\n"
+    "                         [--config FILE] [--jobs J] [--drift-step M] [--drift-move F]\n"
+    "                         [--drift-remove F] --out DIR\n"
+    "Sequence mode (multi-experience repeat): teaches once in WORLD, then repeats T trials\n"
+    "(default 10) on each of days 0..D of a drifting copy of it (objects moved and removed a\n"
+    "little more each day, lights changing; drawn from S), with the taught route alone and with\n"
+    "the experiences kept so far (one kept after each day). Prints success and time per day for\n"
+    "both; writes DIR/sequence.json, DIR/sequence.md, DIR/worlds/ (each day's world) and\n"
+    "DIR/store/ (the route and its experiences). With --repeat WORLD every day after day 0 is\n"
+    "WORLD (day 2: its repeat after one experience of it was kept). The drift: each mover drifts M metres a day\n"
+    "(default 0.08), a share F of the objects moves (0.5), a share F is gone by day D (0.3).\n"
     "\n"
     "       semvtr experiment --worlds KIND[,KIND...] [--count K] [--trials T] [--seed S]\n"
     "                         [--profile P] [--config FILE] [--jobs J] [--logs]\n"
@@ -76,17 +93,37 @@ int to_int(const std::string& flag, const std::string& v) {
   }
 }
 
+double to_double(const std::string& flag, const std::string& v) {
+  try {
+    std::size_t used = 0;
+    const double x = std::stod(v, &used);
+    if (used != v.size() || !(x >= 0)) throw std::invalid_argument("");
+    return x;
+  } catch (const std::exception&) {
+    throw std::invalid_argument(flag + " expects a number of 0 or more, got '" + v + "'");
+  }
+}
+
 // Every option of both forms (one world pair, or generated worlds).
 struct Parsed {
   std::string teach, repeat, profile = "default", config_file, out, worlds, record;
-  int trials = -1, count = 20, jobs = 1;
+  int trials = -1, count = 20, jobs = 1, days = -1;
+  DriftConfig drift;
   std::uint64_t seed = 1;
   bool logs = false;
   DetectorConfig detector;
-  bool model = false;             // --model given: a real detector in the loop
-  std::string detector_option;    // the first detector option, for the error without --model
+  bool model = false;           // --model given: a real detector in the loop
+  std::string detector_option;  // the first detector option, for the error without --model
   double latency_ms = 0, rate_hz = 0;
+  std::optional<double> camera_latency_ms;
 };
+
+// The world named by `name`, with the camera latency the command line asks for.
+World world_for(const Parsed& p, const std::string& name) {
+  World w = world_named(name);
+  if (p.camera_latency_ms) w.camera.latency_ms = *p.camera_latency_ms;
+  return w;
+}
 
 double positive(const std::string& flag, double v) {
   if (!(v > 0)) throw std::invalid_argument(flag + " expects a positive number");
@@ -113,18 +150,41 @@ Parsed parse(const Args& args) {
     }
     if (i + 1 >= args.size()) throw std::invalid_argument("'" + a + "' needs a value (see --help)");
     const std::string& v = args[++i];
-    if (a == "--teach") p.teach = v;
-    else if (a == "--repeat") p.repeat = v;
-    else if (a == "--worlds") p.worlds = v;
-    else if (a == "--count") p.count = std::max(1, to_int(a, v));
-    else if (a == "--trials") p.trials = to_int(a, v);
-    else if (a == "--seed") p.seed = static_cast<std::uint64_t>(to_int(a, v));
-    else if (a == "--profile") p.profile = v;
-    else if (a == "--config") p.config_file = v;
-    else if (a == "--jobs") p.jobs = std::max(1, to_int(a, v));
-    else if (a == "--out") p.out = v;
-    else if (a == "--record") p.record = v;
-    else throw std::invalid_argument("unknown option '" + a + "' (see --help)");
+    if (a == "--teach")
+      p.teach = v;
+    else if (a == "--repeat")
+      p.repeat = v;
+    else if (a == "--worlds")
+      p.worlds = v;
+    else if (a == "--days")
+      p.days = std::max(1, to_int(a, v));
+    else if (a == "--drift-step")
+      p.drift.step_m = to_double(a, v);
+    else if (a == "--drift-move")
+      p.drift.move_share = std::clamp(to_double(a, v), 0.0, 1.0);
+    else if (a == "--drift-remove")
+      p.drift.remove_share = std::clamp(to_double(a, v), 0.0, 1.0);
+    else if (a == "--count")
+      p.count = std::max(1, to_int(a, v));
+    else if (a == "--trials")
+      p.trials = to_int(a, v);
+    else if (a == "--seed")
+      p.seed = static_cast<std::uint64_t>(to_int(a, v));
+    else if (a == "--profile")
+      p.profile = v;
+    else if (a == "--config")
+      p.config_file = v;
+    else if (a == "--jobs")
+      p.jobs = std::max(1, to_int(a, v));
+    else if (a == "--out")
+      p.out = v;
+    else if (a == "--record")
+      p.record = v;
+    else if (a == "--camera-latency-ms") {
+      p.camera_latency_ms = to_double(a, v);
+      if (!(*p.camera_latency_ms >= 0)) throw std::invalid_argument("--camera-latency-ms expects milliseconds >= 0");
+    } else
+      throw std::invalid_argument("unknown option '" + a + "' (see --help)");
   }
   if (!p.model && !p.detector_option.empty())
     throw std::invalid_argument(p.detector_option + " needs --model (the real detector; see --help)");
@@ -186,8 +246,8 @@ int run_worlds_experiment(const Parsed& p) {
   o.seed = p.seed;
   o.jobs = p.jobs;
   o.config = config_from(p.profile, p.config_file);
-  o.config_args = p.config_file.empty() ? (p.profile == "default" ? "" : " --profile " + p.profile)
-                                        : " --config " + p.config_file;
+  o.config_args =
+      p.config_file.empty() ? (p.profile == "default" ? "" : " --profile " + p.profile) : " --config " + p.config_file;
   o.out_dir = p.out;
   o.logs = p.logs;
   o.detector = real_detector(p);
@@ -202,7 +262,37 @@ int run_worlds_experiment(const Parsed& p) {
       [&](const experiment::TrialResult& t, int, int) { progress.trial(t); });
   progress.finish();
   experiment::write_worlds_outputs(result, o);
-  std::cout << experiment::summary_markdown(result, o) << "\nwrote " << o.out_dir << "/summary.json, summary.md, worlds/\n";
+  std::cout << experiment::summary_markdown(result, o) << "\nwrote " << o.out_dir
+            << "/summary.json, summary.md, worlds/\n";
+  return 0;
+}
+
+int run_sequence_experiment(const Parsed& p) {
+  experiment::SequenceOptions o;
+  o.world = world_for(p, p.teach);
+  if (!p.repeat.empty()) o.repeat_world = world_for(p, p.repeat);
+  o.config = config_from(p.profile, p.config_file);
+  o.drift = p.drift;
+  o.drift.days = p.days;
+  o.trials = p.trials < 0 ? 10 : p.trials;
+  o.seed = p.seed;
+  o.jobs = p.jobs;
+  o.out_dir = p.out;
+  std::filesystem::create_directories(o.out_dir);
+  std::cerr << "teaching in " << o.world.name << ", then " << o.trials << " trials x 2 conditions on each of days 0.."
+            << o.drift.days << " (" << o.jobs << " jobs)\n";
+  TrialProgress progress(2 * o.trials * (o.drift.days + 1));
+  const auto result = experiment::run_sequence(
+      o,
+      [&](const experiment::DayRun& d) {
+        progress.note(d.world + ": " + std::to_string(d.experiences) + " experiences loaded");
+        for (const auto& problem : d.problems) std::cerr << "\nwarning: " << problem << "\n";
+      },
+      [&](const experiment::TrialResult& t, int, int) { progress.trial(t); });
+  progress.finish();
+  experiment::write_sequence_outputs(result, o);
+  std::cout << experiment::sequence_markdown(result, o) << "\nwrote " << o.out_dir
+            << "/sequence.json, sequence.md, worlds/, store/\n";
   return 0;
 }
 
@@ -211,8 +301,8 @@ int run_one_experiment(const Parsed& p) {
   o.trials = p.trials < 0 ? 10 : p.trials;
   o.seed = p.seed;
   o.jobs = p.jobs;
-  o.teach_world = world_named(p.teach);
-  o.repeat_world = p.repeat.empty() ? o.teach_world : world_named(p.repeat);
+  o.teach_world = world_for(p, p.teach);
+  o.repeat_world = p.repeat.empty() ? o.teach_world : world_for(p, p.repeat);
   o.config = config_from(p.profile, p.config_file);
   o.out_dir = p.out;
   o.record_dir = p.record;
@@ -225,9 +315,10 @@ int run_one_experiment(const Parsed& p) {
   const auto result = experiment::run(o, [&](const experiment::TrialResult& t, int, int) { progress.trial(t); });
   progress.finish();
   if (result.detector)
-    std::cout << "detector: " << result.detector->description << ", latency " << result.detector->latency_ms
-              << " ms, " << result.detector->rate_hz << " frames/s (" << (result.detector->measured ? "measured" : "configured")
-              << "); teach " << result.teach.detector_frames << " frames, " << result.teach.detections << " detections\n";
+    std::cout << "detector: " << result.detector->description << ", latency " << result.detector->latency_ms << " ms, "
+              << result.detector->rate_hz << " frames/s (" << (result.detector->measured ? "measured" : "configured")
+              << "); teach " << result.teach.detector_frames << " frames, " << result.teach.detections
+              << " detections\n";
   experiment::write_outputs(result, o);
   const auto j = experiment::to_json(result, o);
   std::cout << "teach: " << j["teach"]["keyframes"] << " keyframes, " << j["teach"]["path_length_m"] << " m\n";
@@ -246,15 +337,22 @@ int run_one_experiment(const Parsed& p) {
 
 int run_experiment(const Args& args) {
   for (const auto& a : args)
-    if (a == "--help" || a == "-h") return std::cout << kUsage << "\ndetector options:\n" << kDetectorOptionsHelp << kTimingHelp, 0;
+    if (a == "--help" || a == "-h")
+      return std::cout << kUsage << "\ndetector options:\n" << kDetectorOptionsHelp << kTimingHelp, 0;
   const Parsed p = parse(args);
   if (p.out.empty()) throw std::invalid_argument("--out is required (see --help)");
   if (!p.worlds.empty() && !p.record.empty()) throw std::invalid_argument("--record is for one world (--teach)");
   if (!p.worlds.empty()) {
     if (!p.teach.empty() || !p.repeat.empty()) throw std::invalid_argument("--worlds takes no --teach or --repeat");
+    if (p.camera_latency_ms)
+      throw std::invalid_argument("--camera-latency-ms is for --teach (the generated worlds have none)");
     return run_worlds_experiment(p);
   }
   if (p.teach.empty()) throw std::invalid_argument("--teach or --worlds is required (see --help)");
+  if (p.days > 0) {
+    if (!p.record.empty() || p.model) throw std::invalid_argument("--days takes no --record or --model");
+    return run_sequence_experiment(p);
+  }
   return run_one_experiment(p);
 }
 

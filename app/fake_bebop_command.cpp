@@ -16,7 +16,8 @@ namespace {
 constexpr const char* kFakeBebopHelp =
     "usage: semvtr fake-bebop [--world FILE|NAME] [--port N] [--c2d-port N] [--video-port N]\n"
     "                         [--seed N] [--no-video] [--fps N] [--video-refresh intra|idr]\n"
-    "                         [--key-interval N] [--video-skip N] [--battery PERCENT]\n"
+    "                         [--key-interval N] [--video-skip N] [--video-latency-ms MS]\n"
+    "                         [--video-jitter-ms MS] [--battery PERCENT] [--battery-life-s S]\n"
     "                         [--drop SHARE] [--duplicate SHARE] [--reorder SHARE]\n"
     "                         [--refuse STATUS] [--camera-v1] [--print-pose MS]\n"
     "Behaves like a Parrot Bebop 2 on 127.0.0.1 only, on the drone's own ports: the handshake\n"
@@ -28,7 +29,10 @@ constexpr const char* kFakeBebopHelp =
     "the Bebop: one IDR, then waves of intra refresh with recovery point SEIs; idr sends an IDR\n"
     "picture instead; either every --key-interval pictures (default: --fps, one second).\n"
     "--video-skip N leaves out each session's first N pictures (joining a stream under way).\n"
-    "--battery pins the battery level (at 20 % or less the\n"
+    "--video-latency-ms (default 200) +- --video-jitter-ms (default 50) delays each picture from\n"
+    "its rendering to its sending, as the drone's encoder and Wi-Fi do. PCMD tilts the airframe\n"
+    "(percent of MaxTilt, against drag) as on the drone. The battery drains in --battery-life-s\n"
+    "of flight (default 1500, 25 min); --battery pins the battery level (at 20 % or less the\n"
     "low_battery alert). Faults for testing: --drop / --duplicate / --reorder a share\n"
     "(0..1) of datagrams, --refuse every handshake with a status such as -3999. --camera-v1\n"
     "reports only the V1 default camera orientation and ignores OrientationV2 (older\n"
@@ -77,9 +81,12 @@ FakeBebopArgs parse(const Args& args) {
       if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
       return args[++i];
     };
-    if (a == "--world") o.world = world_named(value());
-    else if (a == "--port") o.port = port_value(a, value());
-    else if (a == "--c2d-port") o.c2d_port = port_value(a, value());
+    if (a == "--world")
+      o.world = world_named(value());
+    else if (a == "--port")
+      o.port = port_value(a, value());
+    else if (a == "--c2d-port")
+      o.c2d_port = port_value(a, value());
     else if (a == "--video-port") {
       o.video_stream_port = port_value(a, value(), 65534);  // RTCP on the next one
       o.video_control_port = o.video_stream_port == 0 ? 0 : o.video_stream_port + 1;
@@ -87,20 +94,39 @@ FakeBebopArgs parse(const Args& args) {
       out.battery_percent = std::stod(value());
       if (*out.battery_percent < 0 || *out.battery_percent > 100)
         throw std::invalid_argument("--battery must be 0..100 percent");
-    }
-    else if (a == "--seed") o.seed = std::stoull(value());
-    else if (a == "--no-video") o.video = false;
-    else if (a == "--fps") o.video_fps = std::stoi(value());
-    else if (a == "--video-refresh") o.video_refresh = refresh_value(value());
-    else if (a == "--key-interval") o.video_key_interval = count_value(a, value(), 1);
-    else if (a == "--video-skip") o.video_skip_frames = count_value(a, value(), 0);
-    else if (a == "--drop") o.drop_share = share(a, value());
-    else if (a == "--duplicate") o.duplicate_share = share(a, value());
-    else if (a == "--reorder") o.reorder_share = share(a, value());
-    else if (a == "--refuse") o.refuse_status = std::stoi(value());
-    else if (a == "--camera-v1") o.camera_orientation_v2 = false;
-    else if (a == "--print-pose") out.print_pose_ms = std::stoi(value());
-    else throw std::invalid_argument("unknown argument '" + a + "' (see --help)");
+    } else if (a == "--seed")
+      o.seed = std::stoull(value());
+    else if (a == "--no-video")
+      o.video = false;
+    else if (a == "--fps")
+      o.video_fps = std::stoi(value());
+    else if (a == "--video-refresh")
+      o.video_refresh = refresh_value(value());
+    else if (a == "--key-interval")
+      o.video_key_interval = count_value(a, value(), 1);
+    else if (a == "--video-skip")
+      o.video_skip_frames = count_value(a, value(), 0);
+    else if (a == "--video-latency-ms")
+      o.video_latency_ms = count_value(a, value(), 0);
+    else if (a == "--video-jitter-ms")
+      o.video_latency_jitter_ms = count_value(a, value(), 0);
+    else if (a == "--battery-life-s") {
+      o.battery_life_s = std::stod(value());
+      if (!(o.battery_life_s > 0)) throw std::invalid_argument("--battery-life-s must be > 0 seconds");
+    } else if (a == "--drop")
+      o.drop_share = share(a, value());
+    else if (a == "--duplicate")
+      o.duplicate_share = share(a, value());
+    else if (a == "--reorder")
+      o.reorder_share = share(a, value());
+    else if (a == "--refuse")
+      o.refuse_status = std::stoi(value());
+    else if (a == "--camera-v1")
+      o.camera_orientation_v2 = false;
+    else if (a == "--print-pose")
+      out.print_pose_ms = std::stoi(value());
+    else
+      throw std::invalid_argument("unknown argument '" + a + "' (see --help)");
   }
   if (out.print_pose_ms < 0) throw std::invalid_argument("--print-pose must be >= 0 milliseconds");
   if (o.video_fps < 1 || o.video_fps > 60) throw std::invalid_argument("--fps must be 1..60");
@@ -146,15 +172,15 @@ int run_fake_bebop(const Args& args) {
   bebop::FakeBebop fake(options);
   fake.start();
   if (parsed.battery_percent) fake.set_battery(*parsed.battery_percent);
-  std::cout << "fake Bebop 2 flying '" << options.world.name << "' on 127.0.0.1:" << fake.port()
-            << " (UDP " << fake.c2d_port() << " for the controller's frames)"
-            << (options.video ? " with video" : "") << "; Ctrl-C stops it" << std::endl;
+  std::cout << "fake Bebop 2 flying '" << options.world.name << "' on 127.0.0.1:" << fake.port() << " (UDP "
+            << fake.c2d_port() << " for the controller's frames)" << (options.video ? " with video" : "")
+            << "; Ctrl-C stops it" << std::endl;
   wait_for_stop(stop_signals, fake, parsed.print_pose_ms);
   fake.stop();
   const auto s = fake.stats();
-  std::cout << "fake Bebop stopped: " << s.handshakes << " handshakes, " << s.pcmds << " PCMDs ("
-            << s.nonzero_pcmds << " not hover), " << s.takeoffs << " take-offs, " << s.landings << " landings, "
-            << s.video_frames_sent << " video frames sent" << std::endl;
+  std::cout << "fake Bebop stopped: " << s.handshakes << " handshakes, " << s.pcmds << " PCMDs (" << s.nonzero_pcmds
+            << " not hover), " << s.takeoffs << " take-offs, " << s.landings << " landings, " << s.video_frames_sent
+            << " video frames sent" << std::endl;
   return 0;
 }
 

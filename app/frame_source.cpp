@@ -17,14 +17,11 @@ bool is_image(const std::filesystem::path& p) {
 
 }  // namespace
 
-FrameSource::FrameSource(const std::string& video, const std::string& folder, double fps)
-    : fps_(fps) {
-  if (video.empty() == folder.empty())
-    throw std::invalid_argument("give exactly one of --video FILE and --frames DIR");
+FrameSource::FrameSource(const std::string& video, const std::string& folder, double fps) : fps_(fps) {
+  if (video.empty() == folder.empty()) throw std::invalid_argument("give exactly one of --video FILE and --frames DIR");
   if (fps <= 0) throw std::invalid_argument("--fps must be positive");
   if (!video.empty()) {
-    if (!std::filesystem::is_regular_file(video))
-      throw std::invalid_argument("no video file '" + video + "'");
+    if (!std::filesystem::is_regular_file(video)) throw std::invalid_argument("no video file '" + video + "'");
     if (!video_.open(video)) throw std::invalid_argument("cannot open video '" + video + "'");
     const double own = video_.get(cv::CAP_PROP_FPS);
     if (own > 0) fps_ = own;

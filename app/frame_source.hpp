@@ -13,8 +13,8 @@ namespace semvtr::app {
 
 struct Frame {
   cv::Mat bgr;
-  int index = 0;     // 0-based position in the source
-  double t_s = 0;    // index / fps
+  int index = 0;   // 0-based position in the source
+  double t_s = 0;  // index / fps
 };
 
 class FrameSource {

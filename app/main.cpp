@@ -20,8 +20,10 @@ int run_config(const Args& args) {
   }
   std::string profile = "default";
   for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--profile" && i + 1 < args.size()) profile = args[++i];
-    else throw std::invalid_argument("semvtr config: unknown argument '" + args[i] + "'");
+    if (args[i] == "--profile" && i + 1 < args.size())
+      profile = args[++i];
+    else
+      throw std::invalid_argument("semvtr config: unknown argument '" + args[i] + "'");
   }
   std::cout << to_json(Config::named(profile)).dump(2) << "\n";
   return 0;
@@ -39,9 +41,11 @@ const Command kCommands[] = {
     {"config", "print a configuration profile as JSON", run_config},
     {"experiment", "teach once in a simulated world, repeat N trials, measure", run_experiment},
     {"detect", "print the objects the detector finds in images", run_detect},
+    {"flight", "changes: what a repeat found moved, missing or new against its route", run_flight},
     {"fake-bebop", "a fake Bebop 2 on 127.0.0.1 flying the simulator (tests)", run_fake_bebop},
     {"replay", "replay a recorded flight: are its decisions reproduced? under another configuration?", run_replay},
-    {"route", "teach-frames / localize / audit: routes from recorded video or images, checked before flight", run_route},
+    {"route", "teach-frames / localize / audit: routes from recorded video or images, checked before flight",
+     run_route},
     {"serve", "the operator server: browser console, REST API, live streams", run_serve},
     {"world", "generate worlds of six kinds (room, hall, corridor, ...) from a seed", run_world},
 };

@@ -23,12 +23,15 @@ void parse_size(const std::string& s, DetectorConfig& c) {
 
 // "ssd" / "ssd-float" / "nanodet": that model's defaults; anything else is the model file.
 void set_model(const std::string& value, DetectorConfig& c) {
-  if (value == "ssd") c = detector_defaults(DetectorKind::ssd_onnx);
+  if (value == "ssd")
+    c = detector_defaults(DetectorKind::ssd_onnx);
   else if (value == "ssd-float") {
     c = detector_defaults(DetectorKind::ssd_onnx);
     c.model_path = kSsdFloatModel;
-  } else if (value == "nanodet") c = detector_defaults(DetectorKind::nanodet_onnx);
-  else c.model_path = value;
+  } else if (value == "nanodet")
+    c = detector_defaults(DetectorKind::nanodet_onnx);
+  else
+    c.model_path = value;
 }
 
 template <class Parse> auto parsed_value(const Args& args, std::size_t& i, Parse parse) {
@@ -96,24 +99,39 @@ double number_value(const Args& args, std::size_t& i) {
 
 bool parse_detector_option(const Args& args, std::size_t& i, DetectorConfig& config) {
   const std::string& a = args[i];
-  if (a == "--model") set_model(option_value(args, i), config);
-  else if (a == "--labels") config.labels_path = option_value(args, i);
+  if (a == "--model")
+    set_model(option_value(args, i), config);
+  else if (a == "--labels")
+    config.labels_path = option_value(args, i);
   else if (a == "--darknet-cfg") {
     config.kind = DetectorKind::yolo_darknet;
     config.config_path = option_value(args, i);
-  } else if (a == "--size") parse_size(option_value(args, i), config);
-  else if (a == "--threshold") config.confidence_threshold = float(number_value(args, i));
-  else if (a == "--tile") config.tile_px = int_value(args, i);
-  else if (a == "--tiles") config.tile_count = int_value(args, i);
-  else if (a == "--tile-center-y") config.tile_center_y = float(number_value(args, i));
-  else if (a == "--denoise") set_choice(args, i, "denoise", &DetectorConfig::denoise, config);
-  else if (a == "--denoise-px") config.denoise_px = float(number_value(args, i));
-  else if (a == "--denoise-level") config.denoise_level = float(number_value(args, i));
-  else if (a == "--denoise-min-noise") config.denoise_min_noise = float(number_value(args, i));
-  else if (a == "--white-balance") set_choice(args, i, "white_balance", &DetectorConfig::white_balance, config);
-  else if (a == "--white-percentile") config.white_percentile = float(number_value(args, i));
-  else if (a == "--target-mean") config.target_mean = float(number_value(args, i));
-  else return false;
+  } else if (a == "--size")
+    parse_size(option_value(args, i), config);
+  else if (a == "--threshold")
+    config.confidence_threshold = float(number_value(args, i));
+  else if (a == "--tile")
+    config.tile_px = int_value(args, i);
+  else if (a == "--tiles")
+    config.tile_count = int_value(args, i);
+  else if (a == "--tile-center-y")
+    config.tile_center_y = float(number_value(args, i));
+  else if (a == "--denoise")
+    set_choice(args, i, "denoise", &DetectorConfig::denoise, config);
+  else if (a == "--denoise-px")
+    config.denoise_px = float(number_value(args, i));
+  else if (a == "--denoise-level")
+    config.denoise_level = float(number_value(args, i));
+  else if (a == "--denoise-min-noise")
+    config.denoise_min_noise = float(number_value(args, i));
+  else if (a == "--white-balance")
+    set_choice(args, i, "white_balance", &DetectorConfig::white_balance, config);
+  else if (a == "--white-percentile")
+    config.white_percentile = float(number_value(args, i));
+  else if (a == "--target-mean")
+    config.target_mean = float(number_value(args, i));
+  else
+    return false;
   return true;
 }
 

@@ -39,11 +39,16 @@ ReplayArgs parse_replay_args(const Args& args) {
   ReplayArgs r;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    if (a == "--config") r.config_file = option_value(args, i);
-    else if (a == "--data") r.data = option_value(args, i);
-    else if (a == "--json") r.json = true;
-    else if (!a.empty() && a[0] != '-' && r.flight.empty()) r.flight = a;
-    else throw std::invalid_argument("unknown argument '" + a + "' (see --help)");
+    if (a == "--config")
+      r.config_file = option_value(args, i);
+    else if (a == "--data")
+      r.data = option_value(args, i);
+    else if (a == "--json")
+      r.json = true;
+    else if (!a.empty() && a[0] != '-' && r.flight.empty())
+      r.flight = a;
+    else
+      throw std::invalid_argument("unknown argument '" + a + "' (see --help)");
   }
   if (r.flight.empty()) throw std::invalid_argument("which flight? (see --help)");
   return r;
@@ -61,11 +66,16 @@ std::optional<Config> other_config(const ReplayArgs& r, const std::filesystem::p
 }
 
 nlohmann::json result_json(const ReplayResult& result) {
-  nlohmann::json j = {{"identical", result.identical()}, {"ticks", result.ticks},
-                      {"differing_ticks", result.differing_ticks}, {"problems", result.problems}};
+  nlohmann::json j = {{"identical", result.identical()},
+                      {"ticks", result.ticks},
+                      {"differing_ticks", result.differing_ticks},
+                      {"problems", result.problems}};
   if (result.first)
-    j["first"] = {{"tick", result.first->tick}, {"t_s", result.first->t_s}, {"field", result.first->field},
-                  {"recorded", result.first->recorded}, {"replayed", result.first->replayed}};
+    j["first"] = {{"tick", result.first->tick},
+                  {"t_s", result.first->t_s},
+                  {"field", result.first->field},
+                  {"recorded", result.first->recorded},
+                  {"replayed", result.first->replayed}};
   return j;
 }
 
@@ -78,8 +88,8 @@ void print_text(const ReplayResult& result) {
   const ReplayDifference& d = *result.first;
   char t[32];
   std::snprintf(t, sizeof t, "%.3f", d.t_s);
-  std::cout << "different: first at tick " << d.tick << " (t " << t << " s): " << d.field << " recorded "
-            << d.recorded << ", replayed " << d.replayed << "\n"
+  std::cout << "different: first at tick " << d.tick << " (t " << t << " s): " << d.field << " recorded " << d.recorded
+            << ", replayed " << d.replayed << "\n"
             << result.differing_ticks << " of " << result.ticks << " ticks differ\n";
 }
 
@@ -94,8 +104,10 @@ int run_replay(const Args& args) {
     const ReplayArgs r = parse_replay_args(args);
     const std::filesystem::path flight = flight_path(r);
     const ReplayResult result = replay_flight(flight, other_config(r, flight));
-    if (r.json) std::cout << result_json(result).dump(2) << "\n";
-    else print_text(result);
+    if (r.json)
+      std::cout << result_json(result).dump(2) << "\n";
+    else
+      print_text(result);
     return result.identical() ? 0 : 1;
   } catch (const StoreError& e) {
     std::cerr << "semvtr replay: " << e.what() << "\n";

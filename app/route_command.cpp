@@ -11,8 +11,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "commands.hpp"
-#include "options.hpp"
 #include "frame_source.hpp"
+#include "options.hpp"
 #include "semvtr/core/config.hpp"
 #include "semvtr/core/route_audit.hpp"
 #include "semvtr/core/sequence_matcher.hpp"
@@ -32,7 +32,8 @@ constexpr const char* kRouteHelp =
     "localized flag as JSON lines. audit prints the route's weak stretches before it is flown\n"
     "(blind, few objects, look-alikes of a far part of the route; docs/api.md, Route audit), one\n"
     "line each, or with --json the whole audit with its self-similarity matrix; it exits 3 when a\n"
-    "finding is severe (a repeat may fix on the wrong place). teach-frames locks DATA as `semvtr serve` does, so it is\n"
+    "finding is severe (a repeat may fix on the wrong place). teach-frames locks DATA as `semvtr serve` does, so it "
+    "is\n"
     "refused while a server uses DATA; localize only reads and runs beside one.\n\noptions:\n"
     "  --every K           use every K-th frame (default 1)\n"
     "  --fps F             frame rate of an image folder, for timestamps (default 30)\n"
@@ -58,18 +59,30 @@ RouteArgs parse_route_args(const Args& args) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (parse_detector_option(args, i, r.detector)) continue;
-    if (a == "--name") r.name = option_value(args, i);
-    else if (a == "--route") r.route = option_value(args, i);
-    else if (a == "--video") r.video = option_value(args, i);
-    else if (a == "--frames") r.frames = option_value(args, i);
-    else if (a == "--data") r.data = option_value(args, i);
-    else if (a == "--profile") r.profile = option_value(args, i);
-    else if (a == "--config") r.config_file = option_value(args, i);
-    else if (a == "--audit-config") r.audit_config_file = option_value(args, i);
-    else if (a == "--json") r.json = true;
-    else if (a == "--every") r.every = int_value(args, i);
-    else if (a == "--fps") r.fps = number_value(args, i);
-    else throw std::invalid_argument("unknown argument '" + a + "' (see --help)");
+    if (a == "--name")
+      r.name = option_value(args, i);
+    else if (a == "--route")
+      r.route = option_value(args, i);
+    else if (a == "--video")
+      r.video = option_value(args, i);
+    else if (a == "--frames")
+      r.frames = option_value(args, i);
+    else if (a == "--data")
+      r.data = option_value(args, i);
+    else if (a == "--profile")
+      r.profile = option_value(args, i);
+    else if (a == "--config")
+      r.config_file = option_value(args, i);
+    else if (a == "--audit-config")
+      r.audit_config_file = option_value(args, i);
+    else if (a == "--json")
+      r.json = true;
+    else if (a == "--every")
+      r.every = int_value(args, i);
+    else if (a == "--fps")
+      r.fps = number_value(args, i);
+    else
+      throw std::invalid_argument("unknown argument '" + a + "' (see --help)");
   }
   if (r.every < 1) throw std::invalid_argument("--every must be at least 1");
   r.detector = checked_detector_config(r.detector);
@@ -126,8 +139,7 @@ int teach_frames(const RouteArgs& r) {
   std::unique_ptr<RouteWriter> writer;
   int skipped = 0;
   const int frames = for_each_scene(r, config, [&](const Frame& f, Scene scene) {
-    if (!writer)
-      writer = store.create(id, r.name, {f.bgr.cols, f.bgr.rows}, to_json(config));
+    if (!writer) writer = store.create(id, r.name, {f.bgr.cols, f.bgr.rows}, to_json(config));
     if (static_cast<int>(scene.objects.size()) < config.mission.min_objects_per_keyframe) {
       ++skipped;
       return;
@@ -138,12 +150,16 @@ int teach_frames(const RouteArgs& r) {
     writer->append(keyframe, thumbnail(f.bgr));
   });
   if (!writer) throw std::invalid_argument("the source has no frame");
-  const nlohmann::json source = {{"video", r.video}, {"frames", r.frames}, {"every", r.every},
-                                 {"detector", to_json(r.detector)}};
+  const nlohmann::json source = {
+      {"video", r.video}, {"frames", r.frames}, {"every", r.every}, {"detector", to_json(r.detector)}};
   const RouteManifest m = writer->finish({{"taught_from", source}});
-  std::cout << nlohmann::json{{"route", m.id}, {"name", m.name},
-                              {"keyframes", m.keyframe_count}, {"frames", frames},
-                              {"skipped_few_objects", skipped}}.dump() << "\n";
+  std::cout << nlohmann::json{{"route", m.id},
+                              {"name", m.name},
+                              {"keyframes", m.keyframe_count},
+                              {"frames", frames},
+                              {"skipped_few_objects", skipped}}
+                   .dump()
+            << "\n";
   return m.keyframe_count > 0 ? 0 : 1;
 }
 
@@ -154,15 +170,19 @@ int localize(const RouteArgs& r) {
   // a record being appended reads as a torn tail, a removed route as not found).
   const LoadedRoute loaded = RouteStore(r.data).load(r.route);
   for (const auto& w : loaded.warnings) std::cerr << "semvtr route localize: " << w << "\n";
-  SequenceMatcher matcher(std::make_shared<const Route>(loaded.route), config.matcher,
-                          config.similarity);
+  SequenceMatcher matcher(std::make_shared<const Route>(loaded.route), config.matcher, config.similarity);
   for_each_scene(r, config, [&](const Frame& f, const Scene& scene) {
     const MatchResult m = matcher.add_observation(scene);
-    std::cout << nlohmann::json{{"frame", f.index}, {"t", f.t_s},
+    std::cout << nlohmann::json{{"frame", f.index},
+                                {"t", f.t_s},
                                 {"objects", scene.objects.size()},
-                                {"keyframe", m.index.value}, {"score", m.score},
-                                {"localized", m.localized}, {"margin", m.margin},
-                                {"velocity", m.velocity}}.dump() << "\n";
+                                {"keyframe", m.index.value},
+                                {"score", m.score},
+                                {"localized", m.localized},
+                                {"margin", m.margin},
+                                {"velocity", m.velocity}}
+                     .dump()
+              << "\n";
   });
   return 0;
 }
@@ -188,8 +208,8 @@ int audit(const RouteArgs& r) {
     std::cout << out.dump() << "\n";
   } else {
     const auto worst = a.worst();
-    std::cout << "route " << loaded.manifest.id << ": " << loaded.route.size() << " keyframes, "
-              << a.findings.size() << " findings" << (worst ? ", worst " + std::string(to_string(*worst)) : "") << "\n";
+    std::cout << "route " << loaded.manifest.id << ": " << loaded.route.size() << " keyframes, " << a.findings.size()
+              << " findings" << (worst ? ", worst " + std::string(to_string(*worst)) : "") << "\n";
     for (const auto& f : a.findings)
       std::cout << to_string(f.severity) << " " << to_string(f.kind) << " " << f.first << "-" << f.last << ": "
                 << f.what << "; " << f.action << "\n";

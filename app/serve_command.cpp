@@ -87,7 +87,8 @@ template <class Read> auto read_json_file(const std::string& flag, const std::st
 }
 
 bebop::BebopConfig bebop_config_file(const std::string& file) {
-  return read_json_file("--bebop-config", file, [](const nlohmann::json& j) { return bebop::bebop_config_from_json(j); });
+  return read_json_file("--bebop-config", file,
+                        [](const nlohmann::json& j) { return bebop::bebop_config_from_json(j); });
 }
 
 // --config: the mission's sections on top of the profile, and the link's "bebop" section, each
@@ -115,24 +116,32 @@ ServeArgs parse_serve_args(const Args& args) {
       if (out.detector_option.empty()) out.detector_option = a;
       continue;
     }
-    if (a == "--drone") out.drone = option_value(args, i);
-    else if (a == "--world") out.world_file = option_value(args, i);
-    else if (a == "--data") out.server.data_dir = option_value(args, i);
-    else if (a == "--bind") out.server.bind_address = option_value(args, i);
-    else if (a == "--web") out.server.web_dir = option_value(args, i);
-    else if (a == "--profile") out.profile = option_value(args, i);
-    else if (a == "--bebop-address") out.bebop_address = option_value(args, i);
+    if (a == "--drone")
+      out.drone = option_value(args, i);
+    else if (a == "--world")
+      out.world_file = option_value(args, i);
+    else if (a == "--data")
+      out.server.data_dir = option_value(args, i);
+    else if (a == "--bind")
+      out.server.bind_address = option_value(args, i);
+    else if (a == "--web")
+      out.server.web_dir = option_value(args, i);
+    else if (a == "--profile")
+      out.profile = option_value(args, i);
+    else if (a == "--bebop-address")
+      out.bebop_address = option_value(args, i);
     else if (a == "--bebop-config") {
       out.bebop = bebop_config_file(option_value(args, i));
       out.bebop_config_given = true;
-    } else if (a == "--config") out.config_file = option_value(args, i);
-    else if (a == "--flights-budget-mb") set_flights_budget(out.server.pipeline, number_value(args, i));
+    } else if (a == "--config")
+      out.config_file = option_value(args, i);
+    else if (a == "--flights-budget-mb")
+      set_flights_budget(out.server.pipeline, number_value(args, i));
     else if (a == "--flight-image-hz") {
       const double hz = number_value(args, i);
       if (!(hz >= 0 && hz <= 30)) throw std::invalid_argument("--flight-image-hz: expected 0..30");
       out.server.pipeline.flights.image_hz = hz;
-    }
-    else if (a == "--port") {
+    } else if (a == "--port") {
       const int port = int_value(args, i);
       if (port < 0 || port > 65535) throw std::invalid_argument("--port: expected 0..65535");
       out.server.port = static_cast<std::uint16_t>(port);
@@ -149,7 +158,8 @@ ServeArgs parse_serve_args(const Args& args) {
   if (out.bebop_address) out.bebop.address = *out.bebop_address;  // the flag wins over a file
   // The files are found before anything connects, and every error names where it looked.
   if (out.drone == "bebop" || out.model_given) out.detector = checked_detector_config(out.detector);
-  if (out.server.web_dir.empty()) out.server.web_dir = server::default_web_dir();
+  if (out.server.web_dir.empty())
+    out.server.web_dir = server::default_web_dir();
   else if (!fs::exists(out.server.web_dir / "index.html"))  // used as given: the API still serves
     std::cerr << "semvtr serve: --web '" << out.server.web_dir.string()
               << "' has no index.html: the console will not load\n";

@@ -52,10 +52,14 @@ int generate(const Args& args) {
   int seed = -1;
   for (std::size_t i = 1; i < args.size(); ++i) {
     if (args[i] == "--help" || args[i] == "-h") return std::cout << kUsage, 0;
-    if (args[i] == "--kind") kind = option_value(args, i);
-    else if (args[i] == "--seed") seed = int_value(args, i);
-    else if (args[i] == "--out") out = option_value(args, i);
-    else throw std::invalid_argument("unknown option '" + args[i] + "' (see --help)");
+    if (args[i] == "--kind")
+      kind = option_value(args, i);
+    else if (args[i] == "--seed")
+      seed = int_value(args, i);
+    else if (args[i] == "--out")
+      out = option_value(args, i);
+    else
+      throw std::invalid_argument("unknown option '" + args[i] + "' (see --help)");
   }
   if (kind.empty() || seed < 0) throw std::invalid_argument("--kind and --seed are required (see --help)");
   const std::string text = to_json(generate_world(kind_named(kind), static_cast<std::uint64_t>(seed))).dump(1) + "\n";
@@ -80,11 +84,16 @@ int render(const Args& args) {
   int seed = 1;
   for (std::size_t i = 1; i < args.size(); ++i) {
     if (args[i] == "--help" || args[i] == "-h") return std::cout << kUsage, 0;
-    if (args[i] == "--world") world = option_value(args, i);
-    else if (args[i] == "--at") at = option_value(args, i);
-    else if (args[i] == "--out") out = option_value(args, i);
-    else if (args[i] == "--seed") seed = int_value(args, i);
-    else throw std::invalid_argument("unknown option '" + args[i] + "' (see --help)");
+    if (args[i] == "--world")
+      world = option_value(args, i);
+    else if (args[i] == "--at")
+      at = option_value(args, i);
+    else if (args[i] == "--out")
+      out = option_value(args, i);
+    else if (args[i] == "--seed")
+      seed = int_value(args, i);
+    else
+      throw std::invalid_argument("unknown option '" + args[i] + "' (see --help)");
   }
   if (world.empty() || at.empty() || out.empty())
     throw std::invalid_argument("--world, --at and --out are required (see --help)");

@@ -47,9 +47,9 @@ struct DarknetNet {
 
   void conv(int filters, int kernel, int stride = 1, bool linear = false) {
     const int in = channels.empty() ? 3 : channels.back();
-    cfg << "[convolutional]\n" << (linear ? "" : "batch_normalize=1\n") << "filters=" << filters
-        << "\nsize=" << kernel << "\nstride=" << stride << "\npad=1\nactivation="
-        << (linear ? "linear" : "leaky") << "\n\n";
+    cfg << "[convolutional]\n"
+        << (linear ? "" : "batch_normalize=1\n") << "filters=" << filters << "\nsize=" << kernel
+        << "\nstride=" << stride << "\npad=1\nactivation=" << (linear ? "linear" : "leaky") << "\n\n";
     convs.push_back({filters, in, kernel, linear ? 0 : 1});
     channels.push_back(filters);
   }
@@ -81,8 +81,8 @@ struct DarknetNet {
   DetectorConfig write(const std::string& name, int size) {
     std::filesystem::create_directories(kWork);
     const auto base = kWork / name;
-    std::ofstream(base.string() + ".cfg")
-        << "[net]\nwidth=" << size << "\nheight=" << size << "\nchannels=3\n\n" << cfg.str();
+    std::ofstream(base.string() + ".cfg") << "[net]\nwidth=" << size << "\nheight=" << size << "\nchannels=3\n\n"
+                                          << cfg.str();
     std::ofstream w(base.string() + ".weights", std::ios::binary);
     const std::int32_t version[3] = {0, 2, 0};
     const std::uint64_t seen = 0;
@@ -114,13 +114,13 @@ DetectorConfig yolov3_tiny(int size) {
     n.conv(f, 3);
     n.maxpool(2);
   }
-  n.conv(512, 3);                       // 10
+  n.conv(512, 3);  // 10
   n.maxpool(1);
   n.conv(1024, 3);
-  n.conv(256, 1);                       // 13
+  n.conv(256, 1);  // 13
   n.conv(512, 3);
   n.conv(255, 1, 1, true);
-  n.yolo("3,4,5");                      // 16
+  n.yolo("3,4,5");  // 16
   n.route({13});
   n.conv(128, 1);
   n.upsample();
@@ -166,8 +166,12 @@ void BM_SsdMobileNetV2(benchmark::State& state) {
   c.labels_path = model_file(c.labels_path);
   run(state, c, static_cast<int>(state.range(1)));
 }
-BENCHMARK(BM_SsdMobileNetV2)->ArgNames({"float", "threads"})->ArgsProduct({{0, 1}, {1, 2}})
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_SsdMobileNetV2)
+    ->ArgNames({"float", "threads"})
+    ->ArgsProduct({{0, 1}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 // NanoDet's converted graph runs at any multiple of 32 (its resizes are by scale factors).
 void BM_NanoDet(benchmark::State& state) {
@@ -176,14 +180,22 @@ void BM_NanoDet(benchmark::State& state) {
   c.input_width = c.input_height = static_cast<int>(state.range(0));
   run(state, c, static_cast<int>(state.range(1)));
 }
-BENCHMARK(BM_NanoDet)->ArgNames({"size", "threads"})->ArgsProduct({{320, 416}, {1, 2}})
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_NanoDet)
+    ->ArgNames({"size", "threads"})
+    ->ArgsProduct({{320, 416}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 void BM_YoloV3Tiny(benchmark::State& state) {
   run(state, yolov3_tiny(static_cast<int>(state.range(0))), static_cast<int>(state.range(1)));
 }
-BENCHMARK(BM_YoloV3Tiny)->ArgNames({"size", "threads"})->ArgsProduct({{224, 320, 416}, {1, 2}})
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_YoloV3Tiny)
+    ->ArgNames({"size", "threads"})
+    ->ArgsProduct({{224, 320, 416}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 // The corrections before the network (detail/preprocess.hpp) alone, on dog.jpg as an 856x480
 // camera frame (the Bebop's), clean (0) or under photo-arena-dim's light (1: exposure 0.45, a
@@ -218,8 +230,12 @@ void BM_Corrections(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(detail::preprocess(frame, c));
   state.SetLabel(detail::describe_preprocess(c) + (state.range(1) ? ", dim frame" : ", clean frame"));
 }
-BENCHMARK(BM_Corrections)->ArgNames({"correction", "dim"})->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}})
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_Corrections)
+    ->ArgNames({"correction", "dim"})
+    ->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 }  // namespace
 

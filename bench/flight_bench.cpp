@@ -100,8 +100,10 @@ void BM_FlightSummary(benchmark::State& state) {
   const std::string id = record_flight(FlightStore(dir.path()), 10000);
   const FlightStore remembering(dir.path());
   for (auto _ : state) {
-    if (state.range(0)) benchmark::DoNotOptimize(remembering.summary(id));
-    else benchmark::DoNotOptimize(FlightStore(dir.path()).summary(id));  // a fresh store remembers nothing
+    if (state.range(0))
+      benchmark::DoNotOptimize(remembering.summary(id));
+    else
+      benchmark::DoNotOptimize(FlightStore(dir.path()).summary(id));  // a fresh store remembers nothing
   }
 }
 BENCHMARK(BM_FlightSummary)->ArgName("remembered")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);

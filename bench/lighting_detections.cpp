@@ -18,8 +18,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "detail/decode.hpp"
-#include "kept_detections.hpp"
 #include "detail/preprocess.hpp"
+#include "kept_detections.hpp"
 #include "semvtr/detector/detector.hpp"
 #include "semvtr/drone/simulator.hpp"
 #include "semvtr/drone/teach_path.hpp"
@@ -57,10 +57,14 @@ int main(int argc, char** argv) {
   std::string dump;  // a folder for the frames, as rendered and as each configuration corrects them
   for (int i = 3; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--poses" && i + 1 < argc) poses = std::stoi(argv[++i]);
-    else if (a == "--verbose") verbose = true;
-    else if (a == "--dump" && i + 1 < argc) dump = argv[++i];
-    else files.push_back(a);
+    if (a == "--poses" && i + 1 < argc)
+      poses = std::stoi(argv[++i]);
+    else if (a == "--verbose")
+      verbose = true;
+    else if (a == "--dump" && i + 1 < argc)
+      dump = argv[++i];
+    else
+      files.push_back(a);
   }
   if (argc < 3 || poses < 2) {
     std::cerr << "usage: lighting_detections TEACH REPEAT [--poses N] [--verbose] [--dump DIR] [DETECTOR.json ...]\n";
@@ -90,8 +94,8 @@ int main(int argc, char** argv) {
     if (!in) throw std::invalid_argument("cannot read '" + files[f] + "'");
     configs.push_back(detector_config_from_json(nlohmann::json::parse(in)));
   }
-  std::printf("%s -> %s, %d poses along %.1f m\n", teach_world.name.c_str(), repeat_world.name.c_str(),
-              poses, teach.path().length_m());
+  std::printf("%s -> %s, %d poses along %.1f m\n", teach_world.name.c_str(), repeat_world.name.c_str(), poses,
+              teach.path().length_m());
   for (std::size_t f = 0; f < configs.size(); ++f) {
     auto detector = make_detector(configs[f]);
     int teach_total = 0, repeat_total = 0, kept_total = 0;
@@ -124,10 +128,11 @@ int main(int argc, char** argv) {
       by_class(on_teach, false);
       by_class(on_repeat, true);
     }
-    std::printf("teach %d detections (%.2f a frame), repeat %d (%.2f), kept %d (%.0f %% of the teach's); "
-                "preprocess %.2f ms a frame\n  per class teach/repeat:",
-                teach_total, double(teach_total) / poses, repeat_total, double(repeat_total) / poses, kept_total,
-                teach_total ? 100.0 * kept_total / teach_total : 0.0, preprocess_ms / (2 * poses));
+    std::printf(
+        "teach %d detections (%.2f a frame), repeat %d (%.2f), kept %d (%.0f %% of the teach's); "
+        "preprocess %.2f ms a frame\n  per class teach/repeat:",
+        teach_total, double(teach_total) / poses, repeat_total, double(repeat_total) / poses, kept_total,
+        teach_total ? 100.0 * kept_total / teach_total : 0.0, preprocess_ms / (2 * poses));
     for (const auto& [name, n] : per_class) std::printf(" %s %d/%d", name.c_str(), n.first, n.second);
     std::printf("\n");
   }

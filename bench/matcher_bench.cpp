@@ -70,6 +70,37 @@ void BM_Local(benchmark::State& state) {
   }
 }
 
+// Local updates on a route carrying N experiences (each the teach seen again, boxes jittered):
+// every cell is the best of N + 1 scenes.
+void BM_LocalExperiences(benchmark::State& state) {
+  const Fixture& f = fixture(static_cast<int>(state.range(0)));
+  Route route = *f.route;
+  std::mt19937_64 rng(11);
+  for (int e = 0; e < state.range(1); ++e) {
+    Experience x;
+    for (int k = 0; k < static_cast<int>(route.size()); ++k) {
+      Keyframe seen;
+      seen.scene = f.corridor.observe(k, rng, 3.0, 0.9);
+      x.keyframes.push_back(std::move(seen));
+    }
+    route.experiences.push_back(std::move(x));
+  }
+  SequenceMatcher matcher(std::make_shared<const Route>(std::move(route)), MatcherConfig{}, SimilarityConfig{});
+  std::size_t t = 0;
+  for (; t < 20; ++t) matcher.add_observation(f.observations[t]);
+  if (!matcher.last() || !matcher.last()->localized) state.SkipWithError("did not localize");
+  for (auto _ : state) {
+    const auto r = matcher.add_observation(f.observations[t % f.observations.size()]);
+    if (++t % f.observations.size() == 0) {
+      state.PauseTiming();
+      matcher.reset();
+      for (t = 0; t < 20; ++t) matcher.add_observation(f.observations[t]);
+      state.ResumeTiming();
+    }
+    benchmark::DoNotOptimize(r);
+  }
+}
+
 // The authors' method done the straightforward way: window 5, slopes -2..4 step 0.25, best-match
 // scene score against every keyframe for the new observation, every line summed.
 void BM_BruteForce(benchmark::State& state) {
@@ -107,5 +138,6 @@ void BM_Audit(benchmark::State& state) {
 BENCHMARK(BM_Audit)->Args({290, 50})->Args({3000, 50})->Args({3000, 3})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Global)->Arg(290)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Local)->Arg(290)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LocalExperiences)->Args({290, 0})->Args({290, 1})->Args({290, 10})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BruteForce)->Arg(290)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -10,7 +10,8 @@ namespace semvtr::bench {
 class ScratchDir {
  public:
   explicit ScratchDir(const std::string& tag)
-      : path_(std::filesystem::temp_directory_path() / ("semvtr-" + tag + "-" + std::to_string(std::random_device{}()))) {}
+      : path_(std::filesystem::temp_directory_path() /
+              ("semvtr-" + tag + "-" + std::to_string(std::random_device{}()))) {}
   ~ScratchDir() {
     std::error_code ignored;
     std::filesystem::remove_all(path_, ignored);

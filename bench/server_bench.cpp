@@ -71,8 +71,10 @@ int main(int argc, char** argv) {
   if (const int child = run_clients_if_asked(argc, argv); child >= 0) return child;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--observers" && i + 1 < argc) observers = std::stoi(argv[++i]);
-    else if (a == "--seconds" && i + 1 < argc) seconds = std::stoi(argv[++i]);
+    if (a == "--observers" && i + 1 < argc)
+      observers = std::stoi(argv[++i]);
+    else if (a == "--seconds" && i + 1 < argc)
+      seconds = std::stoi(argv[++i]);
     else {
       std::cerr << "usage: server_bench [--observers N] [--seconds S]\n";
       return 2;
@@ -120,8 +122,8 @@ int main(int argc, char** argv) {
 
   std::printf("pipeline period nominal %.1f ms (simulator at %.0f Hz), %d s windows, repeat state %s\n\n", nominal_ms,
               drone->world().detector.rate_hz, seconds, state.get<std::string>().c_str());
-  std::printf("| %-22s | %6s | %7s | %7s | %7s | %7s | %7s | %7s |\n", "clients", "ticks", "p50 ms", "p99 ms",
-              "max ms", "jit p50", "jit p99", "CPU");
+  std::printf("| %-22s | %6s | %7s | %7s | %7s | %7s | %7s | %7s |\n", "clients", "ticks", "p50 ms", "p99 ms", "max ms",
+              "jit p50", "jit p99", "CPU");
   std::printf("|%s|%s|%s|%s|%s|%s|%s|%s|\n", std::string(24, '-').c_str(), std::string(8, '-').c_str(),
               std::string(9, '-').c_str(), std::string(9, '-').c_str(), std::string(9, '-').c_str(),
               std::string(9, '-').c_str(), std::string(9, '-').c_str(), std::string(9, '-').c_str());
@@ -129,7 +131,9 @@ int main(int argc, char** argv) {
   report((std::to_string(observers) + " observers (WS+MJPEG)").c_str(), loaded, nominal_ms);
   server->stop();
   drone->stop();
-  if (!std::getenv("SEMVTR_BENCH_KEEP")) std::filesystem::remove_all(data);
-  else std::printf("data kept in %s\n", data.c_str());
+  if (!std::getenv("SEMVTR_BENCH_KEEP"))
+    std::filesystem::remove_all(data);
+  else
+    std::printf("data kept in %s\n", data.c_str());
   return 0;
 }

@@ -16,7 +16,6 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/websocket.hpp>
 
-
 extern char** environ;
 
 namespace semvtr::bench {
@@ -58,7 +57,8 @@ int run_clients(unsigned short port, int n, const std::string& token, int second
   net::io_context ioc;
   const tcp::endpoint at(net::ip::make_address("127.0.0.1"), port);
   std::vector<std::unique_ptr<Observer>> observers;
-  const std::string video_request = "GET /api/video.mjpg HTTP/1.1\r\nHost: 127.0.0.1\r\nAuthorization: Bearer " + token + "\r\n\r\n";
+  const std::string video_request =
+      "GET /api/video.mjpg HTTP/1.1\r\nHost: 127.0.0.1\r\nAuthorization: Bearer " + token + "\r\n\r\n";
   for (int i = 0; i < n; ++i) {
     auto o = std::make_unique<Observer>(ioc);
     o->ws.next_layer().connect(at);
@@ -81,9 +81,13 @@ int run_clients(unsigned short port, int n, const std::string& token, int second
 
 pid_t spawn_observers(const char* argv0, unsigned short port, int n, const std::string& token, int seconds) {
   const std::string p = std::to_string(port), count = std::to_string(n), s = std::to_string(seconds);
-  std::vector<char*> child_argv = {const_cast<char*>(argv0), const_cast<char*>("--clients"), const_cast<char*>(p.c_str()),
-                                   const_cast<char*>(count.c_str()), const_cast<char*>(token.c_str()),
-                                   const_cast<char*>(s.c_str()), nullptr};
+  std::vector<char*> child_argv = {const_cast<char*>(argv0),
+                                   const_cast<char*>("--clients"),
+                                   const_cast<char*>(p.c_str()),
+                                   const_cast<char*>(count.c_str()),
+                                   const_cast<char*>(token.c_str()),
+                                   const_cast<char*>(s.c_str()),
+                                   nullptr};
   pid_t child = 0;
   if (posix_spawn(&child, "/proc/self/exe", nullptr, nullptr, child_argv.data(), environ) != 0)
     throw std::runtime_error("cannot start the observers");
@@ -118,7 +122,7 @@ double percentile(std::vector<double> v, double p) {
 }
 
 std::unique_ptr<server::Server> make_server(const std::filesystem::path& data, double time_scale,
-                                                    std::shared_ptr<SimulatedDrone>& drone) {
+                                            std::shared_ptr<SimulatedDrone>& drone) {
   const World world = default_world();
   SimulatedDroneOptions options;
   options.time_scale = time_scale;

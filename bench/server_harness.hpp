@@ -24,8 +24,8 @@ pid_t spawn_observers(const char* argv0, unsigned short port, int n, const std::
 // When argv asks for the child's side, runs it and returns its exit status; else -1.
 int run_clients_if_asked(int argc, char** argv);
 
-double cpu_seconds();       // of this process, user + system
-double resident_mib();      // VmRSS of this process
+double cpu_seconds();                                     // of this process, user + system
+double resident_mib();                                    // VmRSS of this process
 double percentile(std::vector<double> values, double p);  // p in 0..1, nearest rank below
 
 // The default world's simulator behind a server on an ephemeral port, one I/O thread.
@@ -33,8 +33,7 @@ std::unique_ptr<server::Server> make_server(const std::filesystem::path& data, d
                                             std::shared_ptr<SimulatedDrone>& drone);
 std::string mission_state(server::Server& server);
 
-template <class F>
-bool wait_for(F&& f, std::chrono::seconds timeout) {
+template <class F> bool wait_for(F&& f, std::chrono::seconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < deadline) {
     if (f()) return true;

@@ -38,11 +38,16 @@ Options parse(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
-    if (a == "--minutes" && has_value) o.minutes = std::stod(argv[++i]);
-    else if (a == "--observers" && has_value) o.observers = std::stoi(argv[++i]);
-    else if (a == "--time-scale" && has_value) o.time_scale = std::stod(argv[++i]);
-    else if (a == "--keep-routes" && has_value) o.keep_routes = std::stoi(argv[++i]);
-    else throw std::invalid_argument("usage: soak_bench [--minutes M] [--observers N] [--time-scale K] [--keep-routes R]");
+    if (a == "--minutes" && has_value)
+      o.minutes = std::stod(argv[++i]);
+    else if (a == "--observers" && has_value)
+      o.observers = std::stoi(argv[++i]);
+    else if (a == "--time-scale" && has_value)
+      o.time_scale = std::stod(argv[++i]);
+    else if (a == "--keep-routes" && has_value)
+      o.keep_routes = std::stoi(argv[++i]);
+    else
+      throw std::invalid_argument("usage: soak_bench [--minutes M] [--observers N] [--time-scale K] [--keep-routes R]");
   }
   return o;
 }
@@ -74,8 +79,7 @@ class TickWatch {
 };
 
 // Waits for `done` while sampling the ticks every second.
-template <class F>
-bool wait_sampling(TickWatch& watch, F&& done, std::chrono::seconds timeout) {
+template <class F> bool wait_sampling(TickWatch& watch, F&& done, std::chrono::seconds timeout) {
   const auto deadline = Clock::now() + timeout;
   while (Clock::now() < deadline) {
     watch.sample();
@@ -117,8 +121,10 @@ int main(int argc, char** argv) {
     const std::string name = "soak " + std::to_string(++cycles);
     server->pipeline().reset_simulator();
     const auto route = server->pipeline().teach(name, semvtr::server::Pilot::autopilot);
-    wait_sampling(watch, [&] { return mission_state(*server) == "teaching"; }, 20s);
-    const bool taught = wait_sampling(watch, [&] { return mission_state(*server) == "idle"; }, teach_limit);
+    wait_sampling(
+        watch, [&] { return mission_state(*server) == "teaching"; }, 20s);
+    const bool taught = wait_sampling(
+        watch, [&] { return mission_state(*server) == "idle"; }, teach_limit);
     if (!taught) {
       ++teach_failures;
       server->pipeline().stop_mission("soak: the teach did not end");
@@ -127,8 +133,10 @@ int main(int argc, char** argv) {
     routes.push_back(route.id);
     server->pipeline().reset_simulator();
     server->pipeline().repeat(route.id, std::nullopt, nlohmann::json::object());
-    wait_sampling(watch, [&] { return mission_state(*server) != "idle"; }, 20s);
-    wait_sampling(watch, [&] { return ended(mission_state(*server)); }, 4 * teach_limit);
+    wait_sampling(
+        watch, [&] { return mission_state(*server) != "idle"; }, 20s);
+    wait_sampling(
+        watch, [&] { return ended(mission_state(*server)); }, 4 * teach_limit);
     const std::string outcome = mission_state(*server);
     ++outcomes[outcome];
     if (!ended(outcome)) server->pipeline().stop_mission("soak: the repeat did not end");
@@ -154,7 +162,9 @@ int main(int argc, char** argv) {
   waitpid(child, nullptr, 0);
   std::filesystem::remove_all(data);
 
-  std::printf("\n| minutes | cycles | repeats finished | other outcomes | teach failures | ticks (expected) | late > 1.5 periods | longest period | RSS start / after cycle 1 / end / max |\n");
+  std::printf(
+      "\n| minutes | cycles | repeats finished | other outcomes | teach failures | ticks (expected) | late > 1.5 "
+      "periods | longest period | RSS start / after cycle 1 / end / max |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   std::string others;
   for (const auto& [k, v] : outcomes)

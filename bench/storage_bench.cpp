@@ -58,6 +58,25 @@ void BM_LoadRoute(benchmark::State& state) {
 }
 BENCHMARK(BM_LoadRoute)->Arg(290)->Arg(10'000)->Unit(benchmark::kMillisecond);
 
+// A route of 290 keyframes with N experiences (issue 20's bar: 10 load in under 5 ms): the
+// route and every experience, as a repeat loads them.
+void BM_LoadExperiences(benchmark::State& state) {
+  ScratchDir dir("storage-bench");
+  RouteStore store(dir.path());
+  Route route;
+  route.camera = {856, 480};
+  for (int i = 0; i < 290; ++i) route.keyframes.push_back(sample_keyframe(i, 8));
+  store.save("long", route, nlohmann::json::object());
+  Experience e;
+  for (int i = 0; i < 290; ++i) e.keyframes.push_back(sample_keyframe(i + 7, 8));
+  for (int n = 0; n < state.range(0); ++n) store.keep_experience("long", e);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(store.load("long"));
+    benchmark::DoNotOptimize(store.load_experiences("long"));
+  }
+}
+BENCHMARK(BM_LoadExperiences)->Arg(0)->Arg(1)->Arg(10)->Unit(benchmark::kMillisecond);
+
 // The console fetching every thumbnail of a route, one request each; `fresh` makes a new store
 // per request (nothing remembered between requests: what every request cost before the cache).
 void all_thumbnails(benchmark::State& state, bool fresh) {

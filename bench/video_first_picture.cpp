@@ -66,8 +66,8 @@ void table(VideoRefresh refresh, const char* name) {
     times.push_back(t.seconds);
   }
   std::sort(times.begin(), times.end());
-  std::printf("| %s | min / median / max | | %.3f / %.3f / %.3f |\n", name, times.front(),
-              times[times.size() / 2], times.back());
+  std::printf("| %s | min / median / max | | %.3f / %.3f / %.3f |\n", name, times.front(), times[times.size() / 2],
+              times.back());
 }
 
 }  // namespace

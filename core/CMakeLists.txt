@@ -9,6 +9,8 @@ add_library(semvtr_core
   src/flicker_filter.cpp
   src/label_vote.cpp
   src/scene_index.cpp
+  src/experience.cpp
+  src/experience_index.cpp
   src/line_search.cpp
   src/sequence_matcher.cpp
   src/camera_geometry.cpp
@@ -17,6 +19,7 @@ add_library(semvtr_core
   src/odometer.cpp
   src/mission.cpp
   src/route_audit.cpp
+  src/change_report.cpp
 )
 target_include_directories(semvtr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(semvtr_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -16,6 +16,7 @@ add_library(semvtr_drone
   src/world.cpp
   src/world_json.cpp
   src/world_generator.cpp
+  src/world_drift.cpp
   src/generator/catalogue.cpp
   src/generator/placement.cpp
   src/generator/indoor_layouts.cpp
@@ -45,6 +46,7 @@ add_library(semvtr_bebop
   src/bebop/frame.cpp
   src/bebop/command.cpp
   src/bebop/messages.cpp
+  src/bebop/airframe.cpp
   src/bebop/events.cpp
   src/bebop/network.cpp
   src/bebop/handshake.cpp

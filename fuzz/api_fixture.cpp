@@ -40,9 +40,7 @@ class IdleVehicle : public Vehicle, public SimulatorControl {
   const World world_ = default_world();
 };
 
-void write_file(const fs::path& path, std::string_view text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
+void write_file(const fs::path& path, std::string_view text) { std::ofstream(path, std::ios::binary) << text; }
 
 // What every fixture shares, made once: data/server/tokens.json with the fixed tokens, web/ with
 // an index page, and the secret beside web/. Removed at exit; in RAM when /dev/shm exists.
@@ -102,8 +100,8 @@ bool is_error_body(const json& body) {
 
 ApiFixture::ApiFixture(FlyingState vehicle_state)
     : store_(fresh_store(scratch().root / "data")),
-      pipeline_(std::make_unique<server::Pipeline>(std::make_shared<IdleVehicle>(vehicle_state),
-                                                   *store_, hub_, server::PipelineConfig{})),
+      pipeline_(std::make_unique<server::Pipeline>(std::make_shared<IdleVehicle>(vehicle_state), *store_, hub_,
+                                                   server::PipelineConfig{})),
       api_(std::make_unique<server::detail::Api>(*pipeline_, *store_, scratch().tokens, scratch().root / "web",
                                                  "fuzz")) {}
 

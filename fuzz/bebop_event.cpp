@@ -13,17 +13,28 @@ using namespace semvtr::bebop;
 
 // Reads one argument of XML type `type` and writes it back.
 void copy_argument(std::string_view type, CommandReader& r, CommandWriter& w) {
-  if (type == "u8") w.u8(r.u8());
-  else if (type == "i8") w.i8(r.i8());
-  else if (type == "u16") w.u16(r.u16());
-  else if (type == "i16") w.i16(r.i16());
-  else if (type == "u32") w.u32(r.u32());
-  else if (type == "i32" || type == "enum") w.i32(r.i32());
-  else if (type == "u64") w.u64(r.u64());
-  else if (type == "float") w.f32(r.f32());
-  else if (type == "double") w.f64(r.f64());
-  else if (type == "string") w.string(r.string());
-  else semvtr::fuzz::broken("an argument type the table should not have", __FILE__, __LINE__);
+  if (type == "u8")
+    w.u8(r.u8());
+  else if (type == "i8")
+    w.i8(r.i8());
+  else if (type == "u16")
+    w.u16(r.u16());
+  else if (type == "i16")
+    w.i16(r.i16());
+  else if (type == "u32")
+    w.u32(r.u32());
+  else if (type == "i32" || type == "enum")
+    w.i32(r.i32());
+  else if (type == "u64")
+    w.u64(r.u64());
+  else if (type == "float")
+    w.f32(r.f32());
+  else if (type == "double")
+    w.f64(r.f64());
+  else if (type == "string")
+    w.string(r.string());
+  else
+    semvtr::fuzz::broken("an argument type the table should not have", __FILE__, __LINE__);
 }
 
 const MessageSpec* spec_of(CommandId id) {
@@ -52,15 +63,12 @@ void check_reencodes(std::span<const std::uint8_t> payload) {
   FUZZ_CHECK(std::equal(again.begin(), again.end(), payload.begin()));
 }
 
-bool finite(const SettingRange& s) {
-  return std::isfinite(s.current) && std::isfinite(s.min) && std::isfinite(s.max);
-}
+bool finite(const SettingRange& s) { return std::isfinite(s.current) && std::isfinite(s.min) && std::isfinite(s.max); }
 
 void check_finite(const DroneState& s) {
   const semvtr::Telemetry& t = s.telemetry;
   FUZZ_CHECK(!t.battery_percent || std::isfinite(*t.battery_percent));
-  for (double v : {t.roll_rad, t.pitch_rad, t.yaw_rad, t.speed_x_mps, t.speed_y_mps,
-                   t.speed_z_mps, t.altitude_m})
+  for (double v : {t.roll_rad, t.pitch_rad, t.yaw_rad, t.speed_x_mps, t.speed_y_mps, t.speed_z_mps, t.altitude_m})
     FUZZ_CHECK(std::isfinite(v));
   FUZZ_CHECK(std::abs(t.yaw_rad) <= 3.1416);
   for (const auto& range : {s.max_tilt_deg, s.max_vertical_speed_mps, s.max_rotation_speed_dps})

@@ -25,8 +25,7 @@ void check_request(std::string_view text) {
   FUZZ_CHECK(is_port(r.d2c_port) && is_port(r.video_stream_port) && is_port(r.video_control_port));
   const HandshakeRequest again = decode_request(encode_request(r));
   FUZZ_CHECK(again.d2c_port == r.d2c_port && again.controller_type == r.controller_type &&
-             again.controller_name == r.controller_name &&
-             again.video_stream_port == r.video_stream_port &&
+             again.controller_name == r.controller_name && again.video_stream_port == r.video_stream_port &&
              again.video_control_port == r.video_control_port);
 }
 
@@ -46,8 +45,7 @@ void check_reply(std::string_view text) {
   }
   FUZZ_CHECK(integer_at(text, "status") == r.status);
   if (r.status != 0) return;
-  FUZZ_CHECK(is_port(r.c2d_port) && is_port(r.video_server_stream_port) &&
-             is_port(r.video_server_control_port));
+  FUZZ_CHECK(is_port(r.c2d_port) && is_port(r.video_server_stream_port) && is_port(r.video_server_control_port));
   if (const auto port = integer_at(text, "c2d_port")) FUZZ_CHECK(*port == r.c2d_port);
   const HandshakeReply again = decode_reply(encode_reply(r));
   FUZZ_CHECK(again.status == r.status && again.c2d_port == r.c2d_port &&

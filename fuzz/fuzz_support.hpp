@@ -62,8 +62,7 @@ class Input {
 
 }  // namespace semvtr::fuzz
 
-#define FUZZ_CHECK(condition) \
-  ((condition) ? void() : ::semvtr::fuzz::broken(#condition, __FILE__, __LINE__))
+#define FUZZ_CHECK(condition) ((condition) ? void() : ::semvtr::fuzz::broken(#condition, __FILE__, __LINE__))
 
 // Defined by each harness: one input, 0 always (a finding aborts instead).
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);

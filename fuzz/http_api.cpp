@@ -14,7 +14,8 @@ using namespace semvtr;
 using server::detail::HttpRequest;
 
 bool is_token_char(char c) {
-  return std::isalnum(static_cast<unsigned char>(c)) || std::string_view("!#$%&'*+-.^_`|~").find(c) != std::string_view::npos;
+  return std::isalnum(static_cast<unsigned char>(c)) ||
+         std::string_view("!#$%&'*+-.^_`|~").find(c) != std::string_view::npos;
 }
 
 // Keeps only what Beast's parser lets through: a method of token characters, a target without
@@ -35,13 +36,20 @@ struct FuzzRequest {
 
 void set_header(FuzzRequest& r, std::string name, std::string value) {
   for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (name == "authorization") r.http.authorization = value;
-  else if (name == "cookie") r.http.cookie = value;
-  else if (name == "content-type") r.http.content_type = value;
-  else if (name == "origin") r.http.origin = value;
-  else if (name == "host") r.http.host = value;
-  else if (name == "upgrade") r.upgrade = value == "websocket";
-  else if (name == "x-fuzz-flying") r.flying = value == "1";
+  if (name == "authorization")
+    r.http.authorization = value;
+  else if (name == "cookie")
+    r.http.cookie = value;
+  else if (name == "content-type")
+    r.http.content_type = value;
+  else if (name == "origin")
+    r.http.origin = value;
+  else if (name == "host")
+    r.http.host = value;
+  else if (name == "upgrade")
+    r.upgrade = value == "websocket";
+  else if (name == "x-fuzz-flying")
+    r.flying = value == "1";
 }
 
 FuzzRequest request_of(fuzz::Input& in) {
@@ -77,8 +85,8 @@ std::string percent_decoded(const std::string& s) {
 
 // What the request carried, as the API read it: a response may quote any of it.
 std::string carried(const HttpRequest& h) {
-  return h.method + "\n" + h.target + "\n" + percent_decoded(h.target) + "\n" + h.authorization + "\n" +
-         h.cookie + "\n" + h.content_type + "\n" + h.origin + "\n" + h.host + "\n" + h.body;
+  return h.method + "\n" + h.target + "\n" + percent_decoded(h.target) + "\n" + h.authorization + "\n" + h.cookie +
+         "\n" + h.content_type + "\n" + h.origin + "\n" + h.host + "\n" + h.body;
 }
 
 }  // namespace
@@ -93,7 +101,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!r.upgrade) return 0;
   // What the session does before it hands a connection to the WebSocket stream.
   const auto auth = api.authorize(r.http, server::detail::Role::observer, true);
-  if (auth.refusal) fuzz::check_response(*auth.refusal, quoted);
-  else fuzz::check_stream_message(api.hello(auth.role));
+  if (auth.refusal)
+    fuzz::check_response(*auth.refusal, quoted);
+  else
+    fuzz::check_stream_message(api.hello(auth.role));
   return 0;
 }

@@ -29,8 +29,7 @@ void check_decode(const std::uint8_t* data, std::size_t size) {
   FUZZ_CHECK(std::equal(again.begin(), again.end(), record.begin() + kRecordHeaderSize));
 }
 
-template <class T>
-T number(fuzz::Input& in) {
+template <class T> T number(fuzz::Input& in) {
   T v{};
   const auto bytes = in.take(sizeof v);
   std::memcpy(&v, bytes.data(), bytes.size());
@@ -61,9 +60,8 @@ bool storable(const Keyframe& k) {
   if (const auto& p = k.T_world_body)
     ok = ok && std::isfinite(p->x) && std::isfinite(p->y) && std::isfinite(p->z) && std::isfinite(p->yaw);
   for (const Detection& d : k.scene.objects)
-    ok = ok && d.class_id >= 0 && d.class_id <= 255 && std::isfinite(d.confidence) &&
-         std::isfinite(d.box.x1) && std::isfinite(d.box.y1) && std::isfinite(d.box.x2) &&
-         std::isfinite(d.box.y2);
+    ok = ok && d.class_id >= 0 && d.class_id <= 255 && std::isfinite(d.confidence) && std::isfinite(d.box.x1) &&
+         std::isfinite(d.box.y1) && std::isfinite(d.box.x2) && std::isfinite(d.box.y2);
   return ok;
 }
 
@@ -74,8 +72,8 @@ bool near(float decoded, float original, float lo, float hi, float tolerance) {
 void check_object(const Detection& out, const Detection& in) {
   FUZZ_CHECK(out.class_id == in.class_id && out.class_name == coco_class_name(in.class_id));
   FUZZ_CHECK(near(out.confidence, in.confidence, 0, 1, 0.5f / 255 + 1e-6f));
-  for (const auto& [o, i] : {std::pair{out.box.x1, in.box.x1}, {out.box.y1, in.box.y1},
-                            {out.box.x2, in.box.x2}, {out.box.y2, in.box.y2}})
+  for (const auto& [o, i] :
+       {std::pair{out.box.x1, in.box.x1}, {out.box.y1, in.box.y1}, {out.box.x2, in.box.x2}, {out.box.y2, in.box.y2}})
     FUZZ_CHECK(near(o, i, kBoxMinPx, kBoxMaxPx, 0.25f + 1e-3f));  // + float rounding of v + 2048
 }
 
@@ -91,8 +89,7 @@ void check_encode(fuzz::Input& in) {
   FUZZ_CHECK(storable(k));
   const Keyframe out = decode_keyframe(payload.data(), payload.size());
   FUZZ_CHECK(out.timestamp_s == k.timestamp_s && out.T_world_body == k.T_world_body &&
-             out.heading_rad == k.heading_rad && out.altitude_m == k.altitude_m &&
-             out.odometer_m == k.odometer_m);
+             out.heading_rad == k.heading_rad && out.altitude_m == k.altitude_m && out.odometer_m == k.odometer_m);
   FUZZ_CHECK(out.scene.objects.size() == k.scene.objects.size());
   for (std::size_t i = 0; i < k.scene.objects.size(); ++i) check_object(out.scene.objects[i], k.scene.objects[i]);
 }

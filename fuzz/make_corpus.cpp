@@ -8,8 +8,8 @@
 #include <string>
 
 #include "detail/manifest_json.hpp"
-#include "semvtr/drone/bebop/messages.hpp"
 #include "semvtr/drone/bebop/handshake.hpp"
+#include "semvtr/drone/bebop/messages.hpp"
 #include "semvtr/drone/bebop/rtp.hpp"
 #include "semvtr/storage/keyframe_codec.hpp"
 
@@ -38,27 +38,30 @@ void append_chunk(Bytes& out, const Bytes& chunk) {
 
 void bebop_seeds() {
   Bytes datagram;
-  append_frame(datagram, {DataType::data_with_ack, buffer_id::d2c_event, 3, msg::flying_state_changed(FlyingStateCode::hovering)});
+  append_frame(datagram, {DataType::data_with_ack, buffer_id::d2c_event, 3,
+                          msg::flying_state_changed(FlyingStateCode::hovering)});
   append_frame(datagram, {DataType::data, buffer_id::d2c_navdata, 9, msg::attitude_changed(0.1f, -0.2f, 1.5f)});
   seed("bebop_frame", "events", datagram);
   seed("bebop_frame", "ack", encode_frame({DataType::ack, buffer_id::ack_of(buffer_id::c2d_ack), 1, {1}}));
   seed("bebop_frame", "ping", encode_frame({DataType::data, buffer_id::ping, 1, Bytes(8, 0)}));
   Bytes events;
-  for (const Bytes& e : {msg::battery_state_changed(87), msg::speed_changed(0.5f, -0.25f, 0.1f),
-                         msg::attitude_changed(0.1f, -0.2f, 1.5f), msg::altitude_changed(1.25),
-                         msg::setting_changed(ids::max_tilt_changed, 10, 5, 35),
-                         msg::product_version_changed("4.7.1", "HW_02"), msg::video_enable_changed(VideoStateCode::enabled),
-                         msg::camera_settings_changed(80, 35, -35, 35, -35), msg::alert_state_changed(AlertCode::low_battery)})
+  for (const Bytes& e :
+       {msg::battery_state_changed(87), msg::speed_changed(0.5f, -0.25f, 0.1f),
+        msg::attitude_changed(0.1f, -0.2f, 1.5f), msg::altitude_changed(1.25),
+        msg::setting_changed(ids::max_tilt_changed, 10, 5, 35), msg::product_version_changed("4.7.1", "HW_02"),
+        msg::video_enable_changed(VideoStateCode::enabled), msg::camera_settings_changed(80, 35, -35, 35, -35),
+        msg::alert_state_changed(AlertCode::low_battery)})
     append_chunk(events, e);
   seed("bebop_event", "events", events);
   seed("bebop_handshake", "request", encode_request({43210, "computer", "semvtr", 55004, 55005}));
   seed("bebop_handshake", "reply", encode_reply({0, 54321, 5004, 5005}));
-  seed("bebop_handshake", "node-bebop", std::string(R"({"d2c_port":"43210","controller_type":"pc","controller_name":"node-bebop"})"));
+  seed("bebop_handshake", "node-bebop",
+       std::string(R"({"d2c_port":"43210","controller_type":"pc","controller_name":"node-bebop"})"));
 }
 
 void rtp_seeds() {
-  const Bytes unit = {0, 0, 0, 1, 0x67, 0x42, 0x00, 0x1F, 0, 0, 0, 1, 0x68, 0xCE, 0x3C, 0x80,
-                      0, 0, 1, 0x65, 0x88, 0x84, 0x21, 0xA0, 0x11, 0x22, 0x33, 0x44, 0x55, 0x66};
+  const Bytes unit = {0,    0, 0, 1, 0x67, 0x42, 0x00, 0x1F, 0,    0,    0,    1,    0x68, 0xCE, 0x3C,
+                      0x80, 0, 0, 1, 0x65, 0x88, 0x84, 0x21, 0xA0, 0x11, 0x22, 0x33, 0x44, 0x55, 0x66};
   Bytes input{4};  // max_payload 7: the IDR slice goes as FU-A fragments
   append_chunk(input, unit);
   input.push_back(16);  // reorder window
@@ -70,8 +73,8 @@ void rtp_seeds() {
 
   // An intra refresh wave's start, no IDR: SPS, PPS, a recovery point SEI (recovery_frame_cnt
   // ue "011" = 2) and a P slice; then two P pictures, the second of them whole.
-  const Bytes wave = {0, 0, 0, 1, 0x67, 0x42, 0x00, 0x1F, 0, 0, 0, 1, 0x68, 0xCE, 0x3C, 0x80,
-                      0, 0, 0, 1, 0x06, 0x06, 0x01, 0x71, 0x80, 0, 0, 0, 1, 0x41, 0x9A, 0x11};
+  const Bytes wave = {0, 0, 0, 1, 0x67, 0x42, 0x00, 0x1F, 0,    0, 0, 1, 0x68, 0xCE, 0x3C, 0x80,
+                      0, 0, 0, 1, 0x06, 0x06, 0x01, 0x71, 0x80, 0, 0, 0, 1,    0x41, 0x9A, 0x11};
   const Bytes p_picture = {0, 0, 0, 1, 0x41, 0x9A, 0x22};
   Bytes refresh{200};  // max_payload: every NAL unit in one datagram
   append_chunk(refresh, wave);
@@ -122,7 +125,8 @@ void storage_seeds() {
 void world_seeds(const fs::path& source_dir) {
   std::ifstream in(source_dir / "drone" / "worlds" / "sfu-arena.json");
   seed("world_json", "sfu-arena", std::string(std::istreambuf_iterator<char>(in), {}));
-  seed("world_json", "minimal", std::string(R"({"format":"semvtr-world/1","arena":{"min":[0,0],"max":[4,3],"ceiling_m":2.5},
+  seed("world_json", "minimal",
+       std::string(R"({"format":"semvtr-world/1","arena":{"min":[0,0],"max":[4,3],"ceiling_m":2.5},
 "walls":[{"from":[2,0],"to":[2,1],"height_m":2}],
 "objects":[{"id":"c","class":"chair","position":[1,2,0],"size":[0.5,0.5,0.9],"yaw_deg":0,"detectability":1}],
 "camera":{"width_px":640,"height_px":480,"hfov_deg":80,"pitch_deg":-5,"fps":30},
@@ -143,19 +147,24 @@ void api_seeds() {
       {"status", "GET /api/status\n" + obs + "\n"},
       {"route", "GET /api/routes/lab-loop\n" + obs + "\n"},
       {"keyframe", "GET /api/routes/lab-loop/keyframes/1\n" + obs + "\n"},
-      {"thumbnail", "GET /api/routes/lab-loop/keyframes/0/thumbnail.jpg\nCookie: semvtr_token=observer-token-0123456789abcdef\n\n"},
-      {"routes", "GET /api/routes\nCookie: a=b; semvtr_token=operator-token-0123456789abcdef\nOrigin: http://127.0.0.1:8080\nHost: 127.0.0.1:8080\n\n"},
+      {"thumbnail",
+       "GET /api/routes/lab-loop/keyframes/0/thumbnail.jpg\nCookie: semvtr_token=observer-token-0123456789abcdef\n\n"},
+      {"routes",
+       "GET /api/routes\nCookie: a=b; semvtr_token=operator-token-0123456789abcdef\nOrigin: "
+       "http://127.0.0.1:8080\nHost: 127.0.0.1:8080\n\n"},
       {"rename", "PATCH /api/routes/lab-loop\n" + op + json + "\n{\"name\":\"Lab loop 2\"}"},
       {"delete", "DELETE /api/routes/lab-loop\n" + op + "\n"},
       {"teach", "POST /api/teach\n" + op + json + "X-Fuzz-Flying: 1\n\n{\"name\":\"Hall\",\"pilot\":\"manual\"}"},
-      {"repeat", "POST /api/repeat\n" + op + json + "\n{\"route\":\"lab-loop\",\"profile\":\"paper\",\"config\":{\"matcher\":{\"window\":4}}}"},
+      {"repeat", "POST /api/repeat\n" + op + json +
+                     "\n{\"route\":\"lab-loop\",\"profile\":\"paper\",\"config\":{\"matcher\":{\"window\":4}}}"},
       {"land", "POST /api/drone/land\n" + op + "X-Fuzz-Flying: 1\n\n"},
       {"config", "GET /api/config?profile=paper\n" + obs + "\n"},
       {"world", "GET /api/world\n" + obs + "\n"},
       {"openapi", "GET /api/openapi.json\n" + obs + "\n"},
       {"static", "GET /js/app.js\n\n"},
       {"token-redirect", "GET /?token=observer-token-0123456789abcdef\n\n"},
-      {"upgrade", "GET /api/stream\nUpgrade: websocket\nOrigin: http://localhost:8080\nHost: localhost:8080\n" + obs + "\n"},
+      {"upgrade",
+       "GET /api/stream\nUpgrade: websocket\nOrigin: http://localhost:8080\nHost: localhost:8080\n" + obs + "\n"},
   };
   for (const auto& [name, text] : requests) seed("http_api", name, text);
   seed("ws_message", "operator-sticks", std::string("\x03") + R"({"type":"ping","id":7}

@@ -9,10 +9,9 @@ namespace {
 using namespace semvtr;
 
 bool same(const RouteManifest& a, const RouteManifest& b) {
-  return a.format_version == b.format_version && a.id == b.id && a.name == b.name &&
-         a.created_utc == b.created_utc && a.keyframe_count == b.keyframe_count &&
-         a.complete == b.complete && a.camera == b.camera && a.config == b.config &&
-         a.metadata == b.metadata;
+  return a.format_version == b.format_version && a.id == b.id && a.name == b.name && a.created_utc == b.created_utc &&
+         a.keyframe_count == b.keyframe_count && a.complete == b.complete && a.camera == b.camera &&
+         a.config == b.config && a.metadata == b.metadata;
 }
 
 }  // namespace

@@ -97,18 +97,31 @@ struct Random {
   std::size_t below(std::size_t n) { return n == 0 ? 0 : static_cast<std::size_t>(next() % n); }
 };
 
-constexpr std::uint8_t kInteresting[] = {0, 1, 0x7F, 0x80, 0xFF, '%', '"', '\\', '\n', '{', '}', '[', ']', ':', '0', '-'};
+constexpr std::uint8_t kInteresting[] = {0,    1,   0x7F, 0x80, 0xFF, '%', '"', '\\',
+                                         '\n', '{', '}',  '[',  ']',  ':', '0', '-'};
 
 void mutate_once(Bytes& b, const Bytes& other, Random& r) {
   const std::size_t at = r.below(b.size() + 1), n = 1 + r.below(8);
   switch (r.below(7)) {
-    case 0: if (at < b.size()) b[at] ^= static_cast<std::uint8_t>(1u << r.below(8)); break;
-    case 1: if (at < b.size()) b[at] = static_cast<std::uint8_t>(r.next()); break;
-    case 2: if (at < b.size()) b[at] = kInteresting[r.below(std::size(kInteresting))]; break;
-    case 3: b.insert(b.begin() + static_cast<std::ptrdiff_t>(at), static_cast<std::uint8_t>(r.next())); break;
-    case 4: b.erase(b.begin() + static_cast<std::ptrdiff_t>(at), b.begin() + static_cast<std::ptrdiff_t>(std::min(b.size(), at + n))); break;
+    case 0:
+      if (at < b.size()) b[at] ^= static_cast<std::uint8_t>(1u << r.below(8));
+      break;
+    case 1:
+      if (at < b.size()) b[at] = static_cast<std::uint8_t>(r.next());
+      break;
+    case 2:
+      if (at < b.size()) b[at] = kInteresting[r.below(std::size(kInteresting))];
+      break;
+    case 3:
+      b.insert(b.begin() + static_cast<std::ptrdiff_t>(at), static_cast<std::uint8_t>(r.next()));
+      break;
+    case 4:
+      b.erase(b.begin() + static_cast<std::ptrdiff_t>(at),
+              b.begin() + static_cast<std::ptrdiff_t>(std::min(b.size(), at + n)));
+      break;
     case 5: {  // repeats a piece
-      const Bytes piece(b.begin() + static_cast<std::ptrdiff_t>(at), b.begin() + static_cast<std::ptrdiff_t>(std::min(b.size(), at + n)));
+      const Bytes piece(b.begin() + static_cast<std::ptrdiff_t>(at),
+                        b.begin() + static_cast<std::ptrdiff_t>(std::min(b.size(), at + n)));
       b.insert(b.begin() + static_cast<std::ptrdiff_t>(r.below(b.size() + 1)), piece.begin(), piece.end());
       break;
     }
@@ -150,9 +163,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> paths;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--mutations" && i + 1 < argc) mutations = std::stol(argv[++i]);
-    else if (a == "--seed" && i + 1 < argc) seed = std::stoull(argv[++i]);
-    else paths.push_back(a);
+    if (a == "--mutations" && i + 1 < argc)
+      mutations = std::stol(argv[++i]);
+    else if (a == "--seed" && i + 1 < argc)
+      seed = std::stoull(argv[++i]);
+    else
+      paths.push_back(a);
   }
   std::snprintf(g_crash_path, sizeof g_crash_path, "crash-%s", fs::path(argv[0]).filename().c_str());
   install_crash_handlers();

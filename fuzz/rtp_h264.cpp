@@ -57,9 +57,8 @@ void check_receive(semvtr::fuzz::Input& in) {
 
 // NAL unit types the depacketizer passes through alone (1..23); others are RTP's own.
 bool plain_nal_units(const NalList& nals) {
-  return std::all_of(nals.begin(), nals.end(), [](const Bytes& n) {
-    return (n[0] & 0x1F) >= 1 && (n[0] & 0x1F) <= 23;
-  });
+  return std::all_of(nals.begin(), nals.end(),
+                     [](const Bytes& n) { return (n[0] & 0x1F) >= 1 && (n[0] & 0x1F) <= 23; });
 }
 
 void check_round_trip(std::span<const std::uint8_t> unit, std::size_t max_payload) {

@@ -38,8 +38,8 @@ void check_models(const World& w) {
   const CameraModel& c = w.camera;
   FUZZ_CHECK(c.width_px > 0 && c.height_px > 0 && finite({c.hfov_deg, c.pitch_deg, c.fps}));
   const DetectorModel& d = w.detector;
-  FUZZ_CHECK(finite({d.rate_hz, d.recall, d.min_box_px, d.min_visible_fraction, d.bbox_sigma,
-                     d.confidence.mean, d.confidence.sigma, d.false_positives_per_frame}));
+  FUZZ_CHECK(finite({d.rate_hz, d.recall, d.min_box_px, d.min_visible_fraction, d.bbox_sigma, d.confidence.mean,
+                     d.confidence.sigma, d.false_positives_per_frame}));
   const VehicleModel& v = w.vehicle;
   FUZZ_CHECK(finite({v.max_speed_mps, v.max_yaw_rate_dps, v.response_time_s, v.drift_sigma_mps, v.radius_m}));
 }

@@ -16,6 +16,7 @@ PKGS=(
   opencv-doc  # OpenCV's sample photos in /usr/share/doc/opencv-doc/examples/data/ (opencv: pictures)
   chromium chromium-driver  # tests/web: the browser console's tests
   clang libclang-rt-14-dev llvm  # the fuzz preset: clang, libFuzzer's runtime, llvm-symbolizer
+  clang-format clang-tidy  # scripts/format.sh and scripts/check_tidy.sh (CI runs both)
 )
 # Node.js may come from elsewhere than Debian (its npm then ships inside nodejs): ask for the
 # Debian packages only when the commands are missing.

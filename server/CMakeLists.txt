@@ -4,6 +4,7 @@ add_library(semvtr_server
   src/hub.cpp
   src/teach_recording.cpp
   src/flight_recording.cpp
+  src/experience_recording.cpp
   src/mission_orders.cpp
   src/mission_runner.cpp
   src/pipeline.cpp

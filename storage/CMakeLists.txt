@@ -2,11 +2,14 @@
 add_library(semvtr_storage
   src/data_dir_lock.cpp
   src/durable_file.cpp
+  src/experience_store.cpp
   src/flight.cpp
   src/flight_reader.cpp
   src/flight_recorder.cpp
+  src/flight_changes.cpp
   src/flight_replay.cpp
   src/flight_store.cpp
+  src/flight_timeline.cpp
   src/keyframe_codec.cpp
   src/recovery.cpp
   src/route_id.cpp

@@ -28,20 +28,21 @@ semvtr_test(core_tests
   SOURCES core/json_reader_test.cpp core/config_test.cpp core/similarity_test.cpp core/sequence_matcher_test.cpp
           core/line_search_test.cpp core/scene_index_test.cpp
           core/funnel_controller_test.cpp core/lateral_offset_test.cpp core/mission_test.cpp
-          core/flicker_filter_test.cpp core/label_vote_test.cpp core/route_audit_test.cpp core/odometer_test.cpp
+          core/flicker_filter_test.cpp core/label_vote_test.cpp core/experience_test.cpp core/route_audit_test.cpp core/odometer_test.cpp
+          core/change_report_test.cpp
   LIBS semvtr_core)
 target_include_directories(core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 
 semvtr_test(sim_tests
   SOURCES sim/world_test.cpp sim/simulator_test.cpp sim/teach_path_test.cpp
-          sim/simulated_drone_test.cpp sim/world_generator_test.cpp
+          sim/simulated_drone_test.cpp sim/world_generator_test.cpp sim/world_drift_test.cpp
           sim/picture_world_test.cpp sim/render_test.cpp
   LIBS semvtr_drone nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
 
 semvtr_test(bebop_tests
   SOURCES bebop/protocol_test.cpp bebop/xml_ids_test.cpp bebop/link_test.cpp
     bebop/video_test.cpp bebop/handshake_test.cpp bebop/fake_bebop_test.cpp
-    bebop/start_up_test.cpp bebop/reconnect_test.cpp bebop/h264_refresh_test.cpp
+    bebop/start_up_test.cpp bebop/reconnect_test.cpp bebop/h264_refresh_test.cpp bebop/airframe_test.cpp
   LIBS semvtr_bebop Boost::headers opencv_core opencv_imgproc)
 target_include_directories(bebop_tests PRIVATE ${PROJECT_SOURCE_DIR}/drone/src)  # the codec in detail/
 
@@ -52,7 +53,8 @@ semvtr_test(datafiles_tests
 semvtr_test(storage_tests
   SOURCES storage/store_fixtures.cpp storage/keyframe_codec_test.cpp storage/route_store_test.cpp
           storage/recovery_test.cpp storage/recover_test.cpp storage/lock_test.cpp
-          storage/durable_file_test.cpp storage/flight_test.cpp
+          storage/durable_file_test.cpp storage/flight_test.cpp storage/flight_changes_test.cpp
+          storage/experience_store_test.cpp
   LIBS semvtr_storage)
 
 # kill -9 of a real `semvtr serve` mid-teach, then a restart (the store reads what is on disk).
@@ -65,7 +67,7 @@ add_dependencies(crash_tests semvtr)
 # The experiment runner with a real detector in the loop: its timing model, a fake detector, the
 # progress line.
 semvtr_test(experiment_detector_tests
-  SOURCES app/detector_schedule_test.cpp app/real_detector_test.cpp app/progress_test.cpp
+  SOURCES app/detector_schedule_test.cpp app/real_detector_test.cpp app/progress_test.cpp app/change_truth_test.cpp
   LIBS semvtr_experiment nlohmann_json::nlohmann_json)
 
 # The real CNN in the experiment loop: seconds of network time a case (`ctest -LE slow` skips it).
@@ -108,6 +110,12 @@ if(SEMVTR_NODE AND SEMVTR_CHROMIUM)
     COMMAND ${SEMVTR_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web/link.mjs $<TARGET_FILE:semvtr>)
   set_tests_properties(web_bebop_link PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 endif()
+# eslint over web/js and tests/web (eslint.config.mjs, scripts/lint_web.sh); skipped (77) where
+# tests/web/setup.sh has not installed it. About 4 s.
+if(SEMVTR_NODE)
+  add_test(NAME web_lint COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/lint_web.sh)
+  set_tests_properties(web_lint PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()
 
 # An independent client flies the fake: hybridgroup's node-bebop from npm (tests/bebop/node_client,
 # installed by its setup.sh, here as the fixture). node-bebop hardcodes the drone's ports (it
@@ -133,7 +141,7 @@ semvtr_test(server_tests
           server/mission_test.cpp server/bebop_e2e_test.cpp server/detector_telemetry_test.cpp
           server/connection_test.cpp server/boundary_test.cpp
           server/route_recorder_test.cpp server/fault_test.cpp server/teach_start_test.cpp
-          server/api_dispatch_test.cpp server/audit_test.cpp server/flights_test.cpp
+          server/api_dispatch_test.cpp server/audit_test.cpp server/flights_test.cpp server/experiences_test.cpp
   LIBS semvtr_server semvtr_bebop semvtr_detector Boost::headers Threads::Threads opencv_core)
 # boundary_test runs the io loop of server/src/detail directly.
 target_include_directories(server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
@@ -153,6 +161,7 @@ add_dependencies(fullstack_tests semvtr)
 
 semvtr_test(experiment_tests
   SOURCES app/experiment_test.cpp app/lateral_estimate_test.cpp app/worlds_test.cpp app/replay_test.cpp
+          app/sequence_test.cpp
   LIBS semvtr_experiment)
 # replay_test.cpp also runs `semvtr replay` for its exit codes.
 target_compile_definitions(experiment_tests PRIVATE SEMVTR_BINARY="$<TARGET_FILE:semvtr>")

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include <opencv2/core/utility.hpp>
 
@@ -26,7 +27,9 @@ template <class F> double elapsed_ms(F&& f) {
 }  // namespace
 
 DetectorFeed::DetectorFeed(const World& world, const DetectorInLoop* real)
-    : real_(real), step_s_(step_of(world, real != nullptr)) {
+    : real_(real),
+      step_s_(step_of(world, real != nullptr)),
+      delay_steps_(static_cast<long>(std::ceil(world.camera.latency_ms / 1000.0 / step_s_ - 1e-9))) {
   if (real_) schedule_.emplace(real_->timing, step_s_);
 }
 
@@ -38,6 +41,17 @@ std::vector<Detection> DetectorFeed::read(Simulator& sim) {
 }
 
 std::optional<std::vector<Detection>> DetectorFeed::next(Simulator& sim) {
+  auto result = undelayed(sim);
+  if (delay_steps_ <= 0) return result;
+  const long k = delay_step_++;
+  if (result) delayed_.emplace_back(k + delay_steps_, std::move(*result));
+  if (delayed_.empty() || delayed_.front().first > k) return std::nullopt;
+  auto out = std::move(delayed_.front().second);
+  delayed_.pop_front();
+  return out;
+}
+
+std::optional<std::vector<Detection>> DetectorFeed::undelayed(Simulator& sim) {
   if (!schedule_) return read(sim);
   const long k = step_++;
   const DetectorSchedule::Step s = schedule_->next();

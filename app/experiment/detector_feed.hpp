@@ -1,6 +1,7 @@
 #pragma once
 // What the mission reads at each simulation step: the world's detector model at its rate, or a
-// real Detector reading rendered frames on the timing model of detector_schedule.hpp.
+// real Detector reading rendered frames on the timing model of detector_schedule.hpp; either
+// seen camera.latency_ms late (the first step at or after), as the Bebop's video arrives.
 
 #include <deque>
 #include <optional>
@@ -26,17 +27,20 @@ class DetectorFeed {
   double step_s() const { return step_s_; }
   // Once per step, before the simulator steps: the detections reaching the mission now, if any.
   std::optional<std::vector<Detection>> next(Simulator& sim);
-  int frames() const { return frames_; }              // frames the detector read
-  long detections() const { return detections_; }     // objects it reported in them
+  int frames() const { return frames_; }           // frames the detector read
+  long detections() const { return detections_; }  // objects it reported in them
 
  private:
   std::vector<Detection> read(Simulator& sim);
+  std::optional<std::vector<Detection>> undelayed(Simulator& sim);
 
   const DetectorInLoop* real_;
   double step_s_;
   std::optional<DetectorSchedule> schedule_;
   long step_ = 0;
   std::deque<std::pair<long, std::vector<Detection>>> pending_;  // read step, its result
+  long delay_steps_ = 0, delay_step_ = 0;                        // the camera's latency, in steps
+  std::deque<std::pair<long, std::vector<Detection>>> delayed_;  // due step, the result
   int frames_ = 0;
   long detections_ = 0;
 };

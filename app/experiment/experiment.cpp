@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <atomic>
-#include <exception>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -15,6 +15,7 @@
 
 #include "semvtr/core/angles.hpp"
 #include "semvtr/core/mission.hpp"
+#include "semvtr/core/seed_mix.hpp"
 #include "semvtr/drone/repeat_start.hpp"
 #include "semvtr/drone/simulator.hpp"
 #include "semvtr/drone/teach_path.hpp"
@@ -22,14 +23,6 @@
 
 namespace semvtr::experiment {
 namespace {
-
-// Seeds for the start draw and the simulator of trial k, decorrelated from each other.
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 // Progress along the taught path of the true pose: acquired at the earliest stretch of the path
 // (from the last progress on) that the vehicle is near, since a repeat goes on from where it is
@@ -70,15 +63,15 @@ VehicleState own_state(const Simulator& sim, bool with_pose) {
   return own_state(sim.telemetry(), with_pose ? std::optional<Pose>(sim.pose()) : std::nullopt);
 }
 
-nlohmann::json pose_json(const Pose& p) {
-  return {{"x", p.x}, {"y", p.y}, {"z", p.z}, {"yaw_deg", rad_to_deg(p.yaw)}};
-}
+nlohmann::json pose_json(const Pose& p) { return {{"x", p.x}, {"y", p.y}, {"z", p.z}, {"yaw_deg", rad_to_deg(p.yaw)}}; }
 
 void log_tick(std::ostream& log, double t, const Pose& pose, double heading_rad, const Mission::Step& step) {
-  nlohmann::json j = {{"t", t}, {"pose", pose_json(pose)}, {"heading_deg", rad_to_deg(heading_rad)},
-                      {"state", to_string(step.state)}};
-  j["command"] = {{"forward", step.command.forward}, {"lateral", step.command.lateral},
-                  {"vertical", step.command.vertical}, {"yaw_rate", step.command.yaw_rate}};
+  nlohmann::json j = {
+      {"t", t}, {"pose", pose_json(pose)}, {"heading_deg", rad_to_deg(heading_rad)}, {"state", to_string(step.state)}};
+  j["command"] = {{"forward", step.command.forward},
+                  {"lateral", step.command.lateral},
+                  {"vertical", step.command.vertical},
+                  {"yaw_rate", step.command.yaw_rate}};
   if (step.repeat) {
     const auto& r = *step.repeat;
     j["localized"] = r.localized;
@@ -91,10 +84,11 @@ void log_tick(std::ostream& log, double t, const Pose& pose, double heading_rad,
     if (r.match && r.observation) {
       auto& scene = j["scene"] = nlohmann::json::array();  // what the matcher saw
       for (const auto& o : r.scene.objects)
-        scene.push_back({{"class", o.class_name}, {"box", {std::lround(o.box.x1), std::lround(o.box.y1),
-                                                           std::lround(o.box.x2), std::lround(o.box.y2)}}});
-      j["match"] = {{"index", r.match->index.value}, {"score", r.match->score},
-                    {"velocity", r.match->velocity}, {"margin", std::min(r.match->margin, 1e9)},
+        scene.push_back(
+            {{"class", o.class_name},
+             {"box", {std::lround(o.box.x1), std::lround(o.box.y1), std::lround(o.box.x2), std::lround(o.box.y2)}}});
+      j["match"] = {{"index", r.match->index.value},   {"score", r.match->score},
+                    {"velocity", r.match->velocity},   {"margin", std::min(r.match->margin, 1e9)},
                     {"localized", r.match->localized}, {"local", r.match->local}};
     }
     if (r.end_scale) j["end_scale"] = *r.end_scale;
@@ -122,9 +116,7 @@ std::unique_ptr<FlightRecorder> start_flight(const Options& options, const Route
   return FlightStore(options.record_dir).start(header, &route);
 }
 
-DetectorTiming timing_of(const DetectorRecord& r) {
-  return {r.latency_ms / 1000.0, 1.0 / r.rate_hz};
-}
+DetectorTiming timing_of(const DetectorRecord& r) { return {r.latency_ms / 1000.0, 1.0 / r.rate_hz}; }
 
 }  // namespace
 
@@ -143,8 +135,10 @@ DetectorRecord detector_record(const RealDetectorOptions& options, Detector& det
   r.rate_hz = options.rate_hz > 0 ? options.rate_hz : 1000.0 / std::max(1e-3, r.latency_ms);
   if (1000.0 / r.rate_hz < r.latency_ms - 1e-9) {
     char text[200];
-    std::snprintf(text, sizeof text, "a detector rate of %g frames/s is faster than a latency of %g ms allows with one "
-                  "frame in flight (at most %g): lower --detector-rate-hz", r.rate_hz, r.latency_ms, 1000.0 / r.latency_ms);
+    std::snprintf(text, sizeof text,
+                  "a detector rate of %g frames/s is faster than a latency of %g ms allows with one "
+                  "frame in flight (at most %g): lower --detector-rate-hz",
+                  r.rate_hz, r.latency_ms, 1000.0 / r.latency_ms);
     throw std::invalid_argument(text);
   }
   return r;
@@ -173,13 +167,14 @@ TeachResult teach(const World& world, const Config& config, std::uint64_t seed, 
   return out;
 }
 
-TrialResult run_trial(const World& world, const Route& route, const Config& config,
-                      std::uint64_t seed, std::ostream* log, const DetectorInLoop* real, FlightRecorder* flight) {
+TrialResult run_trial(const World& world, const Route& route, const Config& config, std::uint64_t seed,
+                      std::ostream* log, const DetectorInLoop* real, FlightRecorder* flight,
+                      ExperienceRecorder* experience) {
   TrialResult out;
   out.seed = seed;
-  std::mt19937_64 start_rng(mix(seed));
+  std::mt19937_64 start_rng(mix_seed(seed));
   out.start = sample_repeat_start(world, start_rng);
-  Simulator sim(world, mix(seed + 1));
+  Simulator sim(world, mix_seed(seed + 1));
   sim.reset(out.start, FlyingState::hovering);
   TeachPath path(world.teach);
   PathProgress progress(path);
@@ -199,6 +194,7 @@ TrialResult run_trial(const World& world, const Route& route, const Config& conf
       const VehicleState vehicle = own_state(sim, false);
       step = mission.observe(t, *detections, vehicle);
       if (flight) flight->tick(t, *detections, vehicle, step);
+      if (experience && step.repeat) experience->observe(t, *step.repeat, vehicle.heading_rad);
     }
     out.path.push_back(sim.pose());
     progress.update(sim.pose());
@@ -209,10 +205,14 @@ TrialResult run_trial(const World& world, const Route& route, const Config& conf
       const double err = std::hypot(sim.pose().x - end.x, sim.pose().y - end.y);
       out.endpoint_error_m = err;
       out.completion_time_s = t;
-      if (mission.state() == MissionState::aborted) out.outcome = "timeout", out.detail = mission.reason();
-      else if (err > world.repeat.success_radius_m) out.outcome = "wrong_end";
-      else if (!progress.at_end()) out.outcome = "wrong_end", out.detail = "finished on an earlier pass by the end";
-      else out.outcome = "success";
+      if (mission.state() == MissionState::aborted)
+        out.outcome = "timeout", out.detail = mission.reason();
+      else if (err > world.repeat.success_radius_m)
+        out.outcome = "wrong_end";
+      else if (!progress.at_end())
+        out.outcome = "wrong_end", out.detail = "finished on an earlier pass by the end";
+      else
+        out.outcome = "success";
       break;
     }
     if (t >= limit) {
@@ -250,7 +250,10 @@ Result run(const Options& options, const Progress& progress) {
     result.detector = detector_record(options.detector, *own_detector, options.repeat_world);
     own.emplace(DetectorInLoop{*own_detector, timing_of(*result.detector)});
   }
-  result.teach = teach(options.teach_world, options.config, options.seed, own ? &*own : nullptr);
+  if (options.route)
+    result.teach.route = *options.route;
+  else
+    result.teach = teach(options.teach_world, options.config, options.seed, own ? &*own : nullptr);
   if (result.teach.route.keyframes.empty())
     throw std::runtime_error("the teach in " + options.teach_world.name + " recorded no keyframe: the detector made " +
                              std::to_string(result.teach.detections) + " detections in " +
@@ -271,8 +274,13 @@ Result run(const Options& options, const Progress& progress) {
       }
       const std::uint64_t seed = options.seed + 1000 + static_cast<std::uint64_t>(k);
       const auto flight = start_flight(options, result.teach.route, k, seed);
-      TrialResult r = run_trial(options.repeat_world, result.teach.route, options.config, seed,
-                                log.is_open() ? &log : nullptr, detector, flight.get());
+      std::optional<ExperienceRecorder> experience;
+      if (options.record_experiences)
+        experience.emplace(result.teach.route.size(), result.teach.route.experiences.size());
+      TrialResult r =
+          run_trial(options.repeat_world, result.teach.route, options.config, seed, log.is_open() ? &log : nullptr,
+                    detector, flight.get(), experience ? &*experience : nullptr);
+      if (experience) r.experience = experience->experience(), r.experience_wins = experience->wins();
       if (flight) r.flight = flight->id();
       if (const auto error = flight ? flight->take_error() : std::nullopt) r.flight += " (incomplete: " + *error + ")";
       result.trials[static_cast<std::size_t>(k)] = std::move(r);

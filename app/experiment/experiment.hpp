@@ -12,12 +12,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "experiment/detector_feed.hpp"
 #include "semvtr/core/config.hpp"
+#include "semvtr/core/experience.hpp"
 #include "semvtr/core/types.hpp"
 #include "semvtr/detector/detector.hpp"
 #include "semvtr/drone/world.hpp"
 #include "semvtr/storage/flight_recorder.hpp"
-#include "experiment/detector_feed.hpp"
 
 namespace semvtr::experiment {
 
@@ -32,8 +33,7 @@ struct TeachResult {
 
 // Flies the world's teach path with the autopilot and records keyframes on the way; `real`
 // (optional) reads rendered frames instead of the world's detector model.
-TeachResult teach(const World& world, const Config& config, std::uint64_t seed,
-                  const DetectorInLoop* real = nullptr);
+TeachResult teach(const World& world, const Config& config, std::uint64_t seed, const DetectorInLoop* real = nullptr);
 
 struct TrialResult {
   std::uint64_t seed = 0;
@@ -44,18 +44,23 @@ struct TrialResult {
   double completion_time_s = 0;
   double relocalized_after_s = -1;  // -1: never
   double route_fraction = 0;
-  std::vector<Pose> path;  // true poses, one per tick
+  std::vector<Pose> path;   // true poses, one per tick
   int detector_frames = 0;  // frames the detector read
   long detections = 0;      // objects it reported in them
-  std::string flight;        // the recorded flight's id (Options::record_dir), else empty
+  std::string flight;       // the recorded flight's id (Options::record_dir), else empty
+  // With Options::record_experiences: the repeat as an experience of the route, and per route
+  // experience the observations it matched best (ExperienceRecorder).
+  std::optional<Experience> experience;
+  std::vector<std::int64_t> experience_wins;
 };
 
 // One repeat trial; `log` (optional) receives one JSON line per mission observation (per tick
 // with the world's detector model); `real` as for teach(); `flight` (optional) records every
-// observation and the outcome (no camera images: the world's model renders none).
-TrialResult run_trial(const World& world, const Route& route, const Config& config,
-                      std::uint64_t seed, std::ostream* log = nullptr,
-                      const DetectorInLoop* real = nullptr, FlightRecorder* flight = nullptr);
+// observation and the outcome (no camera images: the world's model renders none);
+// `experience` (optional) records the repeat as an experience of `route` (experience.hpp).
+TrialResult run_trial(const World& world, const Route& route, const Config& config, std::uint64_t seed,
+                      std::ostream* log = nullptr, const DetectorInLoop* real = nullptr,
+                      FlightRecorder* flight = nullptr, ExperienceRecorder* experience = nullptr);
 
 // A real detector in the loop (`semvtr experiment --model`): each detector frame is rendered
 // and read by it, on the timing of detector_schedule.hpp, instead of the world's model.
@@ -72,8 +77,8 @@ struct DetectorRecord {
   std::string description;  // Detector::describe()
   DetectorConfig config;
   double latency_ms = 0, rate_hz = 0;
-  bool measured = false;    // else configured
-  double render_ms = 0;     // median time to render a frame, when measured
+  bool measured = false;  // else configured
+  double render_ms = 0;   // median time to render a frame, when measured
 };
 
 // The detector's description and timing: configured, or measured on `world` (median of 20 frames).
@@ -90,6 +95,9 @@ struct Options {
   RealDetectorOptions detector;
   // Non-empty: each trial is recorded as a flight in record_dir/flights/ (semvtr replay).
   std::string record_dir;
+  // Set: repeat this route (with its experiences) instead of teaching one in teach_world.
+  std::optional<Route> route;
+  bool record_experiences = false;  // each trial's TrialResult::experience
 };
 
 struct Result {

@@ -10,9 +10,9 @@
 
 #include "experiment.hpp"
 #include "semvtr/core/angles.hpp"
-#include "stats.hpp"
 #include "semvtr/core/mission.hpp"
 #include "semvtr/core/route_audit.hpp"
+#include "stats.hpp"
 
 namespace semvtr::experiment {
 namespace {
@@ -29,7 +29,8 @@ Summary summarize(const Result& r) {
   for (const auto& t : r.trials) {
     ++s.trials;
     ++s.outcomes[t.outcome];
-    if (t.outcome == "success") ++s.successes, errors.push_back(t.endpoint_error_m), times.push_back(t.completion_time_s);
+    if (t.outcome == "success")
+      ++s.successes, errors.push_back(t.endpoint_error_m), times.push_back(t.completion_time_s);
     if (t.relocalized_after_s >= 0) reloc.push_back(t.relocalized_after_s);
   }
   s.success_rate = s.trials ? static_cast<double>(s.successes) / s.trials : 0;
@@ -57,13 +58,21 @@ double teach_heading_bias_deg(const Route& route) {
 
 nlohmann::json detector_json(const Result& result, const Options& options) {
   if (!result.detector)
-    return {{"kind", "world_model"}, {"rate_hz", options.repeat_world.detector.rate_hz}, {"latency_ms", 0},
+    return {{"kind", "world_model"},
+            {"rate_hz", options.repeat_world.detector.rate_hz},
+            {"latency_ms", 0},
             {"timing", "world"}};
   const DetectorRecord& d = *result.detector;
-  return {{"kind", kind_name(d.config.kind)}, {"description", d.description}, {"model", d.config.model_path},
-          {"threshold", d.config.confidence_threshold}, {"input_width", d.config.input_width},
-          {"input_height", d.config.input_height}, {"rate_hz", d.rate_hz}, {"latency_ms", d.latency_ms},
-          {"timing", d.measured ? "measured" : "configured"}, {"render_ms", d.render_ms}};
+  return {{"kind", kind_name(d.config.kind)},
+          {"description", d.description},
+          {"model", d.config.model_path},
+          {"threshold", d.config.confidence_threshold},
+          {"input_width", d.config.input_width},
+          {"input_height", d.config.input_height},
+          {"rate_hz", d.rate_hz},
+          {"latency_ms", d.latency_ms},
+          {"timing", d.measured ? "measured" : "configured"},
+          {"render_ms", d.render_ms}};
 }
 
 // "ssd_onnx models/... 300x300 cpu, threshold 0.40: 25.0 frames/s, latency 40.0 ms (measured)".
@@ -87,45 +96,47 @@ nlohmann::json to_json(const Result& result, const Options& options) {
   const Summary s = summarize(result);
   nlohmann::json trials = nlohmann::json::array();
   for (const auto& t : result.trials) {
-    trials.push_back({{"seed", t.seed},
-                      {"start", {{"x", t.start.x}, {"y", t.start.y}, {"z", t.start.z},
-                                 {"yaw_deg", rad_to_deg(t.start.yaw)}}},
-                      {"outcome", t.outcome},
-                      {"detail", t.detail},
-                      {"endpoint_error_m", t.endpoint_error_m},
-                      {"completion_time_s", t.completion_time_s},
-                      {"relocalized_after_s", t.relocalized_after_s},
-                      {"route_fraction", t.route_fraction},
-                      {"detector_frames", t.detector_frames},
-                      {"detections", t.detections}});
+    trials.push_back(
+        {{"seed", t.seed},
+         {"start", {{"x", t.start.x}, {"y", t.start.y}, {"z", t.start.z}, {"yaw_deg", rad_to_deg(t.start.yaw)}}},
+         {"outcome", t.outcome},
+         {"detail", t.detail},
+         {"endpoint_error_m", t.endpoint_error_m},
+         {"completion_time_s", t.completion_time_s},
+         {"relocalized_after_s", t.relocalized_after_s},
+         {"route_fraction", t.route_fraction},
+         {"detector_frames", t.detector_frames},
+         {"detections", t.detections}});
     if (!t.flight.empty()) trials.back()["flight"] = t.flight;
   }
   nlohmann::json blind = nlohmann::json::array();
   for (const auto& b : blind_stretches(result.teach.route, options.config.mission))
     blind.push_back({{"after_keyframe", b.after.value}, {"from_s", b.from_s}, {"to_s", b.to_s}});
-  return {{"teach", {{"world", options.teach_world.name},
-                     {"keyframes", result.teach.route.size()},
-                     {"path_length_m", result.teach.path_length_m},
-                     {"duration_s", result.teach.duration_s},
-                     {"heading_bias_deg", teach_heading_bias_deg(result.teach.route)},
-                     {"blind_stretches", blind},
-                     {"detector_frames", result.teach.detector_frames},
-                     {"detections", result.teach.detections}}},
+  return {{"teach",
+           {{"world", options.teach_world.name},
+            {"keyframes", result.teach.route.size()},
+            {"path_length_m", result.teach.path_length_m},
+            {"duration_s", result.teach.duration_s},
+            {"heading_bias_deg", teach_heading_bias_deg(result.teach.route)},
+            {"blind_stretches", blind},
+            {"detector_frames", result.teach.detector_frames},
+            {"detections", result.teach.detections}}},
           {"detector", detector_json(result, options)},
           {"repeat_world", options.repeat_world.name},
           {"profile", options.config.profile},
           {"config", semvtr::to_json(options.config)},
           {"seed", options.seed},
           {"trials", trials},
-          {"summary", {{"trials", s.trials},
-                       {"successes", s.successes},
-                       {"success_rate", s.success_rate},
-                       {"median_endpoint_error_m", s.median_error},
-                       {"mean_completion_time_s", s.mean_time},
-                       {"median_completion_time_s", s.median_time},
-                       {"mean_relocalized_after_s", s.mean_reloc},
-                       {"outcomes", s.outcomes},
-                       {"wall_s", result.wall_s}}}};
+          {"summary",
+           {{"trials", s.trials},
+            {"successes", s.successes},
+            {"success_rate", s.success_rate},
+            {"median_endpoint_error_m", s.median_error},
+            {"mean_completion_time_s", s.mean_time},
+            {"median_completion_time_s", s.median_time},
+            {"mean_relocalized_after_s", s.mean_reloc},
+            {"outcomes", s.outcomes},
+            {"wall_s", result.wall_s}}}};
 }
 
 std::string report_markdown(const Result& result, const Options& options) {
@@ -133,27 +144,29 @@ std::string report_markdown(const Result& result, const Options& options) {
   std::ostringstream md;
   md.setf(std::ios::fixed);
   md.precision(2);
-  md << "# Experiment: teach " << options.teach_world.name << ", repeat " << options.repeat_world.name
-     << " (profile " << options.config.profile << ")\n\n"
-     << "Taught " << result.teach.route.size() << " keyframes over " << result.teach.path_length_m
-     << " m in " << result.teach.duration_s << " s (" << result.teach.detector_frames << " detector frames, "
+  md << "# Experiment: teach " << options.teach_world.name << ", repeat " << options.repeat_world.name << " (profile "
+     << options.config.profile << ")\n\n"
+     << "Taught " << result.teach.route.size() << " keyframes over " << result.teach.path_length_m << " m in "
+     << result.teach.duration_s << " s (" << result.teach.detector_frames << " detector frames, "
      << result.teach.detections << " detections). Seed " << options.seed << ".\n\n"
      << "Detector: " << detector_text(result, options) << ".\n\n"
-     << "| trials | successes | success rate | median endpoint error (m) | mean completion time (s) | median completion time (s) | mean time to relocalize (s) |\n"
+     << "| trials | successes | success rate | median endpoint error (m) | mean completion time (s) | median "
+        "completion time (s) | mean time to relocalize (s) |\n"
      << "|---|---|---|---|---|---|---|\n"
-     << "| " << s.trials << " | " << s.successes << " | " << 100.0 * s.success_rate << " % | "
-     << s.median_error << " | " << s.mean_time << " | " << s.median_time << " | " << s.mean_reloc << " |\n\n"
+     << "| " << s.trials << " | " << s.successes << " | " << 100.0 * s.success_rate << " % | " << s.median_error
+     << " | " << s.mean_time << " | " << s.median_time << " | " << s.mean_reloc << " |\n\n"
      << "Outcomes:";
   for (const auto& [k, v] : s.outcomes) md << " " << k << " " << v << ";";
-  md << "\n\n| trial | seed | start (x, y, z, yaw) | outcome | endpoint error (m) | time (s) | relocalized after (s) | route done | detector frames | detections |\n"
+  md << "\n\n| trial | seed | start (x, y, z, yaw) | outcome | endpoint error (m) | time (s) | relocalized after (s) | "
+        "route done | detector frames | detections |\n"
      << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < result.trials.size(); ++i) {
     const auto& t = result.trials[i];
-    md << "| " << i << " | " << t.seed << " | (" << t.start.x << ", " << t.start.y << ", " << t.start.z
-       << ", " << std::lround(rad_to_deg(t.start.yaw)) << "°) | " << t.outcome
-       << (t.detail.empty() ? "" : " (" + t.detail + ")") << " | " << t.endpoint_error_m << " | "
-       << t.completion_time_s << " | " << t.relocalized_after_s << " | "
-       << std::lround(100 * t.route_fraction) << " % | " << t.detector_frames << " | " << t.detections << " |\n";
+    md << "| " << i << " | " << t.seed << " | (" << t.start.x << ", " << t.start.y << ", " << t.start.z << ", "
+       << std::lround(rad_to_deg(t.start.yaw)) << "°) | " << t.outcome
+       << (t.detail.empty() ? "" : " (" + t.detail + ")") << " | " << t.endpoint_error_m << " | " << t.completion_time_s
+       << " | " << t.relocalized_after_s << " | " << std::lround(100 * t.route_fraction) << " % | " << t.detector_frames
+       << " | " << t.detections << " |\n";
   }
   return md.str();
 }
@@ -162,21 +175,22 @@ void plot_trajectories(const Result& result, const World& world, const std::stri
   const double scale = 90;  // pixels per metre
   const int margin = 40;
   const double w_m = world.arena.max.x - world.arena.min.x, h_m = world.arena.max.y - world.arena.min.y;
-  cv::Mat img(static_cast<int>(h_m * scale) + 2 * margin + 30, static_cast<int>(w_m * scale) + 2 * margin,
-              CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::Mat img(static_cast<int>(h_m * scale) + 2 * margin + 30, static_cast<int>(w_m * scale) + 2 * margin, CV_8UC3,
+              cv::Scalar(255, 255, 255));
   const auto px = [&](double x, double y) {
     return cv::Point(static_cast<int>(margin + (x - world.arena.min.x) * scale),
                      static_cast<int>(margin + (world.arena.max.y - y) * scale));
   };
-  cv::rectangle(img, px(world.arena.min.x, world.arena.min.y), px(world.arena.max.x, world.arena.max.y),
-                {0, 0, 0}, 2);
+  cv::rectangle(img, px(world.arena.min.x, world.arena.min.y), px(world.arena.max.x, world.arena.max.y), {0, 0, 0}, 2);
   for (const auto& wall : world.walls)
     cv::line(img, px(wall.from.x, wall.from.y), px(wall.to.x, wall.to.y), {30, 30, 30}, 5);
   for (const auto& o : world.objects) {
     const cv::Point c = px(o.position.x, o.position.y);
-    const int hw = std::max(3, static_cast<int>(o.size.x * scale / 2)), hd = std::max(3, static_cast<int>(o.size.y * scale / 2));
+    const int hw = std::max(3, static_cast<int>(o.size.x * scale / 2)),
+              hd = std::max(3, static_cast<int>(o.size.y * scale / 2));
     cv::rectangle(img, {c.x - hw, c.y - hd}, {c.x + hw, c.y + hd}, {150, 150, 150}, cv::FILLED);
-    cv::putText(img, o.class_name, {c.x - hw, c.y - hd - 3}, cv::FONT_HERSHEY_SIMPLEX, 0.35, {80, 80, 80}, 1, cv::LINE_AA);
+    cv::putText(img, o.class_name, {c.x - hw, c.y - hd - 3}, cv::FONT_HERSHEY_SIMPLEX, 0.35, {80, 80, 80}, 1,
+                cv::LINE_AA);
   }
   for (const auto& t : result.trials) {
     std::vector<cv::Point> pts;
@@ -191,7 +205,8 @@ void plot_trajectories(const Result& result, const World& world, const std::stri
   for (const auto& p : result.teach.path) taught.push_back(px(p.x, p.y));
   cv::polylines(img, taught, false, {200, 60, 0}, 4, cv::LINE_AA);
   const auto& end = world.teach.path.back();
-  cv::circle(img, px(end.x, end.y), static_cast<int>(world.repeat.success_radius_m * scale), {200, 60, 0}, 1, cv::LINE_AA);
+  cv::circle(img, px(end.x, end.y), static_cast<int>(world.repeat.success_radius_m * scale), {200, 60, 0}, 1,
+             cv::LINE_AA);
   int x = margin;
   const int y = img.rows - 12;
   for (const char* o : {"success", "wrong_end", "timeout", "collision"}) {
@@ -212,9 +227,11 @@ void plot_times(const Result& result, const std::string& path) {
   const int left = 50, bottom = 280, width = 560, height = 240;
   cv::line(img, {left, bottom}, {left + width, bottom}, {0, 0, 0}, 1);
   cv::line(img, {left, bottom}, {left, bottom - height}, {0, 0, 0}, 1);
-  cv::putText(img, "completion time of successful trials (s)", {left + 120, 310}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  cv::putText(img, "completion time of successful trials (s)", {left + 120, 310}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+              {0, 0, 0}, 1, cv::LINE_AA);
   if (times.empty()) {
-    cv::putText(img, "no successful trial", {left + 180, 150}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 200}, 1, cv::LINE_AA);
+    cv::putText(img, "no successful trial", {left + 180, 150}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 200}, 1,
+                cv::LINE_AA);
     cv::imwrite(path, img);
     return;
   }
@@ -222,7 +239,8 @@ void plot_times(const Result& result, const std::string& path) {
   const double hi = std::ceil(*std::max_element(times.begin(), times.end())) + 1;
   const int bins = std::clamp(static_cast<int>(hi - lo), 5, 40);
   std::vector<int> count(static_cast<std::size_t>(bins), 0);
-  for (double t : times) ++count[static_cast<std::size_t>(std::min(bins - 1, static_cast<int>((t - lo) / (hi - lo) * bins)))];
+  for (double t : times)
+    ++count[static_cast<std::size_t>(std::min(bins - 1, static_cast<int>((t - lo) / (hi - lo) * bins)))];
   const int top = *std::max_element(count.begin(), count.end());
   const int bw = width / bins;
   for (int b = 0; b < bins; ++b) {
@@ -231,9 +249,11 @@ void plot_times(const Result& result, const std::string& path) {
   }
   for (int b = 0; b <= bins; b += std::max(1, bins / 8)) {
     const double v = lo + (hi - lo) * b / bins;
-    cv::putText(img, std::to_string(static_cast<int>(std::lround(v))), {left + b * bw - 8, bottom + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
+    cv::putText(img, std::to_string(static_cast<int>(std::lround(v))), {left + b * bw - 8, bottom + 16},
+                cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
   }
-  cv::putText(img, std::to_string(top), {left - 30, bottom - height + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
+  cv::putText(img, std::to_string(top), {left - 30, bottom - height + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1,
+              cv::LINE_AA);
   cv::imwrite(path, img);
 }
 
@@ -245,7 +265,9 @@ void write_teach_log(const Route& route, const std::string& path) {
     const Keyframe& kf = route.keyframes[i];
     nlohmann::json j = {{"index", i}, {"t", kf.timestamp_s}};
     if (kf.T_world_body)
-      j["pose"] = {{"x", kf.T_world_body->x}, {"y", kf.T_world_body->y}, {"z", kf.T_world_body->z},
+      j["pose"] = {{"x", kf.T_world_body->x},
+                   {"y", kf.T_world_body->y},
+                   {"z", kf.T_world_body->z},
                    {"yaw_deg", rad_to_deg(kf.T_world_body->yaw)}};
     if (kf.heading_rad) j["heading_deg"] = rad_to_deg(*kf.heading_rad);
     if (kf.altitude_m) j["altitude_m"] = *kf.altitude_m;

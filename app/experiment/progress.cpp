@@ -9,8 +9,10 @@ namespace semvtr::experiment {
 std::string format_duration(double seconds) {
   const long t = std::lround(std::max(0.0, seconds));
   char text[32];
-  if (t < 60) std::snprintf(text, sizeof text, "%lds", t);
-  else std::snprintf(text, sizeof text, "%ldm%02lds", t / 60, t % 60);
+  if (t < 60)
+    std::snprintf(text, sizeof text, "%lds", t);
+  else
+    std::snprintf(text, sizeof text, "%ldm%02lds", t / 60, t % 60);
   return text;
 }
 

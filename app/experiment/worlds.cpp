@@ -63,9 +63,8 @@ WorldsResult run_worlds(const WorldsOptions& options, const WorldsProgress& prog
 std::string replay_command(const WorldRun& w, const WorldsOptions& options) {
   const std::string kind(world_kind_info(w.kind).name), seed = std::to_string(w.seed);
   return "semvtr world generate --kind " + kind + " --seed " + seed + " --out " + w.name +
-         ".json && semvtr experiment --teach " + w.name + ".json --trials " +
-         std::to_string(options.trials) + " --seed " + seed + options.config_args +
-         " --jobs 2 --out /tmp/" + w.name;
+         ".json && semvtr experiment --teach " + w.name + ".json --trials " + std::to_string(options.trials) +
+         " --seed " + seed + options.config_args + " --jobs 2 --out /tmp/" + w.name;
 }
 
 void write_worlds_outputs(const WorldsResult& result, const WorldsOptions& options) {

@@ -27,9 +27,9 @@ struct WorldsOptions {
   std::uint64_t seed = 1;  // the first world seed
   int jobs = 1;
   Config config;
-  std::string config_args;  // how the command line chose `config` (" --profile paper"), for replays
-  std::string out_dir;      // empty: write nothing
-  bool logs = false;        // also each world's full experiment outputs, under out_dir/runs/
+  std::string config_args;       // how the command line chose `config` (" --profile paper"), for replays
+  std::string out_dir;           // empty: write nothing
+  bool logs = false;             // also each world's full experiment outputs, under out_dir/runs/
   RealDetectorOptions detector;  // empty `make`: each world's detector model
 };
 
@@ -43,10 +43,10 @@ struct WorldRun {
   int blind_stretches = 0;  // as the teach reports them (blind_stretches)
   double success_radius_m = 0;
   int trials = 0, successes = 0;
-  std::map<std::string, int> outcomes;  // success, wrong_end, timeout, collision, left_arena
-  std::vector<double> success_errors_m; // endpoint errors of the successful trials
-  int detector_frames = 0;              // read in the teach and all trials
-  long detections = 0;                  // reported in them
+  std::map<std::string, int> outcomes;     // success, wrong_end, timeout, collision, left_arena
+  std::vector<double> success_errors_m;    // endpoint errors of the successful trials
+  int detector_frames = 0;                 // read in the teach and all trials
+  long detections = 0;                     // reported in them
   std::optional<DetectorRecord> detector;  // with a real detector: its timing in this world
 };
 

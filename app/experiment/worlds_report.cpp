@@ -33,9 +33,13 @@ struct Tally {
     if (!worst || rate(w) < rate(*worst)) worst = &w;
   }
   nlohmann::json json() const {
-    return {{"worlds", worlds}, {"trials", trials}, {"successes", successes},
-            {"success_rate", rate(successes, trials)}, {"median_endpoint_error_m", median(errors)},
-            {"outcomes", outcomes}, {"worlds_below_70pct", below_floor},
+    return {{"worlds", worlds},
+            {"trials", trials},
+            {"successes", successes},
+            {"success_rate", rate(successes, trials)},
+            {"median_endpoint_error_m", median(errors)},
+            {"outcomes", outcomes},
+            {"worlds_below_70pct", below_floor},
             {"worst_world", worst ? worst->name : ""}};
   }
 };
@@ -71,11 +75,20 @@ std::vector<const WorldRun*> worst_worlds(const WorldsResult& r) {
 }
 
 nlohmann::json world_json(const WorldRun& w, const WorldsOptions& o) {
-  return {{"kind", kind_name(w.kind)}, {"seed", w.seed}, {"name", w.name}, {"keyframes", w.keyframes},
-          {"path_length_m", w.path_length_m}, {"blind_stretches", w.blind_stretches},
-          {"success_radius_m", w.success_radius_m}, {"trials", w.trials}, {"successes", w.successes},
-          {"success_rate", rate(w)}, {"median_endpoint_error_m", median(w.success_errors_m)},
-          {"outcomes", w.outcomes}, {"replay", replay_command(w, o)}, {"detector_frames", w.detector_frames},
+  return {{"kind", kind_name(w.kind)},
+          {"seed", w.seed},
+          {"name", w.name},
+          {"keyframes", w.keyframes},
+          {"path_length_m", w.path_length_m},
+          {"blind_stretches", w.blind_stretches},
+          {"success_radius_m", w.success_radius_m},
+          {"trials", w.trials},
+          {"successes", w.successes},
+          {"success_rate", rate(w)},
+          {"median_endpoint_error_m", median(w.success_errors_m)},
+          {"outcomes", w.outcomes},
+          {"replay", replay_command(w, o)},
+          {"detector_frames", w.detector_frames},
           {"detections", w.detections},
           {"detector_latency_ms", w.detector ? nlohmann::json(w.detector->latency_ms) : nlohmann::json()},
           {"detector_rate_hz", w.detector ? nlohmann::json(w.detector->rate_hz) : nlohmann::json()}};
@@ -104,10 +117,14 @@ nlohmann::json detector_summary(const WorldsResult& r, const WorldsOptions& o) {
     return j;
   }
   const DetectorConfig& c = o.detector.config;
-  j.update({{"kind", kind_name(c.kind)}, {"model", c.model_path}, {"threshold", c.confidence_threshold},
-            {"input_width", c.input_width}, {"input_height", c.input_height},
+  j.update({{"kind", kind_name(c.kind)},
+            {"model", c.model_path},
+            {"threshold", c.confidence_threshold},
+            {"input_width", c.input_width},
+            {"input_height", c.input_height},
             {"timing", o.detector.latency_ms > 0 || o.detector.rate_hz > 0 ? "configured" : "measured per world"},
-            {"median_latency_ms", median(latency)}, {"median_rate_hz", median(rate)}});
+            {"median_latency_ms", median(latency)},
+            {"median_rate_hz", median(rate)}});
   return j;
 }
 
@@ -115,7 +132,8 @@ std::string detector_line(const nlohmann::json& d) {
   std::ostringstream md;
   md.setf(std::ios::fixed);
   md.precision(1);
-  if (d["kind"] == "world_model") md << "Detector: each world's detector model";
+  if (d["kind"] == "world_model")
+    md << "Detector: each world's detector model";
   else
     md << "Detector: " << d["kind"].get<std::string>() << " " << d["model"].get<std::string>() << " "
        << d["input_width"].get<int>() << "x" << d["input_height"].get<int>() << ", threshold "
@@ -139,13 +157,21 @@ nlohmann::json summary_json(const WorldsResult& r, const WorldsOptions& o) {
   for (auto k : o.kinds) kinds.push_back(kind_name(k));
   for (const auto& w : r.worlds) worlds.push_back(world_json(w, o));
   for (const auto* w : worst_worlds(r))
-    worst.push_back({{"name", w->name}, {"success_rate", rate(*w)}, {"outcomes", w->outcomes}, {"replay", replay_command(*w, o)}});
+    worst.push_back(
+        {{"name", w->name}, {"success_rate", rate(*w)}, {"outcomes", w->outcomes}, {"replay", replay_command(*w, o)}});
   nlohmann::json by_kind = nlohmann::json::object();
   for (const auto& [name, t] : per_kind(r, o)) by_kind[name] = t.json();
-  return {{"kinds", kinds}, {"count", o.count}, {"trials", o.trials}, {"first_seed", o.seed},
+  return {{"kinds", kinds},
+          {"count", o.count},
+          {"trials", o.trials},
+          {"first_seed", o.seed},
           {"last_seed", o.seed + static_cast<std::uint64_t>(std::max(0, o.count - 1))},
-          {"profile", o.config.profile}, {"worlds", worlds}, {"per_kind", by_kind},
-          {"overall", overall(r).json()}, {"worst_worlds", worst}, {"wall_s", r.wall_s},
+          {"profile", o.config.profile},
+          {"worlds", worlds},
+          {"per_kind", by_kind},
+          {"overall", overall(r).json()},
+          {"worst_worlds", worst},
+          {"wall_s", r.wall_s},
           {"detector", detector_summary(r, o)}};
 }
 
@@ -154,17 +180,18 @@ std::string summary_markdown(const WorldsResult& r, const WorldsOptions& o) {
   md.setf(std::ios::fixed);
   md.precision(2);
   md << "Generated worlds: " << o.count << " per kind, world seeds " << o.seed << "-"
-     << o.seed + static_cast<std::uint64_t>(std::max(0, o.count - 1)) << ", " << o.trials
-     << " trials each, profile " << o.config.profile << " (" << r.wall_s << " s).\n\n"
+     << o.seed + static_cast<std::uint64_t>(std::max(0, o.count - 1)) << ", " << o.trials << " trials each, profile "
+     << o.config.profile << " (" << r.wall_s << " s).\n\n"
      << detector_line(detector_summary(r, o))
-     << "| kind | worlds | successes | rate | median error (m) | wrong_end | timeout | collision | left_arena | worlds < 70 % | worst world |\n"
+     << "| kind | worlds | successes | rate | median error (m) | wrong_end | timeout | collision | left_arena | worlds "
+        "< 70 % | worst world |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [name, t] : per_kind(r, o)) table_row(md, name, t);
   table_row(md, "**all**", overall(r));
   md << "\nWorst worlds" << (worst_worlds(r).empty() ? ": none failed\n" : ":\n");
   for (const auto* w : worst_worlds(r))
-    md << "- " << w->name << ": " << w->successes << "/" << w->trials << " (" << failures_text(w->outcomes)
-       << "): `" << replay_command(*w, o) << "`\n";
+    md << "- " << w->name << ": " << w->successes << "/" << w->trials << " (" << failures_text(w->outcomes) << "): `"
+       << replay_command(*w, o) << "`\n";
   return md.str();
 }
 

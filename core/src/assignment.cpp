@@ -43,8 +43,10 @@ void solve(const float* weights, int rows, int cols, int n, Work w, int* result)
         if (w.minv[j] < delta) delta = w.minv[j], j1 = j;
       }
       for (int j = 0; j <= n; ++j) {
-        if (w.used[j]) w.u[w.p[j]] += delta, w.v[j] -= delta;
-        else w.minv[j] -= delta;
+        if (w.used[j])
+          w.u[w.p[j]] += delta, w.v[j] -= delta;
+        else
+          w.minv[j] -= delta;
       }
       j0 = j1;
     } while (w.p[j0] != 0);

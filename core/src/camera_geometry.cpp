@@ -27,8 +27,8 @@ double focal_px(int width_px, const CameraLens& lens) {
 std::optional<double> range_from_top(const Box& box, double drop_m, CameraSize image, const CameraLens& lens,
                                      double border_px) {
   if (box.y1 <= border_px || drop_m < kMinDrop_m || image.width_px <= 0) return std::nullopt;
-  const double down = deg_to_rad(-lens.pitch_deg) +
-                      std::atan((box.y1 - 0.5 * image.height_px) / focal_px(image.width_px, lens));
+  const double down =
+      deg_to_rad(-lens.pitch_deg) + std::atan((box.y1 - 0.5 * image.height_px) / focal_px(image.width_px, lens));
   if (down < kMinDownAngle_rad) return std::nullopt;
   return drop_m / std::tan(down);
 }

@@ -21,10 +21,10 @@ constexpr std::array<std::pair<SceneScore, const char*>, 2> kSceneScores = {{
 // Bounds on what a value sizes or indexes: the line search allocates velocities x (lines' row
 // span), and keyframe counts are added to keyframe indices (int). Far above any useful value.
 constexpr int kMaxVelocities = 1000;
-constexpr double kMaxVelocity = 100;       // keyframes per observation, either way
-constexpr double kMaxLineSpan = 2000;      // keyframes a line crosses over the window
-constexpr int kMaxKeyframes = 1000000;     // keyframe counts and radii
-constexpr int kMaxObservations = 100000;   // observation and frame counts
+constexpr double kMaxVelocity = 100;         // keyframes per observation, either way
+constexpr double kMaxLineSpan = 2000;        // keyframes a line crosses over the window
+constexpr int kMaxKeyframes = 1000000;       // keyframe counts and radii
+constexpr int kMaxObservations = 100000;     // observation and frame counts
 constexpr int kMaxReferenceKeyframes = 100;  // scenes merged per keyframe at the repeat's start
 constexpr Range kVelocities = Range::within(-kMaxVelocity, kMaxVelocity);
 constexpr Range kKeyframeCount = Range::within(-kMaxKeyframes, kMaxKeyframes);  // may be negative
@@ -33,8 +33,22 @@ constexpr Range kObservationCount = Range::within(-kMaxObservations, kMaxObserva
 constexpr Range kFromAnywhere = Range::within(-(1 << 30), 1 << 30);
 constexpr Range kOffAtZero = Range::at_least(0).because("0: off");
 
+// Keys that moved to a section of their own: a configuration saved before the move (a recorded
+// flight's) reads as its new form.
+struct MovedKey {
+  const char *from_section, *from_key, *to_section, *to_key;
+};
+constexpr std::array<MovedKey, 2> kMovedKeys = {{
+    {"controller", "camera_hfov_deg", "lens", "hfov_deg"},
+    {"controller", "camera_pitch_deg", "lens", "pitch_deg"},
+}};
+
 // Each section lists its fields once, with the values a number may take; saving and loading
 // both walk this list.
+template <class Fn> void visit(CameraLens& c, Fn&& f) {
+  f("hfov_deg", c.hfov_deg, Range{.min = 0, .max = 180, .min_open = true, .max_open = true});
+  f("pitch_deg", c.pitch_deg, Range::within(-90, 90));
+}
 template <class Fn> void visit(FilterConfig& c, Fn&& f) {
   f("min_confidence", c.min_confidence, Range::within(0, 1));
   f("ignore_classes", c.ignore_classes);
@@ -100,13 +114,10 @@ template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("lateral_gain", c.lateral_gain);
   f("max_lateral", c.max_lateral);
   f("lateral_border_px", c.lateral_offset.border_px);
-  f("camera_hfov_deg", c.lateral_offset.camera_hfov_deg);
-  f("camera_pitch_deg", c.lateral_offset.camera_pitch_deg);
   f("lateral_agreement_m", c.lateral_offset.agreement_m);
   f("lateral_min_agreeing", c.lateral_offset.min_agreeing);
   f("lateral_trust_lone_object", c.lateral_offset.trust_lone_object);
-  f("lateral_reference_keyframes", c.lateral_reference_keyframes,
-    Range::within(0, kMaxReferenceKeyframes));
+  f("lateral_reference_keyframes", c.lateral_reference_keyframes, Range::within(0, kMaxReferenceKeyframes));
   f("lateral_reference_max_turn_deg", c.lateral_reference_max_turn_deg);
   f("altitude_hold", c.altitude_hold);
   f("altitude_hold_gain", c.altitude_hold_gain);
@@ -146,6 +157,7 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("odometer_turn_m_per_rad", c.odometer_turn_m_per_rad, Range::at_least(0));
 }
 template <class Fn> void visit_sections(Config& c, Fn&& f) {
+  f("lens", c.lens);
   f("filter", c.filter);
   f("flicker", c.flicker);
   f("labels", c.labels);
@@ -173,13 +185,28 @@ void check(const JsonReader& r, const MatcherConfig& m) {
           "(velocity_max - velocity_min) / velocity_step + 1 velocities are searched: at most " +
               std::to_string(kMaxVelocities));
   r.check((m.velocity_max - m.velocity_min) * m.window <= kMaxLineSpan, "window",
-          "(velocity_max - velocity_min) * window must be at most " + std::to_string(int(kMaxLineSpan)) +
-              " keyframes");
+          "(velocity_max - velocity_min) * window must be at most " + std::to_string(int(kMaxLineSpan)) + " keyframes");
 }
 void check(const JsonReader& r, const MissionConfig& m) {
   r.check(m.end_scale_frames <= 32, "end_scale_frames", "must be at most 32 (observations remembered)");
 }
 template <class Section> void check(const JsonReader&, const Section&) {}
+
+// `patch` with each moved key at its new place; both places given is an error.
+json with_moved_keys(json patch) {
+  for (const auto& m : kMovedKeys) {
+    if (!patch.contains(m.from_section) || !patch[m.from_section].is_object() ||
+        !patch[m.from_section].contains(m.from_key))
+      continue;
+    const std::string to = std::string(m.to_section) + "." + m.to_key;
+    if (patch.contains(m.to_section) && patch[m.to_section].is_object() && patch[m.to_section].contains(m.to_key))
+      throw JsonError({}, std::string(m.from_section) + "." + m.from_key, "moved to " + to + ", which is given too");
+    if (patch.contains(m.to_section) && !patch[m.to_section].is_object()) continue;  // the reader says what is wrong
+    patch[m.to_section][m.to_key] = std::move(patch[m.from_section][m.from_key]);
+    patch[m.from_section].erase(m.from_key);
+  }
+  return patch;
+}
 
 template <class Section> void read_section(const JsonReader& r, Section& section) {
   r.object();
@@ -243,8 +270,7 @@ Config paper_profile() {
 Config Config::named(std::string_view profile) {
   if (profile == "default") return Config{};
   if (profile == "paper") return paper_profile();
-  throw std::invalid_argument("unknown configuration profile '" + std::string(profile) +
-                              "' (known: default, paper)");
+  throw std::invalid_argument("unknown configuration profile '" + std::string(profile) + "' (known: default, paper)");
 }
 
 json to_json(const Config& config) {
@@ -259,8 +285,9 @@ json to_json(const Config& config) {
   return out;
 }
 
-Config apply_config_patch(const Config& base, const json& patch) {
-  JsonReader(patch).object();
+Config apply_config_patch(const Config& base, const json& given) {
+  JsonReader(given).object();
+  const json patch = with_moved_keys(given);
   // The patch over all of the base's values, so that the result is checked as a whole.
   json merged = to_json(base);
   for (const auto& [name, value] : patch.items()) {

@@ -34,17 +34,13 @@ std::optional<double> turn_to_heading_ahead(const Route& route, KeyframeIndex ma
 
 namespace {
 
-double image_width(const Route& route) {
-  return route.camera.width_px > 0 ? route.camera.width_px : 1.0;
-}
-double image_height(const Route& route) {
-  return route.camera.height_px > 0 ? route.camera.height_px : 1.0;
-}
+double image_width(const Route& route) { return route.camera.width_px > 0 ? route.camera.width_px : 1.0; }
+double image_height(const Route& route) { return route.camera.height_px > 0 ? route.camera.height_px : 1.0; }
 
 // theta_image(a, b): mean funnel response of the objects of `a` matched with those of `b`, paired
 // as `pairing` (a's objects, in order, as seen from elsewhere) lines up with b.
-double scene_theta(const Scene& a, const Scene& pairing, const Scene& b, const Route& route,
-                   const ControllerConfig& cc, const SimilarityConfig& sc, int keyframe, int* matched,
+double scene_theta(const Scene& a, const Scene& pairing, const Scene& b, const Route& route, const ControllerConfig& cc,
+                   const SimilarityConfig& sc, int keyframe, int* matched,
                    std::vector<ObjectContribution>* explanation) {
   const SceneMatch m = match_scenes(pairing, b, sc);
   double sum = 0;
@@ -55,8 +51,7 @@ double scene_theta(const Scene& a, const Scene& pairing, const Scene& b, const R
     const double theta = funnel_object(now, taught, w, cc.gain);
     sum += theta;
     if (explanation)
-      explanation->push_back({p.current, keyframe, p.taught, theta,
-                              (now.center_y() - taught.center_y()) / h,
+      explanation->push_back({p.current, keyframe, p.taught, theta, (now.center_y() - taught.center_y()) / h,
                               (now.center_x() - taught.center_x()) / w});
   }
   if (matched) *matched = static_cast<int>(m.pairs.size());
@@ -83,8 +78,8 @@ Scene completed_scene(const Route& route, int i, int reach, double max_turn_rad)
 }  // namespace
 
 FunnelController::FunnelController(std::shared_ptr<const Route> route, ControllerConfig controller,
-                                   SimilarityConfig similarity)
-    : route_(std::move(route)), config_(controller), similarity_(similarity) {
+                                   SimilarityConfig similarity, CameraLens lens)
+    : route_(std::move(route)), config_(controller), similarity_(similarity), lens_(lens) {
   const auto& kf = route_->keyframes;
   virtual_prefix_.assign(kf.size() + 1, 0.0);
   virtual_count_.assign(kf.size() + 1, 0);
@@ -111,9 +106,9 @@ double FunnelController::image_theta(const Scene& current, KeyframeIndex i, int*
   const Keyframe& keyframe = route_->at(i);
   const double turn = heading_rad && keyframe.heading_rad ? heading_turn(*keyframe.heading_rad, *heading_rad) : 0.0;
   if (!config_.pair_turned || turn == 0.0)
-    return scene_theta(current, current, keyframe.scene, *route_, config_, similarity_, i.value,
-                       matched_objects, explanation);
-  const Scene turned = turned_view(current, turn, route_->camera, config_.lateral_offset.lens());
+    return scene_theta(current, current, keyframe.scene, *route_, config_, similarity_, i.value, matched_objects,
+                       explanation);
+  const Scene turned = turned_view(current, turn, route_->camera, lens_);
   return scene_theta(current, turned, keyframe.scene, *route_, config_, similarity_, i.value, matched_objects,
                      explanation);
 }
@@ -169,7 +164,8 @@ ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matc
   }
   out.lateral = lateral_offset(current, matched, vehicle.heading_rad);
   if (config_.lateral_control && out.lateral.valid)
-    out.command.lateral = std::clamp(config_.lateral_gain * out.lateral.right_m, -config_.max_lateral, config_.max_lateral);
+    out.command.lateral =
+        std::clamp(config_.lateral_gain * out.lateral.right_m, -config_.max_lateral, config_.max_lateral);
   const auto& taught_altitude = route_->at(matched).altitude_m;
   if (config_.altitude_hold && vehicle.altitude_m && taught_altitude)
     out.command.vertical = std::clamp(config_.altitude_hold_gain * (*taught_altitude - *vehicle.altitude_m), -0.5, 0.5);
@@ -183,7 +179,7 @@ LateralOffset FunnelController::lateral_offset(const Scene& current, KeyframeInd
   const Keyframe& keyframe = route_->at(matched);
   if (!heading_rad || !keyframe.heading_rad) return {};  // a turn and a displacement look alike
   const Scene& reference = lateral_reference_[static_cast<std::size_t>(matched.value)];
-  return estimate_lateral_offset(current, reference, route_->camera, *heading_rad - *keyframe.heading_rad,
+  return estimate_lateral_offset(current, reference, route_->camera, lens_, *heading_rad - *keyframe.heading_rad,
                                  config_.lateral_offset);
 }
 

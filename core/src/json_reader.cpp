@@ -29,15 +29,16 @@ JsonError::JsonError(const std::string& origin, const std::string& path, const s
                             what),
       path_(path) {}
 
-bool Range::contains(double v) const {
-  return (min_open ? v > min : v >= min) && (max_open ? v < max : v <= max);
-}
+bool Range::contains(double v) const { return (min_open ? v > min : v >= min) && (max_open ? v < max : v <= max); }
 
 std::string Range::text() const {
   std::string out = "must be ";
-  if (std::isinf(max)) out += (min_open ? "> " : ">= ") + number_text(min);
-  else if (std::isinf(min)) out += (max_open ? "< " : "<= ") + number_text(max);
-  else if (!min_open && !max_open) out += "within " + number_text(min) + ".." + number_text(max);
+  if (std::isinf(max))
+    out += (min_open ? "> " : ">= ") + number_text(min);
+  else if (std::isinf(min))
+    out += (max_open ? "< " : "<= ") + number_text(max);
+  else if (!min_open && !max_open)
+    out += "within " + number_text(min) + ".." + number_text(max);
   else
     out += std::string("within ") + (min_open ? "(" : "[") + number_text(min) + ", " + number_text(max) +
            (max_open ? ")" : "]");

@@ -10,10 +10,12 @@ LabelVote::LabelVote(LabelVoteConfig config)
 
 void LabelVote::add_vote(Track& track, const Detection& d) const {
   for (Vote& v : track.votes) v.weight *= decay_;
-  const auto it = std::find_if(track.votes.begin(), track.votes.end(),
-                               [&](const Vote& v) { return v.class_id == d.class_id; });
-  if (it != track.votes.end()) it->weight += d.confidence;
-  else track.votes.push_back({d.class_id, d.class_name, d.confidence});
+  const auto it =
+      std::find_if(track.votes.begin(), track.votes.end(), [&](const Vote& v) { return v.class_id == d.class_id; });
+  if (it != track.votes.end())
+    it->weight += d.confidence;
+  else
+    track.votes.push_back({d.class_id, d.class_name, d.confidence});
 }
 
 // Ties go to the name voted for first: a new name must outweigh the old one to take over.

@@ -57,7 +57,9 @@ class OneToOneGroup {
       augment(c[k].now);
     }
   }
-  int size() const { return static_cast<int>(std::count_if(owner_.begin(), owner_.end(), [](int k) { return k >= 0; })); }
+  int size() const {
+    return static_cast<int>(std::count_if(owner_.begin(), owner_.end(), [](int k) { return k >= 0; }));
+  }
   // The answers' mean weighted by inverse squared depth: a bearing error (box noise, the compass)
   // displaces an object's answer in proportion to its distance (closer than 0.5 m counts as 0.5 m).
   double weighted_mean() const {
@@ -97,11 +99,11 @@ int count_class(const Scene& scene, int class_id) {
 
 }  // namespace
 
-LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, CameraSize camera,
+LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, CameraSize camera, const CameraLens& lens,
                                       double heading_change_rad, const LateralOffsetConfig& config) {
   LateralOffset out;
   if (camera.width_px <= 0 || camera.height_px <= 0) return out;
-  const double focal = focal_px(camera.width_px, config.lens());
+  const double focal = focal_px(camera.width_px, lens);
   const double c = std::cos(heading_change_rad), s = std::sin(heading_change_rad);
   std::vector<Candidate> candidates;
   std::vector<bool> placed(now.objects.size(), false);
@@ -117,10 +119,15 @@ LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, Cam
       placed[i] = true;
     }
   out.objects = static_cast<int>(std::count(placed.begin(), placed.end(), true));
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.right < b.right; });
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& a, const Candidate& b) { return a.right < b.right; });
   // Each run of answers within agreement_m of its first: the best, and the best that shares no
   // answer range with it (a tie between two places is no answer).
-  struct Run { std::size_t begin, end; int size; double mean; };
+  struct Run {
+    std::size_t begin, end;
+    int size;
+    double mean;
+  };
   std::vector<Run> runs;
   for (std::size_t b = 0, e = 0; b < candidates.size(); ++b) {
     while (e < candidates.size() && candidates[e].right - candidates[b].right <= config.agreement_m) ++e;
@@ -128,7 +135,8 @@ LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, Cam
     runs.push_back({b, e, group.size(), group.weighted_mean()});
   }
   if (runs.empty()) return out;
-  const Run best = *std::max_element(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.size < b.size; });
+  const Run best =
+      *std::max_element(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.size < b.size; });
   const double lo = candidates[best.begin].right, hi = candidates[best.end - 1].right;
   const bool tie = std::any_of(runs.begin(), runs.end(), [&](const Run& r) {
     return r.size == best.size && (candidates[r.end - 1].right < lo || candidates[r.begin].right > hi);

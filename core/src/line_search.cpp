@@ -43,8 +43,7 @@ using Candidate = LineSearch::Candidate;
 
 // The match of the best end (none: not found) and its margin over the best score outside the
 // exclusion radius.
-MatchResult result(const Candidate* best, double outside, const std::vector<double>& vel,
-                   const PriorBand& band) {
+MatchResult result(const Candidate* best, double outside, const std::vector<double>& vel, const PriorBand& band) {
   MatchResult r;
   r.prior_applied = band.active;
   if (!best) return r;
@@ -57,8 +56,8 @@ MatchResult result(const Candidate* best, double outside, const std::vector<doub
 }
 
 // Picks the best end (ties: the lowest) and the best score outside its exclusion radius.
-MatchResult finish(const std::vector<Candidate>& per_end, const std::vector<double>& vel,
-                   const MatcherConfig& config, const PriorBand& band) {
+MatchResult finish(const std::vector<Candidate>& per_end, const std::vector<double>& vel, const MatcherConfig& config,
+                   const PriorBand& band) {
   const Candidate* best = nullptr;
   for (const auto& c : per_end)
     if (!best || c.score > best->score || (c.score == best->score && c.end < best->end)) best = &c;
@@ -74,8 +73,7 @@ MatchResult finish(const std::vector<Candidate>& per_end, const std::vector<doub
 }
 
 // top[e] = max(top[e], a[e]); restrict parameters, so that it vectorizes.
-template <std::size_t N>
-void max_into(float* __restrict top, const float* __restrict a) {
+template <std::size_t N> void max_into(float* __restrict top, const float* __restrict a) {
   for (std::size_t e = 0; e < N; ++e) {
     const float x = a[e], t = top[e];
     top[e] = t < x ? x : t;
@@ -99,8 +97,7 @@ std::pair<int, int> LineSearch::rows_read(int lo_end, int hi_end, int age) const
 // Scatter: each non-zero cell adds itself to every line through it, so the work is
 // cells x velocities, not keyframes x velocities x window. Tile by tile of ends, only the
 // running best keeps its velocity; the rest keep their score, for the margin.
-MatchResult LineSearch::best(const std::vector<const SparseColumn*>& columns, int lo, int hi,
-                             const PriorBand& band) {
+MatchResult LineSearch::best(const std::vector<const SparseColumn*>& columns, int lo, int hi, const PriorBand& band) {
   const int n = static_cast<int>(columns.size());
   if (n == 0 || lo >= hi) return {};
   extend_shifts(n);
@@ -149,7 +146,7 @@ void LineSearch::start_cursors(const std::vector<const SparseColumn*>& columns, 
 // the float sums are the same. False when no cell reaches the tile.
 bool LineSearch::accumulate(const std::vector<const SparseColumn*>& columns, int e0, int e1) {
   const int n = static_cast<int>(columns.size());
-  const std::size_t V = velocities_.size();
+  const std::size_t lines = velocities_.size();  // per end
   bool any = false;
   for (int age = 0; age < n; ++age) {
     const SparseColumn& col = *columns[static_cast<std::size_t>(n - 1 - age)];
@@ -165,7 +162,7 @@ bool LineSearch::accumulate(const std::vector<const SparseColumn*>& columns, int
     for (; i < cells && col.index[i] < e1 - shift.front(); ++i) {
       const float s = col.score[i];
       const int base = margin_ + col.index[i] - e0;
-      for (std::size_t v = 0; v < V; ++v) acc_[static_cast<std::size_t>(base + offset[v])] += s;
+      for (std::size_t v = 0; v < lines; ++v) acc_[static_cast<std::size_t>(base + offset[v])] += s;
     }
   }
   return any;
@@ -202,8 +199,8 @@ void LineSearch::tile_top(int e0) {
 // Ends of [e0, e1) that are away from the route's ends, so that every line has all n cells,
 // and on one side of the prior's centre, far enough that its weight is the same at all of them.
 bool LineSearch::flat(int e0, int e1, int n, const PriorBand& band) const {
-  const bool whole = e0 >= -line_row(0, config_.velocity_max, n - 1) &&
-                     e1 <= keyframes_ - line_row(0, config_.velocity_min, n - 1);
+  const bool whole =
+      e0 >= -line_row(0, config_.velocity_max, n - 1) && e1 <= keyframes_ - line_row(0, config_.velocity_min, n - 1);
   if (!whole || !band.active) return whole;
   if (band.center >= e0 && band.center <= e1 - 1) return false;
   const int nearest = band.center < e0 ? e0 : e1 - 1;
@@ -272,8 +269,7 @@ void LineSearch::score_tile(const std::vector<const SparseColumn*>& columns, std
 
 // The best score of the ends beyond the excluded ones around the best end (excluded_ends): the
 // tiles clear of them by their maxima, the others end by end, flat ones summed again.
-double LineSearch::outside(const std::vector<const SparseColumn*>& columns, int lo, int hi,
-                           const PriorBand& band) {
+double LineSearch::outside(const std::vector<const SparseColumn*>& columns, int lo, int hi, const PriorBand& band) {
   const int reach = std::max(config_.exclusion_radius, config_.plateau_radius);
   for (std::size_t t = 0; t < tile_max_.size(); ++t) {
     const int e0 = lo + static_cast<int>(t) * kTile, e1 = std::min(hi, e0 + kTile);
@@ -298,8 +294,8 @@ double LineSearch::outside(const std::vector<const SparseColumn*>& columns, int 
   return out;
 }
 
-MatchResult brute_force_lines(const std::vector<SparseColumn>& columns, int keyframes,
-                              const MatcherConfig& config, const PriorBand& band) {
+MatchResult brute_force_lines(const std::vector<SparseColumn>& columns, int keyframes, const MatcherConfig& config,
+                              const PriorBand& band) {
   const auto vel = velocities(config);
   const int n = static_cast<int>(columns.size());
   std::vector<Candidate> per_end;

@@ -9,12 +9,18 @@ namespace semvtr {
 
 std::string_view to_string(MissionState state) {
   switch (state) {
-    case MissionState::idle: return "idle";
-    case MissionState::teaching: return "teaching";
-    case MissionState::relocalizing: return "relocalizing";
-    case MissionState::repeating: return "repeating";
-    case MissionState::finished: return "finished";
-    case MissionState::aborted: return "aborted";
+    case MissionState::idle:
+      return "idle";
+    case MissionState::teaching:
+      return "teaching";
+    case MissionState::relocalizing:
+      return "relocalizing";
+    case MissionState::repeating:
+      return "repeating";
+    case MissionState::finished:
+      return "finished";
+    case MissionState::aborted:
+      return "aborted";
   }
   return "unknown";
 }
@@ -32,13 +38,11 @@ std::optional<Keyframe> TeachRecorder::observe(double t_s, const std::vector<Det
   odometer_.advance(t_s, vehicle);
   // Every frame votes, keyframe or not: the names follow the objects between keyframes.
   Scene scene = labels_.update(filter_detections(detections, config_.filter));
-  if (last_keyframe_s_ && t_s - *last_keyframe_s_ < config_.mission.keyframe_interval_s - 1e-9)
-    return std::nullopt;
-  if (static_cast<int>(scene.objects.size()) < config_.mission.min_objects_per_keyframe)
-    return std::nullopt;
+  if (last_keyframe_s_ && t_s - *last_keyframe_s_ < config_.mission.keyframe_interval_s - 1e-9) return std::nullopt;
+  if (static_cast<int>(scene.objects.size()) < config_.mission.min_objects_per_keyframe) return std::nullopt;
   last_keyframe_s_ = t_s;
-  Keyframe kf{std::move(scene), t_s - *start_s_, vehicle.T_world_body, vehicle.heading_rad, vehicle.altitude_m,
-              odometer_.path_m()};
+  Keyframe kf{std::move(scene),    t_s - *start_s_,    vehicle.T_world_body,
+              vehicle.heading_rad, vehicle.altitude_m, odometer_.path_m()};
   route_.keyframes.push_back(kf);
   return kf;
 }
@@ -50,8 +54,10 @@ std::vector<BlindStretch> blind_stretches(const Route& route, const MissionConfi
   for (std::size_t i = 0; i + 1 < kf.size(); ++i) {
     const double from = kf[i].timestamp_s, to = kf[i + 1].timestamp_s;
     if (to - from <= gap) continue;
-    if (!runs.empty() && from - runs.back().to_s <= gap) runs.back().to_s = to;  // one quick pair between
-    else runs.push_back({KeyframeIndex{static_cast<std::int32_t>(i)}, from, to});
+    if (!runs.empty() && from - runs.back().to_s <= gap)
+      runs.back().to_s = to;  // one quick pair between
+    else
+      runs.push_back({KeyframeIndex{static_cast<std::int32_t>(i)}, from, to});
   }
   std::erase_if(runs, [&](const BlindStretch& b) { return b.to_s - b.from_s < config.blind_min_s; });
   return runs;
@@ -68,21 +74,27 @@ Scene end_scene(const Route& route, const Config& config) {
   const int n = static_cast<int>(route.size());
   auto before = [&](int count) {
     std::vector<const Scene*> scenes;
-    for (int i = n - 2; i >= std::max(0, n - count); --i) scenes.push_back(&route.keyframes[static_cast<std::size_t>(i)].scene);
+    for (int i = n - 2; i >= std::max(0, n - count); --i)
+      scenes.push_back(&route.keyframes[static_cast<std::size_t>(i)].scene);
     return scenes;
   };
   const Scene& last = route.keyframes.back().scene;
-  return merge_scenes(median_boxes(last, before(config.mission.end_reference_keyframes)), before(config.mission.end_keyframes));
+  return merge_scenes(median_boxes(last, before(config.mission.end_reference_keyframes)),
+                      before(config.mission.end_keyframes));
 }
 
 }  // namespace
 
 Repeater::Repeater(std::shared_ptr<const Route> route, const Config& config)
-    : route_(std::move(route)), config_(config), blind_(blind_stretches(*route_, config.mission)),
+    : route_(std::move(route)),
+      config_(config),
+      blind_(blind_stretches(*route_, config.mission)),
       end_scene_(end_scene(*route_, config)),
       matcher_(route_, config.matcher, config.similarity),
-      controller_(route_, config.controller, config.similarity), flicker_(config.flicker),
-      labels_(config.labels), odometer_(config.mission.odometer_turn_m_per_rad) {}
+      controller_(route_, config.controller, config.similarity, config.lens),
+      flicker_(config.flicker),
+      labels_(config.labels),
+      odometer_(config.mission.odometer_turn_m_per_rad) {}
 
 double Repeater::progress() const {
   if (!keyframe_ || route_->size() < 2) return state_ == MissionState::finished ? 1.0 : 0.0;
@@ -98,8 +110,8 @@ void Repeater::measure_end_size(const MatchResult& match, const Scene& scene, co
   const auto& mission = config_.mission;
   const int n = static_cast<int>(route_->size());
   const int reach = std::max(mission.end_keyframes, mission.end_hold ? mission.end_hold_keyframes : 0);
-  const bool near = match.localized && match.index.value >= n - reach &&
-                    facing_as_taught(KeyframeIndex{n - 1}, vehicle.heading_rad);
+  const bool near =
+      match.localized && match.index.value >= n - reach && facing_as_taught(KeyframeIndex{n - 1}, vehicle.heading_rad);
   if (!near || mission.end_min_scale <= 0) {
     scale_seen_ = 0;
     at_end_size_ = false;
@@ -107,10 +119,9 @@ void Repeater::measure_end_size(const MatchResult& match, const Scene& scene, co
   }
   std::optional<ViewHeights> heights;
   const auto& taught_m = route_->keyframes.back().altitude_m;
-  const auto& camera = config_.controller.lateral_offset;
-  if (vehicle.altitude_m && taught_m)
-    heights = ViewHeights{camera.lens(), *vehicle.altitude_m, *taught_m};
-  scale = median_scale_ratio(scene, end_scene_, route_->camera, config_.similarity, camera.border_px, heights,
+  if (vehicle.altitude_m && taught_m) heights = ViewHeights{config_.lens, *vehicle.altitude_m, *taught_m};
+  scale = median_scale_ratio(scene, end_scene_, route_->camera, config_.similarity,
+                             config_.controller.lateral_offset.border_px, heights,
                              mission.end_scale_position_fraction * route_->camera.width_px);
   // A view that shows none of the end's objects says nothing of their size: a real network
   // misses them now and then, and dropping the hold then let the drone fly on past the end.
@@ -196,7 +207,8 @@ bool Repeater::turning_at_start(double t_s, const VehicleState& vehicle) const {
   if (last_localized_s_ || !mission.recover_at_start || mission.recover_s <= 0 || mission.start_settle_deg <= 0 ||
       !start_s_ || t_s - *start_s_ > mission.recover_s)
     return false;
-  const auto turn = turn_to_heading_ahead(*route_, KeyframeIndex{0}, mission.recover_lead_keyframes, vehicle.heading_rad);
+  const auto turn =
+      turn_to_heading_ahead(*route_, KeyframeIndex{0}, mission.recover_lead_keyframes, vehicle.heading_rad);
   return turn && std::abs(*turn) > deg_to_rad(mission.start_settle_deg);
 }
 
@@ -237,8 +249,7 @@ RepeatStep Repeater::finish(RepeatStep step, std::string event) {
   return step;
 }
 
-RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detections,
-                             const VehicleState& vehicle) {
+RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detections, const VehicleState& vehicle) {
   RepeatStep step;
   step.scene = labels_.update(filter_detections(detections, config_.filter));
   // The funnel lane reads every frame: one object missed there pairs the others differently and
@@ -305,8 +316,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
 Mission::Mission(Config config) : config_(std::move(config)) {}
 
 void Mission::start_teach(std::string name, CameraSize camera) {
-  if (state_ == MissionState::teaching || state_ == MissionState::relocalizing ||
-      state_ == MissionState::repeating)
+  if (state_ == MissionState::teaching || state_ == MissionState::relocalizing || state_ == MissionState::repeating)
     throw std::logic_error("cannot teach: the mission is " + std::string(to_string(state_)));
   repeater_.reset();
   recorder_ = std::make_unique<TeachRecorder>(std::move(name), camera, config_);
@@ -333,8 +343,7 @@ Route Mission::abort_teach(std::string reason) {
 void Mission::start_repeat(std::shared_ptr<const Route> route) { start_repeat(std::move(route), config_); }
 
 void Mission::start_repeat(std::shared_ptr<const Route> route, const Config& config) {
-  if (state_ == MissionState::teaching || state_ == MissionState::relocalizing ||
-      state_ == MissionState::repeating)
+  if (state_ == MissionState::teaching || state_ == MissionState::relocalizing || state_ == MissionState::repeating)
     throw std::logic_error("cannot repeat: the mission is " + std::string(to_string(state_)));
   repeater_ = std::make_unique<Repeater>(std::move(route), config);
   recorder_.reset();
@@ -343,15 +352,13 @@ void Mission::start_repeat(std::shared_ptr<const Route> route, const Config& con
 }
 
 void Mission::stop(std::string reason) {
-  if (state_ == MissionState::idle || state_ == MissionState::finished || state_ == MissionState::aborted)
-    return;
+  if (state_ == MissionState::idle || state_ == MissionState::finished || state_ == MissionState::aborted) return;
   recorder_.reset();
   state_ = MissionState::aborted;
   reason_ = std::move(reason);
 }
 
-Mission::Step Mission::observe(double t_s, const std::vector<Detection>& detections,
-                               const VehicleState& vehicle) {
+Mission::Step Mission::observe(double t_s, const std::vector<Detection>& detections, const VehicleState& vehicle) {
   Step step;
   if (state_ == MissionState::teaching && recorder_) {
     step.keyframe = recorder_->observe(t_s, detections, vehicle);

@@ -7,7 +7,8 @@ namespace semvtr {
 
 void Odometer::advance(double t_s, const VehicleState& vehicle) {
   if (vehicle.v_world) {
-    if (!path_m_) path_m_ = 0.0;
+    if (!path_m_)
+      path_m_ = 0.0;
     else if (last_t_s_) {
       const double dt = std::clamp(t_s - *last_t_s_, 0.0, max_step_s);
       *path_m_ += std::hypot(vehicle.v_world->x, vehicle.v_world->y) * dt;

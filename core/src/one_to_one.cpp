@@ -6,9 +6,7 @@
 
 namespace semvtr::detail {
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 // The taught objects of class `cls`, grown, into m.cols / m.grown_cols / m.area_cols.
 void taught_of_class(const Scene& taught, int cls, float alpha, OneToOne& m) {
@@ -25,12 +23,13 @@ namespace {
 
 // The group's weights against m.cols into m.weights, row-major.
 void weigh(int b, int e, OneToOne& m) {
-  const std::size_t C = m.cols.size();
-  m.weights.resize(static_cast<std::size_t>(e - b) * C);
+  const std::size_t cols = m.cols.size();
+  m.weights.resize(static_cast<std::size_t>(e - b) * cols);
   for (int i = b; i < e; ++i) {
     const auto r = static_cast<std::size_t>(m.group_rows[static_cast<std::size_t>(i)]);
-    for (std::size_t j = 0; j < C; ++j)
-      m.weights[static_cast<std::size_t>(i - b) * C + j] = grown_dice(m.grown[r], m.area[r], m.grown_cols[j], m.area_cols[j]);
+    for (std::size_t j = 0; j < cols; ++j)
+      m.weights[static_cast<std::size_t>(i - b) * cols + j] =
+          grown_dice(m.grown[r], m.area[r], m.grown_cols[j], m.area_cols[j]);
   }
 }
 
@@ -39,23 +38,23 @@ void weigh(int b, int e, OneToOne& m) {
 // A single current object takes its best taught one, several share them optimally.
 void match_group(std::size_t g, OneToOne& m) {
   const int b = m.group_start[g], e = m.group_start[g + 1];
-  const int R = e - b, C = static_cast<int>(m.cols.size());
-  if (C == 0) return;
+  const int rows = e - b, cols = static_cast<int>(m.cols.size());
+  if (cols == 0) return;
   weigh(b, e, m);
-  m.result.assign(static_cast<std::size_t>(R), -1);
-  if (R == 1) {
+  m.result.assign(static_cast<std::size_t>(rows), -1);
+  if (rows == 1) {
     float best = 0;
-    for (int j = 0; j < C; ++j)
+    for (int j = 0; j < cols; ++j)
       if (m.weights[static_cast<std::size_t>(j)] > best) best = m.weights[static_cast<std::size_t>(j)], m.result[0] = j;
   } else {
-    max_weight_assignment(m.weights.data(), R, C, m.result.data());
+    max_weight_assignment(m.weights.data(), rows, cols, m.result.data());
   }
-  for (int i = 0; i < R; ++i) {
+  for (int i = 0; i < rows; ++i) {
     const int j = m.result[static_cast<std::size_t>(i)];
     if (j < 0) continue;
     const auto r = static_cast<std::size_t>(m.group_rows[static_cast<std::size_t>(b + i)]);
     m.taught[r] = m.cols[static_cast<std::size_t>(j)];
-    m.score[r] = m.weights[static_cast<std::size_t>(i * C + j)];
+    m.score[r] = m.weights[static_cast<std::size_t>(i * cols + j)];
   }
 }
 
@@ -84,8 +83,8 @@ void prepare(const Scene& current, float alpha, OneToOne& m) {
 float match_one_to_one(const Scene& current, const Scene& taught, float alpha, OneToOne& m) {
   prepare(current, alpha, m);
   const auto columns_of = [&](std::size_t g, OneToOne& mm) { taught_of_class(taught, mm.group_class[g], alpha, mm); };
-  return match_grouped(static_cast<int>(current.objects.size()), static_cast<int>(taught.objects.size()),
-                       columns_of, m);
+  return match_grouped(static_cast<int>(current.objects.size()), static_cast<int>(taught.objects.size()), columns_of,
+                       m);
 }
 
 }  // namespace semvtr::detail

@@ -19,18 +19,24 @@ using nlohmann::json;
 
 std::string_view to_string(AuditSeverity s) {
   switch (s) {
-    case AuditSeverity::info: return "info";
-    case AuditSeverity::warning: return "warning";
-    case AuditSeverity::severe: return "severe";
+    case AuditSeverity::info:
+      return "info";
+    case AuditSeverity::warning:
+      return "warning";
+    case AuditSeverity::severe:
+      return "severe";
   }
   return "?";
 }
 
 std::string_view to_string(AuditFindingKind k) {
   switch (k) {
-    case AuditFindingKind::blind: return "blind";
-    case AuditFindingKind::few_objects: return "few_objects";
-    case AuditFindingKind::look_alike: return "look_alike";
+    case AuditFindingKind::blind:
+      return "blind";
+    case AuditFindingKind::few_objects:
+      return "few_objects";
+    case AuditFindingKind::look_alike:
+      return "look_alike";
   }
   return "?";
 }
@@ -74,8 +80,10 @@ std::vector<std::pair<int, int>> runs(const std::vector<int>& level, int gap) {
   std::vector<std::pair<int, int>> out;
   for (int k = 0; k < static_cast<int>(level.size()); ++k) {
     if (level[static_cast<std::size_t>(k)] < 0) continue;
-    if (!out.empty() && k - out.back().second - 1 <= gap) out.back().second = k;
-    else out.emplace_back(k, k);
+    if (!out.empty() && k - out.back().second - 1 <= gap)
+      out.back().second = k;
+    else
+      out.emplace_back(k, k);
   }
   return out;
 }
@@ -117,8 +125,9 @@ void self_similarity(const Route& route, const Config& config, const RouteAudit:
     if (static_cast<int>(columns.size()) > sample_window) columns.pop_back();
     const auto& col = columns.front();
     for (std::size_t e = 0; e < col.index.size(); ++e) {
-      float& cell = m.values[static_cast<std::size_t>(col.index[e] * stride / m.bin) * static_cast<std::size_t>(m.cells) +
-                             static_cast<std::size_t>(j / m.bin)];
+      float& cell =
+          m.values[static_cast<std::size_t>(col.index[e] * stride / m.bin) * static_cast<std::size_t>(m.cells) +
+                   static_cast<std::size_t>(j / m.bin)];
       cell = std::max(cell, col.score[e]);
     }
     // line[a]: the sum along the line ending at (a, b), whose cell t back is (a - t, b - t).
@@ -176,9 +185,12 @@ void look_alikes(const Config& config, const RouteAudit::Config& audit, RouteAud
     const double near = out.neighbour_score[static_cast<std::size_t>(j)];
     if (far <= 0 || far < config.matcher.min_score) continue;  // the matcher fixes nowhere on it
     // far >= ratio * near, written so that near == 0 reads as an infinite ratio.
-    if (far >= audit.severe_ratio * near) level[static_cast<std::size_t>(j)] = 2;
-    else if (far >= warning_ratio * near) level[static_cast<std::size_t>(j)] = 1;
-    else if (far >= audit.info_ratio * near) level[static_cast<std::size_t>(j)] = 0;
+    if (far >= audit.severe_ratio * near)
+      level[static_cast<std::size_t>(j)] = 2;
+    else if (far >= warning_ratio * near)
+      level[static_cast<std::size_t>(j)] = 1;
+    else if (far >= audit.info_ratio * near)
+      level[static_cast<std::size_t>(j)] = 0;
   }
   for (const auto& run : runs(level, audit.merge_gap_keyframes)) {
     const int s = run_severity(level, run, audit.min_stretch_keyframes);
@@ -232,7 +244,7 @@ void few_objects(const Route& route, const Config& config, const RouteAudit::Con
     f.score = static_cast<double>(objects) / length;
     f.reference = audit.few_objects;
     const bool mostly_lone = 2 * lone > length;
-    f.severity = !mostly_lone ? AuditSeverity::info
+    f.severity = !mostly_lone                           ? AuditSeverity::info
                  : length >= audit.few_severe_keyframes ? AuditSeverity::severe
                                                         : AuditSeverity::warning;
     f.what = "keyframes " + range_text(first, last) + " see " + fixed(f.score, 1) + " objects on average (fewer than " +
@@ -280,7 +292,8 @@ RouteAudit::Config audit_config_from_json(const json& j, const std::string& orig
   r.object();
   visit(c, [&](const char* key, auto& field, Range range) { r.read(key, field, range); });
   r.reject_unknown();
-  r.check(c.info_ratio <= c.severe_ratio, "info_ratio", "must be at most severe_ratio (" + fixed(c.severe_ratio, 3) + ")");
+  r.check(c.info_ratio <= c.severe_ratio, "info_ratio",
+          "must be at most severe_ratio (" + fixed(c.severe_ratio, 3) + ")");
   return c;
 }
 
@@ -294,9 +307,9 @@ json to_json(const RouteAudit::Config& config) {
 json to_json(const RouteAudit& audit) {
   json findings = json::array();
   for (const auto& f : audit.findings) {
-    json o = {{"kind", to_string(f.kind)}, {"severity", to_string(f.severity)},
-              {"keyframes", {f.first, f.last}}, {"score", f.score}, {"reference", f.reference},
-              {"what", f.what}, {"action", f.action}};
+    json o = {{"kind", to_string(f.kind)}, {"severity", to_string(f.severity)}, {"keyframes", {f.first, f.last}},
+              {"score", f.score},          {"reference", f.reference},          {"what", f.what},
+              {"action", f.action}};
     if (f.kind == AuditFindingKind::look_alike) o["like"] = {f.like_first, f.like_last};
     findings.push_back(std::move(o));
   }
@@ -310,12 +323,18 @@ json to_json(const RouteAudit& audit) {
   };
   const auto worst = audit.worst();
   return {{"keyframes", audit.matrix.keyframes},
-          {"scores", {{"neighbour", rounded(audit.neighbour_score)}, {"far", rounded(audit.far_score)},
-                      {"far_keyframe", audit.far_keyframe}}},
+          {"scores",
+           {{"neighbour", rounded(audit.neighbour_score)},
+            {"far", rounded(audit.far_score)},
+            {"far_keyframe", audit.far_keyframe}}},
           {"worst", worst ? json(to_string(*worst)) : json(nullptr)},
           {"findings", std::move(findings)},
-          {"matrix", {{"keyframes", audit.matrix.keyframes}, {"bin", audit.matrix.bin},
-                      {"cells", audit.matrix.cells}, {"scale", 255}, {"values", std::move(values)}}}};
+          {"matrix",
+           {{"keyframes", audit.matrix.keyframes},
+            {"bin", audit.matrix.bin},
+            {"cells", audit.matrix.cells},
+            {"scale", 255},
+            {"values", std::move(values)}}}};
 }
 
 }  // namespace semvtr

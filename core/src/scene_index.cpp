@@ -13,8 +13,18 @@ float SparseColumn::at(int k) const {
   return score[static_cast<std::size_t>(it - index.begin())];
 }
 
+int SparseColumn::experience_at(int k) const {
+  if (source.empty()) return -1;
+  auto it = std::lower_bound(index.begin(), index.end(), k);
+  if (it == index.end() || *it != k) return -1;
+  return source[static_cast<std::size_t>(it - index.begin())] - 1;
+}
+
 SceneIndex::SceneIndex(const Route& route, SimilarityConfig similarity, double floor)
-    : route_(&route), similarity_(similarity), floor_(static_cast<float>(floor)), keyframes_(static_cast<int>(route.size())) {
+    : route_(&route),
+      similarity_(similarity),
+      floor_(static_cast<float>(floor)),
+      keyframes_(static_cast<int>(route.size())) {
   by_class_.resize(80);
   object_count_.resize(static_cast<std::size_t>(keyframes_));
   for (int k = 0; k < keyframes_; ++k) {
@@ -54,8 +64,8 @@ void SceneIndex::add_object(const Detection& o, int lo, int hi) const {
   const auto& postings = by_class_[static_cast<std::size_t>(o.class_id)];
   const Box g = o.box.scaled(similarity_.alpha);
   const float ga = g.area();
-  auto it = std::lower_bound(postings.begin(), postings.end(), lo,
-                             [](const Posting& p, int k) { return p.keyframe < k; });
+  auto it =
+      std::lower_bound(postings.begin(), postings.end(), lo, [](const Posting& p, int k) { return p.keyframe < k; });
   int run = -1, arg = -1;
   float best = 0;
   for (; it != postings.end() && it->keyframe < hi; ++it) {
@@ -90,8 +100,8 @@ void SceneIndex::start_groups(int lo) const {
       continue;
     }
     const auto& postings = by_class_[static_cast<std::size_t>(cls)];
-    const auto it = std::lower_bound(postings.begin(), postings.end(), lo,
-                                     [](const Posting& p, int k) { return p.keyframe < k; });
+    const auto it =
+        std::lower_bound(postings.begin(), postings.end(), lo, [](const Posting& p, int k) { return p.keyframe < k; });
     group_posting_.push_back(static_cast<std::size_t>(it - postings.begin()));
   }
 }
@@ -108,7 +118,8 @@ void SceneIndex::taught_columns(int k, std::size_t g) const {
   while (i < postings.size() && postings[i].keyframe < k) ++i;
   m.cols.clear(), m.grown_cols.clear(), m.area_cols.clear();
   for (std::size_t j = i; j < postings.size() && postings[j].keyframe == k; ++j)
-    m.cols.push_back(postings[j].object), m.grown_cols.push_back(postings[j].grown), m.area_cols.push_back(postings[j].grown_area);
+    m.cols.push_back(postings[j].object), m.grown_cols.push_back(postings[j].grown),
+        m.area_cols.push_back(postings[j].grown_area);
 }
 
 // Row maxima per keyframe give the exact one-to-one score whenever no two current objects

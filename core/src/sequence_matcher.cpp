@@ -6,6 +6,7 @@
 #include <limits>
 #include <numeric>
 
+#include "detail/experience_index.hpp"
 #include "detail/line_search.hpp"
 #include "detail/scene_index.hpp"
 #include "semvtr/core/similarity.hpp"
@@ -18,7 +19,7 @@ struct SequenceMatcher::Impl {
   std::shared_ptr<const Route> route;
   MatcherConfig config;
   SimilarityConfig similarity;
-  detail::SceneIndex index;
+  detail::ExperienceIndex index;  // the teach and the route's experiences
   detail::LineSearch search;
   struct Observation {
     Scene scene;
@@ -38,7 +39,10 @@ struct SequenceMatcher::Impl {
   int last_index = 0;  // the last localized keyframe since the reset (the route's start before)
 
   Impl(std::shared_ptr<const Route> r, MatcherConfig m, SimilarityConfig s)
-      : route(std::move(r)), config(m), similarity(s), index(*route, s, m.cell_floor),
+      : route(std::move(r)),
+        config(m),
+        similarity(s),
+        index(*route, s, m.cell_floor),
         search(static_cast<int>(route->size()), m) {
     for (const Keyframe& k : route->keyframes) {
       if (!k.odometer_m) {
@@ -54,7 +58,8 @@ struct SequenceMatcher::Impl {
   PriorBand prior() const {
     PriorBand band;
     if (static_cast<int>(history.size()) < std::max(1, config.prior_min_matches)) {
-      if (config.relocalization_prior_sigma > 0) band = {true, static_cast<double>(last_index), config.relocalization_prior_sigma};
+      if (config.relocalization_prior_sigma > 0)
+        band = {true, static_cast<double>(last_index), config.relocalization_prior_sigma};
       return band;
     }
     const double n = static_cast<double>(history.size());
@@ -62,8 +67,10 @@ struct SequenceMatcher::Impl {
         std::accumulate(history.begin(), history.end(), 0.0, [](double a, const Fix& f) { return a + f.index; }) / n;
     const double v = last ? last->velocity : 0.0;
     band.active = true;
-    if (const auto along = odometry_center()) band.center = *along;
-    else band.center = config.prior_predict ? mean + v * (n + 1.0) / 2.0 : mean + config.prior_lead;
+    if (const auto along = odometry_center())
+      band.center = *along;
+    else
+      band.center = config.prior_predict ? mean + v * (n + 1.0) / 2.0 : mean + config.prior_lead;
     band.sigma = config.prior_sigma;
     return band;
   }
@@ -129,9 +136,9 @@ struct SequenceMatcher::Impl {
     MatchResult r = search.best(columns, lo, hi, band);
     r.local = local;
     r.observations = static_cast<int>(window.size());
-    r.localized = r.observations >= config.window && r.score >= config.min_score &&
-                  r.margin >= config.min_margin &&
-                  (!history.empty() || static_cast<int>(window.back().scene.objects.size()) >= config.relocalize_min_objects);
+    r.localized =
+        r.observations >= config.window && r.score >= config.min_score && r.margin >= config.min_margin &&
+        (!history.empty() || static_cast<int>(window.back().scene.objects.size()) >= config.relocalize_min_objects);
     return r;
   }
 
@@ -151,8 +158,7 @@ struct SequenceMatcher::Impl {
     while (static_cast<int>(window.size()) > config.window) window.pop_front();
 
     MatchResult r = run(lo, hi, band, local);
-    if (local && (!r.localized || r.score < config.local_collapse * last->score))
-      r = run(0, size(), band, false);
+    if (local && (!r.localized || r.score < config.local_collapse * last->score)) r = run(0, size(), band, false);
 
     if (r.localized) {
       misses = 0;
@@ -162,6 +168,7 @@ struct SequenceMatcher::Impl {
     } else if (++misses >= config.window) {
       history.clear();  // lost for a whole window: the prior no longer means anything
     }
+    r.experience = window.back().column.experience_at(r.index.value);
     last = r;
     return r;
   }
@@ -193,8 +200,7 @@ struct SequenceMatcher::Impl {
   }
 };
 
-SequenceMatcher::SequenceMatcher(std::shared_ptr<const Route> route, MatcherConfig matcher,
-                                 SimilarityConfig similarity)
+SequenceMatcher::SequenceMatcher(std::shared_ptr<const Route> route, MatcherConfig matcher, SimilarityConfig similarity)
     : impl_(std::make_unique<Impl>(std::move(route), matcher, similarity)) {}
 SequenceMatcher::~SequenceMatcher() = default;
 SequenceMatcher::SequenceMatcher(SequenceMatcher&&) noexcept = default;
@@ -220,17 +226,15 @@ std::optional<double> SequenceMatcher::along_track() const { return impl_->odome
 HeatmapWindow SequenceMatcher::heatmap(int max_rows) const { return impl_->heatmap(max_rows); }
 const Route& SequenceMatcher::route() const { return *impl_->route; }
 
-MatchResult brute_force_match(const Route& route, const std::vector<Scene>& window,
-                              const MatcherConfig& matcher, const SimilarityConfig& similarity,
-                              const PriorBand& prior) {
+MatchResult brute_force_match(const Route& route, const std::vector<Scene>& window, const MatcherConfig& matcher,
+                              const SimilarityConfig& similarity, const PriorBand& prior) {
   const int n = static_cast<int>(route.size());
   std::vector<SparseColumn> dense;
   for (const auto& scene : window) {
     SparseColumn col;
     col.lo = 0, col.hi = n;
     for (int k = 0; k < n; ++k) {
-      const float s = scene_similarity(scene, route.keyframes[static_cast<std::size_t>(k)].scene,
-                                       similarity);
+      const float s = scene_similarity(scene, route.keyframes[static_cast<std::size_t>(k)].scene, similarity);
       if (s > 0 && s >= static_cast<float>(matcher.cell_floor)) col.index.push_back(k), col.score.push_back(s);
     }
     dense.push_back(std::move(col));

@@ -50,9 +50,8 @@ SceneMatch match_one_to_one(const Scene& current, const Scene& taught, float alp
 }  // namespace
 
 SceneMatch match_scenes(const Scene& current, const Scene& taught, const SimilarityConfig& config) {
-  return config.scene_score == SceneScore::best_match
-             ? match_best(current, taught, config.alpha)
-             : match_one_to_one(current, taught, config.alpha);
+  return config.scene_score == SceneScore::best_match ? match_best(current, taught, config.alpha)
+                                                      : match_one_to_one(current, taught, config.alpha);
 }
 
 float scene_similarity(const Scene& current, const Scene& taught, const SimilarityConfig& config) {
@@ -70,7 +69,8 @@ std::optional<double> size_ratio(const Detection& now, const Detection& taught, 
     const auto t = range_from_top(taught.box, heights->taught_m - top_m, camera, heights->camera, border);
     if (n && t) return *t / *n;
   }
-  if (clear_x(now.box, camera, border) && clear_x(taught.box, camera, border)) return now.box.width() / taught.box.width();
+  if (clear_x(now.box, camera, border) && clear_x(taught.box, camera, border))
+    return now.box.width() / taught.box.width();
   if (whole) return now.box.height() / taught.box.height();
   return std::nullopt;
 }
@@ -112,7 +112,8 @@ Scene merge_scenes(Scene base, const std::vector<const Scene*>& others) {
     const std::size_t gathered = base.objects.size();
     for (const auto& o : other->objects) {
       const auto begin = base.objects.begin(), end = begin + static_cast<std::ptrdiff_t>(gathered);
-      const bool seen = std::any_of(begin, end, [&o](const Detection& b) { return object_similarity(o, b, 1.0f) >= 0.5f; });
+      const bool seen =
+          std::any_of(begin, end, [&o](const Detection& b) { return object_similarity(o, b, 1.0f) >= 0.5f; });
       if (!seen) base.objects.push_back(o);
     }
   }

@@ -67,8 +67,10 @@ std::vector<DataPlace> data_places(const DataEnvironment& env) {
   }
   if (inside(env.executable, env.build_dir)) add(env.source_dir, "the source tree of this build");
   add(env.install_data_dir, "the install prefix");
-  if (!env.xdg_data_home.empty()) add(env.xdg_data_home / "semvtr", "$XDG_DATA_HOME/semvtr");
-  else if (!env.home.empty()) add(env.home / ".local" / "share" / "semvtr", "the user data dir");
+  if (!env.xdg_data_home.empty())
+    add(env.xdg_data_home / "semvtr", "$XDG_DATA_HOME/semvtr");
+  else if (!env.home.empty())
+    add(env.home / ".local" / "share" / "semvtr", "the user data dir");
   add(env.current_dir, "the current directory");
   return places;
 }

@@ -25,8 +25,7 @@ struct AsyncDetector::Frame {
 struct AsyncDetector::Recorder : detail::StatsRecorder {};
 
 AsyncDetector::AsyncDetector(std::unique_ptr<Detector> detector, ResultCallback on_result)
-    : detector_(std::move(detector)), on_result_(std::move(on_result)),
-      stats_(std::make_unique<Recorder>()) {
+    : detector_(std::move(detector)), on_result_(std::move(on_result)), stats_(std::make_unique<Recorder>()) {
   if (!detector_) throw std::invalid_argument("AsyncDetector: no detector");
 }
 

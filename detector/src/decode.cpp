@@ -23,8 +23,7 @@ float map_scale(int i) {
 std::vector<Shape> cell_shapes(int map) {
   if (map == 0) return {{0.1f, 1.0f}, {kMinScale, 2.0f}, {kMinScale, 0.5f}};
   const float s = map_scale(map);
-  return {{s, 1.0f}, {s, 2.0f}, {s, 0.5f}, {s, 3.0f}, {s, 1.0f / 3},
-          {std::sqrt(s * map_scale(map + 1)), 1.0f}};
+  return {{s, 1.0f}, {s, 2.0f}, {s, 0.5f}, {s, 3.0f}, {s, 1.0f / 3}, {std::sqrt(s * map_scale(map + 1)), 1.0f}};
 }
 
 int ceil_div(int a, int b) { return (a + b - 1) / b; }
@@ -53,9 +52,8 @@ Box decode_ssd_box(const float* e, const Anchor& a) {
   return {x - w / 2, y - h / 2, x + w / 2, y + h / 2};
 }
 
-std::vector<Candidate> decode_ssd(const float* encodings, const float* scores,
-                                  const std::vector<Anchor>& anchors, int columns,
-                                  float threshold) {
+std::vector<Candidate> decode_ssd(const float* encodings, const float* scores, const std::vector<Anchor>& anchors,
+                                  int columns, float threshold) {
   std::vector<Candidate> out;
   for (std::size_t i = 0; i < anchors.size(); ++i) {
     const float* row = scores + i * static_cast<std::size_t>(columns);
@@ -66,8 +64,7 @@ std::vector<Candidate> decode_ssd(const float* encodings, const float* scores,
   return out;
 }
 
-std::vector<Candidate> decode_yolo_rows(const float* rows, int count, int columns,
-                                        float threshold) {
+std::vector<Candidate> decode_yolo_rows(const float* rows, int count, int columns, float threshold) {
   std::vector<Candidate> out;
   for (int i = 0; i < count; ++i) {
     const float* row = rows + static_cast<std::size_t>(i) * static_cast<std::size_t>(columns);
@@ -90,8 +87,8 @@ float distribution_mean(const float* logits, int bins) {
   return weighted / total;
 }
 
-std::vector<Candidate> decode_gfl(const GflLevel& level, int classes, int bins, int input_width,
-                                  int input_height, float threshold) {
+std::vector<Candidate> decode_gfl(const GflLevel& level, int classes, int bins, int input_width, int input_height,
+                                  float threshold) {
   std::vector<Candidate> out;
   const std::size_t cells = std::size_t(level.columns) * std::size_t(level.rows);
   const float stride = float(level.stride), w = float(input_width), h = float(input_height);
@@ -102,8 +99,7 @@ std::vector<Candidate> decode_gfl(const GflLevel& level, int classes, int bins, 
     const float cx = (float(i % std::size_t(level.columns)) + 0.5f) * stride;
     const float cy = (float(i / std::size_t(level.columns)) + 0.5f) * stride;
     const auto side = [&](int k) { return distribution_mean(d + k * bins, bins) * stride; };
-    const Box box{(cx - side(0)) / w, (cy - side(1)) / h, (cx + side(2)) / w,
-                  (cy + side(3)) / h};
+    const Box box{(cx - side(0)) / w, (cy - side(1)) / h, (cx + side(2)) / w, (cy + side(3)) / h};
     for (int c = 0; c < classes; ++c)
       if (row[c] >= threshold) out.push_back({c, row[c], box});
   }
@@ -139,9 +135,7 @@ std::vector<Detection> finish(const std::vector<Candidate>& candidates, const Fi
     const int id = map[static_cast<std::size_t>(c.label)];
     if (id < 0) continue;
     const std::string name(coco_class_name(id));
-    if (std::find(how.ignore_classes.begin(), how.ignore_classes.end(), name) !=
-        how.ignore_classes.end())
-      continue;
+    if (std::find(how.ignore_classes.begin(), how.ignore_classes.end(), name) != how.ignore_classes.end()) continue;
     const Box box{std::clamp(c.box.x1 * w, 0.0f, w), std::clamp(c.box.y1 * h, 0.0f, h),
                   std::clamp(c.box.x2 * w, 0.0f, w), std::clamp(c.box.y2 * h, 0.0f, h)};
     if (box.area() <= 0) continue;

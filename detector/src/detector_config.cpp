@@ -16,11 +16,12 @@ constexpr std::array<std::pair<DetectorKind, const char*>, 3> kKindNames = {{
     {DetectorKind::nanodet_onnx, "nanodet_onnx"},
     {DetectorKind::yolo_darknet, "yolo_darknet"},
 }};
-constexpr std::array<std::pair<Denoise, const char*>, 4> kDenoiseNames = {{
-    {Denoise::off, "off"}, {Denoise::gaussian, "gaussian"}, {Denoise::median, "median"},
-    {Denoise::bilateral, "bilateral"}}};
-constexpr std::array<std::pair<WhiteBalance, const char*>, 3> kWhiteBalanceNames = {{
-    {WhiteBalance::off, "off"}, {WhiteBalance::gray_world, "gray_world"}, {WhiteBalance::percentile, "percentile"}}};
+constexpr std::array<std::pair<Denoise, const char*>, 4> kDenoiseNames = {{{Denoise::off, "off"},
+                                                                           {Denoise::gaussian, "gaussian"},
+                                                                           {Denoise::median, "median"},
+                                                                           {Denoise::bilateral, "bilateral"}}};
+constexpr std::array<std::pair<WhiteBalance, const char*>, 3> kWhiteBalanceNames = {
+    {{WhiteBalance::off, "off"}, {WhiteBalance::gray_world, "gray_world"}, {WhiteBalance::percentile, "percentile"}}};
 constexpr Range kPixels = Range::at_least(16);
 
 // The fields are listed once, with the values a number may take; saving and loading both walk
@@ -62,8 +63,8 @@ template <class T> json value_to_json(const T& v) { return v; }
 
 void check(const JsonReader& r, const DetectorConfig& c) {
   r.check(c.tile_px == 0 || c.tile_px >= 16, "tile_px", "must be 0 (no tile) or at least 16 pixels");
-  r.check(c.kind != DetectorKind::nanodet_onnx || (c.input_width % 32 == 0 && c.input_height % 32 == 0),
-          "input_width", "NanoDet's input must be a multiple of 32 pixels (strides 8, 16, 32)");
+  r.check(c.kind != DetectorKind::nanodet_onnx || (c.input_width % 32 == 0 && c.input_height % 32 == 0), "input_width",
+          "NanoDet's input must be a multiple of 32 pixels (strides 8, 16, 32)");
 }
 
 }  // namespace

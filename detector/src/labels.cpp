@@ -71,7 +71,8 @@ std::vector<int> load_label_map(const std::string& path) {
   }
   std::ifstream in(path);
   if (!in)
-    throw DetectorError("labels file '" + path + "' cannot be read (the SSD's labels come with "
+    throw DetectorError("labels file '" + path +
+                        "' cannot be read (the SSD's labels come with "
                         "`bash scripts/setup-models.sh`; set detector.labels_path otherwise)");
   std::ostringstream text;
   text << in.rdbuf();

@@ -29,12 +29,14 @@ bool is_onnx(const DetectorConfig& c) { return c.kind != DetectorKind::yolo_dark
 
 void require_model_files(const DetectorConfig& c) {
   if (is_onnx(c)) {
-    require_file(c.model_path, "detector model", "run `bash scripts/setup-models.sh` to fetch "
+    require_file(c.model_path, "detector model",
+                 "run `bash scripts/setup-models.sh` to fetch "
                  "and convert it, or give its path (detector.model_path, --model)");
     return;
   }
-  const std::string remedy = "YOLO weights are not shipped; bring a Darknet .cfg and .weights "
-                             "and set detector.config_path and detector.model_path";
+  const std::string remedy =
+      "YOLO weights are not shipped; bring a Darknet .cfg and .weights "
+      "and set detector.config_path and detector.model_path";
   require_file(c.config_path, "Darknet config", remedy);
   require_file(c.model_path, "Darknet weights", remedy);
 }
@@ -45,8 +47,8 @@ bool use_cuda(const DetectorConfig& c) {
 
 cv::dnn::Net load_net(const DetectorConfig& c) {
   try {
-    cv::dnn::Net net = is_onnx(c) ? cv::dnn::readNetFromONNX(c.model_path)
-                           : cv::dnn::readNetFromDarknet(c.config_path, c.model_path);
+    cv::dnn::Net net =
+        is_onnx(c) ? cv::dnn::readNetFromONNX(c.model_path) : cv::dnn::readNetFromDarknet(c.config_path, c.model_path);
     if (net.empty()) throw DetectorError("the network in '" + c.model_path + "' is empty");
     const bool cuda = use_cuda(c);
     net.setPreferableBackend(cuda ? cv::dnn::DNN_BACKEND_CUDA : cv::dnn::DNN_BACKEND_OPENCV);
@@ -71,10 +73,11 @@ double lap_ms(std::chrono::steady_clock::time_point& start) {
 class OpenCvDetector : public Detector {
  public:
   explicit OpenCvDetector(const DetectorConfig& config)
-      : config_(config), labels_(detail::load_label_map(config.labels_path)),
-        net_(load_net(config)), outputs_(output_names()) {
-    if (config.kind == DetectorKind::ssd_onnx)
-      anchors_ = detail::ssd_anchors(config.input_width, config.input_height);
+      : config_(config),
+        labels_(detail::load_label_map(config.labels_path)),
+        net_(load_net(config)),
+        outputs_(output_names()) {
+    if (config.kind == DetectorKind::ssd_onnx) anchors_ = detail::ssd_anchors(config.input_width, config.input_height);
   }
 
   std::vector<Detection> detect(const cv::Mat& bgr) override {
@@ -86,11 +89,11 @@ class OpenCvDetector : public Detector {
     times_.preprocess_ms = lap_ms(start);
     auto found = read(frame);
     if (config_.tile_px == 0) return found;
-    for (const auto& r : detail::tile_row(frame.cols, frame.rows, config_.tile_px, config_.tile_count,
-                                          config_.tile_center_y)) {
+    for (const auto& r :
+         detail::tile_row(frame.cols, frame.rows, config_.tile_px, config_.tile_count, config_.tile_center_y)) {
       const auto in_tile = read(frame(cv::Rect(r.x, r.y, r.width, r.height)));
-      found = detail::merge_tile(std::move(found), in_tile, r, bgr.cols, bgr.rows, config_.nms_iou,
-                                 config_.max_detections);
+      found =
+          detail::merge_tile(std::move(found), in_tile, r, bgr.cols, bgr.rows, config_.nms_iou, config_.max_detections);
     }
     return found;
   }
@@ -99,8 +102,8 @@ class OpenCvDetector : public Detector {
 
   std::string describe() const override {
     std::ostringstream s;
-    s << kind_name(config_.kind) << " " << config_.model_path << " " << config_.input_width
-      << "x" << config_.input_height << " " << (use_cuda(config_) ? "cuda" : "cpu");
+    s << kind_name(config_.kind) << " " << config_.model_path << " " << config_.input_width << "x"
+      << config_.input_height << " " << (use_cuda(config_) ? "cuda" : "cpu");
     if (config_.tile_px) s << " + " << config_.tile_count << " tile(s) of " << config_.tile_px << " px";
     if (detail::preprocesses(config_)) s << " + corrections " << detail::describe_preprocess(config_);
     return s.str();
@@ -119,8 +122,8 @@ class OpenCvDetector : public Detector {
       throw DetectorError(std::string("the network failed on this frame: ") + e.what());
     }
     times_.network_ms += lap_ms(start);
-    auto found = detail::finish(decode(out), {&labels_, config_.ignore_classes, bgr.cols,
-                                              bgr.rows, config_.nms_iou, config_.max_detections});
+    auto found = detail::finish(
+        decode(out), {&labels_, config_.ignore_classes, bgr.cols, bgr.rows, config_.nms_iou, config_.max_detections});
     times_.decode_ms += lap_ms(start);
     return found;
   }
@@ -147,9 +150,12 @@ class OpenCvDetector : public Detector {
 
   std::vector<detail::Candidate> decode(const std::vector<cv::Mat>& out) const {
     switch (config_.kind) {
-      case DetectorKind::ssd_onnx: return decode_ssd(out);
-      case DetectorKind::nanodet_onnx: return decode_nanodet(out);
-      case DetectorKind::yolo_darknet: break;
+      case DetectorKind::ssd_onnx:
+        return decode_ssd(out);
+      case DetectorKind::nanodet_onnx:
+        return decode_nanodet(out);
+      case DetectorKind::yolo_darknet:
+        break;
     }
     return decode_yolo(out);
   }
@@ -160,8 +166,7 @@ class OpenCvDetector : public Detector {
     const int n = static_cast<int>(anchors_.size());
     if (boxes.total() != std::size_t(n) * 4 || scores.dims != 3 || scores.size[1] != n)
       throw DetectorError("the SSD outputs do not match " + std::to_string(n) + " anchors of a " +
-                          std::to_string(config_.input_width) + "x" +
-                          std::to_string(config_.input_height) + " input");
+                          std::to_string(config_.input_width) + "x" + std::to_string(config_.input_height) + " input");
     return detail::decode_ssd(boxes.ptr<float>(), scores.ptr<float>(), anchors_, scores.size[2],
                               config_.confidence_threshold);
   }
@@ -177,15 +182,13 @@ class OpenCvDetector : public Detector {
       const cv::Mat* scores = nanodet_output(out, columns * rows, true);
       const cv::Mat* dists = nanodet_output(out, columns * rows, false);
       if (!scores || !dists || scores->size[2] != classes || dists->size[2] % 4)
-        throw DetectorError("the NanoDet outputs have no " + std::to_string(classes) +
-                            "-class level of " + std::to_string(columns) + "x" +
-                            std::to_string(rows) + " cells (stride " + std::to_string(stride) +
-                            ") for a " + std::to_string(config_.input_width) + "x" +
+        throw DetectorError("the NanoDet outputs have no " + std::to_string(classes) + "-class level of " +
+                            std::to_string(columns) + "x" + std::to_string(rows) + " cells (stride " +
+                            std::to_string(stride) + ") for a " + std::to_string(config_.input_width) + "x" +
                             std::to_string(config_.input_height) + " input");
-      const detail::GflLevel level{scores->ptr<float>(), dists->ptr<float>(), columns, rows,
-                                   stride};
-      const auto c = detail::decode_gfl(level, classes, dists->size[2] / 4, config_.input_width,
-                                        config_.input_height, config_.confidence_threshold);
+      const detail::GflLevel level{scores->ptr<float>(), dists->ptr<float>(), columns, rows, stride};
+      const auto c = detail::decode_gfl(level, classes, dists->size[2] / 4, config_.input_width, config_.input_height,
+                                        config_.confidence_threshold);
       all.insert(all.end(), c.begin(), c.end());
     }
     return all;
@@ -194,17 +197,14 @@ class OpenCvDetector : public Detector {
   // The [1, cells, n] output that has n == the label count (`scores`) or not.
   const cv::Mat* nanodet_output(const std::vector<cv::Mat>& out, int cells, bool scores) const {
     for (const cv::Mat& m : out)
-      if (m.dims == 3 && m.size[1] == cells &&
-          (m.size[2] == static_cast<int>(labels_.size())) == scores)
-        return &m;
+      if (m.dims == 3 && m.size[1] == cells && (m.size[2] == static_cast<int>(labels_.size())) == scores) return &m;
     return nullptr;
   }
 
   std::vector<detail::Candidate> decode_yolo(const std::vector<cv::Mat>& out) const {
     std::vector<detail::Candidate> all;
     for (const cv::Mat& rows : out) {
-      const auto c = detail::decode_yolo_rows(rows.ptr<float>(), rows.rows, rows.cols,
-                                              config_.confidence_threshold);
+      const auto c = detail::decode_yolo_rows(rows.ptr<float>(), rows.rows, rows.cols, config_.confidence_threshold);
       all.insert(all.end(), c.begin(), c.end());
     }
     return all;

@@ -26,9 +26,12 @@ ChannelGains equalizing(const ChannelGains& levels) {
 
 cv::Mat denoised(const cv::Mat& bgr, const DetectorConfig& c) {
   cv::Mat out;
-  if (c.denoise == Denoise::gaussian) cv::GaussianBlur(bgr, out, cv::Size(), c.denoise_px);
-  else if (c.denoise == Denoise::median) cv::medianBlur(bgr, out, 2 * static_cast<int>(std::lround(c.denoise_px)) + 1);
-  else cv::bilateralFilter(bgr, out, -1, c.denoise_level, c.denoise_px);
+  if (c.denoise == Denoise::gaussian)
+    cv::GaussianBlur(bgr, out, cv::Size(), c.denoise_px);
+  else if (c.denoise == Denoise::median)
+    cv::medianBlur(bgr, out, 2 * static_cast<int>(std::lround(c.denoise_px)) + 1);
+  else
+    cv::bilateralFilter(bgr, out, -1, c.denoise_level, c.denoise_px);
   return out;
 }
 
@@ -38,7 +41,7 @@ double noise_sigma(const cv::Mat& bgr) {
   if (bgr.rows < 3 || bgr.cols < 3) return 0;
   cv::Mat response;
   const cv::Mat mask = (cv::Mat_<float>(3, 3) << 1, -2, 1, -2, 4, -2, 1, -2, 1);
-  cv::filter2D(bgr, response, CV_32F, mask);  // each channel
+  cv::filter2D(bgr, response, CV_32F, mask);               // each channel
   const cv::Rect inner(1, 1, bgr.cols - 2, bgr.rows - 2);  // the border's response is not noise
   const cv::Scalar m = cv::mean(cv::abs(response(inner)));
   const double mean_abs = (m[0] + m[1] + m[2]) / 3;
@@ -84,7 +87,9 @@ bool preprocesses(const DetectorConfig& c) {
 std::string describe_preprocess(const DetectorConfig& c) {
   const auto json = to_json(c);
   std::ostringstream s;
-  const auto separate = [&] { if (s.tellp() > 0) s << ", "; };
+  const auto separate = [&] {
+    if (s.tellp() > 0) s << ", ";
+  };
   if (c.white_balance != WhiteBalance::off) s << json.at("white_balance").get<std::string>();
   if (c.target_mean > 0) {
     separate();
@@ -101,8 +106,10 @@ std::string describe_preprocess(const DetectorConfig& c) {
 
 ChannelGains balance_gains(const cv::Mat& bgr, const DetectorConfig& c) {
   ChannelGains gains{1, 1, 1};
-  if (c.white_balance == WhiteBalance::gray_world) gains = gray_world_gains(bgr);
-  else if (c.white_balance == WhiteBalance::percentile) gains = percentile_gains(bgr, c.white_percentile);
+  if (c.white_balance == WhiteBalance::gray_world)
+    gains = gray_world_gains(bgr);
+  else if (c.white_balance == WhiteBalance::percentile)
+    gains = percentile_gains(bgr, c.white_percentile);
   if (c.target_mean > 0) gains = with_mean(bgr, gains, c.target_mean);
   for (double& g : gains) g = std::min(g, kMaxGain);
   return gains;

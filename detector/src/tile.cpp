@@ -29,8 +29,7 @@ bool repeats(const Detection& d, const std::vector<Detection>& whole, float max_
   // Mostly inside: the tile's closer look may find a part of what the frame saw whole.
   constexpr float kInside = 0.7f;
   return std::any_of(whole.begin(), whole.end(), [&](const Detection& w) {
-    return iou(w.box, d.box) > max_iou ||
-           (w.class_id == d.class_id && overlap_of_smaller(w.box, d.box) > kInside);
+    return iou(w.box, d.box) > max_iou || (w.class_id == d.class_id && overlap_of_smaller(w.box, d.box) > kInside);
   });
 }
 
@@ -56,8 +55,8 @@ std::vector<PixelRect> tile_row(int frame_width, int frame_height, int side, int
 }
 
 std::vector<Detection> merge_tile(std::vector<Detection> whole, const std::vector<Detection>& tile,
-                                  const PixelRect& rect, int frame_width, int frame_height,
-                                  float max_iou, int max_keep) {
+                                  const PixelRect& rect, int frame_width, int frame_height, float max_iou,
+                                  int max_keep) {
   for (Detection d : tile) {  // strongest first: of two names for one object the stronger stays
     d.box = {d.box.x1 + rect.x, d.box.y1 + rect.y, d.box.x2 + rect.x, d.box.y2 + rect.y};
     if (cut_by_tile(d.box, rect, frame_width, frame_height)) continue;

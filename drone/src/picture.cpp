@@ -23,12 +23,17 @@ cv::Mat premultiplied(const cv::Mat& bgra) {
 }
 
 cv::Mat to_bgra8(cv::Mat m) {
-  if (m.depth() == CV_16U) m.convertTo(m, CV_8U, 1.0 / 257);
-  else if (m.depth() != CV_8U) m.convertTo(m, CV_8U);
+  if (m.depth() == CV_16U)
+    m.convertTo(m, CV_8U, 1.0 / 257);
+  else if (m.depth() != CV_8U)
+    m.convertTo(m, CV_8U);
   cv::Mat out;
-  if (m.channels() == 1) cv::cvtColor(m, out, cv::COLOR_GRAY2BGRA);
-  else if (m.channels() == 3) cv::cvtColor(m, out, cv::COLOR_BGR2BGRA);
-  else out = m;
+  if (m.channels() == 1)
+    cv::cvtColor(m, out, cv::COLOR_GRAY2BGRA);
+  else if (m.channels() == 3)
+    cv::cvtColor(m, out, cv::COLOR_BGR2BGRA);
+  else
+    out = m;
   return out;
 }
 
@@ -38,8 +43,7 @@ Picture::Picture(const cv::Mat& bgra) {
   levels_.push_back(premultiplied(bgra));
   while (levels_.back().cols >= 2 * kSmallestLevel_px && levels_.back().rows >= 2 * kSmallestLevel_px) {
     cv::Mat half;
-    cv::resize(levels_.back(), half, cv::Size(levels_.back().cols / 2, levels_.back().rows / 2), 0, 0,
-               cv::INTER_AREA);
+    cv::resize(levels_.back(), half, cv::Size(levels_.back().cols / 2, levels_.back().rows / 2), 0, 0, cv::INTER_AREA);
     levels_.push_back(half);
   }
 }

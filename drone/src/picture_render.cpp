@@ -1,8 +1,8 @@
 #include "detail/picture_render.hpp"
 
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 #include <opencv2/core.hpp>
@@ -32,7 +32,8 @@ Quad picture_quad(const WorldObject& o, const Picture& picture, const Point3& ey
   double rx = std::cos(o.yaw_deg * kRadiansPerDegree), ry = std::sin(o.yaw_deg * kRadiansPerDegree);
   const double dx = o.position.x - eye.x, dy = o.position.y - eye.y, d = std::hypot(dx, dy);
   if (o.appearance->facing == Appearance::Facing::camera && d > 1e-9) rx = dy / d, ry = -dx / d;  // the eye's right
-  return {{o.position.x - 0.5 * w * rx, o.position.y - 0.5 * w * ry, o.position.z + h}, {w * rx, w * ry, 0}, {0, 0, -h}};
+  return {
+      {o.position.x - 0.5 * w * rx, o.position.y - 0.5 * w * ry, o.position.z + h}, {w * rx, w * ry, 0}, {0, 0, -h}};
 }
 
 double area(const std::vector<cv::Point2f>& p) {
@@ -91,8 +92,8 @@ void draw_picture(cv::Mat& image, const PinholeCamera& camera, const WorldObject
   const Picture& picture = *object.appearance->picture;
   const Quad q = picture_quad(object, picture, camera.eye());
   std::vector<Point3> corners;
-  for (const Point3& p : {q.top_left, add(q.top_left, q.across), add(add(q.top_left, q.across), q.down),
-                          add(q.top_left, q.down)})
+  for (const Point3& p :
+       {q.top_left, add(q.top_left, q.across), add(add(q.top_left, q.across), q.down), add(q.top_left, q.down)})
     corners.push_back(camera.to_camera(p));
   const auto clipped = clip_near(corners, kPictureNear_m);
   if (clipped.size() < 3) return;
@@ -110,8 +111,7 @@ void draw_picture(cv::Mat& image, const PinholeCamera& camera, const WorldObject
     const Point2 a = camera.project(corners[i]), b = camera.project(corners[j]);
     return std::hypot(a.x - b.x, a.y - b.y);
   };
-  const bool whole =
-      std::all_of(corners.begin(), corners.end(), [](const Point3& c) { return c.z >= kPictureNear_m; });
+  const bool whole = std::all_of(corners.begin(), corners.end(), [](const Point3& c) { return c.z >= kPictureNear_m; });
   const cv::Mat& level = whole ? picture.level_for(std::max(edge(0, 1), edge(3, 2)), std::max(edge(0, 3), edge(1, 2)))
                                : picture.level_for(1e9, 1e9);
   cv::Mat patch;
@@ -147,7 +147,8 @@ void light_floor(cv::Mat& image, const PinholeCamera& camera, const Arena& arena
   // Only the grid cells a spot reaches (and their neighbours, for the interpolation) change pixels.
   cv::Mat lit = grid != 1.0f;
   if (cv::countNonZero(lit) == 0) return;
-  const cv::Rect cells = (cv::boundingRect(lit) + cv::Point(-1, -1) + cv::Size(2, 2)) & cv::Rect(0, 0, grid.cols, grid.rows);
+  const cv::Rect cells =
+      (cv::boundingRect(lit) + cv::Point(-1, -1) + cv::Size(2, 2)) & cv::Rect(0, 0, grid.cols, grid.rows);
   cv::Mat gain;
   cv::resize(grid, gain, cv::Size(grid.cols * kStep, grid.rows * kStep), 0, 0, cv::INTER_LINEAR);
   const cv::Rect area = cv::Rect(cells.x * kStep, cells.y * kStep, cells.width * kStep, cells.height * kStep) &
@@ -156,14 +157,14 @@ void light_floor(cv::Mat& image, const PinholeCamera& camera, const Arena& arena
     const float* g = gain.ptr<float>(r);
     auto* p = image.ptr<cv::Vec3b>(r);
     for (int c = area.x; c < area.br().x; ++c)
-      if (g[c] != 1.0f) p[c] = cv::Vec3b(cv::saturate_cast<uchar>(p[c][0] * g[c]), cv::saturate_cast<uchar>(p[c][1] * g[c]),
-                                         cv::saturate_cast<uchar>(p[c][2] * g[c]));
+      if (g[c] != 1.0f)
+        p[c] = cv::Vec3b(cv::saturate_cast<uchar>(p[c][0] * g[c]), cv::saturate_cast<uchar>(p[c][1] * g[c]),
+                         cv::saturate_cast<uchar>(p[c][2] * g[c]));
   }
 }
 
 NoiseBank::NoiseBank(cv::Size frame, double sigma, std::uint64_t seed)
-    : up(frame.height + kNoiseMargin_px, frame.width + kNoiseMargin_px, CV_8UC3),
-      down(up.size(), CV_8UC3) {
+    : up(frame.height + kNoiseMargin_px, frame.width + kNoiseMargin_px, CV_8UC3), down(up.size(), CV_8UC3) {
   std::mt19937_64 rng(seed ^ 0x6e6f697365ull);  // "noise": not the simulator's generator
   const auto store = [&](uchar* u, uchar* d, double x) {
     const long v = std::lround(sigma * x);
@@ -173,7 +174,8 @@ NoiseBank::NoiseBank(cv::Size frame, double sigma, std::uint64_t seed)
   for (int r = 0; r < up.rows; ++r) {
     uchar *u = up.ptr<uchar>(r), *d = down.ptr<uchar>(r);
     for (int i = 0, n = 3 * up.cols; i < n; i += 2) {  // Box-Muller, both values of a pair
-      const double radius = std::sqrt(-2.0 * std::log(1.0 - uniform01(rng))), angle = 2 * std::numbers::pi * uniform01(rng);
+      const double radius = std::sqrt(-2.0 * std::log(1.0 - uniform01(rng))),
+                   angle = 2 * std::numbers::pi * uniform01(rng);
       store(u + i, d + i, radius * std::cos(angle));
       if (i + 1 < n) store(u + i + 1, d + i + 1, radius * std::sin(angle));
     }

@@ -95,9 +95,9 @@ void draw_wall(Painter& paint, const Wall& w, const Point3& eye) {
   const double len = std::hypot(w.to.x - w.from.x, w.to.y - w.from.y);
   Vec n{-(w.to.y - w.from.y) / len, (w.to.x - w.from.x) / len, 0};
   if (dot(n, sub(eye, {w.from.x, w.from.y, 0})) < 0) n = {-n.x, -n.y, 0};  // the side we see
-  paint.polygon({{w.from.x, w.from.y, 0}, {w.to.x, w.to.y, 0}, {w.to.x, w.to.y, w.height_m},
-                 {w.from.x, w.from.y, w.height_m}},
-                scaled(kWall, shade(n)), true);
+  paint.polygon(
+      {{w.from.x, w.from.y, 0}, {w.to.x, w.to.y, 0}, {w.to.x, w.to.y, w.height_m}, {w.from.x, w.from.y, w.height_m}},
+      scaled(kWall, shade(n)), true);
 }
 
 void draw_object(Painter& paint, cv::Mat& image, const detail::PinholeCamera& camera, const WorldObject& o,

@@ -10,17 +10,16 @@
 namespace semvtr {
 namespace {
 
-constexpr int kGrid = 3;                 // points per box dimension
-constexpr double kMinDepth_m = 1e-3;     // "in front of the camera"
-constexpr double kMinConfidence = 0.05;  // confidence draws are clipped to [this, 1]
+constexpr int kGrid = 3;                                              // points per box dimension
+constexpr double kMinDepth_m = 1e-3;                                  // "in front of the camera"
+constexpr double kMinConfidence = 0.05;                               // confidence draws are clipped to [this, 1]
 constexpr double kFalsePositiveMin = 0.02, kFalsePositiveMax = 0.25;  // of the image width
 
 Box clip(Box b, double width, double height) {
   if (b.x1 > b.x2) std::swap(b.x1, b.x2);
   if (b.y1 > b.y2) std::swap(b.y1, b.y2);
   const auto w = static_cast<float>(width), h = static_cast<float>(height);
-  return {std::clamp(b.x1, 0.0f, w), std::clamp(b.y1, 0.0f, h), std::clamp(b.x2, 0.0f, w),
-          std::clamp(b.y2, 0.0f, h)};
+  return {std::clamp(b.x1, 0.0f, w), std::clamp(b.y1, 0.0f, h), std::clamp(b.x2, 0.0f, w), std::clamp(b.y2, 0.0f, h)};
 }
 
 float confidence(std::mt19937_64& rng, const DetectorModel& d) {
@@ -98,8 +97,7 @@ Detection Simulator::false_positive() {
   const double w = width * detail::uniform(rng_, kFalsePositiveMin, kFalsePositiveMax);
   const double h = std::min(height, width * detail::uniform(rng_, kFalsePositiveMin, kFalsePositiveMax));
   const double x1 = detail::uniform(rng_, 0, width - w), y1 = detail::uniform(rng_, 0, height - h);
-  const Box box{static_cast<float>(x1), static_cast<float>(y1), static_cast<float>(x1 + w),
-                static_cast<float>(y1 + h)};
+  const Box box{static_cast<float>(x1), static_cast<float>(y1), static_cast<float>(x1 + w), static_cast<float>(y1 + h)};
   return labelled(class_id, box, confidence(rng_, world_.detector));
 }
 

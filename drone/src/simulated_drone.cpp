@@ -1,5 +1,6 @@
 #include "semvtr/drone/simulated_drone.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "semvtr/drone/repeat_start.hpp"
@@ -81,8 +82,16 @@ void SimulatedDrone::tick(std::chrono::steady_clock::time_point now) {
     if (autopilot_->finished() || sim_.failure()) autopilot_flying_ = false;
   }
   sim_.step(cmd, 1.0 / rate_hz_);
-  frames_.push_back(sim_.frame(options_.render_images));
-  if (!options_.model_detections) frames_.back().detections.reset();
+  in_flight_.push_back(sim_.frame(options_.render_images));
+  if (!options_.model_detections) in_flight_.back().detections.reset();
+  // The camera's latency: a frame reaches the caller that many ticks later, with the telemetry of
+  // then (the drone's navdata does not wait for the video), the picture and pose of its exposure.
+  const auto delay = static_cast<std::size_t>(std::ceil(world_.camera.latency_ms / 1000.0 * rate_hz_ - 1e-9));
+  if (in_flight_.size() <= delay) return;
+  frames_.push_back(std::move(in_flight_.front()));
+  in_flight_.pop_front();
+  frames_.back().timestamp_s = sim_.time_s();
+  frames_.back().telemetry = sim_.telemetry();
   while (frames_.size() > options_.max_queued_frames) frames_.pop_front();
   frame_ready_.notify_one();
 }
@@ -140,6 +149,7 @@ void SimulatedDrone::reset_locked(const Pose& start, FlyingState state) {
   autopilot_.reset();
   command_ = VelocityCommand::hover();
   frames_.clear();
+  in_flight_.clear();
   sim_.reset(start, state);
 }
 
@@ -157,6 +167,7 @@ void SimulatedDrone::start_autopilot() {
   autopilot_.emplace(world_);
   sim_.reset(autopilot_->start_pose(), FlyingState::hovering);
   frames_.clear();
+  in_flight_.clear();
   autopilot_flying_ = true;
 }
 

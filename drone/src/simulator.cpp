@@ -52,7 +52,10 @@ double speed_scale(std::uint64_t seed) {
 }  // namespace
 
 Simulator::Simulator(World world, std::uint64_t seed)
-    : world_(std::move(world)), rng_(seed), seed_(seed), heading_bias_rad_(heading_bias(seed)),
+    : world_(std::move(world)),
+      rng_(seed),
+      seed_(seed),
+      heading_bias_rad_(heading_bias(seed)),
       speed_scale_(speed_scale(seed)) {
   if (world_.render.lighting && world_.render.lighting->noise_sigma > 0)
     noise_ = std::make_shared<const detail::NoiseBank>(cv::Size(world_.camera.width_px, world_.camera.height_px),
@@ -171,8 +174,7 @@ void Simulator::check_failure() {
   if (failure_ || !airborne(state_)) return;
   const Point2 p{pose_.x, pose_.y};
   const auto& arena = world_.arena;
-  if (p.x < arena.min.x || p.x > arena.max.x || p.y < arena.min.y || p.y > arena.max.y)
-    return fail("left the arena");
+  if (p.x < arena.min.x || p.x > arena.max.x || p.y < arena.min.y || p.y > arena.max.y) return fail("left the arena");
   if (pose_.z + kHalfHeight_m > arena.ceiling_m) return fail("hit the ceiling");
   const double r = world_.vehicle.radius_m;
   const double bottom = pose_.z - kHalfHeight_m, top = pose_.z + kHalfHeight_m;

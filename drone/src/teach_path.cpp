@@ -76,8 +76,8 @@ TeachPath::TeachPath(const TeachSpec& teach) : altitude_m_(teach.altitude_m) {
 }
 
 const TeachPath::Piece& TeachPath::piece_at(double s) const {
-  const auto it = std::upper_bound(pieces_.begin(), pieces_.end(), s,
-                                   [](double v, const Piece& p) { return v < p.s0; });
+  const auto it =
+      std::upper_bound(pieces_.begin(), pieces_.end(), s, [](double v, const Piece& p) { return v < p.s0; });
   return it == pieces_.begin() ? pieces_.front() : *(it - 1);
 }
 
@@ -89,9 +89,7 @@ Pose TeachPath::pose_at(double s) const {
   return {at.x, at.y, altitude_m_, wrap_angle(p.heading + p.curvature * t)};
 }
 
-double TeachPath::curvature_at(double s) const {
-  return piece_at(std::clamp(s, 0.0, length_m_)).curvature;
-}
+double TeachPath::curvature_at(double s) const { return piece_at(std::clamp(s, 0.0, length_m_)).curvature; }
 
 TeachPath::Projection TeachPath::project(const Point2& q, double s_min, double s_max) const {
   s_min = std::clamp(s_min, 0.0, length_m_);
@@ -109,8 +107,10 @@ TeachPath::Projection TeachPath::project(const Point2& q, double s_min, double s
       const double a0 = std::atan2(p.start.y - c.y, p.start.x - c.x), a = std::atan2(q.y - c.y, q.x - c.x);
       const double swept = std::fmod((a - a0) * (p.curvature > 0 ? 1 : -1) + 4 * kPi, 2 * kPi);
       const double arc = p.length / std::abs(r);
-      if (swept <= arc) t = swept * std::abs(r);
-      else t = swept - arc < 2 * kPi - swept ? p.length : 0;  // beyond the arc: the nearer end
+      if (swept <= arc)
+        t = swept * std::abs(r);
+      else
+        t = swept - arc < 2 * kPi - swept ? p.length : 0;  // beyond the arc: the nearer end
     }
     t = std::clamp(t, lo, hi);
     const Point2 at = p.at(t);

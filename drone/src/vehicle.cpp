@@ -4,23 +4,34 @@ namespace semvtr {
 
 std::string_view to_string(FlyingState state) {
   switch (state) {
-    case FlyingState::landed: return "landed";
-    case FlyingState::takingoff: return "takingoff";
-    case FlyingState::hovering: return "hovering";
-    case FlyingState::flying: return "flying";
-    case FlyingState::landing: return "landing";
-    case FlyingState::emergency: return "emergency";
-    case FlyingState::unknown: return "unknown";
+    case FlyingState::landed:
+      return "landed";
+    case FlyingState::takingoff:
+      return "takingoff";
+    case FlyingState::hovering:
+      return "hovering";
+    case FlyingState::flying:
+      return "flying";
+    case FlyingState::landing:
+      return "landing";
+    case FlyingState::emergency:
+      return "emergency";
+    case FlyingState::unknown:
+      return "unknown";
   }
   return "unknown";
 }
 
 std::string_view to_string(LinkState state) {
   switch (state) {
-    case LinkState::connecting: return "connecting";
-    case LinkState::connected: return "connected";
-    case LinkState::lost: return "lost";
-    case LinkState::reconnecting: return "reconnecting";
+    case LinkState::connecting:
+      return "connecting";
+    case LinkState::connected:
+      return "connected";
+    case LinkState::lost:
+      return "lost";
+    case LinkState::reconnecting:
+      return "reconnecting";
   }
   return "lost";
 }

@@ -96,8 +96,8 @@ constexpr PicturePackage kPicturePackages[] = {
 // Loads each picture file once per world: objects showing the same image share its pixels.
 using PictureCache = std::map<std::string, std::shared_ptr<const Picture>>;
 
-std::shared_ptr<const Picture> load_picture(const JsonReader& n, const std::string& object_id, const std::string& source,
-                                            PictureCache& cache) {
+std::shared_ptr<const Picture> load_picture(const JsonReader& n, const std::string& object_id,
+                                            const std::string& source, PictureCache& cache) {
   const std::string spec = n.string();
   std::string path, install;
   const auto colon = spec.find(':');
@@ -162,6 +162,7 @@ CameraModel read_camera(const JsonReader& n) {
   c.hfov_deg = n.at("hfov_deg").number(Range::within(1, 179));
   c.pitch_deg = n.at("pitch_deg").number(Range::within(-90, 90));
   c.fps = n.at("fps").number(kPositive);
+  if (n.has("latency_ms")) c.latency_ms = n.at("latency_ms").number(Range::within(0, 10000));
   return c;
 }
 
@@ -246,8 +247,7 @@ World parse_world(const json& j, std::string source) {
   World w;
   w.source = source;
   w.format = root.at("format").string();
-  if (w.format != "semvtr-world/1")
-    root.at("format").fail("expected \"semvtr-world/1\", got \"" + w.format + "\"");
+  if (w.format != "semvtr-world/1") root.at("format").fail("expected \"semvtr-world/1\", got \"" + w.format + "\"");
   if (root.has("name")) w.name = root.at("name").string();
   if (root.has("description")) w.description = root.at("description").string();
   w.arena = read_arena(root.at("arena").object());
@@ -261,8 +261,8 @@ World parse_world(const json& j, std::string source) {
   for (std::size_t i = 0; i < objects.size(); ++i) {
     w.objects.push_back(read_object(objects.at(i).object()));
     if (objects.at(i).has("appearance"))
-      w.objects.back().appearance = read_appearance(objects.at(i).at("appearance").object(),
-                                                    w.objects.back().id, source, pictures);
+      w.objects.back().appearance =
+          read_appearance(objects.at(i).at("appearance").object(), w.objects.back().id, source, pictures);
     if (!ids.insert(w.objects.back().id).second)
       objects.at(i).at("id").fail("\"" + w.objects.back().id + "\" is not unique");
   }

@@ -9,6 +9,7 @@
 #include "detail/random.hpp"
 #include "generator/layout.hpp"
 #include "semvtr/core/angles.hpp"
+#include "semvtr/core/seed_mix.hpp"
 #include "semvtr/drone/repeat_start.hpp"
 #include "semvtr/drone/simulator.hpp"
 #include "semvtr/drone/teach_path.hpp"
@@ -26,21 +27,28 @@ struct KindEntry {
 
 const std::vector<KindEntry>& kind_table() {
   static const std::vector<KindEntry> kinds = {
-      {{WorldKind::room, "room", "an arena-sized room (8-12 x 5-8 m), furniture along the walls, often a divider", 8, 12, 5, 8, false}, generator::room_layout},
-      {{WorldKind::hall, "hall", "a hall (15-30 x 10-18 m), furniture along the walls and in islands, an L or U route", 15, 30, 10, 18, false}, generator::hall_layout},
-      {{WorldKind::corridor, "corridor", "a corridor (20-40 x 2-4 m) flown straight, the same few classes on both sides", 20, 40, 2, 4, false}, generator::corridor_layout},
-      {{WorldKind::warehouse, "warehouse", "racks in rows (aisles 3.4-4.4 m apart), two or three classes, a route through 2-3 aisles", 14, 24, 10, 21, false}, generator::warehouse_layout},
-      {{WorldKind::outdoor, "outdoor", "a park (30-60 x 20-40 m), sparse street furniture, flown at 2.5-3.5 m, a harder detector", 30, 60, 20, 40, true}, generator::outdoor_layout},
-      {{WorldKind::loop, "loop", "an office floor round a block (11-16 x 7-10 m), the route passes a stretch twice", 11, 16, 7, 10, false}, generator::loop_layout},
+      {{WorldKind::room, "room", "an arena-sized room (8-12 x 5-8 m), furniture along the walls, often a divider", 8,
+        12, 5, 8, false},
+       generator::room_layout},
+      {{WorldKind::hall, "hall", "a hall (15-30 x 10-18 m), furniture along the walls and in islands, an L or U route",
+        15, 30, 10, 18, false},
+       generator::hall_layout},
+      {{WorldKind::corridor, "corridor",
+        "a corridor (20-40 x 2-4 m) flown straight, the same few classes on both sides", 20, 40, 2, 4, false},
+       generator::corridor_layout},
+      {{WorldKind::warehouse, "warehouse",
+        "racks in rows (aisles 3.4-4.4 m apart), two or three classes, a route through 2-3 aisles", 14, 24, 10, 21,
+        false},
+       generator::warehouse_layout},
+      {{WorldKind::outdoor, "outdoor",
+        "a park (30-60 x 20-40 m), sparse street furniture, flown at 2.5-3.5 m, a harder detector", 30, 60, 20, 40,
+        true},
+       generator::outdoor_layout},
+      {{WorldKind::loop, "loop", "an office floor round a block (11-16 x 7-10 m), the route passes a stretch twice", 11,
+        16, 7, 10, false},
+       generator::loop_layout},
   };
   return kinds;
-}
-
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
 }
 
 double clearance_of(const World& w, const GeneratorConfig& c) { return w.vehicle.radius_m + c.clearance_margin_m; }
@@ -101,9 +109,11 @@ std::optional<std::string> mend(World& w, const Layout& layout, const GeneratorC
   for (int added = 0;; ++added) {
     const auto run = first_thin_run(counts, c);
     if (run.empty()) return std::nullopt;
-    const std::string where = "a thin stretch at " + std::to_string(static_cast<int>(run[0] * c.density_spacing_m)) + " m";
+    const std::string where =
+        "a thin stretch at " + std::to_string(static_cast<int>(run[0] * c.density_spacing_m)) + " m";
     if (added == c.max_added_objects) return where + " after " + std::to_string(added) + " objects added";
-    const bool mended = std::any_of(run.begin(), run.end(), [&](std::size_t i) { return mend_at(w, layout, poses[i], sim, c, rng); });
+    const bool mended =
+        std::any_of(run.begin(), run.end(), [&](std::size_t i) { return mend_at(w, layout, poses[i], sim, c, rng); });
     if (!mended) return where + " could not be mended";
     for (std::size_t k = 0; k < poses.size(); ++k) {
       sim.set_pose(poses[k]);
@@ -173,18 +183,18 @@ std::optional<WorldKind> world_kind_named(std::string_view name) {
 }
 
 World generate_world(WorldKind kind, std::uint64_t seed, const GeneratorConfig& config) {
-  const auto& entry = *std::find_if(kind_table().begin(), kind_table().end(),
-                                    [&](const KindEntry& k) { return k.info.kind == kind; });
+  const auto& entry =
+      *std::find_if(kind_table().begin(), kind_table().end(), [&](const KindEntry& k) { return k.info.kind == kind; });
   const std::string name = std::string(entry.info.name) + "-" + std::to_string(seed);
-  Rng rng(mix(seed * 8 + static_cast<std::uint64_t>(kind)));
+  Rng rng(mix_seed(seed * 8 + static_cast<std::uint64_t>(kind)));
   std::string failure;
   for (int a = 0; a < config.max_attempts; ++a) {
     auto [w, why] = attempt(entry, rng, config);
     failure = why;
     if (!w) continue;
     w->name = name;
-    w->description = "generated: semvtr world generate --kind " + std::string(entry.info.name) +
-                     " --seed " + std::to_string(seed) + " (" + std::string(entry.info.summary) + ")";
+    w->description = "generated: semvtr world generate --kind " + std::string(entry.info.name) + " --seed " +
+                     std::to_string(seed) + " (" + std::string(entry.info.summary) + ")";
     w->source = "generated:" + name;
     return *w;
   }

@@ -22,8 +22,12 @@ json walls_json(const std::vector<Wall>& walls) {
 json objects_json(const std::vector<WorldObject>& objects) {
   json out = json::array();
   for (const auto& o : objects) {
-    out.push_back({{"id", o.id}, {"class", o.class_name}, {"position", xyz(o.position)},
-                   {"size", xyz(o.size)}, {"yaw_deg", o.yaw_deg}, {"detectability", o.detectability}});
+    out.push_back({{"id", o.id},
+                   {"class", o.class_name},
+                   {"position", xyz(o.position)},
+                   {"size", xyz(o.size)},
+                   {"yaw_deg", o.yaw_deg},
+                   {"detectability", o.detectability}});
     if (o.appearance)
       out.back()["appearance"] = {{"image", o.appearance->image},
                                   {"facing", o.appearance->facing == Appearance::Facing::yaw ? "yaw" : "camera"}};
@@ -58,8 +62,8 @@ json detector_json(const DetectorModel& d) {
 json teach_json(const TeachSpec& t) {
   json path = json::array();
   for (const auto& p : t.path) path.push_back(xy(p));
-  return {{"path", path}, {"altitude_m", t.altitude_m}, {"speed_mps", t.speed_mps},
-          {"corner_radius_m", t.corner_radius_m}};
+  return {
+      {"path", path}, {"altitude_m", t.altitude_m}, {"speed_mps", t.speed_mps}, {"corner_radius_m", t.corner_radius_m}};
 }
 
 }  // namespace
@@ -69,22 +73,33 @@ json to_json(const World& w) {
   const auto& v = w.vehicle;
   const auto& r = w.repeat;
   json out = {{"format", w.format.empty() ? "semvtr-world/1" : w.format},
-          {"name", w.name},
-          {"description", w.description},
-          {"arena", {{"min", xy(w.arena.min)}, {"max", xy(w.arena.max)}, {"ceiling_m", w.arena.ceiling_m}}},
-          {"walls", walls_json(w.walls)},
-          {"objects", objects_json(w.objects)},
-          {"camera", {{"width_px", c.width_px}, {"height_px", c.height_px}, {"hfov_deg", c.hfov_deg},
-                      {"pitch_deg", c.pitch_deg}, {"fps", c.fps}}},
-          {"detector", detector_json(w.detector)},
-          {"vehicle", {{"max_speed_mps", v.max_speed_mps}, {"max_yaw_rate_dps", v.max_yaw_rate_dps},
-                       {"response_time_s", v.response_time_s}, {"drift_sigma_mps", v.drift_sigma_mps},
-                       {"radius_m", v.radius_m}}},
-          {"teach", teach_json(w.teach)},
-          {"repeat", {{"start_radius_m", r.start_radius_m}, {"altitudes_m", r.altitudes_m},
-                      {"random_heading", r.random_heading}, {"success_radius_m", r.success_radius_m},
-                      {"time_limit_factor", r.time_limit_factor}}}};
+              {"name", w.name},
+              {"description", w.description},
+              {"arena", {{"min", xy(w.arena.min)}, {"max", xy(w.arena.max)}, {"ceiling_m", w.arena.ceiling_m}}},
+              {"walls", walls_json(w.walls)},
+              {"objects", objects_json(w.objects)},
+              {"camera",
+               {{"width_px", c.width_px},
+                {"height_px", c.height_px},
+                {"hfov_deg", c.hfov_deg},
+                {"pitch_deg", c.pitch_deg},
+                {"fps", c.fps}}},
+              {"detector", detector_json(w.detector)},
+              {"vehicle",
+               {{"max_speed_mps", v.max_speed_mps},
+                {"max_yaw_rate_dps", v.max_yaw_rate_dps},
+                {"response_time_s", v.response_time_s},
+                {"drift_sigma_mps", v.drift_sigma_mps},
+                {"radius_m", v.radius_m}}},
+              {"teach", teach_json(w.teach)},
+              {"repeat",
+               {{"start_radius_m", r.start_radius_m},
+                {"altitudes_m", r.altitudes_m},
+                {"random_heading", r.random_heading},
+                {"success_radius_m", r.success_radius_m},
+                {"time_limit_factor", r.time_limit_factor}}}};
   if (w.render.lighting) out["render"] = {{"lighting", lighting_json(*w.render.lighting)}};
+  if (c.latency_ms > 0) out["camera"]["latency_ms"] = c.latency_ms;  // absent: none, as before
   return out;
 }
 

@@ -39,7 +39,8 @@ void MissionRunner::record_tick_locked(const Frame& frame, const std::vector<Det
   if (flight_->wants_image(frame.timestamp_s) && !frame.image.empty())
     flight_->image(frame.timestamp_s,
                    detail::thumbnail_jpeg(frame.image, config_.flight_image_width_px, config_.flight_image_quality));
-  if (const auto error = flight_->take_error()) log("warn", "flight recording stopped (the mission goes on): " + *error);
+  if (const auto error = flight_->take_error())
+    log("warn", "flight recording stopped (the mission goes on): " + *error);
 }
 
 void MissionRunner::end_flight_locked() {

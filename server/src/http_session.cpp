@@ -65,8 +65,10 @@ class http_session : public std::enable_shared_from_this<http_session> {
   void on_read(beast::error_code ec, std::size_t) {
     if (ec == http::error::end_of_stream) return do_close();
     if (ec == http::error::body_limit)
-      return send(error_response(413, "payload_too_large", "the request body is over " +
-                                      std::to_string(context_->config.max_body_bytes) + " bytes"), true);
+      return send(
+          error_response(413, "payload_too_large",
+                         "the request body is over " + std::to_string(context_->config.max_body_bytes) + " bytes"),
+          true);
     if (ec == http::error::header_limit)
       return send(error_response(431, "bad_request", "the request headers are too large"), true);
     if (ec == beast::error::timeout || ec == net::error::operation_aborted) return;
@@ -85,8 +87,10 @@ class http_session : public std::enable_shared_from_this<http_session> {
   void handle(http::request<http::string_body>& req) {
     const HttpRequest request = to_api_request(req);
     if (!authenticate(request))
-      return send(error_response(503, "unavailable", "too many connections: at most " +
-                                     std::to_string(context_->config.max_connections) + " authenticated at once"), true);
+      return send(error_response(503, "unavailable",
+                                 "too many connections: at most " + std::to_string(context_->config.max_connections) +
+                                     " authenticated at once"),
+                  true);
     // A stranger's connection ends with its answer: it holds no slot while idle.
     const bool close = !req.keep_alive() || !slot_->authenticated();
     ApiAnswer answer = context_->api.handle(request);

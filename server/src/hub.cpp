@@ -5,9 +5,8 @@
 namespace semvtr::server {
 
 std::string_view to_string(Channel channel) {
-  static constexpr std::string_view names[kChannelCount] = {
-      "state", "telemetry", "detections", "match", "heatmap",
-      "control", "pose", "log", "reply", "video"};
+  static constexpr std::string_view names[kChannelCount] = {"state",   "telemetry", "detections", "match", "heatmap",
+                                                            "control", "pose",      "log",        "reply", "video"};
   return names[static_cast<int>(channel)];
 }
 
@@ -20,8 +19,7 @@ void Hub::join(const std::shared_ptr<Subscriber>& subscriber) {
   }
   for (int c = 0; c < kChannelCount; ++c) {
     const auto channel = static_cast<Channel>(c);
-    if (latest[c] && is_latest_wins(channel) && subscriber->wants(channel))
-      subscriber->deliver(channel, latest[c]);
+    if (latest[c] && is_latest_wins(channel) && subscriber->wants(channel)) subscriber->deliver(channel, latest[c]);
   }
 }
 
@@ -31,8 +29,7 @@ void Hub::leave(const Subscriber* subscriber) {
 }
 
 // Calls f on each live subscriber outside the lock (deliver may take a strand's queue lock).
-template <class F>
-void Hub::for_each(F&& f) const {
+template <class F> void Hub::for_each(F&& f) const {
   std::vector<std::weak_ptr<Subscriber>> copy;
   {
     std::lock_guard lock(mutex_);

@@ -22,9 +22,8 @@ void MissionRunner::ensure_taking_orders_locked() const {
 void MissionRunner::ensure_state_known_locked() const {
   if (!telemetry_.link_ok() || telemetry_.flying_state == FlyingState::unknown)
     throw MissionError(MissionError::Kind::conflict,
-                       "the drone's link is " + std::string(to_string(telemetry_.link)) +
-                           " and its state " + std::string(to_string(telemetry_.flying_state)) +
-                           ": wait until the link is connected");
+                       "the drone's link is " + std::string(to_string(telemetry_.link)) + " and its state " +
+                           std::string(to_string(telemetry_.flying_state)) + ": wait until the link is connected");
 }
 
 void MissionRunner::ensure_idle_locked() const {
@@ -39,9 +38,9 @@ void MissionRunner::ensure_idle_locked() const {
 
 void MissionRunner::ensure_no_mission_locked() const {
   if (starting_teach_)
-    throw MissionError(MissionError::Kind::conflict, "a teach is starting (its route is being created): wait or stop it");
-  if (pending_)
-    throw MissionError(MissionError::Kind::conflict, "a mission is starting: stop it first");
+    throw MissionError(MissionError::Kind::conflict,
+                       "a teach is starting (its route is being created): wait or stop it");
+  if (pending_) throw MissionError(MissionError::Kind::conflict, "a mission is starting: stop it first");
   if (is_active(mission_.state()))
     throw MissionError(MissionError::Kind::conflict,
                        "the mission is " + std::string(to_string(mission_.state())) + ": stop it first");
@@ -94,8 +93,8 @@ RouteManifest MissionRunner::stop_teach() {
   return wait_route_closed(lock);
 }
 
-bool MissionRunner::repeat(const std::string& route_id, const std::optional<std::string>& profile,
-                           const json& patch, const RepeatApproval& approve) {
+bool MissionRunner::repeat(const std::string& route_id, const std::optional<std::string>& profile, const json& patch,
+                           const RepeatApproval& approve, bool keep_experience) {
   if (!is_valid_route_id(route_id))
     throw MissionError(MissionError::Kind::invalid, "route: '" + route_id + "' is not a valid route id");
   Config config = config_.mission;
@@ -109,17 +108,25 @@ bool MissionRunner::repeat(const std::string& route_id, const std::optional<std:
   try {
     loaded = store_.load(route_id);  // outside the lock: reads a file
   } catch (const StoreError& e) {
-    throw MissionError(e.kind == StoreError::Kind::not_found ? MissionError::Kind::not_found
-                                                             : MissionError::Kind::conflict,
-                       e.what());
+    throw MissionError(
+        e.kind == StoreError::Kind::not_found ? MissionError::Kind::not_found : MissionError::Kind::conflict, e.what());
   }
   if (loaded.route.keyframes.empty())
     throw MissionError(MissionError::Kind::conflict, "route " + route_id + " has no keyframes");
+  // Its experiences too (outside the lock: files): the matcher reads each keyframe's best scene.
+  try {
+    LoadedExperiences experiences = store_.load_experiences(route_id);
+    for (const std::string& problem : experiences.problems) log("warn", problem);
+    loaded.route.experiences = std::move(experiences.experiences);
+  } catch (const StoreError& e) {
+    log("warn", std::string("repeating with the teach alone: ") + e.what());
+  }
   if (approve && !approve(loaded.route, config)) return false;
   std::lock_guard lock(mutex_);
   ensure_idle_locked();
   route_ = loaded.manifest;
   pilot_ = Pilot::none;
+  keep_experience_ = keep_experience;
   auto route = std::make_shared<const Route>(std::move(loaded.route));
   pending_ = std::make_unique<Pending>(
       Pending{Pending::Kind::repeat, loaded.manifest.name, std::move(route), config, Clock::now()});
@@ -170,10 +177,9 @@ void MissionRunner::stick(const VelocityCommand& command) {
   if (!manual_allowed_locked()) {
     if (!airborne(telemetry_))
       throw MissionError(MissionError::Kind::conflict, "the drone is not flying: take off first");
-    throw MissionError(MissionError::Kind::conflict,
-                       "manual piloting is not possible while " +
-                           std::string(to_string(mission_.state())) +
-                           (pilot_ == Pilot::autopilot ? " with the autopilot" : ""));
+    throw MissionError(MissionError::Kind::conflict, "manual piloting is not possible while " +
+                                                         std::string(to_string(mission_.state())) +
+                                                         (pilot_ == Pilot::autopilot ? " with the autopilot" : ""));
   }
   stick_ = command;
   stick_time_ = Clock::now();
@@ -213,8 +219,7 @@ void MissionRunner::shutdown_flight(std::chrono::milliseconds timeout) {
     std::lock_guard lock(mutex_);
     shutting_down_ = true;  // first: no new orders while it lands
     stop_mission_safely_locked("the server is shutting down");
-    if (telemetry_.flying_state != FlyingState::landed &&
-        telemetry_.flying_state != FlyingState::emergency) {
+    if (telemetry_.flying_state != FlyingState::landed && telemetry_.flying_state != FlyingState::emergency) {
       vehicle_->command(VelocityCommand::hover());
       hold_commands_ = true;
       vehicle_->land();

@@ -17,19 +17,26 @@ using nlohmann::json;
 
 std::string_view to_string(Pilot pilot) {
   switch (pilot) {
-    case Pilot::none: return "none";
-    case Pilot::manual: return "manual";
-    case Pilot::autopilot: return "autopilot";
+    case Pilot::none:
+      return "none";
+    case Pilot::manual:
+      return "manual";
+    case Pilot::autopilot:
+      return "autopilot";
   }
   return "none";
 }
 
 std::string_view to_string(CommandSource source) {
   switch (source) {
-    case CommandSource::mission: return "mission";
-    case CommandSource::manual: return "manual";
-    case CommandSource::autopilot: return "autopilot";
-    case CommandSource::hover: return "hover";
+    case CommandSource::mission:
+      return "mission";
+    case CommandSource::manual:
+      return "manual";
+    case CommandSource::autopilot:
+      return "autopilot";
+    case CommandSource::hover:
+      return "hover";
   }
   return "hover";
 }
@@ -67,18 +74,19 @@ void MissionRunner::step(const Frame& frame, const std::vector<Detection>* detec
   choose_command_locked(step);
   report_step_locked(frame, detections, step);
   end_flight_locked();
+  end_experience_locked();
 }
 
 void MissionRunner::observe_locked(const Frame& frame, const std::vector<Detection>& detections,
                                    std::optional<Mission::Step>& step) {
   if (mission_.state() == MissionState::teaching && frame.T_world_body && last_pose_)
-    teach_length_m_ += std::hypot(frame.T_world_body->x - last_pose_->x,
-                                  frame.T_world_body->y - last_pose_->y,
+    teach_length_m_ += std::hypot(frame.T_world_body->x - last_pose_->x, frame.T_world_body->y - last_pose_->y,
                                   frame.T_world_body->z - last_pose_->z);
   if (frame.T_world_body) last_pose_ = frame.T_world_body;
   const VehicleState vehicle = own_state(frame.telemetry, frame.T_world_body);
   step = mission_.observe(frame.timestamp_s, detections, vehicle);
   record_tick_locked(frame, detections, vehicle, *step);
+  record_experience_locked(frame, vehicle, *step);
   if (step->keyframe && recorder_) record_keyframe_locked(*step->keyframe, frame.image);
   last_step_ = step;
   if (step->repeat && step->repeat->match) last_match_ = step->repeat->match;
@@ -95,7 +103,8 @@ void MissionRunner::choose_command_locked(const std::optional<Mission::Step>& st
       finish_teach_locked("the autopilot reached the end of the teach path");
   } else if (airborne(telemetry_) && !hold_commands_) {
     const bool fresh = manual_allowed_locked() && Clock::now() - stick_time_ < config_.deadman;
-    send_command_locked(fresh ? stick_ : VelocityCommand::hover(), fresh ? CommandSource::manual : CommandSource::hover);
+    send_command_locked(fresh ? stick_ : VelocityCommand::hover(),
+                        fresh ? CommandSource::manual : CommandSource::hover);
   }
 }
 
@@ -114,7 +123,7 @@ void MissionRunner::report_step_locked(const Frame& frame, const std::vector<Det
   const bool repeat = last_source_ == CommandSource::mission && last_step_ && last_step_->repeat;
   const std::function<MissionSnapshot()> snapshot = [this] { return snapshot_locked(); };
   observer_->on_step({frame, detections, step, changed, last_source_, last_command_,
-                     repeat ? &last_step_->repeat->control : nullptr, mission_, route_, snapshot});
+                      repeat ? &last_step_->repeat->control : nullptr, mission_, route_, snapshot});
 }
 
 // A mission does not fly on a low battery: it ends, and the drone lands where it is.
@@ -128,8 +137,10 @@ void MissionRunner::on_fault(const std::string& what) noexcept {
     std::lock_guard lock(mutex_);
     const std::string reason = "control loop fault: " + what;
     report_fault_locked(reason);
-    if (mission_.state() == MissionState::teaching) abort_teach_locked(reason);
-    else stop_mission_locked(reason);  // hovers when airborne
+    if (mission_.state() == MissionState::teaching)
+      abort_teach_locked(reason);
+    else
+      stop_mission_locked(reason);  // hovers when airborne
     return;
   } catch (const std::exception& e) {
     std::cerr << "semvtr serve: error: handling a control loop fault (" << what << ") failed: " << e.what() << "\n";
@@ -188,8 +199,12 @@ void MissionRunner::start_pending_locked(const Telemetry& telemetry) {
   } else {
     mission_.start_repeat(pending_->route, pending_->config);
     start_flight_locked(FlightKind::repeat, pending_->config, *pending_);
-    log("info", "repeating '" + pending_->name + "' (" + std::to_string(pending_->route->size()) +
-                    " keyframes)");
+    experience_.reset();
+    experience_ids_.clear();
+    for (const Experience& e : pending_->route->experiences) experience_ids_.push_back(e.id);
+    if (keep_experience_ || !experience_ids_.empty())
+      experience_.emplace(pending_->route->size(), pending_->route->experiences.size());
+    log("info", "repeating '" + pending_->name + "' (" + std::to_string(pending_->route->size()) + " keyframes)");
   }
   pending_.reset();
 }
@@ -250,8 +265,10 @@ MissionSnapshot MissionRunner::snapshot_locked() const {
   const bool repeating = s.state == MissionState::relocalizing || s.state == MissionState::repeating;
   if (s.state == MissionState::finished || s.state == MissionState::aborted) s.reason = mission_.reason();
   if (s.state == MissionState::teaching || pending_) s.pilot = pilot_;
-  if (pending_) s.starting = pending_->kind == Pending::Kind::teach ? "teach" : "repeat";
-  else if (starting_teach_) s.starting = "teach";
+  if (pending_)
+    s.starting = pending_->kind == Pending::Kind::teach ? "teach" : "repeat";
+  else if (starting_teach_)
+    s.starting = "teach";
   s.route = route_;
   if (recorder_) s.keyframes_queued = recorder_->queued();
   if (is_active(s.state) && mission_start_)

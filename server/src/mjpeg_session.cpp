@@ -59,12 +59,13 @@ class mjpeg_session : public Subscriber, public std::enable_shared_from_this<mjp
   // The pending read keeps the session alive between frames and sees the client leave. On the
   // raw socket, so that the write timeout of the tcp_stream does not apply to it.
   void do_read() {
-    stream_.socket().async_read_some(net::buffer(scratch_), [self = shared_from_this()](beast::error_code ec, std::size_t) {
-      if (!ec) return self->do_read();
-      self->done_ = true;
-      beast::error_code ignored;
-      self->stream_.socket().close(ignored);
-    });
+    stream_.socket().async_read_some(net::buffer(scratch_),
+                                     [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                                       if (!ec) return self->do_read();
+                                       self->done_ = true;
+                                       beast::error_code ignored;
+                                       self->stream_.socket().close(ignored);
+                                     });
   }
 
   void end() {

@@ -9,15 +9,16 @@ namespace semvtr::server {
 // A control loop fault that repeats at once (e.g. a vehicle that keeps throwing) must not spin.
 constexpr auto kFaultPause = std::chrono::milliseconds(20);
 
-Pipeline::Pipeline(std::shared_ptr<Vehicle> vehicle, RouteStore& store, Hub& hub,
-                   PipelineConfig config, FrameDetector detector)
-    : MissionRunner(vehicle, store, config,
-                    // detector_stats() is asked only by steps, once the pipeline is whole
-                    std::make_unique<detail::LiveStreams>(hub, config, vehicle->camera(),
-                                                          [this] { return detector_stats(); })),
+Pipeline::Pipeline(std::shared_ptr<Vehicle> vehicle, RouteStore& store, Hub& hub, PipelineConfig config,
+                   FrameDetector detector)
+    : MissionRunner(
+          vehicle, store, config,
+          // detector_stats() is asked only by steps, once the pipeline is whole
+          std::make_unique<detail::LiveStreams>(hub, config, vehicle->camera(), [this] { return detector_stats(); })),
       vehicle_(std::move(vehicle)),
       detector_(std::move(detector)),
-      video_(std::make_unique<detail::VideoEncoder>(hub, detail::VideoEncoder::Config{config.video_fps, config.jpeg_quality})) {}
+      video_(std::make_unique<detail::VideoEncoder>(
+          hub, detail::VideoEncoder::Config{config.video_fps, config.jpeg_quality})) {}
 
 Pipeline::~Pipeline() { stop(); }  // then the runner's destructor joins the route writers
 

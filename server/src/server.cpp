@@ -26,8 +26,9 @@ namespace net = boost::asio;
 void detail::run_io(net::io_context& ioc) {
   // Asio lets run() go on after a handler threw, without restart().
   for (bool threw = true; threw;)
-    threw = detail::guarded("io thread: a handler threw (its session ends, the server goes on)", [&] { ioc.run(); })
-                .has_value();
+    threw = detail::guarded("io thread: a handler threw (its session ends, the server goes on)", [&] {
+              ioc.run();
+            }).has_value();
 }
 
 fs::path default_web_dir() {
@@ -83,8 +84,8 @@ void Server::start() {
   boost::system::error_code ec;
   const auto address = net::ip::make_address(impl_->config.bind_address, ec);
   if (ec) throw std::runtime_error("--bind " + impl_->config.bind_address + ": not an IP address");
-  impl_->listener = std::make_shared<detail::listener>(
-      impl_->ioc, detail::tcp::endpoint(address, impl_->config.port), impl_->context);
+  impl_->listener = std::make_shared<detail::listener>(impl_->ioc, detail::tcp::endpoint(address, impl_->config.port),
+                                                       impl_->context);
   impl_->listener->run();
   impl_->started = true;
   for (int i = 0; i < std::max(1, impl_->config.io_threads); ++i)

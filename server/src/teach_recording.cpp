@@ -149,17 +149,17 @@ void MissionRunner::report_closed_locked(const Closing& c) {
   for (const auto& warning : c.recorder->take_warnings()) log("warn", warning);
   const RecorderResult result = c.recorder->result();
   if (!result.manifest) {
-    const std::string fate = store_.exists(c.route.id) ? "its " + std::to_string(result.written) +
-                                                             " keyframes on disk are left for recovery"
-                                                       : "the route folder is gone";
+    const std::string fate = store_.exists(c.route.id)
+                                 ? "its " + std::to_string(result.written) + " keyframes on disk are left for recovery"
+                                 : "the route folder is gone";
     log("error", "route " + c.route.id + ": the manifest could not be written (" + result.finish_error.value_or("") +
                      "): " + fate);
     return;
   }
   const RouteManifest& manifest = *result.manifest;
   if (route_ && route_->id == manifest.id) route_ = manifest;
-  log("info", "route '" + manifest.name + "' saved as " + manifest.id + ": " +
-                  std::to_string(manifest.keyframe_count) + " keyframes (" + c.why + ")");
+  log("info", "route '" + manifest.name + "' saved as " + manifest.id + ": " + std::to_string(manifest.keyframe_count) +
+                  " keyframes (" + c.why + ")");
   observer_->on_routes_changed("saved", manifest.id);
   for (const auto& b : c.blind)
     log("warn", "route '" + manifest.name + "': almost nothing seen for " + format_seconds(b.to_s - b.from_s) +
@@ -178,7 +178,8 @@ RouteManifest MissionRunner::wait_route_closed(std::unique_lock<std::mutex>& loc
   const RecorderResult result = last.recorder->result();
   if (result.manifest) return *result.manifest;
   if (!closed)
-    log("warn", "route " + last.route.id + ": the disk is slow; its last keyframes and manifest are still being written");
+    log("warn",
+        "route " + last.route.id + ": the disk is slow; its last keyframes and manifest are still being written");
   RouteManifest known = last.route;
   known.keyframe_count = result.written;
   return known;

@@ -140,7 +140,8 @@ class websocket_session : public Subscriber, public std::enable_shared_from_this
     }
     write_started_ = Clock::now();
     ws_.text(true);
-    ws_.async_write(net::buffer(*in_flight_), beast::bind_front_handler(&websocket_session::on_write, shared_from_this()));
+    ws_.async_write(net::buffer(*in_flight_),
+                    beast::bind_front_handler(&websocket_session::on_write, shared_from_this()));
   }
 
   void on_write(beast::error_code ec, std::size_t) {
@@ -203,8 +204,7 @@ class websocket_session : public Subscriber, public std::enable_shared_from_this
 }  // namespace
 
 void start_websocket_session(beast::tcp_stream&& stream, http::request<http::string_body> request,
-                             std::shared_ptr<ServerContext> context, std::unique_ptr<ConnectionSlot> slot,
-                             Role role) {
+                             std::shared_ptr<ServerContext> context, std::unique_ptr<ConnectionSlot> slot, Role role) {
   set_stream_buffer(stream, context->config);
   std::make_shared<websocket_session>(std::move(stream), std::move(context), std::move(slot), role)
       ->run(std::move(request));

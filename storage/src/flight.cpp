@@ -70,14 +70,17 @@ json command_json(const VelocityCommand& c) {
 }
 
 json detection_json(const Detection& d) {
-  return {{"class_id", d.class_id}, {"class", d.class_name}, {"confidence", d.confidence},
+  return {{"class_id", d.class_id},
+          {"class", d.class_name},
+          {"confidence", d.confidence},
           {"box", {d.box.x1, d.box.y1, d.box.x2, d.box.y2}}};
 }
 
 json vehicle_json(const VehicleState& v) {
   json j = json::object();
-  if (v.T_world_body) j["pose"] = {{"x", v.T_world_body->x}, {"y", v.T_world_body->y}, {"z", v.T_world_body->z},
-                                   {"yaw", v.T_world_body->yaw}};
+  if (v.T_world_body)
+    j["pose"] = {
+        {"x", v.T_world_body->x}, {"y", v.T_world_body->y}, {"z", v.T_world_body->z}, {"yaw", v.T_world_body->yaw}};
   if (v.heading_rad) j["heading_rad"] = *v.heading_rad;
   if (v.altitude_m) j["altitude_m"] = *v.altitude_m;
   if (v.v_world) j["v_world"] = {{"x", v.v_world->x}, {"y", v.v_world->y}};
@@ -89,14 +92,20 @@ void add_repeat_json(json& j, const RepeatStep& r) {
   j["observation"] = r.observation;
   if (r.keyframe) j["keyframe"] = r.keyframe->value;
   if (r.match)
-    j["match"] = {{"index", r.match->index.value}, {"score", r.match->score}, {"velocity", r.match->velocity},
-                  {"margin", std::min(r.match->margin, 1e9)}, {"localized", r.match->localized}};
+    j["match"] = {{"index", r.match->index.value},
+                  {"score", r.match->score},
+                  {"velocity", r.match->velocity},
+                  {"margin", std::min(r.match->margin, 1e9)},
+                  {"localized", r.match->localized}};
   if (r.end_scale) j["end_scale"] = *r.end_scale;
   if (!r.event.empty()) j["event"] = r.event;
   json& explanation = j["explanation"] = json::array();
   for (const ObjectContribution& o : r.control.explanation)
-    explanation.push_back({{"current", o.current}, {"taught", o.taught}, {"theta", o.theta},
-                           {"vertical", o.vertical}, {"offset", o.offset}});
+    explanation.push_back({{"current", o.current},
+                           {"taught", o.taught},
+                           {"theta", o.theta},
+                           {"vertical", o.vertical},
+                           {"offset", o.offset}});
   j["theta_funnel"] = r.control.theta_funnel;
   j["theta_virtual"] = r.control.theta_virtual;
 }
@@ -125,16 +134,22 @@ Fields decision_fields(const Mission::Step& step) {
 }
 
 json to_json(const FlightHeader& h) {
-  return {{"kind", to_string(h.kind)}, {"route_id", h.route_id}, {"route_name", h.route_name},
-          {"config", h.config}, {"camera", {{"width_px", h.camera.width_px}, {"height_px", h.camera.height_px}}},
-          {"started_utc", h.started_utc}, {"software_version", h.software_version}, {"metadata", h.metadata}};
+  return {{"kind", to_string(h.kind)},
+          {"route_id", h.route_id},
+          {"route_name", h.route_name},
+          {"config", h.config},
+          {"camera", {{"width_px", h.camera.width_px}, {"height_px", h.camera.height_px}}},
+          {"started_utc", h.started_utc},
+          {"software_version", h.software_version},
+          {"metadata", h.metadata}};
 }
 
 FlightHeader flight_header_from_json(const json& j) {
   try {
     FlightHeader h;
     const std::string kind = j.at("kind").get<std::string>();
-    if (kind != "teach" && kind != "repeat") throw StoreError(StoreError::Kind::corrupt, "unknown flight kind \"" + kind + "\"");
+    if (kind != "teach" && kind != "repeat")
+      throw StoreError(StoreError::Kind::corrupt, "unknown flight kind \"" + kind + "\"");
     h.kind = kind == "teach" ? FlightKind::teach : FlightKind::repeat;
     h.route_id = j.at("route_id").get<std::string>();
     h.route_name = j.at("route_name").get<std::string>();
@@ -150,8 +165,11 @@ FlightHeader flight_header_from_json(const json& j) {
 }
 
 json to_json(const FlightTick& tick) {
-  json j = {{"index", tick.index}, {"t_s", tick.t_s}, {"state", to_string(tick.step.state)},
-            {"command", command_json(tick.step.command)}, {"vehicle", vehicle_json(tick.vehicle)}};
+  json j = {{"index", tick.index},
+            {"t_s", tick.t_s},
+            {"state", to_string(tick.step.state)},
+            {"command", command_json(tick.step.command)},
+            {"vehicle", vehicle_json(tick.vehicle)}};
   json& detections = j["detections"] = json::array();
   for (const Detection& d : tick.detections) detections.push_back(detection_json(d));
   if (tick.step.keyframe) j["keyframe_recorded"] = true;

@@ -35,11 +35,21 @@ std::optional<FlightTick> FlightReader::next_tick() {
   while (std::optional<FlightRecord> r = records_->next()) {
     try {
       switch (r->type) {
-        case FlightRecordType::tick: return detail::decode_tick(r->payload);
-        case FlightRecordType::image: ++images_; break;
-        case FlightRecordType::end: end_ = detail::decode_end(r->payload); break;
-        case FlightRecordType::keyframe: route_.keyframes.push_back(detail::decode_route_keyframe(r->payload)); break;
-        case FlightRecordType::header: records_->undecodable(*r, "a second header"); break;
+        case FlightRecordType::tick:
+          return detail::decode_tick(r->payload);
+        case FlightRecordType::image:
+          image_refs_.push_back({detail::decode_image_time(r->payload), r->offset});
+          ++images_;
+          break;
+        case FlightRecordType::end:
+          end_ = detail::decode_end(r->payload);
+          break;
+        case FlightRecordType::keyframe:
+          route_.keyframes.push_back(detail::decode_route_keyframe(r->payload));
+          break;
+        case FlightRecordType::header:
+          records_->undecodable(*r, "a second header");
+          break;
       }
     } catch (const StoreError& e) {
       records_->undecodable(*r, e.what());

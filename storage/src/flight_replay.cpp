@@ -22,8 +22,10 @@ std::optional<ReplayDifference> compare(const FlightTick& recorded, const Missio
 
 Mission start(const FlightReader& reader, const Config& config) {
   Mission mission(config);
-  if (reader.header().kind == FlightKind::teach) mission.start_teach(reader.header().route_name, reader.header().camera);
-  else mission.start_repeat(std::make_shared<const Route>(reader.route()), config);
+  if (reader.header().kind == FlightKind::teach)
+    mission.start_teach(reader.header().route_name, reader.header().camera);
+  else
+    mission.start_repeat(std::make_shared<const Route>(reader.route()), config);
   return mission;
 }
 

@@ -121,7 +121,10 @@ FlightSummary read_summary(const fs::path& file, const std::string& id) {
 }  // namespace
 
 FlightStore::FlightStore(const fs::path& data_dir, FlightStoreConfig config)
-    : dir_(data_dir / "flights"), config_(config), summaries_(std::make_shared<detail::FlightSummaries>()) {}
+    : dir_(data_dir / "flights"),
+      config_(config),
+      summaries_(std::make_shared<detail::FlightSummaries>()),
+      timelines_(std::make_shared<detail::FlightTimelines>()) {}
 
 fs::path FlightStore::path(const std::string& id) const {
   detail::check_route_id(id);
@@ -196,13 +199,27 @@ std::vector<FlightTick> FlightStore::ticks(const std::string& id, std::int64_t f
   return out;
 }
 
+FlightTimeline FlightStore::timeline(const std::string& id) const {
+  const fs::path file = path(id);
+  return timelines_->of(file, [&] { return read_flight_timeline(file); });
+}
+
+std::optional<FlightImage> FlightStore::image(const std::string& id, double t_s) const {
+  const FlightTimeline tl = timeline(id);
+  const FlightImageRef* ref = nearest_image(tl, t_s);
+  if (!ref) return std::nullopt;
+  return read_flight_image(path(id), *ref);
+}
+
 void FlightStore::remove(const std::string& id) const {
   const fs::path file = path(id);
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) throw StoreError(StoreError::Kind::not_found, "no flight " + id);
   const std::optional<detail::FileLock> lock = detail::FileLock::try_exclusive(file);
-  if (!lock) throw StoreError(StoreError::Kind::in_use, "flight " + id + " is being recorded; it can be deleted once it ends");
-  if (!fs::remove(file, ec) || ec) throw StoreError(StoreError::Kind::io, file.string() + ": cannot delete: " + ec.message());
+  if (!lock)
+    throw StoreError(StoreError::Kind::in_use, "flight " + id + " is being recorded; it can be deleted once it ends");
+  if (!fs::remove(file, ec) || ec)
+    throw StoreError(StoreError::Kind::io, file.string() + ": cannot delete: " + ec.message());
 }
 
 std::vector<std::string> FlightStore::prune(const std::string& keep) const {

@@ -16,9 +16,9 @@ namespace {
 using detail::ByteReader;
 
 constexpr std::uint8_t kFlagPose = 0x01;
-constexpr std::uint8_t kFlagHeading = 0x02;  // the vehicle's own yaw estimate follows the pose
-constexpr std::uint8_t kFlagAltitude = 0x04; // then its own altitude estimate
-constexpr std::uint8_t kFlagOdometer = 0x08; // then its own path length since the teach began
+constexpr std::uint8_t kFlagHeading = 0x02;   // the vehicle's own yaw estimate follows the pose
+constexpr std::uint8_t kFlagAltitude = 0x04;  // then its own altitude estimate
+constexpr std::uint8_t kFlagOdometer = 0x08;  // then its own path length since the teach began
 constexpr std::uint8_t kKnownFlags = kFlagPose | kFlagHeading | kFlagAltitude | kFlagOdometer;
 
 // The optional numbers after the pose, in file order: each present when its flag is set.
@@ -46,14 +46,17 @@ std::size_t head_size(std::uint8_t flags) {
 }
 constexpr std::size_t kObjectBytes = 10;
 
-// Round half up of a non-negative value: bounded by half a step like lround, without its call.
+// Round half up of a non-negative value: bounded by half a step like lround, without its call
+// (and the stored files' rounding, which lround's would change at a float's last bit).
 std::uint16_t quantise_px(float v) {
   const float clamped = std::fmin(std::fmax(v, kBoxMinPx), kBoxMaxPx);
+  // NOLINTNEXTLINE(bugprone-incorrect-roundings)
   return static_cast<std::uint16_t>((clamped - kBoxMinPx) * 2.0f + 0.5f);
 }
 float dequantise_px(std::uint16_t q) { return static_cast<float>(q) * 0.5f + kBoxMinPx; }
 
 std::uint8_t quantise_confidence(float c) {
+  // NOLINTNEXTLINE(bugprone-incorrect-roundings): non-negative too
   return static_cast<std::uint8_t>(std::fmin(std::fmax(c, 0.0f), 1.0f) * 255.0f + 0.5f);
 }
 
@@ -67,13 +70,12 @@ bool is_finite(const Pose& p) {
 
 void check_storable(const Keyframe& k) {
   require_finite(k.timestamp_s, "timestamp");
-  if (k.T_world_body && !is_finite(*k.T_world_body))
-    throw std::invalid_argument("keyframe pose is not finite");
+  if (k.T_world_body && !is_finite(*k.T_world_body)) throw std::invalid_argument("keyframe pose is not finite");
   for (const auto& s : kScalars)
     if (k.*s.field) require_finite(*(k.*s.field), s.what);
   if (k.scene.objects.size() > kMaxObjectsPerKeyframe)
-    throw std::invalid_argument("keyframe has " + std::to_string(k.scene.objects.size()) +
-                                " objects, at most " + std::to_string(kMaxObjectsPerKeyframe) + " can be stored");
+    throw std::invalid_argument("keyframe has " + std::to_string(k.scene.objects.size()) + " objects, at most " +
+                                std::to_string(kMaxObjectsPerKeyframe) + " can be stored");
   for (const Detection& d : k.scene.objects) {
     if (d.class_id < 0 || d.class_id > 255)
       throw std::invalid_argument("class id " + std::to_string(d.class_id) + " is outside 0..255");
@@ -169,8 +171,8 @@ Keyframe decode_keyframe(const std::uint8_t* data, std::size_t size) {
   const std::size_t count = in.u16();
   if (!in.ok()) corrupt("payload of " + std::to_string(size) + " bytes is too short for its header");
   if (in.remaining() != count * kObjectBytes)
-    corrupt("payload says " + std::to_string(count) + " objects but holds " +
-            std::to_string(in.remaining()) + " bytes for them");
+    corrupt("payload says " + std::to_string(count) + " objects but holds " + std::to_string(in.remaining()) +
+            " bytes for them");
   if (!std::isfinite(k.timestamp_s)) corrupt("timestamp is not finite");
   if (k.T_world_body && !is_finite(*k.T_world_body)) corrupt("pose is not finite");
   for (const auto& s : kScalars)
@@ -212,8 +214,8 @@ std::uint32_t crc32(const std::uint8_t* data, std::size_t size) {
   for (; size >= 8; size -= 8, data += 8) {
     const std::uint32_t lo = detail::get_u32(data) ^ c;
     const std::uint32_t hi = detail::get_u32(data + 4);
-    c = t[7][lo & 0xFF] ^ t[6][(lo >> 8) & 0xFF] ^ t[5][(lo >> 16) & 0xFF] ^ t[4][lo >> 24] ^
-        t[3][hi & 0xFF] ^ t[2][(hi >> 8) & 0xFF] ^ t[1][(hi >> 16) & 0xFF] ^ t[0][hi >> 24];
+    c = t[7][lo & 0xFF] ^ t[6][(lo >> 8) & 0xFF] ^ t[5][(lo >> 16) & 0xFF] ^ t[4][lo >> 24] ^ t[3][hi & 0xFF] ^
+        t[2][(hi >> 8) & 0xFF] ^ t[1][(hi >> 16) & 0xFF] ^ t[0][hi >> 24];
   }
   for (; size > 0; --size, ++data) c = t[0][(c ^ *data) & 0xFFu] ^ (c >> 8);
   return c ^ 0xFFFFFFFFu;

@@ -19,8 +19,10 @@ void sweep_in(const fs::path& dir, RecoveryReport& report) {
   if (ec) report.damaged.push_back(dir.string() + ": cannot list: " + ec.message());
   for (const fs::path& leftover : leftovers) {
     fs::remove_all(leftover, ec);
-    if (ec) report.damaged.push_back(leftover.string() + ": cannot delete this leftover: " + ec.message());
-    else report.swept.push_back(leftover);
+    if (ec)
+      report.damaged.push_back(leftover.string() + ": cannot delete this leftover: " + ec.message());
+    else
+      report.swept.push_back(leftover);
   }
 }
 
@@ -32,6 +34,7 @@ void sweep_leftovers(const fs::path& routes_dir, RecoveryReport& report) {
     if (it->path().filename().string().front() == '.' || !it->is_directory(type_ec)) continue;
     sweep_in(it->path(), report);
     if (fs::is_directory(detail::thumbs_dir(it->path()), type_ec)) sweep_in(detail::thumbs_dir(it->path()), report);
+    if (fs::is_directory(it->path() / "experiences", type_ec)) sweep_in(it->path() / "experiences", report);
   }
 }
 
@@ -39,8 +42,7 @@ std::string recovery_reason(const LoadedRoute& loaded) {
   std::string reason = "the teach was interrupted (the process ended before the route was finished); " +
                        std::to_string(loaded.route.keyframes.size()) + " keyframes recovered from keyframes.bin";
   if (loaded.torn_tail) reason += "; the record being written was incomplete and is left out";
-  if (!loaded.damaged.empty())
-    reason += "; " + std::to_string(loaded.damaged.size()) + " damaged stretches skipped";
+  if (!loaded.damaged.empty()) reason += "; " + std::to_string(loaded.damaged.size()) + " damaged stretches skipped";
   return reason;
 }
 
@@ -50,8 +52,7 @@ void report_damage(const LoadedRoute& loaded, bool with_torn_tail, RecoveryRepor
 }
 
 // Finishes route `id` if it is unfinished and no live RouteWriter holds it; reports damage.
-void recover_route(const RouteStore& store, const fs::path& dir, const RouteManifest& listed,
-                   RecoveryReport& report) {
+void recover_route(const RouteStore& store, const fs::path& dir, const RouteManifest& listed, RecoveryReport& report) {
   if (listed.complete) return report_damage(store.load(listed.id), true, report);
   const std::optional<detail::FileLock> writing = detail::FileLock::try_exclusive(detail::keyframes_path(dir));
   if (!writing) return;  // being taught right now by a running process

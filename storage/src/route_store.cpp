@@ -122,7 +122,8 @@ fs::path RouteStore::route_dir(const std::string& id) const {
 fs::path RouteStore::existing_route_dir(const std::string& id) const {
   fs::path dir = route_dir(id);
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw StoreError(Kind::not_found, "no route with id \"" + id + "\" in " + routes_dir().string());
+  if (!fs::is_directory(dir, ec))
+    throw StoreError(Kind::not_found, "no route with id \"" + id + "\" in " + routes_dir().string());
   return dir;
 }
 

@@ -38,15 +38,14 @@ TEST_CASE("50 ms latency at 15 frames/s: every other 30 Hz step reads, its resul
   CHECK(t.results == std::vector<std::pair<long, long>>{{2, 0}, {4, 2}, {6, 4}, {8, 6}});
 }
 
-TEST_CASE("a 25 frames/s detector at 30 Hz steps takes the newest frame when it frees up",
-          "[detector_schedule]") {
+TEST_CASE("a 25 frames/s detector at 30 Hz steps takes the newest frame when it frees up", "[detector_schedule]") {
   // L = P = 40 ms: free at 40, 80, 120, 160 ms it reads the frames of 33.3, 66.7, 100, 133.3 ms
   // (steps 1-4) starting then; free at 200 ms it reads frame 6 at once, so frame 5 is skipped.
   // Results at the first step at or after start + 40 ms: 80 -> 3, 120 -> 4, 160 -> 5, 200 -> 6.
   const auto t = run({0.040, 0.040}, 1.0 / 30, 12);
   CHECK(t.reads == std::vector<long>{0, 1, 2, 3, 4, 6, 7, 8, 9, 10});
-  CHECK(t.results == std::vector<std::pair<long, long>>{{2, 0}, {3, 1}, {4, 2}, {5, 3}, {6, 4}, {8, 6}, {9, 7},
-                                                        {10, 8}, {11, 9}});
+  CHECK(t.results ==
+        std::vector<std::pair<long, long>>{{2, 0}, {3, 1}, {4, 2}, {5, 3}, {6, 4}, {8, 6}, {9, 7}, {10, 8}, {11, 9}});
 }
 
 TEST_CASE("over a long run the detector reads at its own rate", "[detector_schedule]") {

@@ -18,7 +18,7 @@ TEST_CASE("beside taught poses the lateral estimate finds the displacement", "[e
   const Config config;
   const auto taught = experiment::teach(world, config, 1);
   const auto route = std::make_shared<const Route>(taught.route);
-  const FunnelController fc(route, config.controller, config.similarity);
+  const FunnelController fc(route, config.controller, config.similarity, config.lens);
   Simulator sim(world, 7);  // another flight: its own heading bias, its own detector noise
   for (double d : {-0.4, 0.4}) {
     std::vector<double> estimates;
@@ -28,7 +28,8 @@ TEST_CASE("beside taught poses the lateral estimate finds the displacement", "[e
       p.x += d * std::sin(p.yaw), p.y -= d * std::cos(p.yaw);  // d metres to the right
       sim.set_pose(p);
       const Scene now = filter_detections(sim.detect(), config.filter);
-      const auto out = fc.control(now, KeyframeIndex{static_cast<int>(k)}, {std::nullopt, route->keyframes[k].heading_rad, std::nullopt, std::nullopt});
+      const auto out = fc.control(now, KeyframeIndex{static_cast<int>(k)},
+                                  {std::nullopt, route->keyframes[k].heading_rad, std::nullopt, std::nullopt});
       if (out.lateral.valid) estimates.push_back(out.lateral.right_m);
     }
     INFO("displacement " << d << " m, " << estimates.size() << " estimates at " << poses << " poses");

@@ -28,9 +28,9 @@ TEST_CASE("in a log the progress is a line every tenth of the trials", "[progres
 TEST_CASE("in a log a slow run still reports every 30 s", "[progress]") {
   std::ostringstream out;
   ProgressLine line(out, false, 100);
-  line.update(1, 1, 31, "");   // 30 s since the start
-  line.update(2, 2, 40, "");   // neither a tenth nor 30 s since
-  line.update(3, 3, 62, "");   // 31 s since the last line; 62 s / 3 * 97 left
+  line.update(1, 1, 31, "");  // 30 s since the start
+  line.update(2, 2, 40, "");  // neither a tenth nor 30 s since
+  line.update(3, 3, 62, "");  // 31 s since the last line; 62 s / 3 * 97 left
   CHECK(count(out.str(), '\n') == 2);
   CHECK(out.str().find("[3/100 trials] 3 successes, elapsed 1m02s, ETA 33m25s\n") != std::string::npos);
 }

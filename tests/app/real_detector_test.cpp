@@ -58,8 +58,7 @@ experiment::Options short_run(int trials, std::atomic<int>& loaded,
 
 }  // namespace
 
-TEST_CASE("with a real detector the mission reads each frame one latency after it was captured",
-          "[real_detector]") {
+TEST_CASE("with a real detector the mission reads each frame one latency after it was captured", "[real_detector]") {
   const World world = short_arena();
   Simulator sim(world, 1);
   sim.reset(TeachPath(world.teach).pose_at(0));
@@ -140,7 +139,8 @@ TEST_CASE("a run loads one detector per worker and records it in results.json", 
     CHECK(t["detections"] == t["detector_frames"]);
   }
   const std::string md = experiment::report_markdown(result, o);
-  CHECK(md.find("Detector: frame counter, threshold 0.35: 5.0 frames/s, latency 50.0 ms (configured)") != std::string::npos);
+  CHECK(md.find("Detector: frame counter, threshold 0.35: 5.0 frames/s, latency 50.0 ms (configured)") !=
+        std::string::npos);
 }
 
 TEST_CASE("an unconfigured detector is timed on frames of the world, one frame in flight", "[real_detector]") {
@@ -221,4 +221,31 @@ TEST_CASE("a worker whose detector does not load fails the run with its message"
     throw DetectorError("detector model 'x.onnx' not found");
   });
   CHECK_THROWS_WITH(experiment::run(o), "detector model 'x.onnx' not found");
+}
+
+TEST_CASE("a camera latency comes on top of the detector's: the mission reads each frame that much later",
+          "[real_detector]") {
+  World world = short_arena();
+  world.camera.latency_ms = 100;  // 3 steps of 30 Hz
+  Simulator sim(world, 1);
+  sim.reset(TeachPath(world.teach).pose_at(0));
+  FrameCounter fake;
+  const experiment::DetectorInLoop real{fake, {0.050, 1.0 / 15}};
+  experiment::DetectorFeed feed(world, &real);
+  std::vector<double> captured_s;
+  int results = 0;
+  for (int k = 0; k < 30; ++k) {
+    const int before = fake.calls;
+    const auto detections = feed.next(sim);
+    if (fake.calls > before) captured_s.push_back(sim.time_s());
+    if (detections) {
+      const auto frame = static_cast<std::size_t>(detections->front().box.y1);
+      // 50 ms of detector (2 steps) and 100 ms of camera (3 steps): 5 steps after capture.
+      CHECK(sim.time_s() - captured_s.at(frame) == Approx(5.0 / 30).margin(1e-9));
+      ++results;
+    }
+    sim.step(VelocityCommand::hover(), feed.step_s());
+  }
+  CHECK(fake.calls == 15);
+  CHECK(results == 13);  // frames 13 and 14 are still on their way
 }

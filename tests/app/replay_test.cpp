@@ -20,8 +20,8 @@ using namespace semvtr;
 namespace {
 
 struct TempDir {
-  std::filesystem::path path = std::filesystem::temp_directory_path() /
-                               ("semvtr-replay-test-" + std::to_string(std::random_device{}()));
+  std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("semvtr-replay-test-" + std::to_string(std::random_device{}()));
   TempDir() { std::filesystem::create_directories(path); }
   ~TempDir() {
     std::error_code ignored;
@@ -49,8 +49,8 @@ std::filesystem::path record_trial(const TempDir& dir, const Config& config, std
   header.config = to_json(config);
   header.camera = taught().route.camera;
   auto recorder = store.start(header, &taught().route);
-  const auto result = experiment::run_trial(default_world(), taught().route, config, seed, nullptr, nullptr,
-                                            recorder.get());
+  const auto result =
+      experiment::run_trial(default_world(), taught().route, config, seed, nullptr, nullptr, recorder.get());
   if (trial) *trial = result;
   if (ticks) *ticks = recorder->ticks();
   return store.path(recorder->id());

@@ -70,8 +70,8 @@ TEST_CASE("SSD reads the stop sign and the clock where photo-arena puts them", "
   render_at("2.5,3.0,1.5,90");
   int status = -1;
   const json out = json::parse(run_semvtr("detect " + kFrame + " --json --threshold 0.5 --model " + kModels +
-                                          "ssd_mobilenet_v2_coco.onnx --labels " + kModels + "coco_labels.txt",
-                                      status));
+                                              "ssd_mobilenet_v2_coco.onnx --labels " + kModels + "coco_labels.txt",
+                                          status));
   REQUIRE(status == 0);
   const Pose at{2.5, 3.0, 1.5, std::numbers::pi / 2};
   for (const auto& [id, label] : {std::pair{"stop-n", "stop sign"}, std::pair{"clock-n", "clock"}}) {
@@ -81,7 +81,8 @@ TEST_CASE("SSD reads the stop sign and the clock where photo-arena puts them", "
     for (const auto& d : out["detections"])
       if (d["class"] == label) {
         const auto& b = d["box"];
-        best = std::max(best, overlap(expected, Box{b[0].get<float>(), b[1].get<float>(), b[2].get<float>(), b[3].get<float>()}));
+        best = std::max(
+            best, overlap(expected, Box{b[0].get<float>(), b[1].get<float>(), b[2].get<float>(), b[3].get<float>()}));
       }
     CHECK(best > 0.4);  // the object's box is its whole size, the picture may be narrower
   }

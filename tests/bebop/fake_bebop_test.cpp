@@ -7,10 +7,10 @@
 
 #include <chrono>
 #include <cmath>
-#include <thread>
 #include <functional>
 #include <optional>
 #include <string>
+#include <thread>
 
 #include <boost/asio.hpp>
 
@@ -65,7 +65,8 @@ class RawController {
                                    std::chrono::milliseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     for (;;) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
       pollfd p{d2c_.native_handle(), POLLIN, 0};
       if (left.count() <= 0 || ::poll(&p, 1, static_cast<int>(left.count())) <= 0) return std::nullopt;
       std::array<std::uint8_t, 65536> rx{};
@@ -81,12 +82,14 @@ class RawController {
   // The command ids of the acked events received until `last` (included) or `timeout`.
   std::vector<CommandId> events_until(CommandId last, std::chrono::milliseconds timeout) {
     std::vector<CommandId> ids;
-    wait_for([&](const NetFrame& f) {
-      const auto r = CommandReader::open(f.payload);
-      if (f.buffer != buffer_id::d2c_event || !r) return false;
-      ids.push_back(r->id());
-      return r->id() == last;
-    }, timeout);
+    wait_for(
+        [&](const NetFrame& f) {
+          const auto r = CommandReader::open(f.payload);
+          if (f.buffer != buffer_id::d2c_event || !r) return false;
+          ids.push_back(r->id());
+          return r->id() == last;
+        },
+        timeout);
     return ids;
   }
 

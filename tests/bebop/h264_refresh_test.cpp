@@ -33,8 +33,8 @@ cv::Mat scene(int index) {
 }
 
 std::vector<Bytes> encode_clip(bool intra_refresh) {
-  H264Encoder encoder({.width = 160, .height = 96, .fps = 15, .key_interval = kInterval,
-                       .intra_refresh = intra_refresh});
+  H264Encoder encoder(
+      {.width = 160, .height = 96, .fps = 15, .key_interval = kInterval, .intra_refresh = intra_refresh});
   std::vector<Bytes> units;
   for (int i = 0; i < kFrames; ++i) units.push_back(encoder.encode(scene(i)));
   return units;
@@ -111,7 +111,8 @@ TEST_CASE("a stream that announces no refresh is shown a fallback's pictures aft
   CHECK(gate.admit(p_slice));  // the 4th after the SPS
 }
 
-TEST_CASE("an intra-refresh stream has one IDR, at its start, and a recovery point at each wave", "[bebop][video][h264]") {
+TEST_CASE("an intra-refresh stream has one IDR, at its start, and a recovery point at each wave",
+          "[bebop][video][h264]") {
   const auto units = encode_clip(true);
   for (int i = 0; i < kFrames; ++i) {
     INFO("unit " << i);
@@ -123,7 +124,8 @@ TEST_CASE("an intra-refresh stream has one IDR, at its start, and a recovery poi
   }
 }
 
-TEST_CASE("joined in the middle of a wave, the picture shows at the end of the next wave, whole", "[bebop][video][h264]") {
+TEST_CASE("joined in the middle of a wave, the picture shows at the end of the next wave, whole",
+          "[bebop][video][h264]") {
   const auto units = encode_clip(true);
   H264Decoder decoder;
   const auto shown = shown_from(decoder, units, kJoin);
@@ -131,7 +133,7 @@ TEST_CASE("joined in the middle of a wave, the picture shows at the end of the n
   const int recovery = recovery_point(units[next_wave]).value_or(-1);
   REQUIRE_FALSE(shown.empty());
   CHECK(shown.front() == next_wave + recovery);
-  CHECK(shown.front() - kJoin < 2 * kInterval);  // a wave's wait and its length
+  CHECK(shown.front() - kJoin < 2 * kInterval);                      // a wave's wait and its length
   CHECK(static_cast<int>(shown.size()) == kFrames - shown.front());  // then every picture
   CHECK(decoder.synchronised());
 }

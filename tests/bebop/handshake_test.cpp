@@ -43,9 +43,9 @@ TEST_CASE("the reply ends with a NUL and is read with or without it", "[bebop][h
   CHECK(r.status == 0);
   CHECK(r.c2d_port == 54321);
   CHECK(r.video_server_stream_port == 5004);
-  const HandshakeReply typical = decode_reply(
-      R"({"status":0,"c2d_port":54321,"c2d_update_port":51,"c2d_user_port":21,"qos_mode":0,)"
-      R"("arstream2_server_stream_port":5004,"arstream2_server_control_port":5005})");
+  const HandshakeReply typical =
+      decode_reply(R"({"status":0,"c2d_port":54321,"c2d_update_port":51,"c2d_user_port":21,"qos_mode":0,)"
+                   R"("arstream2_server_stream_port":5004,"arstream2_server_control_port":5005})");
   CHECK(typical.c2d_port == 54321);
   CHECK(typical.video_server_control_port == 5005);
 }
@@ -65,7 +65,8 @@ TEST_CASE("a port sent as a string is checked like a number", "[bebop][handshake
   CHECK_THROWS_AS(decode_request(R"({"d2c_port":"0"})"), BebopError);
   CHECK_THROWS_AS(decode_request(R"({"d2c_port":"43210abc"})"), BebopError);
   CHECK_THROWS_AS(decode_request(R"({"d2c_port":43210,"arstream2_client_stream_port":"99999",)"
-                                 R"("arstream2_client_control_port":55005})"), BebopError);
+                                 R"("arstream2_client_control_port":55005})"),
+                  BebopError);
 }
 
 TEST_CASE("a name that is not a string reads as empty, not as an exception", "[bebop][handshake]") {
@@ -78,6 +79,5 @@ TEST_CASE("a name that is not a string reads as empty, not as an exception", "[b
 TEST_CASE("an integer beyond int is not truncated into a port or a status", "[bebop][handshake]") {
   CHECK_THROWS_AS(decode_reply(R"({"status":0,"c2d_port":4294967297})"), BebopError);  // 2^32 + 1
   CHECK_THROWS_AS(decode_reply(R"({"status":4294967296})"), BebopError);
-  CHECK_THROWS_AS(decode_reply(R"({"status":0,"c2d_port":54321,"arstream2_server_control_port":70000})"),
-                  BebopError);
+  CHECK_THROWS_AS(decode_reply(R"({"status":0,"c2d_port":54321,"arstream2_server_control_port":70000})"), BebopError);
 }

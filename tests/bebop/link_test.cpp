@@ -130,8 +130,8 @@ TEST_CASE("a silent drone makes link_ok false within the configured time", "[beb
   const auto silent_at = std::chrono::steady_clock::now();
   REQUIRE(eventually([&] { return !link.telemetry().link_ok(); }, 2s));
   const auto after = std::chrono::steady_clock::now() - silent_at;
-  CHECK(after >= 350ms);               // not before the timeout (less one tick)
-  CHECK(after <= 400ms + 300ms);       // and soon after it
+  CHECK(after >= 350ms);          // not before the timeout (less one tick)
+  CHECK(after <= 400ms + 300ms);  // and soon after it
   CHECK(link.link_lost());
   CHECK(has_alert(link.telemetry(), "link_lost"));
   fake.set_silent(false);
@@ -159,8 +159,12 @@ TEST_CASE("take-off produces flying-state events that reach the telemetry", "[be
   }
   const Pose moved = fake.pose();
   const double along = (moved.x - start.x) * std::cos(start.yaw) + (moved.y - start.y) * std::sin(start.yaw);
-  CHECK(along > 0.1);
-  CHECK(fake.stats().last_pcmd->pitch == 50);
+  // 0.5 m/s is the tilt atan(0.5 * 0.35 / 9.81) = 1.02 deg = pitch 10 % of 10 deg, whose terminal
+  // speed 9.81 tan(1 deg) / 0.35 = 0.489 m/s is approached with 1 / 0.35 s: in 1 s the airframe
+  // covers 0.489 (1 - (1 - e^-0.35) / 0.35) = 0.077 m (a steady 0.5 m/s would be 0.5 m).
+  CHECK(along > 0.077 - 0.03);
+  CHECK(along < 0.077 + 0.08);  // a slow loop flies a little longer
+  CHECK(fake.stats().last_pcmd->pitch == 10);
 
   link.land();
   CHECK(eventually([&] { return link.telemetry().flying_state == FlyingState::landed; }, 6s));
@@ -173,9 +177,19 @@ TEST_CASE("a stale command is replaced by hover", "[bebop][link][failsafe]") {
   c.command_fresh_ms = 200;
   BebopLink link(c);
   link.connect();
-  link.command({0.3, 0, 0, 0});
-  REQUIRE(eventually([&] { auto p = fake.stats().last_pcmd; return p && p->pitch == 30; }, 1s));
-  CHECK(eventually([&] { auto p = fake.stats().last_pcmd; return p && *p == Pcmd{}; }, 1s));
+  link.command({0.3, 0, 0, 0});  // 0.3 m/s: atan(0.3 * 0.35 / 9.81) = 0.61 deg, pitch 6 % of 10 deg
+  REQUIRE(eventually(
+      [&] {
+        auto p = fake.stats().last_pcmd;
+        return p && p->pitch == 6;
+      },
+      1s));
+  CHECK(eventually(
+      [&] {
+        auto p = fake.stats().last_pcmd;
+        return p && *p == Pcmd{};
+      },
+      1s));
   CHECK(fake.stats().pcmds > 5);  // sent on the timer, not only when commanded
 }
 
@@ -207,6 +221,29 @@ TEST_CASE("a low battery raises the low_battery alert", "[bebop][link][failsafe]
   CHECK(eventually([&] { return link.telemetry().battery_percent == 15; }, 2s));
 }
 
+TEST_CASE("the battery drains while airborne, not on the ground, and reaches low_battery", "[bebop][link][failsafe]") {
+  // 100 % in 60 s of flight from 22.5 %: 1.667 %/s; the drone reports whole percent, 20 once the
+  // level is 20.5, after 1.2 s airborne (take-off included), and that reading raises low_battery.
+  FakeBebopOptions o = fake_options();
+  o.battery_life_s = 60;
+  o.battery_start_percent = 22.5;
+  FakeBebop fake(o);
+  fake.start();
+  BebopLink link(link_config(fake));
+  link.connect();
+  REQUIRE(link.wait_ready(3s));
+  std::this_thread::sleep_for(1500ms);            // landed: no drain
+  CHECK(link.telemetry().battery_percent == 23);  // 22.5 rounded
+  const auto took_off = std::chrono::steady_clock::now();
+  link.takeoff();
+  REQUIRE(eventually([&] { return has_alert(link.telemetry(), "low_battery"); }, 5s));
+  const std::chrono::duration<double> after = std::chrono::steady_clock::now() - took_off;
+  CHECK(after.count() > 1.2 - 0.05);
+  CHECK(after.count() < 1.2 + 1.0);  // the 5 Hz navdata and a loaded machine
+  CHECK(link.telemetry().battery_percent.value_or(100) <= 20);
+  CHECK(link.telemetry().battery_percent.value_or(0) > 10);
+}
+
 TEST_CASE("a drone alert such as cut_out is surfaced by name", "[bebop][link][failsafe]") {
   FakeBebop fake(fake_options());
   fake.start();
@@ -227,8 +264,7 @@ TEST_CASE("the configuration reads from JSON and names bad keys", "[bebop][confi
                     Catch::Contains("bebop.link_timeout") && Catch::Contains("unknown key"));
   CHECK_THROWS_WITH(bebop_config_from_json(nlohmann::json{{"max_tilt_deg", "ten"}}),
                     Catch::Contains("bebop.max_tilt_deg"));
-  CHECK_THROWS_WITH(bebop_config_from_json(nlohmann::json{{"max_tilt_deg", 90}}),
-                    Catch::Contains("0..35"));
+  CHECK_THROWS_WITH(bebop_config_from_json(nlohmann::json{{"max_tilt_deg", 90}}), Catch::Contains("0..35"));
 }
 
 TEST_CASE("duplicated and reordered datagrams still deliver each command and event once", "[bebop][link]") {

@@ -74,10 +74,12 @@ template <class Pred> bool eventually(Pred done, std::chrono::milliseconds timeo
 // The next decoded picture (not a telemetry-only frame), or none within `timeout`.
 inline std::optional<Frame> next_picture(BebopLink& link, std::chrono::milliseconds timeout) {
   std::optional<Frame> frame;
-  const bool got = eventually([&] {
-    frame = link.next_frame(std::chrono::milliseconds(5));
-    return frame && !frame->image.empty();
-  }, timeout);
+  const bool got = eventually(
+      [&] {
+        frame = link.next_frame(std::chrono::milliseconds(5));
+        return frame && !frame->image.empty();
+      },
+      timeout);
   return got ? frame : std::nullopt;
 }
 

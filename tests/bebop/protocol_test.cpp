@@ -3,6 +3,7 @@
 
 #include <limits>
 
+#include "semvtr/drone/bebop/airframe.hpp"
 #include "semvtr/drone/bebop/events.hpp"
 #include "semvtr/drone/bebop/frame.hpp"
 #include "semvtr/drone/bebop/messages.hpp"
@@ -38,30 +39,16 @@ TEST_CASE("the drone's ack of TakeOff is encoded as in the fact sheet", "[bebop]
 TEST_CASE("PCMD is encoded as in the fact sheet", "[bebop][encoding]") {
   Pcmd p{1, 0, 50, -20, 10, 0};
   CHECK(frame(DataType::data, buffer_id::c2d_non_ack, 5, msg::pcmd(p)) ==
-        Bytes{0x02, 0x0A, 0x05, 0x14, 0, 0, 0, 0x01, 0x00, 0x02, 0x00, 0x01, 0x00, 0x32, 0xEC,
-              0x0A, 0, 0, 0, 0});
+        Bytes{0x02, 0x0A, 0x05, 0x14, 0, 0, 0, 0x01, 0x00, 0x02, 0x00, 0x01, 0x00, 0x32, 0xEC, 0x0A, 0, 0, 0, 0});
   p.timestamp_and_seq = (7u << 24) | 123456u;
   CHECK(frame(DataType::data, buffer_id::c2d_non_ack, 6, msg::pcmd(p)) ==
-        Bytes{0x02, 0x0A, 0x06, 0x14, 0, 0, 0, 0x01, 0x00, 0x02, 0x00, 0x01, 0x00, 0x32, 0xEC,
-              0x0A, 0x40, 0xE2, 0x01, 0x07});
+        Bytes{0x02, 0x0A, 0x06, 0x14, 0,    0,    0,    0x01, 0x00, 0x02,
+              0x00, 0x01, 0x00, 0x32, 0xEC, 0x0A, 0x40, 0xE2, 0x01, 0x07});
 }
 
 TEST_CASE("a hover command is the all-zero PCMD", "[bebop][encoding]") {
   CHECK(frame(DataType::data, buffer_id::c2d_non_ack, 7, msg::pcmd(to_pcmd(VelocityCommand::hover()))) ==
         Bytes{0x02, 0x0A, 0x07, 0x14, 0, 0, 0, 0x01, 0x00, 0x02, 0x00, 0, 0, 0, 0, 0, 0, 0, 0, 0});
-}
-
-TEST_CASE("semvtr commands map onto PCMD signs and percentages", "[bebop][encoding]") {
-  // forward 0.5 -> pitch +50; left 0.25 -> roll -25; ccw 0.2 -> yaw -20; up 0.1 -> gaz +10.
-  const Pcmd p = to_pcmd({0.5, 0.25, 0.1, 0.2});
-  CHECK(p == Pcmd{1, -25, 50, -20, 10, 0});
-  CHECK(to_pcmd({2.0, 0, 0, 0}).pitch == 100);  // clamped
-  CHECK(to_pcmd({0, 0, 0, 0.3}).flag == 0);     // pure yaw leaves roll/pitch off
-  const VelocityCommand back = to_velocity(p);
-  CHECK(back.forward == Approx(0.5));
-  CHECK(back.lateral == Approx(0.25));
-  CHECK(back.vertical == Approx(0.1));
-  CHECK(back.yaw_rate == Approx(0.2));
 }
 
 TEST_CASE("emergency and the other commands are encoded as in the fact sheet", "[bebop][encoding]") {
@@ -71,14 +58,12 @@ TEST_CASE("emergency and the other commands are encoded as in the fact sheet", "
   CHECK(acked(4, msg::all_settings()) == Bytes{0x04, 0x0B, 0x04, 0x0B, 0, 0, 0, 0, 2, 0, 0});
   CHECK(acked(5, msg::all_states()) == Bytes{0x04, 0x0B, 0x05, 0x0B, 0, 0, 0, 0, 4, 0, 0});
   CHECK(acked(6, msg::video_enable(true)) == Bytes{0x04, 0x0B, 0x06, 0x0C, 0, 0, 0, 1, 0x15, 0, 0, 1});
-  CHECK(acked(7, msg::video_stream_mode(0)) ==
-        Bytes{0x04, 0x0B, 0x07, 0x0F, 0, 0, 0, 1, 0x15, 1, 0, 0, 0, 0, 0});
-  CHECK(acked(8, msg::current_date("2024-05-01")) ==
-        Bytes{0x04, 0x0B, 0x08, 0x16, 0, 0, 0, 0, 4, 1, 0, 0x32, 0x30, 0x32, 0x34, 0x2D, 0x30,
-              0x35, 0x2D, 0x30, 0x31, 0x00});
+  CHECK(acked(7, msg::video_stream_mode(0)) == Bytes{0x04, 0x0B, 0x07, 0x0F, 0, 0, 0, 1, 0x15, 1, 0, 0, 0, 0, 0});
+  CHECK(acked(8, msg::current_date("2024-05-01")) == Bytes{0x04, 0x0B, 0x08, 0x16, 0,    0,    0,    0,
+                                                           4,    1,    0,    0x32, 0x30, 0x32, 0x34, 0x2D,
+                                                           0x30, 0x35, 0x2D, 0x30, 0x31, 0x00});
   CHECK(acked(9, msg::current_time("T143005+0200")).size() == 0x18);
-  CHECK(acked(10, msg::max_tilt(10.0f)) ==
-        Bytes{0x04, 0x0B, 0x0A, 0x0F, 0, 0, 0, 1, 2, 1, 0, 0x00, 0x00, 0x20, 0x41});
+  CHECK(acked(10, msg::max_tilt(10.0f)) == Bytes{0x04, 0x0B, 0x0A, 0x0F, 0, 0, 0, 1, 2, 1, 0, 0x00, 0x00, 0x20, 0x41});
   CHECK(acked(11, msg::max_vertical_speed(1.0f)) ==
         Bytes{0x04, 0x0B, 0x0B, 0x0F, 0, 0, 0, 1, 0x0B, 0, 0, 0x00, 0x00, 0x80, 0x3F});
   CHECK(acked(12, msg::max_rotation_speed(90.0f)) ==
@@ -91,8 +76,8 @@ TEST_CASE("emergency and the other commands are encoded as in the fact sheet", "
 
 TEST_CASE("a datagram of two frames decodes into both", "[bebop][decoding]") {
   const Bytes battery{0x02, 0x7F, 0x09, 0x0C, 0, 0, 0, 0x00, 0x05, 0x01, 0x00, 0x57};
-  const Bytes attitude{0x02, 0x7F, 0x0A, 0x17, 0, 0, 0, 0x01, 0x04, 0x06, 0x00, 0, 0, 0, 0,
-                       0xCD, 0xCC, 0x4C, 0xBD, 0xF9, 0x0F, 0xC9, 0x3F};
+  const Bytes attitude{0x02, 0x7F, 0x0A, 0x17, 0,    0,    0,    0x01, 0x04, 0x06, 0x00, 0,
+                       0,    0,    0,    0xCD, 0xCC, 0x4C, 0xBD, 0xF9, 0x0F, 0xC9, 0x3F};
   const DecodedDatagram d = decode_datagram(cat(attitude, battery));
   REQUIRE(d.error.empty());
   REQUIRE(d.frames.size() == 2);
@@ -272,7 +257,8 @@ TEST_CASE("every ping is answered, one repeating the last sequence number too", 
   CHECK(drone.receive(ping, now).empty());
   const auto out = drone.flush(now);
   REQUIRE(out.size() == 1);
-  CHECK(out[0] == cat(frame(DataType::data, buffer_id::pong, 1, stamp), frame(DataType::data, buffer_id::pong, 2, stamp)));
+  CHECK(out[0] ==
+        cat(frame(DataType::data, buffer_id::pong, 1, stamp), frame(DataType::data, buffer_id::pong, 2, stamp)));
   CHECK(drone.stats().pings_received == 2);
 }
 

@@ -32,7 +32,8 @@ BebopConfig quick_reconnect(const FakeBebop& fake) {
 
 }  // namespace
 
-TEST_CASE("a drone that goes away and comes back on its ports is reconnected with its state asked again", "[bebop][link][reconnect]") {
+TEST_CASE("a drone that goes away and comes back on its ports is reconnected with its state asked again",
+          "[bebop][link][reconnect]") {
   auto first = std::make_unique<FakeBebop>(fake_options());
   first->start();
   const FakeBebopOptions again = same_ports(*first);
@@ -51,7 +52,7 @@ TEST_CASE("a drone that goes away and comes back on its ports is reconnected wit
   CHECK_FALSE(link.telemetry().battery_percent.has_value());
   CHECK(link.telemetry().flying_state == FlyingState::unknown);
   link.takeoff();
-  link.set_max_tilt(14);  // remembered for the next session, not queued on this one
+  link.set_max_tilt(14);               // remembered for the next session, not queued on this one
   std::this_thread::sleep_for(500ms);  // a few failed attempts (connection refused)
   CHECK_FALSE(link.last_reconnect_error().empty());
 
@@ -107,7 +108,8 @@ TEST_CASE("close() during a reconnection returns promptly", "[bebop][link][recon
   CHECK(std::chrono::steady_clock::now() - start < 1s);
 }
 
-TEST_CASE("after a reconnection the video flows again, its first picture whole from the new drone's next refresh", "[bebop][link][reconnect][video]") {
+TEST_CASE("after a reconnection the video flows again, its first picture whole from the new drone's next refresh",
+          "[bebop][link][reconnect][video]") {
   FakeBebopOptions o = video_options(15);  // a refresh wave every second
   o.video_skip_frames = 15 + 3;            // each session joins three pictures into a wave
   auto first = std::make_unique<FakeBebop>(o);

@@ -37,7 +37,8 @@ class ScriptedDrone {
 
   void send(const Bytes& datagram) {
     REQUIRE(eventually([&] { return controller_port_ != 0; }, 2s));
-    udp_.send_to(asio::buffer(datagram), udp::endpoint(loopback(), static_cast<unsigned short>(controller_port_.load())));
+    udp_.send_to(asio::buffer(datagram),
+                 udp::endpoint(loopback(), static_cast<unsigned short>(controller_port_.load())));
   }
   // Every frame the controller sent within `wait`.
   std::vector<NetFrame> frames_for(std::chrono::milliseconds wait) {
@@ -102,10 +103,11 @@ Bytes frame(DataType type, std::uint8_t buffer, std::uint8_t seq, const Bytes& p
 
 }  // namespace
 
-TEST_CASE("AllStates waits for AllSettingsChanged and the link is ready only on AllStatesChanged", "[bebop][link][startup]") {
+TEST_CASE("AllStates waits for AllSettingsChanged and the link is ready only on AllStatesChanged",
+          "[bebop][link][startup]") {
   FakeBebopOptions o = fake_options();
-  o.start_up_reply_ms = 400;         // a drone slow to answer AllSettings and AllStates
-  o.navdata_interval_ms = 60'000;    // no periodic battery: only AllStates tells it
+  o.start_up_reply_ms = 400;       // a drone slow to answer AllSettings and AllStates
+  o.navdata_interval_ms = 60'000;  // no periodic battery: only AllStates tells it
   FakeBebop fake(o);
   fake.start();
   fake.set_battery(73);
@@ -172,7 +174,8 @@ TEST_CASE("the handshake asks for QoS as libARDiscovery does", "[bebop][link][ha
   CHECK(fake.stats().qos_mode_requested == 1);
 }
 
-TEST_CASE("the driver answers every ping from the drone, one repeating a sequence number too", "[bebop][link][sequence]") {
+TEST_CASE("the driver answers every ping from the drone, one repeating a sequence number too",
+          "[bebop][link][sequence]") {
   ScriptedDrone drone;
   BebopLink link(scripted_config(drone));
   link.connect();

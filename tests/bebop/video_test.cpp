@@ -72,9 +72,8 @@ TEST_CASE("a lost FU-A fragment drops only its NAL unit", "[bebop][video]") {
 
 TEST_CASE("STAP-A packets and RTP header extensions are read", "[bebop][video]") {
   // V=2, X=1, marker, PT 96, seq 1, ts 0, ssrc; extension of one word; STAP-A with two NALs.
-  const Bytes packet{0x90, 0xE0, 0, 1, 0, 0, 0, 0, 0x41, 0x52, 0x53, 0x53,
-                     0xBE, 0xDE, 0, 1, 1, 2, 3, 4,
-                     0x18, 0, 2, 0x67, 0xAA, 0, 1, 0x68};
+  const Bytes packet{0x90, 0xE0, 0, 1, 0, 0, 0,    0, 0x41, 0x52, 0x53, 0x53, 0xBE, 0xDE,
+                     0,    1,    1, 2, 3, 4, 0x18, 0, 2,    0x67, 0xAA, 0,    1,    0x68};
   const auto rtp = parse_rtp(packet);
   REQUIRE(rtp);
   CHECK(rtp->ssrc == kBebopSsrc);
@@ -87,8 +86,7 @@ TEST_CASE("STAP-A packets and RTP header extensions are read", "[bebop][video]")
 
 // Found by fuzz/rtp_h264.cpp: a zero-length STAP-A entry became a bare start code.
 TEST_CASE("an empty NAL unit in a STAP-A packet is skipped", "[bebop][video]") {
-  const Bytes packet{0x80, 0xE0, 0, 1, 0, 0, 0, 0, 0x41, 0x52, 0x53, 0x53,
-                     0x18, 0, 2, 0x67, 0xAA, 0, 0, 0, 1, 0x68};
+  const Bytes packet{0x80, 0xE0, 0, 1, 0, 0, 0, 0, 0x41, 0x52, 0x53, 0x53, 0x18, 0, 2, 0x67, 0xAA, 0, 0, 0, 1, 0x68};
   H264Depacketizer d;
   const auto unit = d.push(*parse_rtp(packet));
   REQUIRE(unit);
@@ -117,7 +115,8 @@ TEST_CASE("the fake's camera view arrives as H.264 and decodes into frames", "[b
   CHECK(difference_from_view(o, fake, frame->image) < 12);
 }
 
-TEST_CASE("joined in the middle of an intra refresh, the first picture is whole and within two refresh periods", "[bebop][video]") {
+TEST_CASE("joined in the middle of an intra refresh, the first picture is whole and within two refresh periods",
+          "[bebop][video]") {
   FakeBebopOptions o = video_options(15);  // a refresh wave every second, 15 pictures
   o.video_refresh = VideoRefresh::intra;
   o.video_skip_frames = 15 + 3;  // three pictures into the second wave
@@ -138,14 +137,36 @@ TEST_CASE("joined in the middle of an intra refresh, the first picture is whole 
   CHECK(difference_from_view(o, fake, frame->image) < 12);
 }
 
+TEST_CASE("the fake's video latency delays each picture from its rendering to its sending", "[bebop][video]") {
+  // 15 pictures a second, a latency of 400 ms without jitter: nothing arrives in the first 400 ms
+  // after the video is enabled (the first picture is rendered at most 67 ms after it), and then
+  // every picture as its turn comes.
+  FakeBebopOptions o = video_options(15);
+  o.video_latency_ms = 400;
+  o.video_latency_jitter_ms = 0;
+  FakeBebop fake(o);
+  fake.start();
+  BebopLink link(video_link_config(fake));
+  link.connect();
+  REQUIRE(eventually([&] { return fake.stats().video_enabled; }, 5s));
+  const auto enabled = std::chrono::steady_clock::now();
+  REQUIRE(eventually([&] { return link.frames_decoded() >= 1; }, 5s));
+  const std::chrono::duration<double> first = std::chrono::steady_clock::now() - enabled;
+  CHECK(first.count() >= 0.4 - 0.01);
+  CHECK(first.count() < 0.4 + 0.067 + 0.5);  // slack for a loaded machine
+  // Once the pipe is full, pictures arrive at the stream's rate: 15 more within about a second.
+  const auto n = link.frames_decoded();
+  CHECK(eventually([&] { return link.frames_decoded() >= n + 15; }, 3s));
+}
+
 TEST_CASE("reordered RTP datagrams come out in sequence, and a lasting gap is skipped", "[bebop][video]") {
   RtpReorderBuffer r(3);
   const auto d = [](std::uint8_t tag) { return Bytes{tag}; };
   CHECK(r.push(65535, d(1)) == std::vector<Bytes>{d(1)});
-  CHECK(r.push(1, d(3)).empty());                           // 0 is missing: held
+  CHECK(r.push(1, d(3)).empty());                            // 0 is missing: held
   CHECK(r.push(0, d(2)) == std::vector<Bytes>{d(2), d(3)});  // across the wrap
-  CHECK(r.push(0, d(2)).empty());                           // duplicate
-  CHECK(r.push(3, d(5)).empty());                           // 2 never comes ...
+  CHECK(r.push(0, d(2)).empty());                            // duplicate
+  CHECK(r.push(3, d(5)).empty());                            // 2 never comes ...
   CHECK(r.push(4, d(6)).empty());
   CHECK(r.push(5, d(7)).empty());
   CHECK(r.push(6, d(8)) == std::vector<Bytes>{d(5), d(6), d(7), d(8)});  // ... given up
@@ -157,9 +178,9 @@ TEST_CASE("a receiver report is laid out as RFC 3550 says", "[bebop][video]") {
   rr.fraction_lost = 64;
   rr.cumulative_lost = 3;
   rr.extended_highest_seq = 0x00010005;
-  CHECK(rtcp_receiver_report(0x01020304, rr) ==
-        Bytes{0x81, 201, 0, 7, 1, 2, 3, 4, 0x41, 0x52, 0x53, 0x53, 64, 0, 0, 3,
-              0, 1, 0, 5, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
+  CHECK(rtcp_receiver_report(0x01020304, rr) == Bytes{0x81, 201, 0, 7, 1, 2, 3, 4, 0x41, 0x52, 0x53,
+                                                      0x53, 64,  0, 0, 3, 0, 1, 0, 5,    0,    0,
+                                                      0,    0,   0, 0, 0, 0, 0, 0, 0,    0});
 }
 
 TEST_CASE("video at the Bebop's own 856 x 480 decodes into whole pictures", "[bebop][video]") {

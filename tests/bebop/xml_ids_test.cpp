@@ -62,8 +62,7 @@ const pt::ptree& find_cmd(const pt::ptree& project, std::string_view klass, std:
 
 TEST_CASE("every id, argument list and buffer in the table matches the XML", "[bebop][xml]") {
   for (const MessageSpec& m : message_table()) {
-    const std::string file = std::string(m.legacy_only ? "legacy-branch/" : "") +
-                             std::string(m.project) + ".xml";
+    const std::string file = std::string(m.legacy_only ? "legacy-branch/" : "") + std::string(m.project) + ".xml";
     INFO(m.project << "." << m.klass << "." << m.name << " in " << file);
     const pt::ptree tree = load(file);
     const pt::ptree& project = tree.get_child("project");

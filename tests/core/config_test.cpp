@@ -37,6 +37,28 @@ TEST_CASE("missing keys keep the profile's values", "[config]") {
   CHECK(c.matcher.velocity_step == 0.25);
 }
 
+TEST_CASE("the camera's lens is a section of its own", "[config]") {
+  const Config c = config_from_json(nlohmann::json{{"lens", {{"hfov_deg", 90.0}, {"pitch_deg", -5.0}}}});
+  CHECK(c.lens.hfov_deg == 90.0);
+  CHECK(c.lens.pitch_deg == -5.0);
+  CHECK(to_json(c)["lens"] == nlohmann::json{{"hfov_deg", 90.0}, {"pitch_deg", -5.0}});
+  CHECK_FALSE(to_json(c)["controller"].contains("camera_hfov_deg"));
+  CHECK_THROWS_WITH(config_from_json(nlohmann::json{{"lens", {{"hfov_deg", 180.0}}}}),
+                    Catch::Contains("lens.hfov_deg"));
+}
+
+TEST_CASE("a configuration saved with the lens in the controller's section reads the same", "[config]") {
+  // As recorded flights carry them: controller.camera_hfov_deg and camera_pitch_deg.
+  const Config c = config_from_json(
+      nlohmann::json{{"controller", {{"camera_hfov_deg", 70.0}, {"camera_pitch_deg", -3.0}, {"gain", 6.0}}}});
+  CHECK(c.lens.hfov_deg == 70.0);
+  CHECK(c.lens.pitch_deg == -3.0);
+  CHECK(c.controller.gain == 6.0);
+  CHECK_THROWS_WITH(
+      config_from_json(nlohmann::json{{"controller", {{"camera_hfov_deg", 70.0}}}, {"lens", {{"hfov_deg", 80.0}}}}),
+      Catch::Contains("controller.camera_hfov_deg: moved to lens.hfov_deg"));
+}
+
 TEST_CASE("an unknown key is an error that names it", "[config]") {
   const auto j = nlohmann::json{{"matcher", {{"windwo", 9}}}};
   CHECK_THROWS_WITH(config_from_json(j), Catch::Contains("matcher.windwo"));
@@ -51,8 +73,7 @@ TEST_CASE("a wrong type is an error that names the key", "[config]") {
 }
 
 TEST_CASE("an out-of-range value is refused", "[config]") {
-  CHECK_THROWS_WITH(config_from_json(nlohmann::json{{"matcher", {{"window", 0}}}}),
-                    Catch::Contains("matcher.window"));
+  CHECK_THROWS_WITH(config_from_json(nlohmann::json{{"matcher", {{"window", 0}}}}), Catch::Contains("matcher.window"));
 }
 
 TEST_CASE("an unknown profile is refused with the known names", "[config]") {
@@ -78,18 +99,26 @@ TEST_CASE("velocities far beyond a route's keyframes are refused naming the key"
 TEST_CASE("a window whose lines span too many keyframes is refused naming the key", "[config][bounds]") {
   // (2.0 - 0.5) * 200 = 300 keyframes is fine; (100 - -100) * 11 = 2200 is not.
   CHECK(config_from_json(nlohmann::json{{"matcher", {{"window", 200}}}}).matcher.window == 200);
-  CHECK_THROWS_WITH(config_from_json(nlohmann::json{{"matcher", {{"velocity_min", -100}, {"velocity_max", 100},
-                                                                 {"velocity_step", 1}, {"window", 11}}}}),
-                    Catch::Contains("matcher.window") && Catch::Contains("2000 keyframes"));
+  CHECK_THROWS_WITH(
+      config_from_json(nlohmann::json{
+          {"matcher", {{"velocity_min", -100}, {"velocity_max", 100}, {"velocity_step", 1}, {"window", 11}}}}),
+      Catch::Contains("matcher.window") && Catch::Contains("2000 keyframes"));
 }
 
 TEST_CASE("keyframe counts that would overflow an index are refused naming the key", "[config][bounds]") {
-  for (const auto& [section, key] : std::vector<std::pair<std::string, std::string>>{
-           {"matcher", "exclusion_radius"}, {"matcher", "plateau_radius"}, {"matcher", "local_radius"},
-           {"matcher", "prior_history"}, {"controller", "compare_window"}, {"controller", "lookahead_window"},
-           {"controller", "heading_lead_keyframes"}, {"controller", "lateral_reference_keyframes"},
-           {"mission", "end_keyframes"}, {"mission", "end_hold_keyframes"}, {"mission", "recover_lead_keyframes"},
-           {"mission", "end_approach_keyframes"}}) {
+  for (const auto& [section, key] :
+       std::vector<std::pair<std::string, std::string>>{{"matcher", "exclusion_radius"},
+                                                        {"matcher", "plateau_radius"},
+                                                        {"matcher", "local_radius"},
+                                                        {"matcher", "prior_history"},
+                                                        {"controller", "compare_window"},
+                                                        {"controller", "lookahead_window"},
+                                                        {"controller", "heading_lead_keyframes"},
+                                                        {"controller", "lateral_reference_keyframes"},
+                                                        {"mission", "end_keyframes"},
+                                                        {"mission", "end_hold_keyframes"},
+                                                        {"mission", "recover_lead_keyframes"},
+                                                        {"mission", "end_approach_keyframes"}}) {
     INFO(section << "." << key);
     CHECK_THROWS_WITH(config_from_json(nlohmann::json{{section, {{key, 2147483647}}}}),
                       Catch::Contains(section + "." + key) && Catch::Contains("must be within"));

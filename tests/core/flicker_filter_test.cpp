@@ -12,7 +12,7 @@ Scene scene(std::vector<Detection> objects) { return Scene{std::move(objects)}; 
 }  // namespace
 
 TEST_CASE("flicker: an object missed in one frame stays, at the box it was last seen with", "[flicker]") {
-  FlickerFilter f;  // 2 of the last 4 frames
+  FlickerFilter f;                                       // 2 of the last 4 frames
   CHECK(f.update(scene({chair(100)})).objects.empty());  // seen once: not yet
   CHECK(f.update(scene({chair(104)})).objects.size() == 1);
   const Scene missed = f.update(scene({}));
@@ -34,7 +34,7 @@ TEST_CASE("flicker: something seen in one frame only never shows", "[flicker]") 
 TEST_CASE("flicker: two objects of one class keep their own boxes", "[flicker]") {
   FlickerFilter f;
   f.update(scene({chair(100), chair(400)}));
-  f.update(scene({chair(408), chair(106)}));  // order swapped, both moved a little
+  f.update(scene({chair(408), chair(106)}));        // order swapped, both moved a little
   const Scene out = f.update(scene({chair(412)}));  // the left one missed
   REQUIRE(out.objects.size() == 2);
   std::vector<float> x{out.objects[0].box.x1, out.objects[1].box.x1};

@@ -1,21 +1,19 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <numbers>
 #include <memory>
+#include <numbers>
 
 #include "keyframes.hpp"
 #include "pinhole.hpp"
-#include "semvtr/core/funnel_controller.hpp"
 #include "semvtr/core/angles.hpp"
+#include "semvtr/core/funnel_controller.hpp"
 
 using namespace semvtr;
 
 namespace {
 
-Detection obj(float cx, float w = 40, int cls = 56) {
-  return {cls, "chair", {cx - w / 2, 200, cx + w / 2, 260}, 0.9f};
-}
+Detection obj(float cx, float w = 40, int cls = 56) { return {cls, "chair", {cx - w / 2, 200, cx + w / 2, 260}, 0.9f}; }
 
 // A route of identical keyframes with one object at `cx` on a 1000 px wide image.
 std::shared_ptr<const Route> still_route(float cx, int keyframes = 40) {
@@ -48,7 +46,7 @@ TEST_CASE("funnel landmark: the paper's cases by hand", "[funnel]") {
 
 TEST_CASE("an object right of where the keyframe has it turns the drone right", "[funnel]") {
   // Taught at u = 700 (x = 0.2); now at u = 800 (x = 0.3): turn right = clockwise = yaw < 0.
-  FunnelController fc(still_route(700), cfg(), SimilarityConfig{});
+  FunnelController fc(still_route(700), cfg(), SimilarityConfig{}, CameraLens{});
   const ControlOutput out = fc.control(Scene{{obj(800)}}, KeyframeIndex{0});
   CHECK(out.theta_funnel > 0);
   CHECK(out.command.yaw_rate < 0);
@@ -59,7 +57,7 @@ TEST_CASE("an object right of where the keyframe has it turns the drone right", 
 
 TEST_CASE("by default the drone turns and flies on, slowed in proportion to the heading error", "[funnel]") {
   const ControllerConfig c;  // coupled
-  FunnelController fc(still_route(700), c, SimilarityConfig{});
+  FunnelController fc(still_route(700), c, SimilarityConfig{}, CameraLens{});
   const ControlOutput out = fc.control(Scene{{obj(800)}}, KeyframeIndex{0});
   REQUIRE(out.theta_total > c.yaw_deadband);
   CHECK(out.command.yaw_rate == Approx(-out.theta_total));
@@ -68,7 +66,7 @@ TEST_CASE("by default the drone turns and flies on, slowed in proportion to the 
 }
 
 TEST_CASE("an object left of where the keyframe has it turns the drone left", "[funnel]") {
-  FunnelController fc(still_route(300), cfg(), SimilarityConfig{});
+  FunnelController fc(still_route(300), cfg(), SimilarityConfig{}, CameraLens{});
   const ControlOutput out = fc.control(Scene{{obj(200)}}, KeyframeIndex{0});
   CHECK(out.theta_funnel < 0);
   CHECK(out.command.yaw_rate > 0);
@@ -76,7 +74,7 @@ TEST_CASE("an object left of where the keyframe has it turns the drone left", "[
 
 TEST_CASE("inside the funnel the drone flies straight on", "[funnel]") {
   // Taught at 800 (x = 0.3), now at 700 (x = 0.2): it will drift outwards as we approach.
-  FunnelController fc(still_route(800), cfg(), SimilarityConfig{});
+  FunnelController fc(still_route(800), cfg(), SimilarityConfig{}, CameraLens{});
   const ControlOutput out = fc.control(Scene{{obj(700)}}, KeyframeIndex{0});
   CHECK(out.theta_funnel == 0.0);
   CHECK(out.command.yaw_rate == 0.0);
@@ -88,7 +86,7 @@ TEST_CASE("the virtual funnel anticipates a turn the taught path makes ahead", "
   Route r;
   r.camera = {1000, 500};
   for (int i = 0; i < 60; ++i) r.keyframes.push_back(test::keyframe(Scene{{obj(900.0f - 10.0f * i)}}, i * 0.2));
-  FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{});
+  FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{}, CameraLens{});
   // Keyframe i (x = 0.4 - 0.01 i) vs i + 1: c > d > 0 while right of centre: theta > 0.
   CHECK(fc.virtual_theta(KeyframeIndex{0}) > 0);
 }
@@ -96,7 +94,7 @@ TEST_CASE("the virtual funnel anticipates a turn the taught path makes ahead", "
 TEST_CASE("the altitude term descends when objects sit lower than taught", "[funnel]") {
   ControllerConfig c = cfg();
   c.altitude_control = true;
-  FunnelController fc(still_route(500), c, SimilarityConfig{});
+  FunnelController fc(still_route(500), c, SimilarityConfig{}, CameraLens{});
   Detection lower = obj(500);
   lower.box.y1 += 50, lower.box.y2 += 50;  // 50 px lower on a 500 px high image: +0.1
   const ControlOutput out = fc.control(Scene{{lower}}, KeyframeIndex{0});
@@ -106,7 +104,7 @@ TEST_CASE("the altitude term descends when objects sit lower than taught", "[fun
 }
 
 TEST_CASE("not localized: rotate on the spot, never forward", "[funnel]") {
-  FunnelController fc(still_route(500), cfg(), SimilarityConfig{});
+  FunnelController fc(still_route(500), cfg(), SimilarityConfig{}, CameraLens{});
   const ControlOutput out = fc.search();
   CHECK(out.command.forward == 0.0);
   CHECK(out.command.yaw_rate == cfg().search_yaw);
@@ -114,19 +112,12 @@ TEST_CASE("not localized: rotate on the spot, never forward", "[funnel]") {
 
 namespace {
 
-// The default controller with the pinhole's 90 degree field of view for the lateral estimate.
-ControllerConfig wide_cfg() {
-  ControllerConfig c = cfg();
-  c.lateral_offset.camera_hfov_deg = 90;
-  return c;
-}
-
 // A controller on a route taught standing still: ten keyframes of `taught`, facing `heading_rad`.
 FunnelController taught_standing(const test::Pinhole& cam, const Scene& taught, double heading_rad) {
   Route r;
   r.camera = cam.size();
   for (int i = 0; i < 10; ++i) r.keyframes.push_back(test::keyframe(taught, i * 0.2, heading_rad));
-  return FunnelController(std::make_shared<const Route>(r), wide_cfg(), SimilarityConfig{});
+  return FunnelController(std::make_shared<const Route>(r), cfg(), SimilarityConfig{}, cam.lens());
 }
 
 }  // namespace
@@ -135,7 +126,7 @@ TEST_CASE("displaced left of the taught path, the drone strafes right", "[funnel
   // Two chairs 2 m and 5 m ahead, seen from 0.3 m left of where they were taught, same heading.
   // (The pinhole's f = W / 2 is a 90 degree field of view.)
   const test::Pinhole cam;
-  const ControllerConfig c = wide_cfg();
+  const ControllerConfig c = cfg();
   const auto at = [&](double x, double z) { return Detection{56, "chair", cam.project(x, z, 56), 0.9f}; };
   const FunnelController fc = taught_standing(cam, Scene{{at(-0.5, 2.0), at(0.8, 5.0)}}, 0.7);
   const Scene now{{at(-0.2, 2.0), at(1.1, 5.0)}};
@@ -169,7 +160,7 @@ TEST_CASE("one object alone strafes only when its class is seen once in both vie
 TEST_CASE("with the vehicle's altitude the taught altitude is held", "[funnel]") {
   Route r = *still_route(500);
   for (auto& k : r.keyframes) k.altitude_m = 1.5;
-  FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{});
+  FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{}, CameraLens{});
   VehicleState high;
   high.altitude_m = 1.8;
   // 0.3 m too high at gain 1 per metre: descend at 0.3.
@@ -180,7 +171,7 @@ TEST_CASE("with the vehicle's altitude the taught altitude is held", "[funnel]")
 TEST_CASE("with both headings the drone turns towards the heading taught ahead", "[funnel]") {
   Route r = *still_route(500);
   for (auto& kf : r.keyframes) kf.heading_rad = 0.0;
-  FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{});
+  FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{}, CameraLens{});
   // The object sits where it was taught (no funnel term), but the vehicle faces 0.5 rad to the
   // right (clockwise) of the taught heading: theta = -0.15 * 0.5, so yaw left by 0.075.
   const VehicleState turned{{}, -0.5, {}, {}};
@@ -199,13 +190,13 @@ TEST_CASE("past a corner, keyframes taught facing away do not steer the funnel",
   r.camera = {1000, 500};
   for (int i = 0; i < 30; ++i) {
     const bool turned = i >= 10;
-    r.keyframes.push_back(test::keyframe(Scene{{obj(turned ? 200.0f : 350.0f)}}, i * 0.2,
-                                         turned ? -std::numbers::pi / 3 : 0.0));
+    r.keyframes.push_back(
+        test::keyframe(Scene{{obj(turned ? 200.0f : 350.0f)}}, i * 0.2, turned ? -std::numbers::pi / 3 : 0.0));
   }
-  FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{});
+  FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{}, CameraLens{});
   const Scene now{{obj(300)}};
   const double before_corner = fc.image_theta(now, KeyframeIndex{0});
-  REQUIRE(before_corner < 0);                          // c = -0.2 < d = -0.15: turn left
+  REQUIRE(before_corner < 0);                              // c = -0.2 < d = -0.15: turn left
   REQUIRE(fc.image_theta(now, KeyframeIndex{10}) == 0.0);  // c = -0.2 > d = -0.3: inside the funnel
   VehicleState facing_east;
   facing_east.heading_rad = 0.0;
@@ -220,8 +211,9 @@ TEST_CASE("a keyframe ahead taught facing another way pairs the view turned to i
   // taught facing about as the drone faces, pairs as seen.
   Route r;
   r.camera = {856, 480};
-  for (int i = 0; i < 2; ++i) r.keyframes.push_back(test::keyframe(Scene{{obj(300, 120)}}, i * 0.2, std::numbers::pi / 6));
-  FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{});
+  for (int i = 0; i < 2; ++i)
+    r.keyframes.push_back(test::keyframe(Scene{{obj(300, 120)}}, i * 0.2, std::numbers::pi / 6));
+  FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{}, CameraLens{});
   const Scene now{{obj(500, 120)}};
   int as_seen = 0, turned = 0;
   fc.image_theta(now, KeyframeIndex{1}, &as_seen);
@@ -233,7 +225,8 @@ TEST_CASE("a keyframe ahead taught facing another way pairs the view turned to i
   CHECK(fc.control(now, KeyframeIndex{0}, vehicle).funnel_keyframes == 1);  // the matched one alone
   ControllerConfig paper = cfg();
   paper.pair_turned = false;
-  CHECK(FunnelController(std::make_shared<const Route>(r), paper, {}).control(now, KeyframeIndex{0}, vehicle)
+  CHECK(FunnelController(std::make_shared<const Route>(r), paper, {}, {})
+            .control(now, KeyframeIndex{0}, vehicle)
             .funnel_keyframes == 2);
 }
 
@@ -250,16 +243,17 @@ TEST_CASE("the lateral offset is measured against the keyframe completed by its 
   const Scene now{{at(-1.2), at(-0.4)}};
   VehicleState vehicle;
   vehicle.heading_rad = 0.0;
-  const ControlOutput completed = FunnelController(route, wide_cfg(), {}).control(now, KeyframeIndex{1}, vehicle);
+  const ControlOutput completed =
+      FunnelController(route, cfg(), {}, cam.lens()).control(now, KeyframeIndex{1}, vehicle);
   REQUIRE(completed.lateral.valid);
   CHECK(completed.lateral.right_m == Approx(0.8).margin(1e-3));
-  ControllerConfig alone = wide_cfg();
+  ControllerConfig alone = cfg();
   alone.lateral_reference_keyframes = 0;
-  CHECK_FALSE(FunnelController(route, alone, {}).control(now, KeyframeIndex{1}, vehicle).lateral.valid);
+  CHECK_FALSE(FunnelController(route, alone, {}, cam.lens()).control(now, KeyframeIndex{1}, vehicle).lateral.valid);
   // A neighbour taught facing 10 degrees away does not complete it.
   r.keyframes[0].heading_rad = r.keyframes[2].heading_rad = deg_to_rad(10);
   const auto turned = std::make_shared<const Route>(r);
-  CHECK_FALSE(FunnelController(turned, wide_cfg(), {}).control(now, KeyframeIndex{1}, vehicle).lateral.valid);
+  CHECK_FALSE(FunnelController(turned, cfg(), {}, cam.lens()).control(now, KeyframeIndex{1}, vehicle).lateral.valid);
 }
 
 TEST_CASE("a heading gate lets through headings within its limit, either way round", "[heading]") {
@@ -267,7 +261,7 @@ TEST_CASE("a heading gate lets through headings within its limit, either way rou
   CHECK(faces_within(10 * deg, 50 * deg, 45.0));        // 40 deg apart
   CHECK_FALSE(faces_within(10 * deg, 60 * deg, 45.0));  // 50 deg apart
   CHECK_FALSE(faces_within(60 * deg, 10 * deg, 45.0));
-  CHECK(faces_within(170 * deg, -170 * deg, 45.0));     // 20 deg apart across +-180
-  CHECK(faces_within(std::nullopt, 90 * deg, 45.0));    // unknown: no gate
-  CHECK(faces_within(0.0, std::numbers::pi, 0.0));      // limit 0: off
+  CHECK(faces_within(170 * deg, -170 * deg, 45.0));   // 20 deg apart across +-180
+  CHECK(faces_within(std::nullopt, 90 * deg, 45.0));  // unknown: no gate
+  CHECK(faces_within(0.0, std::numbers::pi, 0.0));    // limit 0: off
 }

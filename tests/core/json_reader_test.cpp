@@ -121,7 +121,8 @@ TEST_CASE("a fraction is not an integer", "[json_reader]") {
 TEST_CASE("a number beyond a float's range is refused for a float field", "[json_reader]") {
   const json j = {{"alpha", 1e300}};
   float alpha = 1;
-  CHECK_THAT(error_of([&] { JsonReader(j).read("alpha", alpha); }), Catch::StartsWith("alpha: must be within -3.40282e+38.."));
+  CHECK_THAT(error_of([&] { JsonReader(j).read("alpha", alpha); }),
+             Catch::StartsWith("alpha: must be within -3.40282e+38.."));
 }
 
 TEST_CASE("a choice lists the names it takes", "[json_reader]") {

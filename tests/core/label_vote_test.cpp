@@ -35,7 +35,7 @@ TEST_CASE("labels: a name flipped for a frame is reported under the object's las
   REQUIRE(out.objects.size() == 1);
   CHECK(out.objects[0].class_name == "kite");
   CHECK(out.objects[0].class_id == 38);
-  CHECK(out.objects[0].box.x1 == 120.0f);         // the box and confidence as seen
+  CHECK(out.objects[0].box.x1 == 120.0f);  // the box and confidence as seen
   CHECK(out.objects[0].confidence == 0.6f);
 }
 

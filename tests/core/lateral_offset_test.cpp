@@ -3,15 +3,18 @@
 #include <cmath>
 
 #include "pinhole.hpp"
-#include "semvtr/core/lateral_offset.hpp"
 #include "semvtr/core/angles.hpp"
+#include "semvtr/core/lateral_offset.hpp"
 
 using namespace semvtr;
 
 namespace {
 
 constexpr int kChair = 56, kTv = 62, kBottle = 39, kCouch = 57;
-struct Place { double x, z; int cls; };
+struct Place {
+  double x, z;
+  int cls;
+};
 const std::vector<Place> kScene = {{-0.6, 2.0, kChair}, {0.5, 4.0, kTv}, {0.1, 3.0, kBottle}, {-1.2, 6.0, kCouch}};
 
 struct Views {
@@ -35,22 +38,16 @@ Views view(const test::Pinhole& cam, double right_m, double forward_m = 0, doubl
   return out;
 }
 
-// The estimate's configuration for the test pinhole (f = W / 2: a 90 degree field of view).
-LateralOffsetConfig pinhole_config() {
-  LateralOffsetConfig c;
-  c.camera_hfov_deg = 90;
-  return c;
-}
-
-LateralOffset estimate(const Views& v, const test::Pinhole& cam, double heading_change, const LateralOffsetConfig& config) {
-  return estimate_lateral_offset(v.now, v.taught, cam.size(), heading_change, config);
+LateralOffset estimate(const Views& v, const test::Pinhole& cam, double heading_change,
+                       const LateralOffsetConfig& config) {
+  return estimate_lateral_offset(v.now, v.taught, cam.size(), cam.lens(), heading_change, config);
 }
 
 }  // namespace
 
 TEST_CASE("lateral offset with the heading: each object places the camera", "[lateral]") {
   const test::Pinhole cam;  // f = W / 2: a 90 degree field of view
-  auto config = pinhole_config();
+  LateralOffsetConfig config;
   // 0.35 m right, 0.4 m ahead, turned 4 degrees clockwise: known heading, exact answer.
   const double turn = deg_to_rad(4);
   auto views = view(cam, 0.35, 0.4, turn);
@@ -69,7 +66,7 @@ TEST_CASE("lateral offset with the heading: each object places the camera", "[la
 
 TEST_CASE("lateral offset with the heading: one object of a class seen more than once may be another", "[lateral]") {
   const test::Pinhole cam;
-  auto config = pinhole_config();
+  LateralOffsetConfig config;
   auto views = view(cam, -0.2, 0, 0, 1);
   views.taught.objects.push_back(seen(cam.project(1.6, 2.0, kChair), kChair));  // another chair
   CHECK_FALSE(estimate(views, cam, 0.0, config).valid);
@@ -81,7 +78,7 @@ TEST_CASE("lateral offset with the heading: one object of a class seen more than
 
 TEST_CASE("lateral offset with the heading: one object of a class seen once in each view answers alone", "[lateral]") {
   const test::Pinhole cam;
-  auto config = pinhole_config();
+  LateralOffsetConfig config;
   const auto views = view(cam, -0.2, 0, 0, 1);
   const auto est = estimate(views, cam, 0.0, config);
   REQUIRE(est.valid);
@@ -92,7 +89,7 @@ TEST_CASE("lateral offset with the heading: one object of a class seen once in e
 
 TEST_CASE("lateral offset with the heading: a foot cut off by the image is placed by its width", "[lateral]") {
   const test::Pinhole cam;
-  auto config = pinhole_config();
+  LateralOffsetConfig config;
   const auto cut = [&cam](Views& v) {  // every box cut at the image's bottom
     for (auto* scene : {&v.now, &v.taught})
       for (auto& d : scene->objects) d.box.y2 = static_cast<float>(cam.height_px);
@@ -109,9 +106,10 @@ TEST_CASE("lateral offset with the heading: a foot cut off by the image is place
   CHECK(estimate(views, cam, 0.0, config).right_m == Approx(0.3).margin(1e-3));
 }
 
-TEST_CASE("lateral offset with the heading: look-alikes in a row pair with themselves, not their neighbours", "[lateral]") {
+TEST_CASE("lateral offset with the heading: look-alikes in a row pair with themselves, not their neighbours",
+          "[lateral]") {
   const test::Pinhole cam;
-  auto config = pinhole_config();
+  LateralOffsetConfig config;
   // Three chairs 0.7 m apart, 2.5 m ahead; the camera 0.7 m to their right. Now the middle chair
   // sits where the right one was taught, so pairing by image position is off by one.
   const std::vector<Place> row = {{-0.7, 2.5, kChair}, {0.0, 2.5, kChair}, {0.7, 2.5, kChair}};
@@ -127,7 +125,7 @@ TEST_CASE("lateral offset: agreeing answers are weighted by inverse squared dept
   // agreement distance). A bearing error moves an answer in proportion to depth, so the chair counts
   // (d_tv / d_chair)^2 times as much: d = the objects' distances from the camera now.
   const test::Pinhole cam;
-  auto config = pinhole_config();
+  LateralOffsetConfig config;
   auto views = view(cam, 0.2, 0, 0, 2);
   views.now.objects[1].box = cam.project(0.5 - 0.2 - 0.2, 4.0, kTv);
   const double chair = 1 / (0.8 * 0.8 + 2.0 * 2.0), tv = 1 / (0.1 * 0.1 + 4.0 * 4.0);

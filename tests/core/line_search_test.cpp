@@ -32,8 +32,10 @@ void plant(std::vector<SparseColumn>& columns, int end, double v, float score) {
     if (row < 0 || row >= col.hi) continue;
     const auto it = std::lower_bound(col.index.begin(), col.index.end(), row);
     const auto i = it - col.index.begin();
-    if (it != col.index.end() && *it == row) col.score[static_cast<std::size_t>(i)] = score;
-    else col.index.insert(it, row), col.score.insert(col.score.begin() + i, score);
+    if (it != col.index.end() && *it == row)
+      col.score[static_cast<std::size_t>(i)] = score;
+    else
+      col.index.insert(it, row), col.score.insert(col.score.begin() + i, score);
   }
 }
 

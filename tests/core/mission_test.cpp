@@ -3,8 +3,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "semvtr/core/mission.hpp"
 #include "pinhole.hpp"
+#include "semvtr/core/mission.hpp"
 #include "synthetic.hpp"
 
 using namespace semvtr;
@@ -148,7 +148,8 @@ TEST_CASE("a lost localization stops forward flight once the grace time is over"
 TEST_CASE("lost on the way, the drone first faces where the route went on, then searches all round", "[mission]") {
   const auto corridor = test::make_corridor(200, 23);
   Route route = corridor.teach(200);
-  for (std::size_t i = 0; i < route.keyframes.size(); ++i) route.keyframes[i].heading_rad = i < 100 ? 0.0 : std::numbers::pi / 2;
+  for (std::size_t i = 0; i < route.keyframes.size(); ++i)
+    route.keyframes[i].heading_rad = i < 100 ? 0.0 : std::numbers::pi / 2;
   Config c = fast_config();  // grace 1 s, recovery 6 s, 10 keyframes ahead, gain 0.6
   Mission m(c);
   m.start_repeat(std::make_shared<const Route>(std::move(route)));
@@ -167,7 +168,8 @@ TEST_CASE("lost on the way, the drone first faces where the route went on, then 
   CHECK(step.command.forward == 0.0);
   CHECK(m.observe(++f * 0.2, {}, north).command == VelocityCommand::hover());  // facing it: look
   // Once the recovery time is over, the search turns all round.
-  while (f * 0.2 <= lost_at + c.mission.lost_timeout_s + c.mission.recover_s + 0.2) step = m.observe(++f * 0.2, {}, north);
+  while (f * 0.2 <= lost_at + c.mission.lost_timeout_s + c.mission.recover_s + 0.2)
+    step = m.observe(++f * 0.2, {}, north);
   CHECK(step.command.yaw_rate == c.controller.search_yaw);
 }
 
@@ -175,7 +177,7 @@ TEST_CASE("a repeat first faces the way the route was taught from its start, the
   const auto corridor = test::make_corridor(60, 2);
   Route route = corridor.teach(60);
   for (auto& k : route.keyframes) k.heading_rad = std::numbers::pi / 2;  // taught facing north
-  Config c = fast_config();  // recovery 6 s, gain 0.6
+  Config c = fast_config();                                              // recovery 6 s, gain 0.6
   Mission m(c);
   m.start_repeat(std::make_shared<const Route>(route));
   const VehicleState east{{}, 0.0, {}, {}}, north{{}, std::numbers::pi / 2, {}, {}};
@@ -206,9 +208,9 @@ TEST_CASE("while it turns to face the route at the start, what it sees is not ma
     m.start_repeat(std::make_shared<const Route>(route));
     return m.observe(0.0, view, VehicleState{{}, heading_rad, {}, {}}).repeat->observation;
   };
-  CHECK_FALSE(matched_while(0.0, 20.0));           // 90 deg to turn
+  CHECK_FALSE(matched_while(0.0, 20.0));                   // 90 deg to turn
   CHECK(matched_while(std::numbers::pi / 2 - 0.3, 20.0));  // 17 deg: it looks
-  CHECK(matched_while(0.0, 0.0));                  // off: it looks while it turns
+  CHECK(matched_while(0.0, 0.0));                          // off: it looks while it turns
 }
 
 TEST_CASE("while it searches, the drone commands against its own drift", "[mission]") {
@@ -308,7 +310,8 @@ TEST_CASE("a view that misses the end's objects keeps the drone holding at the e
   CHECK(m.state() == MissionState::finished);
 }
 
-TEST_CASE("matched short of the end with its objects at their taught size, the drone stops flying forward", "[mission]") {
+TEST_CASE("matched short of the end with its objects at their taught size, the drone stops flying forward",
+          "[mission]") {
   // Sixty keyframes: each its own landmark (all centred, so the funnel lane is quiet) and a tv
   // ahead that grows as it comes nearer. The view of keyframe 30 with the tv as large as at the
   // end: the matcher still says 30, and the drone flew on past the end; now it holds.
@@ -319,7 +322,8 @@ TEST_CASE("matched short of the end with its objects at their taught size, the d
     Mission m(c);
     m.start_repeat(std::make_shared<const Route>(route));
     Mission::Step step;
-    for (int i = 20; i <= 30; ++i) step = m.observe((i - 20) * 0.2, route.keyframes[static_cast<std::size_t>(i)].scene.objects);
+    for (int i = 20; i <= 30; ++i)
+      step = m.observe((i - 20) * 0.2, route.keyframes[static_cast<std::size_t>(i)].scene.objects);
     REQUIRE(step.state == MissionState::repeating);
     auto view = route.keyframes[30].scene.objects;
     view[1] = centred(kTv, 20.0f + 59);
@@ -328,8 +332,8 @@ TEST_CASE("matched short of the end with its objects at their taught size, the d
     CHECK(step.repeat->keyframe->value < 45);
     return step.command.forward;
   };
-  CHECK(forward_at_30(0) > 0);     // only the end zone (the last 3 keyframes) holds
-  CHECK(forward_at_30(50) == 0.0); // within 50 keyframes of the end
+  CHECK(forward_at_30(0) > 0);      // only the end zone (the last 3 keyframes) holds
+  CHECK(forward_at_30(50) == 0.0);  // within 50 keyframes of the end
 }
 
 TEST_CASE("one jittered box in the last keyframe does not end the route short of the end", "[mission]") {
@@ -348,9 +352,9 @@ TEST_CASE("one jittered box in the last keyframe does not end the route short of
     for (int k = 0; k < 10 && m.state() == MissionState::repeating; ++k, ++f) m.observe(f * 0.2, view);
     return m.state();
   };
-  CHECK(state_after(1, 62) == MissionState::finished);    // the last keyframe's box alone: too early
-  CHECK(state_after(5, 62) == MissionState::repeating);   // the median of the last five: half 76
-  CHECK(state_after(5, 78) == MissionState::finished);    // at the end it finishes
+  CHECK(state_after(1, 62) == MissionState::finished);   // the last keyframe's box alone: too early
+  CHECK(state_after(5, 62) == MissionState::repeating);  // the median of the last five: half 76
+  CHECK(state_after(5, 78) == MissionState::finished);   // at the end it finishes
 }
 
 TEST_CASE("the end does not count while the view puts the drone beside the path", "[mission]") {
@@ -362,14 +366,14 @@ TEST_CASE("the end does not count while the view puts the drone beside the path"
   const auto view = [&](int i, double right_m) {
     const double z = 2.0 + 0.05 * (59 - i);
     const int cls = 24 + i % 30;
-    return std::vector<Detection>{{cls, "", cam.project(-right_m, z + 1, cls), 0.9f}, chair(-0.4 - right_m, z),
-                                  chair(0.4 - right_m, z)};
+    return std::vector<Detection>{
+        {cls, "", cam.project(-right_m, z + 1, cls), 0.9f}, chair(-0.4 - right_m, z), chair(0.4 - right_m, z)};
   };
   Route route;
   route.camera = cam.size();
   for (int i = 0; i < 60; ++i) route.keyframes.push_back(test::keyframe(Scene{view(i, 0.0)}, i * 0.2, 0.0));
   Config c = fast_config();
-  c.controller.lateral_offset.camera_hfov_deg = 90;  // the pinhole's
+  c.lens = cam.lens();
   VehicleState vehicle;
   vehicle.heading_rad = 0.0;
   const auto end_from = [&](double right_m) {
@@ -379,7 +383,8 @@ TEST_CASE("the end does not count while the view puts the drone beside the path"
     for (int i = 40; i < 59; ++i, ++f) m.observe(f * 0.2, view(i, 0.0), vehicle);
     REQUIRE(m.state() == MissionState::repeating);
     Mission::Step step;
-    for (int k = 0; k < 12 && m.state() == MissionState::repeating; ++k, ++f) step = m.observe(f * 0.2, view(59, right_m), vehicle);
+    for (int k = 0; k < 12 && m.state() == MissionState::repeating; ++k, ++f)
+      step = m.observe(f * 0.2, view(59, right_m), vehicle);
     return step;
   };
   const auto beside = end_from(0.6);
@@ -453,9 +458,10 @@ double repeated_blind_for(const Config& c, int from) {
 
 }  // namespace
 
-TEST_CASE("on a track into a stretch the teach saw nothing on, a repeat follows the route 1.5 times as long", "[mission]") {
+TEST_CASE("on a track into a stretch the teach saw nothing on, a repeat follows the route 1.5 times as long",
+          "[mission]") {
   Config c = fast_config();
-  c.mission.bridge_factor = 1.5;  // 1.5 x the 6 s the teach took, at most 12 s
+  c.mission.bridge_factor = 1.5;                     // 1.5 x the 6 s the teach took, at most 12 s
   const double bridged = repeated_blind_for(c, 70);  // 6 s of track before it
   c.mission.bridge_factor = 0;
   const double plain = repeated_blind_for(c, 70);

@@ -25,7 +25,8 @@ Keyframe at(float x, float y, int objects = 3, double t = 0) {
 
 // Keyframe k on its own cell of a 40 px grid (20 a row): every keyframe unlike every other.
 Keyframe distinct(int k, int objects = 3) {
-  return at(20.0f + 40.0f * static_cast<float>(k % 20), 20.0f + 40.0f * static_cast<float>(k / 20), objects, 0.18 * k);
+  const int column = k % 20, row = k / 20;
+  return at(20.0f + 40.0f * static_cast<float>(column), 20.0f + 40.0f * static_cast<float>(row), objects, 0.18 * k);
 }
 
 Route distinct_route(int n) {
@@ -127,7 +128,8 @@ TEST_CASE("a route of distinct keyframes has no findings", "[audit]") {
 
 TEST_CASE("places nearer than the separation are one place, not look-alikes", "[audit]") {
   // 0-9 and 50-59 alike, 50 apart: a separation of 60 makes them one stretch.
-  CHECK(of_kind(audit_route(repeated_stretch(), one_cell_lines(), separated_by(60)), AuditFindingKind::look_alike).empty());
+  CHECK(of_kind(audit_route(repeated_stretch(), one_cell_lines(), separated_by(60)), AuditFindingKind::look_alike)
+            .empty());
 }
 
 TEST_CASE("keyframes taught facing away from each other are not look-alikes", "[audit]") {
@@ -170,7 +172,8 @@ TEST_CASE("a look-alike's severity follows its far score against its neighbours'
 TEST_CASE("a look-alike stretch needs min_stretch_keyframes keyframes at its severity", "[audit]") {
   // Only 50-51 alike (0-1): two keyframes, fewer than the default 3.
   Route r = distinct_route(100);
-  for (int t = 0; t < 2; ++t) r.keyframes[static_cast<std::size_t>(50 + t)].scene = r.keyframes[static_cast<std::size_t>(t)].scene;
+  for (int t = 0; t < 2; ++t)
+    r.keyframes[static_cast<std::size_t>(50 + t)].scene = r.keyframes[static_cast<std::size_t>(t)].scene;
   CHECK(of_kind(audit_route(r, one_cell_lines(), separated_by(20)), AuditFindingKind::look_alike).empty());
 }
 
@@ -242,7 +245,8 @@ TEST_CASE("the audit's configuration is read strictly from JSON", "[audit]") {
   CHECK(c.few_objects == 2);
   CHECK(c.severe_ratio == Approx(1.2));
   CHECK(c.min_separation_keyframes == 60);
-  CHECK_THROWS_WITH(audit_config_from_json(nlohmann::json{{"few_object", 2}}), Catch::Contains("few_object: unknown key"));
+  CHECK_THROWS_WITH(audit_config_from_json(nlohmann::json{{"few_object", 2}}),
+                    Catch::Contains("few_object: unknown key"));
   CHECK_THROWS_WITH(audit_config_from_json(nlohmann::json{{"few_objects", 0}}), Catch::Contains("few_objects"));
   CHECK_THROWS_WITH(audit_config_from_json(nlohmann::json{{"info_ratio", 1.5}}), Catch::Contains("info_ratio"));
   CHECK(audit_config_from_json(to_json(RouteAudit::Config{})).info_ratio == Approx(0.75));
@@ -255,7 +259,8 @@ TEST_CASE("a long route is audited at every stride-th keyframe and still finds i
   r.camera = {856, 480};
   for (int k = 0; k < 3000; ++k) {
     const int c = k >= 2000 && k < 2100 ? k - 1900 : k;
-    const float x = 20.0f + 40.0f * static_cast<float>((c / 80) % 20), y = 20.0f + 40.0f * static_cast<float>(c / 1600);
+    const int column = (c / 80) % 20, row = c / 1600;  // a cell per 80 keyframes
+    const float x = 20.0f + 40.0f * static_cast<float>(column), y = 20.0f + 40.0f * static_cast<float>(row);
     Keyframe kf;
     kf.timestamp_s = 0.18 * k;
     kf.scene.objects.push_back({c % 80, "object", {x - 5, y - 5, x + 5, y + 5}, 0.9f});

@@ -49,11 +49,13 @@ TEST_CASE("matching class by class scores as one assignment over all objects", "
     std::vector<float> w(static_cast<std::size_t>(rows * cols));
     for (int r = 0; r < rows; ++r)
       for (int c = 0; c < cols; ++c)
-        w[static_cast<std::size_t>(r * cols + c)] = object_similarity(a.objects[static_cast<std::size_t>(r)], b.objects[static_cast<std::size_t>(c)], 3.0f);
+        w[static_cast<std::size_t>(r * cols + c)] =
+            object_similarity(a.objects[static_cast<std::size_t>(r)], b.objects[static_cast<std::size_t>(c)], 3.0f);
     float sum = 0;
     const auto assign = detail::max_weight_assignment(w, rows, cols);
     for (int r = 0; r < rows; ++r)
-      if (assign[static_cast<std::size_t>(r)] >= 0) sum += w[static_cast<std::size_t>(r * cols + assign[static_cast<std::size_t>(r)])];
+      if (assign[static_cast<std::size_t>(r)] >= 0)
+        sum += w[static_cast<std::size_t>(r * cols + assign[static_cast<std::size_t>(r)])];
     const float reference = rows + cols == 0 ? 0.0f : sum / static_cast<float>(std::max(rows, cols));
     CHECK(detail::match_one_to_one(a, b, 3.0f, m) == Approx(reference).epsilon(1e-6));
   }

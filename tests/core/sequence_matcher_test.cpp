@@ -1,13 +1,13 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <numbers>
 #include <memory>
+#include <numbers>
 
+#include "semvtr/core/angles.hpp"
 #include "semvtr/core/sequence_matcher.hpp"
 #include "semvtr/core/similarity.hpp"
 #include "synthetic.hpp"
-#include "semvtr/core/angles.hpp"
 
 using namespace semvtr;
 
@@ -20,8 +20,8 @@ MatcherConfig config() {
 }
 
 // Flies the corridor from `start` at `speed` keyframes per observation and returns the result.
-MatchResult fly(SequenceMatcher& matcher, const test::Corridor& c, double start, double speed,
-                int observations, std::mt19937_64& rng) {
+MatchResult fly(SequenceMatcher& matcher, const test::Corridor& c, double start, double speed, int observations,
+                std::mt19937_64& rng) {
   MatchResult r;
   for (int t = 0; t < observations; ++t) r = matcher.add_observation(c.observe(start + speed * t, rng, 2.0, 0.9));
   return r;
@@ -311,7 +311,8 @@ namespace {
 // The corridor's route with each keyframe's odometer reading: 0.05 m per keyframe.
 std::shared_ptr<const Route> route_with_odometer(const test::Corridor& corridor, int keyframes) {
   Route route = corridor.teach(keyframes);
-  for (std::size_t i = 0; i < route.keyframes.size(); ++i) route.keyframes[i].odometer_m = 0.05 * static_cast<double>(i);
+  for (std::size_t i = 0; i < route.keyframes.size(); ++i)
+    route.keyframes[i].odometer_m = 0.05 * static_cast<double>(i);
   return std::make_shared<const Route>(std::move(route));
 }
 

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "semvtr/core/angles.hpp"
 #include "semvtr/core/coco.hpp"
 #include "semvtr/core/similarity.hpp"
-#include "semvtr/core/angles.hpp"
 
 using namespace semvtr;
 
@@ -90,9 +90,8 @@ TEST_CASE("the optimal assignment beats greedy on a crossing pair", "[similarity
 
 TEST_CASE("the filter keeps confident detections of classes not ignored", "[similarity]") {
   FilterConfig f;
-  std::vector<Detection> d = {{56, "chair", {0, 0, 1, 1}, 0.9f},
-                              {0, "person", {0, 0, 1, 1}, 0.99f},
-                              {56, "chair", {0, 0, 1, 1}, 0.5f}};
+  std::vector<Detection> d = {
+      {56, "chair", {0, 0, 1, 1}, 0.9f}, {0, "person", {0, 0, 1, 1}, 0.99f}, {56, "chair", {0, 0, 1, 1}, 0.5f}};
   const Scene s = filter_detections(d, f);
   REQUIRE(s.objects.size() == 1);
   CHECK(s.objects[0].class_name == "chair");
@@ -175,8 +174,8 @@ TEST_CASE("a box's top edge gives its object's distance", "[similarity]") {
   const Box box{400, row_of(0.6, 2.0, image, lens), 500, 480};
   REQUIRE(range_from_top(box, 0.6, image, lens, 2.0));
   CHECK(*range_from_top(box, 0.6, image, lens, 2.0) == Approx(2.0).epsilon(1e-4));
-  CHECK_FALSE(range_from_top({400, 1, 500, 480}, 0.6, image, lens, 2.0));   // the top cut off
-  CHECK_FALSE(range_from_top(box, 0.1, image, lens, 2.0));                   // the top at the camera's height
+  CHECK_FALSE(range_from_top({400, 1, 500, 480}, 0.6, image, lens, 2.0));  // the top cut off
+  CHECK_FALSE(range_from_top(box, 0.1, image, lens, 2.0));                 // the top at the camera's height
   CHECK_FALSE(range_from_top({400, row_of(0.6, 30.0, image, lens), 500, 480}, 0.6, image, lens, 2.0));  // 1 deg down
 }
 

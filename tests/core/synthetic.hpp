@@ -60,8 +60,7 @@ struct Corridor {
     r.name = "corridor";
     r.camera = camera;
     std::mt19937_64 rng(1);
-    for (int i = 0; i < keyframes; ++i)
-      r.keyframes.push_back(keyframe(observe(i * step, rng), i * 0.2));
+    for (int i = 0; i < keyframes; ++i) r.keyframes.push_back(keyframe(observe(i * step, rng), i * 0.2));
     return r;
   }
 };
@@ -72,8 +71,7 @@ inline Corridor make_corridor(int length, std::uint64_t seed, int classes = 20) 
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<int> cls(0, classes - 1);
   std::uniform_real_distribution<double> lat(-2.0, 2.0), size(0.3, 1.0), gap(0.8, 2.2);
-  for (double p = 0; p < length + c.view; p += gap(rng))
-    c.landmarks.push_back({cls(rng) + 24, p, lat(rng), size(rng)});
+  for (double p = 0; p < length + c.view; p += gap(rng)) c.landmarks.push_back({cls(rng) + 24, p, lat(rng), size(rng)});
   return c;
 }
 

@@ -10,9 +10,9 @@
 #include "semvtr/datafiles/data_files.hpp"
 
 namespace fs = std::filesystem;
+using semvtr::data_places;
 using semvtr::DataEnvironment;
 using semvtr::DataFileNotFound;
-using semvtr::data_places;
 using semvtr::find_data_file;
 
 namespace {
@@ -131,9 +131,9 @@ TEST_CASE("the error names the file, every path tried with its reason, and the r
   const std::string share = (t.root / "opt" / "share" / "semvtr" / kModel).string();
   const std::string work = (t.root / "work" / kModel).string();
   CHECK_THROWS_WITH(find_data_file(kModel, data_places(env), "detector model", "run setup-models.sh"),
-                    "detector model 'models/net.onnx' not found; looked in:\n  " +
-                        (t.root / "mine" / kModel).string() + " ($SEMVTR_DATA_DIR)\n  " + bin +
-                        " (next to the executable)\n  " + share + " (the executable's ../share/semvtr)\n  " +
+                    "detector model 'models/net.onnx' not found; looked in:\n  " + (t.root / "mine" / kModel).string() +
+                        " ($SEMVTR_DATA_DIR)\n  " + bin + " (next to the executable)\n  " + share +
+                        " (the executable's ../share/semvtr)\n  " +
                         (t.root / "usr" / "share" / "semvtr" / kModel).string() + " (the install prefix)\n  " +
                         (t.root / "home" / ".local" / "share" / "semvtr" / kModel).string() +
                         " (the user data dir)\n  " + work + " (the current directory)\nrun setup-models.sh");

@@ -23,7 +23,10 @@ class GatedDetector : public Detector {
     int started = 0, released = 0;
 
     void release(int n = 1) {
-      { std::lock_guard l(m); released += n; }
+      {
+        std::lock_guard l(m);
+        released += n;
+      }
       cv.notify_all();
     }
     void wait_started(int n) {
@@ -58,7 +61,10 @@ struct Results {
 
   AsyncDetector::ResultCallback callback() {
     return [this](const DetectionResult& r) {
-      { std::lock_guard l(m); got.push_back(r); }
+      {
+        std::lock_guard l(m);
+        got.push_back(r);
+      }
       cv.notify_all();
     };
   }
@@ -185,13 +191,13 @@ TEST_CASE("detector stats by hand: counts, smoothed latency and rate, the last l
   CHECK(r.stats().latency_ms == Approx(50));
   CHECK(r.stats().rate_hz == 0);  // one result: no interval yet
   CHECK(r.detected(0.1, 0.2) == Approx(100));
-  CHECK(r.stats().latency_ms == Approx(55));      // 50 + 0.1 * (100 - 50)
+  CHECK(r.stats().latency_ms == Approx(55));  // 50 + 0.1 * (100 - 50)
   CHECK(r.stats().last_latency_ms == Approx(100));
-  CHECK(r.stats().rate_hz == Approx(1 / 0.15));   // first interval taken as it is
+  CHECK(r.stats().rate_hz == Approx(1 / 0.15));  // first interval taken as it is
   r.detected(0.25, 0.3);
-  CHECK(r.stats().latency_ms == Approx(54.5));    // 55 + 0.1 * (50 - 55)
+  CHECK(r.stats().latency_ms == Approx(54.5));  // 55 + 0.1 * (50 - 55)
   CHECK(r.stats().last_latency_ms == Approx(50));
-  CHECK(r.stats().rate_hz == Approx(7.0));        // 6.667 + 0.1 * (10 - 6.667)
+  CHECK(r.stats().rate_hz == Approx(7.0));  // 6.667 + 0.1 * (10 - 6.667)
   CHECK(r.stats().detected == 3u);
   r.failed("bad frame");
   CHECK(r.stats().failed == 1u);

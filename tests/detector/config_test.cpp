@@ -44,8 +44,8 @@ TEST_CASE("kind nanodet_onnx brings NanoDet's defaults, and given keys still win
   CHECK(c.input_width == 416);
   CHECK(c.input_height == 416);
   CHECK(c.confidence_threshold == 0.3f);
-  const DetectorConfig small = detector_config_from_json(
-      json{{"kind", "nanodet_onnx"}, {"input_width", 320}, {"input_height", 320}});
+  const DetectorConfig small =
+      detector_config_from_json(json{{"kind", "nanodet_onnx"}, {"input_width", 320}, {"input_height", 320}});
   CHECK(small.input_width == 320);
   CHECK(small.model_path == "models/nanodet.onnx");
   CHECK(detector_config_from_json(to_json(small)).input_height == 320);
@@ -59,23 +59,17 @@ TEST_CASE("NanoDet's input must be a multiple of its largest stride") {
 TEST_CASE("a missing NanoDet model says which command fetches it") {
   DetectorConfig c = detector_defaults(DetectorKind::nanodet_onnx);
   c.model_path = "/nonexistent/nanodet.onnx";
-  CHECK_THROWS_WITH(make_detector(c), Catch::Contains("bash scripts/setup-models.sh") &&
-                                          Catch::Contains("/nonexistent/nanodet.onnx"));
+  CHECK_THROWS_WITH(make_detector(c),
+                    Catch::Contains("bash scripts/setup-models.sh") && Catch::Contains("/nonexistent/nanodet.onnx"));
 }
 
 TEST_CASE("an unknown key, a wrong type or a bad value names the key") {
-  CHECK_THROWS_WITH(detector_config_from_json(json{{"nms", 0.5}}),
-                    Catch::Contains("detector.nms"));
-  CHECK_THROWS_WITH(detector_config_from_json(json{{"kind", "rcnn"}}),
-                    Catch::Contains("detector.kind"));
-  CHECK_THROWS_WITH(detector_config_from_json(json{{"input_width", "300"}}),
-                    Catch::Contains("detector.input_width"));
-  CHECK_THROWS_WITH(detector_config_from_json(json{{"nms_iou", 0}}),
-                    Catch::Contains("detector.nms_iou"));
-  CHECK_THROWS_WITH(detector_config_from_json(json{{"tile_px", 8}}),
-                    Catch::Contains("detector.tile_px"));
-  CHECK_THROWS_WITH(detector_config_from_json(json{{"tile_center_y", 1.5}}),
-                    Catch::Contains("detector.tile_center_y"));
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"nms", 0.5}}), Catch::Contains("detector.nms"));
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"kind", "rcnn"}}), Catch::Contains("detector.kind"));
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"input_width", "300"}}), Catch::Contains("detector.input_width"));
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"nms_iou", 0}}), Catch::Contains("detector.nms_iou"));
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"tile_px", 8}}), Catch::Contains("detector.tile_px"));
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"tile_center_y", 1.5}}), Catch::Contains("detector.tile_center_y"));
 }
 
 TEST_CASE("the corrections before the network are off by default and survive a round trip") {
@@ -108,8 +102,7 @@ TEST_CASE("a bad correction value names its key") {
   CHECK_THROWS_WITH(detector_config_from_json(json{{"white_balance", "auto"}}),
                     Catch::Contains("detector.white_balance") && Catch::Contains("gray_world"));
   CHECK_THROWS_WITH(detector_config_from_json(json{{"denoise_px", 0}}), Catch::Contains("detector.denoise_px"));
-  CHECK_THROWS_WITH(detector_config_from_json(json{{"denoise_level", -1}}),
-                    Catch::Contains("detector.denoise_level"));
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"denoise_level", -1}}), Catch::Contains("detector.denoise_level"));
   CHECK_THROWS_WITH(detector_config_from_json(json{{"denoise_min_noise", 300}}),
                     Catch::Contains("detector.denoise_min_noise"));
   CHECK_THROWS_WITH(detector_config_from_json(json{{"target_mean", 256}}), Catch::Contains("detector.target_mean"));
@@ -121,16 +114,16 @@ TEST_CASE("a missing SSD model says which command fetches it") {
   DetectorConfig c;
   c.model_path = "/nonexistent/ssd.onnx";
   CHECK_THROWS_AS(make_detector(c), DetectorError);
-  CHECK_THROWS_WITH(make_detector(c), Catch::Contains("bash scripts/setup-models.sh") &&
-                                          Catch::Contains("/nonexistent/ssd.onnx"));
+  CHECK_THROWS_WITH(make_detector(c),
+                    Catch::Contains("bash scripts/setup-models.sh") && Catch::Contains("/nonexistent/ssd.onnx"));
 }
 
 TEST_CASE("missing Darknet files say that YOLO weights are brought by the user") {
   DetectorConfig c;
   c.kind = DetectorKind::yolo_darknet;
   c.config_path = "/nonexistent/yolo.cfg";
-  CHECK_THROWS_WITH(make_detector(c), Catch::Contains("/nonexistent/yolo.cfg") &&
-                                          Catch::Contains("detector.config_path"));
+  CHECK_THROWS_WITH(make_detector(c),
+                    Catch::Contains("/nonexistent/yolo.cfg") && Catch::Contains("detector.config_path"));
 }
 
 TEST_CASE("a model file that is not a network raises DetectorError, not a crash") {

@@ -144,7 +144,7 @@ TEST_CASE("decode_ssd keeps each anchor's best non-background class above the th
 
 TEST_CASE("decode_yolo_rows reads centre, size and the best class score") {
   const float rows[2 * 8] = {0.5f, 0.25f, 0.2f, 0.1f, 0.9f, 0.1f, 0.8f, 0.3f,
-                             0.5f, 0.5f, 0.5f, 0.5f, 0.2f, 0.1f, 0.1f, 0.1f};
+                             0.5f, 0.5f,  0.5f, 0.5f, 0.2f, 0.1f, 0.1f, 0.1f};
   const auto c = decode_yolo_rows(rows, 2, 8, 0.5f);
   REQUIRE(c.size() == 1u);
   CHECK(c[0].label == 1);
@@ -160,7 +160,7 @@ TEST_CASE("IoU of two unit-offset squares is 1/7") {
 
 TEST_CASE("NMS drops a weaker overlapping box of the same class only") {
   std::vector<Detection> d = {{2, "car", {0, 0, 10, 10}, 0.6f},
-                              {2, "car", {1, 0, 11, 10}, 0.9f},   // IoU 9/11 with the first
+                              {2, "car", {1, 0, 11, 10}, 0.9f},  // IoU 9/11 with the first
                               {7, "truck", {0, 0, 10, 10}, 0.5f},
                               {2, "car", {20, 0, 30, 10}, 0.4f}};
   const auto kept = class_aware_nms(d, 0.5f, 10);
@@ -173,9 +173,8 @@ TEST_CASE("NMS drops a weaker overlapping box of the same class only") {
 
 TEST_CASE("finish maps labels to COCO, drops ignored classes and scales boxes to the frame") {
   const std::vector<int> labels = {0, -1, 16};  // person, not COCO, dog
-  const std::vector<Candidate> c = {{0, 0.9f, {0.1f, 0.2f, 0.5f, 1.2f}},
-                                    {1, 0.9f, {0.1f, 0.1f, 0.2f, 0.2f}},
-                                    {2, 0.8f, {0.5f, 0.5f, 0.6f, 0.6f}}};
+  const std::vector<Candidate> c = {
+      {0, 0.9f, {0.1f, 0.2f, 0.5f, 1.2f}}, {1, 0.9f, {0.1f, 0.1f, 0.2f, 0.2f}}, {2, 0.8f, {0.5f, 0.5f, 0.6f, 0.6f}}};
   const auto d = finish(c, {&labels, {"dog"}, 200, 100, 0.5f, 10});
   REQUIRE(d.size() == 1u);
   CHECK(d[0].class_id == 0);
@@ -195,8 +194,8 @@ TEST_CASE("labels files with 'id name' lines keep their ids, plain lines count")
 }
 
 TEST_CASE("the TFLite and Darknet COCO labels files both name all 80 classes") {
-  for (const std::string& path : {std::string(SEMVTR_SOURCE_DIR "/models/coco_labels.txt"),
-                                 std::string("/usr/share/darknet/data/coco.names")}) {
+  for (const std::string& path :
+       {std::string(SEMVTR_SOURCE_DIR "/models/coco_labels.txt"), std::string("/usr/share/darknet/data/coco.names")}) {
     if (!std::filesystem::exists(path)) {
       WARN("skipped: " << path << " is absent");
       continue;

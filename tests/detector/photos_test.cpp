@@ -31,9 +31,8 @@ struct Photo {
 };
 
 const std::vector<Photo> kPhotosSeen = {
-    {"dog.jpg", {{{"dog"}, {130, 220, 310, 540}},
-                 {{"bicycle"}, {125, 135, 565, 420}},
-                 {{"car", "truck"}, {465, 75, 690, 170}}}},
+    {"dog.jpg",
+     {{{"dog"}, {130, 220, 310, 540}}, {{"bicycle"}, {125, 135, 565, 420}}, {{"car", "truck"}, {465, 75, 690, 170}}}},
     {"person.jpg", {{{"person"}, {190, 100, 275, 375}}, {{"horse"}, {405, 138, 600, 345}}}},
     {"giraffe.jpg", {{{"giraffe"}, {168, 30, 448, 440}}, {{"zebra"}, {248, 205, 425, 430}}}},
 };
@@ -41,16 +40,15 @@ const std::vector<Photo> kPhotosSeen = {
 struct Model {
   const char* name;
   DetectorKind kind;
-  float min_confidence;  // NanoDet's IoU-aware scores run lower than the SSD's
-  float min_iou;         // against the hand-measured boxes, which are loose by a few pixels
+  float min_confidence;              // NanoDet's IoU-aware scores run lower than the SSD's
+  float min_iou;                     // against the hand-measured boxes, which are loose by a few pixels
   const char* model_path = nullptr;  // the kind's default when null
 };
 
 // NanoDet's zebra box leaves out the rump behind the giraffe's leg: IoU 0.59..0.63 with the
 // hand-measured box over the copies below (its other boxes reach 0.7).
 const Model kModels[] = {{"SSD MobileNet V2", DetectorKind::ssd_onnx, 0.5f, 0.7f},
-                         {"SSD MobileNet V2 float graph", DetectorKind::ssd_onnx, 0.5f, 0.7f,
-                          kSsdFloatModel},
+                         {"SSD MobileNet V2 float graph", DetectorKind::ssd_onnx, 0.5f, 0.7f, kSsdFloatModel},
                          {"NanoDet", DetectorKind::nanodet_onnx, 0.3f, 0.55f}};
 
 // One detector per model for the whole program: loading a graph takes a while. Null (with a
@@ -69,8 +67,7 @@ Detector* detector(const Model& m) {
 
 // Runs `test(model, detector)` in a section per model whose file is there.
 template <class Test> void for_each_model(Test test) {
-  for (const Model& m : kModels)
-    DYNAMIC_SECTION(m.name) {
+  for (const Model& m : kModels) DYNAMIC_SECTION(m.name) {
       if (Detector* d = detector(m)) test(m, *d);
     }
 }
@@ -82,8 +79,8 @@ cv::Mat photo(const std::string& file) {
 }
 
 // The detection of one of `classes` overlapping `where` most, if any.
-std::optional<Detection> best_match(const std::vector<Detection>& dets,
-                                    const std::vector<std::string>& classes, const Box& where) {
+std::optional<Detection> best_match(const std::vector<Detection>& dets, const std::vector<std::string>& classes,
+                                    const Box& where) {
   std::optional<Detection> best;
   for (const auto& d : dets) {
     if (std::find(classes.begin(), classes.end(), d.class_name) == classes.end()) continue;
@@ -94,17 +91,16 @@ std::optional<Detection> best_match(const std::vector<Detection>& dets,
 
 // Every object of `p` is found with IoU >= m.min_iou against its box under `move`.
 template <class Move>
-void check_photo(const Model& m, Detector& detector, const Photo& p, const cv::Mat& image,
-                 Move move) {
+void check_photo(const Model& m, Detector& detector, const Photo& p, const cv::Mat& image, Move move) {
   const auto dets = detector.detect(image);
   for (const auto& seen : p.objects) {
     const Box expected = move(seen.box);
-    INFO(p.file << ": " << seen.classes.front() << " expected at " << expected.x1 << ","
-                << expected.y1 << " - " << expected.x2 << "," << expected.y2);
+    INFO(p.file << ": " << seen.classes.front() << " expected at " << expected.x1 << "," << expected.y1 << " - "
+                << expected.x2 << "," << expected.y2);
     const auto found = best_match(dets, seen.classes, expected);
     REQUIRE(found.has_value());
-    INFO("found at " << found->box.x1 << "," << found->box.y1 << " - " << found->box.x2 << ","
-                     << found->box.y2 << " confidence " << found->confidence);
+    INFO("found at " << found->box.x1 << "," << found->box.y1 << " - " << found->box.x2 << "," << found->box.y2
+                     << " confidence " << found->confidence);
     CHECK(detail::iou(found->box, expected) >= m.min_iou);
     CHECK(found->confidence >= m.min_confidence);
   }
@@ -115,21 +111,15 @@ const auto kSame = [](const Box& b) { return b; };
 }  // namespace
 
 TEST_CASE("dog.jpg: a dog, a bicycle and a car or truck, where they are") {
-  for_each_model([](const Model& m, Detector& d) {
-    check_photo(m, d, kPhotosSeen[0], photo("dog.jpg"), kSame);
-  });
+  for_each_model([](const Model& m, Detector& d) { check_photo(m, d, kPhotosSeen[0], photo("dog.jpg"), kSame); });
 }
 
 TEST_CASE("person.jpg: a person and a horse, where they are") {
-  for_each_model([](const Model& m, Detector& d) {
-    check_photo(m, d, kPhotosSeen[1], photo("person.jpg"), kSame);
-  });
+  for_each_model([](const Model& m, Detector& d) { check_photo(m, d, kPhotosSeen[1], photo("person.jpg"), kSame); });
 }
 
 TEST_CASE("giraffe.jpg: a giraffe and a zebra, where they are") {
-  for_each_model([](const Model& m, Detector& d) {
-    check_photo(m, d, kPhotosSeen[2], photo("giraffe.jpg"), kSame);
-  });
+  for_each_model([](const Model& m, Detector& d) { check_photo(m, d, kPhotosSeen[2], photo("giraffe.jpg"), kSame); });
 }
 
 TEST_CASE("a darker or brighter photo gives the same objects in the same places") {
@@ -169,9 +159,7 @@ TEST_CASE("a scaled photo gives the same objects, scaled by the same factor") {
       for (const double s : {0.5, 1.5}) {
         cv::Mat scaled;
         cv::resize(photo(p.file), scaled, cv::Size(), s, s, cv::INTER_AREA);
-        const auto move = [s = float(s)](const Box& b) {
-          return Box{b.x1 * s, b.y1 * s, b.x2 * s, b.y2 * s};
-        };
+        const auto move = [s = float(s)](const Box& b) { return Box{b.x1 * s, b.y1 * s, b.x2 * s, b.y2 * s}; };
         INFO("scale " << s);
         check_photo(m, d, p, scaled, move);
       }
@@ -208,12 +196,11 @@ TEST_CASE("the far-field tile finds a far object the whole frame at 300x300 miss
   c.tile_px = 300;
   const auto tiled = make_detector(c);
   const Photo& p = kPhotosSeen[2];  // giraffe.jpg
-  const double s = 0.28;  // the giraffe about 80x115 px of the frame, 28x40 of the network's input
+  const double s = 0.28;            // the giraffe about 80x115 px of the frame, 28x40 of the network's input
   cv::Point at;
   const cv::Mat frame = far_in_frame(photo(p.file), s, at);
   const auto move = [&](const Box& b) {
-    return Box{float(b.x1 * s + at.x), float(b.y1 * s + at.y), float(b.x2 * s + at.x),
-               float(b.y2 * s + at.y)};
+    return Box{float(b.x1 * s + at.x), float(b.y1 * s + at.y), float(b.x2 * s + at.x), float(b.y2 * s + at.y)};
   };
   const Seen& giraffe = p.objects[0];
   CHECK_FALSE(best_match(whole->detect(frame), giraffe.classes, move(giraffe.box)).has_value());

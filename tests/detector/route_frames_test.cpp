@@ -53,20 +53,17 @@ std::vector<std::string> entries(const fs::path& dir) {
   return names;
 }
 
-cv::Mat pan_frame(const cv::Mat& photo, int i) {
-  return photo(cv::Rect(i * kStep, 40, 520, 400)).clone();
-}
+cv::Mat pan_frame(const cv::Mat& photo, int i) { return photo(cv::Rect(i * kStep, 40, 520, 400)).clone(); }
 
 struct PanFixture {
   fs::path dir;
-  explicit PanFixture(const std::string& name)
-      : dir(fs::temp_directory_path() / ("semvtr-route-frames-" + name)) {
+  explicit PanFixture(const std::string& name) : dir(fs::temp_directory_path() / ("semvtr-route-frames-" + name)) {
     fs::remove_all(dir);
     fs::create_directories(dir / "frames");
     const cv::Mat photo = cv::imread("/usr/share/darknet/data/dog.jpg");
     REQUIRE_FALSE(photo.empty());
-    cv::VideoWriter video((dir / "pan.avi").string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
-                          10, cv::Size(520, 400));
+    cv::VideoWriter video((dir / "pan.avi").string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10,
+                          cv::Size(520, 400));
     REQUIRE(video.isOpened());
     for (int i = 0; i < kFrames; ++i) {
       char name[32];
@@ -88,16 +85,16 @@ TEST_CASE("a route taught from a folder pan relocalizes a video of the pan frame
   PanFixture pan("relocalize");
   const std::string data = " --data " + (pan.dir / "data").string();
   int status = -1;
-  const auto taught = run_semvtr("route teach-frames --name 'Porch pan' --frames " +
-                             (pan.dir / "frames").string() + data, status);
+  const auto taught =
+      run_semvtr("route teach-frames --name 'Porch pan' --frames " + (pan.dir / "frames").string() + data, status);
   REQUIRE(status == 0);
   REQUIRE(taught.size() == 1u);
   const json summary = json::parse(taught[0]);
   CHECK(summary["route"] == "porch-pan");
   CHECK(summary["keyframes"] == kFrames);
 
-  const auto lines = run_semvtr("route localize --route porch-pan --every 2 --video " +
-                            (pan.dir / "pan.avi").string() + data, status);
+  const auto lines =
+      run_semvtr("route localize --route porch-pan --every 2 --video " + (pan.dir / "pan.avi").string() + data, status);
   REQUIRE(status == 0);
   REQUIRE(lines.size() == std::size_t(kFrames / 2));
   int localized = 0;
@@ -118,9 +115,9 @@ TEST_CASE("localize names a route that does not exist") {
   if (!fs::exists(kModels + "ssd_mobilenet_v2_coco.onnx")) return;
   PanFixture pan("missing");
   int status = 0;
-  run_semvtr("route localize --route nowhere --frames " + (pan.dir / "frames").string() +
-             " --data " + (pan.dir / "data").string() + " 2>&1",
-         status);
+  run_semvtr("route localize --route nowhere --frames " + (pan.dir / "frames").string() + " --data " +
+                 (pan.dir / "data").string() + " 2>&1",
+             status);
   CHECK(status != 0);
 }
 

@@ -70,22 +70,19 @@ cv::Mat rendered(const std::vector<std::pair<std::string, int>>& posters, unsign
 }
 
 bool same(const Detection& a, const Detection& b) {
-  return a.class_name == b.class_name &&
-         std::abs(a.confidence - b.confidence) <= kConfidenceTolerance &&
-         std::abs(a.box.x1 - b.box.x1) <= kBoxTolerancePx &&
-         std::abs(a.box.y1 - b.box.y1) <= kBoxTolerancePx &&
-         std::abs(a.box.x2 - b.box.x2) <= kBoxTolerancePx &&
-         std::abs(a.box.y2 - b.box.y2) <= kBoxTolerancePx;
+  return a.class_name == b.class_name && std::abs(a.confidence - b.confidence) <= kConfidenceTolerance &&
+         std::abs(a.box.x1 - b.box.x1) <= kBoxTolerancePx && std::abs(a.box.y1 - b.box.y1) <= kBoxTolerancePx &&
+         std::abs(a.box.x2 - b.box.x2) <= kBoxTolerancePx && std::abs(a.box.y2 - b.box.y2) <= kBoxTolerancePx;
 }
 
 // Every detection of `from` clear of the threshold (by the tolerance, so that rounding cannot
 // decide it) has its like in `in`.
-void each_found_in(const std::vector<Detection>& from, const std::vector<Detection>& in,
-                   float threshold, const char* what) {
+void each_found_in(const std::vector<Detection>& from, const std::vector<Detection>& in, float threshold,
+                   const char* what) {
   for (const auto& d : from) {
     if (d.confidence < threshold + kConfidenceTolerance) continue;
-    INFO(what << ": " << d.class_name << " " << d.confidence << " at " << d.box.x1 << ","
-              << d.box.y1 << " - " << d.box.x2 << "," << d.box.y2);
+    INFO(what << ": " << d.class_name << " " << d.confidence << " at " << d.box.x1 << "," << d.box.y1 << " - "
+              << d.box.x2 << "," << d.box.y2);
     CHECK(std::any_of(in.begin(), in.end(), [&](const Detection& o) { return same(d, o); }));
   }
 }
@@ -104,8 +101,7 @@ void check_same_detections(const cv::Mat& frame, std::size_t at_least) {
 }  // namespace
 
 TEST_CASE("the lean SSD graph finds what the float graph finds on Darknet's photos") {
-  for (const char* file : {"dog.jpg", "person.jpg", "giraffe.jpg", "horses.jpg", "kite.jpg",
-                           "eagle.jpg"}) {
+  for (const char* file : {"dog.jpg", "person.jpg", "giraffe.jpg", "horses.jpg", "kite.jpg", "eagle.jpg"}) {
     INFO(file);
     check_same_detections(photo(file), 1);
   }
@@ -113,12 +109,11 @@ TEST_CASE("the lean SSD graph finds what the float graph finds on Darknet's phot
 
 TEST_CASE("the lean SSD graph finds what the float graph finds on rendered-like frames") {
   SECTION("three posters of a room's height") {
-    check_same_detections(
-        rendered({{"dog.jpg", 200}, {"person.jpg", 180}, {"giraffe.jpg", 200}}, 1), 2);
+    check_same_detections(rendered({{"dog.jpg", 200}, {"person.jpg", 180}, {"giraffe.jpg", 200}}, 1), 2);
   }
   SECTION("small far posters") {
-    check_same_detections(rendered({{"horses.jpg", 110}, {"dog.jpg", 90}, {"eagle.jpg", 80},
-                                    {"person.jpg", 100}}, 2), 1);
+    check_same_detections(rendered({{"horses.jpg", 110}, {"dog.jpg", 90}, {"eagle.jpg", 80}, {"person.jpg", 100}}, 2),
+                          1);
   }
   SECTION("a darker room") {
     cv::Mat dim;

@@ -28,8 +28,8 @@ TEST_CASE("a tile that would leave the frame is moved inside it and no larger th
 
 TEST_CASE("a detection in the tile moves into frame pixels and joins the frame's") {
   const PixelRect r{278, 90, 300, 300};
-  const auto merged = detail::merge_tile({det(1, {0, 0, 50, 50}, 0.9f)},
-                                         {det(2, {100, 120, 140, 150}, 0.6f)}, r, 856, 480, 0.5f, 10);
+  const auto merged =
+      detail::merge_tile({det(1, {0, 0, 50, 50}, 0.9f)}, {det(2, {100, 120, 140, 150}, 0.6f)}, r, 856, 480, 0.5f, 10);
   REQUIRE(merged.size() == 2);
   CHECK(merged[1].box == Box{378, 210, 418, 240});
   CHECK(merged[1].class_id == 2);
@@ -37,7 +37,7 @@ TEST_CASE("a detection in the tile moves into frame pixels and joins the frame's
 
 TEST_CASE("a tile detection cut by a tile edge inside the frame is left out") {
   const PixelRect r{278, 90, 300, 300};
-  const auto left = det(2, {1, 100, 40, 150}, 0.8f);     // at the tile's left edge
+  const auto left = det(2, {1, 100, 40, 150}, 0.8f);       // at the tile's left edge
   const auto bottom = det(2, {100, 250, 140, 299}, 0.8f);  // at its bottom edge
   CHECK(detail::merge_tile({}, {left, bottom}, r, 856, 480, 0.5f, 10).empty());
 }
@@ -52,8 +52,8 @@ TEST_CASE("a tile edge on the frame's border does not cut") {
 TEST_CASE("what the whole frame found already is not added again") {
   const PixelRect r{278, 90, 300, 300};
   const auto whole = det(3, {400, 200, 480, 280}, 0.5f);
-  const auto same = det(3, {124, 112, 200, 188}, 0.9f);        // IoU 0.9 with it in frame pixels
-  const auto part = det(3, {130, 120, 160, 150}, 0.9f);        // inside it
+  const auto same = det(3, {124, 112, 200, 188}, 0.9f);  // IoU 0.9 with it in frame pixels
+  const auto part = det(3, {130, 120, 160, 150}, 0.9f);  // inside it
   const auto merged = detail::merge_tile({whole}, {same, part}, r, 856, 480, 0.5f, 10);
   REQUIRE(merged.size() == 1);
   CHECK(merged[0] == whole);
@@ -81,8 +81,7 @@ TEST_CASE("the merged detections are strongest first and at most max_keep") {
 
 TEST_CASE("tiles in a row overlap by half a tile about the frame's middle") {
   CHECK(detail::tile_row(856, 480, 300, 1, 0.5f) == std::vector<PixelRect>{{278, 90, 300, 300}});
-  CHECK(detail::tile_row(856, 480, 300, 2, 0.5f) ==
-        std::vector<PixelRect>{{203, 90, 300, 300}, {353, 90, 300, 300}});
+  CHECK(detail::tile_row(856, 480, 300, 2, 0.5f) == std::vector<PixelRect>{{203, 90, 300, 300}, {353, 90, 300, 300}});
   CHECK(detail::tile_row(856, 480, 300, 3, 0.5f) ==
         std::vector<PixelRect>{{128, 90, 300, 300}, {278, 90, 300, 300}, {428, 90, 300, 300}});
 }

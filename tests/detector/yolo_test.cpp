@@ -20,10 +20,12 @@ namespace {
 
 constexpr int kClasses = 80, kRow = 5 + kClasses;
 
-const char* const kYoloV3Head = "[yolo]\nmask=0,1,2\nanchors=16,16, 32,16, 16,32\n"
-                                "classes=80\nnum=3\n";
-const char* const kYoloV2Head = "[region]\nanchors=1,1\nbias_match=1\nclasses=80\ncoords=4\n"
-                                "num=1\nsoftmax=1\n";
+const char* const kYoloV3Head =
+    "[yolo]\nmask=0,1,2\nanchors=16,16, 32,16, 16,32\n"
+    "classes=80\nnum=3\n";
+const char* const kYoloV2Head =
+    "[region]\nanchors=1,1\nbias_match=1\nclasses=80\ncoords=4\n"
+    "num=1\nsoftmax=1\n";
 
 // A 1x1 linear convolution: its input channels and biases (one per filter).
 struct Conv {
@@ -47,7 +49,8 @@ struct TinyNet {
     dir = std::filesystem::temp_directory_path() / ("semvtr-yolo-test-" + name);
     std::filesystem::create_directories(dir);
     std::ofstream(dir / "net.cfg") << "[net]\nwidth=64\nheight=64\nchannels=3\n\n"
-                                   << "[maxpool]\nsize=32\nstride=32\n\n" << layers;
+                                   << "[maxpool]\nsize=32\nstride=32\n\n"
+                                   << layers;
     std::ofstream w(dir / "net.weights", std::ios::binary);
     const std::int32_t version[3] = {0, 2, 0};
     const std::uint64_t seen = 0;
@@ -126,8 +129,8 @@ TEST_CASE("YOLO v4-tiny constructs: a grouped route and a scale_x_y head") {
   // conv (8 filters) -> route keeping the second half of its channels -> conv -> yolo.
   const Conv split{3, std::vector<float>(8, 0.0f)};
   const Conv head{4, head_biases(3, 2)};
-  const std::string layers = conv_cfg(split) + "[route]\nlayers=-1\ngroups=2\ngroup_id=1\n\n" +
-                             conv_cfg(head) + kYoloV3Head + "scale_x_y=1.05\n";
+  const std::string layers = conv_cfg(split) + "[route]\nlayers=-1\ngroups=2\ngroup_id=1\n\n" + conv_cfg(head) +
+                             kYoloV3Head + "scale_x_y=1.05\n";
   TinyNet net("v4-tiny", layers, {split, head});
   const auto det = make_detector(net.config)->detect(kFrame);
   REQUIRE(det.size() == 4u);

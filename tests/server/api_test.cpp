@@ -62,15 +62,16 @@ TEST_CASE("the printed URL sets the token cookie and leaves the address bar", "[
 TEST_CASE("the token redirect never leaves the origin", "[server][auth][redirect]") {
   TestServer s;
   const std::string token = "?token=" + s.server->observer_token();
-  for (const auto& [target, location] : std::vector<std::pair<std::string, std::string>>{
-           {"//evil.example/x", "/evil.example/x"},
-           {"///evil.example/x", "/evil.example/x"},
-           {"/\\evil.example/x", "/evil.example/x"},
-           {"/\\/evil.example", "/evil.example"},
-           {"/js/app.js", "/js/app.js"},
-           {"/a\xff", "/"}}) {
-    const std::string answer = raw_exchange(s.port(), "GET " + target + token + " HTTP/1.1\r\nHost: 127.0.0.1\r\n"
-                                            "Connection: close\r\n\r\n");
+  for (const auto& [target, location] :
+       std::vector<std::pair<std::string, std::string>>{{"//evil.example/x", "/evil.example/x"},
+                                                        {"///evil.example/x", "/evil.example/x"},
+                                                        {"/\\evil.example/x", "/evil.example/x"},
+                                                        {"/\\/evil.example", "/evil.example"},
+                                                        {"/js/app.js", "/js/app.js"},
+                                                        {"/a\xff", "/"}}) {
+    const std::string answer = raw_exchange(s.port(), "GET " + target + token +
+                                                          " HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+                                                          "Connection: close\r\n\r\n");
     INFO(target);
     CHECK(answer.rfind("HTTP/1.1 303", 0) == 0);
     CHECK(answer.find("\r\nLocation: " + location + "\r\n") != std::string::npos);
@@ -85,7 +86,7 @@ TEST_CASE("a cookie-authenticated request from another origin is refused", "[ser
 
 TEST_CASE("the tokens file is private to the user", "[server][auth]") {
   TestServer s;
-  struct stat st{};
+  struct stat st {};
   REQUIRE(::stat((s.dir.path / "data" / "server" / "tokens.json").c_str(), &st) == 0);
   CHECK((st.st_mode & 0777) == 0600);
 }
@@ -99,7 +100,7 @@ TEST_CASE("a stale temporary tokens file neither stops the start nor stays", "[s
   server::Server s(test_config(dir.path), std::make_shared<FakeVehicle>());
   CHECK(s.operator_token().size() == 64);
   CHECK_FALSE(std::filesystem::exists(folder / "tokens.json.tmp"));
-  struct stat st{};
+  struct stat st {};
   REQUIRE(::stat((folder / "tokens.json").c_str(), &st) == 0);
   CHECK((st.st_mode & 0777) == 0600);
 }
@@ -140,7 +141,8 @@ TEST_CASE("an unknown field is a 400 naming it", "[server][input]") {
 
 TEST_CASE("a body that is not JSON content is a 415", "[server][input]") {
   TestServer s;
-  check_refusal(http(s.port(), "POST", "/api/teach", s.op(), R"({"name":"a"})", {{"Content-Type", "text/plain"}}), 415, s);
+  check_refusal(http(s.port(), "POST", "/api/teach", s.op(), R"({"name":"a"})", {{"Content-Type", "text/plain"}}), 415,
+                s);
 }
 
 TEST_CASE("a huge body is a 413 and the server keeps serving", "[server][input]") {
@@ -186,9 +188,10 @@ TEST_CASE("bytes that are not UTF-8 in a path are answered with U+FFFD in the me
 
 TEST_CASE("a raw byte that is not UTF-8 in a WebSocket target is a 404", "[server][input][utf8]") {
   TestServer s;
-  const std::string answer = raw_exchange(s.port(),
-      "GET /\xff HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
-      "Sec-WebSocket-Version: 13\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n\r\n");
+  const std::string answer =
+      raw_exchange(s.port(),
+                   "GET /\xff HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+                   "Sec-WebSocket-Version: 13\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n\r\n");
   CHECK(answer.rfind("HTTP/1.1 404", 0) == 0);
   CHECK(answer.find("no WebSocket at /\xEF\xBF\xBD") != std::string::npos);
   CHECK(http(s.port(), "GET", "/api/status", s.obs()).status == 200);
@@ -197,12 +200,14 @@ TEST_CASE("a raw byte that is not UTF-8 in a WebSocket target is a 404", "[serve
 TEST_CASE("an unknown config key in a repeat is a 400 naming it", "[server][input]") {
   TestServer s;
   // The key check comes before the route lookup.
-  const auto r = http(s.port(), "POST", "/api/repeat", s.op(), R"({"route": "r", "config": {"matcher": {"windoww": 3}}})");
+  const auto r =
+      http(s.port(), "POST", "/api/repeat", s.op(), R"({"route": "r", "config": {"matcher": {"windoww": 3}}})");
   check_refusal(r, 400, s);
   CHECK(r.json()["error"]["message"].get<std::string>().find("windoww") != std::string::npos);
 }
 
-TEST_CASE("a repeat's config patch that would search millions of velocities is a 400 naming the key", "[server][input][config]") {
+TEST_CASE("a repeat's config patch that would search millions of velocities is a 400 naming the key",
+          "[server][input][config]") {
   TestServer s;
   // The config check comes before the route lookup: a sensible patch reaches it (404).
   const auto r = http(s.port(), "POST", "/api/repeat", s.op(),
@@ -264,12 +269,14 @@ TEST_CASE("the OpenAPI document describes each route's parameters, body and answ
 TEST_CASE("every served route is reachable and others are not", "[server][openapi]") {
   TestServer s;
   const auto no_endpoint = [](const HttpResult& r) {
-    return r.status == 405 || (r.status == 404 && r.json()["error"]["message"].get<std::string>().rfind("no such endpoint", 0) == 0);
+    return r.status == 405 ||
+           (r.status == 404 && r.json()["error"]["message"].get<std::string>().rfind("no such endpoint", 0) == 0);
   };
   for (const auto& [method, pattern] : s.server->routes()) {
     if (pattern == "/api/video.mjpg" || pattern.rfind("/api/drone/", 0) == 0) continue;  // streams, moves
     std::string path = pattern;
-    for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{{"{id}", "some-route"}, {"{k}", "0"}})
+    for (const auto& [from, to] :
+         std::vector<std::pair<std::string, std::string>>{{"{id}", "some-route"}, {"{k}", "0"}})
       if (auto at = path.find(from); at != std::string::npos) path.replace(at, from.size(), to);
     INFO(method << " " << path);
     CHECK_FALSE(no_endpoint(http(s.port(), method, path, s.op())));
@@ -299,7 +306,8 @@ TEST_CASE("static files never leave the web folder", "[server][static]") {
   std::filesystem::create_symlink(s.dir.path / "secret.txt", web / "link.txt");
   for (const std::string target : {"/../secret.txt", "/%2e%2e/secret.txt", "/%2E%2E%2Fsecret.txt", "/..%5csecret.txt",
                                    "/link.txt", "/./../secret.txt", "/%00", "/js/%"}) {
-    const std::string answer = raw_exchange(s.port(), "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+    const std::string answer =
+        raw_exchange(s.port(), "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
     INFO(target);
     CHECK(answer.find("TOP-SECRET-CONTENT") == std::string::npos);
     CHECK((answer.rfind("HTTP/1.1 404", 0) == 0 || answer.rfind("HTTP/1.1 400", 0) == 0));
@@ -312,7 +320,8 @@ TEST_CASE("authenticated connections over the limit get 503", "[server][limits]"
   WsClient a(s.port(), {{"Authorization", s.obs()}}), b(s.port(), {{"Authorization", s.obs()}});
   REQUIRE(a.connected());
   REQUIRE(b.connected());
-  const std::string answer = raw_exchange(s.port(), "GET /api/status HTTP/1.1\r\nHost: x\r\nAuthorization: " + s.obs() + "\r\n\r\n");
+  const std::string answer =
+      raw_exchange(s.port(), "GET /api/status HTTP/1.1\r\nHost: x\r\nAuthorization: " + s.obs() + "\r\n\r\n");
   CHECK(answer.rfind("HTTP/1.1 503", 0) == 0);
   CHECK(answer.find("too many connections") != std::string::npos);
 }
@@ -320,8 +329,8 @@ TEST_CASE("authenticated connections over the limit get 503", "[server][limits]"
 TEST_CASE("a request that never completes is cut off at the request timeout", "[server][limits]") {
   TestServer s(nullptr, [](server::ServerConfig& c) { c.request_timeout = std::chrono::milliseconds(500); });
   const auto start = std::chrono::steady_clock::now();
-  const std::string answer = raw_exchange(s.port(), "GET /api/status HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Slow:",
-                                          std::chrono::milliseconds(5000));
+  const std::string answer =
+      raw_exchange(s.port(), "GET /api/status HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Slow:", std::chrono::milliseconds(5000));
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   CHECK(answer.empty());
   CHECK(elapsed == Approx(0.5).margin(0.4));

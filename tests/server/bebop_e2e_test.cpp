@@ -7,9 +7,9 @@
 #include <fstream>
 #include <regex>
 
+#include "child_process.hpp"
 #include "semvtr/drone/bebop/bebop_link.hpp"
 #include "semvtr/drone/bebop/fake_bebop.hpp"
-#include "child_process.hpp"
 #include "support.hpp"
 
 using namespace semvtr;
@@ -77,6 +77,31 @@ TEST_CASE("the server takes off, flies, streams and lands the fake Bebop", "[ser
   CHECK(eventually([&] { return drone_status(s)["flying_state"] == "landed"; }, 5s));
 }
 
+TEST_CASE("the fake's battery drains during a teach to low_battery: the teach stops and the drone lands",
+          "[server][bebop][failsafe]") {
+  // 100 % in 120 s of flight from 23 %: 0.833 %/s; the reading is 20 % at 20.5, 3 s airborne
+  // (after the 2 s take-off, so while teaching).
+  bebop::FakeBebopOptions o;
+  o.use_free_ports();
+  o.battery_life_s = 120;
+  o.battery_start_percent = 23;
+  o.video = false;  // the teach needs the telemetry only
+  bebop::FakeBebop fake(o);
+  fake.start();
+  bebop::BebopConfig c = link_to(fake);
+  c.video = false;
+  auto link = std::make_shared<bebop::BebopLink>(c);
+  link->connect();
+  REQUIRE(link->wait_ready(10s));
+  TestServer s(link);
+  const auto mission = [&] { return http(s.port(), "GET", "/api/status", s.obs()).json()["mission"]; };
+  REQUIRE(http(s.port(), "POST", "/api/teach", s.op(), R"({"name": "drained", "pilot": "manual"})").status / 100 == 2);
+  REQUIRE(eventually([&] { return mission()["state"] == "teaching"; }, 10s));
+  CHECK(eventually([&] { return fake.flying_state() == FlyingState::landed && fake.stats().landings >= 1; }, 20s));
+  CHECK(mission()["state"] != "teaching");
+  CHECK(drone_status(s)["battery_percent"].get<double>() <= 20);
+}
+
 TEST_CASE("after a lost link the link comes back by itself and the mission stays ended", "[server][bebop][reconnect]") {
   bebop::FakeBebopOptions o;
   o.use_free_ports();
@@ -122,7 +147,7 @@ TEST_CASE("after a lost link the link comes back by itself and the mission stays
   std::this_thread::sleep_for(500ms);
   CHECK(mission()["state"] == ended["state"]);  // the operator decides what happens next
   CHECK(mission()["starting"].is_null());
-  CHECK(back.stats().takeoffs == 0);        // never back in the air on its own
+  CHECK(back.stats().takeoffs == 0);  // never back in the air on its own
   CHECK(link->reconnections() == 1);
 }
 
@@ -135,21 +160,28 @@ std::filesystem::path write_file(const std::filesystem::path& path, const std::s
 
 }  // namespace
 
-TEST_CASE("serve --drone bebop --config FILE takes the link's settings from the file's bebop section", "[server][bebop][config]") {
+TEST_CASE("serve --drone bebop --config FILE takes the link's settings from the file's bebop section",
+          "[server][bebop][config]") {
   bebop::FakeBebopOptions o;
   o.use_free_ports();
   o.video = false;
   bebop::FakeBebop fake(o);
   fake.start();
   TempDir dir;
-  const nlohmann::json config = {
-      {"bebop", {{"address", "127.0.0.1"}, {"discovery_port", fake.port()}, {"d2c_port", 0}, {"video", false},
-                 {"max_tilt_deg", 13}, {"max_vertical_speed_mps", 0.7}, {"camera_tilt_deg", -20},
-                 {"link_timeout_ms", 1500}, {"reconnect_after_ms", 4000}}},
-      {"mission", nlohmann::json::object()}};
+  const nlohmann::json config = {{"bebop",
+                                  {{"address", "127.0.0.1"},
+                                   {"discovery_port", fake.port()},
+                                   {"d2c_port", 0},
+                                   {"video", false},
+                                   {"max_tilt_deg", 13},
+                                   {"max_vertical_speed_mps", 0.7},
+                                   {"camera_tilt_deg", -20},
+                                   {"link_timeout_ms", 1500},
+                                   {"reconnect_after_ms", 4000}}},
+                                 {"mission", nlohmann::json::object()}};
   const auto file = write_file(dir.path / "flight.json", config.dump());
-  ChildProcess serve({SEMVTR_BINARY, "serve", "--drone", "bebop", "--config", file.string(), "--port", "0",
-                      "--data", (dir.path / "data").string()},
+  ChildProcess serve({SEMVTR_BINARY, "serve", "--drone", "bebop", "--config", file.string(), "--port", "0", "--data",
+                      (dir.path / "data").string()},
                      SEMVTR_SOURCE_DIR);
   REQUIRE(wait_for_serve(serve, 60s));
   REQUIRE(eventually([&] { return fake.stats().camera_tilt_deg.has_value(); }, 10s));
@@ -163,15 +195,15 @@ TEST_CASE("serve --drone bebop --config FILE takes the link's settings from the 
 TEST_CASE("serve --config names a bad key of its bebop section and does not start", "[server][bebop][config]") {
   TempDir dir;
   const auto file = write_file(dir.path / "bad.json", R"({"bebop": {"address": "127.0.0.1", "link_timeout": 900}})");
-  ChildProcess serve({SEMVTR_BINARY, "serve", "--drone", "bebop", "--config", file.string(), "--port", "0",
-                      "--data", (dir.path / "data").string()},
+  ChildProcess serve({SEMVTR_BINARY, "serve", "--drone", "bebop", "--config", file.string(), "--port", "0", "--data",
+                      (dir.path / "data").string()},
                      SEMVTR_SOURCE_DIR);
   REQUIRE(serve.wait_for(std::regex("bebop\\.link_timeout"), 10s));
   CHECK(serve.output().find("unknown key") != std::string::npos);
   CHECK(eventually([&] { return !serve.alive(); }, 10s));
   const auto sim = write_file(dir.path / "sim.json", R"({"bebop": {"max_tilt_deg": 12}})");
-  ChildProcess wrong({SEMVTR_BINARY, "serve", "--drone", "sim", "--config", sim.string(), "--port", "0",
-                      "--data", (dir.path / "data").string()},
+  ChildProcess wrong({SEMVTR_BINARY, "serve", "--drone", "sim", "--config", sim.string(), "--port", "0", "--data",
+                      (dir.path / "data").string()},
                      SEMVTR_SOURCE_DIR);
   CHECK(wrong.wait_for(std::regex("is for --drone bebop"), 10s));
   CHECK(eventually([&] { return !wrong.alive(); }, 10s));

@@ -46,7 +46,8 @@ TEST_CASE("a request whose handler throws is a 500 and the server goes on", "[se
   CHECK(http(s.port(), "GET", "/api/status", s.obs()).status == 200);
 }
 
-TEST_CASE("a stream message whose handler throws is that client's error and its session goes on", "[server][boundary]") {
+TEST_CASE("a stream message whose handler throws is that client's error and its session goes on",
+          "[server][boundary]") {
   TestServer s(std::make_shared<FaultyVehicle>());
   WsClient c(s.port(), {{"Authorization", s.op()}});
   REQUIRE(c.connected());

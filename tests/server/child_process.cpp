@@ -68,12 +68,14 @@ ChildProcess::Match groups(const std::smatch& m) {
 std::optional<ChildProcess::Match> ChildProcess::wait_for(const std::regex& pattern,
                                                           std::chrono::milliseconds timeout) {
   std::optional<Match> found;
-  eventually([&] {
-    std::lock_guard lock(mutex_);
-    std::smatch m;
-    if (std::regex_search(output_, m, pattern)) found = groups(m);
-    return found.has_value();
-  }, timeout);
+  eventually(
+      [&] {
+        std::lock_guard lock(mutex_);
+        std::smatch m;
+        if (std::regex_search(output_, m, pattern)) found = groups(m);
+        return found.has_value();
+      },
+      timeout);
   return found;
 }
 

@@ -78,8 +78,7 @@ void check_detector_in_use(const TestServer& s) {
 
 TEST_CASE("a running detector reports its rate, latency and skipped frames", "[server][detector]") {
   auto detector = slow_async_detector();
-  TestServer s(std::make_shared<FakeVehicle>(30, true, false), {},
-               server::latest_result_detector(detector));
+  TestServer s(std::make_shared<FakeVehicle>(30, true, false), {}, server::latest_result_detector(detector));
   REQUIRE(eventually([&] { return detector->stats().detected >= 8; }, 5s));
 
   check_detector_in_use(s);
@@ -99,7 +98,8 @@ TEST_CASE("frames that come with detections leave the detector unused: null", "[
   CHECK(detector->stats().submitted == 0);
 }
 
-TEST_CASE("the simulator without its detector model feeds the detector its rendered camera", "[server][detector][sim]") {
+TEST_CASE("the simulator without its detector model feeds the detector its rendered camera",
+          "[server][detector][sim]") {
   auto detector = slow_async_detector();
   SimulatedDroneOptions options;
   options.model_detections = false;

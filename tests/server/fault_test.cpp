@@ -34,13 +34,13 @@ bool teaching_with(const json& st, int keyframes) {
 // A real `semvtr serve --drone sim` whose files cannot grow beyond `max_file_bytes`
 // (RLIMIT_FSIZE with SIGXFSZ ignored: write() fails with EFBIG, "File too large").
 ChildProcess serve_with_file_limit(const fs::path& data, const fs::path& web, rlim_t max_file_bytes) {
-  return ChildProcess({SEMVTR_BINARY, "serve", "--drone", "sim", "--port", "0", "--data", data.string(), "--web",
-                       web.string()},
-                      "", [max_file_bytes] {
-                        const rlimit limit{max_file_bytes, max_file_bytes};
-                        setrlimit(RLIMIT_FSIZE, &limit);
-                        signal(SIGXFSZ, SIG_IGN);
-                      });
+  return ChildProcess(
+      {SEMVTR_BINARY, "serve", "--drone", "sim", "--port", "0", "--data", data.string(), "--web", web.string()}, "",
+      [max_file_bytes] {
+        const rlimit limit{max_file_bytes, max_file_bytes};
+        setrlimit(RLIMIT_FSIZE, &limit);
+        signal(SIGXFSZ, SIG_IGN);
+      });
 }
 
 std::size_t occurrences(const std::string& text, const std::string& what) {
@@ -94,9 +94,12 @@ TEST_CASE("a full disk aborts an autopilot teach, keeps what was written, and th
   const auto address = wait_for_serve(serve, 20s);
   INFO(serve.output());
   REQUIRE(address);
-  REQUIRE(http(address->port, "POST", "/api/teach", address->token, R"({"name": "Full disk", "pilot": "autopilot"})").status == 201);
+  REQUIRE(http(address->port, "POST", "/api/teach", address->token, R"({"name": "Full disk", "pilot": "autopilot"})")
+              .status == 201);
 
-  const json st = wait_status(address->port, address->token, [](const json& s) { return !in_state(s, "idle") && !in_state(s, "teaching"); }, 120s);
+  const json st = wait_status(
+      address->port, address->token, [](const json& s) { return !in_state(s, "idle") && !in_state(s, "teaching"); },
+      120s);
   INFO(st.dump());
   REQUIRE(in_state(st, "aborted"));
   const std::string reason = st["mission"]["reason"];
@@ -107,11 +110,13 @@ TEST_CASE("a full disk aborts an autopilot teach, keeps what was written, and th
   CHECK(serve.alive());
   // The teach's flight recording hit the limit first: it stopped, told once, and the teach flew on.
   CHECK(occurrences(serve.output(), "flight recording stopped (the mission goes on)") == 1);
-  CHECK(occurrences(serve.output(), "recording stopped (the mission goes on): " + (dir.path / "data" / "flights").string()) == 1);
+  CHECK(occurrences(serve.output(),
+                    "recording stopped (the mission goes on): " + (dir.path / "data" / "flights").string()) == 1);
 
   CHECK(http(address->port, "POST", "/api/drone/land", address->token).status == 200);
-  CHECK(wait_status(address->port, address->token, [](const json& s) { return s["drone"]["flying_state"] == "landed"; }, 30s)
-            ["drone"]["flying_state"] == "landed");
+  CHECK(wait_status(
+            address->port, address->token, [](const json& s) { return s["drone"]["flying_state"] == "landed"; },
+            30s)["drone"]["flying_state"] == "landed");
   const json route = http(address->port, "GET", "/api/routes/full-disk", address->token).json();
   CHECK(route["keyframes"].size() == std::size_t(kept));
   CHECK(serve.interrupt() == 0);
@@ -121,31 +126,39 @@ TEST_CASE("a route removed by another process while taught aborts the teach, and
           "[server][fault]") {
   TestServer s;
   REQUIRE(http(s.port(), "POST", "/api/teach", s.op(), R"({"name": "Doomed"})").status == 201);
-  REQUIRE(teaching_with(wait_status(s.port(), s.obs(), [](const json& st) { return teaching_with(st, 2); }, 10s), 2));
+  REQUIRE(teaching_with(wait_status(
+                            s.port(), s.obs(), [](const json& st) { return teaching_with(st, 2); }, 10s),
+                        2));
   fs::remove_all(s.dir.path / "data" / "routes" / "doomed");
 
-  const json st = wait_status(s.port(), s.obs(), [](const json& x) { return !in_state(x, "teaching"); }, 10s);
+  const json st = wait_status(
+      s.port(), s.obs(), [](const json& x) { return !in_state(x, "teaching"); }, 10s);
   REQUIRE(in_state(st, "aborted"));
   CHECK(st["mission"]["reason"].get<std::string>().find("the route folder was removed while being taught") !=
         std::string::npos);
   CHECK(http(s.port(), "POST", "/api/drone/land", s.op()).status == 200);
-  CHECK(wait_status(s.port(), s.obs(), [](const json& x) { return x["drone"]["flying_state"] == "landed"; }, 5s)
-            ["drone"]["flying_state"] == "landed");
+  CHECK(wait_status(
+            s.port(), s.obs(), [](const json& x) { return x["drone"]["flying_state"] == "landed"; },
+            5s)["drone"]["flying_state"] == "landed");
 }
 
 TEST_CASE("an exception in a tick aborts the teach, hovers, and the control loop carries on", "[server][fault]") {
   auto vehicle = std::make_shared<FakeVehicle>(30, true, false);  // detections from the detector
   auto failing = std::make_shared<std::atomic<bool>>(false);
   server::FrameDetector detector{[failing](const Frame&) -> std::optional<std::vector<Detection>> {
-    if (*failing) throw std::runtime_error("detector exploded");
-    return std::vector<Detection>{{56, "chair", {40, 100, 90, 200}, 0.9f}};
-  }, {}};
+                                   if (*failing) throw std::runtime_error("detector exploded");
+                                   return std::vector<Detection>{{56, "chair", {40, 100, 90, 200}, 0.9f}};
+                                 },
+                                 {}};
   TestServer s(vehicle, {}, detector);
   REQUIRE(http(s.port(), "POST", "/api/teach", s.op(), R"({"name": "First"})").status == 201);
-  REQUIRE(teaching_with(wait_status(s.port(), s.obs(), [](const json& st) { return teaching_with(st, 3); }, 10s), 3));
+  REQUIRE(teaching_with(wait_status(
+                            s.port(), s.obs(), [](const json& st) { return teaching_with(st, 3); }, 10s),
+                        3));
 
   *failing = true;
-  const json st = wait_status(s.port(), s.obs(), [](const json& x) { return !in_state(x, "teaching"); }, 10s);
+  const json st = wait_status(
+      s.port(), s.obs(), [](const json& x) { return !in_state(x, "teaching"); }, 10s);
   REQUIRE(in_state(st, "aborted"));
   const std::string reason = st["mission"]["reason"];
   CHECK(reason.find("teach aborted: control loop fault: detector exploded") == 0);
@@ -157,14 +170,18 @@ TEST_CASE("an exception in a tick aborts the teach, hovers, and the control loop
 
   *failing = false;
   REQUIRE(http(s.port(), "POST", "/api/teach", s.op(), R"({"name": "Second"})").status == 201);
-  CHECK(teaching_with(wait_status(s.port(), s.obs(), [](const json& x) { return teaching_with(x, 3); }, 10s), 3));
+  CHECK(teaching_with(wait_status(
+                          s.port(), s.obs(), [](const json& x) { return teaching_with(x, 3); }, 10s),
+                      3));
   CHECK(http(s.port(), "GET", "/api/routes/first", s.obs()).json()["keyframes"].size() == std::size_t(kept_in(reason)));
 }
 
 TEST_CASE("non-finite telemetry from the drone does not end a teach", "[server][fault]") {
   TestServer s(std::make_shared<NanTelemetryVehicle>());
   REQUIRE(http(s.port(), "POST", "/api/teach", s.op(), R"({"name": "Foggy"})").status == 201);
-  CHECK(teaching_with(wait_status(s.port(), s.obs(), [](const json& st) { return teaching_with(st, 5); }, 10s), 5));
+  CHECK(teaching_with(wait_status(
+                          s.port(), s.obs(), [](const json& st) { return teaching_with(st, 5); }, 10s),
+                      5));
   const auto stopped = http(s.port(), "POST", "/api/teach/stop", s.op());
   REQUIRE(stopped.status == 200);
   const int count = stopped.json()["route"]["keyframe_count"];
@@ -178,8 +195,9 @@ TEST_CASE("while the server shuts down it refuses new orders with 503 and still 
   auto vehicle = std::make_shared<SlowLandingVehicle>();
   TestServer s(vehicle);
   REQUIRE(http(s.port(), "POST", "/api/drone/takeoff", s.op()).status == 200);
-  REQUIRE(wait_status(s.port(), s.obs(), [](const json& st) { return st["drone"]["flying_state"] == "hovering"; }, 5s)
-              ["drone"]["flying_state"] == "hovering");
+  REQUIRE(wait_status(
+              s.port(), s.obs(), [](const json& st) { return st["drone"]["flying_state"] == "hovering"; },
+              5s)["drone"]["flying_state"] == "hovering");
 
   std::thread stopping([&] { s.server->stop(); });
   REQUIRE(eventually([&] { return vehicle->lands() == 1; }, 2s));
@@ -194,7 +212,8 @@ TEST_CASE("while the server shuts down it refuses new orders with 503 and still 
   CHECK(fs::is_empty(s.dir.path / "data" / "routes"));
 }
 
-TEST_CASE("out of file descriptors the server backs off its accepts and serves again when they return", "[server][fault]") {
+TEST_CASE("out of file descriptors the server backs off its accepts and serves again when they return",
+          "[server][fault]") {
   TempDir dir;
   fs::create_directories(dir.path / "web");
   ChildProcess serve({SEMVTR_BINARY, "serve", "--drone", "sim", "--port", "0", "--data", (dir.path / "data").string(),
@@ -202,8 +221,8 @@ TEST_CASE("out of file descriptors the server backs off its accepts and serves a
   const auto at = wait_for_serve(serve, 20s);
   REQUIRE(at);
   REQUIRE(http(at->port, "GET", "/api/status", at->token).status == 200);
-  const auto open_now = std::distance(fs::directory_iterator("/proc/" + std::to_string(serve.pid()) + "/fd"),
-                                      fs::directory_iterator());
+  const auto open_now =
+      std::distance(fs::directory_iterator("/proc/" + std::to_string(serve.pid()) + "/fd"), fs::directory_iterator());
   rlimit original{};
   REQUIRE(prlimit(serve.pid(), RLIMIT_NOFILE, nullptr, &original) == 0);
   const rlimit scarce{static_cast<rlim_t>(open_now + 2), original.rlim_max};

@@ -24,7 +24,9 @@ std::filesystem::path flight_file(const TestServer& s, const std::string& id) {
 // Teaches "Flown" by hand until it has `keyframes` keyframes; returns the teach's flight id.
 std::string teach_by_hand(const TestServer& s, int keyframes) {
   REQUIRE(http(s.port(), "POST", "/api/teach", s.op(), R"({"name": "Flown", "pilot": "manual"})").status == 201);
-  wait_status(s.port(), s.obs(), [&](const json& st) { return st["mission"]["route"]["keyframe_count"].get<int>() >= keyframes; }, 10s);
+  wait_status(
+      s.port(), s.obs(),
+      [&](const json& st) { return st["mission"]["route"]["keyframe_count"].get<int>() >= keyframes; }, 10s);
   const json listed = flights(s);
   REQUIRE(listed.size() == 1);
   return listed[0]["id"];
@@ -85,7 +87,8 @@ TEST_CASE("the server's teach and repeat flights replay with every decision iden
   const std::string teach = teach_by_hand(s, 8);
   REQUIRE(http(s.port(), "POST", "/api/teach/stop", s.op()).status == 200);
   REQUIRE(http(s.port(), "POST", "/api/repeat", s.op(), R"({"route": "flown"})").status == 200);
-  wait_status(s.port(), s.obs(), [](const json& st) { return st["mission"]["state"] == "repeating"; }, 10s);
+  wait_status(
+      s.port(), s.obs(), [](const json& st) { return st["mission"]["state"] == "repeating"; }, 10s);
   std::this_thread::sleep_for(500ms);
   REQUIRE(http(s.port(), "POST", "/api/stop", s.op()).status == 200);
 
@@ -100,14 +103,17 @@ TEST_CASE("the server's teach and repeat flights replay with every decision iden
   CHECK(summary["relocalized"][0]["keyframe"].is_number());
   for (const std::string& id : {teach, repeat}) {
     const ReplayResult replay = replay_flight(flight_file(s, id));
-    INFO(id << (replay.first ? ": " + replay.first->field + " " + replay.first->recorded + " -> " + replay.first->replayed : ""));
+    INFO(id << (replay.first
+                    ? ": " + replay.first->field + " " + replay.first->recorded + " -> " + replay.first->replayed
+                    : ""));
     CHECK(replay.identical());
     CHECK(replay.ticks == http(s.port(), "GET", "/api/flights/" + id, s.obs()).json()["ticks"].get<std::int64_t>());
     CHECK(replay.ticks > 0);
   }
 }
 
-TEST_CASE("a file in the flights folder that is not a flight is listed as unreadable and can be deleted", "[server][flights]") {
+TEST_CASE("a file in the flights folder that is not a flight is listed as unreadable and can be deleted",
+          "[server][flights]") {
   TestServer s;
   std::filesystem::create_directories(s.dir.path / "data" / "flights");
   std::ofstream(flight_file(s, "20200101-000000-000-teach")) << "not a flight";
@@ -122,4 +128,176 @@ TEST_CASE("a file in the flights folder that is not a flight is listed as unread
   CHECK(ticks.json()["error"]["code"] == "unreadable");
   CHECK(http(s.port(), "DELETE", "/api/flights/20200101-000000-000-teach", s.op()).status == 200);
   CHECK(flights(s).empty());
+}
+
+TEST_CASE("a repeat's change report and its route's history are served, and a teach is a 422, an unknown flight a 404",
+          "[server][flights][changes]") {
+  TestServer s;
+  const std::string teach = teach_by_hand(s, 8);
+  REQUIRE(http(s.port(), "POST", "/api/teach/stop", s.op()).status == 200);
+  REQUIRE(http(s.port(), "POST", "/api/repeat", s.op(), R"({"route": "flown"})").status == 200);
+  wait_status(
+      s.port(), s.obs(), [](const json& st) { return st["mission"]["state"] == "repeating"; }, 10s);
+  std::this_thread::sleep_for(500ms);
+  REQUIRE(http(s.port(), "POST", "/api/stop", s.op()).status == 200);
+  const std::string repeat = flights(s)[1]["id"];
+  const int keyframes = http(s.port(), "GET", "/api/routes/flown", s.obs()).json()["keyframe_count"];
+
+  const auto answer = http(s.port(), "GET", "/api/flights/" + repeat + "/changes", s.obs());
+  REQUIRE(answer.status == 200);
+  const json report = answer.json();
+  CHECK(report["route_id"] == "flown");
+  CHECK(report["keyframes"] == keyframes);
+  CHECK(report["path"].size() == std::size_t(keyframes));
+  CHECK(report["ticks"].get<int>() >= 1);  // localized observations
+  int counted = 0;
+  for (const char* c : {"as_taught", "displaced", "missing", "not_viewed"}) counted += report["counts"][c].get<int>();
+  CHECK(counted == int(report["objects"].size()));
+  CHECK(report["stretches"].size() == std::size_t((keyframes + 49) / 50));
+
+  const json history = http(s.port(), "GET", "/api/routes/flown/changes", s.obs()).json();
+  CHECK(history["repeats"] == 1);
+  REQUIRE(history["repeats_read"].size() == 1);
+  CHECK(history["repeats_read"][0]["id"] == repeat);
+  CHECK(history["repeats_read"][0]["counts"] == report["counts"]);
+  CHECK(history["objects"].size() == report["objects"].size());
+
+  const auto of_teach = http(s.port(), "GET", "/api/flights/" + teach + "/changes", s.obs());
+  CHECK(of_teach.status == 422);
+  CHECK_THAT(of_teach.json()["error"]["message"].get<std::string>(), Catch::Contains("is a teach"));
+  CHECK(http(s.port(), "GET", "/api/flights/20200101-000000-000-repeat/changes", s.obs()).status == 404);
+  CHECK(http(s.port(), "GET", "/api/routes/no-such-route/changes", s.obs()).status == 404);
+  CHECK(http(s.port(), "GET", "/api/routes/flown/changes?last=0", s.obs()).status == 400);
+}
+
+TEST_CASE("the change report of a damaged flight is a 422 naming the damage", "[server][flights][changes]") {
+  TestServer s;
+  std::filesystem::create_directories(s.dir.path / "data" / "flights");
+  std::ofstream(flight_file(s, "20200101-000000-000-repeat")) << "not a flight";
+  const auto answer = http(s.port(), "GET", "/api/flights/20200101-000000-000-repeat/changes", s.obs());
+  CHECK(answer.status == 422);
+  CHECK(answer.json()["error"]["code"] == "unreadable");
+  CHECK_THAT(answer.json()["error"]["message"].get<std::string>(), Catch::Contains("not a semvtr flight file"));
+}
+
+TEST_CASE("a teach's timeline is one teaching band over every tick, with the times of its images",
+          "[server][flights][timeline]") {
+  TestServer s;
+  const std::string id = teach_by_hand(s, 5);
+  REQUIRE(http(s.port(), "POST", "/api/teach/stop", s.op()).status == 200);
+  const json summary = http(s.port(), "GET", "/api/flights/" + id, s.obs()).json();
+  const auto answer = http(s.port(), "GET", "/api/flights/" + id + "/timeline", s.obs());
+  REQUIRE(answer.status == 200);
+  const json tl = answer.json();
+  const std::int64_t ticks = summary["ticks"];
+  CHECK(tl["ticks"] == ticks);
+  REQUIRE(tl["bands"].size() == 1);
+  CHECK(tl["bands"][0]["state"] == "teaching");
+  CHECK(tl["bands"][0]["from_tick"] == 0);
+  CHECK(tl["bands"][0]["to_tick"] == ticks - 1);
+  CHECK(tl["to_s"].get<double>() - tl["from_s"].get<double>() == Approx(summary["duration_s"].get<double>()));
+  CHECK(tl["images"].size() == summary["images"].get<std::size_t>());
+  CHECK(tl["samples"]["tick"].size() == std::size_t(ticks));  // fewer than 2000: every tick
+  CHECK(tl["samples"]["tick"].back() == ticks - 1);
+  CHECK(tl["path"].empty());  // a teach has no route to follow
+  CHECK(http(s.port(), "GET", "/api/flights/20200101-000000-000-teach/timeline", s.obs()).status == 404);
+}
+
+TEST_CASE("a repeat's timeline has contiguous bands from relocalizing on, its route path and keyframe trace",
+          "[server][flights][timeline]") {
+  TestServer s;
+  teach_by_hand(s, 8);
+  REQUIRE(http(s.port(), "POST", "/api/teach/stop", s.op()).status == 200);
+  REQUIRE(http(s.port(), "POST", "/api/repeat", s.op(), R"({"route": "flown"})").status == 200);
+  wait_status(
+      s.port(), s.obs(), [](const json& st) { return st["mission"]["state"] == "repeating"; }, 10s);
+  std::this_thread::sleep_for(500ms);
+  REQUIRE(http(s.port(), "POST", "/api/stop", s.op()).status == 200);
+  const std::string repeat = flights(s)[1]["id"];
+  const json tl = http(s.port(), "GET", "/api/flights/" + repeat + "/timeline", s.obs()).json();
+  const json bands = tl["bands"];
+  REQUIRE(bands.size() >= 2);
+  CHECK(bands[0]["state"] == "relocalizing");
+  CHECK(bands[0]["from_tick"] == 0);
+  for (std::size_t i = 1; i < bands.size(); ++i) {
+    CHECK(bands[i]["from_tick"] == bands[i - 1]["to_tick"].get<std::int64_t>() + 1);
+    CHECK(bands[i]["state"] != bands[i - 1]["state"]);
+  }
+  CHECK(bands.back()["to_tick"] == tl["ticks"].get<std::int64_t>() - 1);
+  CHECK(tl["path"].size() ==
+        http(s.port(), "GET", "/api/routes/flown", s.obs()).json()["keyframe_count"].get<std::size_t>());
+  bool matched = false;
+  for (const json& k : tl["samples"]["keyframe"]) matched = matched || k.is_number();
+  CHECK(matched);
+}
+
+TEST_CASE("a flight's camera image nearest t is its JPEG, and a bad t is a 400, no flight a 404, no images a 404",
+          "[server][flights][timeline]") {
+  TestServer s;
+  const std::string id = teach_by_hand(s, 16);  // a few seconds: more than one 1 Hz image
+  REQUIRE(http(s.port(), "POST", "/api/teach/stop", s.op()).status == 200);
+  const json tl = http(s.port(), "GET", "/api/flights/" + id + "/timeline", s.obs()).json();
+  REQUIRE(tl["images"].size() >= 2);
+  const double first = tl["images"][0], second = tl["images"][1];
+  const auto image_at = [&](double t) {
+    char q[64];
+    std::snprintf(q, sizeof q, "%.17g", t);
+    return http(s.port(), "GET", "/api/flights/" + id + "/image?t=" + q, s.obs());
+  };
+  const auto one = image_at(first);
+  REQUIRE(one.status == 200);
+  CHECK(one.headers.at("content-type") == "image/jpeg");
+  REQUIRE(one.body.size() > 100);
+  CHECK(std::uint8_t(one.body[0]) == 0xFF);
+  CHECK(std::uint8_t(one.body[1]) == 0xD8);
+  CHECK(std::stod(one.headers.at("x-image-time")) == first);
+  const auto nearer_second = image_at(second - 0.3 * (second - first));
+  REQUIRE(nearer_second.status == 200);
+  CHECK(std::stod(nearer_second.headers.at("x-image-time")) == second);
+  const auto nearer_first = image_at(first + 0.3 * (second - first));
+  CHECK(std::stod(nearer_first.headers.at("x-image-time")) == first);
+
+  const auto ask = [&](const std::string& q) {
+    return http(s.port(), "GET", "/api/flights/" + id + "/image" + q, s.obs());
+  };
+  for (const char* q : {"?t=abc", "?t=1.5s", "?t=nan", "?t=inf", "?t="}) {
+    INFO(q);
+    const auto bad = ask(q);
+    CHECK(bad.status == 400);
+    CHECK_THAT(bad.json()["error"]["message"].get<std::string>(), Catch::Contains("t: expected seconds"));
+  }
+  const auto missing = ask("");
+  CHECK(missing.status == 400);
+  CHECK_THAT(missing.json()["error"]["message"].get<std::string>(), Catch::Contains("t: missing"));
+  const auto outside = ask("?t=1e9");
+  CHECK(outside.status == 400);
+  CHECK_THAT(outside.json()["error"]["message"].get<std::string>(), Catch::Contains("outside the flight"));
+  CHECK(ask("?t=-1e9").status == 400);
+  CHECK(http(s.port(), "GET", "/api/flights/20200101-000000-000-teach/image?t=0", s.obs()).status == 404);
+}
+
+TEST_CASE("a flight recorded without images answers its image with a 404", "[server][flights][timeline]") {
+  TestServer s(nullptr, [](server::ServerConfig& c) { c.pipeline.flights.image_hz = 0; });
+  const std::string id = teach_by_hand(s, 5);
+  REQUIRE(http(s.port(), "POST", "/api/teach/stop", s.op()).status == 200);
+  const json tl = http(s.port(), "GET", "/api/flights/" + id + "/timeline", s.obs()).json();
+  CHECK(tl["images"].empty());
+  const auto none =
+      http(s.port(), "GET", "/api/flights/" + id + "/image?t=" + std::to_string(tl["from_s"].get<double>()), s.obs());
+  CHECK(none.status == 404);
+  CHECK_THAT(none.json()["error"]["message"].get<std::string>(), Catch::Contains("recorded no camera image"));
+}
+
+TEST_CASE("the timeline and image of a file that is not a flight are a 422 naming the damage",
+          "[server][flights][timeline]") {
+  TestServer s;
+  std::filesystem::create_directories(s.dir.path / "data" / "flights");
+  std::ofstream(flight_file(s, "20200101-000000-000-repeat")) << "not a flight";
+  for (const char* what : {"/timeline", "/image?t=0"}) {
+    INFO(what);
+    const auto answer = http(s.port(), "GET", std::string("/api/flights/20200101-000000-000-repeat") + what, s.obs());
+    CHECK(answer.status == 422);
+    CHECK(answer.json()["error"]["code"] == "unreadable");
+    CHECK_THAT(answer.json()["error"]["message"].get<std::string>(), Catch::Contains("not a semvtr flight file"));
+  }
 }

@@ -10,9 +10,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <regex>
 
 #include <catch2/catch.hpp>
@@ -62,10 +62,10 @@ struct FakeBebopProcess {
 // `fake_port`; every port its own free one. Runs in the source tree, where models/ is.
 ChildProcess serve_bebop(const fs::path& dir, int fake_port) {
   const fs::path config = dir / "bebop.json";
-  std::ofstream(config) << json{{"address", "127.0.0.1"}, {"discovery_port", fake_port}, {"d2c_port", 0},
-                                {"video_port", 0}}.dump();
-  return ChildProcess({SEMVTR_BINARY, "serve", "--drone", "bebop", "--bebop-config", config.string(), "--model",
-                       "ssd", "--tile", "300", "--tiles", "2", "--port", "0", "--data", (dir / "data").string()},
+  std::ofstream(config)
+      << json{{"address", "127.0.0.1"}, {"discovery_port", fake_port}, {"d2c_port", 0}, {"video_port", 0}}.dump();
+  return ChildProcess({SEMVTR_BINARY, "serve", "--drone", "bebop", "--bebop-config", config.string(), "--model", "ssd",
+                       "--tile", "300", "--tiles", "2", "--port", "0", "--data", (dir / "data").string()},
                       SEMVTR_SOURCE_DIR);
 }
 
@@ -77,8 +77,12 @@ bool have_ssd() {
 }
 
 void send_stick(WsClient& pilot, const VelocityCommand& c) {
-  pilot.send(json{{"type", "stick"}, {"forward", c.forward}, {"lateral", c.lateral}, {"vertical", c.vertical},
-                  {"yaw_rate", c.yaw_rate}}.dump());
+  pilot.send(json{{"type", "stick"},
+                  {"forward", c.forward},
+                  {"lateral", c.lateral},
+                  {"vertical", c.vertical},
+                  {"yaw_rate", c.yaw_rate}}
+                 .dump());
 }
 
 double wrap(double angle) { return std::remainder(angle, 2 * std::numbers::pi); }
@@ -101,8 +105,7 @@ std::string describe(const std::optional<Pose>& p) {
 
 // Flies `pilot`'s path by stick messages from the fake's true pose, at most `limit_s`; returns it
 // (finished() when it reached the end).
-TeachAutopilot fly_by_sticks(WsClient& pilot, const FakeBebopProcess& fake, TeachAutopilot autopilot,
-                             double limit_s) {
+TeachAutopilot fly_by_sticks(WsClient& pilot, const FakeBebopProcess& fake, TeachAutopilot autopilot, double limit_s) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(limit_s * 1000));
   while (!autopilot.finished() && std::chrono::steady_clock::now() < deadline) {
     if (const auto pose = fake.pose()) send_stick(pilot, autopilot.command(*pose));
@@ -115,8 +118,8 @@ TeachAutopilot fly_by_sticks(WsClient& pilot, const FakeBebopProcess& fake, Teac
 std::string mission_summary(const json& status) {
   const json& m = status["mission"];
   return "mission state '" + m["state"].get<std::string>() + "', reason '" + m["reason"].get<std::string>() +
-         "', keyframe " + m["keyframe"].dump() + ", progress " + status["mission"]["progress"].dump() +
-         ", detector " + status["detector"].dump();
+         "', keyframe " + m["keyframe"].dump() + ", progress " + status["mission"]["progress"].dump() + ", detector " +
+         status["detector"].dump();
 }
 
 }  // namespace
@@ -142,8 +145,9 @@ TEST_CASE("taught by sticks against fake-bebop, the real detector repeats the ro
   REQUIRE(pilot.connected());
 
   REQUIRE(http(port, "POST", "/api/drone/takeoff", op).status / 100 == 2);
-  REQUIRE(wait_status(port, op, [](const json& s) { return s["drone"]["flying_state"] == "hovering"; }, 20s)
-              ["drone"]["flying_state"] == "hovering");
+  REQUIRE(wait_status(
+              port, op, [](const json& s) { return s["drone"]["flying_state"] == "hovering"; },
+              20s)["drone"]["flying_state"] == "hovering");
 
   // Teach: the pilot flies the world's teach path by sticks, then stops the teach.
   const auto taught = http(port, "POST", "/api/teach", op, R"({"name": "Full stack", "pilot": "manual"})");
@@ -184,9 +188,9 @@ TEST_CASE("taught by sticks against fake-bebop, the real detector repeats the ro
   // Repeat to the end; the time allowed is the world's limit on a repeat, plus relocalizing.
   REQUIRE(http(port, "POST", "/api/repeat", op, json{{"route", route_id}}.dump()).status / 100 == 2);
   const auto allowed = std::chrono::seconds(static_cast<int>(world.repeat.time_limit_factor * teach.duration_s() + 60));
-  const json last = wait_status(port, op, [](const json& s) {
-    return s["mission"]["state"] == "finished" || s["mission"]["state"] == "aborted";
-  }, allowed);
+  const json last = wait_status(
+      port, op, [](const json& s) { return s["mission"]["state"] == "finished" || s["mission"]["state"] == "aborted"; },
+      allowed);
   INFO(mission_summary(last));
   INFO("semvtr serve said:\n" << serve.output());
   REQUIRE(last["mission"]["state"] == "finished");
@@ -209,9 +213,9 @@ TEST_CASE("serve --drone sim --model ssd: the network reads the rendered camera,
   const auto server = wait_for_serve(serve, 60s);
   INFO(serve.output());
   REQUIRE(server);
-  const json st = wait_status(server->port, server->token, [](const json& s) {
-    return s["detector"].is_object() && s["detector"]["detected"].get<int>() >= 10;
-  }, 30s);
+  const json st = wait_status(
+      server->port, server->token,
+      [](const json& s) { return s["detector"].is_object() && s["detector"]["detected"].get<int>() >= 10; }, 30s);
   INFO(st.dump());
   CHECK(st["drone"]["simulator"] == true);
   REQUIRE(st["detector"].is_object());  // null would mean the world's modelled detections

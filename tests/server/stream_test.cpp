@@ -58,10 +58,13 @@ namespace {
 
 // The status line of the answer to a WebSocket upgrade with these extra header lines.
 std::string upgrade_answer(const TestServer& s, const std::string& headers) {
-  const std::string answer = raw_exchange(s.port(),
-      "GET /api/stream HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(s.port()) +
-      "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Version: 13\r\n"
-      "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n" + headers + "\r\n", std::chrono::milliseconds(1000));
+  const std::string answer =
+      raw_exchange(s.port(),
+                   "GET /api/stream HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(s.port()) +
+                       "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Version: 13\r\n"
+                       "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n" +
+                       headers + "\r\n",
+                   std::chrono::milliseconds(1000));
   return answer.substr(0, answer.find("\r\n"));
 }
 
@@ -76,7 +79,8 @@ TEST_CASE("stream upgrades need a token", "[server][stream][auth]") {
 
 TEST_CASE("stream upgrades from another origin are refused", "[server][stream][auth]") {
   TestServer s;
-  CHECK(upgrade_answer(s, "Authorization: " + s.op() + "\r\nOrigin: http://evil.example\r\n") == "HTTP/1.1 403 Forbidden");
+  CHECK(upgrade_answer(s, "Authorization: " + s.op() + "\r\nOrigin: http://evil.example\r\n") ==
+        "HTTP/1.1 403 Forbidden");
   WsClient evil(s.port(), {{"Authorization", s.op()}, {"Origin", "http://evil.example"}});
   CHECK_FALSE(evil.connected());
   WsClient own(s.port(), {{"Cookie", "semvtr_token=" + s.server->operator_token()}, {"Origin", origin(s)}});
@@ -156,7 +160,9 @@ TEST_CASE("a stalled client does not slow the control loop and is closed", "[ser
   WsClient reader(s.port(), {{"Authorization", s.obs()}});
   REQUIRE(reader.connected());
   // A stalled video client too: MJPEG frames fill its buffers at once.
-  std::thread video([&] { raw_exchange(s.port(), "GET /api/video.mjpg HTTP/1.1\r\nHost: x\r\nAuthorization: " + s.obs() + "\r\n\r\n", 100ms); });
+  std::thread video([&] {
+    raw_exchange(s.port(), "GET /api/video.mjpg HTTP/1.1\r\nHost: x\r\nAuthorization: " + s.obs() + "\r\n\r\n", 100ms);
+  });
   WsClient stalled(s.port(), {{"Authorization", s.obs()}}, false);
   REQUIRE(stalled.connected());
   const auto before = s.server->pipeline().tick_stats().ticks;
@@ -197,7 +203,8 @@ TEST_CASE("MJPEG sends JPEG parts with the multipart boundary", "[server][video]
 
 TEST_CASE("MJPEG needs a token", "[server][video][auth]") {
   TestServer s;
-  const std::string answer = raw_exchange(s.port(), "GET /api/video.mjpg HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  const std::string answer =
+      raw_exchange(s.port(), "GET /api/video.mjpg HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
   CHECK(answer.rfind("HTTP/1.1 401", 0) == 0);
 }
 

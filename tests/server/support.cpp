@@ -17,8 +17,7 @@ namespace semvtr::test {
 using Clock = std::chrono::steady_clock;
 
 FakeVehicle::FakeVehicle(double rate_hz, bool with_image, bool with_detections)
-    : rate_hz_(rate_hz), with_image_(with_image), with_detections_(with_detections),
-      next_(Clock::now()) {}
+    : rate_hz_(rate_hz), with_image_(with_image), with_detections_(with_detections), next_(Clock::now()) {}
 
 void FakeVehicle::takeoff() {
   std::lock_guard lock(mutex_);
@@ -86,7 +85,8 @@ std::optional<Frame> FakeVehicle::next_frame(std::chrono::milliseconds timeout) 
   }
   f.telemetry = telemetry();
   if (with_detections_)
-    f.detections = std::vector<Detection>{{56, "chair", {40, 100, 90, 200}, 0.9f}, {62, "tv", {200, 60, 280, 120}, 0.8f}};
+    f.detections =
+        std::vector<Detection>{{56, "chair", {40, 100, 90, 200}, 0.9f}, {62, "tv", {200, 60, 280, 120}, 0.8f}};
   f.T_world_body = Pose{f.timestamp_s * 0.1, 0, 1, 0};
   if (with_image_) f.image = cv::Mat(240, 320, CV_8UC3, cv::Scalar(90, 120, 150));
   return f;
@@ -125,7 +125,8 @@ TestServer::~TestServer() { server->stop(); }
 RawConnection::RawConnection(std::uint16_t port, int receive_buffer_bytes) {
   fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (fd_ < 0) throw std::runtime_error("socket failed");
-  if (receive_buffer_bytes > 0) ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &receive_buffer_bytes, sizeof receive_buffer_bytes);
+  if (receive_buffer_bytes > 0)
+    ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &receive_buffer_bytes, sizeof receive_buffer_bytes);
   sockaddr_in address{};
   address.sin_family = AF_INET;
   address.sin_port = htons(port);

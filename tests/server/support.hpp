@@ -147,8 +147,7 @@ class WsClient {
 };
 
 // Polls f every 20 ms until it returns true or `timeout` passes.
-template <class F>
-bool eventually(F&& f, std::chrono::milliseconds timeout) {
+template <class F> bool eventually(F&& f, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < deadline) {
     if (f()) return true;
@@ -164,10 +163,12 @@ template <class F>
 nlohmann::json wait_status(std::uint16_t port, const std::string& authorization, F&& done,
                            std::chrono::milliseconds timeout) {
   nlohmann::json last;
-  eventually([&] {
-    last = server_status(port, authorization);
-    return done(last);
-  }, timeout);
+  eventually(
+      [&] {
+        last = server_status(port, authorization);
+        return done(last);
+      },
+      timeout);
   return last;
 }
 

@@ -129,14 +129,13 @@ TEST_CASE("a land while a teach creates its route cancels the teach and removes 
     CHECK(e.kind == MissionError::Kind::conflict);
     CHECK(std::string(e.what()) == "teach cancelled before it started: landing");
   }
-  CHECK(std::filesystem::is_empty(held.dir.path / "routes"));  // no route, no staging folder
+  CHECK(std::filesystem::is_empty(held.dir.path / "routes"));            // no route, no staging folder
   CHECK(held.vehicle->telemetry().flying_state == FlyingState::landed);  // never took off
   CHECK(held.pipeline.status()["mission"]["starting"].is_null());
   CHECK_NOTHROW(held.pipeline.teach("Lab loop", Pilot::manual));  // the next teach starts
 }
 
-TEST_CASE("a teach/stop while a teach creates its route cancels the teach and removes its route",
-          "[server][mission]") {
+TEST_CASE("a teach/stop while a teach creates its route cancels the teach and removes its route", "[server][mission]") {
   HeldTeach held;
   RouteManifest stopped;
   CHECK(held.answers([&] { stopped = held.pipeline.stop_teach(); }));

@@ -54,7 +54,8 @@ inline nlohmann::json empty_room() {
 // An object showing `image` (a file name in kPictureDir), base centre `at`, size w x d x h.
 inline nlohmann::json picture_object(const std::string& id, const std::string& image, const std::string& facing,
                                      Point3 at, Point3 size, double yaw_deg = 0) {
-  return {{"id", id},       {"class", "stop sign"},
+  return {{"id", id},
+          {"class", "stop sign"},
           {"position", {at.x, at.y, at.z}},
           {"size", {size.x, size.y, size.z}},
           {"yaw_deg", yaw_deg},

@@ -170,7 +170,8 @@ TEST_CASE("an exposure of zero or beyond 20 is an error naming the key", "[world
 }
 
 TEST_CASE("a negative tint, or not three of them, is an error naming the key", "[world][picture]") {
-  CHECK_THAT(error_of(room_with(green_object(), {{"tint", {1.0, -0.5, 1.0}}})), Catch::Contains("render.lighting.tint[1]"));
+  CHECK_THAT(error_of(room_with(green_object(), {{"tint", {1.0, -0.5, 1.0}}})),
+             Catch::Contains("render.lighting.tint[1]"));
   CHECK_THAT(error_of(room_with(green_object(), {{"tint", {1.0, 1.0}}})),
              Catch::Contains("render.lighting.tint") && Catch::Contains("3 numbers"));
 }
@@ -184,10 +185,13 @@ TEST_CASE("a spot of radius zero or a negative gain is an error naming the key",
   dark["gain"] = -1.0;
   CHECK_THAT(error_of(room_with(green_object(), {{"spots", {spot, dark}}})),
              Catch::Contains("render.lighting.spots[0].radius_m"));
-  CHECK_THAT(error_of(room_with(green_object(), {{"spots", {dark}}})), Catch::Contains("render.lighting.spots[0].gain"));
+  CHECK_THAT(error_of(room_with(green_object(), {{"spots", {dark}}})),
+             Catch::Contains("render.lighting.spots[0].gain"));
 }
 
 TEST_CASE("a negative noise_sigma is an error naming the key", "[world][picture]") {
-  CHECK_THAT(error_of(room_with(green_object(), {{"noise_sigma", -1.0}})), Catch::Contains("render.lighting.noise_sigma"));
-  CHECK_THAT(error_of(room_with(green_object(), {{"noise_sigma", 300.0}})), Catch::Contains("render.lighting.noise_sigma"));
+  CHECK_THAT(error_of(room_with(green_object(), {{"noise_sigma", -1.0}})),
+             Catch::Contains("render.lighting.noise_sigma"));
+  CHECK_THAT(error_of(room_with(green_object(), {{"noise_sigma", 300.0}})),
+             Catch::Contains("render.lighting.noise_sigma"));
 }

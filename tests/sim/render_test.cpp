@@ -12,8 +12,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "picture_fixtures.hpp"
-#include "semvtr/drone/simulator.hpp"
 #include "semvtr/core/angles.hpp"
+#include "semvtr/drone/simulator.hpp"
 
 using namespace semvtr;
 using namespace semvtr::test;
@@ -145,10 +145,11 @@ TEST_CASE("a yaw picture seen 60 degrees off its normal is half as wide", "[rend
 }
 
 TEST_CASE("a yaw picture seen from behind is mirrored", "[render][picture]") {
-  cv::Mat two(100, 100, CV_8UC4, cv::Scalar(255, 0, 0, 255));  // blue right half
+  cv::Mat two(100, 100, CV_8UC4, cv::Scalar(255, 0, 0, 255));      // blue right half
   two(cv::Rect(0, 0, 50, 100)).setTo(cv::Scalar(0, 0, 255, 255));  // red left half
   // Yaw 90: spans south to north, read from the east (its -y side).
-  const json j = room_with({picture_object("sign", write_picture("red-blue.png", two), "yaw", {5, 3, 0.5}, {1, 0.05, 1}, 90)});
+  const json j =
+      room_with({picture_object("sign", write_picture("red-blue.png", two), "yaw", {5, 3, 0.5}, {1, 0.05, 1}, 90)});
   const cv::Mat front = render_json(j, {8, 3, 1, kPi});  // from the east, facing west
   const cv::Mat back = render_json(j, {2, 3, 1, 0});     // from the west, facing east
   CHECK(front.at<cv::Vec3b>(240, 410) == cv::Vec3b(0, 0, 255));
@@ -165,7 +166,8 @@ TEST_CASE("a wall hides a picture behind it", "[render][picture]") {
 }
 
 TEST_CASE("a nearer picture hides a farther one, whatever the file's order", "[render][picture]") {
-  const json near = picture_object("near", solid_picture("red.png", 10, 10, kRed), "camera", {4, 3, 0.7}, {0.6, 0.6, 0.6});
+  const json near =
+      picture_object("near", solid_picture("red.png", 10, 10, kRed), "camera", {4, 3, 0.7}, {0.6, 0.6, 0.6});
   const json far = picture_object("far", solid_picture("green.png", 10, 10, kGreen), "camera", {7, 3, 0}, {2, 2, 2});
   CHECK(render_json(room_with({near, far})).at<cv::Vec3b>(240, 428) == cv::Vec3b(0, 0, 255));
   CHECK(render_json(room_with({far, near})).at<cv::Vec3b>(240, 428) == cv::Vec3b(0, 0, 255));

@@ -149,3 +149,21 @@ TEST_CASE("frames not taken are dropped oldest first, so the next one is recent"
   CHECK(f->timestamp_s >= now - 2.0 / 15 - 1e-9);  // at most max_queued_frames (2) were kept
   drone.stop();
 }
+
+TEST_CASE("a camera latency delivers each frame that many detector periods after its exposure", "[simulated_drone]") {
+  // 200 ms at 15 frames/s is 3 periods: the frame exposed at the first step (1/15 s) arrives
+  // with the fourth (4/15 s), stamped with its arrival; without latency it arrives at once.
+  const auto first_timestamp = [](double latency_ms) {
+    World w = default_world();
+    w.camera.latency_ms = latency_ms;
+    SimulatedDrone drone(w, fast(1));  // real time: two queued frames are 133 ms of slack
+    drone.reset({2.5, 3.0, 1.5, 0});
+    drone.start();
+    const auto f = drone.next_frame(2s);
+    REQUIRE(f);
+    return f->timestamp_s;
+  };
+  CHECK(first_timestamp(0) == Approx(1.0 / 15));
+  CHECK(first_timestamp(200) == Approx(4.0 / 15));
+  CHECK(first_timestamp(210) == Approx(5.0 / 15));  // rounded up to whole periods
+}

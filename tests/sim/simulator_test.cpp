@@ -5,10 +5,10 @@
 #include <catch2/catch.hpp>
 #include <opencv2/core.hpp>
 
+#include "semvtr/core/angles.hpp"
 #include "semvtr/core/coco.hpp"
 #include "semvtr/drone/simulator.hpp"
 #include "semvtr/drone/world.hpp"
-#include "semvtr/core/angles.hpp"
 
 using namespace semvtr;
 
@@ -228,8 +228,8 @@ TEST_CASE("an object projects where the pinhole maths puts it", "[simulator][det
     CHECK(d[0].box.y2 == Approx(expected.y2).margin(0.01));
   }
   SECTION("facing north, object turned with it") {
-    Simulator sim = hovering(exact_world({make_object("b", "tv", {4, 0, 0.5}, {0.2, 1.0, 1.0}, 90)}, 0),
-                             {4, -4, 1, kPi / 2});
+    Simulator sim =
+        hovering(exact_world({make_object("b", "tv", {4, 0, 0.5}, {0.2, 1.0, 1.0}, 90)}, 0), {4, -4, 1, kPi / 2});
     const auto d = sim.detect();
     REQUIRE(d.size() == 1);
     CHECK(d[0].box.x1 == Approx(expected.x1).margin(0.01));
@@ -240,8 +240,8 @@ TEST_CASE("an object projects where the pinhole maths puts it", "[simulator][det
     CHECK(sim.view_of(sim.world().objects[0]).box.center_x() < 428);
   }
   SECTION("a camera pitched down 10 degrees sees a point at eye level f tan 10 deg above the centre") {
-    Simulator sim = hovering(exact_world({make_object("b", "tv", {4, 0, 0.99}, {0.02, 0.02, 0.02})}, -10),
-                             {0, 0, 1, 0});
+    Simulator sim =
+        hovering(exact_world({make_object("b", "tv", {4, 0, 0.99}, {0.02, 0.02, 0.02})}, -10), {0, 0, 1, 0});
     const Box b = sim.view_of(sim.world().objects[0]).box;
     CHECK(b.center_x() == Approx(428).margin(0.5));
     CHECK(b.center_y() == Approx(240 - f * std::tan(deg_to_rad(10))).margin(0.5));
@@ -305,7 +305,7 @@ TEST_CASE("the reported speed is the true one scaled by a per-flight error of ab
   const double m = mean(scales);
   double var = 0;
   for (double s : scales) var += (s - m) * (s - m);
-  CHECK(m == Approx(1.0).margin(0.01));                                         // 3 standard errors of 0.05 / 20
+  CHECK(m == Approx(1.0).margin(0.01));                                       // 3 standard errors of 0.05 / 20
   CHECK(std::sqrt(var / (scales.size() - 1)) == Approx(0.05).margin(0.008));  // ~4.5 standard errors
 }
 
@@ -381,8 +381,8 @@ TEST_CASE("the rendered view shows the objects over a floor", "[simulator][rende
   REQUIRE(box.width() > 20);
   w.objects.erase(desk);
   const cv::Mat without_desk = hovering(w, at).render();
-  const cv::Rect inner(int(box.x1 + 0.3f * box.width()), int(box.y1 + 0.3f * box.height()),
-                       int(0.4f * box.width()), int(0.4f * box.height()));
+  const cv::Rect inner(int(box.x1 + 0.3f * box.width()), int(box.y1 + 0.3f * box.height()), int(0.4f * box.width()),
+                       int(0.4f * box.height()));
   cv::Mat diff;
   cv::absdiff(with_desk(inner), without_desk(inner), diff);
   const cv::Scalar d = cv::mean(diff);

@@ -53,7 +53,7 @@ TEST_CASE("a point projects onto the path with its signed lateral offset", "[tea
   const TeachPath path(default_world().teach);
   const auto p = path.project({2.3, 2.0}, 0, path.length_m());  // 0.2 m west of the first leg
   CHECK(p.s == Approx(1.2));
-  CHECK(p.lateral_m == Approx(0.2));  // heading north, west is left
+  CHECK(p.lateral_m == Approx(0.2));                            // heading north, west is left
   const auto q = path.project({2.9, 4.4}, 0, path.length_m());  // the first corner's centre
   CHECK(q.lateral_m == Approx(-0.4));
 }
@@ -71,8 +71,8 @@ TEST_CASE("the teach autopilot flies the rounded path within 5 cm", "[teach]") {
     while (!pilot.finished() && t < 2 * pilot.duration_s()) {
       sim.step(pilot.command(sim.pose()), dt);
       t += dt;
-      const auto p = pilot.path().project({sim.pose().x, sim.pose().y}, pilot.progress_m() - 0.5,
-                                          pilot.progress_m() + 0.5);
+      const auto p =
+          pilot.path().project({sim.pose().x, sim.pose().y}, pilot.progress_m() - 0.5, pilot.progress_m() + 0.5);
       worst = std::max(worst, std::abs(p.lateral_m));
       REQUIRE_FALSE(sim.failure());
     }
@@ -131,9 +131,9 @@ TEST_CASE("without random_heading a repeat start faces along the first segment",
 TEST_CASE("clear_of_obstacles refuses walls, objects and the arena edge", "[repeat]") {
   const World world = default_world();
   CHECK(clear_of_obstacles(world, {2.5, 0.8}));
-  CHECK_FALSE(clear_of_obstacles(world, {5.1, 2.0}));   // the divider
-  CHECK_FALSE(clear_of_obstacles(world, {0.6, 2.0}));   // plant-w's footprint edge is at 0.6
-  CHECK_FALSE(clear_of_obstacles(world, {0.1, 1.0}));   // the arena edge
+  CHECK_FALSE(clear_of_obstacles(world, {5.1, 2.0}));  // the divider
+  CHECK_FALSE(clear_of_obstacles(world, {0.6, 2.0}));  // plant-w's footprint edge is at 0.6
+  CHECK_FALSE(clear_of_obstacles(world, {0.1, 1.0}));  // the arena edge
 }
 
 TEST_CASE("repeat starts are reachable: never inside a walled-in block", "[repeat]") {

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <set>
 
+#include "semvtr/core/angles.hpp"
 #include "semvtr/drone/world.hpp"
 #include "semvtr/drone/world_generator.hpp"
-#include "semvtr/core/angles.hpp"
 
 using namespace semvtr;
 
@@ -24,12 +24,18 @@ struct Sides {
 
 Sides expected_sides(WorldKind kind) {
   switch (kind) {
-    case WorldKind::room: return {8, 12, 5, 8};
-    case WorldKind::hall: return {15, 30, 10, 18};
-    case WorldKind::corridor: return {20, 40, 2, 4};
-    case WorldKind::warehouse: return {14, 24, 10, 21};
-    case WorldKind::outdoor: return {30, 60, 20, 40};
-    case WorldKind::loop: return {11, 16, 7, 10};
+    case WorldKind::room:
+      return {8, 12, 5, 8};
+    case WorldKind::hall:
+      return {15, 30, 10, 18};
+    case WorldKind::corridor:
+      return {20, 40, 2, 4};
+    case WorldKind::warehouse:
+      return {14, 24, 10, 21};
+    case WorldKind::outdoor:
+      return {30, 60, 20, 40};
+    case WorldKind::loop:
+      return {11, 16, 7, 10};
   }
   return {};
 }

@@ -89,8 +89,8 @@ TEST_CASE("an unknown built-in world lists the built-in ones", "[world]") {
 TEST_CASE("a missing key is an error naming the file and the key", "[world]") {
   json j = arena_json();
   j["vehicle"].erase("radius_m");
-  CHECK_THROWS_WITH(parse_world(j, "w.json"), Catch::Contains("w.json") && Catch::Contains("vehicle.radius_m") &&
-                                                  Catch::Contains("missing"));
+  CHECK_THROWS_WITH(parse_world(j, "w.json"),
+                    Catch::Contains("w.json") && Catch::Contains("vehicle.radius_m") && Catch::Contains("missing"));
   j = arena_json();
   j.erase("teach");
   CHECK_THROWS_WITH(parse_world(j, "w.json"), Catch::Contains("teach: missing"));

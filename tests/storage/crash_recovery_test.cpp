@@ -26,11 +26,11 @@
 
 using namespace semvtr;
 using namespace std::chrono_literals;
+using nlohmann::json;
 using semvtr::test::grid_keyframe;
 using semvtr::test::read_bytes;
 using semvtr::test::TempDir;
 using semvtr::test::write_bytes;
-using nlohmann::json;
 namespace fs = std::filesystem;
 
 namespace {
@@ -40,8 +40,7 @@ std::string read_text(const fs::path& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-template <class F>
-bool eventually(F&& f, std::chrono::milliseconds timeout) {
+template <class F> bool eventually(F&& f, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < deadline) {
     if (f()) return true;
@@ -57,8 +56,8 @@ pid_t spawn_serve(const fs::path& data, const fs::path& out_file, const fs::path
   const int out = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   const int err = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (out < 0 || err < 0 || ::dup2(out, 1) < 0 || ::dup2(err, 2) < 0) ::_exit(126);
-  ::execl(SEMVTR_BINARY, "semvtr", "serve", "--drone", "sim", "--data", data.c_str(), "--bind", "127.0.0.1",
-          "--port", "0", static_cast<char*>(nullptr));
+  ::execl(SEMVTR_BINARY, "semvtr", "serve", "--drone", "sim", "--data", data.c_str(), "--bind", "127.0.0.1", "--port",
+          "0", static_cast<char*>(nullptr));
   ::_exit(127);
 }
 
@@ -126,7 +125,8 @@ HttpAnswer http(std::uint16_t port, const std::string& method, const std::string
   std::ostringstream request;
   request << method << " " << target << " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n"
           << "Authorization: " << bearer << "\r\nContent-Type: application/json\r\nContent-Length: " << body.size()
-          << "\r\n\r\n" << body;
+          << "\r\n\r\n"
+          << body;
   const std::string bytes = request.str();
   REQUIRE(::send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(bytes.size()));
   std::string answer;
@@ -154,8 +154,8 @@ TEST_CASE("a teach killed with SIGKILL comes back finished after a restart, with
   std::size_t on_disk = 0;
   {
     ServeProcess first(data, dir.path() / "first");
-    const HttpAnswer taught = http(first.port(), "POST", "/api/teach", first.bearer(),
-                                   R"({"name": "Crash loop", "pilot": "autopilot"})");
+    const HttpAnswer taught =
+        http(first.port(), "POST", "/api/teach", first.bearer(), R"({"name": "Crash loop", "pilot": "autopilot"})");
     REQUIRE(taught.status == 201);
     id = taught.body["route"]["id"];
     REQUIRE(eventually([&] { return RouteStore(data).exists(id) && keyframes_on_disk(data, id) >= 5; }, 20s));
@@ -227,9 +227,10 @@ TEST_CASE("the server lists a damaged stretch of a route and logs it at start", 
   const HttpAnswer loaded = http(server.port(), "GET", "/api/routes/flipped", server.bearer());
   REQUIRE(loaded.status == 200);
   CHECK(loaded.body["keyframes"].size() == 2);
-  const std::string message = file.string() + ": record 1 at byte 87 fails its CRC check; 71 bytes skipped "
-                                              "(1 record lost), resynchronised at byte 158";
-  CHECK(loaded.body["damaged"] == json::array({{{"offset", 87}, {"size", 71}, {"first_record", 1},
-                                                {"records_lost", 1}, {"message", message}}}));
+  const std::string message = file.string() +
+                              ": record 1 at byte 87 fails its CRC check; 71 bytes skipped "
+                              "(1 record lost), resynchronised at byte 158";
+  CHECK(loaded.body["damaged"] ==
+        json::array({{{"offset", 87}, {"size", 71}, {"first_record", 1}, {"records_lost", 1}, {"message", message}}}));
   CHECK_THAT(server.stderr_text(), Catch::Contains("semvtr serve: damaged: " + message));
 }

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 
 #include "semvtr/storage/flight_store.hpp"
 #include "semvtr/storage/keyframe_codec.hpp"
@@ -37,8 +38,8 @@ Mission::Step repeat_step(int keyframe, std::string event) {
   r.observation = true;
   r.localized = true;
   r.keyframe = KeyframeIndex{keyframe};
-  r.match = MatchResult{true, KeyframeIndex{keyframe}, 0.97, 0.5, 0.25, std::numeric_limits<double>::infinity(),
-                        true, false, 7};
+  r.match = MatchResult{
+      true, KeyframeIndex{keyframe}, 0.97, 0.5, 0.25, std::numeric_limits<double>::infinity(), true, false, 7};
   r.event = std::move(event);
   r.control.theta_funnel = 0.01;
   r.control.explanation = {{0, keyframe, 1, 0.125, -0.5, 0.75}};
@@ -64,15 +65,14 @@ struct MemorySink : FlightSink {
   int fail_at = 0, appends = 0;
   explicit MemorySink(std::vector<std::uint8_t>* out, int fail = 0) : bytes(out), fail_at(fail) {}
   void append(const std::vector<std::uint8_t>& b) override {
-    if (fail_at > 0 && ++appends >= fail_at) throw StoreError(StoreError::Kind::io, "flight.bin: write: No space left on device");
+    if (fail_at > 0 && ++appends >= fail_at)
+      throw StoreError(StoreError::Kind::io, "flight.bin: write: No space left on device");
     bytes->insert(bytes->end(), b.begin(), b.end());
   }
   void sync() override {}
 };
 
-VehicleState full_vehicle() {
-  return {Pose{1.0 / 3, 2, 3, -0.5}, 0.25, 1.2, WorldVelocity{0.3, -0.1}};
-}
+VehicleState full_vehicle() { return {Pose{1.0 / 3, 2, 3, -0.5}, 0.25, 1.2, WorldVelocity{0.3, -0.1}}; }
 
 // A repeat flight of three ticks (localized at tick 1, lost at tick 2) and an end; `before_end`
 // (optional) receives the size before the end record.
@@ -93,7 +93,7 @@ Route two_keyframe_route() {
   route.camera = {640, 480};
   route.keyframes = {test::grid_keyframe(1, 3), test::grid_keyframe(2, 2, false)};
   route.keyframes[0].scene.objects[0].box.x1 = 1.0f / 3;  // off the keyframe file's grid
-  route.keyframes[1].odometer_m = 0.1 + 0.2;                // the matcher's prior reads it
+  route.keyframes[1].odometer_m = 0.1 + 0.2;              // the matcher's prior reads it
   for (Keyframe& k : route.keyframes) k = test::with_coco_names(k);
   return route;
 }
@@ -272,13 +272,15 @@ TEST_CASE("a flight being recorded cannot be deleted, and a finished one can") {
   FlightStore store(dir.path());
   auto recorder = store.start(repeat_header());
   const std::string id = recorder->id();
-  CHECK_THROWS_MATCHES(store.remove(id), StoreError,
-                       Catch::Predicate<StoreError>([](const StoreError& e) { return e.kind == StoreError::Kind::in_use; }));
+  CHECK_THROWS_MATCHES(store.remove(id), StoreError, Catch::Predicate<StoreError>([](const StoreError& e) {
+                         return e.kind == StoreError::Kind::in_use;
+                       }));
   recorder.reset();
   store.remove(id);
   CHECK_FALSE(std::filesystem::exists(store.path(id)));
-  CHECK_THROWS_MATCHES(store.remove(id), StoreError,
-                       Catch::Predicate<StoreError>([](const StoreError& e) { return e.kind == StoreError::Kind::not_found; }));
+  CHECK_THROWS_MATCHES(store.remove(id), StoreError, Catch::Predicate<StoreError>([](const StoreError& e) {
+                         return e.kind == StoreError::Kind::not_found;
+                       }));
   CHECK_THROWS_AS(store.remove("../x"), StoreError);
 }
 
@@ -352,6 +354,117 @@ TEST_CASE("a flight started in the same millisecond as another lists after it", 
   FlightStoreConfig none;
   none.budget_bytes = 0;
   CHECK(FlightStore(dir.path(), none).prune().front() == "20260101-000000-000-repeat");
+}
+
+}  // namespace semvtr
+
+namespace semvtr {
+namespace {
+
+Mission::Step in_state(MissionState state, bool localized) {
+  Mission::Step s = repeat_step(4, "");
+  s.state = state;
+  s.repeat->state = state;
+  s.repeat->localized = localized;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("a timeline bands the ticks by state, a repeating tick that is not localized as lost",
+          "[flights][timeline]") {
+  TempDir dir;
+  FlightStore store(dir.path());
+  const Route route = two_keyframe_route();
+  std::string id;
+  {
+    auto recorder = store.start(repeat_header(), &route);
+    id = recorder->id();
+    const std::vector<std::pair<MissionState, bool>> states = {
+        {MissionState::relocalizing, false}, {MissionState::relocalizing, false}, {MissionState::repeating, true},
+        {MissionState::repeating, true},     {MissionState::repeating, true},     {MissionState::repeating, false},
+        {MissionState::repeating, false},    {MissionState::finished, false}};
+    for (std::size_t i = 0; i < states.size(); ++i)
+      recorder->tick(10 + 0.5 * double(i), {}, full_vehicle(), in_state(states[i].first, states[i].second));
+    recorder->finish("finished", "reached the end");
+  }
+  const FlightTimeline tl = store.timeline(id);
+  CHECK(tl.ticks == 8);
+  CHECK(tl.first_s == 10);
+  CHECK(tl.last_s == 13.5);
+  const std::vector<std::tuple<std::string, std::int64_t, std::int64_t>> expected = {
+      {"relocalizing", 0, 1}, {"repeating", 2, 4}, {"lost", 5, 6}, {"finished", 7, 7}};
+  REQUIRE(tl.bands.size() == expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    CHECK(tl.bands[i].state == std::get<0>(expected[i]));
+    CHECK(tl.bands[i].from_tick == std::get<1>(expected[i]));
+    CHECK(tl.bands[i].to_tick == std::get<2>(expected[i]));
+    CHECK(tl.bands[i].from_s == 10 + 0.5 * double(std::get<1>(expected[i])));
+  }
+  REQUIRE(tl.samples.size() == 8);
+  CHECK(tl.samples[2].keyframe == 4);
+  CHECK(tl.samples[2].score == 0.5);  // repeat_step's match: velocity 0.97, score 0.5
+  CHECK(tl.samples[2].pose->x == 1.0 / 3);
+  CHECK(tl.route_path.size() == route.keyframes.size());
+}
+
+TEST_CASE("a timeline keeps at most max_samples ticks, evenly spread, the first and the last among them",
+          "[flights][timeline]") {
+  TempDir dir;
+  FlightStore store(dir.path());
+  std::string id;
+  {
+    auto recorder = store.start(repeat_header());
+    id = recorder->id();
+    for (int i = 0; i < 10; ++i) recorder->tick(i, {}, {}, repeat_step(i, ""));
+  }
+  const FlightTimeline tl = read_flight_timeline(store.path(id), 4);
+  REQUIRE(tl.samples.size() == 4);
+  for (std::size_t i = 0; i < 4; ++i) CHECK(tl.samples[i].tick == std::int64_t(3 * i));  // 9 ticks apart / 3
+}
+
+TEST_CASE("the image nearest a time is found, the earlier on a tie, and read back byte for byte",
+          "[flights][timeline]") {
+  TempDir dir;
+  FlightStore store(dir.path());
+  const std::vector<std::uint8_t> a = {0xFF, 0xD8, 1, 2, 3}, b = {0xFF, 0xD8, 4, 5};
+  std::string id;
+  {
+    auto recorder = store.start(repeat_header());
+    id = recorder->id();
+    recorder->tick(1.0, {}, {}, repeat_step(0, ""));
+    recorder->image(1.0, a);
+    recorder->tick(2.0, {}, {}, repeat_step(1, ""));
+    recorder->image(2.0, b);
+  }
+  const FlightTimeline tl = store.timeline(id);
+  REQUIRE(tl.images.size() == 2);
+  for (const auto& [t, want] :
+       std::vector<std::pair<double, double>>{{1.4, 1.0}, {1.5, 1.0}, {1.6, 2.0}, {-5, 1.0}, {9, 2.0}}) {
+    INFO(t);
+    CHECK(nearest_image(tl, t)->t_s == want);
+  }
+  CHECK(nearest_image(FlightTimeline{}, 1.0) == nullptr);
+  CHECK(store.image(id, 1.2)->jpeg == a);
+  CHECK(store.image(id, 1.9)->jpeg == b);
+  CHECK(store.image(id, 1.9)->t_s == 2.0);
+}
+
+TEST_CASE("an image place that no longer holds an image record is refused as corrupt", "[flights][timeline]") {
+  TempDir dir;
+  FlightStore store(dir.path());
+  std::string id;
+  {
+    auto recorder = store.start(repeat_header());
+    id = recorder->id();
+    recorder->tick(1.0, {}, {}, repeat_step(0, ""));
+    recorder->image(1.0, {0xFF, 0xD8});
+  }
+  FlightImageRef ref = store.timeline(id).images.at(0);
+  ref.offset = 16;  // the header record's
+  CHECK_THROWS_WITH(read_flight_image(store.path(id), ref), Catch::Contains("no whole image record at byte 16"));
+  ref.offset = 1u << 30;  // past the end
+  CHECK_THROWS_AS(read_flight_image(store.path(id), ref), StoreError);
 }
 
 }  // namespace semvtr

@@ -36,8 +36,8 @@ TEST_CASE("a keyframe is encoded little-endian in the documented layout", "[stor
   Keyframe k = one_object(Box{0, 0, 1, 1.5f}, 1.0f);
   k.timestamp_s = 1.0;
   // flags, f64 1.0, count 1, class 56, confidence 255, then (v + 2048) * 2 as u16.
-  const std::vector<std::uint8_t> expected = {0x00, 0, 0, 0, 0, 0, 0, 0xF0, 0x3F, 0x01, 0x00, 56, 0xFF,
-                                              0x00, 0x10, 0x00, 0x10, 0x02, 0x10, 0x03, 0x10};
+  const std::vector<std::uint8_t> expected = {0x00, 0,    0,    0,    0,    0,    0,    0xF0, 0x3F, 0x01, 0x00,
+                                              56,   0xFF, 0x00, 0x10, 0x00, 0x10, 0x02, 0x10, 0x03, 0x10};
   CHECK(encode_keyframe(k) == expected);
 }
 
@@ -84,14 +84,16 @@ TEST_CASE("decoded boxes are within 0.25 px and confidences within 0.5/255", "[s
   std::uniform_real_distribution<float> px(-100.0f, 4000.0f);
   std::uniform_real_distribution<float> conf(0.0f, 1.0f);
   Keyframe k;
-  for (int i = 0; i < 2000; ++i) k.scene.objects.push_back(Detection{i % 80, "", Box{px(rng), px(rng), px(rng), px(rng)}, conf(rng)});
+  for (int i = 0; i < 2000; ++i)
+    k.scene.objects.push_back(Detection{i % 80, "", Box{px(rng), px(rng), px(rng), px(rng)}, conf(rng)});
   const Keyframe back = decode(encode_keyframe(k));
   REQUIRE(back.scene.objects.size() == k.scene.objects.size());
   float worst_px = 0, worst_conf = 0;
   for (std::size_t i = 0; i < k.scene.objects.size(); ++i) {
     const Box& a = k.scene.objects[i].box;
     const Box& b = back.scene.objects[i].box;
-    worst_px = std::max({worst_px, std::abs(a.x1 - b.x1), std::abs(a.y1 - b.y1), std::abs(a.x2 - b.x2), std::abs(a.y2 - b.y2)});
+    worst_px = std::max(
+        {worst_px, std::abs(a.x1 - b.x1), std::abs(a.y1 - b.y1), std::abs(a.x2 - b.x2), std::abs(a.y2 - b.y2)});
     worst_conf = std::max(worst_conf, std::abs(k.scene.objects[i].confidence - back.scene.objects[i].confidence));
   }
   CHECK(worst_px <= 0.25f + 1e-3f);

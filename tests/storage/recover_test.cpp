@@ -57,8 +57,9 @@ TEST_CASE("a recovered route says why and when in its metadata", "[storage][reco
   interrupted(store, "cut", 4);
   store.recover();
   const nlohmann::json recovered = store.manifest("cut").metadata.at("recovered");
-  CHECK(recovered.at("reason") == "the teach was interrupted (the process ended before the route was finished); "
-                                  "4 keyframes recovered from keyframes.bin");
+  CHECK(recovered.at("reason") ==
+        "the teach was interrupted (the process ended before the route was finished); "
+        "4 keyframes recovered from keyframes.bin");
   const std::string at = recovered.at("at");
   REQUIRE(at.size() == 24);
   CHECK(at[10] == 'T');
@@ -169,10 +170,10 @@ TEST_CASE("recover reports damaged routes and leaves them", "[storage][recover]"
   std::sort(report.damaged.begin(), report.damaged.end());
   REQUIRE(report.damaged.size() == 3);
   CHECK_THAT(report.damaged[0], Catch::Contains("routes/broken/manifest.json") && Catch::Contains("not valid JSON"));
-  CHECK_THAT(report.damaged[1], Catch::Contains("routes/flipped/keyframes.bin: record 1") &&
-                                    Catch::Contains("resynchronised"));
-  CHECK_THAT(report.damaged[2], Catch::Contains("routes/headless/keyframes.bin") &&
-                                    Catch::Contains("not a semvtr keyframe file"));
+  CHECK_THAT(report.damaged[1],
+             Catch::Contains("routes/flipped/keyframes.bin: record 1") && Catch::Contains("resynchronised"));
+  CHECK_THAT(report.damaged[2],
+             Catch::Contains("routes/headless/keyframes.bin") && Catch::Contains("not a semvtr keyframe file"));
   CHECK_FALSE(store.manifest("headless").complete);
   CHECK(read_bytes(file) == bytes);
 }

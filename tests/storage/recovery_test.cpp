@@ -67,13 +67,15 @@ TEST_CASE("a keyframe file truncated at any offset keeps every whole record", "[
   REQUIRE(r.bytes.size() == r.record_starts.back());
   for (std::size_t length = 0; length < r.bytes.size(); ++length) {
     INFO("truncated to " << length << " bytes");
-    write_bytes(r.file, std::vector<std::uint8_t>(r.bytes.begin(), r.bytes.begin() + static_cast<std::ptrdiff_t>(length)));
+    write_bytes(r.file,
+                std::vector<std::uint8_t>(r.bytes.begin(), r.bytes.begin() + static_cast<std::ptrdiff_t>(length)));
     const LoadedRoute loaded = r.store.load("r");
     const std::size_t whole = r.whole_records(length);
     CHECK(loaded.route.keyframes.size() == whole);
     const bool on_boundary = length >= kKeyframeFileHeaderSize && length == r.record_starts[whole];
     CHECK(loaded.torn_tail.has_value() == !on_boundary);
-    const std::int64_t expected_offset = length < kKeyframeFileHeaderSize ? 0 : static_cast<std::int64_t>(r.record_starts[whole]);
+    const std::int64_t expected_offset =
+        length < kKeyframeFileHeaderSize ? 0 : static_cast<std::int64_t>(r.record_starts[whole]);
     CHECK(loaded.torn_offset == (on_boundary ? -1 : expected_offset));
     if (loaded.torn_tail) CHECK_THAT(*loaded.torn_tail, Catch::Contains("keyframes.bin"));
   }
@@ -85,14 +87,15 @@ TEST_CASE("the torn tail message names the record, its offset and what was dropp
   const LoadedRoute loaded = r.store.load("r");
   REQUIRE(loaded.torn_tail.has_value());
   const std::string at = "record 2 at byte " + std::to_string(r.record_starts[2]);
-  CHECK_THAT(*loaded.torn_tail, Catch::Contains(at) && Catch::Contains("truncated") && Catch::Contains("2 keyframes kept"));
+  CHECK_THAT(*loaded.torn_tail,
+             Catch::Contains(at) && Catch::Contains("truncated") && Catch::Contains("2 keyframes kept"));
 }
 
 TEST_CASE("garbage after the last record is reported as a torn tail at its offset", "[storage][recovery]") {
   SmallRoute r;
-  for (const std::vector<std::uint8_t>& garbage : {std::vector<std::uint8_t>{0xDE, 0xAD, 0xBE},
-                                                  std::vector<std::uint8_t>(64, 0x00),
-                                                  std::vector<std::uint8_t>(300, 0xFF)}) {
+  for (const std::vector<std::uint8_t>& garbage :
+       {std::vector<std::uint8_t>{0xDE, 0xAD, 0xBE}, std::vector<std::uint8_t>(64, 0x00),
+        std::vector<std::uint8_t>(300, 0xFF)}) {
     std::vector<std::uint8_t> bytes = r.bytes;
     bytes.insert(bytes.end(), garbage.begin(), garbage.end());
     write_bytes(r.file, bytes);
@@ -156,8 +159,9 @@ TEST_CASE("a damaged record in the middle is reported with its offset, size and 
   CHECK(d.size == 81);
   CHECK(d.first_record == 1);
   CHECK(d.records_lost == 1);
-  CHECK(d.message == r.file.string() + ": record 1 at byte 67 fails its CRC check; 81 bytes skipped "
-                                       "(1 record lost), resynchronised at byte 148");
+  CHECK(d.message == r.file.string() +
+                         ": record 1 at byte 67 fails its CRC check; 81 bytes skipped "
+                         "(1 record lost), resynchronised at byte 148");
 }
 
 TEST_CASE("a zeroed stretch across several records is skipped to the next whole record", "[storage][recovery]") {
@@ -189,7 +193,7 @@ TEST_CASE("the loader does not resynchronise on a stray record whose CRC verifie
   SmallRoute r;
   // A record with a NaN timestamp and a CRC made to match, after 3 junk bytes, before record 1.
   std::vector<std::uint8_t> stray = encode_record(grid_keyframe(5, 2));
-  const std::uint8_t nan[8] = {0, 0, 0, 0, 0, 0, 0xF8, 0x7F};  // quiet NaN, little-endian
+  const std::uint8_t nan[8] = {0, 0, 0, 0, 0, 0, 0xF8, 0x7F};                        // quiet NaN, little-endian
   std::copy(std::begin(nan), std::end(nan), stray.begin() + kRecordHeaderSize + 1);  // the timestamp
   const std::uint32_t crc = crc32(stray.data() + kRecordHeaderSize, stray.size() - kRecordHeaderSize);
   for (int i = 0; i < 4; ++i) stray[4 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(crc >> (8 * i));
@@ -208,7 +212,7 @@ TEST_CASE("damage with no whole record after it is a torn tail that says so", "[
   SmallRoute r;
   std::vector<std::uint8_t> bytes(r.bytes.begin(), r.bytes.begin() + static_cast<std::ptrdiff_t>(r.record_starts[2]));
   bytes[r.record_starts[1] + kRecordHeaderSize + 2] ^= 0x40;  // record 1, now the last
-  bytes.insert(bytes.end(), 30, 0xAB);  // then junk
+  bytes.insert(bytes.end(), 30, 0xAB);                        // then junk
   write_bytes(r.file, bytes);
   const LoadedRoute loaded = r.store.load("r");
   CHECK(loaded.route.keyframes.size() == 1);

@@ -178,18 +178,27 @@ TEST_CASE("route ids follow the rules", "[storage][id]") {
   CHECK(is_valid_route_id("lab-loop_2.v1"));
   CHECK(is_valid_route_id("a.b-"));
   CHECK(is_valid_route_id(std::string(64, 'a')));
-  const std::vector<std::string> bad_ids = {"", "..", ".", ".hidden", "a/b", "/abs", "a\\b", "sp ace",
-                                           "caf\xc3\xa9", std::string(65, 'a'), std::string("nul\0x", 5),
-                                           "a..b", "x.."};
-  for (const std::string& bad : bad_ids)
-    CHECK_FALSE(is_valid_route_id(bad));
+  const std::vector<std::string> bad_ids = {"",
+                                            "..",
+                                            ".",
+                                            ".hidden",
+                                            "a/b",
+                                            "/abs",
+                                            "a\\b",
+                                            "sp ace",
+                                            "caf\xc3\xa9",
+                                            std::string(65, 'a'),
+                                            std::string("nul\0x", 5),
+                                            "a..b",
+                                            "x.."};
+  for (const std::string& bad : bad_ids) CHECK_FALSE(is_valid_route_id(bad));
 }
 
 TEST_CASE("every operation refuses a bad id with bad_id", "[storage][id]") {
   TempDir dir;
   RouteStore store(dir.path());
-  const auto bad_ids = {std::string(".."), std::string("a/b"), std::string(""), std::string(65, 'x'),
-                        std::string(".hidden"), std::string("../../etc")};
+  const auto bad_ids = {std::string(".."),    std::string("a/b"),     std::string(""),
+                        std::string(65, 'x'), std::string(".hidden"), std::string("../../etc")};
   for (const std::string& id : bad_ids) {
     INFO("id: " << id);
     CHECK(error_kind([&] { store.create(id, "n", kCamera, nlohmann::json::object()); }) == StoreError::Kind::bad_id);
@@ -241,8 +250,8 @@ TEST_CASE("creating and saving leave no temporary files behind", "[storage]") {
   std::set<std::string> names;
   for (const auto& e : fs::recursive_directory_iterator(dir.path() / "routes"))
     names.insert(fs::relative(e.path(), dir.path() / "routes").string());
-  CHECK(names == std::set<std::string>{"a", "a/manifest.json", "a/keyframes.bin", "b", "b/manifest.json",
-                                       "b/keyframes.bin"});
+  CHECK(names ==
+        std::set<std::string>{"a", "a/manifest.json", "a/keyframes.bin", "b", "b/manifest.json", "b/keyframes.bin"});
 }
 
 TEST_CASE("list returns every route sorted by creation time", "[storage]") {

@@ -186,6 +186,73 @@ export function defineTests(h, { mock }) {
     });
   }
 
+  h.test('an opened repeat shows its change report: the counts of the REST answer, the stretches drawn', async (ctx) => {
+    const page = ctx.page;
+    await page.click('#btn-flights-refresh');
+    await page.waitForSelector('#flights-body tr[data-flight]', { timeout: 10000 });
+    const repeat = await page.$$eval('#flights-body tr[data-flight]', (trs) =>
+      trs.filter((tr) => !tr.classList.contains('active') && tr.cells[0].textContent.startsWith('repeat')).map((tr) => tr.dataset.flight)[0]);
+    assert(repeat, 'no finished repeat listed');
+    await page.click(`#flights-body tr[data-flight="${repeat}"] button:has-text("open")`);
+    await waitFor('the change report', async () => /localized ticks/.test(await page.textContent('#changes-state')), { timeout: 20000 });
+    const answer = await (await fetch(`${ctx.target.base}/api/flights/${repeat}/changes`,
+      { headers: { Authorization: `Bearer ${ctx.target.tokens.operator}` } })).json();
+    for (const key of ['as_taught', 'displaced', 'missing', 'not_viewed', 'new']) {
+      const shown = Number(await page.textContent(`[data-testid="changes-${key}"] b`));
+      assert(shown === answer.counts[key], `${key}: the panel shows ${shown}, the server says ${answer.counts[key]}`);
+    }
+    const thumbs = await page.$$('#changes-strip img[data-k]');
+    assert(thumbs.length === answer.stretches.length, `${thumbs.length} strip thumbnails for ${answer.stretches.length} stretches`);
+    const bar = await pixelStats(page, '#changes-bar');
+    assert(bar.colours >= 2, `the stretch bar is blank: ${JSON.stringify(bar)}`);
+    await page.locator('#changes').scrollIntoViewIfNeeded();
+    await screenshot(ctx, page, 'change-report');
+    assert(page.errors.length === 0, `console errors: ${page.errors.join('; ')}`);
+  });
+
+  h.test('an opened flight plays back: its state bands drawn, the scrubber moves the camera frame, play advances it', async (ctx) => {
+    const page = ctx.page;
+    await page.click('#btn-flights-refresh');
+    await page.waitForSelector('#flights-body tr[data-flight]', { timeout: 10000 });
+    const id = await page.$$eval('#flights-body tr[data-flight]', (trs) => trs.filter((tr) => !tr.classList.contains('active'))
+      .sort((a, b) => parseFloat(b.cells[2].textContent) - parseFloat(a.cells[2].textContent)).map((tr) => tr.dataset.flight)[0]);
+    assert(id, 'no finished flight listed');
+    await page.click(`#flights-body tr[data-flight="${id}"] button:has-text("open")`);
+    const frame = async () => {
+      const stats = await pixelStats(page, '#fr-image');
+      return stats.width > 0 && stats.colours > 8 && stats.spread > 30 ? { src: await page.getAttribute('#fr-image', 'src'), stats } : null;
+    };
+    const first = await waitFor('the first recorded frame', frame, { timeout: 20000 });
+    const overlayClear = await page.$eval('#fr-boxes', (c) => getComputedStyle(c).backgroundColor === 'rgba(0, 0, 0, 0)');
+    assert(overlayClear, 'the boxes overlay has a background: it hides the frame');
+    const bands = await pixelStats(page, '#fr-bands');
+    assert(bands.colours >= 2, `the state bands are blank: ${JSON.stringify(bands)}`);
+    const [min, max] = await page.$eval('#fr-scrub', (s) => [Number(s.min), Number(s.max)]);
+    assert(max - min >= 1.5, `flight ${id} is too short to scrub: ${min} .. ${max} s`);
+    const scrubTo = (t) => page.$eval('#fr-scrub', (s, v) => { s.value = String(v); s.dispatchEvent(new Event('input')); }, t);
+    await scrubTo(min + 0.8 * (max - min));
+    const moved = await waitFor('another recorded frame', async () => {
+      const f = await frame();
+      return f && f.src !== first.src ? f : null;
+    }, { timeout: 10000 });
+    assert(/[?&]t=/.test(moved.src), `the frame is not a flight image: ${moved.src}`);
+    await waitFor('the match shown', async () => (await page.textContent('#fr-match')) !== '—', { timeout: 10000 });
+    await scrubTo(min);
+    await page.selectOption('#fr-speed', '8');
+    await page.click('#fr-play');
+    const goal = min + Math.min(1, 0.5 * (max - min));
+    await waitFor('play to advance the scrubber', async () => Number(await page.inputValue('#fr-scrub')) >= goal, { timeout: 10000 });
+    // Paused in the page itself (it may have reached the end and paused meanwhile).
+    const label = await page.$eval('#fr-play', (b) => { if (b.textContent === 'pause') b.click(); return b.textContent; });
+    assert(label === 'play', `play did not pause: the button says ${label}`);
+    const paused = Number(await page.inputValue('#fr-scrub'));
+    await page.waitForTimeout(400);
+    assert(Number(await page.inputValue('#fr-scrub')) === paused, 'the scrubber moved while paused');
+    await page.locator('#flight-replay').scrollIntoViewIfNeeded();
+    await screenshot(ctx, page, 'flight-replay');
+    assert(page.errors.length === 0, `console errors: ${page.errors.join('; ')}`);
+  });
+
   h.test('the flights panel lists the recorded flights, opens one and deletes one', async (ctx) => {
     const page = ctx.page;
     await page.click('#btn-flights-refresh');

@@ -44,7 +44,6 @@ function pathPoint(pts, s) {  // the point at arc length s along a polyline, and
   }
   return { x: pts[0][0], y: pts[0][1], yaw: 0, done: true };
 }
-const pathLength = (pts) => pts.slice(1).reduce((a, p, i) => a + Math.hypot(p[0] - pts[i][0], p[1] - pts[i][1]), 0);
 
 // Fake detections: each world object in front of the drone becomes a box.
 function detect(pose) {
@@ -148,6 +147,23 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
       duration_s: 51.5, ticks: 772, outcome: 'finished', recording: false, bytes: 560000, reason: 'reached the end', images: 52,
       relocalized: [{ tick: 31, t_s: 2.1, keyframe: 4 }], lost: [{ tick: 400, t_s: 26.7, keyframe: 88 }], problems: [] },
   ];
+  // GET /api/flights/{id}/changes of a mock repeat: 100 keyframes, a chair as taught, a bottle
+  // displaced, a cup missing, a new tv; two stretches.
+  const MOCK_CHANGES = (f) => ({
+    id: f.id, route_id: f.route_id, route_name: f.route_name, outcome: f.outcome, keyframes: 100, ticks: 120, ignored_ticks: 0,
+    counts: { as_taught: 1, displaced: 1, missing: 1, not_viewed: 0, new: 1 },
+    objects: [
+      { id: 0, class: 'chair', class_id: 56, keyframes: [0, 60], seen_in_keyframes: 58, keyframe: 30, box: [10, 10, 50, 60], change: 'as_taught', expected: 70, as_taught: 65, displaced: 1, offset: 0.7, scale: 1 },
+      { id: 1, class: 'bottle', class_id: 39, keyframes: [20, 70], seen_in_keyframes: 45, keyframe: 45, box: [100, 10, 120, 60], change: 'displaced', expected: 60, as_taught: 5, displaced: 40, offset: 1.8, scale: 1.1 },
+      { id: 2, class: 'cup', class_id: 41, keyframes: [50, 99], seen_in_keyframes: 48, keyframe: 75, box: [200, 10, 230, 40], change: 'missing', expected: 55, as_taught: 1, displaced: 0, offset: 0, scale: 1 },
+    ],
+    new_objects: [{ class: 'tv', class_id: 62, keyframes: [60, 80], ticks: 22, box: [250, 50, 300, 90] }],
+    stretches: [
+      { keyframes: [0, 49], ticks: 60, as_taught: 1, displaced: 1, missing: 0, not_viewed: 0, new: 0, objects: [0, 1] },
+      { keyframes: [50, 99], ticks: 60, as_taught: 1, displaced: 1, missing: 1, not_viewed: 0, new: 1, objects: [0, 1, 2] },
+    ],
+    path: Array.from({ length: 100 }, (_, k) => [1 + k * 0.05, 1]), problems: [],
+  });
   const sim = {
     mission: { state: 'idle', reason: '', pilot: 'none', starting: null, route: null, keyframe: null, score: null, localized: false, progress: null, elapsed_s: null },
     drone: { description: 'simulator (mock sfu-arena)', simulator: true, flying_state: 'landed', battery_percent: 97,
@@ -183,7 +199,7 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
   const active = () => ['teaching', 'relocalizing', 'repeating'].includes(sim.mission.state);
 
   function slug(name) {
-    let base = name.toLowerCase().replace(/[^a-z0-9_.-]+/g, '-').replace(/^[-.]+|-+$/g, '').slice(0, 56) || 'route';
+    const base = name.toLowerCase().replace(/[^a-z0-9_.-]+/g, '-').replace(/^[-.]+|-+$/g, '').slice(0, 56) || 'route';
     let id = base, i = 2;
     while (routes.has(id)) id = `${base}-${i++}`;
     return id;
@@ -320,6 +336,33 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
   }
   const fail = (res, code, c, message) => send(res, code, { error: { code: c, message } });
 
+  // A mock flight's recorded ticks (15 Hz from t 0), timeline and camera images (1 Hz): the
+  // repeat relocalizes, repeats, is lost for a while and finishes; the trail a loop.
+  const HZ = 15;
+  const mockBands = (f) => (f.kind === 'teach' ? [['teaching', 0, f.ticks - 1]]
+    : [['relocalizing', 0, 30], ['repeating', 31, 399], ['lost', 400, 449], ['repeating', 450, f.ticks - 2], ['finished', f.ticks - 1, f.ticks - 1]]);
+  const stateAt = (f, i) => mockBands(f).find(([, a, b]) => i >= a && i <= b)[0];
+  const mockPose = (t) => ({ x: 4 + 2 * Math.cos(t / 8), y: 3 + 2 * Math.sin(t / 8) });
+  const mockDetections = (t) => [{ class_id: 56, class: 'chair', confidence: 0.8, box: [200 + 10 * (t % 20), 150, 330 + 10 * (t % 20), 380] }];
+  const mockTick = (f, i) => {
+    const t = i / HZ, state = stateAt(f, i), k = Math.min(99, Math.floor(i / f.ticks * 100));
+    const rep = f.kind === 'repeat' && state !== 'relocalizing';
+    return { index: i, t_s: t, state: state === 'lost' ? 'repeating' : state, command: { forward: 0, lateral: 0, vertical: 0, yaw_rate: 0 },
+      vehicle: { pose: { ...mockPose(t), z: 1.5, yaw: 0 } }, detections: mockDetections(t),
+      ...(f.kind === 'repeat' ? { localized: state === 'repeating', observation: true, keyframe: rep ? k : null,
+        match: rep ? { index: k, score: state === 'lost' ? 0.2 : 0.7, velocity: 1, margin: 1.5, localized: state !== 'lost' } : null, explanation: [] } : {}) };
+  };
+  const mockTimeline = (f) => {
+    const ticks = Array.from({ length: f.ticks }, (_, i) => mockTick(f, i));
+    return { id: f.id, kind: f.kind, route_id: f.route_id, recording: false, camera: CAM, ticks: f.ticks, from_s: 0, to_s: (f.ticks - 1) / HZ,
+      bands: mockBands(f).map(([state, a, b]) => ({ state, from_tick: a, to_tick: b, from_s: a / HZ, to_s: b / HZ })),
+      samples: { tick: ticks.map((k) => k.index), t_s: ticks.map((k) => k.t_s), keyframe: ticks.map((k) => k.keyframe ?? null),
+        score: ticks.map((k) => k.match?.score ?? null), localized: ticks.map((k) => Boolean(k.localized)),
+        x: ticks.map((k) => k.vehicle.pose.x), y: ticks.map((k) => k.vehicle.pose.y) },
+      images: Array.from({ length: Math.floor((f.ticks - 1) / HZ) + 1 }, (_, i) => i),
+      path: f.kind === 'repeat' ? Array.from({ length: 100 }, (_, i) => [mockPose(i / 2).x, mockPose(i / 2).y]) : [], problems: [] };
+  };
+
   function api(req, res, url, body) {
     const role = roleOf(req);
     if (!role) return fail(res, 401, 'unauthorized', 'no token or an unknown token');
@@ -332,6 +375,38 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
     if (M === 'GET' && p === '/api/config') return send(res, 200, { matcher: {}, controller: {} });
     if (M === 'GET' && p === '/api/routes') return send(res, 200, { routes: [...routes.values()].map(manifest) });
     if (M === 'GET' && p === '/api/flights') return send(res, 200, { flights: flights.map(({ reason, images, relocalized, lost, problems, ...row }) => row) });
+    if (M === 'GET' && (m = /^\/api\/flights\/([A-Za-z0-9_.-]+)\/changes$/.exec(p))) {
+      const f = flights.find((x) => x.id === m[1]);
+      if (!f) return fail(res, 404, 'not_found', `no flight ${m[1]}`);
+      if (f.kind !== 'repeat') return fail(res, 422, 'unreadable', `${m[1]}.flight is a teach: a change report needs a repeat`);
+      return send(res, 200, MOCK_CHANGES(f));
+    }
+    if (M === 'GET' && (m = /^\/api\/routes\/([A-Za-z0-9_.-]+)\/changes$/.exec(p))) {
+      const repeats = flights.filter((x) => x.kind === 'repeat' && x.route_id === m[1]);
+      if (!repeats.length) return fail(res, 404, 'not_found', `no route ${m[1]} and no repeat of it`);
+      const objects = MOCK_CHANGES(repeats[0]).objects.map((o) => ({ id: o.id, class: o.class, keyframes: o.keyframes, viewed: repeats.length,
+        missing: o.change === 'missing' ? repeats.length : 0, displaced: o.change === 'displaced' ? repeats.length : 0,
+        as_taught: o.change === 'as_taught' ? repeats.length : 0, flagged: o.change === 'missing' && repeats.length >= 2, relied_on_by: [] }));
+      return send(res, 200, { route_id: m[1], repeats: repeats.length, flagged: objects.filter((o) => o.flagged).map((o) => o.id), objects,
+        repeats_read: repeats.map((x) => ({ id: x.id, ticks: 120, counts: MOCK_CHANGES(x).counts, problems: [] })), skipped: [], path: [] });
+    }
+    if (M === 'GET' && (m = /^\/api\/flights\/([A-Za-z0-9_.-]+)\/(timeline|ticks|image)$/.exec(p))) {
+      const f = flights.find((x) => x.id === m[1]);
+      if (!f) return fail(res, 404, 'not_found', `no flight ${m[1]}`);
+      if (m[2] === 'timeline') return send(res, 200, mockTimeline(f));
+      if (m[2] === 'ticks') {
+        const from = Number(url.searchParams.get('from') ?? 0), to = Math.min(Number(url.searchParams.get('to') ?? from + 500), from + 500, f.ticks);
+        const ticks = [];
+        for (let i = from; i < to; i += 1) ticks.push(mockTick(f, i));
+        return send(res, 200, { id: f.id, from, to, ticks, next: null });
+      }
+      const t = Number(url.searchParams.get('t'));
+      if (!url.searchParams.get('t') || !Number.isFinite(t)) return fail(res, 400, 'bad_request', 't: expected seconds (a number)');
+      if (t < -0.01 || t > (f.ticks - 1) / HZ + 0.01) return fail(res, 400, 'bad_request', `t: ${t} s is outside the flight`);
+      const at = Math.round(t);
+      res.setHeader('X-Image-Time', String(at));
+      return send(res, 200, renderFrame(mockDetections(at).map((d) => ({ ...d, class_name: d.class })), at), 'image/jpeg');
+    }
     if ((m = /^\/api\/flights\/([A-Za-z0-9_.-]+)$/.exec(p))) {
       const at = flights.findIndex((f) => f.id === m[1]);
       if (at < 0) return fail(res, 404, 'not_found', `no flight ${m[1]}`);

@@ -14,6 +14,8 @@ import { RoutesView } from './views/routes.js';
 import { FlightsView } from './views/flights.js';
 import { LogView } from './views/log.js';
 import { AuditView } from './audit.js';
+import { ChangesView } from './changes.js';
+import { FlightReplay } from './replay.js';
 
 const conn = new Connection();
 const store = new Store();
@@ -30,7 +32,9 @@ const routes = new RoutesView(conn, store, log, {
   onRepeat: (id) => { controls.selectRoute(id); $('repeat-form').requestSubmit(); },
   onOpen: (route) => { if (!store.mission?.route || store.missionState === 'idle') map.setRoute(route); audit.show(route); },
 });
-const flights = new FlightsView(conn, store, log);
+const changes = new ChangesView(conn, log, { map, container: $('flight-detail') });
+const replay = new FlightReplay(conn, log, { map, container: $('flight-detail') });
+const flights = new FlightsView(conn, store, log, { changes, replay });
 
 let lastListRefresh = 0;
 let noToken = false;  // then the banner keeps saying so instead of "reconnecting"

@@ -19,8 +19,7 @@ export async function repeatWithAudit(conn, id, ask = (text) => window.confirm(t
     }
     return conn.repeat(id, { confirmAudit: true });
   };
-  let audit = null;
-  try { audit = await conn.routeAudit(id); } catch { audit = null; }  // then the server's check decides
+  const audit = await conn.routeAudit(id).catch(() => null);  // none: the server's check decides
   if (audit?.worst === 'severe') return confirmed(audit);
   try {
     return await conn.repeat(id, { confirmAudit: false });

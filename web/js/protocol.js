@@ -49,7 +49,7 @@ export class Connection extends EventTarget {
       throw new ApiError(0, 'network', `server unreachable (${method} ${path})`);
     }
     const text = await res.text();
-    let json = null;
+    let json;
     try { json = text ? JSON.parse(text) : null; } catch { json = null; }
     if (!res.ok) {
       const err = json && json.error ? json.error : { code: String(res.status), message: text };
@@ -75,6 +75,10 @@ export class Connection extends EventTarget {
   routeAudit(id) { return this.request('GET', `/api/routes/${encodeURIComponent(id)}/audit`); }
   flights() { return this.request('GET', '/api/flights').then((r) => r.flights); }
   flight(id) { return this.request('GET', `/api/flights/${encodeURIComponent(id)}`); }
+  flightTimeline(id) { return this.request('GET', `/api/flights/${encodeURIComponent(id)}/timeline`); }
+  flightTicks(id, from, to) { return this.request('GET', `/api/flights/${encodeURIComponent(id)}/ticks?from=${from}&to=${to}`); }
+  flightChanges(id) { return this.request('GET', `/api/flights/${encodeURIComponent(id)}/changes`); }
+  routeChanges(id) { return this.request('GET', `/api/routes/${encodeURIComponent(id)}/changes`); }
   deleteFlight(id) { return this.request('DELETE', `/api/flights/${encodeURIComponent(id)}`); }
   stop() { return this.request('POST', '/api/stop', {}); }
   takeoff() { return this.request('POST', '/api/drone/takeoff', {}); }
@@ -94,6 +98,8 @@ export class Connection extends EventTarget {
   thumbnailUrl(id, k) {
     return `${this.base}/api/routes/${encodeURIComponent(id)}/keyframes/${k}/thumbnail.jpg`;
   }
+  // The flight's camera JPEG recorded nearest t (seconds on its ticks' clock).
+  flightImageUrl(id, t) { return `${this.base}/api/flights/${encodeURIComponent(id)}/image?t=${t}`; }
   resolve(path) { return this.base + path; }
 
   // ---- WebSocket stream -----------------------------------------------------------------

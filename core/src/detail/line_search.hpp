@@ -2,8 +2,8 @@
 // The SeqSLAM line search over sparse score columns: for each end keyframe i and velocity v,
 // the mean of D along the line through (i, now) with slope v keyframes per observation.
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -44,11 +44,15 @@ std::pair<int, int> excluded_ends(int best, double best_score, int lo, int hi, c
   if (config.plateau_radius > 0 && best_score > 0) {
     const double threshold = best_score * config.plateau_fraction;
     for (int e = best + 1, miss = 0; e < std::min(hi, best + config.plateau_radius + 1); ++e)
-      if (score(e) >= threshold) last = e, miss = 0;
-      else if (++miss > config.plateau_gap) break;
+      if (score(e) >= threshold)
+        last = e, miss = 0;
+      else if (++miss > config.plateau_gap)
+        break;
     for (int e = best - 1, miss = 0; e >= std::max(lo, best - config.plateau_radius); --e)
-      if (score(e) >= threshold) first = e, miss = 0;
-      else if (++miss > config.plateau_gap) break;
+      if (score(e) >= threshold)
+        first = e, miss = 0;
+      else if (++miss > config.plateau_gap)
+        break;
   }
   return {std::min(first, best - config.exclusion_radius), std::max(last, best + config.exclusion_radius)};
 }
@@ -59,8 +63,7 @@ class LineSearch {
   // Rows [lo, hi) that a search over ends [lo_end, hi_end) reads in the column `age` back.
   std::pair<int, int> rows_read(int lo_end, int hi_end, int age) const;
   // columns oldest first; every column covers what it is read at.
-  MatchResult best(const std::vector<const SparseColumn*>& columns, int lo, int hi,
-                   const PriorBand& band);
+  MatchResult best(const std::vector<const SparseColumn*>& columns, int lo, int hi, const PriorBand& band);
 
   // The best line of one end.
   struct Candidate {
@@ -73,9 +76,7 @@ class LineSearch {
   static constexpr int kTile = 256;
   void extend_shifts(int observations);
   void start_cursors(const std::vector<const SparseColumn*>& columns, int lo, int hi);
-  std::size_t at(int v, int end, int e0) const {
-    return static_cast<std::size_t>(v * stride_ + margin_ + end - e0);
-  }
+  std::size_t at(int v, int end, int e0) const { return static_cast<std::size_t>(v * stride_ + margin_ + end - e0); }
   bool accumulate(const std::vector<const SparseColumn*>& columns, int e0, int e1);
   void tile_top(int e0);
   bool flat(int e0, int e1, int n, const PriorBand& band) const;
@@ -86,8 +87,7 @@ class LineSearch {
   Candidate whole_candidate(int end, int e0, int n) const;
   void score_tile(const std::vector<const SparseColumn*>& columns, std::size_t t, int lo, int hi,
                   const PriorBand& band);
-  double outside(const std::vector<const SparseColumn*>& columns, int lo, int hi,
-                 const PriorBand& band);
+  double outside(const std::vector<const SparseColumn*>& columns, int lo, int hi, const PriorBand& band);
 
   MatcherConfig config_;
   int keyframes_ = 0;
@@ -98,10 +98,10 @@ class LineSearch {
   int margin_ = 0, stride_ = kTile;
   std::vector<std::vector<int>> offset_;  // [age][v]: v * stride_ + shift_[age][v]
   std::vector<float> acc_;
-  std::vector<float> top_;               // [end - e0]: the end's largest line sum
-  std::vector<std::size_t> cursor_;      // [age]: the column's first cell not behind the tile
-  std::vector<double> score_;            // [end]: the end's best score after the prior, 0 if none
-  std::vector<int> tile_v_;              // [end - e0]: its velocity, -1 if to be found from top_
+  std::vector<float> top_;           // [end - e0]: the end's largest line sum
+  std::vector<std::size_t> cursor_;  // [age]: the column's first cell not behind the tile
+  std::vector<double> score_;        // [end]: the end's best score after the prior, 0 if none
+  std::vector<int> tile_v_;          // [end - e0]: its velocity, -1 if to be found from top_
   // Per tile, [(e0 - lo) / kTile]: its largest score, and whether score_ holds its ends.
   enum class Tile : char { empty, flat, scored };
   std::vector<double> tile_max_;
@@ -110,7 +110,7 @@ class LineSearch {
 };
 
 // Every line summed cell by cell: the reference the fast search must agree with.
-MatchResult brute_force_lines(const std::vector<SparseColumn>& columns, int keyframes,
-                              const MatcherConfig& config, const PriorBand& band);
+MatchResult brute_force_lines(const std::vector<SparseColumn>& columns, int keyframes, const MatcherConfig& config,
+                              const PriorBand& band);
 
 }  // namespace semvtr::detail

@@ -17,8 +17,14 @@ struct SparseColumn {
   std::vector<std::int32_t> index;  // ascending keyframe indices
   std::vector<float> score;         // S_I, > 0
   int lo = 0, hi = 0;               // coverage: keyframes that were scored
+  // Per entry, the scene that scored it (ExperienceIndex): 0 the teach, e + 1 the route's
+  // experience e. Empty when every entry is the teach's.
+  std::vector<std::int16_t> source;
   bool covers(int a, int b) const { return lo <= a && b <= hi; }
-  float at(int k) const;            // 0 when absent or outside coverage
+  float at(int k) const;  // 0 when absent or outside coverage
+  // The experience that scored keyframe k (an index into Route::experiences), -1 for the teach
+  // or when k is absent.
+  int experience_at(int k) const;
 };
 
 class SceneIndex {

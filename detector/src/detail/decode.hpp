@@ -33,14 +33,12 @@ struct Candidate {
 
 // SSD outputs: `encodings` [anchors x 4] and `scores` [anchors x columns] with column 0 the
 // background; each anchor's best class c >= 1 becomes label c - 1 when its score >= threshold.
-std::vector<Candidate> decode_ssd(const float* encodings, const float* scores,
-                                  const std::vector<Anchor>& anchors, int columns,
-                                  float threshold);
+std::vector<Candidate> decode_ssd(const float* encodings, const float* scores, const std::vector<Anchor>& anchors,
+                                  int columns, float threshold);
 
 // OpenCV's Darknet region/yolo layer rows: centre x, centre y, w, h (normalised),
 // objectness, then one score per class (already times objectness). Best class per row.
-std::vector<Candidate> decode_yolo_rows(const float* rows, int count, int columns,
-                                        float threshold);
+std::vector<Candidate> decode_yolo_rows(const float* rows, int count, int columns, float threshold);
 
 // One level of a NanoDet (GFL) head: a grid of `columns` x `rows` cells, `stride` input pixels
 // apart, cell (c, r) centred at ((c + 0.5) * stride, (r + 0.5) * stride). Row-major per cell:
@@ -58,15 +56,14 @@ float distribution_mean(const float* logits, int bins);
 // Every class of a cell whose score >= threshold becomes a candidate (as in GFL's multi-class
 // NMS: a cell may be a horse and a cow, NMS is per class); the box is the cell centre minus /
 // plus the expected distances (times the stride), normalised by the input size.
-std::vector<Candidate> decode_gfl(const GflLevel& level, int classes, int bins, int input_width,
-                                  int input_height, float threshold);
+std::vector<Candidate> decode_gfl(const GflLevel& level, int classes, int bins, int input_width, int input_height,
+                                  float threshold);
 
 float iou(const Box& a, const Box& b);
 
 // Greedy non-maximum suppression within each class: strongest first, a box overlapping a kept
 // box of its class by more than `max_iou` is dropped. At most `max_keep`, strongest first.
-std::vector<Detection> class_aware_nms(std::vector<Detection> detections, float max_iou,
-                                       int max_keep);
+std::vector<Detection> class_aware_nms(std::vector<Detection> detections, float max_iou, int max_keep);
 
 // What to keep of the candidates and how they map to the frame.
 struct Finishing {

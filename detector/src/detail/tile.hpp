@@ -29,7 +29,7 @@ std::vector<PixelRect> tile_row(int frame_width, int frame_height, int side, int
 // (another name for the same object), of its class lying mostly inside it. Strongest first, at
 // most `max_keep`.
 std::vector<Detection> merge_tile(std::vector<Detection> whole, const std::vector<Detection>& tile,
-                                  const PixelRect& rect, int frame_width, int frame_height,
-                                  float max_iou, int max_keep);
+                                  const PixelRect& rect, int frame_width, int frame_height, float max_iou,
+                                  int max_keep);
 
 }  // namespace semvtr::detail

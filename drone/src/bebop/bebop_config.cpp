@@ -34,6 +34,8 @@ template <class C, class Fn> void visit(C& c, Fn&& f) {
   f("max_tilt_deg", c.max_tilt_deg, kMaxTilt);
   f("max_vertical_speed_mps", c.max_vertical_speed_mps, kMaxVerticalSpeed);
   f("max_rotation_speed_dps", c.max_rotation_speed_dps, kMaxRotationSpeed);
+  f("max_speed_mps", c.max_speed_mps, kPositive);
+  f("airframe_drag_per_s", c.airframe_drag_per_s, kPositive);
   f("camera_tilt_deg", c.camera_tilt_deg);
   f("camera_pan_deg", c.camera_pan_deg);
   f("low_battery_percent", c.low_battery_percent);

@@ -1,9 +1,9 @@
 #include "semvtr/drone/bebop/bebop_link.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <array>
 #include <atomic>
+#include <cmath>
 #include <condition_variable>
 #include <ctime>
 #include <mutex>
@@ -36,8 +36,7 @@ std::string local_time(const char* format) {
 // gives up at once when `cancel` turns true (close() during a reconnection).
 class TimedTcp {
  public:
-  TimedTcp(Clock::time_point deadline, const std::atomic<bool>& cancel)
-      : deadline_(deadline), cancel_(cancel) {}
+  TimedTcp(Clock::time_point deadline, const std::atomic<bool>& cancel) : deadline_(deadline), cancel_(cancel) {}
   tcp::socket& socket() { return socket_; }
 
   // Starts `op(handler)` and runs it to completion; on timeout closes the socket and throws.
@@ -88,9 +87,7 @@ struct BebopLink::Impl {
   }
 
   // --- connection ---------------------------------------------------------------------------
-  std::string where() const {
-    return config.address + ":" + std::to_string(config.discovery_port);
-  }
+  std::string where() const { return config.address + ":" + std::to_string(config.discovery_port); }
   // The TCP handshake; on success the drone's UDP endpoint is known. Any thread before the I/O
   // thread runs, then the I/O thread only.
   HandshakeReply handshake();
@@ -196,9 +193,7 @@ HandshakeRequest BebopLink::Impl::open_channels(const asio::ip::address& local) 
     receiving = false;
     socket.open(local.is_v4() ? udp::v4() : udp::v6());
     socket.bind(udp::endpoint(local, static_cast<unsigned short>(config.d2c_port)), ec);
-    if (ec)
-      throw BebopError("cannot listen on UDP port " + std::to_string(config.d2c_port) + ": " +
-                       ec.message());
+    if (ec) throw BebopError("cannot listen on UDP port " + std::to_string(config.d2c_port) + ": " + ec.message());
   }
   HandshakeRequest request;
   request.d2c_port = socket.local_endpoint().port();
@@ -208,8 +203,7 @@ HandshakeRequest BebopLink::Impl::open_channels(const asio::ip::address& local) 
       const bool running = video != nullptr;
       if (video) video->stop();
       video = std::make_unique<detail::VideoReceiver>(
-          local, config.video_port,
-          [this](cv::Mat picture, double t) { on_picture(std::move(picture), t); });
+          local, config.video_port, [this](cv::Mat picture, double t) { on_picture(std::move(picture), t); });
       video_local = local;
       if (running) video->start();
     }
@@ -227,8 +221,7 @@ HandshakeReply BebopLink::Impl::handshake() {
   tcp::socket& s = conn.socket();
   const tcp::endpoint target(address, static_cast<unsigned short>(config.discovery_port));
   ec = conn.step([&](auto h) { s.async_connect(target, h); },
-                "no answer from the Bebop at " + where() +
-                    " (timed out); is this computer on the Bebop's Wi-Fi?");
+                 "no answer from the Bebop at " + where() + " (timed out); is this computer on the Bebop's Wi-Fi?");
   if (ec)
     throw BebopError("cannot reach the Bebop at " + where() + ": " + ec.message() +
                      "; is this computer on the Bebop's Wi-Fi and the drone switched on?");
@@ -236,7 +229,7 @@ HandshakeReply BebopLink::Impl::handshake() {
   // Our UDP sockets listen on the address that reached the drone: the drone answers there.
   const std::string text = encode_request(open_channels(s.local_endpoint().address()));
   ec = conn.step([&](auto h) { asio::async_write(s, asio::buffer(text), h); },
-                "timed out sending the handshake to " + where());
+                 "timed out sending the handshake to " + where());
   if (ec) throw BebopError("sending the handshake to " + where() + " failed: " + ec.message());
 
   std::string reply;
@@ -244,18 +237,16 @@ HandshakeReply BebopLink::Impl::handshake() {
   for (;;) {
     std::size_t got = 0;
     ec = conn.step([&](auto h) { s.async_read_some(asio::buffer(chunk), h); },
-                  "the Bebop at " + where() + " did not answer the handshake in time", &got);
+                   "the Bebop at " + where() + " did not answer the handshake in time", &got);
     reply.append(chunk.data(), got);
     if (reply.find('\0') != reply.npos || ec == asio::error::eof) break;
     if (ec) throw BebopError("reading the handshake reply from " + where() + " failed: " + ec.message());
     if (reply.size() > 65536) throw BebopError("the handshake reply from " + where() + " is too long");
   }
-  if (reply.empty())
-    throw BebopError("the Bebop at " + where() + " closed the connection without a reply");
+  if (reply.empty()) throw BebopError("the Bebop at " + where() + " closed the connection without a reply");
   const HandshakeReply r = decode_reply(reply);
   if (r.status != 0)
-    throw BebopError("the Bebop at " + where() + " refused the connection: " +
-                     describe_status(r.status));
+    throw BebopError("the Bebop at " + where() + " refused the connection: " + describe_status(r.status));
   drone = udp::endpoint(s.remote_endpoint().address(), static_cast<unsigned short>(r.c2d_port));
   if (r.qos_mode == 1 && drone.address().is_v4()) {
     boost::system::error_code ignored;  // an unmarked datagram still arrives, just less favoured
@@ -318,9 +309,7 @@ void BebopLink::Impl::send_camera_orientation() {
     std::lock_guard lock(mu);
     v2 = state.camera_orientation_v2;
   }
-  const auto whole = [](double deg) {
-    return static_cast<std::int8_t>(std::lround(std::clamp(deg, -128.0, 127.0)));
-  };
+  const auto whole = [](double deg) { return static_cast<std::int8_t>(std::lround(std::clamp(deg, -128.0, 127.0))); };
   camera_message = v2 ? msg::camera_orientation_v2(static_cast<float>(camera_tilt), static_cast<float>(camera_pan))
                       : msg::camera_orientation(whole(camera_tilt), whole(camera_pan));
   camera_repeats = 10;
@@ -335,12 +324,11 @@ void BebopLink::Impl::flush() {
 
 void BebopLink::Impl::do_receive() {
   receiving = true;
-  socket.async_receive_from(asio::buffer(rx), sender,
-                            [this](boost::system::error_code ec, std::size_t n) {
-                              if (ec == asio::error::operation_aborted || !receiving) return;
-                              if (!ec) on_receive(n);
-                              do_receive();
-                            });
+  socket.async_receive_from(asio::buffer(rx), sender, [this](boost::system::error_code ec, std::size_t n) {
+    if (ec == asio::error::operation_aborted || !receiving) return;
+    if (!ec) on_receive(n);
+    do_receive();
+  });
 }
 
 void BebopLink::Impl::on_receive(std::size_t bytes) {
@@ -441,7 +429,9 @@ void BebopLink::Impl::do_pcmd() {
     in_session = session;
     // Only a ready link flies the command; otherwise the drone hovers (never blind).
     if (link == LinkState::connected && Clock::now() - command_at < milliseconds(config.command_fresh_ms))
-      p = to_pcmd(command);
+      p = to_pcmd(command, {.max_speed_mps = config.max_speed_mps,
+                            .limits = {max_tilt, max_vertical, max_rotation},
+                            .airframe = {.drag_per_s = config.airframe_drag_per_s}});
   }
   if (in_session) {
     net.send(buffer_id::c2d_non_ack, msg::pcmd(p));
@@ -595,8 +585,8 @@ Telemetry BebopLink::Impl::telemetry_locked() const {
   t.alerts.clear();
   if (state.alert != AlertCode::none) t.alerts.emplace_back(alert_name(state.alert));
   // Every battery alert, and a low reading, also says "low_battery": the mission lands on it.
-  const bool low = is_battery_alert(state.alert) ||
-                   (t.battery_percent && *t.battery_percent <= config.low_battery_percent);
+  const bool low =
+      is_battery_alert(state.alert) || (t.battery_percent && *t.battery_percent <= config.low_battery_percent);
   if (low && state.alert != AlertCode::low_battery) t.alerts.emplace_back("low_battery");
   if (!t.link_ok()) t.alerts.emplace_back("link_lost");
   return t;

@@ -6,8 +6,7 @@
 namespace semvtr::bebop {
 
 std::string to_string(CommandId id) {
-  return "(" + std::to_string(id.project) + "," + std::to_string(id.klass) + "," +
-         std::to_string(id.id) + ")";
+  return "(" + std::to_string(id.project) + "," + std::to_string(id.klass) + "," + std::to_string(id.id) + ")";
 }
 
 CommandWriter::CommandWriter(CommandId id) {
@@ -37,8 +36,7 @@ CommandWriter& CommandWriter::string(std::string_view v) {
 
 std::optional<CommandReader> CommandReader::open(std::span<const std::uint8_t> payload) {
   if (payload.size() < 4) return std::nullopt;
-  const CommandId id{payload[0], payload[1],
-                     static_cast<std::uint16_t>(payload[2] | payload[3] << 8)};
+  const CommandId id{payload[0], payload[1], static_cast<std::uint16_t>(payload[2] | payload[3] << 8)};
   return CommandReader(id, payload.subspan(4));
 }
 

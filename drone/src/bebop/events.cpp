@@ -9,10 +9,8 @@ namespace {
 double wrap_pi(double a) { return std::remainder(a, 2 * std::numbers::pi); }
 
 // A NaN or an infinity from the wire would reach the controller and the route file.
-template <class T>
-T finite(CommandReader& r, T value) {
-  if (!std::isfinite(value))
-    throw DecodeError("event " + to_string(r.id()) + " carries a number that is not finite");
+template <class T> T finite(CommandReader& r, T value) {
+  if (!std::isfinite(value)) throw DecodeError("event " + to_string(r.id()) + " carries a number that is not finite");
   return value;
 }
 float f32(CommandReader& r) { return finite(r, r.f32()); }
@@ -30,30 +28,45 @@ SettingRange read_range(CommandReader& r) {
 
 FlyingState to_flying_state(FlyingStateCode code) {
   switch (code) {
-    case FlyingStateCode::landed: return FlyingState::landed;
+    case FlyingStateCode::landed:
+      return FlyingState::landed;
     case FlyingStateCode::takingoff:
     case FlyingStateCode::usertakeoff:
-    case FlyingStateCode::motor_ramping: return FlyingState::takingoff;
-    case FlyingStateCode::hovering: return FlyingState::hovering;
-    case FlyingStateCode::flying: return FlyingState::flying;
+    case FlyingStateCode::motor_ramping:
+      return FlyingState::takingoff;
+    case FlyingStateCode::hovering:
+      return FlyingState::hovering;
+    case FlyingStateCode::flying:
+      return FlyingState::flying;
     case FlyingStateCode::landing:
-    case FlyingStateCode::emergency_landing: return FlyingState::landing;
-    case FlyingStateCode::emergency: return FlyingState::emergency;
+    case FlyingStateCode::emergency_landing:
+      return FlyingState::landing;
+    case FlyingStateCode::emergency:
+      return FlyingState::emergency;
   }
   return FlyingState::emergency;  // an unknown state is treated as the worst
 }
 
 std::string_view alert_name(AlertCode code) {
   switch (code) {
-    case AlertCode::none: return "none";
-    case AlertCode::user: return "user";
-    case AlertCode::cut_out: return "cut_out";
-    case AlertCode::critical_battery: return "critical_battery";
-    case AlertCode::low_battery: return "low_battery";
-    case AlertCode::too_much_angle: return "too_much_angle";
-    case AlertCode::almost_empty_battery: return "almost_empty_battery";
-    case AlertCode::magneto_pertubation: return "magneto_perturbation";
-    case AlertCode::magneto_low_earth_field: return "magneto_low_earth_field";
+    case AlertCode::none:
+      return "none";
+    case AlertCode::user:
+      return "user";
+    case AlertCode::cut_out:
+      return "cut_out";
+    case AlertCode::critical_battery:
+      return "critical_battery";
+    case AlertCode::low_battery:
+      return "low_battery";
+    case AlertCode::too_much_angle:
+      return "too_much_angle";
+    case AlertCode::almost_empty_battery:
+      return "almost_empty_battery";
+    case AlertCode::magneto_pertubation:
+      return "magneto_perturbation";
+    case AlertCode::magneto_low_earth_field:
+      return "magneto_low_earth_field";
   }
   return "unknown";
 }

@@ -3,6 +3,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <deque>
 #include <mutex>
 #include <numbers>
 #include <random>
@@ -11,8 +12,8 @@
 #include <boost/asio.hpp>
 
 #include "bebop/detail/h264_codec.hpp"
-#include "semvtr/drone/bebop/handshake.hpp"
 #include "semvtr/drone/bebop/events.hpp"
+#include "semvtr/drone/bebop/handshake.hpp"
 #include "semvtr/drone/bebop/network.hpp"
 #include "semvtr/drone/bebop/rtp.hpp"
 #include "semvtr/drone/simulator.hpp"
@@ -27,23 +28,46 @@ using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 
 // The ranges pyparrot enforces for a Bebop 2 (fact sheet §15): the fake reports them as its own.
-constexpr SettingRange kTiltRange{10, 5, 30}, kVerticalRange{1, 0.5f, 2.5f},
-    kRotationRange{90, 10, 200};
+constexpr SettingRange kTiltRange{10, 5, 30}, kVerticalRange{1, 0.5f, 2.5f}, kRotationRange{90, 10, 200};
 
 FlyingStateCode to_code(FlyingState s) {
   switch (s) {
-    case FlyingState::landed: return FlyingStateCode::landed;
-    case FlyingState::takingoff: return FlyingStateCode::takingoff;
-    case FlyingState::hovering: return FlyingStateCode::hovering;
-    case FlyingState::flying: return FlyingStateCode::flying;
-    case FlyingState::landing: return FlyingStateCode::landing;
+    case FlyingState::landed:
+      return FlyingStateCode::landed;
+    case FlyingState::takingoff:
+      return FlyingStateCode::takingoff;
+    case FlyingState::hovering:
+      return FlyingStateCode::hovering;
+    case FlyingState::flying:
+      return FlyingStateCode::flying;
+    case FlyingState::landing:
+      return FlyingStateCode::landing;
     case FlyingState::emergency:
-    case FlyingState::unknown: return FlyingStateCode::emergency;
+    case FlyingState::unknown:
+      return FlyingStateCode::emergency;
   }
   return FlyingStateCode::emergency;
 }
 
 float clamp_to(const SettingRange& r, float v) { return std::min(std::max(v, r.min), r.max); }
+
+// The simulator flies the airframe's velocities as fractions of these (and follows them at once),
+// far above anything the airframe reaches.
+constexpr double kSimSpeedScale_mps = 100, kSimYawScale_dps = 10000;
+
+// The world the fake's simulator runs: the airframe, not the world's vehicle model, sets the
+// velocities.
+World airframe_world(World w) {
+  w.vehicle.max_speed_mps = kSimSpeedScale_mps;
+  w.vehicle.max_yaw_rate_dps = kSimYawScale_dps;
+  w.vehicle.response_time_s = 0;
+  return w;
+}
+
+bool airborne(FlyingState s) {
+  return s == FlyingState::takingoff || s == FlyingState::hovering || s == FlyingState::flying ||
+         s == FlyingState::landing;
+}
 
 detail::H264Encoder::Config encoder_config(const FakeBebopOptions& o, const cv::Mat& picture) {
   return {.width = picture.cols & ~1,
@@ -63,7 +87,11 @@ struct Session {
 }  // namespace
 
 struct FakeBebop::Impl {
-  explicit Impl(FakeBebopOptions o) : options(std::move(o)), sim(options.world, options.seed), rng(options.seed) {}
+  explicit Impl(FakeBebopOptions o)
+      : options(std::move(o)),
+        sim(airframe_world(options.world), options.seed),
+        rng(options.seed),
+        airframe(options.airframe) {}
 
   // I/O thread
   void do_accept();
@@ -85,7 +113,10 @@ struct FakeBebop::Impl {
   void navdata(Bytes payload) { session->net.send(buffer_id::d2c_navdata, std::move(payload)); }
   void flush();
   void transmit(const Bytes& datagram);
-  double battery() const { return battery_override.value_or(sim.telemetry().battery_percent.value_or(0)); }
+  double battery() const {
+    return battery_override.value_or(
+        std::max(0.0, options.battery_start_percent - 100 * airborne_s / options.battery_life_s));
+  }
   std::uint8_t battery_byte() const {
     return static_cast<std::uint8_t>(std::lround(std::clamp(battery(), 0.0, 100.0)));
   }
@@ -112,8 +143,8 @@ struct FakeBebop::Impl {
   Simulator sim;
   std::mt19937_64 rng;
   std::optional<Session> session;
-  int session_number = 0;       // which handshake the session came from
-  bool settings_sent = false;   // AllSettingsChanged queued in this session
+  int session_number = 0;      // which handshake the session came from
+  bool settings_sent = false;  // AllSettingsChanged queued in this session
   FakeBebopStats stats;
   Clock::time_point pcmd_at{};
   bool silent = false;
@@ -121,6 +152,8 @@ struct FakeBebop::Impl {
   AlertCode alert = AlertCode::none;
   FlyingState reported_state = FlyingState::landed;
   SettingRange tilt = kTiltRange, vertical = kVerticalRange, rotation = kRotationRange;
+  Airframe airframe;
+  double airborne_s = 0;  // for the battery
 };
 
 template <class Fn> void FakeBebop::Impl::later(Fn fn) {
@@ -194,12 +227,10 @@ void FakeBebop::Impl::on_handshake(std::shared_ptr<tcp::socket> s, std::shared_p
       ++session_number;
       settings_sent = false;
       const auto peer = s->remote_endpoint().address();
-      session.emplace(Session{udp::endpoint(peer, static_cast<unsigned short>(request->d2c_port)),
-                              std::nullopt,
-                              NetworkEndpoint(drone_outputs(milliseconds(options.ack_timeout_ms),
-                                                            options.ack_retries),
-                                              drone_inputs()),
-                              Clock::now()});
+      session.emplace(Session{
+          udp::endpoint(peer, static_cast<unsigned short>(request->d2c_port)), std::nullopt,
+          NetworkEndpoint(drone_outputs(milliseconds(options.ack_timeout_ms), options.ack_retries), drone_inputs()),
+          Clock::now()});
       reply.c2d_port = c2d_bound_port;
       if (request->video_stream_port && options.video) {
         session->video = udp::endpoint(peer, static_cast<unsigned short>(*request->video_stream_port));
@@ -227,14 +258,15 @@ void FakeBebop::Impl::do_receive() {
 }
 
 void FakeBebop::Impl::do_receive_rtcp() {
-  rtcp_socket.async_receive_from(asio::buffer(rtcp_rx), rtcp_sender, [this](boost::system::error_code ec, std::size_t n) {
-    if (ec == asio::error::operation_aborted) return;
-    if (!ec && n >= 8 && (rtcp_rx[0] >> 6) == 2 && rtcp_rx[1] == 201) {
-      std::lock_guard lock(mu);
-      ++stats.receiver_reports;
-    }
-    do_receive_rtcp();
-  });
+  rtcp_socket.async_receive_from(asio::buffer(rtcp_rx), rtcp_sender,
+                                 [this](boost::system::error_code ec, std::size_t n) {
+                                   if (ec == asio::error::operation_aborted) return;
+                                   if (!ec && n >= 8 && (rtcp_rx[0] >> 6) == 2 && rtcp_rx[1] == 201) {
+                                     std::lock_guard lock(mu);
+                                     ++stats.receiver_reports;
+                                   }
+                                   do_receive_rtcp();
+                                 });
 }
 
 void FakeBebop::Impl::on_datagram(std::size_t n) {
@@ -339,9 +371,9 @@ void FakeBebop::Impl::reply_settings() {
 // A low battery raises its alert (once per level); true when the alert changed.
 bool FakeBebop::Impl::update_battery_alert() {
   const double level = battery();
-  const AlertCode battery_alert = level <= 10 ? AlertCode::critical_battery
+  const AlertCode battery_alert = level <= 10   ? AlertCode::critical_battery
                                   : level <= 20 ? AlertCode::low_battery
-                                                  : AlertCode::none;
+                                                : AlertCode::none;
   if (battery_alert == AlertCode::none || battery_alert == alert) return false;
   alert = battery_alert;
   return true;
@@ -361,8 +393,18 @@ void FakeBebop::Impl::reply_states() {
 
 void FakeBebop::Impl::do_step() {
   const bool fresh = Clock::now() - pcmd_at < milliseconds(options.pcmd_hold_ms);
-  const VelocityCommand c = fresh && stats.last_pcmd ? to_velocity(*stats.last_pcmd) : VelocityCommand::hover();
-  sim.step(c, options.step_interval_ms / 1000.0);
+  const Pcmd pcmd = fresh && stats.last_pcmd ? *stats.last_pcmd : Pcmd{};
+  const double dt = options.step_interval_ms / 1000.0;
+  const FlyingState state = sim.flying_state();
+  if (state == FlyingState::hovering || state == FlyingState::flying)
+    airframe.step(pcmd, {tilt.current, vertical.current, rotation.current}, dt);
+  else
+    airframe.stop();
+  if (airborne(state)) airborne_s += dt;
+  const AirframeVelocity& v = airframe.velocity();
+  sim.step({v.forward_mps / kSimSpeedScale_mps, v.left_mps / kSimSpeedScale_mps, v.up_mps / kSimSpeedScale_mps,
+            v.yaw_rate_rps / (kSimYawScale_dps * std::numbers::pi / 180)},
+           dt);
   if (!session) return;
   if (sim.flying_state() != reported_state) {
     reported_state = sim.flying_state();
@@ -424,24 +466,54 @@ void FakeBebop::Impl::transmit(const Bytes& d) {
 }
 
 void FakeBebop::Impl::video_loop() {
+  struct Pending {
+    Clock::time_point due;
+    int session;
+    udp::endpoint target;
+    std::vector<Bytes> packets;
+  };
+  std::deque<Pending> pending;  // encoded pictures waiting out the latency, in order
   std::unique_ptr<detail::H264Encoder> encoder;
   std::uint16_t seq = 0;
   std::uint32_t frame_index = 0;
   int streamed_session = 0, skip = 0;
   const auto period = std::chrono::microseconds(1'000'000 / std::max(1, options.video_fps));
-  auto next = Clock::now();
+  const auto send_due = [&] {
+    while (!pending.empty() && pending.front().due <= Clock::now()) {
+      Pending p = std::move(pending.front());
+      pending.pop_front();
+      {
+        std::lock_guard lock(mu);
+        if (silent || !session || session_number != p.session) continue;  // the session it was for is gone
+        ++stats.video_frames_sent;
+      }
+      for (const Bytes& packet : p.packets) {
+        boost::system::error_code ignored;
+        video_socket.send_to(asio::buffer(packet), p.target, 0, ignored);
+      }
+    }
+  };
+  auto next = Clock::now() + period;
   while (running) {
+    std::this_thread::sleep_until(pending.empty() ? next : std::min(next, pending.front().due));
+    send_due();
+    if (Clock::now() < next) continue;
     next += period;
-    std::this_thread::sleep_until(next);
     std::optional<udp::endpoint> target;
     cv::Mat picture;
+    Clock::time_point due;
+    int number = 0;
     {
       std::lock_guard lock(mu);
       if (!session || !session->video || !stats.video_enabled || silent) continue;
       target = session->video;
       picture = sim.render();
       if (streamed_session != session_number) skip = options.video_skip_frames;
-      streamed_session = session_number;
+      streamed_session = number = session_number;
+      const int jitter = options.video_latency_jitter_ms;
+      const int latency =
+          options.video_latency_ms + (jitter > 0 ? std::uniform_int_distribution(-jitter, jitter)(rng) : 0);
+      due = Clock::now() + milliseconds(std::max(0, latency));
     }
     if (picture.empty()) continue;
     if (!encoder) encoder = std::make_unique<detail::H264Encoder>(encoder_config(options, picture));
@@ -452,12 +524,9 @@ void FakeBebop::Impl::video_loop() {
       --skip;
       continue;
     }
-    for (const Bytes& packet : packetize_h264(unit, seq, timestamp, kBebopSsrc)) {
-      boost::system::error_code ignored;
-      video_socket.send_to(asio::buffer(packet), *target, 0, ignored);
-    }
-    std::lock_guard lock(mu);
-    ++stats.video_frames_sent;
+    if (!pending.empty()) due = std::max(due, pending.back().due);  // no picture overtakes another
+    pending.push_back({due, number, *target, packetize_h264(unit, seq, timestamp, kBebopSsrc)});
+    send_due();
   }
 }
 

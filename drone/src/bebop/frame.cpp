@@ -7,8 +7,7 @@ void append_frame(Bytes& datagram, const NetFrame& frame) {
   datagram.push_back(static_cast<std::uint8_t>(frame.type));
   datagram.push_back(frame.buffer);
   datagram.push_back(frame.seq);
-  for (int shift = 0; shift < 32; shift += 8)
-    datagram.push_back(static_cast<std::uint8_t>(size >> shift));
+  for (int shift = 0; shift < 32; shift += 8) datagram.push_back(static_cast<std::uint8_t>(size >> shift));
   datagram.insert(datagram.end(), frame.payload.begin(), frame.payload.end());
 }
 
@@ -29,11 +28,10 @@ DecodedDatagram decode_datagram(std::span<const std::uint8_t> datagram) {
       break;
     }
     const auto* h = datagram.data() + at;
-    const std::uint32_t size = std::uint32_t{h[3]} | std::uint32_t{h[4]} << 8 |
-                               std::uint32_t{h[5]} << 16 | std::uint32_t{h[6]} << 24;
+    const std::uint32_t size =
+        std::uint32_t{h[3]} | std::uint32_t{h[4]} << 8 | std::uint32_t{h[5]} << 16 | std::uint32_t{h[6]} << 24;
     if (size < kFrameHeaderSize || size > left) {
-      out.error = "bad frame size " + std::to_string(size) + " with " + std::to_string(left) +
-                  " bytes left";
+      out.error = "bad frame size " + std::to_string(size) + " with " + std::to_string(left) + " bytes left";
       break;
     }
     if (h[0] < 1 || h[0] > 4) {  // its size still says where the next frame starts

@@ -16,8 +16,8 @@ json parse_object(std::string_view text, const char* what) {
   if (nul != text.npos) text = text.substr(0, nul);
   json j = json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object())
-    throw BebopError(std::string("handshake ") + what + " is not a JSON object: '" +
-                     std::string(text.substr(0, 200)) + "'");
+    throw BebopError(std::string("handshake ") + what + " is not a JSON object: '" + std::string(text.substr(0, 200)) +
+                     "'");
   return j;
 }
 
@@ -27,7 +27,8 @@ std::optional<int> optional_int(const json& j, const char* key) {
   if (it == j.end() || !it->is_number_integer()) return std::nullopt;
   using limits = std::numeric_limits<int>;
   if (it->is_number_unsigned())
-    return it->get<std::uint64_t>() <= static_cast<std::uint64_t>(limits::max()) ? std::optional(it->get<int>()) : std::nullopt;
+    return it->get<std::uint64_t>() <= static_cast<std::uint64_t>(limits::max()) ? std::optional(it->get<int>())
+                                                                                 : std::nullopt;
   const auto v = it->get<std::int64_t>();
   return v >= limits::min() && v <= limits::max() ? std::optional(static_cast<int>(v)) : std::nullopt;
 }
@@ -48,8 +49,8 @@ int port_in(const json& j, const char* key, const char* what) {
   if (!v) v = port_text(j, key);
   if (!v) throw BebopError(std::string("handshake ") + what + " has no integer '" + key + "'");
   if (*v < 1 || *v > 65535)
-    throw BebopError(std::string("handshake ") + what + " has '" + key + "' " +
-                     std::to_string(*v) + " outside 1..65535");
+    throw BebopError(std::string("handshake ") + what + " has '" + key + "' " + std::to_string(*v) +
+                     " outside 1..65535");
   return *v;
 }
 
@@ -101,8 +102,7 @@ std::string encode_reply(const HandshakeReply& r) {
     j["c2d_user_port"] = 21;
     j["qos_mode"] = r.qos_mode;
     if (r.video_server_stream_port) j["arstream2_server_stream_port"] = *r.video_server_stream_port;
-    if (r.video_server_control_port)
-      j["arstream2_server_control_port"] = *r.video_server_control_port;
+    if (r.video_server_control_port) j["arstream2_server_control_port"] = *r.video_server_control_port;
   }
   std::string out = j.dump();
   out.push_back('\0');
@@ -126,11 +126,16 @@ HandshakeReply decode_reply(std::string_view text) {
 std::string describe_status(int status) {
   const std::string code = " (" + std::to_string(status) + ")";
   switch (status) {
-    case 0: return "accepted";
-    case -3999: return "another controller is connected to the drone" + code;
-    case -3998: return "the drone is not ready" + code;
-    case -3997: return "the drone has another device id" + code;
-    default: return "refused with libARDiscovery error" + code;
+    case 0:
+      return "accepted";
+    case -3999:
+      return "another controller is connected to the drone" + code;
+    case -3998:
+      return "the drone is not ready" + code;
+    case -3997:
+      return "the drone has another device id" + code;
+    default:
+      return "refused with libARDiscovery error" + code;
   }
 }
 

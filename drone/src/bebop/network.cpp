@@ -26,8 +26,7 @@ std::optional<NetworkEndpoint::Clock::time_point> timespec_time(const Bytes& b) 
            std::uint32_t{b[at + 3]} << 24;
   };
   const std::chrono::nanoseconds ns(std::int64_t{u32(0)} * 1'000'000'000 + u32(4));
-  return NetworkEndpoint::Clock::time_point(
-      std::chrono::duration_cast<NetworkEndpoint::Clock::duration>(ns));
+  return NetworkEndpoint::Clock::time_point(std::chrono::duration_cast<NetworkEndpoint::Clock::duration>(ns));
 }
 
 std::vector<OutputBuffer> with_pings(std::vector<OutputBuffer> v) {
@@ -45,8 +44,8 @@ std::vector<OutputBuffer> controller_outputs(std::chrono::milliseconds ack_timeo
 }
 
 std::vector<OutputBuffer> drone_outputs(std::chrono::milliseconds ack_timeout, int retries) {
-  return with_pings({{d2c_navdata, DataType::data, {}, 0, 20},
-                     {d2c_event, DataType::data_with_ack, ack_timeout, retries, 100}});
+  return with_pings(
+      {{d2c_navdata, DataType::data, {}, 0, 20}, {d2c_event, DataType::data_with_ack, ack_timeout, retries, 100}});
 }
 
 std::vector<std::uint8_t> drone_inputs() { return {c2d_non_ack, c2d_ack, c2d_emergency}; }
@@ -58,8 +57,7 @@ NetworkEndpoint::NetworkEndpoint(std::vector<OutputBuffer> outputs, std::vector<
 
 void NetworkEndpoint::send(std::uint8_t buffer, Bytes payload, bool retry_forever) {
   auto it = outputs_.find(buffer);
-  if (it == outputs_.end())
-    throw std::invalid_argument("no output buffer " + std::to_string(buffer));
+  if (it == outputs_.end()) throw std::invalid_argument("no output buffer " + std::to_string(buffer));
   Output& out = it->second;
   // A full queue drops its oldest message, as the Bebop's overwrite buffers do.
   if (out.queue.size() >= out.config.queue_limit) out.queue.pop_front();
@@ -84,8 +82,7 @@ void NetworkEndpoint::handle_ack(const NetFrame& ack) {
   }
 }
 
-std::vector<NetFrame> NetworkEndpoint::receive(std::span<const std::uint8_t> datagram,
-                                               Clock::time_point now) {
+std::vector<NetFrame> NetworkEndpoint::receive(std::span<const std::uint8_t> datagram, Clock::time_point now) {
   DecodedDatagram d = decode_datagram(datagram);
   if (!d.error.empty()) ++stats_.malformed;
   stats_.unknown_type_frames += static_cast<std::uint64_t>(d.unknown_type_frames);
@@ -149,8 +146,7 @@ void NetworkEndpoint::due_frames(Output& out, Clock::time_point now, std::vector
   if (out.queue.empty()) return;
   Queued q = std::move(out.queue.front());
   out.queue.pop_front();
-  out.in_flight = InFlight{next_frame(out, DataType::data_with_ack, std::move(q.payload)), now, 0,
-                           q.retry_forever};
+  out.in_flight = InFlight{next_frame(out, DataType::data_with_ack, std::move(q.payload)), now, 0, q.retry_forever};
   due.push_back(out.in_flight->frame);
 }
 
@@ -158,8 +154,7 @@ std::vector<Bytes> NetworkEndpoint::flush(Clock::time_point now, std::size_t max
   std::vector<NetFrame> due = std::move(control_);
   control_.clear();
   // Emergency first: it must get through whatever else is queued.
-  if (auto it = outputs_.find(buffer_id::c2d_emergency); it != outputs_.end())
-    due_frames(it->second, now, due);
+  if (auto it = outputs_.find(buffer_id::c2d_emergency); it != outputs_.end()) due_frames(it->second, now, due);
   for (auto& [id, out] : outputs_)
     if (id != buffer_id::c2d_emergency) due_frames(out, now, due);
   std::vector<Bytes> datagrams;

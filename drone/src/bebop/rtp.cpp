@@ -73,8 +73,7 @@ std::vector<std::span<const std::uint8_t>> split_annex_b(std::span<const std::ui
 }
 
 std::vector<Bytes> packetize_h264(std::span<const std::uint8_t> access_unit, std::uint16_t& seq,
-                                  std::uint32_t timestamp, std::uint32_t ssrc,
-                                  std::size_t max_payload) {
+                                  std::uint32_t timestamp, std::uint32_t ssrc, std::size_t max_payload) {
   std::vector<Bytes> out;
   const auto nals = split_annex_b(access_unit);
   for (std::size_t n = 0; n < nals.size(); ++n) {
@@ -118,8 +117,7 @@ std::vector<Bytes> RtpReorderBuffer::push(std::uint16_t seq, Bytes datagram) {
   if (held_.size() > window_) {  // the gap will not fill: skip to the oldest datagram held
     auto oldest = held_.begin();
     for (auto it = held_.begin(); it != held_.end(); ++it)
-      if (static_cast<std::uint16_t>(it->first - *next_) <
-          static_cast<std::uint16_t>(oldest->first - *next_))
+      if (static_cast<std::uint16_t>(it->first - *next_) < static_cast<std::uint16_t>(oldest->first - *next_))
         oldest = it;
     next_ = oldest->first;
     drain(out);
@@ -139,7 +137,7 @@ Bytes rtcp_receiver_report(std::uint32_t our_ssrc, const ReceptionReport& r) {
   Bytes b;
   b.push_back(0x81);  // version 2, one report block
   b.push_back(201);
-  put16(b, 7);        // length in 32-bit words minus one
+  put16(b, 7);  // length in 32-bit words minus one
   put32(b, our_ssrc);
   put32(b, r.source_ssrc);
   b.push_back(r.fraction_lost);

@@ -118,8 +118,8 @@ void VideoReceiver::Impl::bind(const asio::ip::address& local, int port) {
     }
     rtp.close();
     if (port != 0)
-      throw BebopError("cannot listen for video on UDP ports " + std::to_string(port) + "/" +
-                       std::to_string(port + 1) + ": " + ec.message());
+      throw BebopError("cannot listen for video on UDP ports " + std::to_string(port) + "/" + std::to_string(port + 1) +
+                       ": " + ec.message());
   }
   throw BebopError("cannot find two adjacent free UDP ports for video");
 }

@@ -20,9 +20,7 @@ class PinholeCamera {
   Point2 project(const Point3& camera) const {
     return {cx_ + f_ * camera.x / camera.z, cy_ + f_ * camera.y / camera.z};
   }
-  bool in_image(const Point2& px) const {
-    return px.x >= 0 && px.x <= width_ && px.y >= 0 && px.y <= height_;
-  }
+  bool in_image(const Point2& px) const { return px.x >= 0 && px.x <= width_ && px.y >= 0 && px.y <= height_; }
   // The world direction (not normalised) of the ray through pixel `px` (continuous coordinates).
   Point3 ray_to_world(const Point2& px) const;
   Point3 eye() const { return eye_; }

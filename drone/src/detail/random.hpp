@@ -3,21 +3,17 @@
 // differ between standard libraries: a seed then replays a trial on any platform.
 
 #include <cmath>
-#include <numbers>
 #include <cstddef>
 #include <cstdint>
+#include <numbers>
 #include <random>
 
 namespace semvtr::detail {
 
 // Uniform in [0, 1).
-inline double uniform01(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
+inline double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
-inline double uniform(std::mt19937_64& rng, double lo, double hi) {
-  return lo + (hi - lo) * uniform01(rng);
-}
+inline double uniform(std::mt19937_64& rng, double lo, double hi) { return lo + (hi - lo) * uniform01(rng); }
 
 // Uniform in 0..n-1; n > 0.
 inline std::size_t uniform_index(std::mt19937_64& rng, std::size_t n) {

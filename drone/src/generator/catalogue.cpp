@@ -5,8 +5,8 @@
 #include <stdexcept>
 
 #include "detail/random.hpp"
-#include "semvtr/core/coco.hpp"
 #include "generator/layout.hpp"
+#include "semvtr/core/coco.hpp"
 
 namespace semvtr::generator {
 namespace {
@@ -69,7 +69,8 @@ DetectorModel draw_detector(Rng& rng, bool outdoor) {
   if (outdoor)
     d.confusions = {{"car", "truck", uniform(rng, 0.02, 0.06)}, {"bench", "chair", uniform(rng, 0.01, 0.04)}};
   else
-    d.confusions = {{"chair", "couch", uniform(rng, 0.01, 0.03)}, {"tv", "laptop", uniform(rng, 0.02, 0.04)},
+    d.confusions = {{"chair", "couch", uniform(rng, 0.01, 0.03)},
+                    {"tv", "laptop", uniform(rng, 0.02, 0.04)},
                     {"vase", "bottle", uniform(rng, 0.03, 0.06)}};
   return d;
 }

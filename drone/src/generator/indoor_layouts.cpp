@@ -8,10 +8,10 @@ namespace {
 
 using detail::uniform;
 
-const std::vector<std::string> kFurniture = {
-    "chair", "chair", "chair", "couch", "potted plant", "potted plant", "tv", "dining table",
-    "refrigerator", "suitcase", "backpack", "bench", "clock", "vase", "teddy bear", "umbrella",
-    "bicycle"};
+const std::vector<std::string> kFurniture = {"chair",        "chair",  "chair",        "couch",        "potted plant",
+                                             "potted plant", "tv",     "dining table", "refrigerator", "suitcase",
+                                             "backpack",     "bench",  "clock",        "vase",         "teddy bear",
+                                             "umbrella",     "bicycle"};
 
 bool chance(Rng& rng, double p) { return detail::uniform01(rng) < p; }
 
@@ -88,7 +88,7 @@ Layout corridor_layout(Rng& rng) {
   w.repeat.altitudes_m = {w.teach.altitude_m, w.teach.altitude_m + 0.5};
   w.teach.path = {{uniform(rng, 1.5, 2.5), Wd / 2}, {L - uniform(rng, 1.5, 2.5), Wd / 2}};
   const double max_depth = Wd / 2 - w.vehicle.radius_m - 0.3 - 0.1;
-  const std::vector<std::string> kinds = {"chair", "potted plant", "bench", "tv", "clock",
+  const std::vector<std::string> kinds = {"chair",    "potted plant", "bench",    "tv",   "clock",
                                           "suitcase", "refrigerator", "backpack", "couch"};
   out.mend_classes = shallow_classes(kinds, max_depth);
   Lane side;

@@ -12,15 +12,14 @@ using detail::uniform;
 
 bool chance(Rng& rng, double p) { return detail::uniform01(rng) < p; }
 
-const std::vector<std::string> kStock = {"suitcase", "refrigerator", "bench", "chair", "bicycle",
-                                         "tv", "backpack", "couch", "potted plant"};
-const std::vector<std::string> kStreet = {"bench", "bench", "fire hydrant", "stop sign",
-                                          "parking meter", "bicycle", "potted plant",
-                                          "traffic light", "umbrella", "dining table", "chair"};
+const std::vector<std::string> kStock = {"suitcase", "refrigerator", "bench", "chair",       "bicycle",
+                                         "tv",       "backpack",     "couch", "potted plant"};
+const std::vector<std::string> kStreet = {"bench",         "bench",        "fire hydrant", "stop sign",
+                                          "parking meter", "bicycle",      "potted plant", "traffic light",
+                                          "umbrella",      "dining table", "chair"};
 const std::vector<std::string> kFurniture = {
-    "chair", "chair", "couch", "potted plant", "potted plant", "tv", "dining table",
-    "refrigerator", "suitcase", "backpack", "bench", "clock", "vase", "teddy bear", "umbrella",
-    "bicycle"};
+    "chair",    "chair",    "couch", "potted plant", "potted plant", "tv",         "dining table", "refrigerator",
+    "suitcase", "backpack", "bench", "clock",        "vase",         "teddy bear", "umbrella",     "bicycle"};
 
 // Lanes both sides of the leg a -> b, `offset_m` off it, reaching `extend_m` past its ends.
 std::vector<Lane> side_lanes(Point2 a, Point2 b, double offset_m, double extend_m, const Lane& like) {

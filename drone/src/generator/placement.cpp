@@ -122,13 +122,13 @@ std::vector<Lane> wall_lanes(const Wall& wall, const Lane& like) {
 
 std::vector<Wall> box_walls(Point2 min, Point2 max, double height_m, const std::string& id) {
   const Point2 se{max.x, min.y}, nw{min.x, max.y};
-  return {{id + "-s", min, se, height_m}, {id + "-e", se, max, height_m},
-          {id + "-n", max, nw, height_m}, {id + "-w", nw, min, height_m}};
+  return {{id + "-s", min, se, height_m},
+          {id + "-e", se, max, height_m},
+          {id + "-n", max, nw, height_m},
+          {id + "-w", nw, min, height_m}};
 }
 
-std::vector<Wall> perimeter_walls(const Arena& a, double height_m) {
-  return box_walls(a.min, a.max, height_m, "wall");
-}
+std::vector<Wall> perimeter_walls(const Arena& a, double height_m) { return box_walls(a.min, a.max, height_m, "wall"); }
 
 void mirror(World& world, bool in_x, bool in_y) {
   const Arena& a = world.arena;

@@ -106,9 +106,11 @@ Authorization Api::authorize(const HttpRequest& r, Role needed, bool check_origi
   const std::string token = presented_token(r, by_cookie);
   out.role = tokens_.role_of(token);
   if (out.role == Role::none) {
-    out.refusal = error_response(401, "unauthorized",
-                                 token.empty() ? "a token is needed: open the URL printed by 'semvtr serve' or send Authorization: Bearer <token>"
-                                               : "unknown token");
+    out.refusal = error_response(
+        401, "unauthorized",
+        token.empty()
+            ? "a token is needed: open the URL printed by 'semvtr serve' or send Authorization: Bearer <token>"
+            : "unknown token");
   } else if (by_cookie && !same_origin) {
     out.refusal = error_response(403, "forbidden", "cross-origin request refused (Origin " + r.origin + ")");
   } else if (needed == Role::operator_ && out.role != Role::operator_) {
@@ -119,11 +121,7 @@ Authorization Api::authorize(const HttpRequest& r, Role needed, bool check_origi
 
 Api::Api(Pipeline& pipeline, RouteStore& store, const Tokens& tokens, std::filesystem::path web_dir,
          std::string version)
-    : pipeline_(pipeline),
-      store_(store),
-      tokens_(tokens),
-      web_dir_(std::move(web_dir)),
-      version_(std::move(version)) {
+    : pipeline_(pipeline), store_(store), tokens_(tokens), web_dir_(std::move(web_dir)), version_(std::move(version)) {
   add_status_routes();
   add_route_store_routes();
   add_flight_routes();
@@ -286,7 +284,8 @@ std::optional<std::string> Api::on_stream_message(Role role, std::string_view te
       const std::pair<const char*, double*> axes[] = {
           {"forward", &c.forward}, {"lateral", &c.lateral}, {"vertical", &c.vertical}, {"yaw_rate", &c.yaw_rate}};
       for (const auto& [key, _] : m.items())
-        if (key != "type" && std::none_of(std::begin(axes), std::end(axes), [&name = key](auto& a) { return name == a.first; }))
+        if (key != "type" &&
+            std::none_of(std::begin(axes), std::end(axes), [&name = key](auto& a) { return name == a.first; }))
           return stream_error("bad_request", "stick." + key + ": unknown field");
       for (const auto& [key, value] : axes) {
         if (!m.contains(key)) continue;

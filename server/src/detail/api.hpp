@@ -22,11 +22,11 @@
 namespace semvtr::server::detail {
 
 struct HttpRequest {
-  std::string method;   // "GET", "POST", ...
-  std::string target;   // as sent: path and query
+  std::string method;  // "GET", "POST", ...
+  std::string target;  // as sent: path and query
   std::string authorization, cookie, content_type, origin, host;
   std::string body;
-  bool upgrade = false;  // a WebSocket upgrade
+  bool upgrade = false;       // a WebSocket upgrade
   std::string path() const;   // target before '?', still percent-encoded
   std::string query() const;  // after '?'
 };
@@ -73,31 +73,30 @@ struct RouteDoc {
   RouteDoc& query_param(std::string name, nlohmann::json schema) {
     return query.emplace_back(std::move(name), std::move(schema)), *this;
   }
-  RouteDoc& answers(int status_, std::string description_, std::string content_type_ = "application/json") {
-    status = status_, description = std::move(description_), content_type = std::move(content_type_);
+  RouteDoc& answers(int code, std::string what, std::string type = "application/json") {
+    status = code, description = std::move(what), content_type = std::move(type);
     return *this;
   }
-  RouteDoc& error(int status_) { return errors.push_back(status_), *this; }
+  RouteDoc& error(int code) { return errors.push_back(code), *this; }
 
   std::string summary;
-  nlohmann::json body;                                         // the request body's schema; null: none
-  std::vector<std::pair<std::string, nlohmann::json>> query;   // query parameters and their schemas
-  int status = 200;                                            // on success ...
+  nlohmann::json body;                                        // the request body's schema; null: none
+  std::vector<std::pair<std::string, nlohmann::json>> query;  // query parameters and their schemas
+  int status = 200;                                           // on success ...
   std::string description = "OK";
-  std::string content_type = "application/json";               // ... and its body's type; empty: none
-  std::vector<int> errors;                                     // documented besides 401 and 403
+  std::string content_type = "application/json";  // ... and its body's type; empty: none
+  std::vector<int> errors;                        // documented besides 401 and 403
 };
 
 struct RouteSpec {
   std::string method, pattern;  // pattern in OpenAPI form: "/api/routes/{id}"
-  Role role;                     // the least role allowed
+  Role role;                    // the least role allowed
   RouteDoc doc;
 };
 
 class Api {
  public:
-  Api(Pipeline& pipeline, RouteStore& store, const Tokens& tokens, std::filesystem::path web_dir,
-      std::string version);
+  Api(Pipeline& pipeline, RouteStore& store, const Tokens& tokens, std::filesystem::path web_dir, std::string version);
 
   ApiAnswer handle(const HttpRequest& request);
   // The refusal of a request without the `needed` role; `check_origin` refuses cross-origin
@@ -119,8 +118,8 @@ class Api {
   using StreamStart = std::function<StreamHandover(const HttpRequest&, Role)>;
   struct Route {
     RouteSpec spec;
-    Handler handler;     // answers the request, or
-    StreamStart stream;  // hands the connection to a streaming session
+    Handler handler;         // answers the request, or
+    StreamStart stream;      // hands the connection to a streaming session
     bool websocket = false;  // upgrade requests only, their Origin checked
   };
   // The route table (api_routes.cpp), in the order the OpenAPI document and Allow list them.

@@ -8,21 +8,30 @@ void fail(int status, std::string code, std::string message) {
 
 ApiError http_error(const MissionError& e) {
   switch (e.kind) {
-    case MissionError::Kind::invalid: return {400, "bad_request", e.what()};
-    case MissionError::Kind::not_found: return {404, "not_found", e.what()};
-    case MissionError::Kind::conflict: return {409, "conflict", e.what()};
-    case MissionError::Kind::unavailable: return {503, "unavailable", e.what()};
+    case MissionError::Kind::invalid:
+      return {400, "bad_request", e.what()};
+    case MissionError::Kind::not_found:
+      return {404, "not_found", e.what()};
+    case MissionError::Kind::conflict:
+      return {409, "conflict", e.what()};
+    case MissionError::Kind::unavailable:
+      return {503, "unavailable", e.what()};
   }
   return {500, "internal", e.what()};
 }
 
 ApiError http_error(const StoreError& e) {
   switch (e.kind) {
-    case StoreError::Kind::bad_id: return {400, "bad_request", e.what()};
-    case StoreError::Kind::not_found: return {404, "not_found", e.what()};
-    case StoreError::Kind::already_exists: return {409, "conflict", e.what()};
-    case StoreError::Kind::in_use: return {409, "conflict", e.what()};  // a flight being recorded
-    default: return {500, "internal", e.what()};
+    case StoreError::Kind::bad_id:
+      return {400, "bad_request", e.what()};
+    case StoreError::Kind::not_found:
+      return {404, "not_found", e.what()};
+    case StoreError::Kind::already_exists:
+      return {409, "conflict", e.what()};
+    case StoreError::Kind::in_use:
+      return {409, "conflict", e.what()};  // a flight being recorded
+    default:
+      return {500, "internal", e.what()};
   }
 }
 

@@ -34,7 +34,7 @@ class ConnectionSlot {
   explicit ConnectionSlot(std::shared_ptr<ConnectionPools> pools) : pools_(std::move(pools)) {}
 
   std::shared_ptr<ConnectionPools> pools_;
-  State state_ = State::unauthenticated;      // guarded by the pools' mutex
+  State state_ = State::unauthenticated;        // guarded by the pools' mutex
   std::list<ConnectionSlot*>::iterator place_;  // in the unauthenticated list
   std::function<void()> evict_;
 };

@@ -14,8 +14,7 @@ std::string current_exception_text();
 void log_exception(std::string_view where, std::string_view what);
 
 // Runs f(); when it throws, logs the exception with `where` and returns what it said.
-template <class F>
-std::optional<std::string> guarded(std::string_view where, F&& f) {
+template <class F> std::optional<std::string> guarded(std::string_view where, F&& f) {
   try {
     f();
   } catch (...) {

@@ -35,8 +35,7 @@ void LiveStreams::on_step(const StepView& v) {
     publish(Channel::telemetry, "telemetry", telemetry_message_json(v.frame.telemetry, detector_()));
   if (v.frame.T_world_body && pose_.due(now))
     publish(Channel::pose, "pose", pose_message_json(*v.frame.T_world_body, v.frame.timestamp_s));
-  if (control_.due(now))
-    publish(Channel::control, "control", control_json(to_string(v.source), v.command, v.control));
+  if (control_.due(now)) publish(Channel::control, "control", control_json(to_string(v.source), v.command, v.control));
   if (v.detections && vision_.due(now)) publish_vision(v);
 }
 

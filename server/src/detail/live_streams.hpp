@@ -1,18 +1,18 @@
 #pragma once
 // The live streams of docs/api.md: after each step of the mission runner, the state, telemetry,
 // pose, control, detections, match and heatmap messages, each at most at its rate, and the
-// operator's log and the route library's changes (routes_changed), published to the hub. Every message is serialised once, invalid UTF-8
-// replaced; a slow client costs nothing here (the hub's queues are bounded, latest-wins).
+// operator's log and the route library's changes (routes_changed), published to the hub. Every message is serialised
+// once, invalid UTF-8 replaced; a slow client costs nothing here (the hub's queues are bounded, latest-wins).
 
 #include <functional>
 #include <optional>
 
 #include <nlohmann/json.hpp>
 
-#include "semvtr/server/mission_runner.hpp"
 #include "detail/rate_gate.hpp"
 #include "semvtr/core/detector_stats.hpp"
 #include "semvtr/server/hub.hpp"
+#include "semvtr/server/mission_runner.hpp"
 #include "semvtr/server/pipeline_config.hpp"
 
 namespace semvtr::server::detail {

@@ -173,8 +173,8 @@ void RouteRecorder::write(const Item& item) {
   const std::optional<Keyframe> keyframe = storable_keyframe(item.keyframe, notes);
   if (!notes.empty()) {
     std::lock_guard lock(mutex_);
-    warn_once(warned_sanitized_, "keyframe " + std::to_string(index) + ": " + joined(notes) +
-                                     " (non-finite telemetry is reported once)");
+    warn_once(warned_sanitized_,
+              "keyframe " + std::to_string(index) + ": " + joined(notes) + " (non-finite telemetry is reported once)");
   }
   if (!keyframe) return;
   try {
@@ -193,8 +193,7 @@ void RouteRecorder::write(const Item& item) {
 void RouteRecorder::append(const Keyframe& keyframe, const cv::Mat& image) {
   std::string thumbnail_error;
   try {
-    const std::vector<std::uint8_t> jpeg =
-        thumbnail_jpeg(image, config_.thumbnail_width_px, config_.thumbnail_quality);
+    const std::vector<std::uint8_t> jpeg = thumbnail_jpeg(image, config_.thumbnail_width_px, config_.thumbnail_quality);
     writer_->append(keyframe, jpeg);
     return;
   } catch (const std::exception& e) {
@@ -203,8 +202,8 @@ void RouteRecorder::append(const Keyframe& keyframe, const cv::Mat& image) {
   }
   writer_->append(keyframe, {});  // a failed append leaves the file at its last whole record
   std::lock_guard lock(mutex_);
-  warn_once(warned_thumbnail_, "keyframe " + std::to_string(writer_->count() - 1) +
-                                   " stored without its thumbnail (" + thumbnail_error + "); reported once");
+  warn_once(warned_thumbnail_, "keyframe " + std::to_string(writer_->count() - 1) + " stored without its thumbnail (" +
+                                   thumbnail_error + "); reported once");
 }
 
 void RouteRecorder::finish(const nlohmann::json& metadata) {

@@ -31,8 +31,8 @@
 namespace semvtr::server::detail {
 
 struct RecorderConfig {
-  std::size_t max_keyframes = 256;             // queued, not yet written
-  std::size_t max_image_bytes = 64u << 20;     // frames waiting for their thumbnail
+  std::size_t max_keyframes = 256;          // queued, not yet written
+  std::size_t max_image_bytes = 64u << 20;  // frames waiting for their thumbnail
   int thumbnail_width_px = 320;
   int thumbnail_quality = 75;
 };
@@ -83,7 +83,7 @@ class RouteRecorder {
     Keyframe keyframe;
     cv::Mat image;
     enum class Kind { keyframe, close, stop } kind;  // close and stop end the stream
-    nlohmann::json metadata;                          // close: merged into the manifest
+    nlohmann::json metadata;                         // close: merged into the manifest
   };
   void run();
   Item pop();

@@ -23,8 +23,7 @@ inline void set_stream_buffer(beast::tcp_stream& stream, const ServerConfig& con
 
 // Takes over an upgraded connection: the WebSocket stream (accepts `request`, then streams).
 void start_websocket_session(beast::tcp_stream&& stream, http::request<http::string_body> request,
-                             std::shared_ptr<ServerContext> context, std::unique_ptr<ConnectionSlot> slot,
-                             Role role);
+                             std::shared_ptr<ServerContext> context, std::unique_ptr<ConnectionSlot> slot, Role role);
 // Takes over a GET /api/video.mjpg connection: multipart JPEG frames until the client goes.
 void start_mjpeg_session(beast::tcp_stream&& stream, std::shared_ptr<ServerContext> context,
                          std::unique_ptr<ConnectionSlot> slot, double max_fps);

@@ -35,15 +35,26 @@ std::optional<std::string> percent_decode(std::string_view text) {
 }
 
 std::string_view mime_type(const fs::path& file) {
-  static const std::unordered_map<std::string, std::string_view> types = {
-      {".html", "text/html; charset=utf-8"}, {".htm", "text/html; charset=utf-8"},
-      {".js", "text/javascript; charset=utf-8"}, {".mjs", "text/javascript; charset=utf-8"},
-      {".css", "text/css; charset=utf-8"}, {".json", "application/json"},
-      {".map", "application/json"}, {".webmanifest", "application/manifest+json"},
-      {".svg", "image/svg+xml"}, {".png", "image/png"}, {".jpg", "image/jpeg"},
-      {".jpeg", "image/jpeg"}, {".gif", "image/gif"}, {".webp", "image/webp"},
-      {".ico", "image/x-icon"}, {".woff", "font/woff"}, {".woff2", "font/woff2"},
-      {".ttf", "font/ttf"}, {".txt", "text/plain; charset=utf-8"}, {".wasm", "application/wasm"}};
+  static const std::unordered_map<std::string, std::string_view> types = {{".html", "text/html; charset=utf-8"},
+                                                                          {".htm", "text/html; charset=utf-8"},
+                                                                          {".js", "text/javascript; charset=utf-8"},
+                                                                          {".mjs", "text/javascript; charset=utf-8"},
+                                                                          {".css", "text/css; charset=utf-8"},
+                                                                          {".json", "application/json"},
+                                                                          {".map", "application/json"},
+                                                                          {".webmanifest", "application/manifest+json"},
+                                                                          {".svg", "image/svg+xml"},
+                                                                          {".png", "image/png"},
+                                                                          {".jpg", "image/jpeg"},
+                                                                          {".jpeg", "image/jpeg"},
+                                                                          {".gif", "image/gif"},
+                                                                          {".webp", "image/webp"},
+                                                                          {".ico", "image/x-icon"},
+                                                                          {".woff", "font/woff"},
+                                                                          {".woff2", "font/woff2"},
+                                                                          {".ttf", "font/ttf"},
+                                                                          {".txt", "text/plain; charset=utf-8"},
+                                                                          {".wasm", "application/wasm"}};
   const auto it = types.find(file.extension().string());
   return it == types.end() ? "application/octet-stream" : it->second;
 }

@@ -18,9 +18,12 @@ namespace fs = std::filesystem;
 
 std::string_view to_string(Role role) {
   switch (role) {
-    case Role::operator_: return "operator";
-    case Role::observer: return "observer";
-    case Role::none: return "none";
+    case Role::operator_:
+      return "operator";
+    case Role::observer:
+      return "observer";
+    case Role::none:
+      return "none";
   }
   return "none";
 }
@@ -57,7 +60,7 @@ Tokens Tokens::load_or_create(const fs::path& data_dir) {
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error(dir.string() + ": cannot create: " + ec.message());
   tokens.file_ = dir / "tokens.json";
-  remove_abandoned_temporaries(dir);  // a crash mid-write left the old file or the new, whole
+  remove_abandoned_temporaries(dir);        // a crash mid-write left the old file or the new, whole
   fs::remove(dir / "tokens.json.tmp", ec);  // the temporary of versions before 2026-12-16
   if (!fs::exists(tokens.file_)) {
     tokens.operator_ = random_token();
@@ -68,16 +71,14 @@ Tokens Tokens::load_or_create(const fs::path& data_dir) {
                        0600);
     return tokens;
   }
-  struct stat st{};
-  if (::stat(tokens.file_.c_str(), &st) == 0 && (st.st_mode & 077) != 0)
-    ::chmod(tokens.file_.c_str(), 0600);
+  struct stat st {};
+  if (::stat(tokens.file_.c_str(), &st) == 0 && (st.st_mode & 077) != 0) ::chmod(tokens.file_.c_str(), 0600);
   std::ifstream in(tokens.file_);
   std::stringstream text;
   text << in.rdbuf();
   const auto json = nlohmann::json::parse(text.str(), nullptr, false);
   const auto get = [&](const char* key) {
-    if (!json.is_object() || !json.contains(key) || !json[key].is_string() ||
-        json[key].get<std::string>().size() < 16)
+    if (!json.is_object() || !json.contains(key) || !json[key].is_string() || json[key].get<std::string>().size() < 16)
       throw std::runtime_error(tokens.file_.string() + ": '" + key +
                                "' must be a string of at least 16 characters (delete the file to get new tokens)");
     return json[key].get<std::string>();

@@ -76,16 +76,14 @@ void draw_detections(cv::Mat& image, const std::vector<Detection>& detections) {
     int baseline = 0;
     const auto size = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &baseline);
     const cv::Point at(p1.x, std::max(p1.y, size.height + 4));
-    cv::rectangle(image, at + cv::Point(0, -size.height - 4), at + cv::Point(size.width + 4, 0),
-                  colour, cv::FILLED);
-    cv::putText(image, label, at + cv::Point(2, -3), cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1,
-                cv::LINE_AA);
+    cv::rectangle(image, at + cv::Point(0, -size.height - 4), at + cv::Point(size.width + 4, 0), colour, cv::FILLED);
+    cv::putText(image, label, at + cv::Point(2, -3), cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
   }
 }
 
 std::string mjpeg_part(const std::vector<std::uint8_t>& jpeg) {
-  std::string part = "--semvtrframe\r\nContent-Type: image/jpeg\r\nContent-Length: " +
-                     std::to_string(jpeg.size()) + "\r\n\r\n";
+  std::string part =
+      "--semvtrframe\r\nContent-Type: image/jpeg\r\nContent-Length: " + std::to_string(jpeg.size()) + "\r\n\r\n";
   part.append(jpeg.begin(), jpeg.end());
   part += "\r\n";
   return part;

@@ -11,9 +11,7 @@ namespace semvtr::server::detail {
 
 using nlohmann::json;
 
-std::string dump(const json& j, int indent) {
-  return j.dump(indent, ' ', false, json::error_handler_t::replace);
-}
+std::string dump(const json& j, int indent) { return j.dump(indent, ' ', false, json::error_handler_t::replace); }
 
 double unix_now() {
   using namespace std::chrono;
@@ -35,8 +33,8 @@ static json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr)
 json box_json(const Box& b) { return json::array({b.x1, b.y1, b.x2, b.y2}); }
 
 json object_json(const Detection& d) {
-  return {{"class_id", d.class_id}, {"class_name", d.class_name}, {"box", box_json(d.box)},
-          {"confidence", d.confidence}};
+  return {
+      {"class_id", d.class_id}, {"class_name", d.class_name}, {"box", box_json(d.box)}, {"confidence", d.confidence}};
 }
 
 json objects_json(const std::vector<Detection>& objects) {
@@ -51,8 +49,7 @@ json pose_json(const std::optional<Pose>& p) {
 }
 
 json command_json(const VelocityCommand& c) {
-  return {{"forward", c.forward}, {"lateral", c.lateral}, {"vertical", c.vertical},
-          {"yaw_rate", c.yaw_rate}};
+  return {{"forward", c.forward}, {"lateral", c.lateral}, {"vertical", c.vertical}, {"yaw_rate", c.yaw_rate}};
 }
 
 json camera_json(const CameraSize& c) { return {{"width_px", c.width_px}, {"height_px", c.height_px}}; }
@@ -110,8 +107,11 @@ namespace {
 void add_damage(json& out, const LoadedRoute& loaded) {
   if (loaded.torn_tail) out["torn_tail"] = *loaded.torn_tail;
   for (const DamagedRange& d : loaded.damaged)
-    out["damaged"].push_back({{"offset", d.offset}, {"size", d.size}, {"first_record", d.first_record},
-                              {"records_lost", d.records_lost}, {"message", d.message}});
+    out["damaged"].push_back({{"offset", d.offset},
+                              {"size", d.size},
+                              {"first_record", d.first_record},
+                              {"records_lost", d.records_lost},
+                              {"message", d.message}});
 }
 }  // namespace
 
@@ -134,8 +134,14 @@ json route_audit_json(const LoadedRoute& loaded, const RouteAudit& audit) {
 }
 
 json unreadable_route_audit_json(const std::string& id, const std::string& why) {
-  return {{"route", id}, {"readable", false}, {"keyframes", 0}, {"worst", "severe"}, {"matrix", nullptr},
-          {"findings", json::array({{{"kind", "unreadable"}, {"severity", "severe"}, {"keyframes", nullptr},
+  return {{"route", id},
+          {"readable", false},
+          {"keyframes", 0},
+          {"worst", "severe"},
+          {"matrix", nullptr},
+          {"findings", json::array({{{"kind", "unreadable"},
+                                     {"severity", "severe"},
+                                     {"keyframes", nullptr},
                                      {"what", why},
                                      {"action", "teach the route again: its files cannot be read"}}})}};
 }
@@ -152,8 +158,12 @@ json message(const char* type, json body) {
 
 json hello_json(std::string_view role, const std::string& version, const std::string& drone, bool simulator,
                 const CameraSize& camera, std::chrono::milliseconds deadman) {
-  return message("hello", {{"role", role}, {"version", version}, {"drone", drone}, {"simulator", simulator},
-                           {"camera", camera_json(camera)}, {"deadman_ms", deadman.count()}});
+  return message("hello", {{"role", role},
+                           {"version", version},
+                           {"drone", drone},
+                           {"simulator", simulator},
+                           {"camera", camera_json(camera)},
+                           {"deadman_ms", deadman.count()}});
 }
 
 json pong_json(const json& id) { return message("pong", {{"id", id}}); }
@@ -167,14 +177,22 @@ static json detector_json(const std::optional<DetectorStats>& detector) {
 }
 
 static json mission_json(const MissionSnapshot& s) {
-  json mission = {{"state", std::string(to_string(s.state))}, {"reason", s.reason},
+  json mission = {{"state", std::string(to_string(s.state))},
+                  {"reason", s.reason},
                   {"pilot", std::string(to_string(s.pilot))},
                   {"starting", s.starting ? json(*s.starting) : json(nullptr)},
-                  {"route", nullptr}, {"keyframe", nullptr}, {"score", nullptr},
-                  {"localized", s.localized}, {"progress", nullptr}, {"elapsed_s", nullptr}};
+                  {"route", nullptr},
+                  {"keyframe", nullptr},
+                  {"score", nullptr},
+                  {"localized", s.localized},
+                  {"progress", nullptr},
+                  {"elapsed_s", nullptr}};
   if (s.route)
-    mission["route"] = {{"id", s.route->id}, {"name", s.route->name}, {"keyframe_count", s.route->keyframe_count},
-                        {"keyframes_queued", s.keyframes_queued}, {"complete", s.route->complete}};
+    mission["route"] = {{"id", s.route->id},
+                        {"name", s.route->name},
+                        {"keyframe_count", s.route->keyframe_count},
+                        {"keyframes_queued", s.keyframes_queued},
+                        {"complete", s.route->complete}};
   if (s.elapsed_s) mission["elapsed_s"] = *s.elapsed_s;
   if (s.keyframe) mission["keyframe"] = *s.keyframe;
   if (s.score) mission["score"] = *s.score;
@@ -187,7 +205,9 @@ json status_json(const MissionSnapshot& s, const std::optional<DetectorStats>& d
   drone["description"] = s.description;
   drone["simulator"] = s.simulator;
   drone["pose"] = pose_json(s.pose);
-  return {{"mission", mission_json(s)}, {"drone", drone}, {"camera", camera_json(s.camera)},
+  return {{"mission", mission_json(s)},
+          {"drone", drone},
+          {"camera", camera_json(s.camera)},
           {"detector", detector_json(detector)}};
 }
 
@@ -203,18 +223,21 @@ json pose_message_json(const Pose& pose, double frame_t) {
   return out;
 }
 
-json log_json(const std::string& level, const std::string& message) {
-  return {{"level", level}, {"message", message}};
-}
+json log_json(const std::string& level, const std::string& message) { return {{"level", level}, {"message", message}}; }
 
 json routes_changed_json(std::string_view change, const std::string& route_id) {
   return {{"change", change}, {"route", route_id}};
 }
 
 json control_json(std::string_view source, const VelocityCommand& command, const ControlOutput* c) {
-  json control = {{"source", std::string(source)}, {"command", command_json(command)},
-                  {"theta_funnel", 0}, {"theta_virtual", 0}, {"theta_total", 0},
-                  {"vertical_error", 0}, {"funnel_keyframes", 0}, {"localized", false},
+  json control = {{"source", std::string(source)},
+                  {"command", command_json(command)},
+                  {"theta_funnel", 0},
+                  {"theta_virtual", 0},
+                  {"theta_total", 0},
+                  {"vertical_error", 0},
+                  {"funnel_keyframes", 0},
+                  {"localized", false},
                   {"explanation", json::array()}};
   if (!c) return control;
   control["theta_funnel"] = c->theta_funnel;
@@ -224,16 +247,18 @@ json control_json(std::string_view source, const VelocityCommand& command, const
   control["funnel_keyframes"] = c->funnel_keyframes;
   control["localized"] = c->localized;
   for (const auto& e : c->explanation)
-    control["explanation"].push_back({{"current", e.current}, {"keyframe", e.keyframe},
-                                      {"taught", e.taught}, {"theta", e.theta}, {"vertical", e.vertical}});
+    control["explanation"].push_back({{"current", e.current},
+                                      {"keyframe", e.keyframe},
+                                      {"taught", e.taught},
+                                      {"theta", e.theta},
+                                      {"vertical", e.vertical}});
   return control;
 }
 
 // The scene filter's rule, per detection, so the console can grey out what is ignored.
 static bool kept(const Detection& d, const FilterConfig& filter) {
-  return d.confidence >= filter.min_confidence &&
-         std::find(filter.ignore_classes.begin(), filter.ignore_classes.end(), d.class_name) ==
-             filter.ignore_classes.end();
+  return d.confidence >= filter.min_confidence && std::find(filter.ignore_classes.begin(), filter.ignore_classes.end(),
+                                                            d.class_name) == filter.ignore_classes.end();
 }
 
 json detections_json(double frame_t, const CameraSize& camera, const std::vector<Detection>& detections,
@@ -249,12 +274,24 @@ json detections_json(double frame_t, const CameraSize& camera, const std::vector
 
 json match_json(const RepeatStep& r, const Route& route, const std::string& route_id,
                 const SimilarityConfig& similarity) {
-  json out = {{"route", route_id}, {"route_size", route.size()}, {"localized", r.localized},
-              {"keyframe", nullptr}, {"current", objects_json(r.scene.objects)},
-              {"taught", json::array()}, {"pairs", json::array()}, {"thumbnail", nullptr},
-              {"score", 0}, {"sequence_score", 0}, {"margin", nullptr}, {"velocity", 0},
-              {"local", false}, {"prior_applied", false}};
+  json out = {{"route", route_id},
+              {"route_size", route.size()},
+              {"localized", r.localized},
+              {"keyframe", nullptr},
+              {"current", objects_json(r.scene.objects)},
+              {"taught", json::array()},
+              {"pairs", json::array()},
+              {"thumbnail", nullptr},
+              {"score", 0},
+              {"sequence_score", 0},
+              {"margin", nullptr},
+              {"velocity", 0},
+              {"local", false},
+              {"prior_applied", false},
+              {"experience", nullptr}};
   if (r.match) {
+    const int e = r.match->experience;
+    if (e >= 0 && std::size_t(e) < route.experiences.size()) out["experience"] = route.experiences[std::size_t(e)].id;
     out["score"] = r.match->score;
     out["sequence_score"] = r.match->sequence_score;
     out["margin"] = number(r.match->margin);
@@ -278,13 +315,20 @@ json heatmap_json(const HeatmapWindow& h, std::size_t route_size) {
   std::vector<int> values(h.values.size());
   std::transform(h.values.begin(), h.values.end(), values.begin(),
                  [](float v) { return int(std::lround(std::clamp(v, 0.0f, 1.0f) * 255)); });
-  json out = {{"route_size", route_size}, {"first_keyframe", h.first_keyframe}, {"rows", h.rows},
-              {"cols", h.cols}, {"bin", h.bin}, {"scale", 255}, {"values", values},
+  json out = {{"route_size", route_size},
+              {"first_keyframe", h.first_keyframe},
+              {"rows", h.rows},
+              {"cols", h.cols},
+              {"bin", h.bin},
+              {"scale", 255},
+              {"values", values},
               {"best", nullptr},
               {"prior", {{"active", h.prior.active}, {"center", h.prior.center}, {"sigma", h.prior.sigma}}}};
   if (h.best)
-    out["best"] = {{"keyframe", h.best->index.value}, {"velocity", h.best->velocity},
-                   {"score", h.best->score}, {"localized", h.best->localized}};
+    out["best"] = {{"keyframe", h.best->index.value},
+                   {"velocity", h.best->velocity},
+                   {"score", h.best->score},
+                   {"localized", h.best->localized}};
   return out;
 }
 

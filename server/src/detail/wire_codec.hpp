@@ -56,8 +56,8 @@ nlohmann::json error_json(std::string_view code, std::string_view message);
 // A message for the stream: {"type": type, "t": now} followed by the fields of `body`.
 nlohmann::json message(const char* type, nlohmann::json body = nlohmann::json::object());
 // The stream's first message: who the client is, what the server and its drone are.
-nlohmann::json hello_json(std::string_view role, const std::string& version, const std::string& drone,
-                          bool simulator, const CameraSize& camera, std::chrono::milliseconds deadman);
+nlohmann::json hello_json(std::string_view role, const std::string& version, const std::string& drone, bool simulator,
+                          const CameraSize& camera, std::chrono::milliseconds deadman);
 // The answer to a ping, with its id.
 nlohmann::json pong_json(const nlohmann::json& id);
 // The stream's error message, serialised: {"type": "error", "t": ..., "code", "message"}.

@@ -49,8 +49,8 @@ void write_atomic_bytes(const fs::path& path, const std::uint8_t* data, std::siz
 }
 
 int open_for_lock(const fs::path& path, bool create) {
-  const int fd = create ? ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644)
-                        : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  const int fd =
+      create ? ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644) : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0 && errno == ENOENT) throw StoreError(StoreError::Kind::not_found, path.string() + ": is missing");
   if (fd < 0) throw_io(path, "open for locking");
   return fd;
@@ -101,8 +101,9 @@ File::~File() {
 
 void File::append_all(const std::vector<std::uint8_t>& bytes, std::uint64_t size_before) {
   if (damaged_)
-    throw StoreError(StoreError::Kind::io, path_.string() + ": an earlier failed write left a partial record; "
-                                           "finish this route and teach again");
+    throw StoreError(StoreError::Kind::io, path_.string() +
+                                               ": an earlier failed write left a partial record; "
+                                               "finish this route and teach again");
   try {
     write_fd_all(fd_, bytes.data(), bytes.size(), path_);
   } catch (const StoreError&) {

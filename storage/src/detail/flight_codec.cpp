@@ -29,7 +29,8 @@ class Encoder {
   void f64(double v) { at(8).f64(v); }
   void flag_bits(std::initializer_list<bool> bits) {
     std::uint8_t v = 0, bit = 1;
-    for (const bool b : bits) v = static_cast<std::uint8_t>(v | (b ? bit : 0)), bit = static_cast<std::uint8_t>(bit << 1);
+    for (const bool b : bits)
+      v = static_cast<std::uint8_t>(v | (b ? bit : 0)), bit = static_cast<std::uint8_t>(bit << 1);
     u8(v);
   }
   void text(std::string_view s) {  // u16 length (at most 65534 bytes kept), bytes
@@ -87,8 +88,10 @@ void put(Encoder& e, const std::vector<Detection>& detections) {
     const Detection& d = detections[i];
     e.i32(d.class_id);
     for (const float v : {d.box.x1, d.box.y1, d.box.x2, d.box.y2, d.confidence}) e.f32(v);
-    if (d.class_name == coco_class_name(d.class_id)) e.u16(kCocoName);
-    else e.text(d.class_name);
+    if (d.class_name == coco_class_name(d.class_id))
+      e.u16(kCocoName);
+    else
+      e.text(d.class_name);
   }
 }
 
@@ -106,7 +109,8 @@ std::vector<Detection> get_detections(Decoder& d) {
 }
 
 void put(Encoder& e, const std::optional<Pose>& pose) {
-  if (pose) for (const double v : {pose->x, pose->y, pose->z, pose->yaw}) e.f64(v);
+  if (pose)
+    for (const double v : {pose->x, pose->y, pose->z, pose->yaw}) e.f64(v);
 }
 std::optional<Pose> get_pose(Decoder& d, bool present) {
   if (!present) return std::nullopt;
@@ -122,7 +126,8 @@ bool bit(std::uint8_t flags, int n) { return (flags >> n) & 1; }
 
 void put(Encoder& e, const Keyframe& k) {
   e.f64(k.timestamp_s);
-  e.flag_bits({k.T_world_body.has_value(), k.heading_rad.has_value(), k.altitude_m.has_value(), k.odometer_m.has_value()});
+  e.flag_bits(
+      {k.T_world_body.has_value(), k.heading_rad.has_value(), k.altitude_m.has_value(), k.odometer_m.has_value()});
   put(e, k.T_world_body), put(e, k.heading_rad), put(e, k.altitude_m), put(e, k.odometer_m);
   put(e, k.scene.objects);
 }
@@ -341,6 +346,13 @@ double decode_image_time(const std::vector<std::uint8_t>& payload) {
   const double t = d.f64();
   d.check(true, "an image record is cut short");
   return t;
+}
+
+std::vector<std::uint8_t> decode_image_jpeg(const std::vector<std::uint8_t>& payload) {
+  Decoder d(payload, FlightRecordType::image);
+  d.f64();
+  d.check(true, "an image record is cut short");
+  return d.rest();
 }
 
 FlightEnd decode_end(const std::vector<std::uint8_t>& payload) {

@@ -31,6 +31,7 @@ FlightHeader decode_header(const std::vector<std::uint8_t>& payload);
 Keyframe decode_route_keyframe(const std::vector<std::uint8_t>& payload);
 FlightTick decode_tick(const std::vector<std::uint8_t>& payload);
 double decode_image_time(const std::vector<std::uint8_t>& payload);
+std::vector<std::uint8_t> decode_image_jpeg(const std::vector<std::uint8_t>& payload);
 FlightEnd decode_end(const std::vector<std::uint8_t>& payload);
 
 }  // namespace semvtr::detail

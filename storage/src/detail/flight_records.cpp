@@ -24,7 +24,8 @@ FlightRecords::FlightRecords(const std::filesystem::path& file) : path_(file) {
   std::vector<std::uint8_t> header(16);
   const std::vector<std::uint8_t> ours = flight_file_header();
   if (!read(header.data(), header.size()) || !std::equal(ours.begin(), ours.begin() + 8, header.begin()))
-    throw StoreError(StoreError::Kind::corrupt, file.string() + ": not a semvtr flight file (expected magic \"SVTRFL01\")");
+    throw StoreError(StoreError::Kind::corrupt,
+                     file.string() + ": not a semvtr flight file (expected magic \"SVTRFL01\")");
   if (get_u32(header.data() + 8) != kFlightFileVersion)
     throw StoreError(StoreError::Kind::corrupt, file.string() + ": flight file version " +
                                                     std::to_string(get_u32(header.data() + 8)) + " is not supported");
@@ -54,9 +55,10 @@ std::optional<FlightRecord> FlightRecords::next() {
     const std::uint32_t length = get_u32(head);
     if (length < 1 || length > kMaxFlightPayload || length > size_ - offset_) {
       const bool cut = length >= 1 && length <= kMaxFlightPayload;
-      torn(std::to_string(at) + (cut ? " is truncated (" + std::to_string(length) + "-byte payload, " +
-                                           std::to_string(size_ - offset_) + " bytes present)"
-                                     : " has an impossible length " + std::to_string(length)) +
+      torn(std::to_string(at) +
+           (cut ? " is truncated (" + std::to_string(length) + "-byte payload, " + std::to_string(size_ - offset_) +
+                      " bytes present)"
+                : " has an impossible length " + std::to_string(length)) +
            "; the flight ends there");
       break;
     }
@@ -67,7 +69,8 @@ std::optional<FlightRecord> FlightRecords::next() {
     }
     if (crc32(record.payload.data(), length) != get_u32(head + 4) || !known_type(record.payload[0])) {
       problems_.push_back(path_.string() + ": the record at byte " + std::to_string(at) +
-                          " fails its CRC check (or is of an unknown type); skipped (" + std::to_string(length + kRecordHeaderSize) + " bytes)");
+                          " fails its CRC check (or is of an unknown type); skipped (" +
+                          std::to_string(length + kRecordHeaderSize) + " bytes)");
       continue;
     }
     record.type = static_cast<FlightRecordType>(record.payload[0]);
@@ -76,9 +79,16 @@ std::optional<FlightRecord> FlightRecords::next() {
   return std::nullopt;
 }
 
+void FlightRecords::seek(std::uint64_t offset) {
+  in_.clear();
+  in_.seekg(static_cast<std::streamoff>(offset));
+  offset_ = offset;
+  ended_ = !in_ || offset > size_;
+}
+
 void FlightRecords::undecodable(const FlightRecord& record, const std::string& why) {
-  problems_.push_back(path_.string() + ": the record at byte " + std::to_string(record.offset) +
-                      " does not decode (" + why + "); skipped");
+  problems_.push_back(path_.string() + ": the record at byte " + std::to_string(record.offset) + " does not decode (" +
+                      why + "); skipped");
 }
 
 }  // namespace semvtr::detail

@@ -26,6 +26,8 @@ class FlightRecords {
   explicit FlightRecords(const std::filesystem::path& file);
   // The next record whose CRC verifies and whose type is known, or nullopt at the end.
   std::optional<FlightRecord> next();
+  // Goes on reading at byte `offset` (a record's start, from an earlier FlightRecord::offset).
+  void seek(std::uint64_t offset);
   // Notes a record that verified but does not decode (it is then skipped).
   void undecodable(const FlightRecord& record, const std::string& why);
   const std::vector<std::string>& problems() const { return problems_; }

@@ -39,11 +39,10 @@ std::string try_record(const std::vector<std::uint8_t>& bytes, std::size_t offse
   const std::size_t left = bytes.size() - offset;
   if (left < kRecordHeaderSize) return "is truncated inside its 8-byte header";
   const std::uint32_t length = get_u32(bytes.data() + offset);
-  if (length < kMinPayload || length > kMaxPayload)
-    return "has an impossible length " + std::to_string(length);
+  if (length < kMinPayload || length > kMaxPayload) return "has an impossible length " + std::to_string(length);
   if (left - kRecordHeaderSize < length)
-    return "is truncated (" + std::to_string(length) + "-byte payload, " +
-           std::to_string(left - kRecordHeaderSize) + " bytes present)";
+    return "is truncated (" + std::to_string(length) + "-byte payload, " + std::to_string(left - kRecordHeaderSize) +
+           " bytes present)";
   record_size = kRecordHeaderSize + length;
   const std::uint8_t* payload = bytes.data() + offset + kRecordHeaderSize;
   if (crc32(payload, length) != get_u32(bytes.data() + offset + 4)) return "fails its CRC check";
@@ -149,8 +148,8 @@ KeyframeScan scan_keyframe_file(const std::vector<std::uint8_t>& bytes, const st
   KeyframeScan scan;
   if (!check_header(bytes, file_name)) {
     scan.torn_offset = 0;
-    scan.torn_tail = file_name + ": the file header is truncated (" + std::to_string(bytes.size()) +
-                     " of " + std::to_string(kKeyframeFileHeaderSize) + " bytes); no keyframes";
+    scan.torn_tail = file_name + ": the file header is truncated (" + std::to_string(bytes.size()) + " of " +
+                     std::to_string(kKeyframeFileHeaderSize) + " bytes); no keyframes";
     return scan;
   }
   std::vector<BadRecord> bad_records;

@@ -13,11 +13,11 @@
 namespace semvtr::detail {
 
 struct KeyframeScan {
-  std::vector<Keyframe> keyframes;          // every whole record that verifies, in file order
-  std::vector<std::int64_t> record_numbers; // per keyframe, its number as written (thumbnail name)
-  std::vector<DamagedRange> damaged;        // skipped stretches with whole records after them
-  std::optional<std::string> torn_tail;     // what was dropped at the end and why (names the file)
-  std::int64_t torn_offset = -1;            // byte offset of the first dropped byte
+  std::vector<Keyframe> keyframes;           // every whole record that verifies, in file order
+  std::vector<std::int64_t> record_numbers;  // per keyframe, its number as written (thumbnail name)
+  std::vector<DamagedRange> damaged;         // skipped stretches with whole records after them
+  std::optional<std::string> torn_tail;      // what was dropped at the end and why (names the file)
+  std::int64_t torn_offset = -1;             // byte offset of the first dropped byte
 };
 
 // Throws StoreError(corrupt) when the header is foreign or of an unsupported version.

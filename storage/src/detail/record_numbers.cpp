@@ -16,7 +16,8 @@ std::shared_ptr<const std::vector<std::int64_t>> RecordNumbers::of(const std::fi
   const std::filesystem::path file = keyframes_path(dir);
   struct stat st {};
   if (::stat(file.c_str(), &st) != 0) {
-    if (errno == ENOENT) throw StoreError(StoreError::Kind::corrupt, file.string() + ": missing (the route folder is damaged)");
+    if (errno == ENOENT)
+      throw StoreError(StoreError::Kind::corrupt, file.string() + ": missing (the route folder is damaged)");
     throw_io(file, "stat");
   }
   const std::int64_t mtime_ns = std::int64_t{st.st_mtim.tv_sec} * 1'000'000'000 + st.st_mtim.tv_nsec;

@@ -1,5 +1,6 @@
 // The recorded flights (GET /api/flights): each teach and repeat with its outcome, duration and
-// size; open one for where it relocalized and where it lost itself; delete (confirmed). The
+// size; open one for where it relocalized and where it lost itself, its timeline with scrubber
+// and play (replay.js), and a repeat's change report (changes.js); delete (confirmed). The
 // one being recorded cannot be deleted (the server answers 409).
 import { $, el, fmt, tableBody } from '../util.js';
 
@@ -7,8 +8,12 @@ const kB = (bytes) => (bytes >= 1e6 ? fmt(bytes / 1e6, 1, ' MB') : fmt(bytes / 1
 const events = (list) => (list.length ? list.map((e) => `${fmt(e.t_s, 1, ' s')} (keyframe ${e.keyframe ?? '—'})`).join(', ') : 'none');
 
 export class FlightsView {
-  constructor(conn, store, log) {
+  // changes: the ChangesView that shows a repeat's change report when it is opened; replay: the
+  // FlightReplay that plays an opened flight back.
+  constructor(conn, store, log, { changes, replay } = {}) {
     this.conn = conn;
+    this.changes = changes;
+    this.replay = replay;
     this.store = store;
     this.log = log;
     this.flights = [];
@@ -50,6 +55,9 @@ export class FlightsView {
       $('fd-title').textContent = `${f.kind} ${f.route_name || f.route_id || ''} — ${f.outcome}${f.reason ? `: ${f.reason}` : ''}`;
       $('fd-info').textContent = `${f.ticks} ticks, ${fmt(f.duration_s, 1, ' s')}, ${f.images} images; relocalized at ${events(f.relocalized)}; lost at ${events(f.lost)}` +
         (f.problems.length ? `; ${f.problems.length} damaged records` : '') + ` — replay: semvtr replay ${f.id}`;
+      this.replay?.show(f);
+      if (f.kind === 'repeat' && !f.recording) this.changes?.show(f);
+      else this.changes?.hide();
     } catch (e) {
       this.log.add('error', `open flight ${id}: ${e.message}`);
     }
@@ -61,6 +69,7 @@ export class FlightsView {
       await this.conn.deleteFlight(f.id);
       this.log.add('info', `deleted flight ${f.id}`);
       $('flight-detail').hidden = true;
+      this.replay?.hide();
     } catch (e) {
       this.log.add('error', `delete flight ${f.id}: ${e.message}`);
     }

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "semvtr/core/camera_geometry.hpp"
 #include "semvtr/core/lateral_offset.hpp"
 
 namespace semvtr {
@@ -18,26 +19,26 @@ namespace semvtr {
 struct FilterConfig {
   float min_confidence = 0.55f;  // detector confidence 0..1 below which a detection is dropped (paper: 0.55)
   // Classes that move by themselves and so make poor landmarks.
-  std::vector<std::string> ignore_classes = {"person", "cat", "dog", "bird", "horse", "sheep",
-                                             "cow", "elephant", "bear", "zebra", "giraffe"};
+  std::vector<std::string> ignore_classes = {"person", "cat",      "dog",  "bird",  "horse",  "sheep",
+                                             "cow",    "elephant", "bear", "zebra", "giraffe"};
 };
 
 // Ours: the objects of the last few frames the funnel lane reads (flicker_filter.hpp); the matcher
 // reads each frame as it came.
 struct FlickerConfig {
-  int frames = 4;           // frames looked back over, this one included (<= 1: off, the paper)
-  int min_seen = 2;         // frames of those an object must be seen in
-  float grow = 2.0f;        // factor boxes are grown by about their centres before comparing
-  float min_overlap = 0.2f; // IoU of grown boxes above which they are the same object
+  int frames = 4;            // frames looked back over, this one included (<= 1: off, the paper)
+  int min_seen = 2;          // frames of those an object must be seen in
+  float grow = 2.0f;         // factor boxes are grown by about their centres before comparing
+  float min_overlap = 0.2f;  // IoU of grown boxes above which they are the same object
 };
 
 // Ours: one name per tracked object, the one with the most confidence behind it (label_vote.hpp),
 // in the teach and the repeat alike: a real network calls one object by several names.
 struct LabelVoteConfig {
-  int frames = 0;           // frames over which a vote's weight halves (0: off, names pass as seen)
-  float grow = 2.0f;        // factor boxes are grown by about their centres before comparing
-  float min_overlap = 0.3f; // IoU of grown boxes above which they are the same object
-  int max_missed = 3;       // frames an object may go unseen before its votes are forgotten
+  int frames = 0;            // frames over which a vote's weight halves (0: off, names pass as seen)
+  float grow = 2.0f;         // factor boxes are grown by about their centres before comparing
+  float min_overlap = 0.3f;  // IoU of grown boxes above which they are the same object
+  int max_missed = 3;        // frames an object may go unseen before its votes are forgotten
 };
 
 enum class SceneScore {
@@ -52,19 +53,19 @@ struct SimilarityConfig {
 
 // SeqSLAM-like sequence matching with a temporality prior.
 struct MatcherConfig {
-  int window = 10;                 // observations kept (paper text: 10, authors' code: 5)
-  double velocity_min = 0.5;       // keyframes per observation, slowest line searched
-  double velocity_max = 2.0;       // keyframes per observation, fastest line searched
-  double velocity_step = 0.125;    // keyframes per observation between lines searched
-  double min_score = 0.2;          // best line score (0..1) needed to be localized
-  double min_margin = 1.15;        // best / best outside the exclusion radius needed to be localized
-  int exclusion_radius = 15;       // keyframes around the best end index ignored for the margin
+  int window = 10;               // observations kept (paper text: 10, authors' code: 5)
+  double velocity_min = 0.5;     // keyframes per observation, slowest line searched
+  double velocity_max = 2.0;     // keyframes per observation, fastest line searched
+  double velocity_step = 0.125;  // keyframes per observation between lines searched
+  double min_score = 0.2;        // best line score (0..1) needed to be localized
+  double min_margin = 1.15;      // best / best outside the exclusion radius needed to be localized
+  int exclusion_radius = 15;     // keyframes around the best end index ignored for the margin
   // Ours: the exclusion widened to the run of ends beside the best scoring at least
   // plateau_fraction of it (gaps of plateau_gap allowed), up to plateau_radius either side:
   // a straight stretch seen standing still is one place. 0 radius: the exclusion radius alone.
-  int plateau_radius = 60;         // keyframes either side
-  double plateau_fraction = 0.6;   // of the best score
-  int plateau_gap = 8;             // keyframes
+  int plateau_radius = 60;        // keyframes either side
+  double plateau_fraction = 0.6;  // of the best score
+  int plateau_gap = 8;            // keyframes
   // ours: objects the newest view needs for a fix while not localized (0: any)
   int relocalize_min_objects = 2;
   // scores below this are evidence of nothing and not kept (0: keep all, the authors)
@@ -93,36 +94,36 @@ struct MatcherConfig {
 // Image x is normalised: u / width - 0.5, so the centre is 0 and the edges are +-0.5.
 // Commands are Bebop PCMD fractions (-1..1) of the vehicle's max speed / yaw rate.
 struct ControllerConfig {
-  double gain = 8.0;               // yaw command per normalised image offset (paper: 12)
-  int compare_window = 30;         // keyframes from the matched one compared with the view (W_f)
+  double gain = 8.0;        // yaw command per normalised image offset (paper: 12)
+  int compare_window = 30;  // keyframes from the matched one compared with the view (W_f)
   // ours: compare-window keyframes taught facing farther away are left out (0: off)
   double compare_max_heading_difference_deg = 45.0;
-  int lookahead_window = 70;       // keyframes of the virtual funnel lane (W_v)
-  double funnel_weight = 0.55;     // a in theta = a * funnel + (1 - a) * virtual
-  double yaw_deadband = 0.05;      // |theta| below this flies forward, above it yaws
-  double forward_speed = 0.25;     // forward command while on course
-  double max_yaw = 0.6;            // clamp of the yaw command
-  double search_yaw = -0.15;       // yaw command while not localized (rotate on the spot)
+  int lookahead_window = 70;    // keyframes of the virtual funnel lane (W_v)
+  double funnel_weight = 0.55;  // a in theta = a * funnel + (1 - a) * virtual
+  double yaw_deadband = 0.05;   // |theta| below this flies forward, above it yaws
+  double forward_speed = 0.25;  // forward command while on course
+  double max_yaw = 0.6;         // clamp of the yaw command
+  double search_yaw = -0.15;    // yaw command while not localized (rotate on the spot)
   // true: yaw or forward, never both (the paper); ours: forward slowed by the heading error
   bool decouple = false;
   // ours: pair the view with keyframes ahead as if turned to their headings (false: as seen)
   bool pair_turned = true;
   // ours: theta per radian of error to the heading taught ahead (0: off, the paper)
   double heading_gain = 0.15;
-  int heading_lead_keyframes = 10; // keyframes ahead of the match whose taught heading is used
+  int heading_lead_keyframes = 10;  // keyframes ahead of the match whose taught heading is used
   // ours: strafe to cancel the offset from the taught path (lateral_offset.hpp)
   bool lateral_control = true;
-  double lateral_gain = 1.0;       // lateral command per metre of estimated offset
-  double max_lateral = 0.3;        // clamp of the lateral command
+  double lateral_gain = 1.0;  // lateral command per metre of estimated offset
+  double max_lateral = 0.3;   // clamp of the lateral command
   LateralOffsetConfig lateral_offset;
   // ours: neighbours either side completing the offset's reference (0: the match alone)
   int lateral_reference_keyframes = 3;
-  double lateral_reference_max_turn_deg = 5.0; // ... taught facing within this of the matched keyframe
+  double lateral_reference_max_turn_deg = 5.0;  // ... taught facing within this of the matched keyframe
   // ours: fly at the matched keyframe's taught altitude (precedes altitude_control)
   bool altitude_hold = true;
-  double altitude_hold_gain = 1.0; // vertical command per metre of altitude error
-  bool altitude_control = false;   // vertical term from matched boxes' vertical offsets
-  double altitude_gain = 1.0;      // vertical command per normalised image offset
+  double altitude_hold_gain = 1.0;  // vertical command per metre of altitude error
+  bool altitude_control = false;    // vertical term from matched boxes' vertical offsets
+  double altitude_gain = 1.0;       // vertical command per normalised image offset
 };
 
 // Mission logic: teaching, end of route, losing localization.
@@ -137,30 +138,30 @@ struct MissionConfig {
   int end_approach_keyframes = 25;
   // ours: ... once the end's objects look at least this large against taught (0: off)
   double end_min_scale = 0.95;
-  int end_scale_frames = 3;           // ... in this many measuring observations ...
-  int end_scale_window = 5;           // ... of the last this many (end_scale_frames: in a row)
+  int end_scale_frames = 3;  // ... in this many measuring observations ...
+  int end_scale_window = 5;  // ... of the last this many (end_scale_frames: in a row)
   // ... of pairs sitting as their size says, within this of the image width (0: all)
   double end_scale_position_fraction = 0.1;
   // ours: the end's size reference is each box's median over the last N keyframes (1: the last)
   int end_reference_keyframes = 5;
-  bool end_hold = true;               // ours: no forward command while the end is confirmed
-  int end_hold_keyframes = 50;        // ... from this many keyframes short of the end, facing its way
+  bool end_hold = true;         // ours: no forward command while the end is confirmed
+  int end_hold_keyframes = 50;  // ... from this many keyframes short of the end, facing its way
   // ours: metres beside the path beyond which the end does not count (0: off)
   double end_max_lateral_m = 0.3;
   // ours: an end match taught facing farther from the camera is a look-alike (0: off)
   double max_heading_difference_deg = 45.0;
-  double lost_timeout_s = 1.0;        // repeating, not localized this long: stop and search
+  double lost_timeout_s = 1.0;  // repeating, not localized this long: stop and search
   // Ours: lost near a blind stretch, follow the last lane and the heading ahead for bridge_factor
   // times the teach's time over it (at most bridge_max_s) before searching. 0: off.
   double bridge_factor = 0.0;
-  double bridge_max_s = 12.0;         // seconds
-  int bridge_keyframes = 6;           // keyframes before its start (or after, plus the matcher's run-on)
-  double bridge_track_s = 3.0;        // ... only on a track localized this long without a break
-  double search_timeout_s = 60.0;     // relocalizing this long without success: abort to hover
+  double bridge_max_s = 12.0;      // seconds
+  int bridge_keyframes = 6;        // keyframes before its start (or after, plus the matcher's run-on)
+  double bridge_track_s = 3.0;     // ... only on a track localized this long without a break
+  double search_timeout_s = 60.0;  // relocalizing this long without success: abort to hover
   // ours: seconds of first facing the heading taught ahead of where it was lost (0: off)
   double recover_s = 6.0;
-  int recover_lead_keyframes = 10;    // keyframes ahead of the last match whose heading is faced
-  double recover_yaw_gain = 0.6;      // yaw command per radian of heading error (clamped to max_yaw)
+  int recover_lead_keyframes = 10;  // keyframes ahead of the last match whose heading is faced
+  double recover_yaw_gain = 0.6;    // yaw command per radian of heading error (clamped to max_yaw)
   // ours: the same at the start, facing the heading just after the route's start
   bool recover_at_start = true;
   // ... views go unmatched while that turn is larger than this (0: matched)
@@ -168,11 +169,16 @@ struct MissionConfig {
   // ours: searching, command per m/s against the vehicle's own velocity (0: off)
   double search_hold_gain = 1.0;
   double search_hold_position_gain = 3.0;  // ... and m/s per metre moved since the search began
-  double odometer_turn_m_per_rad = 0.5;   // ours: metres of path a radian of turn counts as (odometer.hpp)
+  double odometer_turn_m_per_rad = 0.5;    // ours: metres of path a radian of turn counts as (odometer.hpp)
 };
 
+// One section per component; the matcher and the controller know theirs by a nested name too
+// (SequenceMatcher::Config is MatcherConfig, FunnelController::Config ControllerConfig).
 struct Config {
   std::string profile = "default";
+  // The camera's field of view and tilt (camera_geometry.hpp), for bearings, the pairing of a
+  // turned view and the end's size; JSON "lens": {"hfov_deg", "pitch_deg"}.
+  CameraLens lens;
   FilterConfig filter;
   FlickerConfig flicker;
   LabelVoteConfig labels;

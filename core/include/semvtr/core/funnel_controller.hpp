@@ -23,22 +23,22 @@ double funnel_object(const Box& now, const Box& taught, double image_width, doub
 
 // Why the controller turned: one matched object's share.
 struct ObjectContribution {
-  int current = -1;       // index in the current scene
-  int keyframe = -1;      // the keyframe it was compared with (the matched one)
-  int taught = -1;        // index in that keyframe's scene
-  double theta = 0;       // its funnel response
-  double vertical = 0;    // its normalised vertical offset (now - taught), down positive
-  double offset = 0;      // its normalised horizontal centre offset (now - taught), right positive
+  int current = -1;     // index in the current scene
+  int keyframe = -1;    // the keyframe it was compared with (the matched one)
+  int taught = -1;      // index in that keyframe's scene
+  double theta = 0;     // its funnel response
+  double vertical = 0;  // its normalised vertical offset (now - taught), down positive
+  double offset = 0;    // its normalised horizontal centre offset (now - taught), right positive
 };
 
 struct ControlOutput {
   VelocityCommand command;
-  double theta_funnel = 0;   // funnel term over the compare window
-  double theta_virtual = 0;  // virtual funnel term over the look-ahead window
-  double theta_total = 0;    // a * funnel + (1 - a) * virtual
-  double vertical_error = 0; // mean normalised vertical offset of matched objects
-  LateralOffset lateral;     // the camera's sideways offset from the matched keyframe's
-  int funnel_keyframes = 0;  // keyframes in the compare window that had a match
+  double theta_funnel = 0;    // funnel term over the compare window
+  double theta_virtual = 0;   // virtual funnel term over the look-ahead window
+  double theta_total = 0;     // a * funnel + (1 - a) * virtual
+  double vertical_error = 0;  // mean normalised vertical offset of matched objects
+  LateralOffset lateral;      // the camera's sideways offset from the matched keyframe's
+  int funnel_keyframes = 0;   // keyframes in the compare window that had a match
   bool localized = false;
   std::vector<ObjectContribution> explanation;  // for the matched keyframe
 };
@@ -50,9 +50,11 @@ std::optional<double> turn_to_heading_ahead(const Route& route, KeyframeIndex ma
 
 class FunnelController {
  public:
+  using Config = ControllerConfig;  // its section of semvtr::Config, "controller" in JSON
+
   // Precomputes the taught path's own turning (the virtual lane) once per route.
-  FunnelController(std::shared_ptr<const Route> route, ControllerConfig controller,
-                   SimilarityConfig similarity);
+  FunnelController(std::shared_ptr<const Route> route, ControllerConfig controller, SimilarityConfig similarity,
+                   CameraLens lens);
 
   // The command for the current (filtered) scene, localized at keyframe `matched`. With the
   // vehicle's heading (and the keyframe's), the lateral offset needs no depth spread; with its
@@ -78,9 +80,10 @@ class FunnelController {
   std::shared_ptr<const Route> route_;
   ControllerConfig config_;
   SimilarityConfig similarity_;
-  std::vector<double> virtual_prefix_;  // prefix sums of theta_image(kf_i, kf_i+1)
-  std::vector<int> virtual_count_;      // prefix counts of steps that had matches
-  std::vector<Scene> lateral_reference_; // per keyframe: it completed by its neighbours
+  CameraLens lens_;
+  std::vector<double> virtual_prefix_;    // prefix sums of theta_image(kf_i, kf_i+1)
+  std::vector<int> virtual_count_;        // prefix counts of steps that had matches
+  std::vector<Scene> lateral_reference_;  // per keyframe: it completed by its neighbours
 };
 
 }  // namespace semvtr

@@ -19,16 +19,12 @@
 namespace semvtr {
 
 struct LateralOffsetConfig {
-  double border_px = 2.0;          // boxes this close to an image edge are cut off there
-  double camera_hfov_deg = 80.0;   // horizontal field of view (the Bebop 2's stream), for bearings
-  double camera_pitch_deg = -8.0;  // its tilt, negative looking down (the simulated worlds'), for the end's size
-  double agreement_m = 0.25;       // answers this close agree
-  int min_agreeing = 2;            // ... and this many must agree (one object may have moved)
+  double border_px = 2.0;     // boxes this close to an image edge are cut off there
+  double agreement_m = 0.25;  // answers this close agree
+  int min_agreeing = 2;       // ... and this many must agree (one object may have moved)
   // One placed object answers alone when its class is seen once in each view and nothing else can
   // be placed (so the two boxes are the same object).
   bool trust_lone_object = true;
-
-  CameraLens lens() const { return {camera_hfov_deg, camera_pitch_deg}; }
 };
 
 struct LateralOffset {
@@ -43,8 +39,9 @@ struct LateralOffset {
 // box noise or the compass moves an answer in proportion to the object's distance). At a sideways
 // offset look-alikes in a row pair by image position with their neighbours, while the true pairs
 // still agree with each other (spotlights, seeds 1, 4, 7: wrong ends beside the end 12 -> 6 of 150).
-// heading_change_rad: the vehicle's heading now minus when taught (counter-clockwise: turned left).
-LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, CameraSize camera,
+// heading_change_rad: the vehicle's heading now minus when taught (counter-clockwise: turned left);
+// the lens gives the bearings.
+LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, CameraSize camera, const CameraLens& lens,
                                       double heading_change_rad, const LateralOffsetConfig& config = {});
 
 }  // namespace semvtr

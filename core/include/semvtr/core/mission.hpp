@@ -57,15 +57,15 @@ std::vector<BlindStretch> blind_stretches(const Route& route, const MissionConfi
 struct RepeatStep {
   MissionState state = MissionState::relocalizing;
   VelocityCommand command;
-  Scene scene;                          // the filtered scene of this frame (the matcher's)
-  std::optional<MatchResult> match;     // the latest match, held between observations
-  bool observation = false;             // this frame was an observation (match is new)
-  std::optional<KeyframeIndex> keyframe;// current best keyframe (held between observations)
+  Scene scene;                            // the filtered scene of this frame (the matcher's)
+  std::optional<MatchResult> match;       // the latest match, held between observations
+  bool observation = false;               // this frame was an observation (match is new)
+  std::optional<KeyframeIndex> keyframe;  // current best keyframe (held between observations)
   bool localized = false;
   ControlOutput control;
   // Near the end: the matched objects' size against the end's reference (median_scale_ratio).
   std::optional<double> end_scale;
-  std::string event;                    // "localized", "lost", "finished", ... when it changed
+  std::string event;  // "localized", "lost", "finished", ... when it changed
 };
 
 // Relocalizes and repeats one route.
@@ -96,7 +96,7 @@ class Repeater {
   std::shared_ptr<const Route> route_;
   Config config_;
   std::vector<BlindStretch> blind_;  // where the teach saw too little
-  Scene end_scene_;  // the last keyframe completed by the end zone's others: the end's size reference
+  Scene end_scene_;                  // the last keyframe completed by the end zone's others: the end's size reference
   SequenceMatcher matcher_;
   FunnelController controller_;
   FlickerFilter flicker_;
@@ -105,13 +105,13 @@ class Repeater {
   MissionState state_ = MissionState::relocalizing;
   std::optional<double> start_s_, last_observation_s_, last_localized_s_, last_frame_s_;
   std::optional<double> track_start_s_;  // when the repeat last relocalized (its track began)
-  WorldVelocity moved_;  // metres moved since the search began (own velocity, integrated)
+  WorldVelocity moved_;                  // metres moved since the search began (own velocity, integrated)
   std::optional<KeyframeIndex> keyframe_;
   int end_streak_ = 0;
   std::uint32_t scale_seen_ = 0;  // newest in bit 0: measuring observations near the end at its taught size
-  bool at_end_size_ = false;  // the last observation was one of them
-  int last_before_end_ = -1;  // the last localized index short of the end zone
-  LateralOffset last_lateral_;  // the controller's last lateral offset estimate
+  bool at_end_size_ = false;      // the last observation was one of them
+  int last_before_end_ = -1;      // the last localized index short of the end zone
+  LateralOffset last_lateral_;    // the controller's last lateral offset estimate
 };
 
 // The whole mission: commands in, commands to the vehicle out.
@@ -132,9 +132,9 @@ class Mission {
 
   struct Step {
     MissionState state = MissionState::idle;
-    VelocityCommand command;          // hover unless repeating
-    std::optional<Keyframe> keyframe; // teaching: a keyframe recorded by this frame
-    std::optional<RepeatStep> repeat; // repeating: what the repeater decided
+    VelocityCommand command;           // hover unless repeating
+    std::optional<Keyframe> keyframe;  // teaching: a keyframe recorded by this frame
+    std::optional<RepeatStep> repeat;  // repeating: what the repeater decided
   };
   Step observe(double t_s, const std::vector<Detection>& detections, const VehicleState& vehicle = {});
 

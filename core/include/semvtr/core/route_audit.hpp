@@ -44,10 +44,10 @@ struct AuditFinding {
 // The self-similarity matrix for a picture: rows are taught keyframes, columns keyframes taken
 // as observations, each cell the matcher's score (0..1), the maximum over bin x bin keyframes.
 struct SelfSimilarity {
-  int keyframes = 0;         // of the route
-  int bin = 1;               // keyframes per cell, either way
-  int cells = 0;             // cells per side: ceil(keyframes / bin)
-  std::vector<float> values; // cells * cells, row-major
+  int keyframes = 0;          // of the route
+  int bin = 1;                // keyframes per cell, either way
+  int cells = 0;              // cells per side: ceil(keyframes / bin)
+  std::vector<float> values;  // cells * cells, row-major
 };
 
 struct RouteAudit {

@@ -3,7 +3,8 @@
 //
 // The matcher keeps the score columns D[i][t] = S_I(keyframe i, observation t) of the last N
 // observations, sparse (only keyframes that share a class with the observation can score), and
-// adds one column per observation without recomputing older ones. Each line through (i, now)
+// adds one column per observation without recomputing older ones. On a route with experiences
+// (Route::experiences) each cell is the best of the keyframe's taught and experience scenes. Each line through (i, now)
 // with slope v keyframes per observation is scored by the mean of D along it; the best line
 // gives the position (its end) and the speed (its slope). Once localized, a window around the
 // prior is searched first, falling back to a global search when the local score collapses.
@@ -19,14 +20,17 @@ namespace semvtr {
 
 struct MatchResult {
   bool localized = false;
-  KeyframeIndex index;         // end of the best line: where the newest observation is
-  double velocity = 0;         // slope of the best line, keyframes per observation
-  double score = 0;            // best line score after the prior, 0..1
-  double sequence_score = 0;   // the same line before the prior
-  double margin = 0;           // score / best score outside the exclusion radius (inf if none)
+  KeyframeIndex index;        // end of the best line: where the newest observation is
+  double velocity = 0;        // slope of the best line, keyframes per observation
+  double score = 0;           // best line score after the prior, 0..1
+  double sequence_score = 0;  // the same line before the prior
+  double margin = 0;          // score / best score outside the exclusion radius (inf if none)
   bool prior_applied = false;
-  bool local = false;          // found by the local search around the prior
-  int observations = 0;        // observations in the window (<= N)
+  bool local = false;    // found by the local search around the prior
+  int observations = 0;  // observations in the window (<= N)
+  // Whose scene scored the newest observation best at `index`: an index into the route's
+  // experiences, -1 for the teach (or when the newest observation scored nothing there).
+  int experience = -1;
 };
 
 // The prior as the operator sees it: a Gaussian bump centred on `center`.
@@ -49,8 +53,9 @@ struct HeatmapWindow {
 
 class SequenceMatcher {
  public:
-  SequenceMatcher(std::shared_ptr<const Route> route, MatcherConfig matcher,
-                  SimilarityConfig similarity);
+  using Config = MatcherConfig;  // its section of semvtr::Config, "matcher" in JSON
+
+  SequenceMatcher(std::shared_ptr<const Route> route, MatcherConfig matcher, SimilarityConfig similarity);
   ~SequenceMatcher();
   SequenceMatcher(SequenceMatcher&&) noexcept;
   SequenceMatcher& operator=(SequenceMatcher&&) noexcept;
@@ -83,8 +88,7 @@ class SequenceMatcher {
 
 // The authors' method done the obvious way: every keyframe scored for every observation in the
 // window, every line summed. The baseline for benchmarks and the reference for tests.
-MatchResult brute_force_match(const Route& route, const std::vector<Scene>& window,
-                              const MatcherConfig& matcher, const SimilarityConfig& similarity,
-                              const PriorBand& prior = {});
+MatchResult brute_force_match(const Route& route, const std::vector<Scene>& window, const MatcherConfig& matcher,
+                              const SimilarityConfig& similarity, const PriorBand& prior = {});
 
 }  // namespace semvtr

@@ -25,8 +25,8 @@ struct ObjectMatch {
 };
 
 struct SceneMatch {
-  float score = 0;                  // S_I in 0..1
-  std::vector<ObjectMatch> pairs;   // the pairs that made the score (score > 0)
+  float score = 0;                 // S_I in 0..1
+  std::vector<ObjectMatch> pairs;  // the pairs that made the score (score > 0)
 };
 
 // S_I of `current` against `taught` with the pairs behind it. one_to_one: optimal one-to-one

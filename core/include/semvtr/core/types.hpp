@@ -68,9 +68,9 @@ struct WorldVelocity {
 };
 
 struct VehicleState {
-  std::optional<Pose> T_world_body;   // when something tracks it (motion capture, the simulator)
-  std::optional<double> heading_rad;  // its own yaw estimate (AHRS), counter-clockwise, radians
-  std::optional<double> altitude_m;   // its own height above the floor (ultrasound, barometer)
+  std::optional<Pose> T_world_body;      // when something tracks it (motion capture, the simulator)
+  std::optional<double> heading_rad;     // its own yaw estimate (AHRS), counter-clockwise, radians
+  std::optional<double> altitude_m;      // its own height above the floor (ultrasound, barometer)
   std::optional<WorldVelocity> v_world;  // its own velocity estimate (optical flow), same frame as heading_rad
 };
 
@@ -92,11 +92,11 @@ struct KeyframeIndex {
 
 struct Keyframe {
   Scene scene;
-  double timestamp_s = 0;          // seconds since the start of teaching
-  std::optional<Pose> T_world_body; // pose when known, else empty
-  std::optional<double> heading_rad; // the vehicle's own yaw estimate (AHRS), when it reported one
-  std::optional<double> altitude_m;  // the vehicle's own altitude estimate, when it reported one
-  std::optional<double> odometer_m;  // its own path length since the teach began (odometer.hpp), when known
+  double timestamp_s = 0;             // seconds since the start of teaching
+  std::optional<Pose> T_world_body;   // pose when known, else empty
+  std::optional<double> heading_rad;  // the vehicle's own yaw estimate (AHRS), when it reported one
+  std::optional<double> altitude_m;   // the vehicle's own altitude estimate, when it reported one
+  std::optional<double> odometer_m;   // its own path length since the teach began (odometer.hpp), when known
   bool operator==(const Keyframe&) const = default;
 };
 
@@ -110,11 +110,23 @@ struct CameraSize {
 bool clear_x(const Box& b, CameraSize camera, double border_px);
 bool clear_y(const Box& b, CameraSize camera, double border_px);
 
+// A later repeat of a route kept beside its teach (multi-experience repeat, experience.hpp):
+// keyframes[k] is what that repeat saw where it matched taught keyframe k, with an empty scene
+// where it matched none; always as many keyframes as the route it belongs to.
+struct Experience {
+  std::string id;  // the store's name for it ("" for one not stored)
+  std::vector<Keyframe> keyframes;
+  bool operator==(const Experience&) const = default;
+};
+
 // A taught route: ordered keyframes, the camera they were seen with, metadata.
 struct Route {
   std::string name;
   CameraSize camera;
   std::vector<Keyframe> keyframes;
+  // Later experiences of the same keyframes: the matcher scores each keyframe by its best scene
+  // of the teach and these. Empty (the default): the teach alone, as before.
+  std::vector<Experience> experiences;
   bool operator==(const Route&) const = default;
 
   std::size_t size() const { return keyframes.size(); }

@@ -22,7 +22,7 @@ struct DetectionResult {
   std::uint64_t frame_id = 0;  // as given to submit()
   double timestamp_s = 0;      // as given to submit()
   std::vector<Detection> detections;
-  double latency_ms = 0;       // from submit() to the result
+  double latency_ms = 0;  // from submit() to the result
 };
 
 class AsyncDetector {
@@ -44,7 +44,7 @@ class AsyncDetector {
   void submit(cv::Mat bgr, std::uint64_t frame_id, double timestamp_s);
 
   std::optional<DetectionResult> latest() const;  // the newest result, if any
-  DetectorStats stats() const;  // for telemetry (semvtr/core/detector_stats.hpp)
+  DetectorStats stats() const;                    // for telemetry (semvtr/core/detector_stats.hpp)
 
  private:
   struct Frame;

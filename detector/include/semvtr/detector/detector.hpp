@@ -35,10 +35,10 @@ inline constexpr const char* kSsdFloatModel = "models/ssd_mobilenet_v2_coco.onnx
 
 // Corrections of the frame before the network (DetectorConfig below; docs/detector.md).
 enum class Denoise {
-  off,       // "off"
-  gaussian,  // "gaussian": a Gaussian blur of sigma denoise_px
-  median,    // "median": a median of (2 denoise_px + 1)^2 pixels, denoise_px rounded
-  bilateral, // "bilateral": edge-keeping, spatial sigma denoise_px, range sigma denoise_level
+  off,        // "off"
+  gaussian,   // "gaussian": a Gaussian blur of sigma denoise_px
+  median,     // "median": a median of (2 denoise_px + 1)^2 pixels, denoise_px rounded
+  bilateral,  // "bilateral": edge-keeping, spatial sigma denoise_px, range sigma denoise_level
 };
 enum class WhiteBalance {
   off,         // "off"
@@ -49,38 +49,38 @@ enum class WhiteBalance {
 // The defaults are the SSD's; detector_defaults(DetectorKind::nanodet_onnx) gives NanoDet's.
 struct DetectorConfig {
   DetectorKind kind = DetectorKind::ssd_onnx;
-  std::string model_path = kSsdLeanModel;        // .onnx or Darknet .weights
-  std::string config_path;                       // Darknet .cfg (yolo_darknet only)
+  std::string model_path = kSsdLeanModel;  // .onnx or Darknet .weights
+  std::string config_path;                 // Darknet .cfg (yolo_darknet only)
   // Lines "name" (id = line) or "id name"; empty: the 80 COCO classes in order (NanoDet's).
   std::string labels_path = "models/coco_labels.txt";
-  int input_width = 300;                         // network input, pixels (the SSD graph: 300)
+  int input_width = 300;  // network input, pixels (the SSD graph: 300)
   int input_height = 300;
-  float confidence_threshold = 0.4f;             // 0..1, weaker detections are dropped
-  float nms_iou = 0.5f;                          // same-class boxes overlapping more are merged
-  int max_detections = 100;                      // per frame, strongest first
-  std::vector<std::string> ignore_classes;       // COCO names never reported
-  bool cuda = false;                             // OpenCV's CUDA backend (falls back to CPU)
+  float confidence_threshold = 0.4f;        // 0..1, weaker detections are dropped
+  float nms_iou = 0.5f;                     // same-class boxes overlapping more are merged
+  int max_detections = 100;                 // per frame, strongest first
+  std::vector<std::string> ignore_classes;  // COCO names never reported
+  bool cuda = false;                        // OpenCV's CUDA backend (falls back to CPU)
   // The far-field tile (0: off): a square of this many frame pixels, centred on the frame's
   // middle column at tile_center_y of its height, is read at the input size as well, and what
   // it finds that the whole frame missed joins the frame's detections. Far objects lie near
   // the middle when flying towards them and are a few pixels of a 300x300 input; the tile
   // gives them frame_width / tile_px times more. Costs a second forward pass per frame.
   int tile_px = 0;
-  float tile_center_y = 0.5f;                    // 0 top .. 1 bottom of the frame
+  float tile_center_y = 0.5f;  // 0 top .. 1 bottom of the frame
   // Tiles in a row about the middle, each overlapping the next by half its side (1..4): a wider
   // band at full resolution, one more forward pass each.
   int tile_count = 1;
   // Before the network, in this order (off by default): denoise, white balance, level. A
   // camera's own pipeline does this for frames taken in other light (a dim, warm, noisy room).
   Denoise denoise = Denoise::off;
-  float denoise_px = 1.0f;                       // frame pixels (Gaussian sigma, median radius)
-  float denoise_level = 40.0f;                   // 0..255 levels (bilateral: colour sigma)
+  float denoise_px = 1.0f;      // frame pixels (Gaussian sigma, median radius)
+  float denoise_level = 40.0f;  // 0..255 levels (bilateral: colour sigma)
   // Denoise only frames whose noise (estimated, after the gains) is at least this, in 0..255
   // levels: a clean frame stays sharp. 0: every frame.
   float denoise_min_noise = 0;
   WhiteBalance white_balance = WhiteBalance::off;
-  float white_percentile = 99.0f;                // percent of pixels darker, for "percentile"
-  float target_mean = 0;                         // 0: keep; else the mean level after it, 1..255
+  float white_percentile = 99.0f;  // percent of pixels darker, for "percentile"
+  float target_mean = 0;           // 0: keep; else the mean level after it, 1..255
 };
 
 // A model or labels file that is missing or unreadable, or a configuration that cannot work;
@@ -93,9 +93,9 @@ class DetectorError : public std::runtime_error {
 // Where the last detect() call spent its time, milliseconds of wall clock per stage.
 struct StageTimes {
   double preprocess_ms = 0;  // the corrections before the network (denoise, white balance)
-  double prepare_ms = 0;  // resizing and scaling the frame into the input blob
-  double network_ms = 0;  // the network's forward pass
-  double decode_ms = 0;   // boxes from the outputs, class mapping, NMS
+  double prepare_ms = 0;     // resizing and scaling the frame into the input blob
+  double network_ms = 0;     // the network's forward pass
+  double decode_ms = 0;      // boxes from the outputs, class mapping, NMS
 };
 
 class Detector {
@@ -120,8 +120,8 @@ const char* kind_name(DetectorKind kind);
 std::unique_ptr<Detector> make_detector(const DetectorConfig& config);
 
 // JSON: every key optional (missing keys keep detector_defaults(kind)); "kind" is "ssd_onnx",
-// "nanodet_onnx" or "yolo_darknet" (default "ssd_onnx"); an unknown key or a wrong type throws std::invalid_argument naming the key,
-// e.g. "detector.nms_iou".
+// "nanodet_onnx" or "yolo_darknet" (default "ssd_onnx"); an unknown key or a wrong type throws std::invalid_argument
+// naming the key, e.g. "detector.nms_iou".
 nlohmann::json to_json(const DetectorConfig& config);
 DetectorConfig detector_config_from_json(const nlohmann::json& json);
 

@@ -12,9 +12,9 @@ namespace semvtr {
 // inside the arena and clear of walls and objects' footprints by vehicle.radius_m (the arena's
 // edge too), at one of repeat.altitudes_m, heading uniform in [-pi, pi) if repeat.random_heading
 // else along the first teach segment; and reachable by flight from the first waypoint (a flood
-// fill of clear places on a 0.1 m grid), so never inside a walled-in block. Draws from `rng` only (pass Simulator::random() to keep one
-// generator per trial). Throws std::invalid_argument without a teach path or altitudes, and
-// std::runtime_error when no such place is found (the disc is blocked).
+// fill of clear places on a 0.1 m grid), so never inside a walled-in block. Draws from `rng` only (pass
+// Simulator::random() to keep one generator per trial). Throws std::invalid_argument without a teach path or altitudes,
+// and std::runtime_error when no such place is found (the disc is blocked).
 Pose sample_repeat_start(const World& world, std::mt19937_64& rng);
 
 // True when a vehicle of the world's radius at p touches no wall or object and is inside the arena

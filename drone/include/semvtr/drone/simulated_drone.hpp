@@ -25,16 +25,16 @@
 namespace semvtr {
 
 struct SimulatedDroneOptions {
-  std::uint64_t seed = 1;    // of the simulator's random generator
-  double rate_hz = 0;        // frames per second; 0 takes the world's detector.rate_hz
-  double time_scale = 1.0;   // simulated seconds per wall-clock second (2: twice as fast)
-  bool render_images = true; // attach the rendered camera picture to every frame
+  std::uint64_t seed = 1;     // of the simulator's random generator
+  double rate_hz = 0;         // frames per second; 0 takes the world's detector.rate_hz
+  double time_scale = 1.0;    // simulated seconds per wall-clock second (2: twice as fast)
+  bool render_images = true;  // attach the rendered camera picture to every frame
   // Attach the world's detector model's detections; false sends the picture alone, as a real
   // camera does, for a real detector to read (`serve --drone sim --model`).
   bool model_detections = true;
   std::chrono::milliseconds command_timeout{500};  // a command older than this means hover
-  std::size_t max_queued_frames = 2;  // frames waiting for next_frame; the oldest is dropped
-  std::optional<Pose> start;          // landed at the teach start when empty
+  std::size_t max_queued_frames = 2;               // frames waiting for next_frame; the oldest is dropped
+  std::optional<Pose> start;                       // landed at the teach start when empty
 };
 
 class SimulatedDrone : public Vehicle, public SimulatorControl {
@@ -49,8 +49,8 @@ class SimulatedDrone : public Vehicle, public SimulatorControl {
   bool running() const;
 
   void takeoff() override;
-  void land() override;       // also ends the autopilot
-  void emergency() override;  // also ends the autopilot
+  void land() override;                                   // also ends the autopilot
+  void emergency() override;                              // also ends the autopilot
   void command(const VelocityCommand& command) override;  // ignored while the autopilot flies
   std::optional<Frame> next_frame(std::chrono::milliseconds timeout) override;
   Telemetry telemetry() const override;
@@ -94,6 +94,7 @@ class SimulatedDrone : public Vehicle, public SimulatorControl {
   VelocityCommand command_;
   std::chrono::steady_clock::time_point command_at_{};
   std::deque<Frame> frames_;
+  std::deque<Frame> in_flight_;  // taken, not yet delivered (world camera.latency_ms)
   bool running_ = false, stopping_ = false, closed_ = false;
   std::thread thread_;
 };

@@ -109,17 +109,17 @@ class Simulator {
 
   World world_;
   std::mt19937_64 rng_;
-  std::uint64_t seed_;   // for the render's own noise
+  std::uint64_t seed_;                              // for the render's own noise
   std::shared_ptr<const detail::NoiseBank> noise_;  // sensor noise drawn once; null without noise
-  double heading_bias_rad_ = 0;  // this flight's AHRS heading error (telemetry yaw - true yaw)
-  double speed_scale_ = 1;       // this flight's reported horizontal speed / true speed
-  std::vector<int> world_classes_;  // distinct object class ids, ascending (false positives)
+  double heading_bias_rad_ = 0;                     // this flight's AHRS heading error (telemetry yaw - true yaw)
+  double speed_scale_ = 1;                          // this flight's reported horizontal speed / true speed
+  std::vector<int> world_classes_;                  // distinct object class ids, ascending (false positives)
   Pose pose_;
   FlyingState state_ = FlyingState::landed;
   double time_s_ = 0;
-  double airborne_s_ = 0;  // for the battery
+  double airborne_s_ = 0;                                                  // for the battery
   double forward_mps_ = 0, left_mps_ = 0, up_mps_ = 0, yaw_rate_rps_ = 0;  // body velocities
-  double drift_x_mps_ = 0, drift_y_mps_ = 0;                             // world frame
+  double drift_x_mps_ = 0, drift_y_mps_ = 0;                               // world frame
   std::optional<std::string> failure_;
 };
 

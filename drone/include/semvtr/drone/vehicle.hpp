@@ -32,7 +32,7 @@ struct Telemetry {
   std::optional<double> battery_percent;  // unknown until the vehicle reports it
   FlyingState flying_state = FlyingState::unknown;
   double altitude_m = 0;
-  double roll_rad = 0, pitch_rad = 0, yaw_rad = 0;  // attitude
+  double roll_rad = 0, pitch_rad = 0, yaw_rad = 0;           // attitude
   double speed_x_mps = 0, speed_y_mps = 0, speed_z_mps = 0;  // world-frame velocity when known
   LinkState link = LinkState::connected;
   bool link_ok() const { return semvtr::link_ok(link); }
@@ -41,11 +41,11 @@ struct Telemetry {
 
 // One camera frame with what came with it.
 struct Frame {
-  double timestamp_s = 0;                           // vehicle clock, seconds
-  cv::Mat image;                                    // BGR; empty when the source has none
-  std::optional<std::vector<Detection>> detections; // present when the source already has them
+  double timestamp_s = 0;                            // vehicle clock, seconds
+  cv::Mat image;                                     // BGR; empty when the source has none
+  std::optional<std::vector<Detection>> detections;  // present when the source already has them
   Telemetry telemetry;
-  std::optional<Pose> T_world_body;                 // ground truth when there is one (simulator)
+  std::optional<Pose> T_world_body;  // ground truth when there is one (simulator)
 };
 
 // What the mission may know of the vehicle from its own telemetry: heading, altitude and velocity

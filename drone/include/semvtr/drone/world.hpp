@@ -66,7 +66,7 @@ struct WorldObject {
   Point3 position;         // x, y of the base centre, z of the base
   Point3 size;             // x: width along its own x, y: depth along its own y, z: height
   double yaw_deg = 0;
-  double detectability = 1;  // 0..1, how reliably this object is detected at all
+  double detectability = 1;              // 0..1, how reliably this object is detected at all
   std::optional<Appearance> appearance;  // a picture; without one the renderer draws a shaded box
 };
 
@@ -76,6 +76,9 @@ struct CameraModel {
   double hfov_deg = 80;
   double pitch_deg = 0;  // negative looks down
   double fps = 30;
+  // From the camera's exposure to its picture reaching the mission (the Bebop 2's stream takes
+  // about 150-250 ms, docs/bebop.md); the telemetry that comes with a frame is current. 0: none.
+  double latency_ms = 0;
 };
 
 struct Confusion {
@@ -117,11 +120,11 @@ struct TeachSpec {
 
 // How repeat trials start and when they count as a success.
 struct RepeatSpec {
-  double start_radius_m = 0;          // starts uniform in this disc around the first waypoint
-  std::vector<double> altitudes_m;    // one of these at random, at least one
-  bool random_heading = true;         // else facing along the first segment
-  double success_radius_m = 0.5;      // route declared finished within this of the last waypoint
-  double time_limit_factor = 4;       // a trial fails after this many times the teach duration
+  double start_radius_m = 0;        // starts uniform in this disc around the first waypoint
+  std::vector<double> altitudes_m;  // one of these at random, at least one
+  bool random_heading = true;       // else facing along the first segment
+  double success_radius_m = 0.5;    // route declared finished within this of the last waypoint
+  double time_limit_factor = 4;     // a trial fails after this many times the teach duration
 };
 
 // A spotlight: pictures and floor within radius_m of `position` are multiplied by a gain falling
@@ -134,10 +137,10 @@ struct Spot {
 
 // Light on the rendered pixels (file key `render.lighting`).
 struct Lighting {
-  double exposure = 1;                     // multiplies every pixel; 1 = as photographed
-  std::array<double, 3> tint{1, 1, 1};     // r, g, b multipliers
-  std::vector<Spot> spots;                 // optional in the file
-  double noise_sigma = 0;                  // Gaussian sensor noise per pixel, 0..255 units
+  double exposure = 1;                  // multiplies every pixel; 1 = as photographed
+  std::array<double, 3> tint{1, 1, 1};  // r, g, b multipliers
+  std::vector<Spot> spots;              // optional in the file
+  double noise_sigma = 0;               // Gaussian sensor noise per pixel, 0..255 units
 };
 
 struct RenderSpec {

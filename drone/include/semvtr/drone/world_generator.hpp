@@ -44,13 +44,13 @@ const WorldKindInfo& world_kind_info(WorldKind kind);
 std::optional<WorldKind> world_kind_named(std::string_view name);
 
 struct GeneratorConfig {
-  double clearance_margin_m = 0.3;     // path to obstacles, beyond the vehicle radius
-  double density_spacing_m = 0.25;     // the path is checked this often (arc length)
-  double min_expected_objects = 2.0;   // expected detections in view at every check ...
-  double max_thin_m = 0.5;             // ... but for runs of checks this long (teach: 2.3 s)
+  double clearance_margin_m = 0.3;         // path to obstacles, beyond the vehicle radius
+  double density_spacing_m = 0.25;         // the path is checked this often (arc length)
+  double min_expected_objects = 2.0;       // expected detections in view at every check ...
+  double max_thin_m = 0.5;                 // ... but for runs of checks this long (teach: 2.3 s)
   double min_start_clear_fraction = 0.75;  // of the start disc's area clear of obstacles
-  int max_added_objects = 120;         // objects added to mend thin stretches, per attempt
-  int max_attempts = 100;              // draws of a world before giving up (std::runtime_error)
+  int max_added_objects = 120;             // objects added to mend thin stretches, per attempt
+  int max_attempts = 100;                  // draws of a world before giving up (std::runtime_error)
 };
 
 // A world of `kind` drawn from `seed`; named "<kind>-<seed>", its description says how to

@@ -88,9 +88,8 @@ std::optional<cv::Mat> H264Decoder::decode(std::span<const std::uint8_t> unit) {
   while (avcodec_receive_frame(m.codec.get(), m.picture.get()) == 0) {  // latest wins
     if (!whole) continue;
     AVFrame* f = m.picture.get();
-    m.scale.reset(sws_getCachedContext(m.scale.release(), f->width, f->height,
-                                       static_cast<AVPixelFormat>(f->format), f->width, f->height,
-                                       AV_PIX_FMT_BGR24, SWS_BILINEAR, nullptr, nullptr, nullptr));
+    m.scale.reset(sws_getCachedContext(m.scale.release(), f->width, f->height, static_cast<AVPixelFormat>(f->format),
+                                       f->width, f->height, AV_PIX_FMT_BGR24, SWS_BILINEAR, nullptr, nullptr, nullptr));
     if (!m.scale) return std::nullopt;
     // swscale's SIMD writes past the end of unaligned rows: scale into a padded buffer.
     const int stride = (f->width * 3 + 63) & ~63;
@@ -138,8 +137,8 @@ H264Encoder::H264Encoder(const Config& config) : impl_(std::make_unique<Impl>())
   f->width = width;
   f->height = height;
   if (av_frame_get_buffer(f, 0) < 0) throw BebopError("cannot allocate an encoder picture");
-  impl_->scale.reset(sws_getContext(width, height, AV_PIX_FMT_BGR24, width, height,
-                                    AV_PIX_FMT_YUV420P, SWS_BILINEAR, nullptr, nullptr, nullptr));
+  impl_->scale.reset(sws_getContext(width, height, AV_PIX_FMT_BGR24, width, height, AV_PIX_FMT_YUV420P, SWS_BILINEAR,
+                                    nullptr, nullptr, nullptr));
 }
 
 H264Encoder::~H264Encoder() = default;

@@ -74,8 +74,7 @@ bool RecoveryGate::admit(std::span<const std::uint8_t> unit) {
     if (type_of(nal) == nal_type::idr_slice) return open_ = true;
     if (type_of(nal) == nal_type::sps && !since_parameters_) since_parameters_ = 0;
     // A wave announced while waiting for another: the sooner end counts.
-    if (const auto count = recovery_frame_count(nal))
-      remaining_ = std::min(remaining_.value_or(*count), *count);
+    if (const auto count = recovery_frame_count(nal)) remaining_ = std::min(remaining_.value_or(*count), *count);
   }
   open_ = (remaining_ && *remaining_ <= 0) || (since_parameters_ && *since_parameters_ >= fallback_);
   return open_;

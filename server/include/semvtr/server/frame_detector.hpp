@@ -26,8 +26,7 @@ struct FrameDetector {
 // FrameDetector: each frame is submitted (a copy of its pixels) and gets the newest result not
 // yet used, so the control loop never waits for the CNN. A template so that the server does
 // not depend on the detector library.
-template <class Async>
-FrameDetector latest_result_detector(std::shared_ptr<Async> detector) {
+template <class Async> FrameDetector latest_result_detector(std::shared_ptr<Async> detector) {
   auto last = std::make_shared<std::uint64_t>(0);
   auto next_id = std::make_shared<std::uint64_t>(1);
   auto detect = [detector, last, next_id](const Frame& frame) -> std::optional<std::vector<Detection>> {

@@ -48,7 +48,7 @@ class Hub {
   std::size_t subscriber_count() const;
   bool has_subscribers(Channel channel) const;
   std::size_t queued_bytes() const;  // sum over subscribers
-  void close_all();                   // asks every subscriber to close
+  void close_all();                  // asks every subscriber to close
 
  private:
   template <class F> void for_each(F&& f) const;

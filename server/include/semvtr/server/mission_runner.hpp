@@ -22,6 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "semvtr/core/experience.hpp"
 #include "semvtr/core/mission.hpp"
 #include "semvtr/drone/simulator_control.hpp"
 #include "semvtr/drone/vehicle.hpp"
@@ -85,9 +86,9 @@ struct StepView {
   bool state_changed;                        // the mission's state or reason changed
   CommandSource source;                      // of `command`, the last one sent
   const VelocityCommand& command;
-  const ControlOutput* control;              // the repeat's control terms behind `command`
-  const Mission& mission;                    // its filter, and its repeater while repeating
-  const std::optional<RouteManifest>& route; // being taught or repeated, or the last one
+  const ControlOutput* control;                      // the repeat's control terms behind `command`
+  const Mission& mission;                            // its filter, and its repeater while repeating
+  const std::optional<RouteManifest>& route;         // being taught or repeated, or the last one
   const std::function<MissionSnapshot()>& snapshot;  // built only when asked
 };
 
@@ -124,8 +125,11 @@ class MissionRunner {
   // repeat starts (outside the lock); false refuses it and repeat returns false (the route audit
   // asking the operator to confirm).
   using RepeatApproval = std::function<bool(const Route& route, const Config& config)>;
+  // The repeat reads the route's experiences too; with keep_experience, a repeat that finishes
+  // is kept as a new one (RouteStore::keep_experience, aligned by its matches), and every repeat
+  // of a route with experiences counts their use (RouteStore::record_experience_use).
   bool repeat(const std::string& route_id, const std::optional<std::string>& profile,
-              const nlohmann::json& config_patch, const RepeatApproval& approve = {});
+              const nlohmann::json& config_patch, const RepeatApproval& approve = {}, bool keep_experience = false);
   void stop_mission(const std::string& reason);
   void takeoff();
   void land();
@@ -168,8 +172,7 @@ class MissionRunner {
     std::optional<std::string> cancelled;  // a stop meanwhile: why (the teach then does not start)
   };
 
-  void observe_locked(const Frame& frame, const std::vector<Detection>& detections,
-                      std::optional<Mission::Step>& step);
+  void observe_locked(const Frame& frame, const std::vector<Detection>& detections, std::optional<Mission::Step>& step);
   void choose_command_locked(const std::optional<Mission::Step>& step);
   void report_step_locked(const Frame& frame, const std::vector<Detection>* detections,
                           const std::optional<Mission::Step>& step);
@@ -206,9 +209,13 @@ class MissionRunner {
   // The flight recording (flight_recording.cpp): started with the mission, one tick per
   // observation, ended when the mission is no longer active. A failing disk only stops it.
   void start_flight_locked(FlightKind kind, const Config& config, const Pending& pending);
-  void record_tick_locked(const Frame& frame, const std::vector<Detection>& detections,
-                          const VehicleState& vehicle, const Mission::Step& step);
+  void record_tick_locked(const Frame& frame, const std::vector<Detection>& detections, const VehicleState& vehicle,
+                          const Mission::Step& step);
   void end_flight_locked();
+  // The repeat as an experience (experience_recording.cpp): its matches recorded each
+  // observation; when it ends, its use counted and, finished and asked for, kept.
+  void record_experience_locked(const Frame& frame, const VehicleState& vehicle, const Mission::Step& step);
+  void end_experience_locked();
 
   std::shared_ptr<Vehicle> vehicle_;
   RouteStore& store_;
@@ -224,9 +231,9 @@ class MissionRunner {
   std::unique_ptr<Pending> pending_;  // waiting for the take-off
   std::optional<StartingTeach> starting_teach_;
   std::shared_ptr<detail::RouteRecorder> recorder_;  // the route being taught (or about to be)
-  std::vector<Closing> closing_;  // routes whose writer thread is still writing the manifest
-  bool shutting_down_ = false;    // no new orders: only stop, land and emergency
-  struct FaultReport {            // the last control loop fault told to the operator
+  std::vector<Closing> closing_;                     // routes whose writer thread is still writing the manifest
+  bool shutting_down_ = false;                       // no new orders: only stop, land and emergency
+  struct FaultReport {                               // the last control loop fault told to the operator
     std::string what;
     Clock::time_point at{};
     int repeats = 0;
@@ -241,12 +248,15 @@ class MissionRunner {
   Clock::time_point stick_time_{};
   Telemetry telemetry_;
   std::optional<Mission::Step> last_step_;
-  std::optional<MatchResult> last_match_;  // of the last observation, for the status
-  std::optional<Pose> pose_;               // of the last frame, when known
+  std::optional<MatchResult> last_match_;             // of the last observation, for the status
+  std::optional<Pose> pose_;                          // of the last frame, when known
   MissionState reported_state_ = MissionState::idle;  // as the last step told the observer
   std::string reported_reason_;
   FlightStore flights_;
-  std::unique_ptr<FlightRecorder> flight_;  // the mission's, while it is active
+  std::unique_ptr<FlightRecorder> flight_;        // the mission's, while it is active
+  bool keep_experience_ = false;                  // of the repeat ordered last
+  std::optional<ExperienceRecorder> experience_;  // the repeat's, while it is active
+  std::vector<std::string> experience_ids_;       // the experiences it loaded, in order
 };
 
 }  // namespace semvtr::server

@@ -20,11 +20,11 @@ namespace semvtr::server {
 
 struct ServerConfig {
   std::string bind_address = "127.0.0.1";
-  std::uint16_t port = 8080;                      // 0: any free port (tests)
-  std::filesystem::path data_dir = "semvtr-data"; // routes and tokens
-  std::filesystem::path web_dir;                  // static files of the console
-  int io_threads = 1;                             // networking threads
-  std::size_t max_body_bytes = 64 * 1024;         // bigger request bodies get 413
+  std::uint16_t port = 8080;                       // 0: any free port (tests)
+  std::filesystem::path data_dir = "semvtr-data";  // routes and tokens
+  std::filesystem::path web_dir;                   // static files of the console
+  int io_threads = 1;                              // networking threads
+  std::size_t max_body_bytes = 64 * 1024;          // bigger request bodies get 413
   std::size_t max_header_bytes = 8 * 1024;
   // Idle time allowed before a request is complete (connection closed after it).
   std::chrono::milliseconds request_timeout{10000};
@@ -35,11 +35,11 @@ struct ServerConfig {
   // take the slots of authenticated clients.
   std::chrono::milliseconds first_request_timeout{5000};
   int max_unauthenticated_connections = 16;
-  int max_connections = 64;                       // authenticated connections; more get 503
+  int max_connections = 64;  // authenticated connections; more get 503
   // A client not reading this long is closed: a response write, a WebSocket or MJPEG stream.
   std::chrono::milliseconds stall_timeout{10000};
-  std::size_t log_queue_bytes = 64 * 1024;        // per WebSocket client, log and replies
-  std::size_t max_client_message_bytes = 4096;    // WebSocket messages from a client
+  std::size_t log_queue_bytes = 64 * 1024;      // per WebSocket client, log and replies
+  std::size_t max_client_message_bytes = 4096;  // WebSocket messages from a client
   // Kernel send buffer of streaming connections: fixed, so a stalled client's kernel memory
   // is bounded too and the stall is seen soon (0 keeps the system's autotuning).
   int stream_send_buffer_bytes = 256 * 1024;
@@ -62,7 +62,7 @@ class Server {
   // client and joins the threads. Idempotent.
   void stop();
 
-  std::uint16_t port() const;  // the bound port (useful with port 0)
+  std::uint16_t port() const;        // the bound port (useful with port 0)
   std::string base_url() const;      // "http://127.0.0.1:8080"
   std::string operator_url() const;  // with ?token=
   std::string observer_url() const;

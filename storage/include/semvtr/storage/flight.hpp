@@ -35,8 +35,8 @@ struct FlightHeader {
   std::string route_name;  // teach: the name Mission::start_teach was given
   nlohmann::json config = nlohmann::json::object();  // to_json(Config) the mission ran with
   CameraSize camera;
-  std::string started_utc;       // ISO 8601, UTC, milliseconds
-  std::string software_version;  // of the recording program
+  std::string started_utc;                             // ISO 8601, UTC, milliseconds
+  std::string software_version;                        // of the recording program
   nlohmann::json metadata = nlohmann::json::object();  // free: world, trial seed, ...
 };
 

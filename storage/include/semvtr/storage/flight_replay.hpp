@@ -17,13 +17,13 @@ namespace semvtr {
 struct ReplayDifference {
   std::int64_t tick = 0;  // index as recorded
   double t_s = 0;
-  std::string field;      // as decision_fields names it: "command.forward", "match.index", ...
+  std::string field;  // as decision_fields names it: "command.forward", "match.index", ...
   std::string recorded, replayed;
 };
 
 struct ReplayResult {
-  std::int64_t ticks = 0;           // replayed
-  std::int64_t differing_ticks = 0; // with at least one field different
+  std::int64_t ticks = 0;            // replayed
+  std::int64_t differing_ticks = 0;  // with at least one field different
   std::optional<ReplayDifference> first;
   std::vector<std::string> problems;  // records the reader skipped: the replay past them is not exact
   bool identical() const { return !first; }

@@ -19,6 +19,7 @@
 
 #include "semvtr/storage/flight.hpp"
 #include "semvtr/storage/flight_recorder.hpp"
+#include "semvtr/storage/flight_timeline.hpp"
 #include "semvtr/storage/store_error.hpp"
 
 namespace semvtr {
@@ -26,11 +27,12 @@ namespace semvtr {
 namespace detail {
 class FlightRecords;
 class FlightSummaries;
-}
+class FlightTimelines;
+}  // namespace detail
 
 struct FlightStoreConfig {
   std::uint64_t budget_bytes = std::uint64_t(1) << 30;  // 1 GiB: ~40 hours of ticks, ~15 of ticks and 1 Hz JPEGs
-  double image_hz = 1.0;                               // camera JPEGs per second of flight
+  double image_hz = 1.0;                                // camera JPEGs per second of flight
 };
 
 // Where a repeat relocalized or lost itself.
@@ -69,7 +71,8 @@ class FlightReader {
   // The next tick (images are counted and skipped), or nullopt after the last.
   std::optional<FlightTick> next_tick();
   std::int64_t images() const { return images_; }
-  const std::optional<FlightEnd>& end() const { return end_; }  // known once next_tick ended
+  const std::vector<FlightImageRef>& image_refs() const { return image_refs_; }  // the images passed so far
+  const std::optional<FlightEnd>& end() const { return end_; }                   // known once next_tick ended
   const std::vector<std::string>& problems() const;
 
  private:
@@ -78,6 +81,7 @@ class FlightReader {
   Route route_;
   std::optional<FlightTick> first_tick_;  // read while reading the route
   std::int64_t images_ = 0;
+  std::vector<FlightImageRef> image_refs_;
   std::optional<FlightEnd> end_;
 };
 
@@ -98,6 +102,11 @@ class FlightStore {
   FlightSummary summary(const std::string& id) const;
   // Ticks with index in [from, to), at most `limit`, in order.
   std::vector<FlightTick> ticks(const std::string& id, std::int64_t from, std::int64_t to, std::size_t limit) const;
+  // The flight's timeline (flight_timeline.hpp), remembered like the summary. Throws bad_id,
+  // not_found, io, corrupt (not a flight, no whole header).
+  FlightTimeline timeline(const std::string& id) const;
+  // The camera image recorded nearest t_s, nullopt when the flight has none. Throws as timeline().
+  std::optional<FlightImage> image(const std::string& id, double t_s) const;
   // Throws not_found, or in_use for a flight being recorded.
   void remove(const std::string& id) const;
   // Removes the oldest flights not being recorded until the folder fits the budget (never
@@ -112,6 +121,7 @@ class FlightStore {
   std::filesystem::path dir_;
   FlightStoreConfig config_;
   std::shared_ptr<detail::FlightSummaries> summaries_;  // shared by copies of this store
+  std::shared_ptr<detail::FlightTimelines> timelines_;
 };
 
 }  // namespace semvtr

@@ -35,8 +35,8 @@ inline constexpr std::uint32_t kKeyframeFileVersion = 1;
 inline constexpr std::size_t kKeyframeFileHeaderSize = 16;
 inline constexpr std::size_t kRecordHeaderSize = 8;  // u32 length + u32 CRC32
 inline constexpr std::size_t kMaxObjectsPerKeyframe = 65535;
-inline constexpr float kBoxMinPx = -2048.0f;     // smallest storable box coordinate
-inline constexpr float kBoxMaxPx = 30719.5f;     // largest storable box coordinate
+inline constexpr float kBoxMinPx = -2048.0f;  // smallest storable box coordinate
+inline constexpr float kBoxMaxPx = 30719.5f;  // largest storable box coordinate
 
 // The payload of one record (without the length and CRC). Throws std::invalid_argument for a
 // keyframe that cannot be stored: a non-finite number, a class id outside 0..255, or more than

@@ -29,6 +29,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "semvtr/drone/bebop/airframe.hpp"
 #include "semvtr/drone/bebop/events.hpp"
 #include "semvtr/drone/bebop/handshake.hpp"
 #include "semvtr/drone/bebop/network.hpp"
@@ -37,27 +38,31 @@
 namespace semvtr::bebop {
 
 struct BebopConfig {
-  std::string address = "192.168.42.1";  // the Bebop's own Wi-Fi access point
+  std::string address = "192.168.42.1";        // the Bebop's own Wi-Fi access point
   int discovery_port = kDefaultDiscoveryPort;  // TCP handshake
-  int d2c_port = 43210;        // UDP port we listen on for the drone; 0 = any free port
-  bool video = true;           // ask for and decode the RTP/H.264 stream
-  int video_port = 55004;      // RTP port we listen on (RTCP is the next one); 0 = any free
+  int d2c_port = 43210;                        // UDP port we listen on for the drone; 0 = any free port
+  bool video = true;                           // ask for and decode the RTP/H.264 stream
+  int video_port = 55004;                      // RTP port we listen on (RTCP is the next one); 0 = any free
   std::string controller_name = "semvtr";
-  int handshake_timeout_ms = 5000;  // connect, send, reply (libARDiscovery: 5 s per step)
-  int pcmd_interval_ms = 25;        // Parrot's controllers send PCMD every 25 ms
-  int command_fresh_ms = 500;       // a command older than this is replaced by hover
-  int link_timeout_ms = 2000;       // nothing received this long: link lost (ARNetworkAL: 5 s)
-  int reconnect_after_ms = 5000;    // silent this long: a new handshake (the drone's own 5 s)
-  int reconnect_interval_ms = 1000; // between handshake attempts while reconnecting
-  int ack_timeout_ms = 150;         // resend an unacknowledged command after this long
-  int ack_retries = 5;              // resends before a command is dropped (AllStates: forever)
-  int ping_interval_ms = 500;       // our pings, for the round-trip time
-  double max_tilt_deg = 10;           // sent on connect; PCMD roll/pitch are percent of it
-  double max_vertical_speed_mps = 1;  // sent on connect; PCMD gaz is percent of it
-  double max_rotation_speed_dps = 90; // sent on connect; PCMD yaw is percent of it
-  double camera_tilt_deg = 0;         // virtual camera, sent on connect (negative looks down)
+  int handshake_timeout_ms = 5000;     // connect, send, reply (libARDiscovery: 5 s per step)
+  int pcmd_interval_ms = 25;           // Parrot's controllers send PCMD every 25 ms
+  int command_fresh_ms = 500;          // a command older than this is replaced by hover
+  int link_timeout_ms = 2000;          // nothing received this long: link lost (ARNetworkAL: 5 s)
+  int reconnect_after_ms = 5000;       // silent this long: a new handshake (the drone's own 5 s)
+  int reconnect_interval_ms = 1000;    // between handshake attempts while reconnecting
+  int ack_timeout_ms = 150;            // resend an unacknowledged command after this long
+  int ack_retries = 5;                 // resends before a command is dropped (AllStates: forever)
+  int ping_interval_ms = 500;          // our pings, for the round-trip time
+  double max_tilt_deg = 10;            // sent on connect; PCMD roll/pitch are percent of it
+  double max_vertical_speed_mps = 1;   // sent on connect; PCMD gaz is percent of it
+  double max_rotation_speed_dps = 90;  // sent on connect; PCMD yaw is percent of it
+  // What a command of 1.0 asks for: this speed forward / sideways / up (the simulator's vehicle's,
+  // so the tuned figures carry over), flown as the tilt whose terminal speed it is (airframe.hpp).
+  double max_speed_mps = 1;
+  double airframe_drag_per_s = AirframeConfig{}.drag_per_s;  // the airframe's drag, 1/s
+  double camera_tilt_deg = 0;                                // virtual camera, sent on connect (negative looks down)
   double camera_pan_deg = 0;
-  double low_battery_percent = 20;    // at or below: the "low_battery" alert
+  double low_battery_percent = 20;                    // at or below: the "low_battery" alert
   int camera_width_px = 856, camera_height_px = 480;  // until the first decoded frame says
 };
 
@@ -107,7 +112,7 @@ class BebopLink final : public Vehicle {
   // True once the link was lost since connect() (stays true: the mission must abort).
   bool link_lost() const;
   LinkState link_state() const;
-  int reconnections() const;  // new sessions after a lost link
+  int reconnections() const;                 // new sessions after a lost link
   std::string last_reconnect_error() const;  // why the last attempt failed; empty once back
   DroneState state() const;
   NetworkStats network_stats() const;

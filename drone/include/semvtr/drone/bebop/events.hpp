@@ -25,7 +25,7 @@ struct SettingRange {
 };
 
 struct DroneState {
-  Telemetry telemetry;  // link_ok and alerts are filled in by the link, not here
+  Telemetry telemetry;                         // link_ok and alerts are filled in by the link, not here
   std::optional<FlyingStateCode> flying_code;  // none until the drone reports it
   AlertCode alert = AlertCode::none;
   std::optional<SettingRange> max_tilt_deg, max_vertical_speed_mps, max_rotation_speed_dps;

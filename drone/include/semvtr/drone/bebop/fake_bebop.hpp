@@ -15,6 +15,7 @@
 #include <string>
 
 #include "semvtr/core/types.hpp"
+#include "semvtr/drone/bebop/airframe.hpp"
 #include "semvtr/drone/bebop/messages.hpp"
 #include "semvtr/drone/vehicle.hpp"
 #include "semvtr/drone/world.hpp"
@@ -33,24 +34,35 @@ struct FakeBebopOptions {
   std::uint64_t seed = 1;
   // The real drone's fixed ports by default, since clients such as node-bebop hardcode them
   // rather than read the handshake reply. On 127.0.0.1; 0 = any free port (see use_free_ports).
-  int port = kFakeDefaultPort;       // TCP handshake
-  int c2d_port = kC2dDefaultPort;    // UDP, the controller's frames (named in the reply)
-  int video_stream_port = 5004;      // UDP, RTP source of the video (named in the reply)
-  int video_control_port = 5005;     // UDP, RTCP (the controller's receiver reports)
+  int port = kFakeDefaultPort;     // TCP handshake
+  int c2d_port = kC2dDefaultPort;  // UDP, the controller's frames (named in the reply)
+  int video_stream_port = 5004;    // UDP, RTP source of the video (named in the reply)
+  int video_control_port = 5005;   // UDP, RTCP (the controller's receiver reports)
   // Faults, each 0..1, drawn per datagram (seeded, so a test replays).
-  double drop_share = 0;       // datagrams lost, in both directions
-  double duplicate_share = 0;  // sent datagrams sent twice
-  double reorder_share = 0;    // sent datagrams held back and sent after the next one
-  int refuse_status = 0;       // handshake status: 0 accepts, e.g. -3999 "already connected"
+  double drop_share = 0;          // datagrams lost, in both directions
+  double duplicate_share = 0;     // sent datagrams sent twice
+  double reorder_share = 0;       // sent datagrams held back and sent after the next one
+  int refuse_status = 0;          // handshake status: 0 accepts, e.g. -3999 "already connected"
   int navdata_interval_ms = 200;  // the Bebop's states update at 5 Hz
   int ping_interval_ms = 500;
   int pcmd_hold_ms = 250;         // the last PCMD is applied this long, then hover
   int session_timeout_ms = 5000;  // nothing from the controller this long: session over
   int step_interval_ms = 20;      // simulator step
-  bool video = true;              // stream when the controller asks for it
-  int video_fps = 30;
+  // PCMD flies the airframe as on the drone: roll/pitch tilt it (percent of MaxTilt) against
+  // drag, yaw and gaz are rates (airframe.hpp); the world's vehicle model is not used.
+  AirframeConfig airframe;
+  // The battery drains while airborne from battery_start_percent to 0 in battery_life_s (a
+  // Bebop 2 flies about 25 minutes, fact sheet §15); set_battery / --battery pin it instead.
+  double battery_life_s = 25 * 60;
+  double battery_start_percent = 100;
+  bool video = true;   // stream when the controller asks for it
+  int video_fps = 30;  // the Bebop 2's stream (fact sheet §14), at the world's camera size
+  // From rendering a picture to sending it: the drone's encoder and Wi-Fi (about 150-250 ms),
+  // each picture drawn uniformly within latency +- jitter, never overtaking the one before.
+  int video_latency_ms = 200;
+  int video_latency_jitter_ms = 50;
   VideoRefresh video_refresh = VideoRefresh::intra;  // the drone's way by default
-  int video_key_interval = 0;  // pictures from one IDR or refresh wave to the next; 0: one second
+  int video_key_interval = 0;                        // pictures from one IDR or refresh wave to the next; 0: one second
   // Each session's first pictures are encoded but not sent: the controller joins a stream under
   // way (with intra refresh, possibly in the middle of a wave), as it does on the drone.
   int video_skip_frames = 0;
@@ -74,19 +86,19 @@ struct FakeBebopOptions {
 struct FakeBebopStats {
   int handshakes = 0, refusals = 0, sessions_ended = 0;
   int takeoffs = 0, landings = 0, emergencies = 0, flat_trims = 0;
-  int video_stream_mode = -1;       // the last VideoStreamMode asked for; -1 none
-  std::uint64_t foreign_frames = 0; // data frames on a buffer the drone does not read (dropped)
+  int video_stream_mode = -1;        // the last VideoStreamMode asked for; -1 none
+  std::uint64_t foreign_frames = 0;  // data frames on a buffer the drone does not read (dropped)
   int all_settings = 0, all_states = 0;
-  int all_states_early = 0;  // AllStates that came before the fake had sent AllSettingsChanged
+  int all_states_early = 0;     // AllStates that came before the fake had sent AllSettingsChanged
   int qos_mode_requested = -1;  // the last handshake's qos_mode (0 when it had none)
   int camera_v1_commands = 0, camera_v2_commands = 0;  // Orientation / OrientationV2 received
-  std::uint64_t pcmds = 0;          // PCMD commands received
-  std::uint64_t nonzero_pcmds = 0;  // of which not hover
+  std::uint64_t pcmds = 0;                             // PCMD commands received
+  std::uint64_t nonzero_pcmds = 0;                     // of which not hover
   std::uint64_t pongs_received = 0, pings_received = 0;
   std::uint64_t duplicates_dropped = 0;  // retransmitted commands the fake saw twice
   std::uint64_t datagrams_dropped = 0;   // by drop_share or silence
   std::uint64_t video_frames_sent = 0;
-  std::uint64_t receiver_reports = 0;    // RTCP receiver reports from the controller
+  std::uint64_t receiver_reports = 0;  // RTCP receiver reports from the controller
   std::optional<Pcmd> last_pcmd;
   std::optional<float> max_tilt_deg, max_vertical_speed_mps, max_rotation_speed_dps;
   std::optional<float> camera_tilt_deg, camera_pan_deg;  // as last applied
@@ -102,8 +114,8 @@ class FakeBebop {
   FakeBebop(const FakeBebop&) = delete;
   FakeBebop& operator=(const FakeBebop&) = delete;
 
-  void start();  // binds 127.0.0.1 (throws std::runtime_error when it cannot) and starts
-  void stop();   // idempotent
+  void start();          // binds 127.0.0.1 (throws std::runtime_error when it cannot) and starts
+  void stop();           // idempotent
   int port() const;      // the handshake port actually bound
   int c2d_port() const;  // the UDP port actually bound for the controller's frames
 

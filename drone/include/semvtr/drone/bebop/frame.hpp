@@ -30,9 +30,7 @@ inline constexpr std::uint8_t c2d_emergency = 12;  // Emergency, retried until a
 inline constexpr std::uint8_t d2c_event = 126;     // acked events (flying state, alerts ...)
 inline constexpr std::uint8_t d2c_navdata = 127;   // periodic events (attitude, battery ...)
 // Acks of data buffer n travel on buffer n + 128.
-constexpr std::uint8_t ack_of(std::uint8_t data_buffer) {
-  return static_cast<std::uint8_t>(data_buffer + 128);
-}
+constexpr std::uint8_t ack_of(std::uint8_t data_buffer) { return static_cast<std::uint8_t>(data_buffer + 128); }
 }  // namespace buffer_id
 
 inline constexpr std::size_t kFrameHeaderSize = 7;

@@ -17,11 +17,11 @@ struct BebopError : std::runtime_error {
 };
 
 struct HandshakeRequest {
-  int d2c_port = 43210;                  // where the controller listens for the drone's frames
+  int d2c_port = 43210;  // where the controller listens for the drone's frames
   std::string controller_type = "computer";
   std::string controller_name = "semvtr";
-  std::optional<int> video_stream_port;  // RTP; with video_control_port announces ARStream2
-  std::optional<int> video_control_port; // RTCP
+  std::optional<int> video_stream_port;   // RTP; with video_control_port announces ARStream2
+  std::optional<int> video_control_port;  // RTCP
   // libARDiscovery asks for 1 (requested_qos_level = 1): the drone then marks its datagrams
   // with IP precedence, and so do we once its reply echoes 1.
   int qos_mode = 1;

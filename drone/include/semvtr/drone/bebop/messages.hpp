@@ -67,13 +67,27 @@ inline constexpr CommandId default_camera_orientation_v2{1, 25, 3};
 
 // ardrone3.PilotingState.FlyingStateChanged.state, in XML order.
 enum class FlyingStateCode : std::int32_t {
-  landed, takingoff, hovering, flying, landing, emergency, usertakeoff, motor_ramping,
+  landed,
+  takingoff,
+  hovering,
+  flying,
+  landing,
+  emergency,
+  usertakeoff,
+  motor_ramping,
   emergency_landing
 };
 // ardrone3.PilotingState.AlertStateChanged.state, in XML order.
 enum class AlertCode : std::int32_t {
-  none, user, cut_out, critical_battery, low_battery, too_much_angle, almost_empty_battery,
-  magneto_pertubation, magneto_low_earth_field
+  none,
+  user,
+  cut_out,
+  critical_battery,
+  low_battery,
+  too_much_angle,
+  almost_empty_battery,
+  magneto_pertubation,
+  magneto_low_earth_field
 };
 // ardrone3.MediaStreamingState.VideoEnableChanged.enabled
 enum class VideoStateCode : std::int32_t { enabled, disabled, error };
@@ -87,10 +101,7 @@ struct Pcmd {
   std::uint32_t timestamp_and_seq = 0;  // high 8 bits command seq, low 24 bits ms; 0 works
   bool operator==(const Pcmd&) const = default;
 };
-// semvtr's command (left and counter-clockwise positive) as a PCMD; all zero (flag 0) hovers.
-Pcmd to_pcmd(const VelocityCommand& command);
-// The inverse, for the fake drone.
-VelocityCommand to_velocity(const Pcmd& pcmd);
+// to_pcmd / to_velocity, what the percentages mean to the airframe: airframe.hpp.
 
 // Command payloads (ARCommands bytes, without the ARNetworkAL header).
 namespace msg {
@@ -108,8 +119,8 @@ Bytes video_enable(bool on);
 Bytes video_stream_mode(std::int32_t mode);  // 0 low latency
 Bytes all_settings();
 Bytes all_states();
-Bytes current_date(std::string_view yyyy_mm_dd);   // "2024-05-01"
-Bytes current_time(std::string_view thhmmss_zone); // "T143005+0200"
+Bytes current_date(std::string_view yyyy_mm_dd);    // "2024-05-01"
+Bytes current_time(std::string_view thhmmss_zone);  // "T143005+0200"
 
 // Event payloads, as the drone sends them.
 Bytes all_settings_changed();
@@ -127,8 +138,7 @@ Bytes video_stream_mode_changed(std::int32_t mode);
 Bytes product_version_changed(std::string_view software, std::string_view hardware);
 Bytes default_camera_orientation(std::int8_t tilt_deg, std::int8_t pan_deg);
 Bytes default_camera_orientation_v2(float tilt_deg, float pan_deg);
-Bytes camera_settings_changed(float fov, float pan_max, float pan_min, float tilt_max,
-                              float tilt_min);
+Bytes camera_settings_changed(float fov, float pan_max, float pan_min, float tilt_max, float tilt_min);
 }  // namespace msg
 
 }  // namespace semvtr::bebop

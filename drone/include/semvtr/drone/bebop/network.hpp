@@ -34,13 +34,13 @@ std::vector<std::uint8_t> drone_inputs();
 
 struct NetworkStats {
   std::uint64_t frames_sent = 0, frames_received = 0;
-  std::uint64_t retransmissions = 0;     // acked frames sent again
-  std::uint64_t given_up = 0;            // acked frames dropped after their last retry
-  std::uint64_t acknowledged = 0;        // acked frames confirmed by the peer
-  std::uint64_t duplicates_dropped = 0;  // received frames the sequence filter rejected
-  std::uint64_t malformed = 0;           // datagrams with a bad tail
-  std::uint64_t unknown_type_frames = 0; // frames of an unknown data type (skipped)
-  std::uint64_t foreign_frames = 0;      // data frames on a buffer not read (dropped, unacked)
+  std::uint64_t retransmissions = 0;      // acked frames sent again
+  std::uint64_t given_up = 0;             // acked frames dropped after their last retry
+  std::uint64_t acknowledged = 0;         // acked frames confirmed by the peer
+  std::uint64_t duplicates_dropped = 0;   // received frames the sequence filter rejected
+  std::uint64_t malformed = 0;            // datagrams with a bad tail
+  std::uint64_t unknown_type_frames = 0;  // frames of an unknown data type (skipped)
+  std::uint64_t foreign_frames = 0;       // data frames on a buffer not read (dropped, unacked)
   std::uint64_t pings_received = 0, pongs_received = 0;
   std::optional<std::chrono::microseconds> last_round_trip;  // from our ping to its pong
 };
@@ -96,9 +96,9 @@ class NetworkEndpoint {
 
   std::map<std::uint8_t, Output> outputs_;
   std::vector<std::uint8_t> inputs_;
-  std::map<std::uint8_t, std::uint8_t> ack_seq_;      // our seq counter per ack buffer
-  std::map<std::uint8_t, SequenceFilter> filters_;    // per received buffer
-  std::vector<NetFrame> control_;                      // acks and pongs to send next
+  std::map<std::uint8_t, std::uint8_t> ack_seq_;    // our seq counter per ack buffer
+  std::map<std::uint8_t, SequenceFilter> filters_;  // per received buffer
+  std::vector<NetFrame> control_;                   // acks and pongs to send next
   std::optional<Clock::time_point> last_receive_;
   NetworkStats stats_;
 };

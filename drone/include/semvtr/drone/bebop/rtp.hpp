@@ -32,8 +32,7 @@ std::optional<RtpPacket> parse_rtp(std::span<const std::uint8_t> datagram);
 // unit that fits goes alone, a larger one as FU-A fragments; the last datagram has the marker.
 // `seq` is the next RTP sequence number and is advanced.
 std::vector<Bytes> packetize_h264(std::span<const std::uint8_t> access_unit, std::uint16_t& seq,
-                                  std::uint32_t timestamp, std::uint32_t ssrc,
-                                  std::size_t max_payload = 1400);
+                                  std::uint32_t timestamp, std::uint32_t ssrc, std::size_t max_payload = 1400);
 
 // The NAL units of an Annex-B byte stream, without their start codes.
 std::vector<std::span<const std::uint8_t>> split_annex_b(std::span<const std::uint8_t> stream);

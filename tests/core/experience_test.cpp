@@ -1,0 +1,178 @@
+// Multi-experience repeat: the cells read a keyframe's best scene of the teach and its
+// experiences; a repeat's matches align an experience to the taught keyframes.
+
+#include <catch2/catch.hpp>
+
+#include <memory>
+#include <random>
+#include <stdexcept>
+
+#include "detail/experience_index.hpp"
+#include "detail/scene_index.hpp"
+#include "semvtr/core/experience.hpp"
+#include "semvtr/core/sequence_matcher.hpp"
+#include "synthetic.hpp"
+
+using namespace semvtr;
+
+namespace {
+
+Detection chair(float x1, float y1) {
+  Detection d;
+  d.class_id = 56;
+  d.class_name = "chair";
+  d.box = {x1, y1, x1 + 10, y1 + 10};
+  d.confidence = 0.9f;
+  return d;
+}
+
+Keyframe keyframe_with(std::vector<Detection> objects) {
+  Keyframe k;
+  k.scene.objects = std::move(objects);
+  return k;
+}
+
+Scene scene_of(std::vector<Detection> objects) { return Scene{std::move(objects)}; }
+
+SimilarityConfig similarity() {
+  SimilarityConfig s;
+  s.alpha = 3.0f;
+  return s;
+}
+
+// Keyframe 0: a chair at (0, 0) in the teach, moved to (200, 0) in the experience; keyframe 1
+// empty in the experience (the repeat matched nothing there); keyframe 2 the same in both.
+Route moved_chair_route() {
+  Route r;
+  r.camera = {856, 480};
+  r.keyframes = {keyframe_with({chair(0, 0)}), keyframe_with({chair(0, 0)}), keyframe_with({chair(400, 0)})};
+  Experience e;
+  e.id = "day-1";
+  e.keyframes = {keyframe_with({chair(200, 0)}), Keyframe{}, keyframe_with({chair(400, 0)})};
+  r.experiences.push_back(e);
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("a keyframe scores an observation by its experience's scene when that fits better", "[experience]") {
+  const Route route = moved_chair_route();
+  const detail::ExperienceIndex index(route, similarity(), 0.1);
+  // The chair where the experience saw it: 1 there; the taught box, 190 px away grown 3x to 30
+  // px, does not overlap it.
+  const detail::SparseColumn col = index.score(scene_of({chair(200, 0)}), 0, 3, std::nullopt, 0);
+  REQUIRE(col.index == std::vector<std::int32_t>{0});
+  CHECK(col.score[0] == Approx(1.0));
+  CHECK(col.experience_at(0) == 0);
+}
+
+TEST_CASE("the teach is always read: a keyframe the experience missed keeps its taught score", "[experience]") {
+  const Route route = moved_chair_route();
+  const detail::ExperienceIndex index(route, similarity(), 0.1);
+  // 5 px right of the taught chair: grown boxes [-10, 20] and [-5, 25] overlap 25 x 30 px, Dice
+  // 2 * 750 / (900 + 900) = 0.8333 at keyframes 0 and 1; the experience's chair at 200 scores 0.
+  const detail::SparseColumn col = index.score(scene_of({chair(5, 0)}), 0, 3, std::nullopt, 0);
+  REQUIRE(col.index == std::vector<std::int32_t>{0, 1});
+  CHECK(col.score[0] == Approx(2.0 * 750 / 1800));
+  CHECK(col.score[1] == Approx(2.0 * 750 / 1800));
+  CHECK(col.experience_at(0) == -1);
+  CHECK(col.experience_at(1) == -1);
+}
+
+TEST_CASE("on a tie the teach is named", "[experience]") {
+  const Route route = moved_chair_route();
+  const detail::ExperienceIndex index(route, similarity(), 0.1);
+  const detail::SparseColumn col = index.score(scene_of({chair(400, 0)}), 0, 3, std::nullopt, 0);
+  REQUIRE(col.index == std::vector<std::int32_t>{2});
+  CHECK(col.score[0] == Approx(1.0));
+  CHECK(col.experience_at(2) == -1);
+}
+
+TEST_CASE("without experiences the cells are the teach's, to the bit", "[experience]") {
+  const auto corridor = test::make_corridor(300, 31, 3);
+  const Route route = corridor.teach(300);
+  const detail::SceneIndex taught(route, similarity(), 0.1);
+  const detail::ExperienceIndex index(route, similarity(), 0.1);
+  std::mt19937_64 rng(4);
+  for (double s : {10.0, 150.5, 280.0}) {
+    const Scene scene = corridor.observe(s, rng, 3.0, 0.9);
+    const detail::SparseColumn a = taught.score(scene, 0, 300, std::nullopt, 0);
+    const detail::SparseColumn b = index.score(scene, 0, 300, std::nullopt, 0);
+    CHECK(a.index == b.index);
+    CHECK(a.score == b.score);
+    CHECK(b.source.empty());
+  }
+}
+
+TEST_CASE("an experience of another length than its route is refused", "[experience]") {
+  Route route = moved_chair_route();
+  route.experiences[0].keyframes.pop_back();
+  CHECK_THROWS_AS(detail::ExperienceIndex(route, similarity(), 0.1), std::invalid_argument);
+}
+
+TEST_CASE("a place changed since the teach relocalizes on its experience, and the match names it", "[experience]") {
+  const auto corridor = test::make_corridor(120, 9);
+  Route route = corridor.teach(120);
+  // The experience: every object 300 px to the right of where it was taught, beyond the grown
+  // boxes' reach, so the teach scores none of what is seen now.
+  Experience moved;
+  moved.id = "moved";
+  for (Keyframe k : route.keyframes) {
+    for (Detection& d : k.scene.objects) d.box.x1 += 300, d.box.x2 += 300;
+    moved.keyframes.push_back(k);
+  }
+  MatcherConfig m;
+  m.window = 10;
+  SequenceMatcher teach_only(std::make_shared<const Route>(route), m, similarity());
+  route.experiences.push_back(moved);
+  SequenceMatcher with_experience(std::make_shared<const Route>(route), m, similarity());
+  MatchResult a, b;
+  for (int k = 40; k < 60; ++k) {
+    a = teach_only.add_observation(moved.keyframes[static_cast<std::size_t>(k)].scene);
+    b = with_experience.add_observation(moved.keyframes[static_cast<std::size_t>(k)].scene);
+  }
+  CHECK_FALSE(a.localized);
+  REQUIRE(b.localized);
+  CHECK(b.index.value == 59);
+  CHECK(b.experience == 0);
+}
+
+TEST_CASE("a repeat's matches align its observations to the taught keyframes, the middle one kept", "[experience]") {
+  ExperienceRecorder recorder(4);
+  recorder.add({1}, scene_of({chair(0, 0)}), 1.0);
+  recorder.add({1}, scene_of({chair(1, 0)}), 2.0);
+  recorder.add({1}, scene_of({chair(2, 0)}), 3.0);
+  recorder.add({3}, scene_of({chair(3, 0)}), 4.0, 0.5);
+  recorder.add({3}, Scene{}, 5.0);                  // nothing seen: nothing to remember
+  recorder.add({7}, scene_of({chair(3, 0)}), 6.0);  // beyond the route
+  const Experience e = recorder.experience();
+  REQUIRE(e.keyframes.size() == 4);
+  CHECK(recorder.matched() == 2);
+  CHECK(e.keyframes[0].scene.objects.empty());
+  CHECK(e.keyframes[1].timestamp_s == 2.0);
+  CHECK(e.keyframes[1].scene == scene_of({chair(1, 0)}));
+  CHECK(e.keyframes[2].scene.objects.empty());
+  CHECK(e.keyframes[3].timestamp_s == 4.0);
+  CHECK(e.keyframes[3].heading_rad == 0.5);
+}
+
+TEST_CASE("only new localized observations are kept, each a win for the scene that matched", "[experience]") {
+  ExperienceRecorder recorder(3, 2);
+  RepeatStep step;
+  step.scene = scene_of({chair(0, 0)});
+  step.observation = true;
+  step.match = MatchResult{};
+  step.match->index = {2};
+  step.match->experience = 1;
+  recorder.observe(1.0, step);  // not localized
+  step.match->localized = true;
+  step.observation = false;
+  recorder.observe(2.0, step);  // the match held from an earlier frame
+  step.observation = true;
+  recorder.observe(3.0, step);
+  step.match->experience = -1;  // the teach matched
+  recorder.observe(4.0, step);
+  CHECK(recorder.matched() == 1);
+  CHECK(recorder.experience().keyframes[2].timestamp_s == 3.0);  // middle of 3.0 and 4.0: the first
+  CHECK(recorder.wins() == std::vector<std::int64_t>{0, 1});
+}
