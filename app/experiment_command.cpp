@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 
 #include <unistd.h>
@@ -33,9 +34,9 @@ constexpr const char* kUsage =
     "line per keyframe), DIR/audit.json (the taught route's audit, as `semvtr route audit --json`)\n"
     "and DIR/trials/NNN.jsonl. --record FLIGHTS records each trial as a flight in\n"
     "FLIGHTS/flights/ (`semvtr replay` checks it or replays it under another configuration;\n"
-    "results.json names each trial's flight). --camera-latency-ms MS (also with --days) sets\n"
+    "results.json names each trial's flight). --camera-latency-ms MS (also with --days, --worlds) sets\n"
     "the worlds' camera latency: the mission sees each frame MS later (the Bebop 2's video\n"
-    "takes about 200 ms); default the world's `camera.latency_ms`, none in the built-in worlds.\n"
+    "takes about 200 ms); default the world's `camera.latency_ms`, 200 ms unless it says.\n"
     "\n"
     "       semvtr experiment --teach WORLD --days D [--repeat WORLD] [--trials T] [--seed S] [--profile P]\n"
     "                         [--config FILE] [--jobs J] [--drift-step M] [--drift-move F]\n"
@@ -251,6 +252,12 @@ int run_worlds_experiment(const Parsed& p) {
   o.out_dir = p.out;
   o.logs = p.logs;
   o.detector = real_detector(p);
+  o.camera_latency_ms = p.camera_latency_ms;
+  if (p.camera_latency_ms) {
+    std::ostringstream ms;
+    ms << *p.camera_latency_ms;
+    o.config_args += " --camera-latency-ms " + ms.str();
+  }
   std::filesystem::create_directories(o.out_dir);
   TrialProgress progress(static_cast<int>(o.kinds.size()) * o.count * o.trials);
   const auto result = experiment::run_worlds(
@@ -344,8 +351,6 @@ int run_experiment(const Args& args) {
   if (!p.worlds.empty() && !p.record.empty()) throw std::invalid_argument("--record is for one world (--teach)");
   if (!p.worlds.empty()) {
     if (!p.teach.empty() || !p.repeat.empty()) throw std::invalid_argument("--worlds takes no --teach or --repeat");
-    if (p.camera_latency_ms)
-      throw std::invalid_argument("--camera-latency-ms is for --teach (the generated worlds have none)");
     return run_worlds_experiment(p);
   }
   if (p.teach.empty()) throw std::invalid_argument("--teach or --worlds is required (see --help)");

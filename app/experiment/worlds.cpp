@@ -45,6 +45,8 @@ WorldsResult run_worlds(const WorldsOptions& options, const WorldsProgress& prog
       const std::uint64_t seed = options.seed + static_cast<std::uint64_t>(k);
       Options o;
       o.teach_world = o.repeat_world = generate_world(kind, seed);
+      if (options.camera_latency_ms)
+        o.teach_world.camera.latency_ms = o.repeat_world.camera.latency_ms = *options.camera_latency_ms;
       o.config = options.config;
       o.trials = options.trials;
       o.seed = seed;

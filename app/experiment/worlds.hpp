@@ -31,6 +31,8 @@ struct WorldsOptions {
   std::string out_dir;           // empty: write nothing
   bool logs = false;             // also each world's full experiment outputs, under out_dir/runs/
   RealDetectorOptions detector;  // empty `make`: each world's detector model
+  // Set: every world's camera.latency_ms (else the generator's default).
+  std::optional<double> camera_latency_ms;
 };
 
 // One world's figures.

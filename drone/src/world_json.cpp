@@ -99,7 +99,7 @@ json to_json(const World& w) {
                 {"success_radius_m", r.success_radius_m},
                 {"time_limit_factor", r.time_limit_factor}}}};
   if (w.render.lighting) out["render"] = {{"lighting", lighting_json(*w.render.lighting)}};
-  if (c.latency_ms > 0) out["camera"]["latency_ms"] = c.latency_ms;  // absent: none, as before
+  out["camera"]["latency_ms"] = c.latency_ms;
   return out;
 }
 

@@ -76,9 +76,10 @@ struct CameraModel {
   double hfov_deg = 80;
   double pitch_deg = 0;  // negative looks down
   double fps = 30;
-  // From the camera's exposure to its picture reaching the mission (the Bebop 2's stream takes
-  // about 150-250 ms, docs/bebop.md); the telemetry that comes with a frame is current. 0: none.
-  double latency_ms = 0;
+  // From the camera's exposure to its picture reaching the mission; the telemetry that comes with
+  // a frame is current. The default is the Bebop 2's (150-250 ms, docs/bebop.md), so that every
+  // simulated figure already pays it; 0: none.
+  double latency_ms = 200;
 };
 
 struct Confusion {
