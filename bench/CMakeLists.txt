@@ -14,7 +14,7 @@ target_link_libraries(flight_bench PRIVATE semvtr_storage benchmark::benchmark)
 semvtr_options(flight_bench)
 
 add_executable(detector_bench detector_bench.cpp)
-target_link_libraries(detector_bench PRIVATE semvtr_detector opencv_imgcodecs opencv_imgproc benchmark::benchmark)
+target_link_libraries(detector_bench PRIVATE semvtr_detector opencv_dnn opencv_imgcodecs opencv_imgproc benchmark::benchmark)
 target_include_directories(detector_bench PRIVATE ${PROJECT_SOURCE_DIR}/detector/src)
 target_compile_definitions(detector_bench PRIVATE SEMVTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 semvtr_options(detector_bench)

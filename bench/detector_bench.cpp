@@ -14,10 +14,12 @@
 
 #include <benchmark/benchmark.h>
 #include <opencv2/core/utility.hpp>
+#include <opencv2/dnn.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "detail/preprocess.hpp"
+#include "detail/tile.hpp"
 #include "semvtr/detector/detector.hpp"
 
 namespace {
@@ -169,6 +171,58 @@ void BM_SsdMobileNetV2(benchmark::State& state) {
 BENCHMARK(BM_SsdMobileNetV2)
     ->ArgNames({"float", "threads"})
     ->ArgsProduct({{0, 1}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
+
+// The whole frame and photo-arena's two tiles of 300 px (`--tile 300 --tiles 2`) through the
+// default SSD graph on one thread: three forward passes, as detect() runs them (batch 0), or one
+// pass of a batch of three 300x300 images (batch 1). The network's work only (blobs and forward
+// passes; decoding is the same either way), on dog.jpg as an 856x480 camera frame.
+void BM_SsdTiles(benchmark::State& state) {
+  cv::setNumThreads(1);
+  if (photo().empty()) return state.SkipWithError("/usr/share/darknet/data/dog.jpg is missing");
+  cv::Mat frame;
+  cv::resize(photo(), frame, cv::Size(856, 480), 0, 0, cv::INTER_AREA);
+  std::vector<cv::Mat> images{frame};
+  for (const auto& r : detail::tile_row(frame.cols, frame.rows, 300, 2, 0.5f))
+    images.push_back(frame(cv::Rect(r.x, r.y, r.width, r.height)));
+  const std::string model = model_file(kSsdLeanModel);
+  if (!std::filesystem::exists(model))
+    return state.SkipWithError((model + " is missing: bash scripts/setup-models.sh").c_str());
+  cv::dnn::Net net = cv::dnn::readNetFromONNX(model);
+  const std::vector<std::string> outputs{"boxes", "scores"};
+  const cv::Size input(300, 300);
+  const double scale = 1.0 / 127.5;  // RGB to [-1, 1], as detect() prepares it
+  const cv::Scalar mean = cv::Scalar::all(127.5);
+  const auto passes = [&] {
+    std::vector<cv::Mat> out;
+    try {
+      if (state.range(0)) {
+        net.setInput(cv::dnn::blobFromImages(images, scale, input, mean, true, false));
+        net.forward(out, outputs);
+      } else {
+        for (const cv::Mat& image : images) {
+          net.setInput(cv::dnn::blobFromImage(image, scale, input, mean, true, false));
+          net.forward(out, outputs);
+        }
+      }
+    } catch (const cv::Exception& e) {
+      const std::string why =
+          std::string("the graph cannot read a batch of 3 (an old file? bash scripts/setup-models.sh): ") + e.what();
+      state.SkipWithError(why.c_str());
+      return false;
+    }
+    return true;
+  };
+  if (!passes()) return;  // warm-up: the first run allocates
+  for (auto _ : state) passes();
+  state.SetItemsProcessed(state.iterations());  // items/s = frames/s, each with its 2 tiles
+  state.SetLabel(state.range(0) ? "one pass of a batch of 3" : "3 passes");
+}
+BENCHMARK(BM_SsdTiles)
+    ->ArgName("batch")
+    ->DenseRange(0, 1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MeasureProcessCPUTime();

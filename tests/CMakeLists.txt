@@ -80,7 +80,7 @@ semvtr_test(detector_tests
   SOURCES detector/decode_test.cpp detector/config_test.cpp detector/yolo_test.cpp
           detector/photos_test.cpp detector/ssd_graphs_test.cpp detector/async_detector_test.cpp
           detector/tile_test.cpp detector/preprocess_test.cpp
-  LIBS semvtr_detector opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
+  LIBS semvtr_detector opencv_dnn opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
 target_include_directories(detector_tests PRIVATE ${PROJECT_SOURCE_DIR}/detector/src)
 
 semvtr_test(detector_cli_tests

@@ -2,16 +2,22 @@
 """Converts a uint8-quantized TFLite SSD (MobileNet V2 family) into a float ONNX graph.
 
 The ONNX graph stops before TFLite_Detection_PostProcess: it outputs the raw box encodings
-`boxes` [1, N, 4] (ty, tx, th, tw per anchor) and the sigmoid class scores `scores`
-[1, N, C + 1] (column 0 background). Feature maps are NCHW; the input `image` is
-[1, 3, H, W] RGB scaled to [-1, 1]. The post-processing op's anchors (y, x, h, w normalised)
-are written as CSV beside the model so that the C++ anchor generator can be checked against them.
+`boxes` [B, N, 4] (ty, tx, th, tw per anchor) and the sigmoid class scores `scores`
+[B, N, C + 1] (column 0 background) for a batch of B images. Feature maps are NCHW; the
+input `image` is [B, 3, H, W] RGB scaled to [-1, 1]. The post-processing op's anchors (y, x,
+h, w normalised) are written as CSV beside the model so that the C++ anchor generator can be
+checked against them.
 
 With --lean the graph is rewritten where OpenCV 4.6's CPU kernels are slow, computing the same
 outputs (to float rounding): a stride-1 depthwise convolution narrower than OpenCV's vectorized
 depthwise kernel accepts is widened with zero columns on the right and cut back.
 
+With --int8 SIDE (an experiment, docs/experiments.md "Detector speed"; the outputs change) the
+dense convolutions whose input is at most SIDE x SIDE run in int8 between QuantizeLinear and
+DequantizeLinear at TFLite's own activation scales.
+
 Usage: tflite_to_onnx.py MODEL.tflite OUT.onnx [--anchors OUT.csv] [--lean]
+                         [--int8 SIDE [--int8-no-heads]]
 """
 
 import argparse
@@ -64,9 +70,13 @@ def same_pads(in_hw, kernel_hw, stride_hw, dilation_hw):
 
 
 class Converter:
-    def __init__(self, model, lean=False):
+    def __init__(self, model, lean=False, int8_side=0, int8_heads=True):
         self.model = model
         self.lean = lean
+        self.int8_side = int8_side
+        self.int8_heads = int8_heads
+        self.q = {}              # TFLite tensor index -> ONNX name of its int8 value
+        self.quant_names = set()  # activations whose scale and zero point are constants already
         self.graph = model.subgraphs()[0]
         self.tensors = self.graph.tensors()
         self.buffers = model.buffers()
@@ -95,9 +105,41 @@ class Converter:
         name = self.tensors[index].name()
         return self.node("Clip", [value], name + "/clip", min=lo, max=hi)
 
+    def activation_scale(self, index):
+        """TFLite's scale and zero point of activation `index`, the zero point as int8."""
+        q = self.tensors[index].quantization()
+        return float(q.scale()[0]), int(q.zero_point()[0]) - 128
+
+    def quant_params(self, index):
+        """ONNX names of the scale and zero point of activation `index`."""
+        s, z = self.activation_scale(index)
+        name = self.tensors[index].name()
+        # OpenCV 4.6 finds an int8 value's scale and zero point by name: X_quantized has X_scale
+        # and X_zero_point.
+        if index not in self.quant_names:
+            self.quant_names.add(index)
+            self.constant(name + "_scale", np.array(s, np.float32))
+            self.constant(name + "_zero_point", np.array(z, np.int8))
+        return [name + "_scale", name + "_zero_point"]
+
+    def value(self, index):
+        """ONNX name of tensor `index` as float (dequantized if it was computed in int8)."""
+        return self.converted(index, self.names, self.q, "DequantizeLinear", "/dequantize")
+
+    def qvalue(self, index):
+        """ONNX name of tensor `index` as int8 (quantized with TFLite's scale if float)."""
+        return self.converted(index, self.q, self.names, "QuantizeLinear", "_quantized")
+
+    def converted(self, index, wanted, held, op, suffix):
+        """Tensor `index` in the `wanted` names, converted by `op` from the `held` ones once."""
+        if index not in wanted:
+            wanted[index] = self.node(op, [held[index]] + self.quant_params(index),
+                                      self.tensors[index].name() + suffix)
+        return wanted[index]
+
     def as_nhwc(self, index):
         """ONNX name of tensor `index` laid out as TFLite holds it."""
-        name = self.names[index]
+        name = self.value(index)
         if index in self.nchw:
             return self.node("Transpose", [name], name + "/nhwc", perm=[0, 2, 3, 1])
         return name
@@ -129,13 +171,40 @@ class Converter:
         padding = {"auto_pad": "SAME_UPPER"} if same_upper else {"pads": pads}
         group = self.tensors[x].shape()[3] if depthwise else 1
         name = self.tensors[y].name()
-        inputs = [self.names[x], self.constant(name + "/W", weight),
+        attrs = dict(kernel_shape=kernel, strides=stride, dilations=dilation, group=group,
+                     **padding)
+        if self.in_int8(in_hw, depthwise, name):
+            self.qconv(x, y, b, weight, name, attrs)
+            return
+        inputs = [self.value(x), self.constant(name + "/W", weight),
                   self.constant(name + "/B", self.weights(b))]
-        conv = self.node("Conv", inputs, name + "/conv", kernel_shape=kernel, strides=stride,
-                         dilations=dilation, group=group, **padding)
+        conv = self.node("Conv", inputs, name + "/conv", **attrs)
         self.names[y] = self.clip_to_range(conv, y)
         if widen > 0:
             self.names[y] = self.columns(self.names[y], out_width, name + "/narrow")
+        self.nchw.add(y)
+
+    def in_int8(self, in_hw, depthwise, name):
+        """Whether a convolution runs in int8 (--int8): dense, its input at most SIDE x SIDE."""
+        head = name.startswith("BoxPredictor")
+        return (self.int8_side > 0 and max(in_hw) <= self.int8_side and not depthwise
+                and (self.int8_heads or not head))
+
+    def qconv(self, x, y, b, weight, name, attrs):
+        """Convolution y = conv(x) in int8: TFLite's activation scales, the weights requantized
+        symmetric per output channel (OpenCV 4.6 ignores a weight zero point); the saturation to
+        y's int8 range is its fused activation."""
+        w_max = np.abs(weight).reshape(weight.shape[0], -1).max(axis=1)
+        w_scale = np.where(w_max > 0, w_max / 127, 1.0)
+        wq = np.clip(np.round(weight / w_scale.reshape(-1, 1, 1, 1)), -127, 127).astype(np.int8)
+        bias = np.round(self.weights(b) / (self.activation_scale(x)[0] * w_scale))
+        inputs = ([self.qvalue(x)] + self.quant_params(x) +
+                  [self.constant(name + "/Wq", wq),
+                   self.constant(name + "/Ws", w_scale.astype(np.float32)),
+                   self.constant(name + "/Wz", np.zeros(len(w_scale), np.int8))] +
+                  self.quant_params(y) +
+                  [self.constant(name + "/Bq", np.clip(bias, -2**31, 2**31 - 1).astype(np.int32))])
+        self.q[y] = self.node("QLinearConv", inputs, name + "_quantized", **attrs)
         self.nchw.add(y)
 
     def columns(self, value, width, name):
@@ -147,7 +216,7 @@ class Converter:
     def add(self, op):
         a, b = op.inputs()
         (y,) = op.outputs()
-        total = self.node("Add", [self.names[a], self.names[b]], self.tensors[y].name() + "/add")
+        total = self.node("Add", [self.value(a), self.value(b)], self.tensors[y].name() + "/add")
         self.names[y] = self.clip_to_range(total, y)
         if a in self.nchw:
             self.nchw.add(y)
@@ -156,7 +225,9 @@ class Converter:
         x = op.inputs()[0]
         (y,) = op.outputs()
         name = self.tensors[y].name()
-        shape = self.constant(name + "/shape", np.array(self.tensors[y].shape(), np.int64))
+        # -1: any batch (the TFLite graph's is 1), so that OpenCV can read several images at once
+        shape = np.array([-1] + list(self.tensors[y].shape()[1:]), np.int64)
+        shape = self.constant(name + "/shape", shape)
         self.names[y] = self.node("Reshape", [self.as_nhwc(x), shape], name + "/reshape")
 
     def concat(self, op):
@@ -164,7 +235,7 @@ class Converter:
         inputs, axis = op.inputs(), op.options().int(0)
         if all(i in self.nchw for i in inputs):  # feature maps stay NCHW: remap the NHWC axis
             axis = [0, 2, 3, 1][axis % 4]
-            names = [self.names[i] for i in inputs]
+            names = [self.value(i) for i in inputs]
             self.nchw.add(y)
         else:
             names = [self.as_nhwc(i) for i in inputs]
@@ -172,7 +243,7 @@ class Converter:
 
     def logistic(self, op):
         (x,), (y,) = op.inputs(), op.outputs()
-        self.names[y] = self.node("Sigmoid", [self.names[x]], self.tensors[y].name() + "/sigmoid")
+        self.names[y] = self.node("Sigmoid", [self.value(x)], self.tensors[y].name() + "/sigmoid")
         if x in self.nchw:
             self.nchw.add(y)
 
@@ -185,7 +256,7 @@ class Converter:
 
     def run(self):
         (inp,) = self.graph.inputs()
-        n, h, w, c = self.tensors[inp].shape()
+        _, h, w, c = self.tensors[inp].shape()
         self.names[inp] = "image"
         self.nchw.add(inp)
         for op in self.graph.operators():
@@ -212,8 +283,9 @@ class Converter:
             raise SystemExit("tflite_to_onnx: no TFLite_Detection_PostProcess op: not an SSD")
         graph = helper.make_graph(
             self.nodes, "ssd", [helper.make_tensor_value_info("image", TensorProto.FLOAT,
-                                                              [n, c, h, w])],
-            [helper.make_tensor_value_info(name, TensorProto.FLOAT, self.tensors[i].shape())
+                                                              ["N", c, h, w])],
+            [helper.make_tensor_value_info(name, TensorProto.FLOAT,
+                                           ["N"] + list(self.tensors[i].shape()[1:]))
              for name, i in self.outputs],
             self.initializers)
         model = helper.make_model(graph, producer_name="semvtr tflite_to_onnx",
@@ -229,8 +301,14 @@ def main(argv):
     parser.add_argument("--anchors", help="write the post-processing anchors (y,x,h,w) as CSV")
     parser.add_argument("--lean", action="store_true",
                         help="rewrite the graph where OpenCV's CPU kernels are slow (same outputs)")
+    parser.add_argument("--int8", type=int, default=0, metavar="SIDE",
+                        help="experiment (changes the outputs): run the dense convolutions whose "
+                             "input is at most SIDE x SIDE in int8")
+    parser.add_argument("--int8-no-heads", action="store_true",
+                        help="with --int8: the box and class predictors stay float")
     args = parser.parse_args(argv)
-    converter = Converter(tfl.load_model(args.tflite), lean=args.lean)
+    converter = Converter(tfl.load_model(args.tflite), lean=args.lean, int8_side=args.int8,
+                          int8_heads=not args.int8_no_heads)
     model = converter.run()
     onnx.save(model, args.onnx)
     if args.anchors:

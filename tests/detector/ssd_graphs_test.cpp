@@ -1,6 +1,7 @@
 // The lean SSD graph (the default) against the plain float graph it was rewritten from: on
 // Darknet's photos and on rendered-like frames (photos as posters on flat walls, with noise),
-// both find the same objects, with the same boxes and confidences.
+// both find the same objects, with the same boxes and confidences. Both read a batch of images
+// as they read each alone.
 
 #include <algorithm>
 #include <cmath>
@@ -9,9 +10,11 @@
 
 #include <catch2/catch.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/dnn.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "detail/tile.hpp"
 #include "semvtr/detector/detector.hpp"
 
 using namespace semvtr;
@@ -119,5 +122,45 @@ TEST_CASE("the lean SSD graph finds what the float graph finds on rendered-like 
     cv::Mat dim;
     rendered({{"dog.jpg", 230}, {"person.jpg", 200}}, 3).convertTo(dim, -1, 0.5, 0);
     check_same_detections(dim, 1);
+  }
+}
+
+TEST_CASE("the SSD graphs read a frame and its two tiles in one batch as they read each alone") {
+  cv::Mat frame;
+  cv::resize(photo("dog.jpg"), frame, cv::Size(856, 480), 0, 0, cv::INTER_AREA);
+  std::vector<cv::Mat> images{frame};
+  for (const auto& r : detail::tile_row(frame.cols, frame.rows, 300, 2, 0.5f))
+    images.push_back(frame(cv::Rect(r.x, r.y, r.width, r.height)));
+  for (const char* model : {kSsdLeanModel, kSsdFloatModel}) {
+    INFO(model);
+    const std::string path = SEMVTR_SOURCE_DIR "/" + std::string(model);
+    if (!std::filesystem::exists(path)) {
+      WARN("skipped: " << path << " is absent; run `bash scripts/setup-models.sh`");
+      continue;
+    }
+    cv::dnn::Net net = cv::dnn::readNetFromONNX(path);
+    const std::vector<std::string> names{"boxes", "scores"};
+    const auto read = [&](const cv::Mat& blob) {
+      std::vector<cv::Mat> out;
+      net.setInput(blob);
+      net.forward(out, names);
+      return out;
+    };
+    const double scale = 1.0 / 127.5;
+    const cv::Size input(300, 300);
+    const cv::Scalar mean = cv::Scalar::all(127.5);
+    std::vector<cv::Mat> batch;
+    INFO("an error here: the graph predates batches; run `bash scripts/setup-models.sh`");
+    REQUIRE_NOTHROW(batch = read(cv::dnn::blobFromImages(images, scale, input, mean, true, false)));
+    for (int i = 0; i < 3; ++i) {
+      auto alone = read(cv::dnn::blobFromImage(images[std::size_t(i)], scale, input, mean, true, false));
+      for (std::size_t o = 0; o < names.size(); ++o) {
+        INFO("image " << i << ", output " << names[o]);
+        REQUIRE(batch[o].size[0] == 3);
+        const cv::Mat one(alone[o].size[1], alone[o].size[2], CV_32F, batch[o].ptr<float>(i));
+        const cv::Mat each(alone[o].size[1], alone[o].size[2], CV_32F, alone[o].ptr<float>());
+        CHECK(cv::norm(one, each, cv::NORM_INF) <= 1e-5);
+      }
+    }
   }
 }
