@@ -144,6 +144,7 @@ TEST_CASE("the SSD graphs read a frame and its two tiles in one batch as they re
       std::vector<cv::Mat> out;
       net.setInput(blob);
       net.forward(out, names);
+      for (cv::Mat& m : out) m = m.clone();  // the net's own buffers: the next pass may reuse them
       return out;
     };
     const double scale = 1.0 / 127.5;
