@@ -35,10 +35,12 @@ class FrameCounter : public Detector {
   int calls = 0;
 };
 
-// The SFU arena with its teach path cut to the first leg (4 m north, about 18 s).
+// The SFU arena with its teach path cut to the first leg (4 m north, about 18 s), and no camera
+// latency: these cases time the detector's own.
 World short_arena() {
   World w = default_world();
   w.teach.path.resize(2);
+  w.camera.latency_ms = 0;
   return w;
 }
 
@@ -162,9 +164,11 @@ TEST_CASE("an unconfigured detector is timed on frames of the world, one frame i
 TEST_CASE("without a real detector the experiment's figures are those from before it existed", "[real_detector]") {
   // sfu-arena, 3 trials, seed 1, computed before the real detector was added (commit f6f2eb6),
   // with the method of that time: the mechanisms added since off. Computed again when the
-  // simulator's reported speed got its per-flight scale error (session 13).
+  // simulator's reported speed got its per-flight scale error (session 13); the camera latency,
+  // added since, is off too.
   experiment::Options o;
   o.teach_world = o.repeat_world = load_world(SEMVTR_SHARED_DIR "/worlds/sfu-arena.json");
+  o.teach_world.camera.latency_ms = o.repeat_world.camera.latency_ms = 0;
   o.config.controller.pair_turned = false;
   o.config.mission.end_scale_position_fraction = 0.0;
   o.config.mission.end_scale_window = 3;

@@ -66,7 +66,11 @@ TEST_CASE("a recorded repeat replays with every decision identical", "[replay]")
   REQUIRE(trial.outcome == "success");
   const ReplayResult result = replay_flight(flight);
   CHECK(result.ticks == ticks);
-  CHECK(result.ticks == trial.detector_frames);  // one observation per detector frame
+  // One observation per detector frame, but those of the camera's last 200 ms (3 frames at 15 Hz)
+  // are still on their way to the mission when the trial ends.
+  REQUIRE(default_world().camera.latency_ms == 200);
+  REQUIRE(default_world().detector.rate_hz == 15);
+  CHECK(result.ticks == trial.detector_frames - 3);
   CHECK(result.identical());
   CHECK(result.differing_ticks == 0);
   CHECK(result.problems.empty());

@@ -149,3 +149,15 @@ TEST_CASE("a file that is not JSON, or not there, is an error naming it", "[worl
   std::filesystem::remove(path);
   CHECK_THROWS_WITH(load_world(path), Catch::Contains(path) && Catch::Contains("cannot open"));
 }
+
+TEST_CASE("a world that names no camera latency has the Bebop 2's 200 ms, and a file keeps it", "[world]") {
+  json j = arena_json();
+  REQUIRE_FALSE(j["camera"].contains("latency_ms"));
+  const World w = parse_world(j, "arena");
+  CHECK(w.camera.latency_ms == 200);
+  CHECK(to_json(w)["camera"]["latency_ms"] == 200);
+  j["camera"]["latency_ms"] = 0;
+  const World none = parse_world(j, "arena");
+  CHECK(none.camera.latency_ms == 0);
+  CHECK(parse_world(to_json(none), "again").camera.latency_ms == 0);
+}
