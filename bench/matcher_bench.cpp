@@ -50,24 +50,32 @@ void BM_Global(benchmark::State& state) {
   }
 }
 
-void BM_Local(benchmark::State& state) {
-  const Fixture& f = fixture(static_cast<int>(state.range(0)));
-  MatcherConfig m;
-  SequenceMatcher matcher(f.route, m, SimilarityConfig{});
+// Localizes on the first 20 observations (untimed), then times updates as the flight goes on:
+// every update stays local (the corridor is flown at the taught pace); at the flight's end the
+// matcher starts again from the first observation, untimed.
+void time_local_updates(benchmark::State& state, SequenceMatcher& matcher, const std::vector<Scene>& observations) {
   std::size_t t = 0;
-  for (; t < 20; ++t) matcher.add_observation(f.observations[t]);  // localize first
+  const auto localize = [&] {
+    for (t = 0; t < 20; ++t) matcher.add_observation(observations[t]);
+  };
+  localize();
   if (!matcher.last() || !matcher.last()->localized) state.SkipWithError("did not localize");
-  // Keep flying on: every update stays local (the corridor is flown at the taught pace).
   for (auto _ : state) {
-    const auto r = matcher.add_observation(f.observations[t % f.observations.size()]);
-    if (++t % f.observations.size() == 0) {
+    const auto r = matcher.add_observation(observations[t % observations.size()]);
+    if (++t % observations.size() == 0) {
       state.PauseTiming();
       matcher.reset();
-      for (t = 0; t < 20; ++t) matcher.add_observation(f.observations[t]);
+      localize();
       state.ResumeTiming();
     }
     benchmark::DoNotOptimize(r);
   }
+}
+
+void BM_Local(benchmark::State& state) {
+  const Fixture& f = fixture(static_cast<int>(state.range(0)));
+  SequenceMatcher matcher(f.route, MatcherConfig{}, SimilarityConfig{});
+  time_local_updates(state, matcher, f.observations);
 }
 
 // Local updates on a route carrying N experiences (each the teach seen again, boxes jittered):
@@ -86,19 +94,7 @@ void BM_LocalExperiences(benchmark::State& state) {
     route.experiences.push_back(std::move(x));
   }
   SequenceMatcher matcher(std::make_shared<const Route>(std::move(route)), MatcherConfig{}, SimilarityConfig{});
-  std::size_t t = 0;
-  for (; t < 20; ++t) matcher.add_observation(f.observations[t]);
-  if (!matcher.last() || !matcher.last()->localized) state.SkipWithError("did not localize");
-  for (auto _ : state) {
-    const auto r = matcher.add_observation(f.observations[t % f.observations.size()]);
-    if (++t % f.observations.size() == 0) {
-      state.PauseTiming();
-      matcher.reset();
-      for (t = 0; t < 20; ++t) matcher.add_observation(f.observations[t]);
-      state.ResumeTiming();
-    }
-    benchmark::DoNotOptimize(r);
-  }
+  time_local_updates(state, matcher, f.observations);
 }
 
 // The authors' method done the straightforward way: window 5, slopes -2..4 step 0.25, best-match

@@ -19,6 +19,22 @@ bool has_alert(const Telemetry& t, const std::string& a) {
   return std::find(t.alerts.begin(), t.alerts.end(), a) != t.alerts.end();
 }
 
+FakeBebop& started(FakeBebop& fake) {
+  fake.start();
+  return fake;
+}
+
+// A fake Bebop and a link to it that has connected and heard the answers to its start-up sequence.
+struct ReadyLink {
+  explicit ReadyLink(FakeBebopOptions options = fake_options())
+      : fake(std::move(options)), link(link_config(started(fake))) {
+    link.connect();
+    REQUIRE(link.wait_ready(3s));
+  }
+  FakeBebop fake;
+  BebopLink link;
+};
+
 }  // namespace
 
 TEST_CASE("the handshake succeeds and the start-up sequence reaches the drone", "[bebop][link]") {
@@ -139,12 +155,7 @@ TEST_CASE("a silent drone makes link_ok false within the configured time", "[beb
   CHECK(link.link_lost());  // latched for the mission
 }
 
-TEST_CASE("take-off produces flying-state events that reach the telemetry", "[bebop][link][flight]") {
-  FakeBebop fake(fake_options());
-  fake.start();
-  BebopLink link(link_config(fake));
-  link.connect();
-  REQUIRE(link.wait_ready(3s));
+TEST_CASE_METHOD(ReadyLink, "take-off produces flying-state events that reach the telemetry", "[bebop][link][flight]") {
   CHECK(link.telemetry().flying_state == FlyingState::landed);
   link.takeoff();
   CHECK(eventually([&] { return link.telemetry().flying_state == FlyingState::takingoff; }, 2s));
@@ -193,13 +204,7 @@ TEST_CASE("a stale command is replaced by hover", "[bebop][link][failsafe]") {
   CHECK(fake.stats().pcmds > 5);  // sent on the timer, not only when commanded
 }
 
-TEST_CASE("emergency gets through heavy loss", "[bebop][link][failsafe]") {
-  FakeBebopOptions o = fake_options();
-  FakeBebop fake(o);
-  fake.start();
-  BebopLink link(link_config(fake));
-  link.connect();
-  REQUIRE(link.wait_ready(3s));
+TEST_CASE_METHOD(ReadyLink, "emergency gets through heavy loss", "[bebop][link][failsafe]") {
   link.takeoff();
   REQUIRE(eventually([&] { return fake.flying_state() == FlyingState::hovering; }, 6s));
   fake.set_drop_share(0.6);
@@ -208,12 +213,7 @@ TEST_CASE("emergency gets through heavy loss", "[bebop][link][failsafe]") {
   CHECK(fake.stats().emergencies == 1);
 }
 
-TEST_CASE("a low battery raises the low_battery alert", "[bebop][link][failsafe]") {
-  FakeBebop fake(fake_options());
-  fake.start();
-  BebopLink link(link_config(fake));
-  link.connect();
-  REQUIRE(link.wait_ready(3s));
+TEST_CASE_METHOD(ReadyLink, "a low battery raises the low_battery alert", "[bebop][link][failsafe]") {
   CHECK_FALSE(has_alert(link.telemetry(), "low_battery"));
   fake.set_battery(15);
   REQUIRE(eventually([&] { return has_alert(link.telemetry(), "low_battery"); }, 2s));
@@ -227,11 +227,8 @@ TEST_CASE("the battery drains while airborne, not on the ground, and reaches low
   FakeBebopOptions o = fake_options();
   o.battery_life_s = 60;
   o.battery_start_percent = 22.5;
-  FakeBebop fake(o);
-  fake.start();
-  BebopLink link(link_config(fake));
-  link.connect();
-  REQUIRE(link.wait_ready(3s));
+  ReadyLink ready(o);
+  BebopLink& link = ready.link;
   std::this_thread::sleep_for(1500ms);            // landed: no drain
   CHECK(link.telemetry().battery_percent == 23);  // 22.5 rounded
   const auto took_off = std::chrono::steady_clock::now();
@@ -244,12 +241,7 @@ TEST_CASE("the battery drains while airborne, not on the ground, and reaches low
   CHECK(link.telemetry().battery_percent.value_or(0) > 10);
 }
 
-TEST_CASE("a drone alert such as cut_out is surfaced by name", "[bebop][link][failsafe]") {
-  FakeBebop fake(fake_options());
-  fake.start();
-  BebopLink link(link_config(fake));
-  link.connect();
-  REQUIRE(link.wait_ready(3s));
+TEST_CASE_METHOD(ReadyLink, "a drone alert such as cut_out is surfaced by name", "[bebop][link][failsafe]") {
   fake.raise_alert(AlertCode::cut_out);
   CHECK(eventually([&] { return has_alert(link.telemetry(), "cut_out"); }, 2s));
 }
@@ -271,11 +263,9 @@ TEST_CASE("duplicated and reordered datagrams still deliver each command and eve
   FakeBebopOptions o = fake_options();
   o.duplicate_share = 0.3;
   o.reorder_share = 0.3;
-  FakeBebop fake(o);
-  fake.start();
-  BebopLink link(link_config(fake));
-  link.connect();
-  REQUIRE(link.wait_ready(3s));
+  ReadyLink ready(o);
+  FakeBebop& fake = ready.fake;
+  BebopLink& link = ready.link;
   link.takeoff();
   REQUIRE(eventually([&] { return link.telemetry().flying_state == FlyingState::hovering; }, 6s));
   CHECK(fake.stats().takeoffs == 1);

@@ -32,6 +32,30 @@ std::string teach_by_hand(const TestServer& s, int keyframes) {
   return listed[0]["id"];
 }
 
+// Teaches "Flown" by hand with `keyframes` keyframes and ends the teach; returns its flight id.
+std::string taught_by_hand(const TestServer& s, int keyframes) {
+  const std::string id = teach_by_hand(s, keyframes);
+  REQUIRE(http(s.port(), "POST", "/api/teach/stop", s.op()).status == 200);
+  return id;
+}
+
+struct TeachAndRepeat {
+  std::string teach, repeat;  // flight ids
+};
+
+// Teaches "Flown" (8 keyframes), repeats it for half a second and stops the repeat.
+TeachAndRepeat teach_and_brief_repeat(const TestServer& s) {
+  const std::string teach = taught_by_hand(s, 8);
+  REQUIRE(http(s.port(), "POST", "/api/repeat", s.op(), R"({"route": "flown"})").status == 200);
+  wait_status(
+      s.port(), s.obs(), [](const json& st) { return st["mission"]["state"] == "repeating"; }, 10s);
+  std::this_thread::sleep_for(500ms);
+  REQUIRE(http(s.port(), "POST", "/api/stop", s.op()).status == 200);
+  const json listed = flights(s);
+  REQUIRE(listed.size() == 2);
+  return {teach, listed[1]["id"]};
+}
+
 }  // namespace
 
 TEST_CASE("a teach is recorded as a flight, refused deletion while recorded", "[server][flights]") {
@@ -62,8 +86,7 @@ TEST_CASE("a teach is recorded as a flight, refused deletion while recorded", "[
 
 TEST_CASE("a flight's ticks come in pages of at most 500, bad bounds are a 400", "[server][flights]") {
   TestServer s;
-  const std::string id = teach_by_hand(s, 5);
-  REQUIRE(http(s.port(), "POST", "/api/teach/stop", s.op()).status == 200);
+  const std::string id = taught_by_hand(s, 5);
   const json page = http(s.port(), "GET", "/api/flights/" + id + "/ticks?from=1&to=4", s.obs()).json();
   REQUIRE(page["ticks"].size() == 3);
   CHECK(page["ticks"][0]["index"] == 1);
@@ -84,17 +107,7 @@ TEST_CASE("a flight's ticks come in pages of at most 500, bad bounds are a 400",
 
 TEST_CASE("the server's teach and repeat flights replay with every decision identical", "[server][flights][replay]") {
   TestServer s;
-  const std::string teach = teach_by_hand(s, 8);
-  REQUIRE(http(s.port(), "POST", "/api/teach/stop", s.op()).status == 200);
-  REQUIRE(http(s.port(), "POST", "/api/repeat", s.op(), R"({"route": "flown"})").status == 200);
-  wait_status(
-      s.port(), s.obs(), [](const json& st) { return st["mission"]["state"] == "repeating"; }, 10s);
-  std::this_thread::sleep_for(500ms);
-  REQUIRE(http(s.port(), "POST", "/api/stop", s.op()).status == 200);
-
-  const json listed = flights(s);
-  REQUIRE(listed.size() == 2);
-  const std::string repeat = listed[1]["id"];
+  const auto [teach, repeat] = teach_and_brief_repeat(s);
   const json summary = http(s.port(), "GET", "/api/flights/" + repeat, s.obs()).json();
   CHECK(summary["kind"] == "repeat");
   CHECK(summary["outcome"] == "aborted");
@@ -133,14 +146,7 @@ TEST_CASE("a file in the flights folder that is not a flight is listed as unread
 TEST_CASE("a repeat's change report and its route's history are served, and a teach is a 422, an unknown flight a 404",
           "[server][flights][changes]") {
   TestServer s;
-  const std::string teach = teach_by_hand(s, 8);
-  REQUIRE(http(s.port(), "POST", "/api/teach/stop", s.op()).status == 200);
-  REQUIRE(http(s.port(), "POST", "/api/repeat", s.op(), R"({"route": "flown"})").status == 200);
-  wait_status(
-      s.port(), s.obs(), [](const json& st) { return st["mission"]["state"] == "repeating"; }, 10s);
-  std::this_thread::sleep_for(500ms);
-  REQUIRE(http(s.port(), "POST", "/api/stop", s.op()).status == 200);
-  const std::string repeat = flights(s)[1]["id"];
+  const auto [teach, repeat] = teach_and_brief_repeat(s);
   const int keyframes = http(s.port(), "GET", "/api/routes/flown", s.obs()).json()["keyframe_count"];
 
   const auto answer = http(s.port(), "GET", "/api/flights/" + repeat + "/changes", s.obs());
@@ -183,8 +189,7 @@ TEST_CASE("the change report of a damaged flight is a 422 naming the damage", "[
 TEST_CASE("a teach's timeline is one teaching band over every tick, with the times of its images",
           "[server][flights][timeline]") {
   TestServer s;
-  const std::string id = teach_by_hand(s, 5);
-  REQUIRE(http(s.port(), "POST", "/api/teach/stop", s.op()).status == 200);
+  const std::string id = taught_by_hand(s, 5);
   const json summary = http(s.port(), "GET", "/api/flights/" + id, s.obs()).json();
   const auto answer = http(s.port(), "GET", "/api/flights/" + id + "/timeline", s.obs());
   REQUIRE(answer.status == 200);
@@ -206,14 +211,7 @@ TEST_CASE("a teach's timeline is one teaching band over every tick, with the tim
 TEST_CASE("a repeat's timeline has contiguous bands from relocalizing on, its route path and keyframe trace",
           "[server][flights][timeline]") {
   TestServer s;
-  teach_by_hand(s, 8);
-  REQUIRE(http(s.port(), "POST", "/api/teach/stop", s.op()).status == 200);
-  REQUIRE(http(s.port(), "POST", "/api/repeat", s.op(), R"({"route": "flown"})").status == 200);
-  wait_status(
-      s.port(), s.obs(), [](const json& st) { return st["mission"]["state"] == "repeating"; }, 10s);
-  std::this_thread::sleep_for(500ms);
-  REQUIRE(http(s.port(), "POST", "/api/stop", s.op()).status == 200);
-  const std::string repeat = flights(s)[1]["id"];
+  const std::string repeat = teach_and_brief_repeat(s).repeat;
   const json tl = http(s.port(), "GET", "/api/flights/" + repeat + "/timeline", s.obs()).json();
   const json bands = tl["bands"];
   REQUIRE(bands.size() >= 2);
@@ -234,8 +232,7 @@ TEST_CASE("a repeat's timeline has contiguous bands from relocalizing on, its ro
 TEST_CASE("a flight's camera image nearest t is its JPEG, and a bad t is a 400, no flight a 404, no images a 404",
           "[server][flights][timeline]") {
   TestServer s;
-  const std::string id = teach_by_hand(s, 16);  // a few seconds: more than one 1 Hz image
-  REQUIRE(http(s.port(), "POST", "/api/teach/stop", s.op()).status == 200);
+  const std::string id = taught_by_hand(s, 16);  // a few seconds: more than one 1 Hz image
   const json tl = http(s.port(), "GET", "/api/flights/" + id + "/timeline", s.obs()).json();
   REQUIRE(tl["images"].size() >= 2);
   const double first = tl["images"][0], second = tl["images"][1];
@@ -278,8 +275,7 @@ TEST_CASE("a flight's camera image nearest t is its JPEG, and a bad t is a 400, 
 
 TEST_CASE("a flight recorded without images answers its image with a 404", "[server][flights][timeline]") {
   TestServer s(nullptr, [](server::ServerConfig& c) { c.pipeline.flights.image_hz = 0; });
-  const std::string id = teach_by_hand(s, 5);
-  REQUIRE(http(s.port(), "POST", "/api/teach/stop", s.op()).status == 200);
+  const std::string id = taught_by_hand(s, 5);
   const json tl = http(s.port(), "GET", "/api/flights/" + id + "/timeline", s.obs()).json();
   CHECK(tl["images"].empty());
   const auto none =
