@@ -186,7 +186,7 @@ struct SequenceMatcher::Impl {
     h.first_keyframe = first;
     h.bin = std::max(1, (end - first + max_rows - 1) / std::max(1, max_rows));
     h.rows = (end - first + h.bin - 1) / h.bin;
-    h.values.assign(static_cast<std::size_t>(h.rows * h.cols), 0.0f);
+    h.values.assign(static_cast<std::size_t>(h.rows) * static_cast<std::size_t>(h.cols), 0.0f);
     for (int c = 0; c < h.cols; ++c) {
       const auto& col = window[static_cast<std::size_t>(c)].column;
       auto it = std::lower_bound(col.index.begin(), col.index.end(), first);

@@ -4,8 +4,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <numbers>
 
+#include "semvtr/core/angles.hpp"
 #include "semvtr/drone/bebop/airframe.hpp"
 
 using namespace semvtr;
@@ -73,6 +73,6 @@ TEST_CASE("with flag 0 the drone holds position: it brakes to a stop, it does no
 TEST_CASE("yaw and gaz are percent of the rotation and vertical speed limits", "[bebop][airframe]") {
   Airframe a;
   a.step({0, 0, 0, 50, -40, 0}, {.max_tilt_deg = 10, .max_vertical_speed_mps = 2, .max_rotation_speed_dps = 90}, 10.0);
-  CHECK(a.velocity().yaw_rate_rps == Approx(-0.5 * 90 * std::numbers::pi / 180).epsilon(1e-6));  // clockwise
-  CHECK(a.velocity().up_mps == Approx(-0.8).epsilon(1e-6));                                      // 40 % of 2 m/s down
+  CHECK(a.velocity().yaw_rate_rps == Approx(deg_to_rad(-0.5 * 90)).epsilon(1e-6));  // clockwise
+  CHECK(a.velocity().up_mps == Approx(-0.8).epsilon(1e-6));                         // 40 % of 2 m/s down
 }

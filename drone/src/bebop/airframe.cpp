@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
+
+#include "semvtr/core/angles.hpp"
 
 namespace semvtr::bebop {
 namespace {
-
-constexpr double kRadPerDeg = std::numbers::pi / 180;
 
 std::int8_t percent(double share) {
   return static_cast<std::int8_t>(std::lround(std::clamp(share, -1.0, 1.0) * 100.0));
@@ -22,11 +21,11 @@ double lag(double value, double target, double tau_s, double dt_s) {
 }  // namespace
 
 double terminal_speed_mps(double tilt_deg, const AirframeConfig& airframe) {
-  return kGravity_mps2 * std::tan(tilt_deg * kRadPerDeg) / airframe.drag_per_s;
+  return kGravity_mps2 * std::tan(tilt_deg * kRadiansPerDegree) / airframe.drag_per_s;
 }
 
 double tilt_for_speed_deg(double speed_mps, const AirframeConfig& airframe) {
-  return std::atan(speed_mps * airframe.drag_per_s / kGravity_mps2) / kRadPerDeg;
+  return std::atan(speed_mps * airframe.drag_per_s / kGravity_mps2) / kRadiansPerDegree;
 }
 
 Pcmd to_pcmd(const VelocityCommand& c, const PcmdScale& s) {
@@ -69,8 +68,8 @@ void Airframe::step(const Pcmd& p, const PilotingLimits& limits, double dt_s) {
     v.left_mps = lag(v.left_mps, 0, config_.hold_response_s, dt_s);
   }
   v.up_mps = lag(v.up_mps, p.gaz / 100.0 * limits.max_vertical_speed_mps, config_.vertical_response_s, dt_s);
-  v.yaw_rate_rps =
-      lag(v.yaw_rate_rps, -p.yaw / 100.0 * limits.max_rotation_speed_dps * kRadPerDeg, config_.yaw_response_s, dt_s);
+  v.yaw_rate_rps = lag(v.yaw_rate_rps, -p.yaw / 100.0 * limits.max_rotation_speed_dps * kRadiansPerDegree,
+                       config_.yaw_response_s, dt_s);
 }
 
 }  // namespace semvtr::bebop

@@ -12,6 +12,7 @@
 #include <boost/asio.hpp>
 
 #include "bebop/detail/h264_codec.hpp"
+#include "semvtr/core/angles.hpp"
 #include "semvtr/drone/bebop/events.hpp"
 #include "semvtr/drone/bebop/handshake.hpp"
 #include "semvtr/drone/bebop/network.hpp"
@@ -403,7 +404,7 @@ void FakeBebop::Impl::do_step() {
   if (airborne(state)) airborne_s += dt;
   const AirframeVelocity& v = airframe.velocity();
   sim.step({v.forward_mps / kSimSpeedScale_mps, v.left_mps / kSimSpeedScale_mps, v.up_mps / kSimSpeedScale_mps,
-            v.yaw_rate_rps / (kSimYawScale_dps * std::numbers::pi / 180)},
+            v.yaw_rate_rps / deg_to_rad(kSimYawScale_dps)},
            dt);
   if (!session) return;
   if (sim.flying_state() != reported_state) {
