@@ -38,7 +38,7 @@ struct LateralOffset {
 // and pair objects one to one, its answers weighted by inverse squared depth (a bearing error from
 // box noise or the compass moves an answer in proportion to the object's distance). At a sideways
 // offset look-alikes in a row pair by image position with their neighbours, while the true pairs
-// still agree with each other (spotlights, seeds 1, 4, 7: wrong ends beside the end 12 -> 6 of 150).
+// still agree with each other (docs/experiments.md, "Parameters and their evidence").
 // heading_change_rad: the vehicle's heading now minus when taught (counter-clockwise: turned left);
 // the lens gives the bearings.
 LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, CameraSize camera, const CameraLens& lens,
