@@ -243,7 +243,7 @@ int count_of(const std::vector<Detection>& dets, const std::string& name, float 
 TEST_CASE("in a dim, warm, noisy light the corrections give back what the photo shows") {
   const auto source = default_model_config();
   if (!source) return;
-  DetectorConfig c = *source;
+  const DetectorConfig& c = *source;
   const auto as_is = make_detector(c);
   const auto with_corrections = make_detector(corrected(c));
   SECTION("dog.jpg: the car behind the bicycle") {

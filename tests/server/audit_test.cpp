@@ -26,7 +26,8 @@ Route grid_route(bool repeated) {
     Keyframe kf;
     kf.timestamp_s = 0.18 * k;
     const int cell = repeated && k >= 70 && k < 80 ? k - 70 : k;
-    const float x = 20.0f + 40.0f * static_cast<float>(cell % 20), y = 20.0f + 40.0f * static_cast<float>(cell / 20);
+    const int column = cell % 20, row = cell / 20;  // a grid of 20 columns
+    const float x = 20.0f + 40.0f * static_cast<float>(column), y = 20.0f + 40.0f * static_cast<float>(row);
     for (int c : {56, 39, 41}) kf.scene.objects.push_back({c, "object", {x - 5, y - 5, x + 5, y + 5}, 0.9f});
     r.keyframes.push_back(std::move(kf));
   }

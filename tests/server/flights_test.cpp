@@ -213,7 +213,7 @@ TEST_CASE("a repeat's timeline has contiguous bands from relocalizing on, its ro
   TestServer s;
   const std::string repeat = teach_and_brief_repeat(s).repeat;
   const json tl = http(s.port(), "GET", "/api/flights/" + repeat + "/timeline", s.obs()).json();
-  const json bands = tl["bands"];
+  const json& bands = tl["bands"];
   REQUIRE(bands.size() >= 2);
   CHECK(bands[0]["state"] == "relocalizing");
   CHECK(bands[0]["from_tick"] == 0);

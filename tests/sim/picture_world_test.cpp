@@ -81,7 +81,7 @@ TEST_CASE("objects showing the same picture, and copies of a world, share its pi
   require_stamps();
   const World w = load_world(kWorlds + "/photo-arena.json");
   CHECK(object(w, "button-ne-1").appearance->picture == object(w, "button-s-2").appearance->picture);
-  const World copy = w;
+  const World copy = w;  // NOLINT(performance-unnecessary-copy-initialization): the copy is what is tested
   CHECK(object(copy, "stop-n").appearance->picture == object(w, "stop-n").appearance->picture);
 }
 

@@ -196,7 +196,7 @@ TEST_CASE("a spot brightens the floor within its radius and not outside", "[rend
   const cv::Mat lit = render_json(room_with({}, {{"spots", {spot}}}));
   // The floor at (5, 3), 3 m ahead and 1 m below the camera; and at (8, 3), 3 m from the spot.
   const cv::Point centre(428, int(240 + kFocal / 3)), outside(428, int(240 + kFocal / 6));
-  const cv::Vec3b p = plain.at<cv::Vec3b>(centre), l = lit.at<cv::Vec3b>(centre);
+  const cv::Vec3b &p = plain.at<cv::Vec3b>(centre), &l = lit.at<cv::Vec3b>(centre);
   for (int k = 0; k < 3; ++k) CHECK(double(l[k]) / p[k] == Approx(2.0).margin(0.05));
   CHECK(lit.at<cv::Vec3b>(outside) == plain.at<cv::Vec3b>(outside));
 }

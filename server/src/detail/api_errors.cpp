@@ -27,9 +27,8 @@ ApiError http_error(const StoreError& e) {
     case StoreError::Kind::not_found:
       return {404, "not_found", e.what()};
     case StoreError::Kind::already_exists:
+    case StoreError::Kind::in_use:  // a flight being recorded
       return {409, "conflict", e.what()};
-    case StoreError::Kind::in_use:
-      return {409, "conflict", e.what()};  // a flight being recorded
     default:
       return {500, "internal", e.what()};
   }
