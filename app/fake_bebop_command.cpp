@@ -19,7 +19,7 @@ constexpr const char* kFakeBebopHelp =
     "                         [--key-interval N] [--video-skip N] [--video-latency-ms MS]\n"
     "                         [--video-jitter-ms MS] [--battery PERCENT] [--battery-life-s S]\n"
     "                         [--drop SHARE] [--duplicate SHARE] [--reorder SHARE]\n"
-    "                         [--refuse STATUS] [--camera-v1] [--print-pose MS]\n"
+    "                         [--refuse STATUS] [--camera-v1] [--drag PER_S] [--print-pose MS]\n"
     "Behaves like a Parrot Bebop 2 on 127.0.0.1 only, on the drone's own ports: the handshake\n"
     "on TCP --port (default 44444), the controller's ARSDK3 frames on UDP --c2d-port (default\n"
     "54321), RTP/H.264 video of the simulated camera from UDP --video-port (default 5004; RTCP\n"
@@ -31,7 +31,8 @@ constexpr const char* kFakeBebopHelp =
     "--video-skip N leaves out each session's first N pictures (joining a stream under way).\n"
     "--video-latency-ms (default 200) +- --video-jitter-ms (default 50) delays each picture from\n"
     "its rendering to its sending, as the drone's encoder and Wi-Fi do. PCMD tilts the airframe\n"
-    "(percent of MaxTilt, against drag) as on the drone. The battery drains in --battery-life-s\n"
+    "(percent of MaxTilt) against a linear --drag (default 0.35 per second, the driver's\n"
+    "assumption; the real one is unmeasured) as on the drone. The battery drains in --battery-life-s\n"
     "of flight (default 1500, 25 min); --battery pins the battery level (at 20 % or less the\n"
     "low_battery alert). Faults for testing: --drop / --duplicate / --reorder a share\n"
     "(0..1) of datagrams, --refuse every handshake with a status such as -3999. --camera-v1\n"
@@ -121,7 +122,10 @@ FakeBebopArgs parse(const Args& args) {
       o.reorder_share = share(a, value());
     else if (a == "--refuse")
       o.refuse_status = std::stoi(value());
-    else if (a == "--camera-v1")
+    else if (a == "--drag") {
+      o.airframe.drag_per_s = std::stod(value());
+      if (!(o.airframe.drag_per_s > 0)) throw std::invalid_argument("--drag must be > 0 per second");
+    } else if (a == "--camera-v1")
       o.camera_orientation_v2 = false;
     else if (a == "--print-pose")
       out.print_pose_ms = std::stoi(value());

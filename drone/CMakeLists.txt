@@ -47,6 +47,7 @@ add_library(semvtr_bebop
   src/bebop/command.cpp
   src/bebop/messages.cpp
   src/bebop/airframe.cpp
+  src/bebop/speed_loop.cpp
   src/bebop/events.cpp
   src/bebop/network.cpp
   src/bebop/handshake.cpp

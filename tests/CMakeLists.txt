@@ -43,6 +43,7 @@ semvtr_test(bebop_tests
   SOURCES bebop/protocol_test.cpp bebop/xml_ids_test.cpp bebop/link_test.cpp
     bebop/video_test.cpp bebop/handshake_test.cpp bebop/fake_bebop_test.cpp
     bebop/start_up_test.cpp bebop/reconnect_test.cpp bebop/h264_refresh_test.cpp bebop/airframe_test.cpp
+    bebop/speed_loop_test.cpp bebop/speed_loop_link_test.cpp
   LIBS semvtr_bebop Boost::headers opencv_core opencv_imgproc)
 target_include_directories(bebop_tests PRIVATE ${PROJECT_SOURCE_DIR}/drone/src)  # the codec in detail/
 

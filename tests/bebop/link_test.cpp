@@ -142,7 +142,9 @@ TEST_CASE("a silent drone makes link_ok false within the configured time", "[beb
 TEST_CASE("take-off produces flying-state events that reach the telemetry", "[bebop][link][flight]") {
   FakeBebop fake(fake_options());
   fake.start();
-  BebopLink link(link_config(fake));
+  BebopConfig config = link_config(fake);
+  config.speed_loop.enabled = false;  // the open loop's PCMD (the loop's: speed_loop_link_test.cpp)
+  BebopLink link(config);
   link.connect();
   REQUIRE(link.wait_ready(3s));
   CHECK(link.telemetry().flying_state == FlyingState::landed);

@@ -36,6 +36,10 @@ template <class C, class Fn> void visit(C& c, Fn&& f) {
   f("max_rotation_speed_dps", c.max_rotation_speed_dps, kMaxRotationSpeed);
   f("max_speed_mps", c.max_speed_mps, kPositive);
   f("airframe_drag_per_s", c.airframe_drag_per_s, kPositive);
+  f("speed_loop", c.speed_loop.enabled);
+  f("speed_gain_per_s", c.speed_loop.gain_per_s, Range::at_least(0));
+  f("speed_integral_per_s2", c.speed_loop.integral_per_s2, Range::at_least(0));
+  f("speed_stale_ms", c.speed_loop.stale_ms, kPositive);
   f("camera_tilt_deg", c.camera_tilt_deg);
   f("camera_pan_deg", c.camera_pan_deg);
   f("low_battery_percent", c.low_battery_percent);

@@ -80,11 +80,20 @@ struct BebopLink::Impl {
         max_rotation(config.max_rotation_speed_dps),
         camera_tilt(config.camera_tilt_deg),
         camera_pan(config.camera_pan_deg),
-        video_on(config.video) {}
+        video_on(config.video),
+        speed_loop(new_speed_loop()) {}
 
   NetworkEndpoint new_network() const {
     return NetworkEndpoint(controller_outputs(milliseconds(config.ack_timeout_ms), config.ack_retries));
   }
+  SpeedLoop new_speed_loop() const { return SpeedLoop(config.speed_loop, pcmd_scale().airframe); }
+  // What a command means to the drone now (the limits as last set).
+  PcmdScale pcmd_scale() const {
+    return {.max_speed_mps = config.max_speed_mps,
+            .limits = {max_tilt, max_vertical, max_rotation},
+            .airframe = {.drag_per_s = config.airframe_drag_per_s}};
+  }
+  double seconds(Clock::time_point t) const { return std::chrono::duration<double>(t - connected_at).count(); }
 
   // --- connection ---------------------------------------------------------------------------
   std::string where() const { return config.address + ":" + std::to_string(config.discovery_port); }
@@ -154,6 +163,7 @@ struct BebopLink::Impl {
   bool video_on;
   Bytes camera_message;
   int camera_repeats = 0;  // libARController repeats an orientation for 10 PCMD cycles
+  SpeedLoop speed_loop;    // fed by SpeedChanged, read by the PCMD timer
   std::unique_ptr<detail::VideoReceiver> video;
   asio::ip::address video_local;
   std::atomic<bool> connected{false};  // commands are dropped outside connect()..close()
@@ -263,6 +273,7 @@ void BebopLink::Impl::set_link(LinkState s) {
 
 void BebopLink::Impl::begin_session(Clock::time_point now) {
   net = new_network();
+  speed_loop = new_speed_loop();  // no report of this session yet: open loop until one comes
   session_at = last_ping = now;
   {
     std::lock_guard lock(mu);
@@ -353,6 +364,7 @@ void BebopLink::Impl::on_event(const NetFrame& f) {
     } catch (const DecodeError&) {
       return;  // a malformed event changes nothing
     }
+    if (id == ids::speed_changed) speed_loop.measured(body_speed(state.telemetry), seconds(Clock::now()));
     if (navdata && !config.video) {
       Frame fr;
       fr.timestamp_s = std::chrono::duration<double>(Clock::now() - connected_at).count();
@@ -427,11 +439,18 @@ void BebopLink::Impl::do_pcmd() {
   {
     std::lock_guard lock(mu);
     in_session = session;
-    // Only a ready link flies the command; otherwise the drone hovers (never blind).
-    if (link == LinkState::connected && Clock::now() - command_at < milliseconds(config.command_fresh_ms))
-      p = to_pcmd(command, {.max_speed_mps = config.max_speed_mps,
-                            .limits = {max_tilt, max_vertical, max_rotation},
-                            .airframe = {.drag_per_s = config.airframe_drag_per_s}});
+    const auto now = Clock::now();
+    // Only a ready link flies the command; otherwise the drone hovers (never blind). The speed
+    // loop flies it while the drone does, and forgets its integral at every hover.
+    const bool fly = link == LinkState::connected && now - command_at < milliseconds(config.command_fresh_ms);
+    const bool airborne =
+        state.telemetry.flying_state == FlyingState::hovering || state.telemetry.flying_state == FlyingState::flying;
+    if (fly && airborne) {
+      p = speed_loop.pcmd(command, pcmd_scale(), seconds(now));
+    } else {
+      if (fly) p = to_pcmd(command, pcmd_scale());  // on the ground the drone ignores it
+      speed_loop.bypassed(p, seconds(now));
+    }
   }
   if (in_session) {
     net.send(buffer_id::c2d_non_ack, msg::pcmd(p));

@@ -59,7 +59,8 @@ class Airframe {
   explicit Airframe(AirframeConfig config = {}) : config_(config) {}
   // Advances dt_s under `pcmd` (exact for a constant command over dt_s).
   void step(const Pcmd& pcmd, const PilotingLimits& limits, double dt_s);
-  void stop() { velocity_ = {}; }  // on the ground, landing, after a crash
+  void stop() { velocity_ = {}; }                                  // on the ground, landing, after a crash
+  void set_velocity(const AirframeVelocity& v) { velocity_ = v; }  // a prediction taking a report
   const AirframeVelocity& velocity() const { return velocity_; }
 
  private:

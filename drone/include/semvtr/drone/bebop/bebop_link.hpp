@@ -33,6 +33,7 @@
 #include "semvtr/drone/bebop/events.hpp"
 #include "semvtr/drone/bebop/handshake.hpp"
 #include "semvtr/drone/bebop/network.hpp"
+#include "semvtr/drone/bebop/speed_loop.hpp"
 #include "semvtr/drone/vehicle.hpp"
 
 namespace semvtr::bebop {
@@ -60,7 +61,10 @@ struct BebopConfig {
   // so the tuned figures carry over), flown as the tilt whose terminal speed it is (airframe.hpp).
   double max_speed_mps = 1;
   double airframe_drag_per_s = AirframeConfig{}.drag_per_s;  // the airframe's drag, 1/s
-  double camera_tilt_deg = 0;                                // virtual camera, sent on connect (negative looks down)
+  // Closes the loop on the drone's reported speed while it flies (speed_loop.hpp): the speed
+  // follows a command in about 0.35 s instead of the drag's 1 / 0.35 s.
+  SpeedLoopConfig speed_loop;
+  double camera_tilt_deg = 0;  // virtual camera, sent on connect (negative looks down)
   double camera_pan_deg = 0;
   double low_battery_percent = 20;                    // at or below: the "low_battery" alert
   int camera_width_px = 856, camera_height_px = 480;  // until the first decoded frame says
