@@ -159,3 +159,85 @@ TEST_CASE("a restarted decoder forgets its pictures and waits for the next refre
   REQUIRE_FALSE(shown.empty());
   CHECK(shown.front() == 2 * kInterval + recovery_point(units[2 * kInterval]).value_or(-1));
 }
+
+TEST_CASE("a damaged unit closes the gate until a refresh that begins after it", "[bebop][video][h264]") {
+  const Bytes p_slice = annex_b({{0x41, 0x9A}});
+  const Bytes idr = annex_b({{0x67, 0x42}, {0x68, 0xCE}, {0x65, 0x88}});
+  const Bytes wave_start = annex_b({{0x67, 0x42}, {0x68, 0xCE}, {0x06, 0x06, 0x02, 0x13, 0x10, 0x80}, {0x41, 0x9A}});
+  RecoveryGate gate;
+  REQUIRE(gate.admit(idr));
+  CHECK_FALSE(gate.admit(p_slice, true));
+  CHECK_FALSE(gate.open());
+  CHECK_FALSE(gate.admit(p_slice));
+  CHECK_FALSE(gate.admit(idr, true));  // a damaged IDR is no whole picture either
+  CHECK_FALSE(gate.admit(wave_start));
+  for (int i = 1; i < 8; ++i) CHECK_FALSE(gate.admit(p_slice));
+  CHECK(gate.admit(p_slice));  // 8 after the wave's SEI
+  // A wave announced before a loss does not repair it: 3 units into a wave, a loss; the wave's
+  // end passes shut, the next IDR opens.
+  CHECK_FALSE(gate.admit(p_slice, true));
+  CHECK_FALSE(gate.admit(wave_start));
+  for (int i = 0; i < 3; ++i) CHECK_FALSE(gate.admit(p_slice));
+  CHECK_FALSE(gate.admit(p_slice, true));
+  for (int i = 0; i < 10; ++i) CHECK_FALSE(gate.admit(p_slice));
+  CHECK(gate.admit(idr));
+}
+
+TEST_CASE("the depacketizer marks the units a gap in sequence numbers touches", "[bebop][video][rtp]") {
+  std::uint16_t seq = 100;
+  std::vector<std::vector<Bytes>> units;  // datagrams of four units of three NAL units each
+  for (std::uint32_t ts = 0; ts < 4; ++ts) {
+    const Bytes unit = annex_b({Bytes(300, 0x41), Bytes(300, 0x41), Bytes(300, 0x41)});
+    units.push_back(packetize_h264(unit, seq, ts * 3000, 7, 400));
+    REQUIRE(units.back().size() == 3);
+  }
+  H264Depacketizer d;
+  const auto feed = [&](std::size_t unit, std::initializer_list<std::size_t> packets) {
+    std::optional<Bytes> out;
+    for (const std::size_t i : packets)
+      if (auto u = d.push(*parse_rtp(units[unit][i]))) out = std::move(u);
+    return out;
+  };
+  REQUIRE(feed(0, {0, 1, 2}));
+  CHECK_FALSE(d.damaged());
+  REQUIRE(feed(1, {0, 2}));  // the middle one lost
+  CHECK(d.damaged());
+  // Unit 2 loses its last packet (the marker): it is given out when unit 3 begins, damaged, and
+  // unit 3 is marked too (the lost packet might have been its first).
+  CHECK_FALSE(feed(2, {0, 1}));
+  REQUIRE(feed(3, {0}));
+  CHECK(d.damaged());
+  REQUIRE(feed(3, {1, 2}));
+  CHECK(d.damaged());
+  CHECK(d.lost_packets() == 2);
+}
+
+TEST_CASE("after a packet lost mid-picture the decoder shows nothing until the next wave's end",
+          "[bebop][video][h264]") {
+  // Unit 20 loses one of its packets (the 7th of kInterval 15: waves start at 15, 30, 45).
+  const auto units = encode_clip(true);
+  constexpr int kLost = kInterval + 5;
+  H264Decoder decoder;
+  H264Depacketizer depacketizer;
+  std::uint16_t seq = 0;
+  std::vector<int> shown;
+  for (int i = 0; i < kFrames; ++i) {
+    const auto packets = packetize_h264(units[i], seq, static_cast<std::uint32_t>(i) * 6000, 7, 200);
+    if (i == kLost) REQUIRE(packets.size() >= 3);
+    for (std::size_t k = 0; k < packets.size(); ++k) {
+      if (i == kLost && k == 1) continue;
+      const auto unit = depacketizer.push(*parse_rtp(packets[k]));
+      if (!unit) continue;
+      const auto picture = decoder.decode(*unit, depacketizer.damaged());
+      if (!picture) continue;
+      shown.push_back(i);
+      INFO("picture " << i);
+      CHECK(mean_abs_diff(*picture, scene(i)) < 6);  // whole: no hole, no stale part
+    }
+  }
+  const int reopened = 2 * kInterval + recovery_point(units[2 * kInterval]).value_or(-1);
+  std::vector<int> expected;
+  for (int i = 0; i < kFrames; ++i)
+    if (i < kLost || i >= reopened) expected.push_back(i);
+  CHECK(shown == expected);
+}

@@ -158,7 +158,8 @@ void H264Depacketizer::append_nal(std::span<const std::uint8_t> nal) {
 
 std::optional<Bytes> H264Depacketizer::finish() {
   in_fragment_ = false;
-  if (unit_.empty()) return std::nullopt;
+  if (unit_.empty()) return std::nullopt;  // nothing of it came: its damage passes to the next
+  unit_damaged_ = false;
   Bytes out = std::move(unit_);
   unit_.clear();
   return out;
@@ -166,10 +167,13 @@ std::optional<Bytes> H264Depacketizer::finish() {
 
 std::optional<Bytes> H264Depacketizer::push(const RtpPacket& p) {
   std::optional<Bytes> done;
+  bool done_damaged = unit_damaged_;
   if (timestamp_ && *timestamp_ != p.timestamp) done = finish();  // the marker was lost
   timestamp_ = p.timestamp;
   if (last_seq_ && static_cast<std::uint16_t>(*last_seq_ + 1) != p.seq) {
     lost_ += static_cast<std::uint16_t>(p.seq - *last_seq_ - 1);
+    done_damaged = true;  // an unfinished unit lost its end, and this one perhaps its start
+    unit_damaged_ = true;
     if (in_fragment_) {  // the fragmented NAL unit is incomplete: drop what we have of it
       const auto nals = split_annex_b(unit_);
       Bytes kept;
@@ -207,8 +211,10 @@ std::optional<Bytes> H264Depacketizer::push(const RtpPacket& p) {
   }
   if (p.marker) {  // when an older unit also ended here (lost marker) the newest wins
     timestamp_.reset();
+    returned_damaged_ = unit_damaged_;
     return finish();
   }
+  if (done) returned_damaged_ = done_damaged;
   return done;
 }
 

@@ -96,7 +96,7 @@ struct VideoReceiver::Impl {
       const auto packet = parse_rtp(datagram);
       auto unit = depacketizer.push(*packet);
       if (!unit) continue;
-      if (auto picture = decoder.decode(*unit))
+      if (auto picture = decoder.decode(*unit, depacketizer.damaged()))
         on_picture(std::move(*picture), static_cast<double>(packet->timestamp) / kRtpClockHz);
     }
   }

@@ -76,11 +76,11 @@ void H264Decoder::restart() {
   impl_->parameters = false;
 }
 
-std::optional<cv::Mat> H264Decoder::decode(std::span<const std::uint8_t> unit) {
+std::optional<cv::Mat> H264Decoder::decode(std::span<const std::uint8_t> unit, bool damaged) {
   Impl& m = *impl_;
   m.packet->data = const_cast<std::uint8_t*>(unit.data());  // FFmpeg does not write to it
   m.packet->size = static_cast<int>(unit.size());
-  const bool whole = m.gate.admit(unit);  // every unit is decoded: later ones refer to it
+  const bool whole = m.gate.admit(unit, damaged);  // every unit is decoded: later ones refer to it
   m.parameters = m.parameters || contains(unit, nal_type::sps);
   if (!m.parameters) return std::nullopt;
   if (avcodec_send_packet(m.codec.get(), m.packet.get()) < 0) return std::nullopt;

@@ -17,8 +17,9 @@ class H264Decoder {
   ~H264Decoder();
   // Decodes one Annex-B access unit; a BGR picture when one is complete and whole: nothing
   // until the first IDR or the end of the first intra refresh (RecoveryGate), so that no
-  // half-grey picture reaches the detector. Corrupt input gives nothing.
-  std::optional<cv::Mat> decode(std::span<const std::uint8_t> access_unit);
+  // half-grey picture reaches the detector. Corrupt input gives nothing. `damaged`: packets of
+  // the unit were lost (H264Depacketizer::damaged): nothing again until the next refresh.
+  std::optional<cv::Mat> decode(std::span<const std::uint8_t> access_unit, bool damaged = false);
   bool synchronised() const;  // a whole picture has been seen since the start (or restart)
   void restart();             // a new stream: forget the pictures, wait for a whole one
 

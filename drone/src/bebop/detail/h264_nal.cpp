@@ -66,7 +66,13 @@ std::optional<int> recovery_frame_count(std::span<const std::uint8_t> nal) {
   return std::nullopt;
 }
 
-bool RecoveryGate::admit(std::span<const std::uint8_t> unit) {
+bool RecoveryGate::admit(std::span<const std::uint8_t> unit, bool damaged) {
+  if (damaged) {  // the picture has a hole until a refresh that begins after it
+    open_ = false;
+    remaining_.reset();
+    if (since_parameters_) since_parameters_ = 0;
+    return false;
+  }
   if (open_) return true;
   if (remaining_) --*remaining_;
   if (since_parameters_) ++*since_parameters_;

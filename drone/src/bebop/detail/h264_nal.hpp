@@ -24,11 +24,13 @@ std::optional<int> recovery_frame_count(std::span<const std::uint8_t> sei_nal);
 // from an IDR on, or from the recovery point, recovery_frame_cnt pictures after the SEI that
 // announced it. Before that the picture still has grey parts. A stream that announces neither
 // (the drone's is not confirmed) is shown `fallback_units` pictures after its first SPS, by when
-// any refresh of a shorter period has passed.
+// any refresh of a shorter period has passed. A damaged unit (packets of it lost) closes the gate
+// again: its IDR or recovery point does not count, the next ones do (the fallback counts anew).
 class RecoveryGate {
  public:
   explicit RecoveryGate(int fallback_units = kFallbackUnits) : fallback_(fallback_units) {}
-  bool admit(std::span<const std::uint8_t> access_unit);  // true: this unit's picture is whole
+  // True: this unit's picture is whole.
+  bool admit(std::span<const std::uint8_t> access_unit, bool damaged = false);
   bool open() const { return open_; }
   void reset() { *this = RecoveryGate(fallback_); }  // a new stream: wait again
 

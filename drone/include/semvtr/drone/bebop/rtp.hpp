@@ -64,12 +64,15 @@ struct ReceptionReport {
 Bytes rtcp_receiver_report(std::uint32_t our_ssrc, const ReceptionReport& report);
 
 // Reassembles access units (Annex-B) from RTP packets given in arrival order. A lost packet
-// (sequence gap) drops the fragmented NAL unit it belonged to; the decoder resynchronises at the
-// next key frame.
+// (sequence gap) drops the fragmented NAL unit it belonged to and marks the unit damaged; the
+// decoder waits for the next refresh (RecoveryGate).
 class H264Depacketizer {
  public:
   // Returns a complete access unit when `packet` ends one (marker bit, or a new timestamp).
   std::optional<Bytes> push(const RtpPacket& packet);
+  // The unit push() last returned may lack packets: a gap fell within it, or at its start, or it
+  // ended without its marker. A gap between two units marks the later (a whole unit may be lost).
+  bool damaged() const { return returned_damaged_; }
   std::uint64_t lost_packets() const { return lost_; }
 
  private:
@@ -80,6 +83,7 @@ class H264Depacketizer {
   std::optional<std::uint16_t> last_seq_;
   std::optional<std::uint32_t> timestamp_;
   bool in_fragment_ = false;
+  bool unit_damaged_ = false, returned_damaged_ = false;
   std::uint64_t lost_ = 0;
 };
 
