@@ -96,8 +96,9 @@ std::vector<Candidate> decode_gfl(const GflLevel& level, int classes, int bins, 
     const float* row = level.scores + i * std::size_t(classes);
     if (*std::max_element(row, row + classes) < threshold) continue;
     const float* d = level.distributions + i * std::size_t(4 * bins);
-    const float cx = (float(i % std::size_t(level.columns)) + 0.5f) * stride;
-    const float cy = (float(i / std::size_t(level.columns)) + 0.5f) * stride;
+    const std::size_t grid_row = i / std::size_t(level.columns), grid_column = i % std::size_t(level.columns);
+    const float cx = (float(grid_column) + 0.5f) * stride;
+    const float cy = (float(grid_row) + 0.5f) * stride;
     const auto side = [&](int k) { return distribution_mean(d + k * bins, bins) * stride; };
     const Box box{(cx - side(0)) / w, (cy - side(1)) / h, (cx + side(2)) / w, (cy + side(3)) / h};
     for (int c = 0; c < classes; ++c)

@@ -1,6 +1,7 @@
 #include "detail/tile.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "detail/decode.hpp"
 
@@ -38,7 +39,7 @@ bool repeats(const Detection& d, const std::vector<Detection>& whole, float max_
 PixelRect tile_rect(int frame_width, int frame_height, int side, float center_y) {
   side = std::clamp(side, 1, std::max(1, std::min(frame_width, frame_height)));
   const int x = (frame_width - side) / 2;
-  const int y = static_cast<int>(center_y * frame_height - 0.5f * side + 0.5f);
+  const int y = static_cast<int>(std::floor(center_y * frame_height - 0.5f * side + 0.5f));
   return {x, std::clamp(y, 0, frame_height - side), side, side};
 }
 

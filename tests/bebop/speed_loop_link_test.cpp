@@ -95,7 +95,7 @@ void fly_step_with_drag(double drag) {
   // In the loop's model (speed_loop_test.cpp) 63 % after 0.34 s at drag 0.2 and 0.40 s at 0.8;
   // the PCMD's 25 ms and the 5 Hz reports on top. Open loop: 5 s and 1.25 s.
   INFO("drag " << drag << ": 63 % of " << steady << " m/s after " << t63(s, steady) << " s; reported "
-                << mean_reported(s, 3.0, 3.9) << " m/s");
+               << mean_reported(s, 3.0, 3.9) << " m/s");
   CHECK(t63(s, steady) > 0.15);
   CHECK(t63(s, steady) < 0.6);
 
@@ -108,7 +108,8 @@ TEST_CASE("the driver flies a speed step in about 0.4 s on a light airframe, dra
   fly_step_with_drag(0.2);
 }
 
-TEST_CASE("the driver flies a speed step in about 0.4 s on a draggy airframe, drag 0.8 per s", "[bebop][link][flight]") {
+TEST_CASE("the driver flies a speed step in about 0.4 s on a draggy airframe, drag 0.8 per s",
+          "[bebop][link][flight]") {
   fly_step_with_drag(0.8);
 }
 

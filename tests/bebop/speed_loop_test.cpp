@@ -56,7 +56,8 @@ double t63_first_order(double drag, double k = 2.5) {
 
 }  // namespace
 
-TEST_CASE("the speed loop follows a speed step about as fast as the simulator whatever the drag", "[bebop][speed_loop]") {
+TEST_CASE("the speed loop follows a speed step about as fast as the simulator whatever the drag",
+          "[bebop][speed_loop]") {
   // 0.25 m/s from hover (the repeat's speed). First-order figures: drag 0.2: 0.336 s, 0.35: 0.349 s,
   // 0.8: 0.396 s; the integral makes them a little shorter. The simulator's vehicle: 0.25 s.
   for (const double drag : {0.2, 0.35, 0.8}) {
@@ -77,7 +78,9 @@ TEST_CASE("open loop the same step takes the drag's time constant", "[bebop][spe
   // -ln(1 - 0.1575 / 0.2447) / 0.35 = 2.948 s.
   SpeedLoopConfig open;
   open.enabled = false;
-  CHECK(t63(fly(0.35, 6, [](double) { return 0.25; }, open), 0, 0.25) == Approx(2.948).margin(0.01));
+  CHECK(t63(fly(
+                0.35, 6, [](double) { return 0.25; }, open),
+            0, 0.25) == Approx(2.948).margin(0.01));
 }
 
 TEST_CASE("the integral does not wind up while the tilt is at its limit", "[bebop][speed_loop]") {
@@ -90,7 +93,7 @@ TEST_CASE("the integral does not wind up while the tilt is at its limit", "[bebo
   CHECK(at_switch == Approx(4.94 * (1 - std::exp(-0.35 * 8))).margin(0.05));  // 4.62 m/s
   CHECK(t63(v, at_switch, 1.0, 8) == Approx(0.779).margin(0.03));
   CHECK(*std::min_element(v.begin() + static_cast<long>(8 / kPlantStep_s), v.end()) > 0.93);
-    CHECK(v.back() == Approx(1.0).margin(0.02));
+  CHECK(v.back() == Approx(1.0).margin(0.02));
 }
 
 TEST_CASE("the loop's first PCMD is feed-forward plus the gain on the error", "[bebop][speed_loop]") {
