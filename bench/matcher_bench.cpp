@@ -101,6 +101,42 @@ void BM_LocalExperiences(benchmark::State& state) {
   }
 }
 
+// The fixture's route carrying `count` experiences, each the teach seen again (boxes jittered).
+std::shared_ptr<const Route> with_experiences(const Fixture& f, int count) {
+  Route route = *f.route;
+  std::mt19937_64 rng(11);
+  for (int e = 0; e < count; ++e) {
+    Experience x;
+    x.keyframes.resize(route.size());
+    for (std::size_t k = 0; k < route.size(); ++k) x.keyframes[k].scene = f.corridor.observe(k, rng, 3.0, 0.9);
+    route.experiences.push_back(std::move(x));
+  }
+  return std::make_shared<const Route>(std::move(route));
+}
+
+// The experiences' cost as the matcher reads them: Args(experiences, experiences_followed; 0
+// every experience everywhere). Each iteration relocalizes untimed on 20 observations, then
+// times the 44 local updates after them; "update" is the time of one.
+void BM_ExperiencesFollowed(benchmark::State& state) {
+  const Fixture& f = fixture(290);
+  MatcherConfig m;
+  m.experiences_followed = static_cast<int>(state.range(1));
+  SequenceMatcher matcher(with_experiences(f, static_cast<int>(state.range(0))), m, SimilarityConfig{});
+  constexpr std::size_t kStart = 20;
+  for (auto _ : state) {
+    state.PauseTiming();
+    matcher.reset();
+    for (std::size_t t = 0; t < kStart; ++t) matcher.add_observation(f.observations[t]);
+    if (!matcher.last() || !matcher.last()->localized) state.SkipWithError("did not localize");
+    state.ResumeTiming();
+    for (std::size_t t = kStart; t < f.observations.size(); ++t)
+      benchmark::DoNotOptimize(matcher.add_observation(f.observations[t]));
+  }
+  state.counters["update"] =
+      benchmark::Counter(static_cast<double>(f.observations.size() - kStart),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 // The authors' method done the straightforward way: window 5, slopes -2..4 step 0.25, best-match
 // scene score against every keyframe for the new observation, every line summed.
 void BM_BruteForce(benchmark::State& state) {
@@ -139,5 +175,11 @@ BENCHMARK(BM_Audit)->Args({290, 50})->Args({3000, 50})->Args({3000, 3})->Unit(be
 BENCHMARK(BM_Global)->Arg(290)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Local)->Arg(290)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LocalExperiences)->Args({290, 0})->Args({290, 1})->Args({290, 10})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ExperiencesFollowed)
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Args({10, 1})
+    ->Args({10, 0})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BruteForce)->Arg(290)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -92,6 +92,8 @@ template <class Fn> void visit(MatcherConfig& c, Fn&& f) {
   f("local_search", c.local_search);
   f("local_radius", c.local_radius, Range::within(1, kMaxKeyframes));
   f("local_collapse", c.local_collapse);
+  f("experiences_followed", c.experiences_followed, Range::within(0, 32000).because("0: all everywhere"));
+  f("experience_probe_radius", c.experience_probe_radius, Range::within(0, kMaxKeyframes));
   f("max_heading_difference_deg", c.max_heading_difference_deg);
   f("relocalization_prior_sigma", c.relocalization_prior_sigma);
   f("prior_odometry", c.prior_odometry);

@@ -6,41 +6,75 @@
 
 namespace semvtr::detail {
 
-ExperienceIndex::ExperienceIndex(const Route& route, SimilarityConfig similarity, double floor)
-    : taught_(route, similarity, floor) {
+namespace {
+
+// The route's keyframes, then each experience's (null without experiences).
+std::unique_ptr<const Route> stacked(const Route& route) {
+  if (route.experiences.empty()) return nullptr;
   if (route.experiences.size() > 32000) throw std::invalid_argument("a route can hold at most 32000 experiences");
-  for (const Experience& e : route.experiences) {
+  if (route.keyframes.size() * (route.experiences.size() + 1) > 2'000'000'000)
+    throw std::invalid_argument("a route and its experiences can hold at most 2e9 keyframes");
+  for (const Experience& e : route.experiences)
     if (e.keyframes.size() != route.keyframes.size())
       throw std::invalid_argument("experience \"" + e.id + "\" has " + std::to_string(e.keyframes.size()) +
                                   " keyframes, its route " + std::to_string(route.keyframes.size()));
-    auto layer = std::make_unique<Route>();
-    layer->camera = route.camera;
-    layer->keyframes = e.keyframes;
-    experiences_.emplace_back(*layer, similarity, floor);
-    layers_.push_back(std::move(layer));
-  }
+  auto out = std::make_unique<Route>();
+  out->camera = route.camera;
+  out->keyframes.reserve(route.keyframes.size() * (route.experiences.size() + 1));
+  out->keyframes.insert(out->keyframes.end(), route.keyframes.begin(), route.keyframes.end());
+  for (const Experience& e : route.experiences)
+    out->keyframes.insert(out->keyframes.end(), e.keyframes.begin(), e.keyframes.end());
+  return out;
 }
 
+}  // namespace
+
+ExperienceIndex::ExperienceIndex(const Route& route, SimilarityConfig similarity, double floor)
+    : keyframes_(static_cast<int>(route.size())),
+      layers_(static_cast<int>(route.experiences.size()) + 1),
+      stacked_(stacked(route)),
+      index_(stacked_ ? *stacked_ : route, similarity, floor) {}
+
 SparseColumn ExperienceIndex::score(const Scene& scene, int lo, int hi, std::optional<double> heading_rad,
-                                    double max_heading_difference_deg) const {
-  SparseColumn out = taught_.score(scene, lo, hi, heading_rad, max_heading_difference_deg);
-  if (experiences_.empty() || out.lo >= out.hi) return out;
-  const auto n = static_cast<std::size_t>(out.hi - out.lo);
+                                    double max_heading_difference_deg, const ExperienceSelection& selection,
+                                    std::vector<float>* probe_best) const {
+  if (layers_ == 1) return index_.score(scene, lo, hi, heading_rad, max_heading_difference_deg);
+  lo = std::max(lo, 0), hi = std::min(hi, keyframes_);
+  SparseColumn out;
+  out.lo = lo, out.hi = hi;
+  const int probe_lo = std::max(lo, selection.probe_lo), probe_hi = std::min(hi, selection.probe_hi);
+  const auto chosen = [](const std::vector<bool>& v, int e) { return static_cast<std::size_t>(e) < v.size() && v[e]; };
+  if (probe_best) probe_best->assign(static_cast<std::size_t>(layers_ - 1), -1.0f);
+  if (lo >= hi) return out;
+  ranges_.assign(1, {lo, hi});
+  for (int e = 0; e + 1 < layers_; ++e) {
+    const int base = (e + 1) * keyframes_;
+    const bool everywhere = selection.all() || chosen(selection.followed, e);
+    if (everywhere)
+      ranges_.emplace_back(base + lo, base + hi);
+    else if (chosen(selection.probed, e) && probe_lo < probe_hi)
+      ranges_.emplace_back(base + probe_lo, base + probe_hi);
+    if (probe_best && (everywhere || chosen(selection.probed, e)) && probe_lo < probe_hi)
+      (*probe_best)[static_cast<std::size_t>(e)] = 0.0f;
+  }
+  const SparseColumn all = index_.score(scene, ranges_, heading_rad, max_heading_difference_deg);
+  // Cells come layer after layer, teach first: a later layer takes a cell only by beating it.
+  const auto n = static_cast<std::size_t>(hi - lo);
   best_.assign(n, 0.0f);
   from_.assign(n, 0);
-  for (std::size_t j = 0; j < out.index.size(); ++j)
-    best_[static_cast<std::size_t>(out.index[j] - out.lo)] = out.score[j];
-  for (std::size_t e = 0; e < experiences_.size(); ++e) {
-    const SparseColumn col = experiences_[e].score(scene, lo, hi, heading_rad, max_heading_difference_deg);
-    for (std::size_t j = 0; j < col.index.size(); ++j) {
-      const auto at = static_cast<std::size_t>(col.index[j] - out.lo);
-      if (col.score[j] > best_[at]) best_[at] = col.score[j], from_[at] = static_cast<std::int16_t>(e + 1);
+  for (std::size_t j = 0; j < all.index.size(); ++j) {
+    const int layer = all.index[j] / keyframes_;
+    const int k = all.index[j] - layer * keyframes_;
+    const auto at = static_cast<std::size_t>(k - lo);
+    if (all.score[j] > best_[at]) best_[at] = all.score[j], from_[at] = static_cast<std::int16_t>(layer);
+    if (probe_best && layer > 0 && k >= probe_lo && k < probe_hi) {
+      float& b = (*probe_best)[static_cast<std::size_t>(layer - 1)];
+      b = std::max(b, all.score[j]);
     }
   }
-  out.index.clear(), out.score.clear();
   for (std::size_t at = 0; at < n; ++at) {
     if (best_[at] <= 0) continue;
-    out.index.push_back(out.lo + static_cast<std::int32_t>(at));
+    out.index.push_back(lo + static_cast<std::int32_t>(at));
     out.score.push_back(best_[at]);
     out.source.push_back(from_[at]);
   }

@@ -46,6 +46,14 @@ namespace {
 constexpr std::uint32_t kConflict = ~std::uint32_t{0};
 }
 
+// The first posting of class cls (a valid one) in keyframe k or later.
+std::size_t SceneIndex::first_posting(int cls, int k) const {
+  const auto& postings = by_class_[static_cast<std::size_t>(cls)];
+  return static_cast<std::size_t>(
+      std::lower_bound(postings.begin(), postings.end(), k, [](const Posting& p, int kk) { return p.keyframe < kk; }) -
+      postings.begin());
+}
+
 // Adds one object's best overlap in keyframe k to its row.
 void SceneIndex::add_max(int k, float best, int arg) const {
   const auto kk = static_cast<std::size_t>(k);
@@ -64,8 +72,7 @@ void SceneIndex::add_object(const Detection& o, int lo, int hi) const {
   const auto& postings = by_class_[static_cast<std::size_t>(o.class_id)];
   const Box g = o.box.scaled(similarity_.alpha);
   const float ga = g.area();
-  auto it =
-      std::lower_bound(postings.begin(), postings.end(), lo, [](const Posting& p, int k) { return p.keyframe < k; });
+  auto it = postings.begin() + static_cast<std::ptrdiff_t>(first_posting(o.class_id, lo));
   int run = -1, arg = -1;
   float best = 0;
   for (; it != postings.end() && it->keyframe < hi; ++it) {
@@ -99,10 +106,7 @@ void SceneIndex::start_groups(int lo) const {
       group_posting_.push_back(0);
       continue;
     }
-    const auto& postings = by_class_[static_cast<std::size_t>(cls)];
-    const auto it =
-        std::lower_bound(postings.begin(), postings.end(), lo, [](const Posting& p, int k) { return p.keyframe < k; });
-    group_posting_.push_back(static_cast<std::size_t>(it - postings.begin()));
+    group_posting_.push_back(first_posting(cls, lo));
   }
 }
 
@@ -115,7 +119,8 @@ void SceneIndex::taught_columns(int k, std::size_t g) const {
     return taught_of_class(route_->keyframes[static_cast<std::size_t>(k)].scene, cls, similarity_.alpha, m);
   const auto& postings = by_class_[static_cast<std::size_t>(cls)];
   std::size_t& i = group_posting_[g];
-  while (i < postings.size() && postings[i].keyframe < k) ++i;
+  // Past a gap between ranges (ExperienceIndex) it jumps.
+  if (i < postings.size() && postings[i].keyframe < k) i = first_posting(cls, k);
   m.cols.clear(), m.grown_cols.clear(), m.area_cols.clear();
   for (std::size_t j = i; j < postings.size() && postings[j].keyframe == k; ++j)
     m.cols.push_back(postings[j].object), m.grown_cols.push_back(postings[j].grown),
@@ -126,28 +131,51 @@ void SceneIndex::taught_columns(int k, std::size_t g) const {
 // want the same taught object; only keyframes with such a conflict pay for the assignment.
 // Objects are added in scene order, the order scene_similarity sums in, so the floats agree.
 SparseColumn SceneIndex::score(const Scene& scene, int lo, int hi) const {
+  const std::pair<int, int> range{lo, hi};
+  return score_ranges(scene, {&range, 1});
+}
+
+SparseColumn SceneIndex::score_ranges(const Scene& scene, std::span<const std::pair<int, int>> ranges) const {
   SparseColumn out;
-  out.lo = std::max(lo, 0);
-  out.hi = std::min(hi, keyframes_);
-  if (out.lo >= out.hi || scene.objects.empty()) return out;
-  for (const auto& o : scene.objects) add_object(o, out.lo, out.hi);
+  bool any = false;
+  for (auto [lo, hi] : ranges) {
+    lo = std::max(lo, 0), hi = std::min(hi, keyframes_);
+    if (lo >= hi) continue;
+    out.lo = any ? out.lo : lo, out.hi = hi, any = true;
+    for (const auto& o : scene.objects) add_object(o, lo, hi);
+  }
+  if (!any || scene.objects.empty()) return out;
   prepare(scene, similarity_.alpha, one_to_one_);  // for the keyframes with a conflict
   start_groups(out.lo);
-  // Read the touched keyframes back in order, clearing the bits for the next call.
-  for (auto w = static_cast<std::size_t>(out.lo / 64); w <= static_cast<std::size_t>((out.hi - 1) / 64); ++w) {
-    for (std::uint64_t bits = touched_[w]; bits != 0; bits &= bits - 1) {
-      const int k = static_cast<int>(w * 64) + std::countr_zero(bits);
-      const float s = cell(scene, k);
-      if (s > 0 && s >= floor_) out.index.push_back(k), out.score.push_back(s);
+  // Read the touched keyframes back in order, clearing the bits for the next call; a word two
+  // ranges share is read once.
+  std::size_t next_word = 0;
+  for (auto [lo, hi] : ranges) {
+    lo = std::max(lo, 0), hi = std::min(hi, keyframes_);
+    if (lo >= hi) continue;
+    for (auto w = std::max(next_word, static_cast<std::size_t>(lo / 64)); w <= static_cast<std::size_t>((hi - 1) / 64);
+         ++w) {
+      for (std::uint64_t bits = touched_[w]; bits != 0; bits &= bits - 1) {
+        const int k = static_cast<int>(w * 64) + std::countr_zero(bits);
+        const float s = cell(scene, k);
+        if (s > 0 && s >= floor_) out.index.push_back(k), out.score.push_back(s);
+      }
+      touched_[w] = 0;
+      next_word = w + 1;
     }
-    touched_[w] = 0;
   }
   return out;
 }
 
 SparseColumn SceneIndex::score(const Scene& scene, int lo, int hi, std::optional<double> heading_rad,
                                double max_heading_difference_deg) const {
-  SparseColumn col = score(scene, lo, hi);
+  const std::pair<int, int> range{lo, hi};
+  return score(scene, {&range, 1}, heading_rad, max_heading_difference_deg);
+}
+
+SparseColumn SceneIndex::score(const Scene& scene, std::span<const std::pair<int, int>> ranges,
+                               std::optional<double> heading_rad, double max_heading_difference_deg) const {
+  SparseColumn col = score_ranges(scene, ranges);
   if (!heading_rad || max_heading_difference_deg <= 0) return col;
   std::size_t kept = 0;
   for (std::size_t j = 0; j < col.index.size(); ++j) {

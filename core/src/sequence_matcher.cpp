@@ -37,13 +37,22 @@ struct SequenceMatcher::Impl {
   std::optional<MatchResult> last;
   int misses = 0;
   int last_index = 0;  // the last localized keyframe since the reset (the route's start before)
+  // Per experience, its own best cell near the prior centre, averaged over the observations
+  // it was scored there (newest weighted most): experiences_followed follows the best ones.
+  std::vector<double> merit;
+  std::vector<bool> measured;
+  std::size_t next_probe = 0;             // the experience probed next, round the others
+  detail::ExperienceSelection selection;  // what columns scored now read
+  std::vector<float> probe_best;          // scratch: each experience's best cell in the probe
 
   Impl(std::shared_ptr<const Route> r, MatcherConfig m, SimilarityConfig s)
       : route(std::move(r)),
         config(m),
         similarity(s),
         index(*route, s, m.cell_floor),
-        search(static_cast<int>(route->size()), m) {
+        search(static_cast<int>(route->size()), m),
+        merit(route->experiences.size(), 0.0),
+        measured(route->experiences.size(), false) {
     for (const Keyframe& k : route->keyframes) {
       if (!k.odometer_m) {
         teach_path.clear();
@@ -125,8 +134,52 @@ struct SequenceMatcher::Impl {
     }
   }
 
-  SparseColumn score(const Observation& obs, int lo, int hi) const {
-    return index.score(obs.scene, lo, hi, obs.heading_rad, config.max_heading_difference_deg);
+  SparseColumn score(const Observation& obs, int lo, int hi, std::vector<float>* probe_best = nullptr) const {
+    return index.score(obs.scene, lo, hi, obs.heading_rad, config.max_heading_difference_deg, selection, probe_best);
+  }
+
+  // Localized on a route with more experiences than are followed: the best merits (the newer on
+  // a tie, unmeasured last) over the whole window, the next of the others near the prior centre.
+  // Else every experience everywhere.
+  void select(bool local, const PriorBand& band) {
+    const int followed = config.experiences_followed;
+    if (!local || followed <= 0 || static_cast<int>(merit.size()) <= followed) {
+      selection.followed.clear(), selection.probed.clear();
+      return;
+    }
+    const auto value = [&](std::size_t e) { return measured[e] ? merit[e] : -1.0; };
+    selection.followed.assign(merit.size(), false);
+    selection.probed.assign(merit.size(), false);
+    for (int j = 0; j < followed; ++j) {
+      std::size_t best = merit.size();
+      for (std::size_t e = merit.size(); e-- > 0;)
+        if (!selection.followed[e] && (best == merit.size() || value(e) > value(best))) best = e;
+      selection.followed[best] = true;
+    }
+    while (selection.followed[next_probe % merit.size()]) ++next_probe;
+    selection.probed[next_probe++ % merit.size()] = true;
+    selection.probe_lo = static_cast<int>(std::floor(band.center)) - config.experience_probe_radius;
+    selection.probe_hi = static_cast<int>(std::ceil(band.center)) + config.experience_probe_radius + 1;
+  }
+
+  // Each experience scored near the prior centre (probe_best >= 0) updates its merit.
+  void rate(const std::vector<float>& probe_best) {
+    for (std::size_t e = 0; e < probe_best.size() && e < merit.size(); ++e) {
+      if (probe_best[e] < 0) continue;
+      merit[e] = measured[e] ? 0.7 * merit[e] + 0.3 * probe_best[e] : probe_best[e];
+      measured[e] = true;
+    }
+  }
+
+  // After a global fix: every experience's merit near it, for the local searches that follow.
+  void rate_at(int k) {
+    if (config.experiences_followed <= 0 || static_cast<int>(merit.size()) <= config.experiences_followed) return;
+    detail::ExperienceSelection s;
+    s.probe_lo = k - config.experience_probe_radius, s.probe_hi = k + config.experience_probe_radius + 1;
+    const Observation& newest = window.back();
+    index.score(newest.scene, s.probe_lo, s.probe_hi, newest.heading_rad, config.max_heading_difference_deg, s,
+                &probe_best);
+    rate(probe_best);
   }
 
   MatchResult run(int lo, int hi, const PriorBand& band, bool local) {
@@ -152,13 +205,20 @@ struct SequenceMatcher::Impl {
       hi = std::min(size(), static_cast<int>(std::ceil(band.center)) + config.local_radius + 1);
     }
     // Score the new observation only where this search reads it; older columns stay as they are.
+    select(local, band);
     const auto [row_lo, row_hi] = search.rows_read(lo, hi, 0);
     window.push_back({scene, heading_rad, {}});
-    window.back().column = score(window.back(), row_lo - pad(), row_hi + pad());
+    window.back().column = score(window.back(), row_lo - pad(), row_hi + pad(), &probe_best);
+    if (!selection.all()) rate(probe_best);
     while (static_cast<int>(window.size()) > config.window) window.pop_front();
 
     MatchResult r = run(lo, hi, band, local);
-    if (local && (!r.localized || r.score < config.local_collapse * last->score)) r = run(0, size(), band, false);
+    const bool collapsed = local && (!r.localized || r.score < config.local_collapse * last->score);
+    if (collapsed) {
+      select(false, band);  // what the global search scores anew reads every experience
+      r = run(0, size(), band, false);
+    }
+    if (selection.all() && r.localized) rate_at(r.index.value);
 
     if (r.localized) {
       misses = 0;
@@ -218,6 +278,7 @@ void SequenceMatcher::reset() {
   impl_->misses = 0;
   impl_->last_index = 0;
   impl_->odometer_m.reset();
+  std::fill(impl_->measured.begin(), impl_->measured.end(), false);
 }
 
 std::optional<MatchResult> SequenceMatcher::last() const { return impl_->last; }

@@ -176,3 +176,144 @@ TEST_CASE("only new localized observations are kept, each a win for the scene th
   CHECK(recorder.experience().keyframes[2].timestamp_s == 3.0);  // middle of 3.0 and 4.0: the first
   CHECK(recorder.wins() == std::vector<std::int64_t>{0, 1});
 }
+
+TEST_CASE("a selection reads followed experiences everywhere, probed ones only in the probe", "[experience]") {
+  // Three keyframes, the chair at 0, 100 and 200 px; experience A shows it 300 px right of the
+  // teach, B 600 px right: the view of A's keyframe 0 scores only A's scene there.
+  Route route;
+  route.camera = {856, 480};
+  Experience a, b;
+  for (float x : {0.0f, 100.0f, 200.0f}) {
+    route.keyframes.push_back(keyframe_with({chair(x, 0)}));
+    a.keyframes.push_back(keyframe_with({chair(x + 300, 0)}));
+    b.keyframes.push_back(keyframe_with({chair(x + 600, 0)}));
+  }
+  route.experiences = {a, b};
+  const detail::ExperienceIndex index(route, similarity(), 0.1);
+  const Scene seen_by_a = scene_of({chair(300, 0)});  // A's keyframe 0, the teach's keyframe 3 (none)
+  const Scene seen_by_b_at_2 = scene_of({chair(800, 0)});
+  detail::ExperienceSelection only_b_probed;
+  only_b_probed.followed = {false, false};
+  only_b_probed.probed = {false, true};
+  only_b_probed.probe_lo = 2, only_b_probed.probe_hi = 3;
+  std::vector<float> best;
+  // A is neither followed nor probed: nothing scores its view.
+  CHECK(index.score(seen_by_a, 0, 3, std::nullopt, 0, only_b_probed, &best).index.empty());
+  CHECK(best == std::vector<float>{-1.0f, 0.0f});  // B was scored in the probe and matched nothing
+  // B is probed at keyframe 2: its view scores there, and B's best there is 1.
+  const detail::SparseColumn col = index.score(seen_by_b_at_2, 0, 3, std::nullopt, 0, only_b_probed, &best);
+  REQUIRE(col.index == std::vector<std::int32_t>{2});
+  CHECK(col.experience_at(2) == 1);
+  CHECK(best == std::vector<float>{-1.0f, 1.0f});
+  // Probed outside its probe: nothing.
+  only_b_probed.probe_lo = 0, only_b_probed.probe_hi = 2;
+  CHECK(index.score(seen_by_b_at_2, 0, 3, std::nullopt, 0, only_b_probed).index.empty());
+  // A followed: its view scores at keyframe 0 wherever the probe is.
+  detail::ExperienceSelection a_followed = only_b_probed;
+  a_followed.followed = {true, false};
+  const detail::SparseColumn by_a = index.score(seen_by_a, 0, 3, std::nullopt, 0, a_followed);
+  REQUIRE(by_a.index == std::vector<std::int32_t>{0});
+  CHECK(by_a.experience_at(0) == 0);
+}
+
+namespace {
+
+// The corridor's route with experiences: `moved[e]` px to the right of the teach for experience
+// e (0: the teach seen again), over keyframes [from, to) (the teach's scenes elsewhere).
+Route with_moved_experiences(const test::Corridor& corridor, int keyframes, const std::vector<float>& moved,
+                             int from = 0, int to = 1 << 30) {
+  Route route = corridor.teach(keyframes);
+  for (std::size_t e = 0; e < moved.size(); ++e) {
+    Experience x;
+    x.id = "e" + std::to_string(e);
+    for (int k = 0; k < keyframes; ++k) {
+      Keyframe kf = route.keyframes[static_cast<std::size_t>(k)];
+      if (k >= from && k < to)
+        for (Detection& d : kf.scene.objects) d.box.x1 += moved[e], d.box.x2 += moved[e];
+      x.keyframes.push_back(kf);
+    }
+    route.experiences.push_back(std::move(x));
+  }
+  return route;
+}
+
+// Views of keyframes [from, to) of an experience, one per observation.
+std::vector<MatchResult> fly(SequenceMatcher& matcher, const Experience& seen, int from, int to) {
+  std::vector<MatchResult> out;
+  for (int k = from; k < to; ++k)
+    out.push_back(matcher.add_observation(seen.keyframes[static_cast<std::size_t>(k)].scene));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("once localized the matcher follows the experience that fits, and names it", "[experience]") {
+  const auto corridor = test::make_corridor(150, 9);
+  // Four experiences moved 300, 450, 600 and 750 px: only the third shows the place as seen.
+  const Route route = with_moved_experiences(corridor, 150, {300, 450, 600, 750});
+  SequenceMatcher matcher(std::make_shared<const Route>(route), MatcherConfig{}, similarity());
+  const std::vector<MatchResult> flown = fly(matcher, route.experiences[2], 20, 100);
+  for (std::size_t t = 30; t < flown.size(); ++t) {  // localized by then, and local
+    INFO("observation " << t);
+    REQUIRE(flown[t].localized);
+    CHECK(flown[t].local);
+    CHECK(flown[t].index.value == 20 + static_cast<int>(t));
+    CHECK(flown[t].experience == 2);
+  }
+}
+
+TEST_CASE("where another experience fits better, the probe finds it and the matcher follows it", "[experience]") {
+  const auto corridor = test::make_corridor(200, 9);
+  // Before keyframe 100 the place is as taught (and as experiences 0 and 2 saw it); from 100 on
+  // every object is 300 px right of where it was taught, as only experience 1 saw it (0 is the
+  // teach again, 2 saw them 600 px right).
+  Route route = with_moved_experiences(corridor, 200, {0, 300, 600}, 100, 200);
+  for (int k = 0; k < 100; ++k)
+    for (Detection& d : route.experiences[1].keyframes[static_cast<std::size_t>(k)].scene.objects)
+      d.box.x1 += 300, d.box.x2 += 300;
+  Experience seen = route.experiences[0];
+  for (int k = 100; k < 200; ++k)
+    seen.keyframes[static_cast<std::size_t>(k)] = route.experiences[1].keyframes[static_cast<std::size_t>(k)];
+  SequenceMatcher matcher(std::make_shared<const Route>(route), MatcherConfig{}, similarity());
+  const std::vector<MatchResult> flown = fly(matcher, seen, 50, 180);
+  int lost = 0;
+  for (std::size_t t = 10; t < flown.size(); ++t) {
+    INFO("keyframe " << 50 + t);
+    if (!flown[t].localized) {
+      ++lost;
+      continue;
+    }
+    CHECK(flown[t].index.value == 50 + static_cast<int>(t));
+    if (50 + t >= 110) CHECK(flown[t].experience == 1);  // within 10 observations of the change
+  }
+  CHECK(lost <= 3);
+}
+
+TEST_CASE("following one experience localizes where reading all of them does", "[experience]") {
+  // Ten experiences of the corridor, each the teach seen again with its boxes jittered 3 px.
+  const auto corridor = test::make_corridor(290, 42, 50);
+  Route route = corridor.teach(290);
+  std::mt19937_64 rng(11);
+  for (int e = 0; e < 10; ++e) {
+    Experience x;
+    x.keyframes.resize(route.size());
+    for (std::size_t k = 0; k < route.size(); ++k)
+      x.keyframes[k].scene = corridor.observe(static_cast<double>(k), rng, 3.0, 0.9);
+    route.experiences.push_back(std::move(x));
+  }
+  const auto shared = std::make_shared<const Route>(std::move(route));
+  MatcherConfig all;
+  all.experiences_followed = 0;
+  SequenceMatcher followed(shared, MatcherConfig{}, similarity()), exact(shared, all, similarity());
+  std::mt19937_64 flight(7);
+  int same = 0, localized = 0;
+  for (int t = 0; t < 200; ++t) {
+    const Scene view = corridor.observe(40 + 0.9 * t, flight, 2.0, 0.9);
+    const MatchResult a = followed.add_observation(view), b = exact.add_observation(view);
+    CHECK(a.localized == b.localized);
+    localized += b.localized ? 1 : 0;
+    same += a.localized && b.localized && std::abs(a.index.value - b.index.value) <= 1 ? 1 : 0;
+  }
+  CHECK(localized >= 180);
+  CHECK(same == localized);
+}

@@ -2,9 +2,14 @@
 // The matcher's cells over a route with experiences: each keyframe scores an observation by
 // its best scene of the teach and the experiences aligned to it (Route::experiences), and the
 // column says which one that was. Without experiences it is the teach's SceneIndex, unchanged.
+//
+// The teach and the experiences are one SceneIndex over a stacked route, layer after layer
+// (layer 0 the teach, e + 1 experience e): one call scores an observation against any ranges
+// of any layers, prepared once.
 
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "detail/scene_index.hpp"
@@ -13,22 +18,39 @@
 
 namespace semvtr::detail {
 
+// Which experiences a column reads where: the followed ones over the whole range, the probed
+// ones only over keyframes [probe_lo, probe_hi), the others nowhere. Default: every experience
+// everywhere.
+struct ExperienceSelection {
+  std::vector<bool> followed;  // per experience; empty: all are
+  std::vector<bool> probed;    // per experience (may be empty: none)
+  int probe_lo = 0, probe_hi = 0;
+  bool all() const { return followed.empty(); }
+};
+
 class ExperienceIndex {
  public:
   // `route` must outlive the index. Throws std::invalid_argument for an experience that has
   // not as many keyframes as the route.
   ExperienceIndex(const Route& route, SimilarityConfig similarity, double floor);
-  // As SceneIndex::score, each cell the maximum over the teach and the experiences (the teach on
-  // a tie), SparseColumn::source saying whose; each scene's own heading gates it.
+  // As SceneIndex::score, each cell the maximum over the teach and the experiences selected
+  // there (the teach on a tie, then the first experience), SparseColumn::source saying whose;
+  // each scene's own heading gates it. probe_best, when given, receives per experience its own
+  // best cell in [probe_lo, probe_hi) (every experience's with the default selection), -1 for
+  // one not scored there.
   SparseColumn score(const Scene& scene, int lo, int hi, std::optional<double> heading_rad,
-                     double max_heading_difference_deg) const;
-  int size() const { return taught_.size(); }
+                     double max_heading_difference_deg, const ExperienceSelection& selection = {},
+                     std::vector<float>* probe_best = nullptr) const;
+  int size() const { return keyframes_; }
+  int experiences() const { return layers_ - 1; }
 
  private:
-  SceneIndex taught_;
-  std::vector<std::unique_ptr<const Route>> layers_;  // each experience as a route (stable addresses)
-  std::vector<SceneIndex> experiences_;
-  mutable std::vector<float> best_;  // scratch: the merged cells of [lo, hi)
+  int keyframes_ = 0;
+  int layers_ = 1;                        // the teach and each experience
+  std::unique_ptr<const Route> stacked_;  // layer l's keyframe k at l * keyframes_ + k; null without experiences
+  SceneIndex index_;
+  mutable std::vector<std::pair<int, int>> ranges_;  // scratch, as the cells below
+  mutable std::vector<float> best_;                  // the merged cells of [lo, hi)
   mutable std::vector<std::int16_t> from_;
 };
 

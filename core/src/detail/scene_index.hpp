@@ -4,6 +4,8 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
+#include <utility>
 #include <vector>
 
 #include "detail/one_to_one.hpp"
@@ -16,7 +18,7 @@ namespace semvtr::detail {
 struct SparseColumn {
   std::vector<std::int32_t> index;  // ascending keyframe indices
   std::vector<float> score;         // S_I, > 0
-  int lo = 0, hi = 0;               // coverage: keyframes that were scored
+  int lo = 0, hi = 0;               // coverage: keyframes that were scored (the hull of several ranges)
   // Per entry, the scene that scored it (ExperienceIndex): 0 the teach, e + 1 the route's
   // experience e. Empty when every entry is the teach's.
   std::vector<std::int16_t> source;
@@ -38,6 +40,10 @@ class SceneIndex {
   // things, however alike the boxes look. The route audit scores keyframes with this too.
   SparseColumn score(const Scene& scene, int lo, int hi, std::optional<double> heading_rad,
                      double max_heading_difference_deg) const;
+  // The same over several ranges [lo, hi) of keyframes at once, ascending and apart: the
+  // observation is prepared once (ExperienceIndex scores a stacked route so).
+  SparseColumn score(const Scene& scene, std::span<const std::pair<int, int>> ranges, std::optional<double> heading_rad,
+                     double max_heading_difference_deg) const;
   int size() const { return keyframes_; }
 
  private:
@@ -58,6 +64,8 @@ class SceneIndex {
   void add_object(const Detection& o, int lo, int hi) const;
   void add_max(int k, float best, int arg) const;
   float cell(const Scene& scene, int k) const;
+  SparseColumn score_ranges(const Scene& scene, std::span<const std::pair<int, int>> ranges) const;
+  std::size_t first_posting(int cls, int k) const;
   void start_groups(int lo) const;
   void taught_columns(int k, std::size_t g) const;
 

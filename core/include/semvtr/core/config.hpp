@@ -81,6 +81,11 @@ struct MatcherConfig {
   bool local_search = true;        // once localized, search a window around the prior first
   int local_radius = 40;           // keyframes either side of the prior centre
   double local_collapse = 0.5;     // fall back to global when local best < this * last best
+  // ours, routes with experiences: once localized, the experiences a new observation is scored
+  // against over the whole local window, those that scored best near the recent matches; the
+  // others only within experience_probe_radius keyframes of the prior centre (0: all everywhere)
+  int experiences_followed = 1;
+  int experience_probe_radius = 3;  // keyframes either side of the prior centre
   // ours: keyframes taught facing farther from the camera score 0 (0: off)
   double max_heading_difference_deg = 70.0;
   // ours: keyframes, the prior about the last fix (or the start) before there is one (0: off)
