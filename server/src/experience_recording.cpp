@@ -29,10 +29,9 @@ void MissionRunner::end_experience_locked() {
       for (const std::string& gone : store_.prune_experiences(id))
         log("info", "pruned experience " + gone + " of route " + id + " (never matched best, or the oldest past 10)");
     }
+    if (mission_.state() == MissionState::finished && !keep_experience_) finished_experience_ = recorder.experience();
     if (keep_experience_ && mission_.state() == MissionState::finished) {
-      nlohmann::json conditions = {{"source", "repeat"}, {"vehicle", description_}};
-      if (!config_.world_name.empty()) conditions["world"] = config_.world_name;
-      const ExperienceInfo kept = store_.keep_experience(id, recorder.experience(), conditions);
+      const ExperienceInfo kept = store_.keep_experience(id, recorder.experience(), experience_conditions());
       log("info", "kept the repeat as experience " + kept.id + " of route " + id + " (" +
                       std::to_string(kept.matched_keyframes) + " of " + std::to_string(kept.keyframe_count) +
                       " keyframes matched)");
@@ -41,6 +40,40 @@ void MissionRunner::end_experience_locked() {
     log("warn", std::string("the repeat's experience was not stored: ") + e.what());
   } catch (const std::invalid_argument& e) {
     log("warn", std::string("the repeat's experience was not stored: ") + e.what());
+  }
+}
+
+nlohmann::json MissionRunner::experience_conditions() const {
+  nlohmann::json conditions = {{"source", "repeat"}, {"vehicle", description_}};
+  if (!config_.world_name.empty()) conditions["world"] = config_.world_name;
+  return conditions;
+}
+
+ExperienceInfo MissionRunner::keep_last_repeat(const std::string& route_id) {
+  Experience experience;
+  nlohmann::json conditions;
+  {
+    std::lock_guard lock(mutex_);
+    if (!finished_experience_ || !route_ || route_->id != route_id || mission_.state() != MissionState::finished)
+      throw MissionError(MissionError::Kind::conflict,
+                         "no finished repeat of route " + route_id + " to keep (or it was kept already)");
+    experience = std::move(*finished_experience_);
+    finished_experience_.reset();
+    conditions = experience_conditions();
+  }
+  // The files outside the lock; a store that fails keeps the repeat for another try.
+  try {
+    const ExperienceInfo kept = store_.keep_experience(route_id, experience, conditions);
+    std::lock_guard lock(mutex_);
+    log("info", "kept the repeat as experience " + kept.id + " of route " + route_id + " (" +
+                    std::to_string(kept.matched_keyframes) + " of " + std::to_string(kept.keyframe_count) +
+                    " keyframes matched)");
+    return kept;
+  } catch (...) {
+    std::lock_guard lock(mutex_);
+    if (!finished_experience_ && route_ && route_->id == route_id && mission_.state() == MissionState::finished)
+      finished_experience_ = std::move(experience);
+    throw;
   }
 }
 

@@ -188,6 +188,7 @@ void MissionRunner::start_pending_locked(const Telemetry& telemetry) {
   }
   hold_commands_ = false;
   mission_start_ = Clock::now();
+  finished_experience_.reset();
   last_step_.reset();
   last_match_.reset();
   if (pending_->kind == Pending::Kind::teach) {
@@ -202,8 +203,8 @@ void MissionRunner::start_pending_locked(const Telemetry& telemetry) {
     experience_.reset();
     experience_ids_.clear();
     for (const Experience& e : pending_->route->experiences) experience_ids_.push_back(e.id);
-    if (keep_experience_ || !experience_ids_.empty())
-      experience_.emplace(pending_->route->size(), pending_->route->experiences.size());
+    // Always recorded: the operator may keep a finished repeat after it (keep_last_repeat).
+    experience_.emplace(pending_->route->size(), pending_->route->experiences.size());
     log("info", "repeating '" + pending_->name + "' (" + std::to_string(pending_->route->size()) + " keyframes)");
   }
   pending_.reset();
@@ -270,6 +271,7 @@ MissionSnapshot MissionRunner::snapshot_locked() const {
   else if (starting_teach_)
     s.starting = "teach";
   s.route = route_;
+  s.experience_to_keep = finished_experience_.has_value() && s.state == MissionState::finished;
   if (recorder_) s.keyframes_queued = recorder_->queued();
   if (is_active(s.state) && mission_start_)
     s.elapsed_s = std::chrono::duration<double>(Clock::now() - *mission_start_).count();

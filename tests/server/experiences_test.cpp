@@ -80,3 +80,15 @@ TEST_CASE("the match message names the experience that matched, null for the tea
   step.match->experience = -1;
   CHECK(server::detail::match_json(step, route, "hall", SimilarityConfig{})["experience"].is_null());
 }
+
+TEST_CASE("keeping the last repeat needs a finished one of that route, and the operator", "[server][experience]") {
+  TestServer s;
+  hall_with_experience(s);
+  CHECK(http(s.port(), "POST", "/api/routes/hall/experiences", s.obs(), "{}").status == 403);
+  const auto none = http(s.port(), "POST", "/api/routes/hall/experiences", s.op(), "{}");
+  CHECK(none.status == 409);
+  CHECK(none.json()["error"]["message"] == "no finished repeat of route hall to keep (or it was kept already)");
+  CHECK(http(s.port(), "POST", "/api/routes/nowhere/experiences", s.op(), "{}").status == 404);
+  CHECK(http(s.port(), "GET", "/api/status", s.obs()).json()["mission"]["experience_to_keep"] == false);
+  CHECK(http(s.port(), "GET", "/api/routes/hall/experiences", s.obs()).json()["experiences"].size() == 1);
+}

@@ -126,6 +126,9 @@ TEST_CASE("a scripted teach and repeat in the simulator over HTTP finishes near 
   REQUIRE(experiences.size() == 1);
   CHECK(experiences[0]["keyframe_count"] == keyframes);
   CHECK(experiences[0]["matched_keyframes"].get<int>() > keyframes / 2);
+  // Kept already: nothing is left to keep after it (the console's button is not offered).
+  CHECK(http(s.port(), "GET", "/api/status", s.obs()).json()["mission"]["experience_to_keep"] == false);
+  CHECK(http(s.port(), "POST", "/api/routes/" + id + "/experiences", s.op(), "{}").status == 409);
 
   // Both missions were recorded: the repeat's flight ended finished, relocalized, and replays exactly.
   const json flights = http(s.port(), "GET", "/api/flights", s.obs()).json()["flights"];

@@ -133,6 +133,36 @@ export function defineTests(h, { mock }) {
     assert(page.errors.length === 0, `console errors: ${page.errors.join('; ')}`);
   });
 
+  h.test('a finished repeat is kept as an experience from the page, once, and later matches name it', async (ctx) => {
+    const page = ctx.page;
+    const rest = (method, path) => fetch(`${ctx.target.base}${path}`, { method, headers: { Authorization: `Bearer ${ctx.target.tokens.operator}`, 'Content-Type': 'application/json' }, body: method === 'POST' ? '{}' : undefined });
+    const experiences = `/api/routes/${ctx.routeId}/experiences`;
+    const before = (await (await rest('GET', experiences)).json()).experiences.length;
+    await waitFor('the keep button after the finished repeat', async () => page.isVisible('#btn-keep-experience'), { timeout: 10000 });
+    await page.click('#btn-keep-experience');
+    await waitFor('the log to say it was kept', async () => /kept the repeat as experience exp-/.test(await page.textContent('#log')), { timeout: 10000 });
+    await waitFor('the keep button to go', async () => !(await page.isVisible('#btn-keep-experience')), { timeout: 10000 });
+    const after = (await (await rest('GET', experiences)).json()).experiences;
+    assert(after.length === before + 1, `the route has ${after.length} experiences, expected ${before + 1}`);
+    const again = await rest('POST', experiences);
+    assert(again.status === 409, `keeping it twice answered ${again.status}`);
+    if (mock) {  // the mock's next repeat is matched by the newest experience: both panels say which
+      await page.click('#btn-sim-reset');
+      await waitFor('the repeat button enabled', async () => page.isEnabled('#btn-repeat'), { timeout: 30000 });
+      const stopAccepting = acceptAuditConfirmations(page);
+      await page.click('#btn-repeat');
+      const id = after.at(-1).id;
+      await waitFor('the match panel to name the experience', async () => (await page.textContent('#match-label')).includes(`experience ${id}`), { timeout: 20000 })
+        .finally(stopAccepting);
+      let heat = '';
+      await waitFor('the heatmap to name it', async () => (heat = await page.textContent('#heatmap-label')).includes(`experience ${id}`), { timeout: 5000 })
+        .catch((e) => { throw new Error(`${e.message}; heatmap label: ${heat}`); });
+      await page.click('#btn-stop');
+      await waitFor('the repeat to stop', async () => !/relocalizing|repeating/.test(await missionState(page)), { timeout: 10000 });
+    }
+    assert(page.errors.length === 0, `console errors: ${page.errors.join('; ')}`);
+  });
+
   h.test('the route library opens a route and scrubs its keyframes', async (ctx) => {
     const page = ctx.page;
     await page.click(`#routes-body tr[data-route="${ctx.routeId}"] button:has-text("open")`);

@@ -165,7 +165,7 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
     path: Array.from({ length: 100 }, (_, k) => [1 + k * 0.05, 1]), problems: [],
   });
   const sim = {
-    mission: { state: 'idle', reason: '', pilot: 'none', starting: null, route: null, keyframe: null, score: null, localized: false, progress: null, elapsed_s: null },
+    mission: { state: 'idle', reason: '', pilot: 'none', starting: null, route: null, keyframe: null, score: null, localized: false, progress: null, elapsed_s: null, experience_to_keep: false },
     drone: { description: 'simulator (mock sfu-arena)', simulator: true, flying_state: 'landed', battery_percent: 97,
       altitude_m: 0, roll_rad: 0, pitch_rad: 0, yaw_rad: 0, speed_x_mps: 0, speed_y_mps: 0, speed_z_mps: 0, link_ok: true, link: 'connected', alerts: [] },
     pose: { x: 0, y: 0, z: 0, yaw: 0 }, s: 0, started: 0, teachRoute: null, repeatRoute: null, k: 0, history: [],
@@ -276,8 +276,10 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
           values.push(Math.round(255 * Math.max(0.05 * ((rr * 7 + c * 3) % 5), Math.exp(-(d * d) / 6) * (localized ? 0.9 : 0.4))));
         }
       }
+      // The mock's matches are scored by the route's newest experience, when it has one.
+      const experience = localized && r.experiences?.length ? r.experiences.at(-1).id : null;
       broadcast({ type: 'heatmap', route_size: n, first_keyframe: first, rows, cols, bin: 1, scale: 255, values,
-        best: { keyframe: sim.k, velocity: localized ? 1.0 : 0.0, score: m.score ?? 0.2, localized },
+        best: { keyframe: sim.k, velocity: localized ? 1.0 : 0.0, score: m.score ?? 0.2, localized, experience },
         prior: { active: localized, center: sim.k + 1, sigma: 3 } });
       const current = detect(sim.pose).filter((o) => o.kept).map(({ kept, ...o }) => o);
       const taught = localized ? kf.objects : [];
@@ -285,11 +287,11 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
       current.forEach((o, i) => { const j = taught.findIndex((q) => q.class_id === o.class_id); if (j >= 0) pairs.push({ current: i, taught: j, score: 0.4 + 0.5 * Math.abs(Math.cos(t + i)) }); });
       broadcast({ type: 'match', frame_t: t, route: r.id, route_size: n, localized, keyframe: localized ? sim.k : null,
         score: m.score ?? 0, sequence_score: (m.score ?? 0) * 0.9, margin: 1.9, velocity: 1.0, local: true, prior_applied: localized,
-        thumbnail: localized ? `/api/routes/${r.id}/keyframes/${sim.k}/thumbnail.jpg` : null, current, taught, pairs });
+        thumbnail: localized ? `/api/routes/${r.id}/keyframes/${sim.k}/thumbnail.jpg` : null, current, taught, pairs, experience });
       broadcast({ type: 'control', source: 'mission', command: { forward: 0.25, lateral: 0.02 * Math.sin(t), vertical: 0, yaw_rate: 0.1 * Math.sin(t * 0.7) },
         theta_funnel: 0.02 * Math.sin(t), theta_virtual: -0.01 * Math.cos(t), theta_total: 0.01, vertical_error: 0, funnel_keyframes: 12, localized, explanation: [] });
       if (localized && sim.k >= n - 1) {
-        Object.assign(m, { state: 'finished', reason: 'reached the end of the route', progress: 1 });
+        Object.assign(m, { state: 'finished', reason: 'reached the end of the route', progress: 1, experience_to_keep: true });
         sim.drone.flying_state = 'hovering';
         logMsg('info', `repeat of ${r.id} finished`);
       }
@@ -435,6 +437,23 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
       }
       return fail(res, 405, 'method_not_allowed', M);
     }
+    if ((m = /^\/api\/routes\/([A-Za-z0-9_.-]+)\/experiences$/.exec(p))) {
+      const r = routes.get(m[1]);
+      if (!r) return fail(res, 404, 'not_found', `no route ${m[1]}`);
+      r.experiences ??= [];
+      if (M === 'GET') return send(res, 200, { experiences: r.experiences, problems: [] });
+      if (operatorOnly()) return;
+      if (M !== 'POST') return fail(res, 405, 'method_not_allowed', M);
+      if (sim.mission.state !== 'finished' || !sim.mission.experience_to_keep || sim.mission.route?.id !== r.id)
+        return fail(res, 409, 'conflict', `no finished repeat of route ${r.id} to keep (or it was kept already)`);
+      const created = new Date().toISOString();
+      const e = { id: `exp-${created.replace(/[-:]/g, '').replace('T', '-').replace(/\.(\d+)Z$/, '-$1')}`, created_utc: created,
+        conditions: { source: 'repeat', vehicle: 'mock' }, keyframe_count: r.keyframes.length, matched_keyframes: r.keyframes.length - 1, repeats: 0, wins: 0 };
+      r.experiences.push(e);
+      sim.mission.experience_to_keep = false;
+      logMsg('info', `kept the repeat as experience ${e.id} of route ${r.id}`);
+      return send(res, 201, e);
+    }
     if (M === 'GET' && (m = /^\/api\/routes\/([A-Za-z0-9_.-]+)\/audit$/.exec(p))) {
       const r = routes.get(m[1]);
       if (!r) return fail(res, 404, 'not_found', `no route ${m[1]}`);
@@ -460,7 +479,7 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
         routes.set(r.id, r);
         sim.teachRoute = r; sim.started = now(); sim.s = 0;
         if (pilot === 'autopilot') Object.assign(sim.pose, { x: 0, y: 0 });
-        sim.mission = { state: 'teaching', reason: '', pilot, route: routeRef(r), keyframe: null, score: null, localized: false, progress: null, elapsed_s: 0 };
+        sim.mission = { state: 'teaching', reason: '', pilot, route: routeRef(r), keyframe: null, score: null, localized: false, progress: null, elapsed_s: 0, experience_to_keep: false };
         logMsg('info', `teaching ${r.id} (${pilot})`);
         routesChanged('created', r.id);
         broadcast({ type: 'state', ...status() });
@@ -483,7 +502,7 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
         airborne();
         sim.repeatRoute = r; sim.started = now(); sim.k = 0; sim.history = [];
         Object.assign(sim.pose, { x: 0.2, y: -0.1 });
-        sim.mission = { state: 'relocalizing', reason: '', pilot: 'none', route: routeRef(r), keyframe: null, score: null, localized: false, progress: null, elapsed_s: 0 };
+        sim.mission = { state: 'relocalizing', reason: '', pilot: 'none', route: routeRef(r), keyframe: null, score: null, localized: false, progress: null, elapsed_s: 0, experience_to_keep: false };
         broadcast({ type: 'state', ...status() });
         return send(res, 200, status());
       }

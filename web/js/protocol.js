@@ -72,6 +72,8 @@ export class Connection extends EventTarget {
   repeat(route, { confirmAudit } = {}) {
     return this.request('POST', '/api/repeat', confirmAudit === undefined ? { route } : { route, confirm_audit: confirmAudit });
   }
+  // Keeps the route's last repeat, finished and not kept yet, as an experience (409 when none).
+  keepExperience(id) { return this.request('POST', `/api/routes/${encodeURIComponent(id)}/experiences`, {}); }
   routeAudit(id) { return this.request('GET', `/api/routes/${encodeURIComponent(id)}/audit`); }
   flights() { return this.request('GET', '/api/flights').then((r) => r.flights); }
   flight(id) { return this.request('GET', `/api/flights/${encodeURIComponent(id)}`); }

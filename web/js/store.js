@@ -89,5 +89,7 @@ export class Store {
   get canResetSimulator() { return !this.active && !this.starting && this.simulator !== false; }
   get canTeach() { return !this.active && !this.starting; }
   get canStopTeach() { return this.missionState === 'teaching'; }
+  // The last repeat finished and the server still holds it for keeping as an experience.
+  get canKeepExperience() { return this.missionState === 'finished' && Boolean(this.mission?.experience_to_keep && this.mission?.route); }
   get canRepeat() { return !this.active && !this.starting && this.routes.length > 0; }
 }

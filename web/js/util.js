@@ -102,3 +102,6 @@ export function tableBody(id, rows, columns, emptyText) {
   body.append(el('tr', {}, el('td', { colspan: columns, class: 'muted' }, emptyText)));
   return null;
 }
+
+// " · experience ID" when the route's experience ID scored the match (null: the teach's did).
+export function experienceNote(id) { return id ? ` · experience ${id}` : ''; }

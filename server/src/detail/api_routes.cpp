@@ -200,14 +200,19 @@ void Api::add_route_store_routes() {
         std::vector<std::string> problems;
         json experiences = json::array();
         for (const ExperienceInfo& e : store_.experiences(route_id_param(p[0]), &problems))
-          experiences.push_back({{"id", e.id},
-                                 {"created_utc", e.created_utc},
-                                 {"conditions", e.conditions},
-                                 {"keyframe_count", e.keyframe_count},
-                                 {"matched_keyframes", e.matched_keyframes},
-                                 {"repeats", e.repeats},
-                                 {"wins", e.wins}});
+          experiences.push_back(experience_json(e));
         return json_response(200, {{"experiences", experiences}, {"problems", problems}});
+      });
+  add("POST", "/api/routes/{id}/experiences", Role::operator_,
+      RouteDoc("Keep the last repeat of the route, finished and not kept yet, as an experience")
+          .answers(201, "The experience kept")
+          .error(404)
+          .error(409),
+      [this](R r, P p, Role) {
+        only_fields(parse_object(r, true), {});
+        const std::string id = route_id_param(p[0]);
+        if (!store_.exists(id)) fail(404, "not_found", "no route " + id);
+        return json_response(201, experience_json(pipeline_.keep_last_repeat(id)));
       });
   add("DELETE", "/api/routes/{id}/experiences/{e}", Role::operator_,
       RouteDoc("Delete one experience of a route").error(404), [this](R, P p, Role) {

@@ -47,8 +47,7 @@ void LiveStreams::publish_vision(const StepView& v) {
   json match = match_json(*v.step->repeat, repeater->route(), v.route->id, v.mission.config().similarity);
   match["frame_t"] = v.frame.timestamp_s;
   publish(Channel::match, "match", match);
-  publish(Channel::heatmap, "heatmap",
-          heatmap_json(repeater->matcher().heatmap(heatmap_max_rows_), repeater->route().size()));
+  publish(Channel::heatmap, "heatmap", heatmap_json(repeater->matcher().heatmap(heatmap_max_rows_), repeater->route()));
 }
 
 void LiveStreams::publish(Channel channel, const char* type, const json& body) {

@@ -30,6 +30,12 @@ std::string utc_now_iso8601() {
 // Finite numbers only: JSON has no infinity (a margin with no competitor is null).
 static json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
+// The id of the route's experience e (MatchResult::experience), null for the teach.
+static json experience_id(const Route& route, int e) {
+  return e >= 0 && std::size_t(e) < route.experiences.size() ? json(route.experiences[std::size_t(e)].id)
+                                                             : json(nullptr);
+}
+
 json box_json(const Box& b) { return json::array({b.x1, b.y1, b.x2, b.y2}); }
 
 json object_json(const Detection& d) {
@@ -78,6 +84,16 @@ json detector_stats_json(const DetectorStats& s) {
           {"skipped", s.skipped},
           {"failed", s.failed},
           {"last_error", s.last_error}};
+}
+
+json experience_json(const ExperienceInfo& e) {
+  return {{"id", e.id},
+          {"created_utc", e.created_utc},
+          {"conditions", e.conditions},
+          {"keyframe_count", e.keyframe_count},
+          {"matched_keyframes", e.matched_keyframes},
+          {"repeats", e.repeats},
+          {"wins", e.wins}};
 }
 
 json manifest_json(const RouteManifest& m) {
@@ -186,7 +202,8 @@ static json mission_json(const MissionSnapshot& s) {
                   {"score", nullptr},
                   {"localized", s.localized},
                   {"progress", nullptr},
-                  {"elapsed_s", nullptr}};
+                  {"elapsed_s", nullptr},
+                  {"experience_to_keep", s.experience_to_keep}};
   if (s.route)
     mission["route"] = {{"id", s.route->id},
                         {"name", s.route->name},
@@ -290,8 +307,7 @@ json match_json(const RepeatStep& r, const Route& route, const std::string& rout
               {"prior_applied", false},
               {"experience", nullptr}};
   if (r.match) {
-    const int e = r.match->experience;
-    if (e >= 0 && std::size_t(e) < route.experiences.size()) out["experience"] = route.experiences[std::size_t(e)].id;
+    out["experience"] = experience_id(route, r.match->experience);
     out["score"] = r.match->score;
     out["sequence_score"] = r.match->sequence_score;
     out["margin"] = number(r.match->margin);
@@ -311,7 +327,8 @@ json match_json(const RepeatStep& r, const Route& route, const std::string& rout
   return out;
 }
 
-json heatmap_json(const HeatmapWindow& h, std::size_t route_size) {
+json heatmap_json(const HeatmapWindow& h, const Route& route) {
+  const std::size_t route_size = route.size();
   std::vector<int> values(h.values.size());
   std::transform(h.values.begin(), h.values.end(), values.begin(),
                  [](float v) { return int(std::lround(std::clamp(v, 0.0f, 1.0f) * 255)); });
@@ -328,7 +345,8 @@ json heatmap_json(const HeatmapWindow& h, std::size_t route_size) {
     out["best"] = {{"keyframe", h.best->index.value},
                    {"velocity", h.best->velocity},
                    {"score", h.best->score},
-                   {"localized", h.best->localized}};
+                   {"localized", h.best->localized},
+                   {"experience", experience_id(route, h.best->experience)}};
   return out;
 }
 

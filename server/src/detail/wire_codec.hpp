@@ -40,6 +40,7 @@ nlohmann::json camera_json(const CameraSize& camera);
 nlohmann::json telemetry_json(const Telemetry& telemetry);
 nlohmann::json detector_stats_json(const DetectorStats& stats);
 nlohmann::json manifest_json(const RouteManifest& manifest);
+nlohmann::json experience_json(const ExperienceInfo& experience);
 nlohmann::json keyframe_json(const Keyframe& keyframe, std::int64_t index);
 // GET /api/world: the world file's JSON (to_json, drone/world.hpp) with each object's COCO class_id.
 nlohmann::json world_json(const World& world);
@@ -82,7 +83,7 @@ nlohmann::json detections_json(double frame_t, const CameraSize& camera, const s
 nlohmann::json match_json(const RepeatStep& step, const Route& route, const std::string& route_id,
                           const SimilarityConfig& similarity);
 // The heatmap stream: the matcher's window, values scaled to 0..255.
-nlohmann::json heatmap_json(const HeatmapWindow& heatmap, std::size_t route_size);
+nlohmann::json heatmap_json(const HeatmapWindow& heatmap, const Route& route);
 // What a taught route's manifest keeps: who flew it, why it ended, how long, blind stretches.
 nlohmann::json teach_metadata_json(const Route& route, Pilot pilot, const std::string& why, const std::string& world,
                                    double length_m, const std::vector<BlindStretch>& blind);

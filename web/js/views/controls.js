@@ -15,6 +15,7 @@ export class ControlsView {
     this.bind('btn-stop', () => conn.stop(), 'stop');
     this.bind('btn-teach-stop', () => conn.teachStop(), 'stop teaching');
     this.bind('btn-sim-reset', () => conn.resetSimulator(), 'back to start');
+    this.bind('btn-keep-experience', () => this.keepExperience(), 'keep as experience');
     $('teach-form').addEventListener('submit', (ev) => {
       ev.preventDefault();
       const name = $('teach-name').value.trim();
@@ -28,6 +29,13 @@ export class ControlsView {
       if (!id) { this.say('error', 'pick a route to repeat'); return; }
       this.run('repeat', () => repeatWithAudit(conn, id));
     });
+  }
+
+  async keepExperience() {
+    const route = this.store.mission?.route?.id;
+    const kept = await this.conn.keepExperience(route);
+    this.log.add('info', `kept the repeat as experience ${kept.id} of ${route} (${kept.matched_keyframes} of ${kept.keyframe_count} keyframes matched)`);
+    this.store.setState(await this.conn.status());  // the button goes: there is nothing left to keep
   }
 
   bind(id, action, what) { $(id).addEventListener('click', () => this.run(what, action)); }
@@ -76,6 +84,8 @@ export class ControlsView {
     set('btn-teach', s.canTeach);
     set('btn-teach-stop', s.canStopTeach);
     set('btn-repeat', s.canRepeat);
+    set('btn-keep-experience', s.canKeepExperience);
+    $('btn-keep-experience').hidden = !s.canKeepExperience;
     for (const id of ['teach-name', 'teach-pilot', 'repeat-route', 'btn-emergency']) $(id).disabled = s.observer;
     $('teach-pilot').querySelector('option[value=autopilot]').disabled = s.simulator === false;
   }

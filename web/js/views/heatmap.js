@@ -1,6 +1,6 @@
 // The relocalization heatmap: the score-matrix window (keyframes up, observations left to
 // right, newest on the right), the best line, the prior band, a colour scale with its legend.
-import { $, fitCanvas, heatRgb } from '../util.js';
+import { $, fitCanvas, heatRgb, experienceNote } from '../util.js';
 
 const M = { left: 46, right: 58, top: 10, bottom: 24 };
 
@@ -111,7 +111,8 @@ export class HeatmapView {
     ctx.textAlign = 'left';
     if (m.best) {
       this.label.textContent = `keyframe ${m.best.keyframe} of ${m.route_size} · score ${m.best.score.toFixed(2)} · ` +
-        (m.best.localized ? 'localized' : 'searching') + (m.prior && m.prior.active ? ' · prior on' : '');
+        (m.best.localized ? 'localized' : 'searching') + (m.prior && m.prior.active ? ' · prior on' : '') +
+        experienceNote(m.best.experience);
     } else {
       this.label.textContent = 'no observation yet';
     }

@@ -1,6 +1,6 @@
 // The matched keyframe: the current frame (left) and the taught keyframe's thumbnail (right),
 // with their objects and a line joining each matched pair, coloured by the pair's score.
-import { $, fitCanvas, drawBox, scoreColor, classColor, objectLabel } from '../util.js';
+import { $, fitCanvas, drawBox, scoreColor, classColor, objectLabel, experienceNote } from '../util.js';
 
 export class MatchView {
   constructor(conn, cameraImg) {
@@ -85,7 +85,7 @@ export class MatchView {
       return;
     }
     this.label.textContent = `keyframe ${m.keyframe} · score ${(m.score ?? 0).toFixed(2)}` +
-      (m.localized ? '' : ' · not localized');
+      (m.localized ? '' : ' · not localized') + experienceNote(m.experience);
     const img = m.thumbnail ? this.thumbnail(m.thumbnail) : null;
     ctx.save();
     ctx.translate(pw + gap, 0);

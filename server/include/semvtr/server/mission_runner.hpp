@@ -66,6 +66,8 @@ struct MissionSnapshot {
   std::optional<std::int32_t> keyframe;
   bool localized = false;
   std::optional<double> score, progress;
+  // The last repeat finished and was not kept: keep_last_repeat can keep it as an experience.
+  bool experience_to_keep = false;
 
   Telemetry telemetry;
   std::optional<Pose> pose;  // of the last frame, when known
@@ -130,6 +132,10 @@ class MissionRunner {
   // of a route with experiences counts their use (RouteStore::record_experience_use).
   bool repeat(const std::string& route_id, const std::optional<std::string>& profile,
               const nlohmann::json& config_patch, const RepeatApproval& approve = {}, bool keep_experience = false);
+  // Keeps the last repeat, finished and not kept yet, as an experience of route_id (the
+  // console's button after it): MissionError conflict when there is none of that route (none
+  // flown, it did not finish, it was kept, or another mission began since).
+  ExperienceInfo keep_last_repeat(const std::string& route_id);
   void stop_mission(const std::string& reason);
   void takeoff();
   void land();
@@ -253,10 +259,12 @@ class MissionRunner {
   MissionState reported_state_ = MissionState::idle;  // as the last step told the observer
   std::string reported_reason_;
   FlightStore flights_;
-  std::unique_ptr<FlightRecorder> flight_;        // the mission's, while it is active
-  bool keep_experience_ = false;                  // of the repeat ordered last
-  std::optional<ExperienceRecorder> experience_;  // the repeat's, while it is active
-  std::vector<std::string> experience_ids_;       // the experiences it loaded, in order
+  std::unique_ptr<FlightRecorder> flight_;         // the mission's, while it is active
+  bool keep_experience_ = false;                   // of the repeat ordered last
+  std::optional<ExperienceRecorder> experience_;   // the repeat's, while it is active
+  std::vector<std::string> experience_ids_;        // the experiences it loaded, in order
+  std::optional<Experience> finished_experience_;  // the last repeat's, finished and not kept
+  nlohmann::json experience_conditions() const;    // what a kept experience says it was flown with
 };
 
 }  // namespace semvtr::server
