@@ -60,7 +60,8 @@ double scene_theta(const Scene& a, const Scene& pairing, const Scene& b, const R
 
 // Keyframe i's scene completed by the objects its neighbours (nearest first, up to `reach` either
 // side) saw and it missed, of those taught facing within max_turn of it.
-Scene completed_scene(const std::vector<Keyframe>& kf, int i, int reach, double max_turn_rad) {
+Scene completed_scene(const Route& route, int i, int reach, double max_turn_rad) {
+  const auto& kf = route.keyframes;
   const Keyframe& base = kf[static_cast<std::size_t>(i)];
   std::vector<const Scene*> others;
   for (int d = 1; d <= reach; ++d)
@@ -89,27 +90,10 @@ FunnelController::FunnelController(std::shared_ptr<const Route> route, Controlle
     virtual_prefix_[i + 1] = virtual_prefix_[i] + t;
     virtual_count_[i + 1] = virtual_count_[i] + (matched > 0 ? 1 : 0);
   }
-  for (std::size_t e = 0; e < route_->experiences.size(); ++e)
-    experiences_.push_back(experience_keyframes(*route_, static_cast<int>(e)));
-  for (int e = -1; e < static_cast<int>(experiences_.size()); ++e) {
-    const auto& keyframes = layer(e);
-    auto& reference = lateral_reference_.emplace_back();
-    reference.reserve(keyframes.size());
-    for (std::size_t i = 0; i < keyframes.size(); ++i)
-      reference.push_back(completed_scene(keyframes, static_cast<int>(i), config_.lateral_reference_keyframes,
-                                          deg_to_rad(config_.lateral_reference_max_turn_deg)));
-  }
-}
-
-std::size_t FunnelController::layer_of(int experience) const {
-  return experience < 0 || static_cast<std::size_t>(experience) >= experiences_.size()
-             ? 0
-             : static_cast<std::size_t>(experience) + 1;
-}
-
-const std::vector<Keyframe>& FunnelController::layer(int experience) const {
-  const std::size_t l = layer_of(experience);
-  return l == 0 ? route_->keyframes : experiences_[l - 1];
+  lateral_reference_.reserve(kf.size());
+  for (std::size_t i = 0; i < kf.size(); ++i)
+    lateral_reference_.push_back(completed_scene(*route_, static_cast<int>(i), config_.lateral_reference_keyframes,
+                                                 deg_to_rad(config_.lateral_reference_max_turn_deg)));
 }
 
 bool FunnelController::faces_alike(const Keyframe& keyframe, std::optional<double> heading_rad) const {
@@ -119,13 +103,7 @@ bool FunnelController::faces_alike(const Keyframe& keyframe, std::optional<doubl
 double FunnelController::image_theta(const Scene& current, KeyframeIndex i, int* matched_objects,
                                      std::vector<ObjectContribution>* explanation,
                                      std::optional<double> heading_rad) const {
-  return layer_theta(route_->keyframes, current, i, matched_objects, explanation, heading_rad);
-}
-
-double FunnelController::layer_theta(const std::vector<Keyframe>& layer, const Scene& current, KeyframeIndex i,
-                                     int* matched_objects, std::vector<ObjectContribution>* explanation,
-                                     std::optional<double> heading_rad) const {
-  const Keyframe& keyframe = layer.at(static_cast<std::size_t>(i.value));
+  const Keyframe& keyframe = route_->at(i);
   const double turn = heading_rad && keyframe.heading_rad ? heading_turn(*keyframe.heading_rad, *heading_rad) : 0.0;
   if (!config_.pair_turned || turn == 0.0)
     return scene_theta(current, current, keyframe.scene, *route_, config_, similarity_, i.value, matched_objects,
@@ -144,22 +122,21 @@ double FunnelController::virtual_theta(KeyframeIndex matched) const {
   return (virtual_prefix_[static_cast<std::size_t>(b)] - virtual_prefix_[static_cast<std::size_t>(a)]) / steps;
 }
 
-ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matched, const VehicleState& vehicle,
-                                        int experience) const {
-  const std::vector<Keyframe>& seen = layer(experience);
+ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matched,
+                                        const VehicleState& vehicle) const {
   ControlOutput out;
   out.localized = true;
   const int n = static_cast<int>(route_->size());
   double sum = 0, vertical = 0;
   int vertical_count = 0;
   for (int i = matched.value; i < std::min(n, matched.value + config_.compare_window); ++i) {
-    if (i != matched.value && !faces_alike(seen[static_cast<std::size_t>(i)], vehicle.heading_rad)) continue;
+    if (i != matched.value && !faces_alike(route_->at(KeyframeIndex{i}), vehicle.heading_rad)) continue;
     int m = 0;
     auto* explain = i == matched.value ? &out.explanation : nullptr;
     // The matched keyframe was taught facing about as the drone faces now: paired as seen, so the
     // compass's few degrees between the two flights do not move its pairs.
     const auto heading = i == matched.value ? std::nullopt : vehicle.heading_rad;
-    const double t = layer_theta(seen, current, KeyframeIndex{i}, &m, explain, heading);
+    const double t = image_theta(current, KeyframeIndex{i}, &m, explain, heading);
     if (m == 0) continue;
     sum += t;
     ++out.funnel_keyframes;
@@ -185,7 +162,7 @@ ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matc
     out.command.forward = config_.forward_speed * slow;
     out.command.yaw_rate = yaw;
   }
-  out.lateral = lateral_offset(current, matched, vehicle.heading_rad, experience);
+  out.lateral = lateral_offset(current, matched, vehicle.heading_rad);
   if (config_.lateral_control && out.lateral.valid)
     out.command.lateral =
         std::clamp(config_.lateral_gain * out.lateral.right_m, -config_.max_lateral, config_.max_lateral);
@@ -198,10 +175,10 @@ ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matc
 }
 
 LateralOffset FunnelController::lateral_offset(const Scene& current, KeyframeIndex matched,
-                                               std::optional<double> heading_rad, int experience) const {
-  const Keyframe& keyframe = layer(experience).at(static_cast<std::size_t>(matched.value));
+                                               std::optional<double> heading_rad) const {
+  const Keyframe& keyframe = route_->at(matched);
   if (!heading_rad || !keyframe.heading_rad) return {};  // a turn and a displacement look alike
-  const Scene& reference = lateral_reference_[layer_of(experience)][static_cast<std::size_t>(matched.value)];
+  const Scene& reference = lateral_reference_[static_cast<std::size_t>(matched.value)];
   return estimate_lateral_offset(current, reference, route_->camera, lens_, *heading_rad - *keyframe.heading_rad,
                                  config_.lateral_offset);
 }

@@ -69,26 +69,18 @@ namespace {
 // The last keyframe, its boxes steadied over the last end_reference_keyframes, with the objects
 // the detector missed there but saw in the rest of the end zone (taught a few centimetres
 // earlier): one object, moved or turned, then cannot end a route.
-Scene end_scene(const std::vector<Keyframe>& keyframes, const Config& config) {
-  const int n = static_cast<int>(keyframes.size());
+Scene end_scene(const Route& route, const Config& config) {
+  if (route.keyframes.empty()) throw std::invalid_argument("cannot repeat a route with no keyframes");
+  const int n = static_cast<int>(route.size());
   auto before = [&](int count) {
     std::vector<const Scene*> scenes;
     for (int i = n - 2; i >= std::max(0, n - count); --i)
-      scenes.push_back(&keyframes[static_cast<std::size_t>(i)].scene);
+      scenes.push_back(&route.keyframes[static_cast<std::size_t>(i)].scene);
     return scenes;
   };
-  const Scene& last = keyframes.back().scene;
+  const Scene& last = route.keyframes.back().scene;
   return merge_scenes(median_boxes(last, before(config.mission.end_reference_keyframes)),
                       before(config.mission.end_keyframes));
-}
-
-// The teach's end scene, then each experience's.
-std::vector<Scene> end_scenes(const Route& route, const Config& config) {
-  if (route.keyframes.empty()) throw std::invalid_argument("cannot repeat a route with no keyframes");
-  std::vector<Scene> out{end_scene(route.keyframes, config)};
-  for (std::size_t e = 0; e < route.experiences.size(); ++e)
-    out.push_back(end_scene(experience_keyframes(route, static_cast<int>(e)), config));
-  return out;
 }
 
 }  // namespace
@@ -97,7 +89,7 @@ Repeater::Repeater(std::shared_ptr<const Route> route, const Config& config)
     : route_(std::move(route)),
       config_(config),
       blind_(blind_stretches(*route_, config.mission)),
-      end_scenes_(end_scenes(*route_, config)),
+      end_scene_(end_scene(*route_, config)),
       matcher_(route_, config.matcher, config.similarity),
       controller_(route_, config.controller, config.similarity, config.lens),
       flicker_(config.flicker),
@@ -128,9 +120,7 @@ void Repeater::measure_end_size(const MatchResult& match, const Scene& scene, co
   std::optional<ViewHeights> heights;
   const auto& taught_m = route_->keyframes.back().altitude_m;
   if (vehicle.altitude_m && taught_m) heights = ViewHeights{config_.lens, *vehicle.altitude_m, *taught_m};
-  const auto layer = static_cast<std::size_t>(match.experience + 1);
-  const Scene& reference = layer < end_scenes_.size() ? end_scenes_[layer] : end_scenes_[0];
-  scale = median_scale_ratio(scene, reference, route_->camera, config_.similarity,
+  scale = median_scale_ratio(scene, end_scene_, route_->camera, config_.similarity,
                              config_.controller.lateral_offset.border_px, heights,
                              mission.end_scale_position_fraction * route_->camera.width_px);
   // A view that shows none of the end's objects says nothing of their size: a real network
@@ -284,7 +274,6 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
     const bool end = end_confirmed(m) && facing_as_taught(m.index, vehicle.heading_rad) && !beside_the_path();
     if (m.localized) {
       keyframe_ = m.index;
-      experience_ = m.experience;
       last_localized_s_ = t_s;
       if (state_ == MissionState::relocalizing) {
         state_ = MissionState::repeating;
@@ -314,8 +303,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
   track_search_drift(t_s, vehicle, localized);
   step.localized = localized;
   step.keyframe = keyframe_;
-  step.control =
-      localized ? controller_.control(steady, *keyframe_, vehicle, experience_) : search_control(t_s, vehicle);
+  step.control = localized ? controller_.control(steady, *keyframe_, vehicle) : search_control(t_s, vehicle);
   last_lateral_ = step.control.lateral;
   step.command = step.control.command;
   // Near the end with its objects at their taught size: stay there while it confirms.

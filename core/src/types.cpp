@@ -25,12 +25,4 @@ bool clear_y(const Box& b, CameraSize camera, double border_px) {
   return b.y1 > border_px && b.y2 < camera.height_px - border_px && b.height() > 0;
 }
 
-std::vector<Keyframe> experience_keyframes(const Route& route, int experience) {
-  if (experience < 0 || static_cast<std::size_t>(experience) >= route.experiences.size()) return route.keyframes;
-  std::vector<Keyframe> out = route.experiences[static_cast<std::size_t>(experience)].keyframes;
-  for (std::size_t k = 0; k < out.size() && k < route.keyframes.size(); ++k)
-    if (out[k].scene.objects.empty()) out[k] = route.keyframes[k];
-  return out;
-}
-
 }  // namespace semvtr

@@ -265,28 +265,3 @@ TEST_CASE("a heading gate lets through headings within its limit, either way rou
   CHECK(faces_within(std::nullopt, 90 * deg, 45.0));  // unknown: no gate
   CHECK(faces_within(0.0, std::numbers::pi, 0.0));    // limit 0: off
 }
-
-TEST_CASE("the funnel lane steers by the experience that matched, the teach's where it saw nothing", "[funnel]") {
-  // Taught at u = 700; since then the chair moved to u = 800, and the experience saw it there
-  // (but for keyframe 0, where it saw nothing). The drone on its path sees it at 800.
-  Route route = *still_route(700);
-  Experience moved;
-  moved.keyframes = route.keyframes;
-  for (Keyframe& k : moved.keyframes) k.scene = Scene{{obj(800)}};
-  moved.keyframes[0].scene = Scene{};
-  route.experiences.push_back(moved);
-  FunnelController fc(std::make_shared<const Route>(route), cfg(), SimilarityConfig{}, CameraLens{});
-  const Scene now{{obj(800)}};
-  // The teach: the chair right of where it was taught, a turn right (as without experiences).
-  const ControlOutput by_teach = fc.control(now, KeyframeIndex{5});
-  CHECK(by_teach.theta_funnel > 0);
-  // The experience: where it saw the chair, so no turn; forward (decoupled).
-  const ControlOutput by_experience = fc.control(now, KeyframeIndex{5}, {}, 0);
-  CHECK(by_experience.theta_funnel == 0.0);
-  CHECK(by_experience.command.yaw_rate == 0.0);
-  CHECK(by_experience.command.forward > 0);
-  // At keyframe 0 the window reads the teach's keyframe 0, then the experience's 1-29: one
-  // keyframe of 30 turns (theta_funnel the mean over the keyframes that matched).
-  const ControlOutput at_start = fc.control(now, KeyframeIndex{0}, {}, 0);
-  CHECK(at_start.theta_funnel == Approx(fc.control(now, KeyframeIndex{0}).theta_funnel / 30.0));
-}

@@ -336,36 +336,6 @@ TEST_CASE("matched short of the end with its objects at their taught size, the d
   CHECK(forward_at_30(50) == 0.0);  // within 50 keyframes of the end
 }
 
-TEST_CASE("the end's size is read from the experience that matched, when its objects moved since the teach",
-          "[mission]") {
-  // Since the teach the tv was moved away: the experience saw it at 3/4 of its taught size all
-  // along. The repeat sees what the experience saw.
-  const Route teach = landmarks_and_a_growing_tv();
-  Route route = teach;
-  Experience moved;
-  moved.id = "tv-moved";
-  for (Keyframe k : teach.keyframes) {
-    k.scene.objects[1].box = k.scene.objects[1].box.scaled(0.75f);
-    moved.keyframes.push_back(k);
-  }
-  route.experiences.push_back(moved);
-  const auto repeat = [&](const Route& r) {
-    Mission m(fast_config());
-    m.start_repeat(std::make_shared<const Route>(r));
-    int f = 0;
-    for (int i = 30; i < 60; ++i, ++f) m.observe(f * 0.2, moved.keyframes[static_cast<std::size_t>(i)].scene.objects);
-    for (int k = 0; k < 10 && m.state() != MissionState::finished; ++k, ++f)
-      m.observe(f * 0.2, moved.keyframes.back().scene.objects);
-    return m;
-  };
-  // The teach alone: the tv at 3/4 of the end's taught size (< end_min_scale 0.95), never there.
-  CHECK(repeat(teach).state() == MissionState::repeating);
-  const Mission kept = repeat(route);
-  CHECK(kept.state() == MissionState::finished);
-  REQUIRE(kept.repeater()->matcher().last());
-  CHECK(kept.repeater()->matcher().last()->experience == 0);
-}
-
 TEST_CASE("one jittered box in the last keyframe does not end the route short of the end", "[mission]") {
   // Sixty keyframes, each its own centred landmark, and a tv ahead growing keyframe by keyframe
   // (half size 20 + i px), but the last keyframe's tv box came out at half 60 instead of 79.

@@ -5,8 +5,8 @@
 // the matcher placed there (the middle one in time when it placed several), so the experience
 // is what the place looked like on that repeat, keyframe by keyframe. The sequence matcher then
 // scores each keyframe by its best scene of the teach and the route's experiences
-// (Route::experiences; MatchResult::experience says whose); the funnel lane, the lateral offset
-// and the end's size reference then read that experience's scenes (experience_keyframes, types.hpp).
+// (Route::experiences; MatchResult::experience says whose). The funnel lane still reads the
+// taught keyframes only.
 
 #include <cstddef>
 #include <cstdint>

@@ -58,12 +58,8 @@ class FunnelController {
 
   // The command for the current (filtered) scene, localized at keyframe `matched`. With the
   // vehicle's heading (and the keyframe's), the lateral offset needs no depth spread; with its
-  // altitude (and the keyframe's), the taught altitude is held. `experience`: the route's
-  // experience that matched (MatchResult::experience, -1 the teach): the funnel lane and the
-  // lateral offset read its scenes, the teach's where it saw nothing (experience_keyframes);
-  // the virtual lane and the altitude stay the teach's.
-  ControlOutput control(const Scene& current, KeyframeIndex matched, const VehicleState& vehicle = {},
-                        int experience = -1) const;
+  // altitude (and the keyframe's), the taught altitude is held.
+  ControlOutput control(const Scene& current, KeyframeIndex matched, const VehicleState& vehicle = {}) const;
   // Not localized: rotate on the spot, never fly forward blind.
   ControlOutput search() const;
 
@@ -79,24 +75,15 @@ class FunnelController {
  private:
   // Whether `keyframe` was taught facing within the compare window's heading limit of the camera.
   bool faces_alike(const Keyframe& keyframe, std::optional<double> heading_rad) const;
-  // image_theta against keyframe i of one layer's keyframes (the teach's or an experience's).
-  double layer_theta(const std::vector<Keyframe>& layer, const Scene& current, KeyframeIndex i, int* matched_objects,
-                     std::vector<ObjectContribution>* explanation, std::optional<double> heading_rad) const;
-  LateralOffset lateral_offset(const Scene& current, KeyframeIndex matched, std::optional<double> heading_rad,
-                               int experience) const;
-  // The teach's keyframes for -1 (or an unknown experience), else experience e's, filled.
-  const std::vector<Keyframe>& layer(int experience) const;
-  std::size_t layer_of(int experience) const;  // 0 the teach, e + 1 experience e
+  LateralOffset lateral_offset(const Scene& current, KeyframeIndex matched, std::optional<double> heading_rad) const;
 
   std::shared_ptr<const Route> route_;
   ControllerConfig config_;
   SimilarityConfig similarity_;
   CameraLens lens_;
-  std::vector<double> virtual_prefix_;  // prefix sums of theta_image(kf_i, kf_i+1)
-  std::vector<int> virtual_count_;      // prefix counts of steps that had matches
-  // [0] the teach's, [e + 1] experience e's: per keyframe, it completed by its neighbours
-  std::vector<std::vector<Scene>> lateral_reference_;
-  std::vector<std::vector<Keyframe>> experiences_;  // each experience_keyframes()
+  std::vector<double> virtual_prefix_;    // prefix sums of theta_image(kf_i, kf_i+1)
+  std::vector<int> virtual_count_;        // prefix counts of steps that had matches
+  std::vector<Scene> lateral_reference_;  // per keyframe: it completed by its neighbours
 };
 
 }  // namespace semvtr

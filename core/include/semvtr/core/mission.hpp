@@ -96,9 +96,7 @@ class Repeater {
   std::shared_ptr<const Route> route_;
   Config config_;
   std::vector<BlindStretch> blind_;  // where the teach saw too little
-  // The last keyframe completed by the end zone's others, the end's size reference: [0] the
-  // teach's, [e + 1] experience e's (experience_keyframes), read as the match names it.
-  std::vector<Scene> end_scenes_;
+  Scene end_scene_;                  // the last keyframe completed by the end zone's others: the end's size reference
   SequenceMatcher matcher_;
   FunnelController controller_;
   FlickerFilter flicker_;
@@ -109,7 +107,6 @@ class Repeater {
   std::optional<double> track_start_s_;  // when the repeat last relocalized (its track began)
   WorldVelocity moved_;                  // metres moved since the search began (own velocity, integrated)
   std::optional<KeyframeIndex> keyframe_;
-  int experience_ = -1;  // the experience of the last localized match (-1 the teach): the funnel lane reads it
   int end_streak_ = 0;
   std::uint32_t scale_seen_ = 0;  // newest in bit 0: measuring observations near the end at its taught size
   bool at_end_size_ = false;      // the last observation was one of them

@@ -133,10 +133,6 @@ struct Route {
   const Keyframe& at(KeyframeIndex i) const { return keyframes.at(static_cast<std::size_t>(i.value)); }
 };
 
-// Experience e of the route (an index into Route::experiences) keyframe by keyframe, the
-// teach's keyframe where it saw nothing; the teach's keyframes for -1 or an unknown index.
-std::vector<Keyframe> experience_keyframes(const Route& route, int experience);
-
 // Like the Bebop's PCMD: fractions -1..1 of the vehicle's maximum forward / lateral (left
 // positive) / vertical (up positive) speed and yaw rate (counter-clockwise positive).
 struct VelocityCommand {
