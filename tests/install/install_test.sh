@@ -51,7 +51,10 @@ url=$(sed -n 's/.*operator: \(http[^ ]*\).*/\1/p' "$tmp/serve.log")
 [[ -n $url ]] || { cat "$tmp/serve.log"; fail "semvtr serve printed no URL"; }
 base=${url%%/?token=*} token=${url##*token=}
 [[ $base == http://127.0.0.1:* ]] || fail "not on loopback: $base"
-curl -sf "$base/" | grep -q "<title>" || fail "GET / is not the console"
+# Into a file first: `curl | grep -q` fails under pipefail whenever grep exits before curl has
+# written the rest of the page (curl then gets EPIPE).
+curl -sf "$base/" -o "$tmp/index.html" || fail "GET / failed"
+grep -q "<title>" "$tmp/index.html" || fail "GET / is not the console"
 status=$(curl -sf -H "Authorization: Bearer $token" "$base/api/status") || fail "GET /api/status"
 grep -q '"state"' <<<"$status" || fail "/api/status has no state: $status"
 kill -TERM "$server"
