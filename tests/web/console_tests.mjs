@@ -292,9 +292,11 @@ export function defineTests(h, { mock }) {
     assert(listed.length >= 2, `flights listed: ${JSON.stringify(listed)}`);  // the teach and the repeat before
     const done = listed.find((f) => !f.recording);
     await page.click(`#flights-body tr[data-flight="${done.id}"] button:has-text("open")`);
-    await waitFor('the flight summary', async () => /relocalized at/.test(await page.textContent('#fd-info')));
+    // The summary names the flight's replay command: until it does, #fd-info may still hold the
+    // flight an earlier case opened.
+    await waitFor('the flight summary', async () => (await page.textContent('#fd-info')).includes(`semvtr replay ${done.id}`));
+    assert(/relocalized at/.test(await page.textContent('#fd-info')), `no relocalization: ${await page.textContent('#fd-info')}`);
     assert((await page.textContent('#fd-title')).includes(done.outcome), `title: ${await page.textContent('#fd-title')}`);
-    assert((await page.textContent('#fd-info')).includes(`semvtr replay ${done.id}`), 'no replay command');
     const accept = (d) => { if (/Delete the flight/.test(d.message())) d.accept(); };
     page.on('dialog', accept);
     try {
