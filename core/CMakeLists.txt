@@ -17,6 +17,7 @@ add_library(semvtr_core
   src/lateral_offset.cpp
   src/funnel_controller.cpp
   src/odometer.cpp
+  src/compass_bias.cpp
   src/mission.cpp
   src/route_audit.cpp
   src/change_report.cpp

@@ -157,6 +157,9 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("search_hold_gain", c.search_hold_gain);
   f("search_hold_position_gain", c.search_hold_position_gain);
   f("odometer_turn_m_per_rad", c.odometer_turn_m_per_rad, Range::at_least(0));
+  f("compass_bias_max_deg", c.compass_bias.max_deg, Range::within(0, 45));
+  f("compass_bias_min_weight_m2", c.compass_bias.min_weight_m2, Range::at_least(0));
+  f("compass_bias_memory_m2", c.compass_bias.memory_weight_m2, Range::above(0));
 }
 template <class Fn> void visit_sections(Config& c, Fn&& f) {
   f("lens", c.lens);
@@ -264,6 +267,7 @@ Config paper_profile() {
   c.mission.end_max_lateral_m = 0.0;
   c.mission.max_heading_difference_deg = 0.0;
   c.mission.recover_s = 0.0;
+  c.mission.compass_bias.max_deg = 0.0;
   return c;
 }
 

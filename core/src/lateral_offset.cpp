@@ -40,7 +40,13 @@ std::optional<std::pair<Placed, Placed>> place_pair(const Detection& now, const 
 struct Candidate {
   double right = 0;
   double depth = 0;  // the object's distance from the camera now
+  double lever = 0;  // metres the answer moves per radian the heading change is off
   int now = -1, taught = -1;
+};
+
+// The slope of the answers against their levers (least squares) and the levers' spread.
+struct Slope {
+  double value = 0, weight = 0;
 };
 
 // The most candidates of [begin, end) that pair objects one to one (augmenting paths: a view
@@ -64,16 +70,28 @@ class OneToOneGroup {
   // displaces an object's answer in proportion to its distance (closer than 0.5 m counts as 0.5 m).
   double weighted_mean() const {
     double sw = 0, swa = 0;
-    for (int k : owner_)
-      if (k >= 0) {
-        const auto& cand = c_[static_cast<std::size_t>(k)];
-        const double w = 1.0 / std::max(0.25, cand.depth * cand.depth);
-        sw += w, swa += w * cand.right;
-      }
+    for_members([&](const Candidate& cand) {
+      const double w = 1.0 / std::max(0.25, cand.depth * cand.depth);
+      sw += w, swa += w * cand.right;
+    });
     return sw > 0 ? swa / sw : 0.0;
+  }
+  Slope lever_slope() const {
+    double n = 0, sl = 0, sa = 0;
+    for_members([&](const Candidate& m) { n += 1, sl += m.lever, sa += m.right; });
+    if (n < 2) return {};
+    double sll = 0, sla = 0;
+    for_members([&](const Candidate& m) {
+      sll += (m.lever - sl / n) * (m.lever - sl / n), sla += (m.lever - sl / n) * (m.right - sa / n);
+    });
+    return sll > 1e-9 ? Slope{sla / sll, sll} : Slope{};
   }
 
  private:
+  template <class Fn> void for_members(Fn&& fn) const {
+    for (int k : owner_)
+      if (k >= 0) fn(c_[static_cast<std::size_t>(k)]);
+  }
   bool augment(int now) {
     for (std::size_t k = begin_; k < end_; ++k) {
       const auto t = static_cast<std::size_t>(c_[k].taught);
@@ -114,8 +132,8 @@ LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, Cam
       if (!both) continue;
       const auto& [n, t] = *both;
       // The current camera, turned by the heading change, sits at taught - R * now.
-      candidates.push_back({t.right - (c * n.right - s * n.ahead), std::hypot(n.right, n.ahead), static_cast<int>(i),
-                            static_cast<int>(j)});
+      candidates.push_back({t.right - (c * n.right - s * n.ahead), std::hypot(n.right, n.ahead),
+                            s * n.right + c * n.ahead, static_cast<int>(i), static_cast<int>(j)});
       placed[i] = true;
     }
   out.objects = static_cast<int>(std::count(placed.begin(), placed.end(), true));
@@ -127,12 +145,13 @@ LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, Cam
     std::size_t begin, end;
     int size;
     double mean;
+    Slope slope;
   };
   std::vector<Run> runs;
   for (std::size_t b = 0, e = 0; b < candidates.size(); ++b) {
     while (e < candidates.size() && candidates[e].right - candidates[b].right <= config.agreement_m) ++e;
     const OneToOneGroup group(candidates, b, e, taught.objects.size());
-    runs.push_back({b, e, group.size(), group.weighted_mean()});
+    runs.push_back({b, e, group.size(), group.weighted_mean(), group.lever_slope()});
   }
   if (runs.empty()) return out;
   const Run best =
@@ -148,6 +167,8 @@ LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, Cam
   if ((best.size < config.min_agreeing && !lone) || tie) return out;
   out.valid = true;
   out.right_m = best.mean;
+  out.heading_error_rad = best.slope.value;
+  out.heading_error_weight_m2 = best.slope.weight;
   return out;
 }
 

@@ -94,7 +94,8 @@ Repeater::Repeater(std::shared_ptr<const Route> route, const Config& config)
       controller_(route_, config.controller, config.similarity, config.lens),
       flicker_(config.flicker),
       labels_(config.labels),
-      odometer_(config.mission.odometer_turn_m_per_rad) {}
+      odometer_(config.mission.odometer_turn_m_per_rad),
+      compass_(config.mission.compass_bias) {}
 
 double Repeater::progress() const {
   if (!keyframe_ || route_->size() < 2) return state_ == MissionState::finished ? 1.0 : 0.0;
@@ -249,14 +250,18 @@ RepeatStep Repeater::finish(RepeatStep step, std::string event) {
   return step;
 }
 
-RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detections, const VehicleState& vehicle) {
+RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detections, const VehicleState& reported) {
+  // Everything but the odometer reads the heading in the teach's compass (the bias as learnt so
+  // far changes, and the odometer would count each change as a turn).
+  VehicleState vehicle = reported;
+  vehicle.heading_rad = compass_.correct(reported.heading_rad);
   RepeatStep step;
   step.scene = labels_.update(filter_detections(detections, config_.filter));
   // The funnel lane reads every frame: one object missed there pairs the others differently and
   // the yaw swings, so it gets the objects that stay.
   const Scene steady = flicker_.update(step.scene);
   if (!start_s_) start_s_ = t_s;
-  odometer_.advance(t_s, vehicle);
+  odometer_.advance(t_s, reported);
   if (state_ == MissionState::finished || state_ == MissionState::aborted) {
     step.state = state_;
     step.keyframe = keyframe_;
@@ -305,6 +310,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
   step.keyframe = keyframe_;
   step.control = localized ? controller_.control(steady, *keyframe_, vehicle) : search_control(t_s, vehicle);
   last_lateral_ = step.control.lateral;
+  if (localized) compass_.add(step.control.lateral);
   step.command = step.control.command;
   // Near the end with its objects at their taught size: stay there while it confirms.
   if (localized && at_end_size_ && config_.mission.end_hold) step.command.forward = 0.0;

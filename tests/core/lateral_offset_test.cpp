@@ -133,3 +133,21 @@ TEST_CASE("lateral offset: agreeing answers are weighted by inverse squared dept
   REQUIRE(est.valid);
   CHECK(est.right_m == Approx((0.2 * chair + 0.4 * tv) / (chair + tv)).margin(1e-3));  // 0.240, not the mean 0.3
 }
+
+TEST_CASE("a heading change off by a few degrees shows as the answers' slope against depth", "[lateral]") {
+  const test::Pinhole cam;
+  LateralOffsetConfig config;
+  const double turn = deg_to_rad(4), off = deg_to_rad(2.5);
+  const auto views = view(cam, 0.2, 0.3, turn);
+  // Told the exact change the answers agree at every depth: no slope, and the depths' spread
+  // as weight (objects 1.7-5.7 m ahead of the camera: about 8.75 m^2).
+  const auto exact = estimate(views, cam, -turn, config);
+  REQUIRE(exact.valid);
+  CHECK(exact.heading_error_rad == Approx(0.0).margin(1e-3));
+  CHECK(exact.heading_error_weight_m2 == Approx(8.75).margin(0.6));
+  // Told a change 2.5 degrees too far counter-clockwise, each answer moves by 2.5 degrees times
+  // its depth; the slope says by how much.
+  const auto biased = estimate(views, cam, -turn + off, config);
+  REQUIRE(biased.valid);
+  CHECK(biased.heading_error_rad == Approx(off).margin(0.003));
+}

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "pinhole.hpp"
+#include "semvtr/core/angles.hpp"
 #include "semvtr/core/mission.hpp"
 #include "synthetic.hpp"
 
@@ -150,7 +151,8 @@ TEST_CASE("lost on the way, the drone first faces where the route went on, then 
   Route route = corridor.teach(200);
   for (std::size_t i = 0; i < route.keyframes.size(); ++i)
     route.keyframes[i].heading_rad = i < 100 ? 0.0 : std::numbers::pi / 2;
-  Config c = fast_config();  // grace 1 s, recovery 6 s, 10 keyframes ahead, gain 0.6
+  Config c = fast_config();            // grace 1 s, recovery 6 s, 10 keyframes ahead, gain 0.6
+  c.mission.compass_bias.max_deg = 0;  // the corridor's boxes are no camera's view: no compass evidence
   Mission m(c);
   m.start_repeat(std::make_shared<const Route>(std::move(route)));
   std::mt19937_64 rng(1);
@@ -357,23 +359,44 @@ TEST_CASE("one jittered box in the last keyframe does not end the route short of
   CHECK(state_after(5, 78) == MissionState::finished);   // at the end it finishes
 }
 
-TEST_CASE("the end does not count while the view puts the drone beside the path", "[mission]") {
-  // Sixty keyframes facing one way, each with its own landmark 1 m beyond two chairs 0.4 m either
-  // side of the path, all nearer keyframe by keyframe. At the end they are seen from 0.6 m to the
-  // right: their size is as taught, but the lateral offset is 0.6 m.
-  const test::Pinhole cam;
-  const auto chair = [&](double x, double z) { return Detection{56, "chair", cam.project(x, z, 56), 0.9f}; };
-  const auto view = [&](int i, double right_m) {
+namespace {
+
+// Sixty keyframes facing one way, each with its own landmark 1 m beyond two chairs 0.4 m either
+// side of the path, all nearer keyframe by keyframe; view(i, right_m) is keyframe i's view from
+// right_m to the right of it; with far_tv, a tv 2 m beyond the chairs too.
+struct ChairsAhead {
+  test::Pinhole cam;
+  bool far_tv = false;
+  Route route;
+  explicit ChairsAhead(bool with_far_tv = false) : far_tv(with_far_tv) {
+    route.camera = cam.size();
+    for (int i = 0; i < 60; ++i) route.keyframes.push_back(test::keyframe(Scene{view(i, 0.0)}, i * 0.2, 0.0));
+  }
+  Detection chair(double x, double z) const { return Detection{56, "chair", cam.project(x, z, 56), 0.9f}; }
+  std::vector<Detection> view(int i, double right_m) const {
     const double z = 2.0 + 0.05 * (59 - i);
     const int cls = 24 + i % 30;
-    return std::vector<Detection>{
+    std::vector<Detection> seen{
         {cls, "", cam.project(-right_m, z + 1, cls), 0.9f}, chair(-0.4 - right_m, z), chair(0.4 - right_m, z)};
-  };
-  Route route;
-  route.camera = cam.size();
-  for (int i = 0; i < 60; ++i) route.keyframes.push_back(test::keyframe(Scene{view(i, 0.0)}, i * 0.2, 0.0));
-  Config c = fast_config();
-  c.lens = cam.lens();
+    if (far_tv) seen.push_back({62, "tv", cam.project(0.3 - right_m, z + 2, 62), 0.9f});
+    return seen;
+  }
+  Config config() const {
+    Config c = fast_config();
+    c.lens = cam.lens();
+    return c;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("the end does not count while the view puts the drone beside the path", "[mission]") {
+  // At the end the chairs are seen from 0.6 m to the right: their size is as taught, but the
+  // lateral offset is 0.6 m.
+  const ChairsAhead chairs;
+  const auto& route = chairs.route;
+  const auto view = [&](int i, double right_m) { return chairs.view(i, right_m); };
+  Config c = chairs.config();
   VehicleState vehicle;
   vehicle.heading_rad = 0.0;
   const auto end_from = [&](double right_m) {
@@ -475,4 +498,29 @@ TEST_CASE("just relocalized next to a blind stretch, a repeat searches as anywhe
   Config c = fast_config();  // the track must be 3 s old; this one is under 2 s
   c.mission.bridge_factor = 1.5;
   CHECK(repeated_blind_for(c, 88) <= 3.4);
+}
+
+TEST_CASE("a compass that disagrees with the teach's is learnt from the views, not flown as an offset", "[mission]") {
+  // Flown on the taught path facing as taught, but the compass reads 3 degrees to the left: each
+  // object's lateral answer is off by 3 degrees times its depth (chairs 2 m, the tv 4 m away).
+  const ChairsAhead chairs(true);
+  VehicleState vehicle;
+  vehicle.heading_rad = deg_to_rad(3.0);
+  const auto lateral_at_the_end = [&](Config c) {
+    c.mission.compass_bias.min_weight_m2 = 5.0;  // four views' worth of depth spread
+    Mission m(c);
+    m.start_repeat(std::make_shared<const Route>(chairs.route));
+    Mission::Step step;
+    for (int i = 40, f = 0; i < 58; ++i, ++f) step = m.observe(f * 0.2, chairs.view(i, 0.0), vehicle);
+    REQUIRE(m.state() == MissionState::repeating);
+    REQUIRE(step.repeat);
+    REQUIRE(step.repeat->control.lateral.valid);
+    return step.repeat->control.lateral.right_m;
+  };
+  Config learning = chairs.config();
+  CHECK(lateral_at_the_end(learning) == Approx(0.0).margin(0.01));
+  Config off = chairs.config();
+  off.mission.compass_bias.max_deg = 0;
+  // Off: the inverse-squared-depth mean of the answers, 3 degrees times about 2.5 m.
+  CHECK(lateral_at_the_end(off) == Approx(0.13).margin(0.015));
 }

@@ -11,6 +11,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "semvtr/core/camera_geometry.hpp"
+#include "semvtr/core/compass_bias.hpp"
 #include "semvtr/core/lateral_offset.hpp"
 
 namespace semvtr {
@@ -175,6 +176,9 @@ struct MissionConfig {
   double search_hold_gain = 1.0;
   double search_hold_position_gain = 3.0;  // ... and m/s per metre moved since the search began
   double odometer_turn_m_per_rad = 0.5;    // ours: metres of path a radian of turn counts as (odometer.hpp)
+  // ours: the compass's bias against the teach's, learnt from the lateral estimates and taken off
+  // the vehicle's heading (compass_bias.hpp)
+  CompassBiasConfig compass_bias;
 };
 
 // One section per component; the matcher and the controller know theirs by a nested name too

@@ -31,6 +31,11 @@ struct LateralOffset {
   bool valid = false;  // false: no consensus of at least min_agreeing objects
   double right_m = 0;  // the camera's displacement to the right of the keyframe's, metres
   int objects = 0;     // objects that could be placed
+  // The consensus' answers against each object's lever (about its depth): a heading change off
+  // by e radians moves an answer by e times its lever, so the fitted slope is e (counter-clockwise
+  // positive); its weight is the levers' spread, the sum of (lever - mean)^2 in m^2 (0: no spread).
+  double heading_error_rad = 0;
+  double heading_error_weight_m2 = 0;
 };
 
 // Every object of the current view may be any object of its class in the keyframe: each such

@@ -102,6 +102,7 @@ class Repeater {
   FlickerFilter flicker_;
   LabelVote labels_;
   Odometer odometer_;
+  CompassBias compass_;  // the heading's bias against the teach's, learnt from the lateral estimates
   MissionState state_ = MissionState::relocalizing;
   std::optional<double> start_s_, last_observation_s_, last_localized_s_, last_frame_s_;
   std::optional<double> track_start_s_;  // when the repeat last relocalized (its track began)
