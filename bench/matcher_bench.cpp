@@ -111,12 +111,13 @@ std::shared_ptr<const Route> with_experiences(const Fixture& f, int count) {
 }
 
 // The experiences' cost as the matcher reads them: Args(experiences, experiences_followed; 0
-// every experience everywhere). Each iteration relocalizes untimed on 20 observations, then
+// every experience everywhere, experience_probe_every). Each iteration relocalizes untimed on 20 observations, then
 // times the 44 local updates after them; "update" is the time of one.
 void BM_ExperiencesFollowed(benchmark::State& state) {
   const Fixture& f = fixture(290);
   MatcherConfig m;
   m.experiences_followed = static_cast<int>(state.range(1));
+  m.experience_probe_every = static_cast<int>(state.range(2));
   SequenceMatcher matcher(with_experiences(f, static_cast<int>(state.range(0))), m, SimilarityConfig{});
   constexpr std::size_t kStart = 20;
   for (auto _ : state) {
@@ -172,10 +173,12 @@ BENCHMARK(BM_Global)->Arg(290)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillis
 BENCHMARK(BM_Local)->Arg(290)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LocalExperiences)->Args({290, 0})->Args({290, 1})->Args({290, 10})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ExperiencesFollowed)
-    ->Args({0, 1})
-    ->Args({1, 1})
-    ->Args({10, 1})
-    ->Args({10, 0})
+    ->Args({0, 1, 1})
+    ->Args({1, 1, 1})
+    ->Args({10, 1, 1})
+    ->Args({10, 1, 4})
+    ->Args({10, 1, 8})
+    ->Args({10, 0, 1})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BruteForce)->Arg(290)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

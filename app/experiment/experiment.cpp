@@ -280,7 +280,12 @@ Result run(const Options& options, const Progress& progress) {
       TrialResult r =
           run_trial(options.repeat_world, result.teach.route, options.config, seed, log.is_open() ? &log : nullptr,
                     detector, flight.get(), experience ? &*experience : nullptr);
-      if (experience) r.experience = experience->experience(), r.experience_wins = experience->wins();
+      if (experience) {
+        const MatcherConfig& m = options.config.matcher;
+        r.experience = experience->experience(result.teach.route, options.config.similarity, m.experience_align_radius,
+                                              m.experience_align_shift);
+        r.experience_wins = experience->wins();
+      }
       if (flight) r.flight = flight->id();
       if (const auto error = flight ? flight->take_error() : std::nullopt) r.flight += " (incomplete: " + *error + ")";
       result.trials[static_cast<std::size_t>(k)] = std::move(r);

@@ -94,6 +94,9 @@ template <class Fn> void visit(MatcherConfig& c, Fn&& f) {
   f("local_collapse", c.local_collapse);
   f("experiences_followed", c.experiences_followed, Range::within(0, 32000).because("0: all everywhere"));
   f("experience_probe_radius", c.experience_probe_radius, Range::within(0, kMaxKeyframes));
+  f("experience_probe_every", c.experience_probe_every, Range::within(1, kMaxObservations));
+  f("experience_align_radius", c.experience_align_radius, Range::within(0, kMaxKeyframes));
+  f("experience_align_shift", c.experience_align_shift);
   f("max_heading_difference_deg", c.max_heading_difference_deg);
   f("relocalization_prior_sigma", c.relocalization_prior_sigma);
   f("prior_odometry", c.prior_odometry);

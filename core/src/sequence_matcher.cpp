@@ -42,6 +42,7 @@ struct SequenceMatcher::Impl {
   std::vector<double> merit;
   std::vector<bool> measured;
   std::size_t next_probe = 0;             // the experience probed next, round the others
+  int since_probe = 0;                    // local observations since the last probe
   detail::ExperienceSelection selection;  // what columns scored now read
   std::vector<float> probe_best;          // scratch: each experience's best cell in the probe
 
@@ -139,7 +140,8 @@ struct SequenceMatcher::Impl {
   }
 
   // Localized on a route with more experiences than are followed: the best merits (the newer on
-  // a tie, unmeasured last) over the whole window, the next of the others near the prior centre.
+  // a tie, unmeasured last) over the whole window, the next of the others near the prior centre
+  // (every experience_probe_every-th time).
   // Else every experience everywhere.
   void select(bool local, const PriorBand& band) {
     const int followed = config.experiences_followed;
@@ -150,16 +152,18 @@ struct SequenceMatcher::Impl {
     const auto value = [&](std::size_t e) { return measured[e] ? merit[e] : -1.0; };
     selection.followed.assign(merit.size(), false);
     selection.probed.assign(merit.size(), false);
+    selection.probe_lo = static_cast<int>(std::floor(band.center)) - config.experience_probe_radius;
+    selection.probe_hi = static_cast<int>(std::ceil(band.center)) + config.experience_probe_radius + 1;
     for (int j = 0; j < followed; ++j) {
       std::size_t best = merit.size();
       for (std::size_t e = merit.size(); e-- > 0;)
         if (!selection.followed[e] && (best == merit.size() || value(e) > value(best))) best = e;
       selection.followed[best] = true;
     }
+    if (++since_probe < config.experience_probe_every) return;  // no other this time: the followed are rated
+    since_probe = 0;
     while (selection.followed[next_probe % merit.size()]) ++next_probe;
     selection.probed[next_probe++ % merit.size()] = true;
-    selection.probe_lo = static_cast<int>(std::floor(band.center)) - config.experience_probe_radius;
-    selection.probe_hi = static_cast<int>(std::ceil(band.center)) + config.experience_probe_radius + 1;
   }
 
   // Each experience scored near the prior centre (probe_best >= 0) updates its merit.
@@ -277,6 +281,7 @@ void SequenceMatcher::reset() {
   impl_->last.reset();
   impl_->misses = 0;
   impl_->last_index = 0;
+  impl_->since_probe = 0;
   impl_->odometer_m.reset();
   std::fill(impl_->measured.begin(), impl_->measured.end(), false);
 }

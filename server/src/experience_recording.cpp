@@ -19,6 +19,13 @@ void MissionRunner::end_experience_locked() {
   ExperienceRecorder recorder = std::move(*experience_);
   experience_.reset();
   const std::string& id = route_->id;
+  const Repeater* repeat = mission_.repeater();
+  const auto experience = [&] {
+    if (!repeat) return recorder.experience();
+    const MatcherConfig& m = repeat->config().matcher;
+    return recorder.experience(repeat->route(), repeat->config().similarity, m.experience_align_radius,
+                               m.experience_align_shift);
+  };
   try {
     if (!experience_ids_.empty()) {
       std::vector<std::pair<std::string, std::int64_t>> wins;
@@ -29,9 +36,9 @@ void MissionRunner::end_experience_locked() {
       for (const std::string& gone : store_.prune_experiences(id))
         log("info", "pruned experience " + gone + " of route " + id + " (never matched best, or the oldest past 10)");
     }
-    if (mission_.state() == MissionState::finished && !keep_experience_) finished_experience_ = recorder.experience();
+    if (mission_.state() == MissionState::finished && !keep_experience_) finished_experience_ = experience();
     if (keep_experience_ && mission_.state() == MissionState::finished) {
-      const ExperienceInfo kept = store_.keep_experience(id, recorder.experience(), experience_conditions());
+      const ExperienceInfo kept = store_.keep_experience(id, experience(), experience_conditions());
       log("info", "kept the repeat as experience " + kept.id + " of route " + id + " (" +
                       std::to_string(kept.matched_keyframes) + " of " + std::to_string(kept.keyframe_count) +
                       " keyframes matched)");

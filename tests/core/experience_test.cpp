@@ -156,6 +156,37 @@ TEST_CASE("a repeat's matches align its observations to the taught keyframes, th
   CHECK(e.keyframes[3].heading_rad == 0.5);
 }
 
+// Four taught keyframes 40 px apart, one chair each: grown by alpha 3 their boxes do not touch.
+Route four_chairs() {
+  Route r;
+  for (float x : {0.0f, 40.0f, 80.0f, 120.0f}) r.keyframes.push_back(keyframe_with({chair(x, 0)}));
+  return r;
+}
+
+TEST_CASE("aligned to the teach an observation moves to the taught keyframe it matches best within the radius",
+          "[experience]") {
+  ExperienceRecorder recorder(4);
+  Detection cup = chair(200, 50);
+  cup.class_id = 41, cup.class_name = "cup";              // not taught: moved as the chair is
+  recorder.add({1}, scene_of({chair(84, 2), cup}), 1.0);  // matched at 1, the teach's keyframe 2
+  const Experience e = recorder.experience(four_chairs(), similarity(), 1, true);
+  CHECK(e.keyframes[1].scene.objects.empty());
+  REQUIRE(e.keyframes[2].scene.objects.size() == 2);
+  CHECK(e.keyframes[2].scene.objects[0].box == Box{80, 0, 90, 10});  // the chair's shift: -4, -2 px
+  CHECK(e.keyframes[2].scene.objects[1].box == Box{196, 48, 206, 58});
+  const Experience unshifted = recorder.experience(four_chairs(), similarity(), 1, false);
+  CHECK(unshifted.keyframes[2].scene == scene_of({chair(84, 2), cup}));
+}
+
+TEST_CASE("an observation the teach scores nowhere near its match stays where it was matched, unmoved",
+          "[experience]") {
+  ExperienceRecorder recorder(4);
+  recorder.add({1}, scene_of({chair(124, 0)}), 1.0);  // the teach's keyframe 3: beyond radius 1
+  const Experience e = recorder.experience(four_chairs(), similarity(), 1, true);
+  CHECK(e.keyframes[1].scene == scene_of({chair(124, 0)}));
+  CHECK(recorder.experience(four_chairs(), similarity(), 0, true) == recorder.experience());
+}
+
 TEST_CASE("only new localized observations are kept, each a win for the scene that matched", "[experience]") {
   ExperienceRecorder recorder(3, 2);
   RepeatStep step;

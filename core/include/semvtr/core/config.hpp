@@ -86,6 +86,14 @@ struct MatcherConfig {
   // others only within experience_probe_radius keyframes of the prior centre (0: all everywhere)
   int experiences_followed = 1;
   int experience_probe_radius = 3;  // keyframes either side of the prior centre
+  // ours: the probe only every this many localized observations (1: every one); the followed
+  // ones are rated on the others
+  int experience_probe_every = 4;
+  // ours: a kept repeat's observations re-placed at the taught keyframe within this many of
+  // their match that each scores best against (ExperienceRecorder::experience; 0: as matched),
+  // and with experience_align_shift their boxes moved onto the shared objects' taught boxes
+  int experience_align_radius = 10;
+  bool experience_align_shift = false;
   // ours: keyframes taught facing farther from the camera score 0 (0: off)
   double max_heading_difference_deg = 70.0;
   // ours: keyframes, the prior about the last fix (or the start) before there is one (0: off)

@@ -78,6 +78,7 @@ class Repeater {
   MissionState state() const { return state_; }
   const SequenceMatcher& matcher() const { return matcher_; }
   const Route& route() const { return *route_; }
+  const Config& config() const { return config_; }
   // Share of the route behind the current keyframe, 0..1.
   double progress() const;
 
