@@ -111,6 +111,8 @@ TEST_CASE("keyframe counts that would overflow an index are refused naming the k
                                                         {"matcher", "plateau_radius"},
                                                         {"matcher", "local_radius"},
                                                         {"matcher", "prior_history"},
+                                                        {"matcher", "experience_align_radius"},
+                                                        {"matcher", "experience_probe_every"},
                                                         {"controller", "compare_window"},
                                                         {"controller", "lookahead_window"},
                                                         {"controller", "heading_lead_keyframes"},
