@@ -80,7 +80,10 @@ void log_tick(std::ostream& log, double t, const Pose& pose, double heading_rad,
     j["theta_funnel"] = r.control.theta_funnel;
     j["theta_virtual"] = r.control.theta_virtual;
     if (r.control.lateral.valid)
-      j["lateral"] = {{"right_m", r.control.lateral.right_m}, {"objects", r.control.lateral.objects}};
+      j["lateral"] = {{"right_m", r.control.lateral.right_m},
+                      {"objects", r.control.lateral.objects},
+                      {"heading_error_deg", rad_to_deg(r.control.lateral.heading_error_rad)},
+                      {"heading_error_weight_m2", r.control.lateral.heading_error_weight_m2}};
     if (r.match && r.observation) {
       auto& scene = j["scene"] = nlohmann::json::array();  // what the matcher saw
       for (const auto& o : r.scene.objects)
