@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "detail/config_fields.hpp"
 #include "semvtr/core/json_reader.hpp"
 
 namespace semvtr {
@@ -424,7 +425,8 @@ ChangeHistory change_history(const Route& route, const std::vector<ChangeReport>
 
 namespace {
 
-template <class C, class Fn> void visit(C& c, Fn&& f) {
+// Each field once, with the values it may take; saving and loading both walk this list.
+const auto fields = [](auto& c, auto&& f) {
   f("stretch_keyframes", c.stretch_keyframes, Range::within(1, 1000000));
   f("track_grow", c.track_grow, Range::within(1, 10));
   f("track_iou", c.track_iou, Range::above(0, 1));
@@ -444,7 +446,7 @@ template <class C, class Fn> void visit(C& c, Fn&& f) {
   f("new_window_keyframes", c.new_window_keyframes, Range::within(0, 100000));
   f("max_altitude_diff_m", c.max_altitude_diff_m, Range::at_least(0));
   f("max_heading_diff_deg", c.max_heading_diff_deg, Range::within(0, 180));
-}
+};
 
 json box_json(const Box& b) { return json::array({b.x1, b.y1, b.x2, b.y2}); }
 
@@ -453,19 +455,12 @@ json box_json(const Box& b) { return json::array({b.x1, b.y1, b.x2, b.y2}); }
 ChangeReport::Config change_config_from_json(const json& j, const std::string& origin) {
   ChangeReport::Config c;
   const JsonReader r(j, {}, origin);
-  r.object();
-  visit(c, [&](const char* key, auto& field, Range range) { r.read(key, field, range); });
-  r.reject_unknown();
+  detail::read_fields(r, c, fields);
   r.check(c.place_scale <= c.near_scale, "place_scale", "must be at most near_scale");
   return c;
 }
 
-json to_json(const ChangeReport::Config& config) {
-  ChangeReport::Config c = config;
-  json out = json::object();
-  visit(c, [&](const char* key, auto& field, Range) { out[key] = field; });
-  return out;
-}
+json to_json(const ChangeReport::Config& config) { return detail::fields_json(config, fields); }
 
 json to_json(const ChangeReport& r) {
   json objects = json::array(), fresh = json::array(), stretches = json::array();

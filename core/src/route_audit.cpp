@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "detail/config_fields.hpp"
 #include "detail/scene_index.hpp"
 #include "semvtr/core/json_reader.hpp"
 #include "semvtr/core/mission.hpp"
@@ -51,7 +52,7 @@ std::optional<AuditSeverity> RouteAudit::worst() const {
 namespace {
 
 // Each field once, with the values it may take; saving and loading both walk this list.
-template <class C, class Fn> void visit(C& c, Fn&& f) {
+const auto fields = [](auto& c, auto&& f) {
   f("min_separation_keyframes", c.min_separation_keyframes, Range::within(1, 1000000));
   f("info_ratio", c.info_ratio, Range::above(0, 100));
   f("severe_ratio", c.severe_ratio, Range::above(0, 100));
@@ -63,7 +64,7 @@ template <class C, class Fn> void visit(C& c, Fn&& f) {
   f("blind_severe_s", c.blind_severe_s, Range::at_least(0));
   f("full_resolution_keyframes", c.full_resolution_keyframes, Range::within(1, 1000000));
   f("matrix_cells", c.matrix_cells, Range::within(1, 2000).because("the picture's cells per side"));
-}
+};
 
 std::string range_text(int first, int last) {
   return first == last ? std::to_string(first) : std::to_string(first) + "-" + std::to_string(last);
@@ -289,20 +290,13 @@ RouteAudit audit_route(const Route& route, const Config& config, const RouteAudi
 RouteAudit::Config audit_config_from_json(const json& j, const std::string& origin) {
   RouteAudit::Config c;
   const JsonReader r(j, {}, origin);
-  r.object();
-  visit(c, [&](const char* key, auto& field, Range range) { r.read(key, field, range); });
-  r.reject_unknown();
+  detail::read_fields(r, c, fields);
   r.check(c.info_ratio <= c.severe_ratio, "info_ratio",
           "must be at most severe_ratio (" + fixed(c.severe_ratio, 3) + ")");
   return c;
 }
 
-json to_json(const RouteAudit::Config& config) {
-  RouteAudit::Config c = config;
-  json out = json::object();
-  visit(c, [&](const char* key, auto& field, Range) { out[key] = field; });
-  return out;
-}
+json to_json(const RouteAudit::Config& config) { return detail::fields_json(config, fields); }
 
 json to_json(const RouteAudit& audit) {
   json findings = json::array();

@@ -158,7 +158,12 @@ ExperienceInfo RouteStore::keep_experience(const std::string& id, const Experien
   info.id = base;
   for (int n = 2; fs::exists(info_path(dir, info.id), ec); ++n) info.id = base + "-" + std::to_string(n);
   detail::write_file_atomic(records_path(dir, info.id), bytes);
-  write_info(dir, info);  // last: the experience appears whole or not at all
+  try {
+    write_info(dir, info);  // last: the experience appears whole or not at all
+  } catch (const StoreError&) {
+    fs::remove(records_path(dir, info.id), ec);  // no records left without their info
+    throw;
+  }
   return info;
 }
 

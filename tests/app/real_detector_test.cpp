@@ -35,6 +35,27 @@ class FrameCounter : public Detector {
   int calls = 0;
 };
 
+// Hovers 30 steps of `feed`, checking that each result reaches the mission `delay_s` after its
+// frame was captured; returns how many results arrived.
+int hover_30_steps(Simulator& sim, experiment::DetectorFeed& feed, const FrameCounter& fake, double delay_s) {
+  std::vector<double> captured_s;  // sim time of frame n
+  int results = 0;
+  for (int k = 0; k < 30; ++k) {
+    const int before = fake.calls;
+    const auto detections = feed.next(sim);
+    if (fake.calls > before) captured_s.push_back(sim.time_s());
+    if (detections) {
+      REQUIRE(detections->size() == 1);
+      const auto frame = static_cast<std::size_t>(detections->front().box.y1);
+      INFO("frame " << frame << " observed at " << sim.time_s());
+      CHECK(sim.time_s() - captured_s.at(frame) == Approx(delay_s).margin(1e-9));
+      ++results;
+    }
+    sim.step(VelocityCommand::hover(), feed.step_s());
+  }
+  return results;
+}
+
 // The SFU arena with its teach path cut to the first leg (4 m north, about 18 s), and no camera
 // latency: these cases time the detector's own.
 World short_arena() {
@@ -68,22 +89,8 @@ TEST_CASE("with a real detector the mission reads each frame one latency after i
   const experiment::DetectorInLoop real{fake, {0.050, 1.0 / 15}};
   experiment::DetectorFeed feed(world, &real);
   REQUIRE(feed.step_s() == Approx(1.0 / world.camera.fps));
-  std::vector<double> captured_s;  // sim time of frame n
-  int results = 0;
-  for (int k = 0; k < 30; ++k) {
-    const int before = fake.calls;
-    const auto detections = feed.next(sim);
-    if (fake.calls > before) captured_s.push_back(sim.time_s());
-    if (detections) {
-      REQUIRE(detections->size() == 1);
-      const auto frame = static_cast<std::size_t>(detections->front().box.y1);
-      INFO("frame " << frame << " observed at " << sim.time_s());
-      // 50 ms: at the first 30 Hz step after it, two steps after capture.
-      CHECK(sim.time_s() - captured_s.at(frame) == Approx(2.0 / 30).margin(1e-9));
-      ++results;
-    }
-    sim.step(VelocityCommand::hover(), feed.step_s());
-  }
+  // 50 ms: at the first 30 Hz step after it, two steps after capture.
+  const int results = hover_30_steps(sim, feed, fake, 2.0 / 30);
   CHECK(fake.calls == 15);  // every other step
   CHECK(results == 14);     // the last frame's result is still on its way
   CHECK(feed.frames() == 15);
@@ -236,20 +243,8 @@ TEST_CASE("a camera latency comes on top of the detector's: the mission reads ea
   FrameCounter fake;
   const experiment::DetectorInLoop real{fake, {0.050, 1.0 / 15}};
   experiment::DetectorFeed feed(world, &real);
-  std::vector<double> captured_s;
-  int results = 0;
-  for (int k = 0; k < 30; ++k) {
-    const int before = fake.calls;
-    const auto detections = feed.next(sim);
-    if (fake.calls > before) captured_s.push_back(sim.time_s());
-    if (detections) {
-      const auto frame = static_cast<std::size_t>(detections->front().box.y1);
-      // 50 ms of detector (2 steps) and 100 ms of camera (3 steps): 5 steps after capture.
-      CHECK(sim.time_s() - captured_s.at(frame) == Approx(5.0 / 30).margin(1e-9));
-      ++results;
-    }
-    sim.step(VelocityCommand::hover(), feed.step_s());
-  }
+  // 50 ms of detector (2 steps) and 100 ms of camera (3 steps): 5 steps after capture.
+  const int results = hover_30_steps(sim, feed, fake, 5.0 / 30);
   CHECK(fake.calls == 15);
   CHECK(results == 13);  // frames 13 and 14 are still on their way
 }

@@ -1,6 +1,9 @@
 // RouteStore experiences: kept, listed, loaded, deleted and pruned beside a route; a corrupt one
 // is reported and skipped, never fatal for the route.
 
+#include <signal.h>
+#include <sys/resource.h>
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -212,4 +215,68 @@ TEST_CASE("a route with no experiences lists none and removing the route removes
   store.keep_experience("hall", sample_experience());
   store.remove("hall");
   CHECK_FALSE(fs::exists(dir.path() / "routes" / "hall"));
+}
+
+namespace {
+
+// While alive, no file of this process may grow past `bytes` (RLIMIT_FSIZE, SIGXFSZ ignored):
+// a write beyond fails with EFBIG, as on a full disk.
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(rlim_t bytes) {
+    getrlimit(RLIMIT_FSIZE, &saved_);
+    old_handler_ = signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{bytes, saved_.rlim_max};
+    setrlimit(RLIMIT_FSIZE, &limit);
+  }
+  ~FileSizeLimit() {
+    setrlimit(RLIMIT_FSIZE, &saved_);
+    signal(SIGXFSZ, old_handler_);
+  }
+  FileSizeLimit(const FileSizeLimit&) = delete;
+  FileSizeLimit& operator=(const FileSizeLimit&) = delete;
+
+ private:
+  rlimit saved_{};
+  void (*old_handler_)(int) = SIG_DFL;
+};
+
+std::vector<std::string> files_in(const fs::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& entry : fs::directory_iterator(dir)) out.push_back(entry.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("a disk that fails while an experience is kept is a clear error that loses nothing, and the store goes on",
+          "[storage][experience]") {
+  TempDir dir;
+  RouteStore store(dir.path());
+  store.save("hall", three_keyframes(), nlohmann::json::object());
+  const std::string first = store.keep_experience("hall", sample_experience(), {{"lights", "on"}}).id;
+  const fs::path experiences = experience_file(dir, first, "").parent_path();
+  const std::vector<std::string> before = files_in(experiences);
+  const std::vector<std::uint8_t> first_records = read_bytes(experience_file(dir, first, ".bin"));
+  {
+    const FileSizeLimit full(64);  // smaller than an experience's records: their write fails
+    try {
+      store.keep_experience("hall", sample_experience(), {{"lights", "off"}});
+      FAIL("kept on a full disk");
+    } catch (const StoreError& e) {
+      CHECK(e.kind == StoreError::Kind::io);
+      CHECK_THAT(e.what(), Catch::Contains("experiences") && Catch::Contains("File too large"));
+    }
+  }
+  CHECK(files_in(experiences) == before);  // no half-written file, no temporary left
+  CHECK(read_bytes(experience_file(dir, first, ".bin")) == first_records);
+  const LoadedExperiences loaded = store.load_experiences("hall");
+  CHECK(loaded.problems.empty());
+  REQUIRE(loaded.experiences.size() == 1);
+  CHECK(loaded.experiences[0].id == first);
+  // Room again: the same call keeps the experience.
+  const ExperienceInfo second = store.keep_experience("hall", sample_experience(), {{"lights", "off"}});
+  CHECK(store.experiences("hall").size() == 2);
+  CHECK(second.conditions["lights"] == "off");
 }
