@@ -28,7 +28,7 @@ constexpr const char* kServeHelp =
     "usage: semvtr serve [--drone sim|bebop] [--world FILE|NAME] [--data DIR] [--bind ADDR]\n"
     "                    [--port N] [--web DIR] [--profile default|paper] [--bebop-address IP]\n"
     "                    [--config FILE] [--bebop-config FILE] [--flights-budget-mb MB]\n"
-    "                    [--flight-image-hz HZ] [detector options]\n"
+    "                    [--flight-image-hz HZ] [--flight-heatmap-every N] [detector options]\n"
     "Runs the operator server: the browser console, the REST API for scripted missions and the\n"
     "live streams (docs/api.md). Prints the URL to open (with the operator token). SIGINT or\n"
     "SIGTERM stops the mission, hovers, lands and exits.\n\n"
@@ -50,7 +50,9 @@ constexpr const char* kServeHelp =
     "  --flights-budget-mb MB  every teach and repeat is recorded to DATA/flights/ (semvtr\n"
     "                      replay, GET /api/flights); the oldest go when they pass MB\n"
     "                      (default 1024; 0 records none)\n"
-    "  --flight-image-hz HZ    camera JPEGs per second in a flight (default 1; 0: none)\n\n"
+    "  --flight-image-hz HZ    camera JPEGs per second in a flight (default 1; 0: none)\n"
+    "  --flight-heatmap-every N  a repeat's heatmap in its flight after every N ticks, for the\n"
+    "                      console's scrubber (default 2; 0: none)\n\n"
     "detector options: the Bebop's video always goes to the detector (SSD by default); the\n"
     "simulator detects with its world's model unless --model is given, then its rendered\n"
     "camera goes to that network instead:\n";
@@ -141,6 +143,10 @@ ServeArgs parse_serve_args(const Args& args) {
       const double hz = number_value(args, i);
       if (!(hz >= 0 && hz <= 30)) throw std::invalid_argument("--flight-image-hz: expected 0..30");
       out.server.pipeline.flights.image_hz = hz;
+    } else if (a == "--flight-heatmap-every") {
+      const int every = int_value(args, i);
+      if (every < 0 || every > 10000) throw std::invalid_argument("--flight-heatmap-every: expected 0..10000");
+      out.server.pipeline.flights.heatmap_every_ticks = every;
     } else if (a == "--port") {
       const int port = int_value(args, i);
       if (port < 0 || port > 65535) throw std::invalid_argument("--port: expected 0..65535");

@@ -24,6 +24,8 @@
 namespace semvtr::experiment {
 namespace {
 
+constexpr int kHeatmapRows = 120;  // a trial's recorded heatmap: rows as the server's live panel
+
 // Progress along the taught path of the true pose: acquired at the earliest stretch of the path
 // (from the last progress on) that the vehicle is near, since a repeat goes on from where it is
 // and where the path passes a place twice the earlier pass is next; then followed locally, so a
@@ -194,6 +196,7 @@ TrialResult run_trial(const World& world, const Route& route, const Config& conf
       const VehicleState vehicle = own_state(sim, false);
       step = mission.observe(t, *detections, vehicle);
       if (flight) flight->tick(t, *detections, vehicle, step);
+      if (flight) flight->heatmap_of(mission, step, kHeatmapRows);
       if (experience && step.repeat) experience->observe(t, *step.repeat, vehicle.heading_rad);
     }
     out.path.push_back(sim.pose());

@@ -36,6 +36,7 @@ void MissionRunner::record_tick_locked(const Frame& frame, const std::vector<Det
                                        const VehicleState& vehicle, const Mission::Step& step) {
   if (!flight_) return;
   flight_->tick(frame.timestamp_s, detections, vehicle, step);
+  flight_->heatmap_of(mission_, step, config_.heatmap_max_rows);
   if (flight_->wants_image(frame.timestamp_s) && !frame.image.empty())
     flight_->image(frame.timestamp_s,
                    detail::thumbnail_jpeg(frame.image, config_.flight_image_width_px, config_.flight_image_quality));

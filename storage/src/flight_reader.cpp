@@ -41,6 +41,11 @@ std::optional<FlightTick> FlightReader::next_tick() {
           image_refs_.push_back({detail::decode_image_time(r->payload), r->offset});
           ++images_;
           break;
+        case FlightRecordType::heatmap: {
+          const auto [tick, t_s] = detail::decode_heatmap_time(r->payload);
+          heatmap_refs_.push_back({tick, t_s, r->offset});
+          break;
+        }
         case FlightRecordType::end:
           end_ = detail::decode_end(r->payload);
           break;

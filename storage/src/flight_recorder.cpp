@@ -1,6 +1,7 @@
 #include "semvtr/storage/flight_recorder.hpp"
 
 #include <exception>
+#include <stdexcept>
 
 #include "detail/flight_codec.hpp"
 #include "detail/route_layout.hpp"
@@ -34,7 +35,9 @@ void FlightRecorder::tick(double t_s, const std::vector<Detection>& detections, 
   try {
     FlightTick t{ticks_, t_s, detections, vehicle, step};
     if (t.step.repeat) t.step.repeat->scene = {};  // derived from the inputs: not recorded
-    if (write(detail::encode_tick(t))) ++ticks_;
+    if (!write(detail::encode_tick(t))) return;
+    ++ticks_;
+    last_tick_s_ = t_s;
   } catch (const std::exception& e) {  // only bad_alloc can reach here: the recording stops
     failed_ = true;
     error_ = e.what();
@@ -51,6 +54,34 @@ void FlightRecorder::image(double t_s, const std::vector<std::uint8_t>& jpeg) no
   try {
     write(detail::encode_image(t_s, jpeg));
   } catch (const std::exception& e) {
+    failed_ = true;
+    error_ = e.what();
+  }
+}
+
+bool FlightRecorder::wants_heatmap() const noexcept {
+  const int every = config_.heatmap_every_ticks;
+  return recording() && every > 0 && ticks_ > 0 && heatmap_tick_ != ticks_ - 1 && (ticks_ - 1) % every == 0;
+}
+
+void FlightRecorder::heatmap(const HeatmapWindow& window, std::int32_t route_size) noexcept {
+  if (!recording() || ticks_ == 0 || heatmap_tick_ == ticks_ - 1) return;
+  heatmap_tick_ = ticks_ - 1;
+  try {
+    write(detail::encode_heatmap({heatmap_tick_, last_tick_s_, route_size, window}));
+  } catch (const std::invalid_argument&) {  // a window too large to record: only it is left out
+  } catch (const std::exception& e) {       // only bad_alloc can reach here: the recording stops
+    failed_ = true;
+    error_ = e.what();
+  }
+}
+
+void FlightRecorder::heatmap_of(const Mission& mission, const Mission::Step& step, int max_rows) noexcept {
+  const Repeater* repeater = mission.repeater();
+  if (!repeater || !step.repeat || !wants_heatmap()) return;
+  try {
+    heatmap(repeater->matcher().heatmap(max_rows), static_cast<std::int32_t>(repeater->route().size()));
+  } catch (const std::exception& e) {  // only bad_alloc can reach here: the recording stops
     failed_ = true;
     error_ = e.what();
   }

@@ -143,6 +143,7 @@ std::unique_ptr<FlightRecorder> FlightStore::start(FlightHeader header, const Ro
   if (!lock) throw StoreError(StoreError::Kind::io, path(id).string() + ": cannot be locked for recording");
   FlightRecorderConfig config;
   config.image_hz = config_.image_hz;
+  config.heatmap_every_ticks = config_.heatmap_every_ticks;
   config.keep_going = [store = *this, id, next = kPruneStep](std::uint64_t bytes, std::string& why) mutable {
     if (bytes < next) return true;
     next = bytes + kPruneStep;

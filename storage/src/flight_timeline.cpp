@@ -56,6 +56,8 @@ FlightTimeline read_flight_timeline(const std::filesystem::path& file, std::size
   tl.samples = spread(std::move(all), max_samples);
   tl.images = reader.image_refs();
   std::stable_sort(tl.images.begin(), tl.images.end(), [](const auto& a, const auto& b) { return a.t_s < b.t_s; });
+  tl.heatmaps = reader.heatmap_refs();
+  std::stable_sort(tl.heatmaps.begin(), tl.heatmaps.end(), [](const auto& a, const auto& b) { return a.t_s < b.t_s; });
   for (const Keyframe& k : reader.route().keyframes) tl.route_path.push_back(k.T_world_body);
   tl.problems = reader.problems();
   return tl;
@@ -72,14 +74,42 @@ const FlightImageRef* nearest_image(const FlightTimeline& timeline, double t_s) 
   return t_s - before->t_s <= after->t_s - t_s ? &*before : &*after;
 }
 
-FlightImage read_flight_image(const std::filesystem::path& file, const FlightImageRef& ref) {
+const FlightHeatmapRef* heatmap_at(const FlightTimeline& timeline, double t_s) {
+  const auto& heatmaps = timeline.heatmaps;
+  const auto after =
+      std::upper_bound(heatmaps.begin(), heatmaps.end(), t_s, [](double t, const auto& h) { return t < h.t_s; });
+  return after == heatmaps.begin() ? nullptr : &*(after - 1);
+}
+
+namespace {
+
+// The record of `type` at `offset` in `file`, whole and verified.
+detail::FlightRecord record_at(const std::filesystem::path& file, std::uint64_t offset, detail::FlightRecordType type,
+                               const char* what) {
   detail::FlightRecords records(file);
-  records.seek(ref.offset);
-  const std::optional<detail::FlightRecord> r = records.next();
-  if (!r || r->offset != ref.offset || r->type != detail::FlightRecordType::image)
+  records.seek(offset);
+  std::optional<detail::FlightRecord> r = records.next();
+  if (!r || r->offset != offset || r->type != type)
     throw StoreError(StoreError::Kind::corrupt,
-                     file.string() + ": no whole image record at byte " + std::to_string(ref.offset));
-  return {detail::decode_image_time(r->payload), detail::decode_image_jpeg(r->payload)};
+                     file.string() + ": no whole " + what + " record at byte " + std::to_string(offset));
+  return std::move(*r);
+}
+
+}  // namespace
+
+FlightHeatmap read_flight_heatmap(const std::filesystem::path& file, const FlightHeatmapRef& ref) {
+  const detail::FlightRecord r = record_at(file, ref.offset, detail::FlightRecordType::heatmap, "heatmap");
+  try {
+    return detail::decode_heatmap(r.payload);
+  } catch (const StoreError& e) {
+    throw StoreError(StoreError::Kind::corrupt,
+                     file.string() + ": byte " + std::to_string(ref.offset) + ": " + e.what());
+  }
+}
+
+FlightImage read_flight_image(const std::filesystem::path& file, const FlightImageRef& ref) {
+  const detail::FlightRecord r = record_at(file, ref.offset, detail::FlightRecordType::image, "image");
+  return {detail::decode_image_time(r.payload), detail::decode_image_jpeg(r.payload)};
 }
 
 }  // namespace semvtr

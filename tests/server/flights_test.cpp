@@ -297,3 +297,93 @@ TEST_CASE("the timeline and image of a file that is not a flight are a 422 namin
     CHECK_THAT(answer.json()["error"]["message"].get<std::string>(), Catch::Contains("not a semvtr flight file"));
   }
 }
+
+namespace {
+
+// GET /api/flights/{id}/heatmap at t, exactly as the console asks it.
+HttpResult heatmap_at(const TestServer& s, const std::string& id, double t) {
+  char q[64];
+  std::snprintf(q, sizeof q, "%.17g", t);
+  return http(s.port(), "GET", "/api/flights/" + id + "/heatmap?t=" + q, s.obs());
+}
+
+}  // namespace
+
+TEST_CASE("a repeat's heatmap at t is the one recorded last at or before t, shaped as the live stream's",
+          "[server][flights][timeline]") {
+  TestServer s;
+  const std::string repeat = teach_and_brief_repeat(s).repeat;
+  const json tl = http(s.port(), "GET", "/api/flights/" + repeat + "/timeline", s.obs()).json();
+  const json& times = tl["heatmaps"];
+  REQUIRE(times.size() >= 2);
+  const double first = times[0], second = times[1];
+  const auto one = heatmap_at(s, repeat, first);
+  REQUIRE(one.status == 200);
+  const json h = one.json();
+  CHECK(h["t_s"] == first);
+  CHECK(h["route_size"] == 8);
+  CHECK(h["scale"] == 255);
+  REQUIRE(h["rows"].get<int>() > 0);
+  REQUIRE(h["cols"].get<int>() > 0);
+  CHECK(h["values"].size() == h["rows"].get<std::size_t>() * h["cols"].get<std::size_t>());
+  const auto between = heatmap_at(s, repeat, first + 0.5 * (second - first)).json();
+  CHECK(between["tick"] == h["tick"]);  // the heatmap as it still was then
+  const auto later = heatmap_at(s, repeat, second).json();
+  CHECK(later["tick"].get<std::int64_t>() > h["tick"].get<std::int64_t>());
+  // Every one is a window of the repeat: observations in it, and the route's keyframes scored.
+  for (const json& t : times) {
+    const json each = heatmap_at(s, repeat, t).json();
+    INFO(each.dump());
+    CHECK(each["cols"].get<int>() >= 1);
+    int lit = 0;
+    for (const json& v : each["values"]) lit += v.get<int>() > 0;
+    CHECK(lit > 0);
+  }
+}
+
+TEST_CASE("a teach's heatmap, and a repeat's before its first heatmap, are a 404 saying so",
+          "[server][flights][timeline]") {
+  TestServer s;
+  const TeachAndRepeat flown = teach_and_brief_repeat(s);
+  const json teach = http(s.port(), "GET", "/api/flights/" + flown.teach + "/timeline", s.obs()).json();
+  CHECK(teach["heatmaps"].empty());
+  const auto none = heatmap_at(s, flown.teach, teach["from_s"]);
+  CHECK(none.status == 404);
+  CHECK_THAT(none.json()["error"]["message"].get<std::string>(), Catch::Contains("recorded no heatmap"));
+  const json repeat = http(s.port(), "GET", "/api/flights/" + flown.repeat + "/timeline", s.obs()).json();
+  REQUIRE_FALSE(repeat["heatmaps"].empty());
+  const double first = repeat["heatmaps"][0];
+  if (first > repeat["from_s"].get<double>()) {  // the first tick had no heatmap when its tick is odd-numbered
+    const auto early = heatmap_at(s, flown.repeat, repeat["from_s"]);
+    CHECK(early.status == 404);
+    CHECK_THAT(early.json()["error"]["message"].get<std::string>(), Catch::Contains("no heatmap yet"));
+  }
+  CHECK(http(s.port(), "GET", "/api/flights/" + flown.repeat + "/heatmap?t=abc", s.obs()).status == 400);
+  CHECK(http(s.port(), "GET", "/api/flights/20200101-000000-000-repeat/heatmap?t=0", s.obs()).status == 404);
+}
+
+TEST_CASE("a repeat recorded without heatmaps answers its heatmap with a 404", "[server][flights][timeline]") {
+  TestServer s(nullptr, [](server::ServerConfig& c) { c.pipeline.flights.heatmap_every_ticks = 0; });
+  const std::string repeat = teach_and_brief_repeat(s).repeat;
+  const json tl = http(s.port(), "GET", "/api/flights/" + repeat + "/timeline", s.obs()).json();
+  CHECK(tl["heatmaps"].empty());
+  const auto none = heatmap_at(s, repeat, tl["to_s"]);
+  CHECK(none.status == 404);
+  CHECK(none.json()["error"]["code"] == "not_found");
+}
+
+TEST_CASE("the heatmap of a flight torn down to its file header is a 422, and the server answers on",
+          "[server][flights][timeline]") {
+  TestServer s;
+  const std::string repeat = teach_and_brief_repeat(s).repeat;
+  const json tl = http(s.port(), "GET", "/api/flights/" + repeat + "/timeline", s.obs()).json();
+  REQUIRE_FALSE(tl["heatmaps"].empty());
+  const double at = tl["heatmaps"].back();
+  const auto file = flight_file(s, repeat);
+  std::filesystem::resize_file(file, 16 + 8);
+  const auto damaged = heatmap_at(s, repeat, at);
+  CHECK(damaged.status == 422);
+  CHECK(damaged.json()["error"]["code"] == "unreadable");
+  CHECK_THAT(damaged.json()["error"]["message"].get<std::string>(), Catch::Contains("no whole header record"));
+  CHECK(http(s.port(), "GET", "/api/flights", s.obs()).status == 200);
+}

@@ -98,6 +98,14 @@ Route two_keyframe_route() {
   return route;
 }
 
+// Records one repeat into `store` (of `route` when given) by `fly`, finished or not as `fly`
+// leaves it; returns its id.
+template <class Fly> std::string recorded(const FlightStore& store, const Route* route, Fly fly) {
+  const std::unique_ptr<FlightRecorder> recorder = store.start(repeat_header(), route);
+  fly(*recorder);
+  return recorder->id();
+}
+
 std::vector<FlightTick> all_ticks(FlightReader& reader) {
   std::vector<FlightTick> out;
   while (auto t = reader.next_tick()) out.push_back(std::move(*t));
@@ -224,16 +232,13 @@ TEST_CASE("the store summarises a flight: outcome, duration, relocalizations and
   TempDir dir;
   FlightStore store(dir.path());
   const Route route = two_keyframe_route();
-  std::string id;
-  {
-    auto recorder = store.start(repeat_header(), &route);
-    id = recorder->id();
-    recorder->tick(0.5, {}, {}, repeat_step(0, ""));
-    recorder->tick(2.0, {}, {}, repeat_step(3, "localized"));
-    CHECK(store.summary(id).outcome == "recording");
-    recorder->tick(4.25, {}, {}, repeat_step(5, "lost"));
-    recorder->finish("aborted", "lost for too long");
-  }
+  const std::string id = recorded(store, &route, [&](FlightRecorder& recorder) {
+    recorder.tick(0.5, {}, {}, repeat_step(0, ""));
+    recorder.tick(2.0, {}, {}, repeat_step(3, "localized"));
+    CHECK(store.summary(recorder.id()).outcome == "recording");
+    recorder.tick(4.25, {}, {}, repeat_step(5, "lost"));
+    recorder.finish("aborted", "lost for too long");
+  });
   const FlightSummary s = store.summary(id);
   CHECK_THAT(id, Catch::EndsWith("-repeat"));
   CHECK(s.outcome == "aborted");
@@ -376,18 +381,15 @@ TEST_CASE("a timeline bands the ticks by state, a repeating tick that is not loc
   TempDir dir;
   FlightStore store(dir.path());
   const Route route = two_keyframe_route();
-  std::string id;
-  {
-    auto recorder = store.start(repeat_header(), &route);
-    id = recorder->id();
+  const std::string id = recorded(store, &route, [](FlightRecorder& recorder) {
     const std::vector<std::pair<MissionState, bool>> states = {
         {MissionState::relocalizing, false}, {MissionState::relocalizing, false}, {MissionState::repeating, true},
         {MissionState::repeating, true},     {MissionState::repeating, true},     {MissionState::repeating, false},
         {MissionState::repeating, false},    {MissionState::finished, false}};
     for (std::size_t i = 0; i < states.size(); ++i)
-      recorder->tick(10 + 0.5 * double(i), {}, full_vehicle(), in_state(states[i].first, states[i].second));
-    recorder->finish("finished", "reached the end");
-  }
+      recorder.tick(10 + 0.5 * double(i), {}, full_vehicle(), in_state(states[i].first, states[i].second));
+    recorder.finish("finished", "reached the end");
+  });
   const FlightTimeline tl = store.timeline(id);
   CHECK(tl.ticks == 8);
   CHECK(tl.first_s == 10);
@@ -465,6 +467,168 @@ TEST_CASE("an image place that no longer holds an image record is refused as cor
   CHECK_THROWS_WITH(read_flight_image(store.path(id), ref), Catch::Contains("no whole image record at byte 16"));
   ref.offset = 1u << 30;  // past the end
   CHECK_THROWS_AS(read_flight_image(store.path(id), ref), StoreError);
+}
+
+}  // namespace semvtr
+
+namespace semvtr {
+namespace {
+
+// A 3 x 4 window (keyframes 5..7, four observations) with runs of zeros, a half, values outside
+// 0..1, its best line and an active prior.
+HeatmapWindow small_window() {
+  HeatmapWindow w;
+  w.first_keyframe = 5;
+  w.rows = 3, w.cols = 4, w.bin = 1;
+  w.values = {0, 0, 0, 1.0f, 0.5f, 0, 0.2f, -1, 2, 0, 0, 0};
+  w.best = MatchResult{true, KeyframeIndex{6}, 0.75, 0.625, 0.5, 1.5, true, true, 4};
+  w.prior = {true, 6.25, 1.5};
+  return w;
+}
+
+// Overwrites the CRC of the record at `offset` in `bytes` to match its payload.
+void fix_crc(std::vector<std::uint8_t>& bytes, std::size_t offset) {
+  std::uint32_t length = 0;
+  std::memcpy(&length, bytes.data() + offset, 4);  // little-endian host, as the CI's
+  const std::uint32_t crc = crc32(bytes.data() + offset + 8, length);
+  std::memcpy(bytes.data() + offset + 4, &crc, 4);
+}
+
+}  // namespace
+
+TEST_CASE("a heatmap reads back with its cells in steps of 1 in 255, its best line and prior exact",
+          "[flights][heatmap]") {
+  TempDir dir;
+  FlightStore store(dir.path());
+  const std::string id = recorded(store, nullptr, [](FlightRecorder& recorder) {
+    recorder.tick(3.5, {}, {}, repeat_step(6, ""));
+    recorder.heatmap(small_window(), 8);
+  });
+  const FlightTimeline tl = store.timeline(id);
+  REQUIRE(tl.heatmaps.size() == 1);
+  CHECK(tl.heatmaps[0].tick == 0);
+  CHECK(tl.heatmaps[0].t_s == 3.5);
+  const FlightHeatmap h = read_flight_heatmap(store.path(id), tl.heatmaps[0]);
+  CHECK(h.tick == 0);
+  CHECK(h.t_s == 3.5);
+  CHECK(h.route_size == 8);
+  CHECK(h.window.first_keyframe == 5);
+  CHECK(h.window.rows == 3);
+  CHECK(h.window.cols == 4);
+  CHECK(h.window.bin == 1);
+  // 0.5 * 255 = 127.5 rounds to 128, 0.2 * 255 = 51, -1 and 2 clamp to 0 and 255.
+  const std::vector<float> want = {0, 0, 0, 1, 128 / 255.0f, 0, 51 / 255.0f, 0, 1, 0, 0, 0};
+  CHECK(h.window.values == want);
+  REQUIRE(h.window.best.has_value());
+  CHECK(h.window.best->index.value == 6);
+  CHECK(h.window.best->velocity == 0.75);
+  CHECK(h.window.best->score == 0.625);
+  CHECK(h.window.best->localized);
+  CHECK(h.window.best->experience == -1);  // not kept
+  CHECK(h.window.prior.active);
+  CHECK(h.window.prior.center == 6.25);
+  CHECK(h.window.prior.sigma == 1.5);
+}
+
+TEST_CASE("a 3 by 4 heatmap with a best line, a prior and three runs of zeros takes 107 bytes", "[flights][heatmap]") {
+  std::vector<std::uint8_t> bytes;
+  FlightRecorder recorder(std::make_unique<MemorySink>(&bytes), repeat_header(), nullptr);
+  recorder.tick(1.0, {}, {}, repeat_step(6, ""));
+  const std::size_t before = bytes.size();
+  recorder.heatmap(small_window(), 8);
+  // frame 8; type 1, tick 4, t_s 8, route size 4, first 4, bin 4, rows 2, cols 2, flags 1;
+  // best 41 (flags 1, keyframe 4, four f64 32, observations 4); prior 16; cells 12:
+  // (0,3) 255 128 (0,1) 51 (0,1) 255 (0,3).
+  CHECK(bytes.size() - before == 8 + 30 + 41 + 16 + 12);
+  CHECK(recorder.bytes() == bytes.size());
+}
+
+TEST_CASE("heatmaps are wanted after every Nth tick, once each, never at 0", "[flights][heatmap]") {
+  std::vector<std::uint8_t> bytes;
+  FlightRecorderConfig config;
+  config.heatmap_every_ticks = 2;
+  FlightRecorder recorder(std::make_unique<MemorySink>(&bytes), repeat_header(), nullptr, config);
+  CHECK_FALSE(recorder.wants_heatmap());  // no tick yet
+  std::vector<bool> wanted;
+  for (int i = 0; i < 5; ++i) {
+    recorder.tick(i, {}, {}, repeat_step(i, ""));
+    wanted.push_back(recorder.wants_heatmap());
+    if (wanted.back()) recorder.heatmap(small_window(), 8);
+    CHECK_FALSE(recorder.wants_heatmap());  // recorded, or not due
+  }
+  CHECK(wanted == std::vector<bool>{true, false, true, false, true});
+  config.heatmap_every_ticks = 0;
+  FlightRecorder none(std::make_unique<MemorySink>(&bytes), repeat_header(), nullptr, config);
+  none.tick(0, {}, {}, repeat_step(0, ""));
+  CHECK_FALSE(none.wants_heatmap());
+}
+
+TEST_CASE("the heatmap at a time is the last recorded at or before it, none before the first", "[flights][heatmap]") {
+  TempDir dir;
+  FlightStore store(dir.path());
+  const std::string id = recorded(store, nullptr, [](FlightRecorder& recorder) {
+    for (const double t : {1.0, 1.5, 2.0}) {
+      recorder.tick(t, {}, {}, repeat_step(0, ""));
+      if (t != 1.5) recorder.heatmap(small_window(), 8);
+    }
+  });
+  const FlightTimeline tl = store.timeline(id);
+  REQUIRE(tl.heatmaps.size() == 2);
+  CHECK(heatmap_at(tl, 0.99) == nullptr);
+  for (const auto& [t, want] : std::vector<std::pair<double, std::int64_t>>{{1.0, 0}, {1.99, 0}, {2.0, 2}, {9, 2}}) {
+    INFO(t);
+    CHECK(heatmap_at(tl, t)->tick == want);
+  }
+  CHECK(heatmap_at(FlightTimeline{}, 1.0) == nullptr);
+}
+
+TEST_CASE("a flight recorded before heatmaps reads whole with none", "[flights][heatmap]") {
+  TempDir dir;
+  test::write_bytes(dir.path() / "old.flight", three_tick_flight(two_keyframe_route()));  // no heatmap records
+  const FlightTimeline tl = read_flight_timeline(dir.path() / "old.flight");
+  CHECK(tl.ticks == 3);
+  CHECK(tl.heatmaps.empty());
+  CHECK(tl.problems.empty());
+  CHECK(heatmap_at(tl, tl.last_s) == nullptr);
+}
+
+TEST_CASE("a heatmap record that fails its CRC is skipped and named, the ticks kept", "[flights][heatmap]") {
+  TempDir dir;
+  FlightStore store(dir.path());
+  const std::string id = recorded(store, nullptr, [](FlightRecorder& recorder) {
+    recorder.tick(1.0, {}, {}, repeat_step(0, ""));
+    recorder.heatmap(small_window(), 8);
+    recorder.tick(2.0, {}, {}, repeat_step(1, ""));
+  });
+  const FlightHeatmapRef ref = store.timeline(id).heatmaps.at(0);
+  std::vector<std::uint8_t> bytes = test::read_bytes(store.path(id));
+  bytes[ref.offset + 8 + 20] ^= 0x40;  // inside its payload
+  test::write_bytes(dir.path() / "f.flight", bytes);
+  const FlightTimeline tl = read_flight_timeline(dir.path() / "f.flight");
+  CHECK(tl.ticks == 2);
+  CHECK(tl.heatmaps.empty());
+  REQUIRE(tl.problems.size() == 1);
+  CHECK_THAT(tl.problems[0], Catch::Contains("fails its CRC check"));
+}
+
+TEST_CASE("a heatmap whose cells run past its shape, or a place that holds none, is refused as corrupt",
+          "[flights][heatmap]") {
+  TempDir dir;
+  FlightStore store(dir.path());
+  const std::string id = recorded(store, nullptr, [](FlightRecorder& recorder) {
+    recorder.tick(1.0, {}, {}, repeat_step(0, ""));
+    recorder.heatmap(small_window(), 8);
+  });
+  FlightHeatmapRef ref = store.timeline(id).heatmaps.at(0);
+  std::vector<std::uint8_t> bytes = test::read_bytes(store.path(id));
+  std::uint32_t length = 0;
+  std::memcpy(&length, bytes.data() + ref.offset, 4);
+  bytes[ref.offset + 8 + length - 1] = 200;  // the last run of zeros: 3 -> 200, past the 12 cells
+  fix_crc(bytes, ref.offset);
+  test::write_bytes(dir.path() / "f.flight", bytes);
+  CHECK_THROWS_WITH(read_flight_heatmap(dir.path() / "f.flight", ref), Catch::Contains("runs past its cells"));
+  ref.offset = 16;  // the header record's
+  CHECK_THROWS_WITH(read_flight_heatmap(store.path(id), ref), Catch::Contains("no whole heatmap record at byte 16"));
 }
 
 }  // namespace semvtr

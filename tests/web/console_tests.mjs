@@ -13,6 +13,22 @@ function acceptAuditConfirmations(page) {
   return () => page.off('dialog', accept);
 }
 
+// A heatmap canvas (views/heatmap.js) read back: a digest of its pixels, and the share of its
+// plot (inside the axes' margins, left of the colour scale) drawn in colour (saturated pixels).
+async function heatmapPixels(page, selector) {
+  return page.$eval(selector, (c) => {
+    const dpr = c.width / c.clientWidth;
+    const x = Math.round(46 * dpr), y = Math.round(10 * dpr);
+    const w = Math.max(1, c.width - Math.round((46 + 58) * dpr)), h = Math.max(1, c.height - Math.round((10 + 24) * dpr));
+    const { data } = c.getContext('2d').getImageData(x, y, w, h);
+    let coloured = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      if (Math.max(data[i], data[i + 1], data[i + 2]) - Math.min(data[i], data[i + 1], data[i + 2]) > 60 && data[i + 3] > 0) coloured += 1;
+    }
+    return { digest: c.toDataURL(), coloured: coloured / (w * h) };
+  });
+}
+
 async function screenshot(ctx, page, name) {
   if (!ctx.screenshots) return;
   await page.screenshot({ path: `${ctx.screenshots}/${name}.png` });
@@ -280,6 +296,61 @@ export function defineTests(h, { mock }) {
     assert(Number(await page.inputValue('#fr-scrub')) === paused, 'the scrubber moved while paused');
     await page.locator('#flight-replay').scrollIntoViewIfNeeded();
     await screenshot(ctx, page, 'flight-replay');
+    assert(page.errors.length === 0, `console errors: ${page.errors.join('; ')}`);
+  });
+
+  h.test('an opened repeat shows its recorded heatmap at the scrubbed instant: drawn, not blank, changing with the scrubber', async (ctx) => {
+    const page = ctx.page;
+    await page.click('#btn-flights-refresh');
+    await page.waitForSelector('#flights-body tr[data-flight]', { timeout: 10000 });
+    const repeat = await page.$$eval('#flights-body tr[data-flight]', (trs) =>
+      trs.filter((tr) => !tr.classList.contains('active') && tr.cells[0].textContent.startsWith('repeat')).map((tr) => tr.dataset.flight)[0]);
+    assert(repeat, 'no finished repeat listed');
+    await page.click(`#flights-body tr[data-flight="${repeat}"] button:has-text("open")`);
+    await waitFor('the repeat opened', async () => (await page.textContent('#fd-info')).includes(`semvtr replay ${repeat}`), { timeout: 10000 });
+    const [min, max] = await waitFor('its scrubber', async () => {
+      const r = await page.$eval('#fr-scrub', (s) => [Number(s.min), Number(s.max)]);
+      return r[1] > r[0] ? r : null;
+    }, { timeout: 10000 });
+    const scrubTo = (t) => page.$eval('#fr-scrub', (s, v) => { s.value = String(v); s.dispatchEvent(new Event('input')); }, t);
+    // What the canvas shows, once its cells are drawn: a digest of its pixels, and how much of
+    // the plot (not the colour scale beside it) is in colour.
+    const drawn = async () => {
+      const shown = await heatmapPixels(page, '#fr-heatmap');
+      return shown.coloured > 0.05 ? { ...shown, label: await page.textContent('#fr-heatmap-label') } : null;
+    };
+    await scrubTo(min + 0.4 * (max - min));
+    const early = await waitFor('the heatmap at 40 %', drawn, { timeout: 10000 });
+    assert(/keyframe \d+ of \d+/.test(early.label), `heatmap label: ${early.label}`);
+    await scrubTo(min + 0.95 * (max - min));
+    const late = await waitFor('another heatmap at 95 %', async () => {
+      const d = await drawn();
+      return d && d.digest !== early.digest ? d : null;
+    }, { timeout: 10000 });
+    assert(late.coloured > 0.05, `the later heatmap is blank: ${late.coloured}`);
+    const answer = await (await fetch(`${ctx.target.base}/api/flights/${repeat}/timeline`,
+      { headers: { Authorization: `Bearer ${ctx.target.tokens.operator}` } })).json();
+    assert(answer.heatmaps.length >= 2, `the repeat recorded ${answer.heatmaps.length} heatmaps`);
+    await page.locator('#fr-heatmap').scrollIntoViewIfNeeded();
+    await screenshot(ctx, page, 'flight-heatmap');
+    assert(page.errors.length === 0, `console errors: ${page.errors.join('; ')}`);
+  });
+
+  h.test('an opened teach says it recorded no heatmap instead of drawing one', async (ctx) => {
+    const page = ctx.page;
+    await page.click('#btn-flights-refresh');
+    await page.waitForSelector('#flights-body tr[data-flight]', { timeout: 10000 });
+    const teach = await page.$$eval('#flights-body tr[data-flight]', (trs) =>
+      trs.filter((tr) => !tr.classList.contains('active') && tr.cells[0].textContent.startsWith('teach')).map((tr) => tr.dataset.flight)[0]);
+    assert(teach, 'no finished teach listed');
+    await page.click(`#flights-body tr[data-flight="${teach}"] button:has-text("open")`);
+    await waitFor('the teach opened', async () => (await page.textContent('#fd-info')).includes(`semvtr replay ${teach}`), { timeout: 10000 });
+    await waitFor('the timeline read', async () => (await page.textContent('#fr-state')) !== 'reading…', { timeout: 10000 });
+    const said = await page.getAttribute('#fr-heatmap', 'aria-label');
+    assert(/no heatmap/.test(said), `the heatmap says: ${said}`);
+    const shown = await heatmapPixels(page, '#fr-heatmap');
+    assert(shown.coloured === 0, `a teach's heatmap is drawn: ${shown.coloured} of the plot in colour`);
+    assert((await page.textContent('#fr-heatmap-label')) === '', 'a teach has a heatmap label');
     assert(page.errors.length === 0, `console errors: ${page.errors.join('; ')}`);
   });
 

@@ -79,6 +79,8 @@ export class Connection extends EventTarget {
   flight(id) { return this.request('GET', `/api/flights/${encodeURIComponent(id)}`); }
   flightTimeline(id) { return this.request('GET', `/api/flights/${encodeURIComponent(id)}/timeline`); }
   flightTicks(id, from, to) { return this.request('GET', `/api/flights/${encodeURIComponent(id)}/ticks?from=${from}&to=${to}`); }
+  // The heatmap recorded last at or before t (seconds on the flight's ticks' clock).
+  flightHeatmap(id, t) { return this.request('GET', `/api/flights/${encodeURIComponent(id)}/heatmap?t=${t}`); }
   flightChanges(id) { return this.request('GET', `/api/flights/${encodeURIComponent(id)}/changes`); }
   routeChanges(id) { return this.request('GET', `/api/routes/${encodeURIComponent(id)}/changes`); }
   deleteFlight(id) { return this.request('DELETE', `/api/flights/${encodeURIComponent(id)}`); }

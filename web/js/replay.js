@@ -1,9 +1,10 @@
 // A recorded flight played back (GET /api/flights/{id}/timeline, /ticks, /image; docs/api.md):
 // the state bands over time, a scrubber, and at the scrubbed instant the camera frame with that
-// tick's boxes, the match (keyframe and score: the flight keeps no heatmap matrix, so their trace
-// over time stands in for it), the matched keyframe's thumbnail and the map trail up to there;
-// play at 1x-8x.
+// tick's boxes, the match (keyframe and score, and their trace over time), the repeat's heatmap
+// as recorded then (GET /heatmap, drawn as the live panel draws it), the matched keyframe's
+// thumbnail and the map trail up to there; play at 1x-8x.
 import { el, fitCanvas, drawBox, classColor, scoreColor, fmt } from './util.js';
+import { HeatmapView } from './views/heatmap.js';
 
 export const BAND_COLOR = {
   teaching: '#4cc2ff', relocalizing: '#ffb547', repeating: '#3ccf7a', lost: '#ff5c5c',
@@ -11,6 +12,7 @@ export const BAND_COLOR = {
 };
 const PAGE = 500;        // ticks per GET /ticks (the server's page)
 const PLAY_STEP_MS = 100; // how often play moves the scrubber
+const HEATMAPS_KEPT = 200; // recorded heatmaps kept fetched (about 5 KB each)
 
 // The index of the element of the sorted `xs` nearest `x` (-1 when empty).
 export function nearestIndex(xs, x) {
@@ -21,6 +23,16 @@ export function nearestIndex(xs, x) {
     if (xs[mid] < x) lo = mid + 1; else hi = mid;
   }
   return lo > 0 && x - xs[lo - 1] <= xs[lo] - x ? lo - 1 : lo;
+}
+
+// The index of the last element of the sorted `xs` at or before `x` (-1 when none is).
+export function lastAtOrBefore(xs, x) {
+  let lo = 0, hi = xs.length;
+  while (lo < hi) {
+    const mid = (lo + hi) >> 1;
+    if (xs[mid] <= x) lo = mid + 1; else hi = mid;
+  }
+  return lo - 1;
 }
 
 export class FlightReplay {
@@ -55,8 +67,14 @@ export class FlightReplay {
         el('div', { class: 'fr-match' },
           this.keyframe = el('img', { id: 'fr-keyframe', alt: 'the matched keyframe' }),
           this.matchText = el('div', { id: 'fr-match', class: 'muted' }, '—'))),
-      el('div', { class: 'muted' }, 'match score (line) and keyframe (dots) over time — the flight records no heatmap matrix'),
+      el('div', { class: 'fr-heat' },
+        el('div', {}, 'Relocalization then ', this.heatLabel = el('span', { id: 'fr-heatmap-label', class: 'muted' })),
+        this.heatCanvas = el('canvas', { id: 'fr-heatmap', class: 'fr-heatmap', width: 520, height: 220 })),
+      el('div', { class: 'muted' }, 'match score (line) and keyframe (dots) over time'),
       this.trace = el('canvas', { id: 'fr-trace', class: 'fr-trace', width: 600, height: 80 }));
+    this.heatmap = new HeatmapView({ canvas: this.heatCanvas, label: this.heatLabel, empty: 'no heatmap recorded' });
+    this.heatmaps = new Map();  // t_s of a recorded heatmap -> Promise of it
+    this.heatmapAt = null;
     this.root.hidden = true;
     container?.append(this.root);
     this.scrub.addEventListener('input', () => this.seek(Number(this.scrub.value)));
@@ -107,6 +125,9 @@ export class FlightReplay {
     this.image.removeAttribute('src');
     this.wanted = null;
     this.keyframe.removeAttribute('src');
+    this.heatmaps = new Map();
+    this.heatmapAt = null;
+    this.heatmap.clear(tl.kind === 'teach' ? 'a teach: no heatmap' : 'no heatmap recorded');
     await this.seek(tl.from_s);
   }
 
@@ -150,6 +171,7 @@ export class FlightReplay {
       const at = tl.images[nearestIndex(tl.images, this.t)];
       this.showImage(this.conn.flightImageUrl(tl.id, at), at);
     }
+    this.showHeatmap(this.t);
     this.drawBands();
     this.drawTrace();
     this.map?.draw();
@@ -178,6 +200,31 @@ export class FlightReplay {
     };
     next.onerror = () => { if (this.wanted === src) this.log?.add('warn', `the camera image at ${at} s could not be loaded`); };
     next.src = src;
+  }
+
+  // The heatmap recorded last at or before t; each one is fetched once.
+  showHeatmap(t) {
+    const tl = this.timeline;
+    const times = tl.heatmaps ?? [];
+    const i = lastAtOrBefore(times, t);
+    const at = i < 0 ? null : times[i];
+    if (at === this.heatmapAt && at !== null) return;
+    this.heatmapAt = at;
+    if (at === null) {
+      this.heatmap.clear(times.length ? 'no heatmap yet at this instant' : (tl.kind === 'teach' ? 'a teach: no heatmap' : 'no heatmap recorded'));
+      return;
+    }
+    if (!this.heatmaps.has(at)) {
+      if (this.heatmaps.size >= HEATMAPS_KEPT) this.heatmaps.delete(this.heatmaps.keys().next().value);
+      this.heatmaps.set(at, this.conn.flightHeatmap(tl.id, at).catch((e) => { this.heatmaps.delete(at); throw e; }));
+    }
+    this.heatmaps.get(at).then((msg) => {
+      if (this.timeline === tl && this.heatmapAt === at) this.heatmap.onHeatmap(msg);
+    }).catch((e) => {
+      if (this.timeline !== tl || this.heatmapAt !== at) return;
+      this.heatmap.clear('the heatmap could not be read');
+      this.log?.add('warn', `heatmap of ${tl.id} at ${at} s: ${e.message}`);
+    });
   }
 
   showMatch() {

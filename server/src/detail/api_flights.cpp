@@ -66,17 +66,6 @@ std::int64_t tick_param(const HttpRequest& r, const char* name, std::int64_t fal
   return value;
 }
 
-// A damaged flight is the operator's to delete, not a server fault.
-std::vector<FlightTick> page_of_ticks(const FlightStore& flights, const std::string& id, std::int64_t from,
-                                      std::int64_t to) {
-  try {
-    return flights.ticks(id, from, to, kMaxTicksPage);
-  } catch (const StoreError& e) {
-    if (e.kind != StoreError::Kind::corrupt) throw;
-    fail(422, "unreadable", e.what());
-  }
-}
-
 double cm(double v) { return std::round(v * 100) / 100; }
 double ms(double v) { return std::round(v * 1000) / 1000; }
 
@@ -94,14 +83,18 @@ json route_path_json(const Route& route) {
   return path_json(poses);
 }
 
-// A damaged flight is the operator's to delete, not a server fault.
-FlightTimeline timeline_of(const FlightStore& flights, const std::string& id) {
+// What `read` reads, a damaged flight being the operator's to delete (422), not a server fault.
+template <class Read> auto readable(Read read) -> decltype(read()) {
   try {
-    return flights.timeline(id);
+    return read();
   } catch (const StoreError& e) {
     if (e.kind != StoreError::Kind::corrupt) throw;
     fail(422, "unreadable", e.what());
   }
+}
+
+FlightTimeline timeline_of(const FlightStore& flights, const std::string& id) {
+  return readable([&] { return flights.timeline(id); });
 }
 
 // The samples as columns (compact): tick, t_s, keyframe, score, localized, x, y.
@@ -130,6 +123,8 @@ json timeline_json(const FlightSummary& summary, const FlightTimeline& tl) {
                      {"from_s", b.from_s},
                      {"to_s", b.to_s}});
   for (const FlightImageRef& i : tl.images) images.push_back(i.t_s);
+  json heatmaps = json::array();
+  for (const FlightHeatmapRef& h : tl.heatmaps) heatmaps.push_back(h.t_s);
   return {{"id", summary.id},
           {"kind", to_string(summary.header.kind)},
           {"route_id", summary.header.route_id},
@@ -141,6 +136,7 @@ json timeline_json(const FlightSummary& summary, const FlightTimeline& tl) {
           {"bands", bands},
           {"samples", samples_json(tl.samples)},
           {"images", images},
+          {"heatmaps", heatmaps},
           {"path", path_json(tl.route_path)},
           {"problems", tl.problems}};
 }
@@ -199,13 +195,9 @@ void Api::add_flight_routes() {
       [this](R, P p, Role) {
         const FlightStore& flights = pipeline_.flights();
         const FlightSummary summary = flights.summary(p[0]);  // bad_id, not_found
-        try {
-          return json_response(200, flight_changes_json(p[0], summary, flight_changes(flights.path(p[0]))));
-        } catch (const StoreError& e) {
-          // A teach, or a flight damaged beyond reading: the operator's to know, no server fault.
-          if (e.kind != StoreError::Kind::corrupt) throw;
-          fail(422, "unreadable", e.what());
-        }
+        // A teach, or a flight damaged beyond reading: the operator's to know, no server fault.
+        const FlightChanges changes = readable([&] { return flight_changes(flights.path(p[0])); });
+        return json_response(200, flight_changes_json(p[0], summary, changes));
       });
   add("GET", "/api/routes/{id}/changes", Role::observer,
       RouteDoc("Over the route's recorded repeats (the last `last`, default 20): the objects missing again and "
@@ -260,7 +252,8 @@ void Api::add_flight_routes() {
         if (to < from) fail(400, "bad_request", "to: must not be before from (" + std::to_string(from) + ")");
         const std::int64_t end = std::min(to, from + kMaxTicksPage);
         json ticks = json::array();
-        for (const FlightTick& t : page_of_ticks(pipeline_.flights(), p[0], from, end)) ticks.push_back(to_json(t));
+        for (const FlightTick& t : readable([&] { return pipeline_.flights().ticks(p[0], from, end, kMaxTicksPage); }))
+          ticks.push_back(to_json(t));
         const bool more = end < to && std::int64_t(ticks.size()) == end - from;
         return json_response(
             200, {{"id", p[0]}, {"from", from}, {"to", end}, {"ticks", ticks}, {"next", more ? json(end) : json()}});
@@ -289,13 +282,7 @@ void Api::add_flight_routes() {
         const double t = time_param(r, tl);
         const FlightImageRef* ref = nearest_image(tl, t);
         if (!ref) fail(404, "not_found", "flight " + p[0] + " recorded no camera image");
-        FlightImage image;
-        try {
-          image = read_flight_image(flights.path(p[0]), *ref);
-        } catch (const StoreError& e) {
-          if (e.kind != StoreError::Kind::corrupt) throw;
-          fail(422, "unreadable", e.what());
-        }
+        const FlightImage image = readable([&] { return read_flight_image(flights.path(p[0]), *ref); });
         HttpResponse out;
         out.content_type = "image/jpeg";
         out.body.assign(image.jpeg.begin(), image.jpeg.end());
@@ -304,6 +291,38 @@ void Api::add_flight_routes() {
         out.headers.emplace_back("X-Image-Time", at);
         if (!summary.recording) out.headers.emplace_back("Cache-Control", "max-age=3600");
         return out;
+      });
+  add("GET", "/api/flights/{id}/heatmap", Role::observer,
+      RouteDoc("A repeat's heatmap as the console showed it at ?t (seconds on the ticks' clock): the last one "
+               "recorded at or before t, with its tick")
+          .query_param("t", {{"type", "number"}})
+          .error(400)
+          .error(404)
+          .error(422),
+      [this](R r, P p, Role) {
+        const FlightStore& flights = pipeline_.flights();
+        const FlightSummary summary = flights.summary(p[0]);  // bad_id, not_found
+        const FlightTimeline tl = timeline_of(flights, p[0]);
+        const double t = time_param(r, tl);
+        if (tl.heatmaps.empty())
+          fail(404, "not_found",
+               "flight " + p[0] + " recorded no heatmap (a teach, or recorded before heatmaps were or without them)");
+        const FlightHeatmapRef* ref = heatmap_at(tl, t);
+        if (!ref) {
+          char first[32];
+          std::snprintf(first, sizeof first, "%.3f", tl.heatmaps.front().t_s);
+          fail(404, "not_found",
+               "flight " + p[0] + " has no heatmap yet at t " + query_value(r.query(), "t").value() +
+                   " s: its first is at " + first + " s");
+        }
+        const FlightHeatmap h = readable([&] { return read_flight_heatmap(flights.path(p[0]), *ref); });
+        json out = heatmap_json(h.window, std::size_t(std::max(0, h.route_size)), json());
+        out["id"] = p[0];
+        out["tick"] = h.tick;
+        out["t_s"] = h.t_s;
+        HttpResponse answer = json_response(200, out);
+        if (!summary.recording) answer.headers.emplace_back("Cache-Control", "max-age=3600");
+        return answer;
       });
   add("DELETE", "/api/flights/{id}", Role::operator_,
       RouteDoc("Delete a flight (409 while it is recorded)").error(404).error(409), [this](R, P p, Role) {

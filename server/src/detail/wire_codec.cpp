@@ -328,7 +328,10 @@ json match_json(const RepeatStep& r, const Route& route, const std::string& rout
 }
 
 json heatmap_json(const HeatmapWindow& h, const Route& route) {
-  const std::size_t route_size = route.size();
+  return heatmap_json(h, route.size(), h.best ? experience_id(route, h.best->experience) : json());
+}
+
+json heatmap_json(const HeatmapWindow& h, std::size_t route_size, const json& experience) {
   std::vector<int> values(h.values.size());
   std::transform(h.values.begin(), h.values.end(), values.begin(),
                  [](float v) { return int(std::lround(std::clamp(v, 0.0f, 1.0f) * 255)); });
@@ -346,7 +349,7 @@ json heatmap_json(const HeatmapWindow& h, const Route& route) {
                    {"velocity", h.best->velocity},
                    {"score", h.best->score},
                    {"localized", h.best->localized},
-                   {"experience", experience_id(route, h.best->experience)}};
+                   {"experience", experience}};
   return out;
 }
 

@@ -84,6 +84,8 @@ nlohmann::json match_json(const RepeatStep& step, const Route& route, const std:
                           const SimilarityConfig& similarity);
 // The heatmap stream: the matcher's window, values scaled to 0..255.
 nlohmann::json heatmap_json(const HeatmapWindow& heatmap, const Route& route);
+// The same for a route of `route_size` keyframes, best.experience given as its id or null.
+nlohmann::json heatmap_json(const HeatmapWindow& heatmap, std::size_t route_size, const nlohmann::json& experience);
 // What a taught route's manifest keeps: who flew it, why it ended, how long, blind stretches.
 nlohmann::json teach_metadata_json(const Route& route, Pilot pilot, const std::string& why, const std::string& world,
                                    double length_m, const std::vector<BlindStretch>& blind);

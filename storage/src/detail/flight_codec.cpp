@@ -1,7 +1,11 @@
 #include "detail/flight_codec.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
 #include <string>
 #include <string_view>
+#include <tuple>
 
 #include "detail/little_endian.hpp"
 #include "semvtr/core/coco.hpp"
@@ -238,6 +242,48 @@ RepeatStep get_repeat(Decoder& d) {
   return r;
 }
 
+// Cells as bytes 0..255 (v * 255 rounded); a zero byte is followed by how many zeros it stands
+// for (1..255): outside the rows the search read the window is zeros.
+void put_cells(Encoder& e, const std::vector<float>& values) {
+  for (std::size_t i = 0; i < values.size();) {
+    const auto q = static_cast<std::uint8_t>(std::lround(std::clamp(values[i], 0.0f, 1.0f) * 255));
+    if (q != 0) {
+      e.u8(q), ++i;
+      continue;
+    }
+    std::size_t run = 0;
+    while (i < values.size() && run < 255 && std::lround(std::clamp(values[i], 0.0f, 1.0f) * 255) == 0) ++i, ++run;
+    e.u8(0), e.u8(static_cast<std::uint8_t>(run));
+  }
+}
+std::vector<float> get_cells(Decoder& d, std::size_t n) {
+  std::vector<float> out;
+  out.reserve(n);
+  while (out.size() < n) {
+    const std::uint8_t q = d.u8();
+    d.check(true, "a heatmap's cells are cut short");
+    if (q != 0) {
+      out.push_back(float(q) / 255.0f);
+      continue;
+    }
+    const std::uint8_t run = d.u8();
+    d.check(run > 0 && out.size() + run <= n, "a heatmap's run of zeros is empty or runs past its cells");
+    out.insert(out.end(), run, 0.0f);
+  }
+  return out;
+}
+
+void put_heatmap_time(Encoder& e, const FlightHeatmap& h) {
+  e.i32(static_cast<std::int32_t>(h.tick));
+  e.f64(h.t_s);
+}
+std::pair<std::int64_t, double> get_heatmap_time(Decoder& d) {
+  const std::int64_t tick = d.i32();
+  const double t_s = d.f64();
+  d.check(tick >= 0, "a heatmap record names a negative tick");
+  return {tick, t_s};
+}
+
 std::vector<std::uint8_t> json_payload(FlightRecordType type, const nlohmann::json& j) {
   Encoder e(type);
   const std::string text = j.dump();
@@ -314,6 +360,23 @@ std::vector<std::uint8_t> encode_end(const FlightEnd& end) {
                       {{"outcome", end.outcome}, {"reason", end.reason}, {"ended_utc", end.ended_utc}});
 }
 
+std::vector<std::uint8_t> encode_heatmap(const FlightHeatmap& heatmap) {
+  const HeatmapWindow& w = heatmap.window;
+  if (w.rows < 0 || w.cols < 0 || w.rows > kMaxHeatmapSide || w.cols > kMaxHeatmapSide ||
+      w.values.size() != std::size_t(w.rows) * std::size_t(w.cols))
+    throw std::invalid_argument("a heatmap of " + std::to_string(w.rows) + " x " + std::to_string(w.cols) +
+                                " cells with " + std::to_string(w.values.size()) + " values cannot be recorded");
+  Encoder e(FlightRecordType::heatmap);
+  put_heatmap_time(e, heatmap);
+  e.i32(heatmap.route_size), e.i32(w.first_keyframe), e.i32(w.bin);
+  e.u16(static_cast<std::uint16_t>(w.rows)), e.u16(static_cast<std::uint16_t>(w.cols));
+  e.flag_bits({w.best.has_value(), w.prior.active});
+  if (w.best) put(e, *w.best);
+  if (w.prior.active) e.f64(w.prior.center), e.f64(w.prior.sigma);
+  put_cells(e, w.values);
+  return e.take();
+}
+
 FlightHeader decode_header(const std::vector<std::uint8_t>& payload) {
   return flight_header_from_json(json_of(payload, FlightRecordType::header));
 }
@@ -358,6 +421,28 @@ std::vector<std::uint8_t> decode_image_jpeg(const std::vector<std::uint8_t>& pay
 FlightEnd decode_end(const std::vector<std::uint8_t>& payload) {
   const nlohmann::json j = json_of(payload, FlightRecordType::end);
   return {string_at(j, "outcome"), string_at(j, "reason"), string_at(j, "ended_utc")};
+}
+
+FlightHeatmap decode_heatmap(const std::vector<std::uint8_t>& payload) {
+  Decoder d(payload, FlightRecordType::heatmap);
+  FlightHeatmap h;
+  std::tie(h.tick, h.t_s) = get_heatmap_time(d);
+  HeatmapWindow& w = h.window;
+  h.route_size = d.i32(), w.first_keyframe = d.i32(), w.bin = d.i32();
+  w.rows = d.u16(), w.cols = d.u16();
+  d.check(w.bin >= 1 && w.rows <= kMaxHeatmapSide && w.cols <= kMaxHeatmapSide, "a heatmap's shape is impossible");
+  const std::uint8_t flags = d.u8();
+  if (bit(flags, 0)) w.best = get_match(d);
+  w.prior.active = bit(flags, 1);
+  if (w.prior.active) w.prior.center = d.f64(), w.prior.sigma = d.f64();
+  w.values = get_cells(d, std::size_t(w.rows) * std::size_t(w.cols));
+  d.done();
+  return h;
+}
+
+std::pair<std::int64_t, double> decode_heatmap_time(const std::vector<std::uint8_t>& payload) {
+  Decoder d(payload, FlightRecordType::heatmap);
+  return get_heatmap_time(d);
 }
 
 }  // namespace semvtr::detail

@@ -10,7 +10,7 @@
 namespace semvtr::detail {
 namespace {
 
-bool known_type(std::uint8_t type) { return type >= 1 && type <= static_cast<std::uint8_t>(FlightRecordType::end); }
+bool known_type(std::uint8_t type) { return type >= 1 && type <= static_cast<std::uint8_t>(FlightRecordType::heatmap); }
 
 }  // namespace
 

@@ -1,20 +1,28 @@
 // The relocalization heatmap: the score-matrix window (keyframes up, observations left to
 // right, newest on the right), the best line, the prior band, a colour scale with its legend.
+// The live panel's, and the flights page's (js/replay.js) over a recorded heatmap.
 import { $, fitCanvas, heatRgb, experienceNote } from '../util.js';
 
 const M = { left: 46, right: 58, top: 10, bottom: 24 };
 
 export class HeatmapView {
-  constructor() {
-    this.canvas = $('heatmap-canvas');
-    this.label = $('heatmap-label');
+  // canvas, label: the elements drawn on; empty: what an empty heatmap says.
+  constructor({ canvas = $('heatmap-canvas'), label = $('heatmap-label'), empty = 'no heatmap: not relocalizing or repeating' } = {}) {
+    this.canvas = canvas;
+    this.label = label;
+    this.empty = empty;
     this.msg = null;
     this.cells = document.createElement('canvas');
     new ResizeObserver(() => this.draw()).observe(this.canvas);
     this.draw();
   }
 
-  clear() { this.msg = null; this.draw(); }
+  // empty: what to say instead of the heatmap from now on (the constructor's when not given).
+  clear(empty) {
+    if (empty !== undefined) this.empty = empty;
+    this.msg = null;
+    this.draw();
+  }
 
   onHeatmap(msg) {
     const n = msg.rows * msg.cols;
@@ -51,8 +59,9 @@ export class HeatmapView {
       ctx.fillStyle = '#8b98a8';
       ctx.font = '14px "DejaVu Sans", sans-serif';
       ctx.textAlign = 'center';
-      ctx.fillText('no heatmap: not relocalizing or repeating', px + pw / 2, py + ph / 2);
+      ctx.fillText(this.empty, px + pw / 2, py + ph / 2);
       ctx.textAlign = 'left';
+      this.canvas.setAttribute('aria-label', this.empty);
       return;
     }
     ctx.imageSmoothingEnabled = false;
@@ -116,6 +125,7 @@ export class HeatmapView {
     } else {
       this.label.textContent = 'no observation yet';
     }
+    this.canvas.setAttribute('aria-label', `heatmap: ${this.label.textContent}`);
   }
 
   legend(ctx, x, y, w, h) {

@@ -8,6 +8,9 @@
 //     keyframe  a repeat's route, one record per keyframe, before the first tick (exact values)
 //     tick      per Mission::observe: t_s, detections, VehicleState, and the Step it returned
 //     image     a low-rate JPEG of the camera: t_s, the JPEG bytes
+//     heatmap   a repeat's matcher window after every Nth tick (FlightHeatmap): the tick's index
+//               and t_s, the window's shape, best line and prior, its cells as bytes 0..255 with
+//               runs of zeros coded as 0, count (flights recorded before it have none)
 //     end       once, last: JSON {"outcome", "reason", "ended_utc"}
 // Numbers are stored bit for bit (f64, f32), so a replay can compare every decision exactly.
 // A torn tail loses the record being written; a record that fails its CRC is skipped (its
@@ -22,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "semvtr/core/mission.hpp"
+#include "semvtr/core/sequence_matcher.hpp"
 #include "semvtr/core/types.hpp"
 
 namespace semvtr {
@@ -48,6 +52,15 @@ struct FlightTick {
   std::vector<Detection> detections;
   VehicleState vehicle;
   Mission::Step step;
+};
+
+// The heatmap as the console showed it live after tick `tick`: the matcher's window, its cells
+// rounded to steps of 1/255 (what the live stream sends), the best line and prior exact.
+struct FlightHeatmap {
+  std::int64_t tick = 0;
+  double t_s = 0;
+  std::int32_t route_size = 0;  // keyframes of the route repeated
+  HeatmapWindow window;         // window.best->experience is not kept (-1)
 };
 
 struct FlightEnd {

@@ -26,6 +26,9 @@ class FlightSink {
 
 struct FlightRecorderConfig {
   double image_hz = 1.0;  // camera JPEGs per second of flight time (0: none)
+  // A repeat's heatmap after every this many ticks (0: none): 2 at a 10 Hz detector is the
+  // scrubber's heatmap at 5 Hz for about 0.6 KB per tick (docs/flights.md).
+  int heatmap_every_ticks = 2;
   // Called, when set, after every record with the flight's size so far; returning false ends
   // the recording (take_error() says why): the store's size budget.
   std::function<bool(std::uint64_t bytes, std::string& why)> keep_going;
@@ -46,6 +49,14 @@ class FlightRecorder {
   // Whether a camera JPEG at t_s is due (image_hz): the caller encodes one only then.
   bool wants_image(double t_s) const noexcept;
   void image(double t_s, const std::vector<std::uint8_t>& jpeg) noexcept;
+  // Whether the tick just recorded wants its heatmap (heatmap_every_ticks): the caller asks the
+  // matcher for one only then.
+  bool wants_heatmap() const noexcept;
+  // The matcher's window after the tick just recorded, on a route of `route_size` keyframes.
+  void heatmap(const HeatmapWindow& window, std::int32_t route_size) noexcept;
+  // The mission's heatmap (at most `max_rows` rows) when the tick just recorded wants one and its
+  // `step` was the repeater's, as the live stream sends it: what the server and experiments call.
+  void heatmap_of(const Mission& mission, const Mission::Step& step, int max_rows) noexcept;
   // The end record, then a sync. Later calls do nothing.
   void finish(const std::string& outcome, const std::string& reason) noexcept;
 
@@ -63,6 +74,8 @@ class FlightRecorder {
   FlightRecorderConfig config_;
   std::string id_;
   std::int64_t ticks_ = 0;
+  double last_tick_s_ = 0;
+  std::int64_t heatmap_tick_ = -1;  // the tick whose heatmap was recorded last
   std::uint64_t bytes_ = 0;
   std::optional<double> last_image_s_;
   bool failed_ = false, finished_ = false, reported_ = false;

@@ -33,6 +33,7 @@ class FlightTimelines;
 struct FlightStoreConfig {
   std::uint64_t budget_bytes = std::uint64_t(1) << 30;  // 1 GiB: ~40 hours of ticks, ~15 of ticks and 1 Hz JPEGs
   double image_hz = 1.0;                                // camera JPEGs per second of flight
+  int heatmap_every_ticks = 2;                          // a repeat's heatmap after every this many ticks (0: none)
 };
 
 // Where a repeat relocalized or lost itself.
@@ -71,8 +72,9 @@ class FlightReader {
   // The next tick (images are counted and skipped), or nullopt after the last.
   std::optional<FlightTick> next_tick();
   std::int64_t images() const { return images_; }
-  const std::vector<FlightImageRef>& image_refs() const { return image_refs_; }  // the images passed so far
-  const std::optional<FlightEnd>& end() const { return end_; }                   // known once next_tick ended
+  const std::vector<FlightImageRef>& image_refs() const { return image_refs_; }        // the images passed so far
+  const std::vector<FlightHeatmapRef>& heatmap_refs() const { return heatmap_refs_; }  // the heatmaps passed so far
+  const std::optional<FlightEnd>& end() const { return end_; }                         // known once next_tick ended
   const std::vector<std::string>& problems() const;
 
  private:
@@ -82,6 +84,7 @@ class FlightReader {
   std::optional<FlightTick> first_tick_;  // read while reading the route
   std::int64_t images_ = 0;
   std::vector<FlightImageRef> image_refs_;
+  std::vector<FlightHeatmapRef> heatmap_refs_;
   std::optional<FlightEnd> end_;
 };
 

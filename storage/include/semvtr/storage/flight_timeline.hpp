@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "semvtr/core/types.hpp"
+#include "semvtr/storage/flight.hpp"
 
 namespace semvtr {
 
@@ -36,6 +37,13 @@ struct FlightImageRef {
   std::uint64_t offset = 0;  // of its record's length field
 };
 
+// Where one heatmap (flight.hpp) is in the flight's file.
+struct FlightHeatmapRef {
+  std::int64_t tick = 0;
+  double t_s = 0;
+  std::uint64_t offset = 0;  // of its record's length field
+};
+
 struct FlightImage {
   double t_s = 0;
   std::vector<std::uint8_t> jpeg;
@@ -47,6 +55,7 @@ struct FlightTimeline {
   std::vector<FlightBand> bands;
   std::vector<FlightSample> samples;            // evenly spread over the ticks, the first and last among them
   std::vector<FlightImageRef> images;           // in time order
+  std::vector<FlightHeatmapRef> heatmaps;       // in time order; none in a flight recorded without
   std::vector<std::optional<Pose>> route_path;  // a repeat's keyframes, where taught
   std::vector<std::string> problems;
 };
@@ -57,6 +66,12 @@ FlightTimeline read_flight_timeline(const std::filesystem::path& file, std::size
 
 // The image nearest t_s (the earlier on a tie), or nullptr when there is none.
 const FlightImageRef* nearest_image(const FlightTimeline& timeline, double t_s);
+
+// The heatmap as it was at t_s: the last one recorded at or before it (nullptr when none was yet).
+const FlightHeatmapRef* heatmap_at(const FlightTimeline& timeline, double t_s);
+
+// The heatmap at `ref` in `file`. Throws as read_flight_image.
+FlightHeatmap read_flight_heatmap(const std::filesystem::path& file, const FlightHeatmapRef& ref);
 
 // The image at `ref` in `file`. Throws StoreError: not_found, io, corrupt (the record there no
 // longer verifies, e.g. the file was replaced).
