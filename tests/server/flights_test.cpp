@@ -17,6 +17,10 @@ namespace {
 
 json flights(const TestServer& s) { return http(s.port(), "GET", "/api/flights", s.obs()).json()["flights"]; }
 
+json timeline(const TestServer& s, const std::string& id) {
+  return http(s.port(), "GET", "/api/flights/" + id + "/timeline", s.obs()).json();
+}
+
 std::filesystem::path flight_file(const TestServer& s, const std::string& id) {
   return s.dir.path / "data" / "flights" / (id + ".flight");
 }
@@ -212,7 +216,7 @@ TEST_CASE("a repeat's timeline has contiguous bands from relocalizing on, its ro
           "[server][flights][timeline]") {
   TestServer s;
   const std::string repeat = teach_and_brief_repeat(s).repeat;
-  const json tl = http(s.port(), "GET", "/api/flights/" + repeat + "/timeline", s.obs()).json();
+  const json tl = timeline(s, repeat);
   const json& bands = tl["bands"];
   REQUIRE(bands.size() >= 2);
   CHECK(bands[0]["state"] == "relocalizing");
@@ -233,7 +237,7 @@ TEST_CASE("a flight's camera image nearest t is its JPEG, and a bad t is a 400, 
           "[server][flights][timeline]") {
   TestServer s;
   const std::string id = taught_by_hand(s, 16);  // a few seconds: more than one 1 Hz image
-  const json tl = http(s.port(), "GET", "/api/flights/" + id + "/timeline", s.obs()).json();
+  const json tl = timeline(s, id);
   REQUIRE(tl["images"].size() >= 2);
   const double first = tl["images"][0], second = tl["images"][1];
   const auto image_at = [&](double t) {
@@ -276,7 +280,7 @@ TEST_CASE("a flight's camera image nearest t is its JPEG, and a bad t is a 400, 
 TEST_CASE("a flight recorded without images answers its image with a 404", "[server][flights][timeline]") {
   TestServer s(nullptr, [](server::ServerConfig& c) { c.pipeline.flights.image_hz = 0; });
   const std::string id = taught_by_hand(s, 5);
-  const json tl = http(s.port(), "GET", "/api/flights/" + id + "/timeline", s.obs()).json();
+  const json tl = timeline(s, id);
   CHECK(tl["images"].empty());
   const auto none =
       http(s.port(), "GET", "/api/flights/" + id + "/image?t=" + std::to_string(tl["from_s"].get<double>()), s.obs());
@@ -313,7 +317,7 @@ TEST_CASE("a repeat's heatmap at t is the one recorded last at or before t, shap
           "[server][flights][timeline]") {
   TestServer s;
   const std::string repeat = teach_and_brief_repeat(s).repeat;
-  const json tl = http(s.port(), "GET", "/api/flights/" + repeat + "/timeline", s.obs()).json();
+  const json tl = timeline(s, repeat);
   const json& times = tl["heatmaps"];
   REQUIRE(times.size() >= 2);
   const double first = times[0], second = times[1];
@@ -345,12 +349,12 @@ TEST_CASE("a teach's heatmap, and a repeat's before its first heatmap, are a 404
           "[server][flights][timeline]") {
   TestServer s;
   const TeachAndRepeat flown = teach_and_brief_repeat(s);
-  const json teach = http(s.port(), "GET", "/api/flights/" + flown.teach + "/timeline", s.obs()).json();
+  const json teach = timeline(s, flown.teach);
   CHECK(teach["heatmaps"].empty());
   const auto none = heatmap_at(s, flown.teach, teach["from_s"]);
   CHECK(none.status == 404);
   CHECK_THAT(none.json()["error"]["message"].get<std::string>(), Catch::Contains("recorded no heatmap"));
-  const json repeat = http(s.port(), "GET", "/api/flights/" + flown.repeat + "/timeline", s.obs()).json();
+  const json repeat = timeline(s, flown.repeat);
   REQUIRE_FALSE(repeat["heatmaps"].empty());
   const double first = repeat["heatmaps"][0];
   if (first > repeat["from_s"].get<double>()) {  // the first tick had no heatmap when its tick is odd-numbered
@@ -365,7 +369,7 @@ TEST_CASE("a teach's heatmap, and a repeat's before its first heatmap, are a 404
 TEST_CASE("a repeat recorded without heatmaps answers its heatmap with a 404", "[server][flights][timeline]") {
   TestServer s(nullptr, [](server::ServerConfig& c) { c.pipeline.flights.heatmap_every_ticks = 0; });
   const std::string repeat = teach_and_brief_repeat(s).repeat;
-  const json tl = http(s.port(), "GET", "/api/flights/" + repeat + "/timeline", s.obs()).json();
+  const json tl = timeline(s, repeat);
   CHECK(tl["heatmaps"].empty());
   const auto none = heatmap_at(s, repeat, tl["to_s"]);
   CHECK(none.status == 404);
@@ -376,7 +380,7 @@ TEST_CASE("the heatmap of a flight torn down to its file header is a 422, and th
           "[server][flights][timeline]") {
   TestServer s;
   const std::string repeat = teach_and_brief_repeat(s).repeat;
-  const json tl = http(s.port(), "GET", "/api/flights/" + repeat + "/timeline", s.obs()).json();
+  const json tl = timeline(s, repeat);
   REQUIRE_FALSE(tl["heatmaps"].empty());
   const double at = tl["heatmaps"].back();
   const auto file = flight_file(s, repeat);

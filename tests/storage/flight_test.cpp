@@ -494,16 +494,21 @@ void fix_crc(std::vector<std::uint8_t>& bytes, std::size_t offset) {
   std::memcpy(bytes.data() + offset + 4, &crc, 4);
 }
 
+// A repeat of one tick at t_s and small_window() after it, on a route of 8 keyframes.
+std::string one_heatmap_flight(const FlightStore& store, double t_s) {
+  return recorded(store, nullptr, [t_s](FlightRecorder& recorder) {
+    recorder.tick(t_s, {}, {}, repeat_step(6, ""));
+    recorder.heatmap(small_window(), 8);
+  });
+}
+
 }  // namespace
 
 TEST_CASE("a heatmap reads back with its cells in steps of 1 in 255, its best line and prior exact",
           "[flights][heatmap]") {
   TempDir dir;
   FlightStore store(dir.path());
-  const std::string id = recorded(store, nullptr, [](FlightRecorder& recorder) {
-    recorder.tick(3.5, {}, {}, repeat_step(6, ""));
-    recorder.heatmap(small_window(), 8);
-  });
+  const std::string id = one_heatmap_flight(store, 3.5);
   const FlightTimeline tl = store.timeline(id);
   REQUIRE(tl.heatmaps.size() == 1);
   CHECK(tl.heatmaps[0].tick == 0);
@@ -615,10 +620,7 @@ TEST_CASE("a heatmap whose cells run past its shape, or a place that holds none,
           "[flights][heatmap]") {
   TempDir dir;
   FlightStore store(dir.path());
-  const std::string id = recorded(store, nullptr, [](FlightRecorder& recorder) {
-    recorder.tick(1.0, {}, {}, repeat_step(0, ""));
-    recorder.heatmap(small_window(), 8);
-  });
+  const std::string id = one_heatmap_flight(store, 1.0);
   FlightHeatmapRef ref = store.timeline(id).heatmaps.at(0);
   std::vector<std::uint8_t> bytes = test::read_bytes(store.path(id));
   std::uint32_t length = 0;

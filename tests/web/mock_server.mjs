@@ -354,6 +354,20 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
       ...(f.kind === 'repeat' ? { localized: state === 'repeating', observation: true, keyframe: rep ? k : null,
         match: rep ? { index: k, score: state === 'lost' ? 0.2 : 0.7, velocity: 1, margin: 1.5, localized: state !== 'lost' } : null, explanation: [] } : {}) };
   };
+  // A repeat's recorded heatmap after every 2nd tick: a band along the keyframes it passed.
+  const mockHeatmap = (f, i) => {
+    const tick = mockTick(f, i), k = tick.keyframe ?? Math.floor(i / f.ticks * 100), rows = 40, cols = 10;
+    const first = Math.max(0, Math.min(100 - rows, k - 28)), values = [];
+    for (let rr = 0; rr < rows; rr += 1) {
+      for (let c = 0; c < cols; c += 1) {
+        const d = first + rr - (k - (cols - 1 - c));
+        values.push(Math.round(255 * Math.max(0.1, Math.exp(-(d * d) / 6) * (tick.localized ? 0.9 : 0.4))));
+      }
+    }
+    return { id: f.id, tick: i, t_s: i / HZ, route_size: 100, first_keyframe: first, rows, cols, bin: 1, scale: 255, values,
+      best: { keyframe: k, velocity: 1, score: tick.match?.score ?? 0.2, localized: Boolean(tick.localized), experience: null },
+      prior: { active: Boolean(tick.localized), center: k + 1, sigma: 3 } };
+  };
   const mockTimeline = (f) => {
     const ticks = Array.from({ length: f.ticks }, (_, i) => mockTick(f, i));
     return { id: f.id, kind: f.kind, route_id: f.route_id, recording: false, camera: CAM, ticks: f.ticks, from_s: 0, to_s: (f.ticks - 1) / HZ,
@@ -362,6 +376,7 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
         score: ticks.map((k) => k.match?.score ?? null), localized: ticks.map((k) => Boolean(k.localized)),
         x: ticks.map((k) => k.vehicle.pose.x), y: ticks.map((k) => k.vehicle.pose.y) },
       images: Array.from({ length: Math.floor((f.ticks - 1) / HZ) + 1 }, (_, i) => i),
+      heatmaps: f.kind === 'repeat' ? Array.from({ length: Math.ceil(f.ticks / 2) }, (_, i) => (2 * i) / HZ) : [],
       path: f.kind === 'repeat' ? Array.from({ length: 100 }, (_, i) => [mockPose(i / 2).x, mockPose(i / 2).y]) : [], problems: [] };
   };
 
@@ -392,7 +407,7 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
       return send(res, 200, { route_id: m[1], repeats: repeats.length, flagged: objects.filter((o) => o.flagged).map((o) => o.id), objects,
         repeats_read: repeats.map((x) => ({ id: x.id, ticks: 120, counts: MOCK_CHANGES(x).counts, problems: [] })), skipped: [], path: [] });
     }
-    if (M === 'GET' && (m = /^\/api\/flights\/([A-Za-z0-9_.-]+)\/(timeline|ticks|image)$/.exec(p))) {
+    if (M === 'GET' && (m = /^\/api\/flights\/([A-Za-z0-9_.-]+)\/(timeline|ticks|image|heatmap)$/.exec(p))) {
       const f = flights.find((x) => x.id === m[1]);
       if (!f) return fail(res, 404, 'not_found', `no flight ${m[1]}`);
       if (m[2] === 'timeline') return send(res, 200, mockTimeline(f));
@@ -405,6 +420,10 @@ export async function startMock({ port = 0, webDir = path.resolve(HERE, '../../w
       const t = Number(url.searchParams.get('t'));
       if (!url.searchParams.get('t') || !Number.isFinite(t)) return fail(res, 400, 'bad_request', 't: expected seconds (a number)');
       if (t < -0.01 || t > (f.ticks - 1) / HZ + 0.01) return fail(res, 400, 'bad_request', `t: ${t} s is outside the flight`);
+      if (m[2] === 'heatmap') {
+        if (f.kind !== 'repeat') return fail(res, 404, 'not_found', `flight ${f.id} recorded no heatmap`);
+        return send(res, 200, mockHeatmap(f, 2 * Math.floor(Math.min(f.ticks - 1, Math.floor(t * HZ + 1e-9)) / 2)));
+      }
       const at = Math.round(t);
       res.setHeader('X-Image-Time', String(at));
       return send(res, 200, renderFrame(mockDetections(at).map((d) => ({ ...d, class_name: d.class })), at), 'image/jpeg');

@@ -159,6 +159,20 @@ double time_param(const HttpRequest& r, const FlightTimeline& tl) {
   return value;
 }
 
+// A flight's summary and timeline, and the request's ?t on its clock: what the scrubber's
+// image and heatmap read.
+struct FlightAt {
+  FlightSummary summary;
+  FlightTimeline timeline;
+  double t_s = 0;
+};
+FlightAt flight_at(const FlightStore& flights, const std::string& id, const HttpRequest& r) {
+  FlightSummary summary = flights.summary(id);  // bad_id, not_found
+  FlightTimeline tl = timeline_of(flights, id);
+  const double t = time_param(r, tl);
+  return {std::move(summary), std::move(tl), t};
+}
+
 json flight_changes_json(const std::string& id, const FlightSummary& summary, const FlightChanges& changes) {
   json j = to_json(changes.report);
   j["id"] = id;
@@ -277,9 +291,7 @@ void Api::add_flight_routes() {
           .error(422),
       [this](R r, P p, Role) {
         const FlightStore& flights = pipeline_.flights();
-        const FlightSummary summary = flights.summary(p[0]);  // bad_id, not_found
-        const FlightTimeline tl = timeline_of(flights, p[0]);
-        const double t = time_param(r, tl);
+        const auto [summary, tl, t] = flight_at(flights, p[0], r);
         const FlightImageRef* ref = nearest_image(tl, t);
         if (!ref) fail(404, "not_found", "flight " + p[0] + " recorded no camera image");
         const FlightImage image = readable([&] { return read_flight_image(flights.path(p[0]), *ref); });
@@ -301,9 +313,7 @@ void Api::add_flight_routes() {
           .error(422),
       [this](R r, P p, Role) {
         const FlightStore& flights = pipeline_.flights();
-        const FlightSummary summary = flights.summary(p[0]);  // bad_id, not_found
-        const FlightTimeline tl = timeline_of(flights, p[0]);
-        const double t = time_param(r, tl);
+        const auto [summary, tl, t] = flight_at(flights, p[0], r);
         if (tl.heatmaps.empty())
           fail(404, "not_found",
                "flight " + p[0] + " recorded no heatmap (a teach, or recorded before heatmaps were or without them)");

@@ -26,8 +26,8 @@ class FlightSink {
 
 struct FlightRecorderConfig {
   double image_hz = 1.0;  // camera JPEGs per second of flight time (0: none)
-  // A repeat's heatmap after every this many ticks (0: none): 2 at a 10 Hz detector is the
-  // scrubber's heatmap at 5 Hz for about 0.6 KB per tick (docs/flights.md).
+  // A repeat's heatmap after every this many ticks (0: none): 2 measured 824 B a heatmap, 412 B
+  // a tick beside the tick's own 505 B, in a simulated repeat (docs/api.md, Flights).
   int heatmap_every_ticks = 2;
   // Called, when set, after every record with the flight's size so far; returning false ends
   // the recording (take_error() says why): the store's size budget.

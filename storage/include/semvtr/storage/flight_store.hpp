@@ -31,9 +31,10 @@ class FlightTimelines;
 }  // namespace detail
 
 struct FlightStoreConfig {
-  std::uint64_t budget_bytes = std::uint64_t(1) << 30;  // 1 GiB: ~40 hours of ticks, ~15 of ticks and 1 Hz JPEGs
-  double image_hz = 1.0;                                // camera JPEGs per second of flight
-  int heatmap_every_ticks = 2;                          // a repeat's heatmap after every this many ticks (0: none)
+  // 1 GiB: of repeats at ~16 ticks/s, ~38 hours of ticks, ~27 with 1 Hz JPEGs, ~17 with heatmaps too
+  std::uint64_t budget_bytes = std::uint64_t(1) << 30;
+  double image_hz = 1.0;        // camera JPEGs per second of flight
+  int heatmap_every_ticks = 2;  // a repeat's heatmap after every this many ticks (0: none)
 };
 
 // Where a repeat relocalized or lost itself.
