@@ -97,6 +97,7 @@ void log_tick(std::ostream& log, double t, const Pose& pose, double heading_rad,
                     {"localized", r.match->localized}, {"local", r.match->local}};
     }
     if (r.end_scale) j["end_scale"] = *r.end_scale;
+    if (r.compass_bias_rad != 0) j["compass_bias_deg"] = rad_to_deg(r.compass_bias_rad);
     if (!r.event.empty()) j["event"] = r.event;
   }
   log << j.dump() << '\n';

@@ -256,6 +256,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
   VehicleState vehicle = reported;
   vehicle.heading_rad = compass_.correct(reported.heading_rad);
   RepeatStep step;
+  step.compass_bias_rad = compass_.value();
   step.scene = labels_.update(filter_detections(detections, config_.filter));
   // The funnel lane reads every frame: one object missed there pairs the others differently and
   // the yaw swings, so it gets the objects that stay.

@@ -524,3 +524,20 @@ TEST_CASE("a compass that disagrees with the teach's is learnt from the views, n
   // Off: the inverse-squared-depth mean of the answers, 3 degrees times about 2.5 m.
   CHECK(lateral_at_the_end(off) == Approx(0.13).margin(0.015));
 }
+
+TEST_CASE("each repeat step reports the compass bias it takes off the heading", "[mission]") {
+  // The same flight as above: the compass reads 3 degrees to the left of the teach's.
+  const ChairsAhead chairs(true);
+  VehicleState vehicle;
+  vehicle.heading_rad = deg_to_rad(3.0);
+  Config c = chairs.config();
+  c.mission.compass_bias.min_weight_m2 = 5.0;
+  Mission m(c);
+  m.start_repeat(std::make_shared<const Route>(chairs.route));
+  Mission::Step first = m.observe(0.0, chairs.view(40, 0.0), vehicle), step = first;
+  for (int i = 41, f = 1; i < 58; ++i, ++f) step = m.observe(f * 0.2, chairs.view(i, 0.0), vehicle);
+  REQUIRE(first.repeat);
+  REQUIRE(step.repeat);
+  CHECK(first.repeat->compass_bias_rad == 0.0);  // nothing learnt before the first view
+  CHECK(rad_to_deg(step.repeat->compass_bias_rad) == Approx(3.0).margin(0.1));
+}

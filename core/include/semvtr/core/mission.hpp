@@ -65,7 +65,8 @@ struct RepeatStep {
   ControlOutput control;
   // Near the end: the matched objects' size against the end's reference (median_scale_ratio).
   std::optional<double> end_scale;
-  std::string event;  // "localized", "lost", "finished", ... when it changed
+  double compass_bias_rad = 0;  // taken off the vehicle's heading this frame (compass_bias.hpp)
+  std::string event;            // "localized", "lost", "finished", ... when it changed
 };
 
 // Relocalizes and repeats one route.
