@@ -24,13 +24,25 @@ double focal_px(int width_px, const CameraLens& lens) {
   return 0.5 * width_px / std::tan(deg_to_rad(0.5 * lens.hfov_deg));
 }
 
+std::optional<ViewHeights> view_heights(const CameraLens& camera, std::optional<double> now_m,
+                                        std::optional<double> taught_m) {
+  if (!now_m || !taught_m) return std::nullopt;
+  return ViewHeights{camera, *now_m, *taught_m};
+}
+
+std::optional<double> range_at_row(double row_px, double drop_m, CameraSize image, const CameraLens& lens,
+                                   double min_down_rad) {
+  if (image.width_px <= 0) return std::nullopt;
+  const double down =
+      deg_to_rad(-lens.pitch_deg) + std::atan((row_px - 0.5 * image.height_px) / focal_px(image.width_px, lens));
+  if (down < min_down_rad) return std::nullopt;
+  return drop_m / std::tan(down);
+}
+
 std::optional<double> range_from_top(const Box& box, double drop_m, CameraSize image, const CameraLens& lens,
                                      double border_px) {
-  if (box.y1 <= border_px || drop_m < kMinDrop_m || image.width_px <= 0) return std::nullopt;
-  const double down =
-      deg_to_rad(-lens.pitch_deg) + std::atan((box.y1 - 0.5 * image.height_px) / focal_px(image.width_px, lens));
-  if (down < kMinDownAngle_rad) return std::nullopt;
-  return drop_m / std::tan(down);
+  if (box.y1 <= border_px || drop_m < kMinDrop_m) return std::nullopt;
+  return range_at_row(box.y1, drop_m, image, lens, kMinDownAngle_rad);
 }
 
 Scene turned_view(const Scene& scene, double turn_rad, CameraSize image, const CameraLens& lens) {

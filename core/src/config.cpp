@@ -122,6 +122,7 @@ template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("lateral_agreement_m", c.lateral_offset.agreement_m);
   f("lateral_min_agreeing", c.lateral_offset.min_agreeing);
   f("lateral_trust_lone_object", c.lateral_offset.trust_lone_object);
+  f("lateral_floor_placement", c.lateral_offset.floor_placement);
   f("lateral_reference_keyframes", c.lateral_reference_keyframes, Range::within(0, kMaxReferenceKeyframes));
   f("lateral_reference_max_turn_deg", c.lateral_reference_max_turn_deg);
   f("altitude_hold", c.altitude_hold);
@@ -254,6 +255,7 @@ Config paper_profile() {
   c.controller.search_yaw = -0.01;
   c.controller.lateral_control = false;
   c.controller.lateral_offset.trust_lone_object = false;
+  c.controller.lateral_offset.floor_placement = false;
   c.controller.lateral_reference_keyframes = 0;
   c.mission.search_hold_gain = 0.0;
   c.flicker.frames = 1;

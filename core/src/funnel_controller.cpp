@@ -162,7 +162,7 @@ ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matc
     out.command.forward = config_.forward_speed * slow;
     out.command.yaw_rate = yaw;
   }
-  out.lateral = lateral_offset(current, matched, vehicle.heading_rad);
+  out.lateral = lateral_offset(current, matched, vehicle);
   if (config_.lateral_control && out.lateral.valid)
     out.command.lateral =
         std::clamp(config_.lateral_gain * out.lateral.right_m, -config_.max_lateral, config_.max_lateral);
@@ -175,12 +175,13 @@ ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matc
 }
 
 LateralOffset FunnelController::lateral_offset(const Scene& current, KeyframeIndex matched,
-                                               std::optional<double> heading_rad) const {
+                                               const VehicleState& vehicle) const {
   const Keyframe& keyframe = route_->at(matched);
-  if (!heading_rad || !keyframe.heading_rad) return {};  // a turn and a displacement look alike
+  if (!vehicle.heading_rad || !keyframe.heading_rad) return {};  // a turn and a displacement look alike
   const Scene& reference = lateral_reference_[static_cast<std::size_t>(matched.value)];
-  return estimate_lateral_offset(current, reference, route_->camera, lens_, *heading_rad - *keyframe.heading_rad,
-                                 config_.lateral_offset);
+  return estimate_lateral_offset(current, reference, route_->camera, lens_,
+                                 *vehicle.heading_rad - *keyframe.heading_rad, config_.lateral_offset,
+                                 view_heights(lens_, vehicle.altitude_m, keyframe.altitude_m));
 }
 
 ControlOutput FunnelController::search() const {

@@ -5,6 +5,7 @@
 #include <optional>
 #include <utility>
 
+#include "semvtr/core/angles.hpp"
 #include "semvtr/core/camera_geometry.hpp"
 #include "semvtr/core/coco.hpp"
 
@@ -22,14 +23,49 @@ Placed place(const Box& b, double size_m, double size_px, CameraSize camera, dou
   return {(b.center_x() - 0.5 * camera.width_px) / focal_px * z, z};
 }
 
-// Both views of one object placed with the same size prior (so its error scales both alike):
-// the height where both boxes have it whole, else the width (a near object's foot is cut off by
-// the image's bottom edge). Empty when the object's bearing itself is cut off.
+constexpr double kMinBottomDown_rad = deg_to_rad(3.0);  // nearer the horizon a pixel is metres
+constexpr double kMinTopDown_rad = deg_to_rad(2.0);
+constexpr double kMinTopDrop_m = 0.1;    // a far top edge this far below the camera is read
+constexpr double kFloorAgreement = 0.5;  // the near edge within this fraction of the size's depth
+constexpr double kMaxExtent_m = 3.0;     // front to back, the most an object spans
+
+// An object standing on the floor seen from `camera_m` above it: its near bottom edge lies where
+// the bottom row's ray meets the floor, its far top edge where the top row's meets its height
+// (when that lies below the camera; else the box's top is its near edge), the centre between.
+// Empty when the bottom row is too near the horizon or the answer disagrees with the size's.
+std::optional<Placed> place_on_floor(const Box& b, double height_m, double camera_m, CameraSize camera,
+                                     const CameraLens& lens) {
+  const double focal = focal_px(camera.width_px, lens);
+  const auto near = range_at_row(b.y2, camera_m, camera, lens, kMinBottomDown_rad);
+  if (!near || b.height() <= 0) return std::nullopt;
+  const double by_size = focal * height_m / b.height();
+  if (std::abs(*near - by_size) > kFloorAgreement * by_size) return std::nullopt;  // on a wall or a table
+  const double drop_top = camera_m - height_m;
+  const auto far =
+      drop_top > kMinTopDrop_m ? range_at_row(b.y1, drop_top, camera, lens, kMinTopDown_rad) : std::nullopt;
+  const double extent = far ? std::clamp(*far - *near, 0.0, kMaxExtent_m) : 0.0;
+  const double ahead = *near + 0.5 * extent, tilt = deg_to_rad(-lens.pitch_deg);
+  const double along = std::cos(tilt) * ahead + std::sin(tilt) * (camera_m - 0.5 * height_m);  // on the optical axis
+  return Placed{(b.center_x() - 0.5 * camera.width_px) / focal * along, ahead};
+}
+
+// Both views of one object placed alike: on the floor when both views allow it, else with the
+// same size prior (so its error scales both alike): the height where both boxes have it whole,
+// else the width (a near object's foot is cut off by the image's bottom edge). Empty when the
+// object's bearing itself is cut off.
 std::optional<std::pair<Placed, Placed>> place_pair(const Detection& now, const Detection& taught, CameraSize camera,
-                                                    double focal, double border) {
+                                                    double focal, const std::optional<ViewHeights>& heights,
+                                                    const LateralOffsetConfig& config) {
+  const double border = config.border_px;
   if (!clear_x(now.box, camera, border) || !clear_x(taught.box, camera, border)) return std::nullopt;
   const bool by_height = clear_y(now.box, camera, border) && clear_y(taught.box, camera, border);
-  const double size_m = by_height ? coco_typical_height_m(now.class_id) : coco_typical_width_m(now.class_id);
+  const double height_m = coco_typical_height_m(now.class_id);
+  if (by_height && config.floor_placement && heights && height_m > 0) {
+    const auto n = place_on_floor(now.box, height_m, heights->now_m, camera, heights->camera);
+    const auto t = place_on_floor(taught.box, height_m, heights->taught_m, camera, heights->camera);
+    if (n && t) return std::pair{*n, *t};
+  }
+  const double size_m = by_height ? height_m : coco_typical_width_m(now.class_id);
   if (size_m <= 0) return std::nullopt;
   const auto px = [by_height](const Box& b) { return by_height ? b.height() : b.width(); };
   return std::pair{place(now.box, size_m, px(now.box), camera, focal),
@@ -118,7 +154,8 @@ int count_class(const Scene& scene, int class_id) {
 }  // namespace
 
 LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, CameraSize camera, const CameraLens& lens,
-                                      double heading_change_rad, const LateralOffsetConfig& config) {
+                                      double heading_change_rad, const LateralOffsetConfig& config,
+                                      const std::optional<ViewHeights>& heights) {
   LateralOffset out;
   if (camera.width_px <= 0 || camera.height_px <= 0) return out;
   const double focal = focal_px(camera.width_px, lens);
@@ -128,7 +165,7 @@ LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, Cam
   for (std::size_t i = 0; i < now.objects.size(); ++i)
     for (std::size_t j = 0; j < taught.objects.size(); ++j) {
       if (now.objects[i].class_id != taught.objects[j].class_id) continue;
-      const auto both = place_pair(now.objects[i], taught.objects[j], camera, focal, config.border_px);
+      const auto both = place_pair(now.objects[i], taught.objects[j], camera, focal, heights, config);
       if (!both) continue;
       const auto& [n, t] = *both;
       // The current camera, turned by the heading change, sits at taught - R * now.

@@ -118,9 +118,7 @@ void Repeater::measure_end_size(const MatchResult& match, const Scene& scene, co
     at_end_size_ = false;
     return;
   }
-  std::optional<ViewHeights> heights;
-  const auto& taught_m = route_->keyframes.back().altitude_m;
-  if (vehicle.altitude_m && taught_m) heights = ViewHeights{config_.lens, *vehicle.altitude_m, *taught_m};
+  const auto heights = view_heights(config_.lens, vehicle.altitude_m, route_->keyframes.back().altitude_m);
   scale = median_scale_ratio(scene, end_scene_, route_->camera, config_.similarity,
                              config_.controller.lateral_offset.border_px, heights,
                              mission.end_scale_position_fraction * route_->camera.width_px);

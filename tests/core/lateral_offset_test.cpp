@@ -151,3 +151,82 @@ TEST_CASE("a heading change off by a few degrees shows as the answers' slope aga
   REQUIRE(biased.valid);
   CHECK(biased.heading_error_rad == Approx(off).margin(0.003));
 }
+
+namespace {
+
+constexpr CameraLens kTilted{.hfov_deg = 90, .pitch_deg = -8};  // as the simulated worlds' cameras
+
+// The row of a point `drop_m` below the camera and `ahead_m` ahead of it.
+double row(const test::Pinhole& cam, double drop_m, double ahead_m) {
+  return cam.height_px / 2 + cam.focal_px * std::tan(std::atan2(drop_m, ahead_m) + deg_to_rad(kTilted.pitch_deg));
+}
+
+constexpr int kBench = 13;
+
+// A camera tilted as kTilted `camera_m` above the floor and a bench standing on it along the
+// path, centred (x right, z ahead), 1.5 m long: its box spans from the far top edge (the seat
+// seen from above) to the near bottom edge, as any box drawn round a seen object does.
+Box bench_on_floor(const test::Pinhole& cam, double x, double z, double camera_m, double depth_m = 1.5) {
+  const double h = coco_typical_height_m(kBench), tilt = deg_to_rad(-kTilted.pitch_deg);
+  const double along = std::cos(tilt) * z + std::sin(tilt) * (camera_m - h / 2);  // the centre's depth
+  const double u = cam.width_px / 2 + cam.focal_px * x / along, half_w = cam.focal_px * 0.25 / along;
+  return {static_cast<float>(u - half_w), static_cast<float>(row(cam, camera_m - h, z + depth_m / 2)),
+          static_cast<float>(u + half_w), static_cast<float>(row(cam, camera_m, z - depth_m / 2))};
+}
+
+// Four benches beside the path, seen from `taught_m` above their base (taught) and from `now_m`
+// now, the camera now `right_m` to the right of the keyframe's.
+Views benches_on_floor(const test::Pinhole& cam, double right_m, double now_m, double taught_m = 1.5) {
+  Views out;
+  for (const auto& [x, z] : {std::pair{-0.8, 2.5}, {-1.0, 4.5}, {-0.8, 6.5}, {-1.0, 8.5}}) {
+    out.now.objects.push_back(seen(bench_on_floor(cam, x - right_m, z, now_m), kBench));
+    out.taught.objects.push_back(seen(bench_on_floor(cam, x, z, taught_m), kBench));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("objects standing on the floor are placed by their box's rows and the cameras' heights", "[lateral]") {
+  // The box's height spans the bench's seat seen from above, so its size puts a near bench too
+  // near: the answers fall short of the 0.3 m offset, the nearer the bench the more.
+  const test::Pinhole cam;
+  LateralOffsetConfig config;
+  const auto views = benches_on_floor(cam, 0.3, 1.7);
+  const auto by_size = estimate_lateral_offset(views.now, views.taught, cam.size(), kTilted, 0.0, config);
+  REQUIRE(by_size.valid);
+  CHECK(by_size.right_m < 0.27);
+  const auto on_floor = estimate_lateral_offset(views.now, views.taught, cam.size(), kTilted, 0.0, config,
+                                                ViewHeights{kTilted, 1.7, 1.5});
+  REQUIRE(on_floor.valid);
+  CHECK(on_floor.right_m == Approx(0.3).margin(1e-3));
+}
+
+TEST_CASE("on the floor a heading error's slope no longer depends on the sideways offset", "[lateral]") {
+  // Read by size the near benches' answers are short of the offset, which looks like a slope
+  // against depth; placed on the floor only the 2 degrees the heading is off remain.
+  const test::Pinhole cam;
+  LateralOffsetConfig config;
+  const double off = deg_to_rad(2.0);
+  const auto views = benches_on_floor(cam, 0.4, 1.5);
+  const auto by_size = estimate_lateral_offset(views.now, views.taught, cam.size(), kTilted, off, config);
+  const auto on_floor = estimate_lateral_offset(views.now, views.taught, cam.size(), kTilted, off, config,
+                                                ViewHeights{kTilted, 1.5, 1.5});
+  REQUIRE(by_size.valid);
+  REQUIRE(on_floor.valid);
+  CHECK(std::abs(by_size.heading_error_rad - off) > deg_to_rad(0.3));
+  CHECK(on_floor.heading_error_rad == Approx(off).margin(deg_to_rad(0.1)));
+}
+
+TEST_CASE("an object whose box does not stand on the floor is placed by its size", "[lateral]") {
+  // Benches on a platform 1.2 m high, the camera at 1.5 m: read as standing on the floor their
+  // bottom rows would put them five times as far as their size says, so the estimate is the size's.
+  const test::Pinhole cam;
+  LateralOffsetConfig config;
+  const auto views = benches_on_floor(cam, 0.3, 0.3, 0.3);
+  const auto by_size = estimate_lateral_offset(views.now, views.taught, cam.size(), kTilted, 0.0, config);
+  const auto shelf = estimate_lateral_offset(views.now, views.taught, cam.size(), kTilted, 0.0, config,
+                                             ViewHeights{kTilted, 1.5, 1.5});
+  REQUIRE(shelf.valid);
+  CHECK(shelf.right_m == Approx(by_size.right_m).margin(1e-9));
+}

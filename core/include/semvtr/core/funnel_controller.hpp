@@ -75,7 +75,7 @@ class FunnelController {
  private:
   // Whether `keyframe` was taught facing within the compare window's heading limit of the camera.
   bool faces_alike(const Keyframe& keyframe, std::optional<double> heading_rad) const;
-  LateralOffset lateral_offset(const Scene& current, KeyframeIndex matched, std::optional<double> heading_rad) const;
+  LateralOffset lateral_offset(const Scene& current, KeyframeIndex matched, const VehicleState& vehicle) const;
 
   std::shared_ptr<const Route> route_;
   ControllerConfig config_;

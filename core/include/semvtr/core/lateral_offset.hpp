@@ -11,6 +11,7 @@
 // depth hardly tracked the true offset in the simulator (r = 0.04 to 0.19; docs/experiments.md),
 // so there is no estimate without it.
 
+#include <optional>
 #include <vector>
 
 #include "semvtr/core/camera_geometry.hpp"
@@ -25,6 +26,10 @@ struct LateralOffsetConfig {
   // One placed object answers alone when its class is seen once in each view and nothing else can
   // be placed (so the two boxes are the same object).
   bool trust_lone_object = true;
+  // Objects standing on the floor are placed by their box's rows and the cameras' heights (below)
+  // when both views allow it: a box's height also spans the top surface seen from above, so the
+  // size prior alone puts near objects too close and reads a sideways offset short there.
+  bool floor_placement = true;
 };
 
 struct LateralOffset {
@@ -45,8 +50,11 @@ struct LateralOffset {
 // offset look-alikes in a row pair by image position with their neighbours, while the true pairs
 // still agree with each other (docs/experiments.md, "Parameters and their evidence").
 // heading_change_rad: the vehicle's heading now minus when taught (counter-clockwise: turned left);
-// the lens gives the bearings.
+// the lens gives the bearings and the tilt. With both heights an object whose bottom row and
+// height agree with standing on the floor is placed by its near bottom edge (bottom row, camera
+// height) and its far top edge (top row, class height), at their middle; else by its size.
 LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, CameraSize camera, const CameraLens& lens,
-                                      double heading_change_rad, const LateralOffsetConfig& config = {});
+                                      double heading_change_rad, const LateralOffsetConfig& config = {},
+                                      const std::optional<ViewHeights>& heights = std::nullopt);
 
 }  // namespace semvtr

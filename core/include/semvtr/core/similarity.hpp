@@ -36,12 +36,6 @@ struct SceneMatch {
 SceneMatch match_scenes(const Scene& current, const Scene& taught, const SimilarityConfig& config);
 float scene_similarity(const Scene& current, const Scene& taught, const SimilarityConfig& config);
 
-// The camera and its height above the floor now and when the keyframe was taught.
-struct ViewHeights {
-  CameraLens camera;
-  double now_m = 0, taught_m = 0;
-};
-
 // Lower median over the matched pairs of how much nearer the object is now than when taught (1:
 // as near; a size ratio now / taught). A near object's box is cut by the image's bottom: with the
 // view heights, the distances its top edge gives (a near box's width grows as the view turns
