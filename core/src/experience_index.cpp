@@ -8,22 +8,18 @@ namespace semvtr::detail {
 
 namespace {
 
-// The route's keyframes, then each experience's (null without experiences).
-std::unique_ptr<const Route> stacked(const Route& route) {
-  if (route.experiences.empty()) return nullptr;
+// The route's keyframes, then each experience's, as the index's layers.
+std::vector<std::span<const Keyframe>> layers(const Route& route) {
   if (route.experiences.size() > 32000) throw std::invalid_argument("a route can hold at most 32000 experiences");
   if (route.keyframes.size() * (route.experiences.size() + 1) > 2'000'000'000)
     throw std::invalid_argument("a route and its experiences can hold at most 2e9 keyframes");
-  for (const Experience& e : route.experiences)
+  std::vector<std::span<const Keyframe>> out{route.keyframes};
+  for (const Experience& e : route.experiences) {
     if (e.keyframes.size() != route.keyframes.size())
       throw std::invalid_argument("experience \"" + e.id + "\" has " + std::to_string(e.keyframes.size()) +
                                   " keyframes, its route " + std::to_string(route.keyframes.size()));
-  auto out = std::make_unique<Route>();
-  out->camera = route.camera;
-  out->keyframes.reserve(route.keyframes.size() * (route.experiences.size() + 1));
-  out->keyframes.insert(out->keyframes.end(), route.keyframes.begin(), route.keyframes.end());
-  for (const Experience& e : route.experiences)
-    out->keyframes.insert(out->keyframes.end(), e.keyframes.begin(), e.keyframes.end());
+    out.emplace_back(e.keyframes);
+  }
   return out;
 }
 
@@ -32,8 +28,7 @@ std::unique_ptr<const Route> stacked(const Route& route) {
 ExperienceIndex::ExperienceIndex(const Route& route, SimilarityConfig similarity, double floor)
     : keyframes_(static_cast<int>(route.size())),
       layers_(static_cast<int>(route.experiences.size()) + 1),
-      stacked_(stacked(route)),
-      index_(stacked_ ? *stacked_ : route, similarity, floor) {}
+      index_(layers(route), similarity, floor) {}
 
 SparseColumn ExperienceIndex::score(const Scene& scene, int lo, int hi, std::optional<double> heading_rad,
                                     double max_heading_difference_deg, const ExperienceSelection& selection,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <stdexcept>
 
 #include "detail/one_to_one.hpp"
 
@@ -21,34 +22,48 @@ int SparseColumn::experience_at(int k) const {
 }
 
 SceneIndex::SceneIndex(const Route& route, SimilarityConfig similarity, double floor)
-    : route_(&route),
-      similarity_(similarity),
-      floor_(static_cast<float>(floor)),
-      keyframes_(static_cast<int>(route.size())) {
-  by_class_.resize(80);
-  object_count_.resize(static_cast<std::size_t>(keyframes_));
-  for (int k = 0; k < keyframes_; ++k) {
-    const auto& objects = route.keyframes[static_cast<std::size_t>(k)].scene.objects;
-    object_count_[static_cast<std::size_t>(k)] = static_cast<int>(objects.size());
-    for (int j = 0; j < static_cast<int>(objects.size()); ++j) {
-      const auto& o = objects[static_cast<std::size_t>(j)];
-      if (o.class_id < 0) continue;
-      if (static_cast<std::size_t>(o.class_id) >= by_class_.size()) by_class_.resize(o.class_id + 1);
-      const Box g = o.box.scaled(similarity_.alpha);
-      by_class_[static_cast<std::size_t>(o.class_id)].push_back({k, j, g, g.area()});
+    : SceneIndex(std::vector<std::span<const Keyframe>>{route.keyframes}, similarity, floor) {}
+
+SceneIndex::SceneIndex(std::vector<std::span<const Keyframe>> layers, SimilarityConfig similarity, double floor)
+    : similarity_(similarity), floor_(static_cast<float>(floor)) {
+  per_layer_ = layers.empty() ? 0 : static_cast<int>(layers.front().size());
+  keyframes_ = per_layer_ * static_cast<int>(layers.size());
+  layers_.reserve(layers.size());
+  for (std::span<const Keyframe> keyframes : layers) {
+    if (static_cast<int>(keyframes.size()) != per_layer_)
+      throw std::invalid_argument("a scene index's layers need as many keyframes each");
+    Layer& layer = layers_.emplace_back();
+    layer.keyframes = keyframes;
+    layer.by_class.resize(80);
+    layer.object_count.resize(keyframes.size());
+    for (int k = 0; k < per_layer_; ++k) {
+      const auto& objects = keyframes[static_cast<std::size_t>(k)].scene.objects;
+      layer.object_count[static_cast<std::size_t>(k)] = static_cast<int>(objects.size());
+      for (int j = 0; j < static_cast<int>(objects.size()); ++j) {
+        const auto& o = objects[static_cast<std::size_t>(j)];
+        if (o.class_id < 0) continue;
+        if (static_cast<std::size_t>(o.class_id) >= layer.by_class.size()) layer.by_class.resize(o.class_id + 1);
+        const Box g = o.box.scaled(similarity_.alpha);
+        layer.by_class[static_cast<std::size_t>(o.class_id)].push_back({k, j, g, g.area()});
+      }
     }
   }
-  rows_.resize(static_cast<std::size_t>(keyframes_));
-  touched_.assign(static_cast<std::size_t>(keyframes_ / 64 + 1), 0);
+  rows_.resize(static_cast<std::size_t>(per_layer_));
+  touched_.assign(static_cast<std::size_t>(per_layer_ / 64 + 1), 0);
 }
 
 namespace {
 constexpr std::uint32_t kConflict = ~std::uint32_t{0};
 }
 
+const Keyframe& SceneIndex::keyframe(int k) const {
+  const int l = k / per_layer_;
+  return layers_[static_cast<std::size_t>(l)].keyframes[static_cast<std::size_t>(k - l * per_layer_)];
+}
+
 // The first posting of class cls (a valid one) in keyframe k or later.
-std::size_t SceneIndex::first_posting(int cls, int k) const {
-  const auto& postings = by_class_[static_cast<std::size_t>(cls)];
+std::size_t SceneIndex::first_posting(const Layer& layer, int cls, int k) {
+  const auto& postings = layer.by_class[static_cast<std::size_t>(cls)];
   return static_cast<std::size_t>(
       std::lower_bound(postings.begin(), postings.end(), k, [](const Posting& p, int kk) { return p.keyframe < kk; }) -
       postings.begin());
@@ -67,12 +82,12 @@ void SceneIndex::add_max(int k, float best, int arg) const {
 
 // One current object against the postings of its class in [lo, hi): a keyframe's postings are
 // consecutive, so its best is the maximum of a run.
-void SceneIndex::add_object(const Detection& o, int lo, int hi) const {
-  if (o.class_id < 0 || static_cast<std::size_t>(o.class_id) >= by_class_.size()) return;
-  const auto& postings = by_class_[static_cast<std::size_t>(o.class_id)];
+void SceneIndex::add_object(const Layer& layer, const Detection& o, int lo, int hi) const {
+  if (o.class_id < 0 || static_cast<std::size_t>(o.class_id) >= layer.by_class.size()) return;
+  const auto& postings = layer.by_class[static_cast<std::size_t>(o.class_id)];
   const Box g = o.box.scaled(similarity_.alpha);
   const float ga = g.area();
-  auto it = postings.begin() + static_cast<std::ptrdiff_t>(first_posting(o.class_id, lo));
+  auto it = postings.begin() + static_cast<std::ptrdiff_t>(first_posting(layer, o.class_id, lo));
   int run = -1, arg = -1;
   float best = 0;
   for (; it != postings.end() && it->keyframe < hi; ++it) {
@@ -87,40 +102,41 @@ void SceneIndex::add_object(const Detection& o, int lo, int hi) const {
 }
 
 // The cell of keyframe k from its row, 0 when under the floor.
-float SceneIndex::cell(const Scene& scene, int k) const {
+float SceneIndex::cell(const Layer& layer, const Scene& scene, int k) const {
   const Row& row = rows_[static_cast<std::size_t>(k)];
   const int current = static_cast<int>(scene.objects.size());
   if (similarity_.scene_score != SceneScore::one_to_one) return row.sum / static_cast<float>(current);
-  const float bound = row.sum / static_cast<float>(std::max(current, object_count_[static_cast<std::size_t>(k)]));
+  const int taught = layer.object_count[static_cast<std::size_t>(k)];
+  const float bound = row.sum / static_cast<float>(std::max(current, taught));
   if (bound < floor_) return 0;  // the row maxima bound the exact score from above
   if (row.used != kConflict) return bound;
-  const auto columns_of = [&](std::size_t g, OneToOne&) { taught_columns(k, g); };
-  return match_grouped(current, object_count_[static_cast<std::size_t>(k)], columns_of, one_to_one_);
+  const auto columns_of = [&](std::size_t g, OneToOne&) { taught_columns(layer, k, g); };
+  return match_grouped(current, taught, columns_of, one_to_one_);
 }
 
 // Each group's cursor at its class's first posting in keyframe lo or later.
-void SceneIndex::start_groups(int lo) const {
+void SceneIndex::start_groups(const Layer& layer, int lo) const {
   group_posting_.clear();
   for (int cls : one_to_one_.group_class) {
-    if (cls < 0 || static_cast<std::size_t>(cls) >= by_class_.size()) {
+    if (cls < 0 || static_cast<std::size_t>(cls) >= layer.by_class.size()) {
       group_posting_.push_back(0);
       continue;
     }
-    group_posting_.push_back(first_posting(cls, lo));
+    group_posting_.push_back(first_posting(layer, cls, lo));
   }
 }
 
 // Keyframe k's objects of group g's class from the postings (already grown, in object order),
-// so that the route itself is not read; keyframes come in order, so the cursor only advances.
-void SceneIndex::taught_columns(int k, std::size_t g) const {
+// so that the keyframe itself is not read; keyframes come in order, so the cursor only advances.
+void SceneIndex::taught_columns(const Layer& layer, int k, std::size_t g) const {
   OneToOne& m = one_to_one_;
   const int cls = m.group_class[g];
-  if (cls < 0 || static_cast<std::size_t>(cls) >= by_class_.size())
-    return taught_of_class(route_->keyframes[static_cast<std::size_t>(k)].scene, cls, similarity_.alpha, m);
-  const auto& postings = by_class_[static_cast<std::size_t>(cls)];
+  if (cls < 0 || static_cast<std::size_t>(cls) >= layer.by_class.size())
+    return taught_of_class(layer.keyframes[static_cast<std::size_t>(k)].scene, cls, similarity_.alpha, m);
+  const auto& postings = layer.by_class[static_cast<std::size_t>(cls)];
   std::size_t& i = group_posting_[g];
-  // Past a gap between ranges (ExperienceIndex) it jumps.
-  if (i < postings.size() && postings[i].keyframe < k) i = first_posting(cls, k);
+  // Past a gap between ranges it jumps.
+  if (i < postings.size() && postings[i].keyframe < k) i = first_posting(layer, cls, k);
   m.cols.clear(), m.grown_cols.clear(), m.area_cols.clear();
   for (std::size_t j = i; j < postings.size() && postings[j].keyframe == k; ++j)
     m.cols.push_back(postings[j].object), m.grown_cols.push_back(postings[j].grown),
@@ -137,34 +153,38 @@ SparseColumn SceneIndex::score(const Scene& scene, int lo, int hi) const {
 
 SparseColumn SceneIndex::score_ranges(const Scene& scene, std::span<const std::pair<int, int>> ranges) const {
   SparseColumn out;
-  bool any = false;
+  bool any = false, prepared = false;
   for (auto [lo, hi] : ranges) {
     lo = std::max(lo, 0), hi = std::min(hi, keyframes_);
     if (lo >= hi) continue;
     out.lo = any ? out.lo : lo, out.hi = hi, any = true;
-    for (const auto& o : scene.objects) add_object(o, lo, hi);
-  }
-  if (!any || scene.objects.empty()) return out;
-  prepare(scene, similarity_.alpha, one_to_one_);  // for the keyframes with a conflict
-  start_groups(out.lo);
-  // Read the touched keyframes back in order, clearing the bits for the next call; a word two
-  // ranges share is read once.
-  std::size_t next_word = 0;
-  for (auto [lo, hi] : ranges) {
-    lo = std::max(lo, 0), hi = std::min(hi, keyframes_);
-    if (lo >= hi) continue;
-    for (auto w = std::max(next_word, static_cast<std::size_t>(lo / 64)); w <= static_cast<std::size_t>((hi - 1) / 64);
-         ++w) {
-      for (std::uint64_t bits = touched_[w]; bits != 0; bits &= bits - 1) {
-        const int k = static_cast<int>(w * 64) + std::countr_zero(bits);
-        const float s = cell(scene, k);
-        if (s > 0 && s >= floor_) out.index.push_back(k), out.score.push_back(s);
-      }
-      touched_[w] = 0;
-      next_word = w + 1;
+    while (lo < hi) {
+      const int l = lo / per_layer_, base = l * per_layer_;
+      const int end = std::min(hi, base + per_layer_);
+      score_layer(scene, l, lo - base, end - base, prepared, out);
+      lo = end;
     }
   }
   return out;
+}
+
+// Keyframes [lo, hi) of one layer into `out` (numbered over the layers), the touched rows read
+// back in order and their bits cleared for the next range.
+void SceneIndex::score_layer(const Scene& scene, int l, int lo, int hi, bool& prepared, SparseColumn& out) const {
+  if (scene.objects.empty()) return;
+  const Layer& layer = layers_[static_cast<std::size_t>(l)];
+  for (const auto& o : scene.objects) add_object(layer, o, lo, hi);
+  if (!prepared) prepare(scene, similarity_.alpha, one_to_one_), prepared = true;  // for keyframes with a conflict
+  start_groups(layer, lo);
+  const int base = l * per_layer_;
+  for (auto w = static_cast<std::size_t>(lo / 64); w <= static_cast<std::size_t>((hi - 1) / 64); ++w) {
+    for (std::uint64_t bits = touched_[w]; bits != 0; bits &= bits - 1) {
+      const int k = static_cast<int>(w * 64) + std::countr_zero(bits);
+      const float s = cell(layer, scene, k);
+      if (s > 0 && s >= floor_) out.index.push_back(base + k), out.score.push_back(s);
+    }
+    touched_[w] = 0;
+  }
 }
 
 SparseColumn SceneIndex::score(const Scene& scene, int lo, int hi, std::optional<double> heading_rad,
@@ -179,7 +199,7 @@ SparseColumn SceneIndex::score(const Scene& scene, std::span<const std::pair<int
   if (!heading_rad || max_heading_difference_deg <= 0) return col;
   std::size_t kept = 0;
   for (std::size_t j = 0; j < col.index.size(); ++j) {
-    const auto& taught = route_->keyframes[static_cast<std::size_t>(col.index[j])].heading_rad;
+    const auto& taught = keyframe(col.index[j]).heading_rad;
     if (!faces_within(heading_rad, taught, max_heading_difference_deg)) continue;
     col.index[kept] = col.index[j], col.score[kept] = col.score[j], ++kept;
   }

@@ -1,6 +1,9 @@
 #include <catch2/catch.hpp>
 
 #include <random>
+#include <span>
+#include <stdexcept>
+#include <tuple>
 
 #include "detail/assignment.hpp"
 #include "detail/one_to_one.hpp"
@@ -59,4 +62,42 @@ TEST_CASE("matching class by class scores as one assignment over all objects", "
     const float reference = rows + cols == 0 ? 0.0f : sum / static_cast<float>(std::max(rows, cols));
     CHECK(detail::match_one_to_one(a, b, 3.0f, m) == Approx(reference).epsilon(1e-6));
   }
+}
+
+TEST_CASE(
+    "a layered index scores a range of one layer as that layer's own index does, numbered after the layers before it",
+    "[matcher]") {
+  // Two layers of one corridor seen differently: ranges in both, and one running across the
+  // boundary, give each layer's own cells, layer 1's keyframe k numbered 300 + k.
+  const auto corridor = test::make_corridor(300, 31, 3);
+  const Route teach = corridor.teach(300);
+  std::mt19937_64 rng(8);
+  Route seen;
+  for (int k = 0; k < 300; ++k) seen.keyframes.push_back(test::keyframe(corridor.observe(k, rng, 3.0, 0.9), k * 0.2));
+  const SimilarityConfig similarity;
+  const detail::SceneIndex alone0(teach, similarity, 0.1), alone1(seen, similarity, 0.1);
+  const detail::SceneIndex layered({teach.keyframes, seen.keyframes}, similarity, 0.1);
+  CHECK(layered.size() == 600);
+  const Scene scene = corridor.observe(150.5, rng, 3.0, 0.9);
+  const std::vector<std::pair<int, int>> ranges{{100, 200}, {280, 320}, {400, 500}};
+  const detail::SparseColumn col = layered.score(scene, ranges, std::nullopt, 0);
+  std::vector<std::int32_t> index;
+  std::vector<float> score;
+  for (auto [lo, hi, alone, base] : {std::tuple{100, 200, &alone0, 0}, std::tuple{280, 300, &alone0, 0},
+                                     std::tuple{0, 20, &alone1, 300}, std::tuple{100, 200, &alone1, 300}}) {
+    const detail::SparseColumn part = alone->score(scene, lo, hi);
+    for (std::size_t j = 0; j < part.index.size(); ++j)
+      index.push_back(base + part.index[j]), score.push_back(part.score[j]);
+  }
+  REQUIRE(!index.empty());
+  CHECK(col.index == index);
+  CHECK(col.score == score);
+  CHECK(col.lo == 100);
+  CHECK(col.hi == 500);
+}
+
+TEST_CASE("layers of different lengths are refused", "[matcher]") {
+  const Route teach = test::make_corridor(30, 31, 3).teach(30);
+  const std::span<const Keyframe> shorter(teach.keyframes.data(), 29);
+  CHECK_THROWS_AS(detail::SceneIndex({teach.keyframes, shorter}, SimilarityConfig{}, 0.1), std::invalid_argument);
 }

@@ -3,11 +3,10 @@
 // its best scene of the teach and the experiences aligned to it (Route::experiences), and the
 // column says which one that was. Without experiences it is the teach's SceneIndex, unchanged.
 //
-// The teach and the experiences are one SceneIndex over a stacked route, layer after layer
-// (layer 0 the teach, e + 1 experience e): one call scores an observation against any ranges
-// of any layers, prepared once.
+// The teach and the experiences are the layers of one SceneIndex (layer 0 the teach, e + 1
+// experience e), each with its own postings: one call scores an observation against any ranges
+// of any layers, prepared once, and reads nothing of the layers it does not score.
 
-#include <memory>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -46,8 +45,7 @@ class ExperienceIndex {
 
  private:
   int keyframes_ = 0;
-  int layers_ = 1;                        // the teach and each experience
-  std::unique_ptr<const Route> stacked_;  // layer l's keyframe k at l * keyframes_ + k; null without experiences
+  int layers_ = 1;  // the teach and each experience
   SceneIndex index_;
   mutable std::vector<std::pair<int, int>> ranges_;  // scratch, as the cells below
   mutable std::vector<float> best_;                  // the merged cells of [lo, hi)

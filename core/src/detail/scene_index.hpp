@@ -33,6 +33,11 @@ class SceneIndex {
  public:
   // Scores below `floor` are dropped from columns.
   SceneIndex(const Route& route, SimilarityConfig similarity, double floor);
+  // Layers of the same keyframes (ExperienceIndex: the teach, then each experience), numbered
+  // layer after layer: layer l's keyframe k is l * n + k, n a layer's keyframes. Each layer has
+  // its own postings, so scoring a range in one layer reads none of the others'. The layers
+  // must outlive the index; throws std::invalid_argument for layers of different lengths.
+  SceneIndex(std::vector<std::span<const Keyframe>> layers, SimilarityConfig similarity, double floor);
   // Scores `scene` against keyframes [lo, hi) (clamped to the route).
   SparseColumn score(const Scene& scene, int lo, int hi) const;
   // The sequence matcher's cells: as above, and keyframes taught facing farther than
@@ -40,11 +45,11 @@ class SceneIndex {
   // things, however alike the boxes look. The route audit scores keyframes with this too.
   SparseColumn score(const Scene& scene, int lo, int hi, std::optional<double> heading_rad,
                      double max_heading_difference_deg) const;
-  // The same over several ranges [lo, hi) of keyframes at once, ascending and apart: the
-  // observation is prepared once (ExperienceIndex scores a stacked route so).
+  // The same over several ranges [lo, hi) of keyframes at once, ascending and apart, a range
+  // running into the next layer split there: the observation is prepared once.
   SparseColumn score(const Scene& scene, std::span<const std::pair<int, int>> ranges, std::optional<double> heading_rad,
                      double max_heading_difference_deg) const;
-  int size() const { return keyframes_; }
+  int size() const { return keyframes_; }  // keyframes of all layers
 
  private:
   struct Posting {
@@ -61,23 +66,30 @@ class SceneIndex {
     std::uint32_t used = 0;
     float sum = 0;
   };
-  void add_object(const Detection& o, int lo, int hi) const;
+  struct Layer {
+    std::span<const Keyframe> keyframes;
+    std::vector<std::vector<Posting>> by_class;  // COCO class id -> postings by keyframe
+    std::vector<int> object_count;
+  };
+  void add_object(const Layer& layer, const Detection& o, int lo, int hi) const;
   void add_max(int k, float best, int arg) const;
-  float cell(const Scene& scene, int k) const;
+  float cell(const Layer& layer, const Scene& scene, int k) const;
   SparseColumn score_ranges(const Scene& scene, std::span<const std::pair<int, int>> ranges) const;
-  std::size_t first_posting(int cls, int k) const;
-  void start_groups(int lo) const;
-  void taught_columns(int k, std::size_t g) const;
+  void score_layer(const Scene& scene, int layer, int lo, int hi, bool& prepared, SparseColumn& out) const;
+  static std::size_t first_posting(const Layer& layer, int cls, int k);
+  void start_groups(const Layer& layer, int lo) const;
+  void taught_columns(const Layer& layer, int k, std::size_t g) const;
+  const Keyframe& keyframe(int k) const;  // by its number over the layers
 
-  const Route* route_;
   SimilarityConfig similarity_;
   float floor_ = 0;
-  int keyframes_ = 0;
-  std::vector<std::vector<Posting>> by_class_;  // COCO class id -> postings by keyframe
-  std::vector<int> object_count_;
-  // Scratch reused across calls (score() is logically const); touched_ is clear between calls.
+  int per_layer_ = 0;  // keyframes of a layer
+  int keyframes_ = 0;  // of all layers
+  std::vector<Layer> layers_;
+  // Scratch reused across calls (score() is logically const), one layer's worth (layers are
+  // scored one after another); touched_ is clear between calls.
   mutable std::vector<Row> rows_;
-  mutable std::vector<std::uint64_t> touched_;  // a bit per keyframe with a row this call
+  mutable std::vector<std::uint64_t> touched_;  // a bit per keyframe of the layer with a row
   mutable OneToOne one_to_one_;
   // [group of one_to_one_]: its class's first posting not before the keyframe scored (end of
   // the class's postings: the class has none, e.g. -1, and the route is read instead).
