@@ -101,6 +101,31 @@ void SceneIndex::add_object(const Layer& layer, const Detection& o, int lo, int 
   if (arg >= 0) add_max(run, best, arg);
 }
 
+// The objects against keyframes [lo, hi) read keyframe by keyframe: for a few keyframes (the
+// probe of an experience not followed) cheaper than a search in each class's postings. Rows
+// get the same maxima in the same order as from add_object.
+void SceneIndex::add_keyframes(const Layer& layer, const Scene& scene, int lo, int hi) const {
+  for (int k = lo; k < hi; ++k) {
+    const auto& taught = layer.keyframes[static_cast<std::size_t>(k)].scene.objects;
+    grown_.clear(), grown_area_.clear();
+    for (const auto& t : taught)
+      grown_.push_back(t.box.scaled(similarity_.alpha)), grown_area_.push_back(grown_.back().area());
+    for (const auto& o : scene.objects) {
+      if (o.class_id < 0) continue;
+      const Box g = o.box.scaled(similarity_.alpha);
+      const float ga = g.area();
+      int arg = -1;
+      float best = 0;
+      for (std::size_t j = 0; j < taught.size(); ++j) {
+        if (taught[j].class_id != o.class_id) continue;
+        const float s = grown_dice(g, ga, grown_[j], grown_area_[j]);
+        if (s > best) best = s, arg = static_cast<int>(j);
+      }
+      if (arg >= 0) add_max(k, best, arg);
+    }
+  }
+}
+
 // The cell of keyframe k from its row, 0 when under the floor.
 float SceneIndex::cell(const Layer& layer, const Scene& scene, int k) const {
   const Row& row = rows_[static_cast<std::size_t>(k)];
@@ -110,37 +135,12 @@ float SceneIndex::cell(const Layer& layer, const Scene& scene, int k) const {
   const float bound = row.sum / static_cast<float>(std::max(current, taught));
   if (bound < floor_) return 0;  // the row maxima bound the exact score from above
   if (row.used != kConflict) return bound;
-  const auto columns_of = [&](std::size_t g, OneToOne&) { taught_columns(layer, k, g); };
+  // The few keyframes with a conflict read their own objects: no posting cursors to keep.
+  const Scene& scene_k = layer.keyframes[static_cast<std::size_t>(k)].scene;
+  const auto columns_of = [&](std::size_t g, OneToOne& m) {
+    taught_of_class(scene_k, m.group_class[g], similarity_.alpha, m);
+  };
   return match_grouped(current, taught, columns_of, one_to_one_);
-}
-
-// Each group's cursor at its class's first posting in keyframe lo or later.
-void SceneIndex::start_groups(const Layer& layer, int lo) const {
-  group_posting_.clear();
-  for (int cls : one_to_one_.group_class) {
-    if (cls < 0 || static_cast<std::size_t>(cls) >= layer.by_class.size()) {
-      group_posting_.push_back(0);
-      continue;
-    }
-    group_posting_.push_back(first_posting(layer, cls, lo));
-  }
-}
-
-// Keyframe k's objects of group g's class from the postings (already grown, in object order),
-// so that the keyframe itself is not read; keyframes come in order, so the cursor only advances.
-void SceneIndex::taught_columns(const Layer& layer, int k, std::size_t g) const {
-  OneToOne& m = one_to_one_;
-  const int cls = m.group_class[g];
-  if (cls < 0 || static_cast<std::size_t>(cls) >= layer.by_class.size())
-    return taught_of_class(layer.keyframes[static_cast<std::size_t>(k)].scene, cls, similarity_.alpha, m);
-  const auto& postings = layer.by_class[static_cast<std::size_t>(cls)];
-  std::size_t& i = group_posting_[g];
-  // Past a gap between ranges it jumps.
-  if (i < postings.size() && postings[i].keyframe < k) i = first_posting(layer, cls, k);
-  m.cols.clear(), m.grown_cols.clear(), m.area_cols.clear();
-  for (std::size_t j = i; j < postings.size() && postings[j].keyframe == k; ++j)
-    m.cols.push_back(postings[j].object), m.grown_cols.push_back(postings[j].grown),
-        m.area_cols.push_back(postings[j].grown_area);
 }
 
 // Row maxima per keyframe give the exact one-to-one score whenever no two current objects
@@ -173,9 +173,11 @@ SparseColumn SceneIndex::score_ranges(const Scene& scene, std::span<const std::p
 void SceneIndex::score_layer(const Scene& scene, int l, int lo, int hi, bool& prepared, SparseColumn& out) const {
   if (scene.objects.empty()) return;
   const Layer& layer = layers_[static_cast<std::size_t>(l)];
-  for (const auto& o : scene.objects) add_object(layer, o, lo, hi);
+  if (hi - lo <= kShortRange)
+    add_keyframes(layer, scene, lo, hi);
+  else
+    for (const auto& o : scene.objects) add_object(layer, o, lo, hi);
   if (!prepared) prepare(scene, similarity_.alpha, one_to_one_), prepared = true;  // for keyframes with a conflict
-  start_groups(layer, lo);
   const int base = l * per_layer_;
   for (auto w = static_cast<std::size_t>(lo / 64); w <= static_cast<std::size_t>((hi - 1) / 64); ++w) {
     for (std::uint64_t bits = touched_[w]; bits != 0; bits &= bits - 1) {

@@ -34,6 +34,33 @@ TEST_CASE("a score column holds every keyframe's exact scene score over the floo
   }
 }
 
+TEST_CASE("a short range read keyframe by keyframe holds the same exact scene scores", "[matcher]") {
+  // Ranges of 1 to 12 keyframes take the keyframe-by-keyframe path; three classes give conflicts.
+  const auto corridor = test::make_corridor(200, 31, 3);
+  const Route route = corridor.teach(200);
+  const SimilarityConfig similarity;
+  const detail::SceneIndex index(route, similarity, 0.1);
+  std::mt19937_64 rng(9);
+  int cells = 0;
+  for (double s : {20.0, 101.5, 190.0}) {
+    const Scene scene = corridor.observe(s, rng, 3.0, 0.9);
+    for (int length = 1; length <= 12; ++length) {
+      const int lo = static_cast<int>(s) - length / 2, hi = lo + length;
+      const detail::SparseColumn col = index.score(scene, lo, hi);
+      std::vector<std::int32_t> keyframes;
+      std::vector<float> scores;
+      for (int k = lo; k < hi; ++k) {
+        const float v = scene_similarity(scene, route.keyframes[static_cast<std::size_t>(k)].scene, similarity);
+        if (v >= 0.1f) keyframes.push_back(k), scores.push_back(v);
+      }
+      CHECK(col.index == keyframes);
+      CHECK(col.score == scores);
+      cells += static_cast<int>(keyframes.size());
+    }
+  }
+  CHECK(cells > 20);
+}
+
 TEST_CASE("matching class by class scores as one assignment over all objects", "[similarity]") {
   std::mt19937_64 rng(12);
   std::uniform_real_distribution<float> u(0, 1);

@@ -77,8 +77,9 @@ class SceneIndex {
   SparseColumn score_ranges(const Scene& scene, std::span<const std::pair<int, int>> ranges) const;
   void score_layer(const Scene& scene, int layer, int lo, int hi, bool& prepared, SparseColumn& out) const;
   static std::size_t first_posting(const Layer& layer, int cls, int k);
-  void start_groups(const Layer& layer, int lo) const;
-  void taught_columns(const Layer& layer, int k, std::size_t g) const;
+  void add_keyframes(const Layer& layer, const Scene& scene, int lo, int hi) const;
+  // Ranges of at most this many keyframes are read keyframe by keyframe (add_keyframes).
+  static constexpr int kShortRange = 12;
   const Keyframe& keyframe(int k) const;  // by its number over the layers
 
   SimilarityConfig similarity_;
@@ -91,9 +92,8 @@ class SceneIndex {
   mutable std::vector<Row> rows_;
   mutable std::vector<std::uint64_t> touched_;  // a bit per keyframe of the layer with a row
   mutable OneToOne one_to_one_;
-  // [group of one_to_one_]: its class's first posting not before the keyframe scored (end of
-  // the class's postings: the class has none, e.g. -1, and the route is read instead).
-  mutable std::vector<std::size_t> group_posting_;
+  mutable std::vector<Box> grown_;  // add_keyframes: one keyframe's objects grown, and their areas
+  mutable std::vector<float> grown_area_;
 };
 
 }  // namespace semvtr::detail
