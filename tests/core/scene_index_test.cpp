@@ -13,52 +13,43 @@
 
 using namespace semvtr;
 
+namespace {
+
+// The column scene_similarity gives over keyframes [lo, hi): the reference, cell by cell.
+detail::SparseColumn exact_column(const Scene& scene, const Route& route, int lo, int hi,
+                                  const SimilarityConfig& similarity) {
+  detail::SparseColumn col;
+  for (int k = lo; k < hi; ++k) {
+    const float v = scene_similarity(scene, route.keyframes[static_cast<std::size_t>(k)].scene, similarity);
+    if (v >= 0.1f) col.index.push_back(k), col.score.push_back(v);
+  }
+  return col;
+}
+
+}  // namespace
+
 TEST_CASE("a score column holds every keyframe's exact scene score over the floor", "[matcher]") {
-  // Three classes: many keyframes where two current objects want the same taught one.
+  // Three classes: many keyframes where two current objects want the same taught one. The
+  // whole route, and ranges of 1 to 12 keyframes around the place seen (read keyframe by
+  // keyframe, as an experience's probe is).
   const auto corridor = test::make_corridor(600, 31, 3);
   const Route route = corridor.teach(600);
   const SimilarityConfig similarity;
   const detail::SceneIndex index(route, similarity, 0.1);
   std::mt19937_64 rng(6);
+  int short_cells = 0;
   for (double s : {12.0, 250.5, 590.0}) {
     const Scene scene = corridor.observe(s, rng, 3.0, 0.9);
-    const detail::SparseColumn col = index.score(scene, 0, 600);
-    std::vector<std::int32_t> keyframes;
-    std::vector<float> scores;
-    for (int k = 0; k < 600; ++k) {
-      const float v = scene_similarity(scene, route.keyframes[static_cast<std::size_t>(k)].scene, similarity);
-      if (v >= 0.1f) keyframes.push_back(k), scores.push_back(v);
-    }
-    CHECK(col.index == keyframes);
-    CHECK(col.score == scores);
-  }
-}
-
-TEST_CASE("a short range read keyframe by keyframe holds the same exact scene scores", "[matcher]") {
-  // Ranges of 1 to 12 keyframes take the keyframe-by-keyframe path; three classes give conflicts.
-  const auto corridor = test::make_corridor(200, 31, 3);
-  const Route route = corridor.teach(200);
-  const SimilarityConfig similarity;
-  const detail::SceneIndex index(route, similarity, 0.1);
-  std::mt19937_64 rng(9);
-  int cells = 0;
-  for (double s : {20.0, 101.5, 190.0}) {
-    const Scene scene = corridor.observe(s, rng, 3.0, 0.9);
-    for (int length = 1; length <= 12; ++length) {
-      const int lo = static_cast<int>(s) - length / 2, hi = lo + length;
+    for (int length = 1; length <= 13; ++length) {
+      const int lo = length == 13 ? 0 : static_cast<int>(s) - length / 2, hi = length == 13 ? 600 : lo + length;
       const detail::SparseColumn col = index.score(scene, lo, hi);
-      std::vector<std::int32_t> keyframes;
-      std::vector<float> scores;
-      for (int k = lo; k < hi; ++k) {
-        const float v = scene_similarity(scene, route.keyframes[static_cast<std::size_t>(k)].scene, similarity);
-        if (v >= 0.1f) keyframes.push_back(k), scores.push_back(v);
-      }
-      CHECK(col.index == keyframes);
-      CHECK(col.score == scores);
-      cells += static_cast<int>(keyframes.size());
+      const detail::SparseColumn exact = exact_column(scene, route, lo, hi, similarity);
+      CHECK(col.index == exact.index);
+      CHECK(col.score == exact.score);
+      if (length < 13) short_cells += static_cast<int>(exact.index.size());
     }
   }
-  CHECK(cells > 20);
+  CHECK(short_cells > 20);
 }
 
 TEST_CASE("matching class by class scores as one assignment over all objects", "[similarity]") {
