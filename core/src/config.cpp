@@ -106,6 +106,7 @@ template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("compare_window", c.compare_window, Range::within(1, kMaxKeyframes));
   f("compare_max_heading_difference_deg", c.compare_max_heading_difference_deg);
   f("lookahead_window", c.lookahead_window, Range::within(1, kMaxKeyframes));
+  f("lookahead_straight_past_end", c.lookahead_straight_past_end);
   f("funnel_weight", c.funnel_weight, Range::within(0, 1));
   f("yaw_deadband", c.yaw_deadband);
   f("forward_speed", c.forward_speed, Range::within(0, 1));
@@ -259,6 +260,7 @@ Config paper_profile() {
   c.flicker.frames = 1;
   c.mission.end_hold = false;
   c.controller.heading_gain = 0.0;
+  c.controller.lookahead_straight_past_end = false;
   c.controller.pair_turned = false;
   c.controller.compare_max_heading_difference_deg = 0.0;
   c.controller.altitude_hold = false;

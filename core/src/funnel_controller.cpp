@@ -117,7 +117,10 @@ double FunnelController::virtual_theta(KeyframeIndex matched) const {
   const int n = static_cast<int>(route_->size());
   const int a = std::clamp(matched.value, 0, std::max(0, n - 1));
   const int b = std::clamp(matched.value + config_.lookahead_window, 0, std::max(0, n - 1));
-  const int steps = virtual_count_[static_cast<std::size_t>(b)] - virtual_count_[static_cast<std::size_t>(a)];
+  int steps = virtual_count_[static_cast<std::size_t>(b)] - virtual_count_[static_cast<std::size_t>(a)];
+  // The taught path turns no more after its end: near it a mean over the few steps left is the
+  // box noise of the keyframes taught while the teach slowed to a stop.
+  if (config_.lookahead_straight_past_end) steps += std::max(0, matched.value + config_.lookahead_window - (n - 1));
   if (steps <= 0) return 0.0;
   return (virtual_prefix_[static_cast<std::size_t>(b)] - virtual_prefix_[static_cast<std::size_t>(a)]) / steps;
 }

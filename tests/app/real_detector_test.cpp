@@ -171,8 +171,9 @@ TEST_CASE("an unconfigured detector is timed on frames of the world, one frame i
 TEST_CASE("without a real detector the experiment's figures are those from before it existed", "[real_detector]") {
   // sfu-arena, 3 trials, seed 1, computed before the real detector was added (commit f6f2eb6),
   // with the method of that time: the mechanisms added since off. Computed again when the
-  // simulator's reported speed got its per-flight scale error (session 13); the camera latency
-  // and the compass bias learning, added since, are off too.
+  // simulator's reported speed got its per-flight scale error (session 13); the camera latency,
+  // the compass bias learning and the virtual lane's straight steps past the end, added since,
+  // are off too.
   experiment::Options o;
   o.teach_world = o.repeat_world = load_world(SEMVTR_SHARED_DIR "/worlds/sfu-arena.json");
   o.teach_world.camera.latency_ms = o.repeat_world.camera.latency_ms = 0;
@@ -182,6 +183,7 @@ TEST_CASE("without a real detector the experiment's figures are those from befor
   o.config.mission.end_reference_keyframes = 1;
   o.config.matcher.prior_odometry = false;
   o.config.mission.compass_bias.max_deg = 0.0;
+  o.config.controller.lookahead_straight_past_end = false;
   o.trials = 3;
   o.jobs = 2;
   const auto result = experiment::run(o);

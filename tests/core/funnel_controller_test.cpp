@@ -91,6 +91,26 @@ TEST_CASE("the virtual funnel anticipates a turn the taught path makes ahead", "
   CHECK(fc.virtual_theta(KeyframeIndex{0}) > 0);
 }
 
+TEST_CASE("near the route's end the virtual funnel counts the steps past it as straight", "[funnel]") {
+  // Objects slide 10 px left per keyframe on a 1000 px image: each step's three edges give
+  // gain 8 * 0.01 / sqrt(2) = 0.0566 (c > d > 0, phi < c).
+  Route r;
+  r.camera = {1000, 500};
+  for (int i = 0; i < 30; ++i) r.keyframes.push_back(test::keyframe(Scene{{obj(900.0f - 10.0f * i)}}, i * 0.2));
+  const auto route = std::make_shared<const Route>(r);
+  ControllerConfig c = cfg();
+  c.lookahead_window = 10;
+  const double step = 8.0 * 0.01 / std::sqrt(2.0);
+  const FunnelController straight(route, c, SimilarityConfig{}, CameraLens{});
+  CHECK(straight.virtual_theta(KeyframeIndex{0}) == Approx(step).epsilon(1e-3));
+  // From keyframe 24 five steps are left of ten: (5 * step + 5 * 0) / 10.
+  CHECK(straight.virtual_theta(KeyframeIndex{24}) == Approx(0.5 * step).epsilon(1e-3));
+  CHECK(straight.virtual_theta(KeyframeIndex{29}) == 0.0);
+  c.lookahead_straight_past_end = false;  // the mean of the steps left
+  const FunnelController left(route, c, SimilarityConfig{}, CameraLens{});
+  CHECK(left.virtual_theta(KeyframeIndex{24}) == Approx(step).epsilon(1e-3));
+}
+
 TEST_CASE("the altitude term descends when objects sit lower than taught", "[funnel]") {
   ControllerConfig c = cfg();
   c.altitude_control = true;

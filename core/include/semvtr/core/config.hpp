@@ -112,7 +112,9 @@ struct ControllerConfig {
   int compare_window = 30;  // keyframes from the matched one compared with the view (W_f)
   // ours: compare-window keyframes taught facing farther away are left out (0: off)
   double compare_max_heading_difference_deg = 45.0;
-  int lookahead_window = 70;    // keyframes of the virtual funnel lane (W_v)
+  int lookahead_window = 70;  // keyframes of the virtual funnel lane (W_v)
+  // ours: the lane's steps past the route's end count as straight (false: the mean of those left)
+  bool lookahead_straight_past_end = true;
   double funnel_weight = 0.55;  // a in theta = a * funnel + (1 - a) * virtual
   double yaw_deadband = 0.05;   // |theta| below this flies forward, above it yaws
   double forward_speed = 0.25;  // forward command while on course

@@ -63,7 +63,8 @@ class FunnelController {
   // Not localized: rotate on the spot, never fly forward blind.
   ControlOutput search() const;
 
-  double virtual_theta(KeyframeIndex matched) const;  // theta_virtual alone
+  // theta_virtual alone: the mean turn of the taught path's next lookahead_window steps
+  double virtual_theta(KeyframeIndex matched) const;
   // theta_image(current, keyframe i): mean funnel response of the objects matched with i;
   // `matched_objects` receives how many matched (0: the value is 0 and carries no information).
   // With the vehicle's heading (and the keyframe's), objects are paired as the camera would see
