@@ -4,6 +4,7 @@ add_library(semvtr_experiment
   experiment/detector_feed.cpp
   experiment/detector_schedule.cpp
   experiment/experiment.cpp
+  experiment/frame_pool.cpp
   experiment/outputs.cpp
   experiment/progress.cpp
   experiment/sequence.cpp

@@ -12,12 +12,6 @@
 namespace semvtr::experiment {
 namespace {
 
-double step_of(const World& world, bool real) {
-  // The modelled detector keeps its own rate as the step (every existing figure); a real one
-  // steps at the camera's rate so that its latency is resolved finer than its period.
-  return 1.0 / std::max(1.0, real ? world.camera.fps : world.detector.rate_hz);
-}
-
 template <class F> double elapsed_ms(F&& f) {
   const auto t0 = std::chrono::steady_clock::now();
   f();
@@ -27,11 +21,7 @@ template <class F> double elapsed_ms(F&& f) {
 }  // namespace
 
 DetectorFeed::DetectorFeed(const World& world, const DetectorInLoop* real)
-    : real_(real),
-      step_s_(step_of(world, real != nullptr)),
-      delay_steps_(static_cast<long>(std::ceil(world.camera.latency_ms / 1000.0 / step_s_ - 1e-9))) {
-  if (real_) schedule_.emplace(real_->timing, step_s_);
-}
+    : real_(real), timeline_(world, real ? &real->timing : nullptr) {}
 
 std::vector<Detection> DetectorFeed::read(Simulator& sim) {
   auto detections = real_ ? real_->detector.detect(sim.render()) : sim.detect();
@@ -41,26 +31,7 @@ std::vector<Detection> DetectorFeed::read(Simulator& sim) {
 }
 
 std::optional<std::vector<Detection>> DetectorFeed::next(Simulator& sim) {
-  auto result = undelayed(sim);
-  if (delay_steps_ <= 0) return result;
-  const long k = delay_step_++;
-  if (result) delayed_.emplace_back(k + delay_steps_, std::move(*result));
-  if (delayed_.empty() || delayed_.front().first > k) return std::nullopt;
-  auto out = std::move(delayed_.front().second);
-  delayed_.pop_front();
-  return out;
-}
-
-std::optional<std::vector<Detection>> DetectorFeed::undelayed(Simulator& sim) {
-  if (!schedule_) return read(sim);
-  const long k = step_++;
-  const DetectorSchedule::Step s = schedule_->next();
-  if (s.read) pending_.emplace_back(k, read(sim));
-  if (!s.result_of) return std::nullopt;
-  while (pending_.front().first != *s.result_of) pending_.pop_front();  // superseded results
-  auto out = std::move(pending_.front().second);
-  pending_.pop_front();
-  return out;
+  return timeline_.next([&] { return read(sim); });
 }
 
 DetectorMeasurement measure_detector(Detector& detector, const World& world, int frames) {

@@ -13,6 +13,7 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "experiment/frame_pool.hpp"
 #include "semvtr/core/angles.hpp"
 #include "semvtr/core/mission.hpp"
 #include "semvtr/core/seed_mix.hpp"
@@ -149,26 +150,72 @@ DetectorRecord detector_record(const RealDetectorOptions& options, Detector& det
   return r;
 }
 
-TeachResult teach(const World& world, const Config& config, std::uint64_t seed, const DetectorInLoop* real) {
-  Simulator sim(world, seed);
-  TeachAutopilot pilot(world);
+namespace {
+
+// The teach flight in `sim`: `next(sim)` once per step gives what reaches the recorder then, if
+// anything, and `observe(t, it, vehicle)` takes it. The autopilot's commands depend on the pose
+// only, never on what is seen.
+template <class Next, class Observe>
+void fly_teach(Simulator& sim, double dt, TeachResult& out, Next&& next, Observe&& observe) {
+  TeachAutopilot pilot(sim.world());
   sim.reset(pilot.start_pose(), FlyingState::hovering);
-  TeachRecorder recorder(world.name, sim.camera(), config);
-  TeachResult out;
-  DetectorFeed feed(world, real);
-  const double dt = feed.step_s();
   const double limit = 3.0 * pilot.duration_s() + 10.0;
   while (!pilot.finished() && sim.time_s() < limit && !sim.failure()) {
-    if (const auto detections = feed.next(sim)) recorder.observe(sim.time_s(), *detections, own_state(sim, true));
+    if (auto seen = next(sim)) observe(sim.time_s(), *seen, own_state(sim, true));
     out.path.push_back(sim.pose());
     sim.step(pilot.command(sim.pose()), dt);
   }
   if (sim.failure()) throw std::runtime_error("the teach flight failed: " + *sim.failure());
-  out.route = recorder.take_route();
   out.path_length_m = pilot.path().length_m();
   out.duration_s = sim.time_s();
+}
+
+}  // namespace
+
+TeachResult teach(const World& world, const Config& config, std::uint64_t seed, const DetectorInLoop* real) {
+  Simulator sim(world, seed);
+  TeachRecorder recorder(world.name, sim.camera(), config);
+  DetectorFeed feed(world, real);
+  TeachResult out;
+  fly_teach(
+      sim, feed.step_s(), out, [&](Simulator& s) { return feed.next(s); },
+      [&](double t, const std::vector<Detection>& seen, const VehicleState& v) { recorder.observe(t, seen, v); });
+  out.route = recorder.take_route();
   out.detector_frames = feed.frames();
   out.detections = feed.detections();
+  return out;
+}
+
+TeachResult teach(const World& world, const Config& config, std::uint64_t seed, const DetectorInLoop& real,
+                  const std::vector<Detector*>& more) {
+  if (more.empty()) return teach(world, config, seed, &real);
+  std::vector<Detector*> readers{&real.detector};
+  readers.insert(readers.end(), more.begin(), more.end());
+  struct Seen {
+    double t;
+    std::size_t frame;
+    VehicleState vehicle;
+  };
+  std::vector<Seen> seen;
+  std::vector<std::vector<Detection>> frames;
+  Simulator sim(world, seed);
+  TeachResult out;
+  {
+    FramePool pool(readers, 2 * readers.size());
+    FrameTimeline<std::size_t> timeline(world, &real.timing);
+    fly_teach(
+        sim, timeline.step_s(), out,
+        [&](Simulator& s) { return timeline.next([&] { return pool.submit(s.render()); }); },
+        [&](double t, std::size_t frame, const VehicleState& v) {
+          seen.push_back({t, frame, v});
+        });
+    frames = pool.results();
+  }
+  TeachRecorder recorder(world.name, sim.camera(), config);
+  for (const auto& s : seen) recorder.observe(s.t, frames[s.frame], s.vehicle);
+  out.route = recorder.take_route();
+  out.detector_frames = static_cast<int>(frames.size());
+  for (const auto& f : frames) out.detections += static_cast<long>(f.size());
   return out;
 }
 
@@ -249,17 +296,25 @@ Result run(const Options& options, const Progress& progress) {
   Result result;
   const bool real = static_cast<bool>(options.detector.make);
   const OpenCvThreads restore;
-  std::unique_ptr<Detector> own_detector;  // this thread's, for the timing, the teach and its trials
-  std::optional<DetectorInLoop> own;
+  const int jobs = std::max(1, options.jobs);
+  // One detector per worker (a Detector is not thread-safe): the first times the detector, all
+  // read the teach's frames, then each its worker's trials.
+  std::vector<std::unique_ptr<Detector>> detectors;
+  std::vector<DetectorInLoop> loops;
   if (real) {
-    own_detector = options.detector.make();
-    result.detector = detector_record(options.detector, *own_detector, options.repeat_world);
-    own.emplace(DetectorInLoop{*own_detector, timing_of(*result.detector)});
+    for (int j = 0; j < jobs; ++j) detectors.push_back(options.detector.make());
+    result.detector = detector_record(options.detector, *detectors.front(), options.repeat_world);
+    for (const auto& d : detectors) loops.push_back({*d, timing_of(*result.detector)});
   }
-  if (options.route)
+  if (options.route) {
     result.teach.route = *options.route;
-  else
-    result.teach = teach(options.teach_world, options.config, options.seed, own ? &*own : nullptr);
+  } else if (real) {
+    std::vector<Detector*> more;
+    for (std::size_t j = 1; j < detectors.size(); ++j) more.push_back(detectors[j].get());
+    result.teach = teach(options.teach_world, options.config, options.seed, loops.front(), more);
+  } else {
+    result.teach = teach(options.teach_world, options.config, options.seed);
+  }
   if (result.teach.route.keyframes.empty())
     throw std::runtime_error("the teach in " + options.teach_world.name + " recorded no keyframe: the detector made " +
                              std::to_string(result.teach.detections) + " detections in " +
@@ -300,16 +355,12 @@ Result run(const Options& options, const Progress& progress) {
       if (progress) progress(result.trials[static_cast<std::size_t>(k)], d, options.trials);
     }
   };
-  const int jobs = std::max(1, options.jobs);
-  const auto worker = [&](bool main) {
+  const auto worker = [&](int j) {
     try {
       // J workers each running a CNN on OpenCV's thread pool would share the cores J times
       // over: one thread each when there are several (set per thread: some backends keep it so).
       if (real && jobs > 1) cv::setNumThreads(1);
-      if (main || !real) return trials(own ? &*own : nullptr);
-      const auto detector = options.detector.make();  // once per worker, not per trial
-      const DetectorInLoop mine{*detector, own->timing};
-      trials(&mine);
+      trials(real ? &loops[static_cast<std::size_t>(j)] : nullptr);
     } catch (...) {
       std::lock_guard lock(report);
       if (!failure) failure = std::current_exception();
@@ -317,8 +368,8 @@ Result run(const Options& options, const Progress& progress) {
     }
   };
   std::vector<std::thread> pool;
-  for (int j = 1; j < jobs; ++j) pool.emplace_back(worker, false);
-  worker(true);
+  for (int j = 1; j < jobs; ++j) pool.emplace_back(worker, j);
+  worker(0);
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -34,6 +34,11 @@ struct TeachResult {
 // Flies the world's teach path with the autopilot and records keyframes on the way; `real`
 // (optional) reads rendered frames instead of the world's detector model.
 TeachResult teach(const World& world, const Config& config, std::uint64_t seed, const DetectorInLoop* real = nullptr);
+// The same teach with `real.detector` and `more` reading its frames at once, one thread each
+// (the autopilot's commands do not depend on what is seen, so the frames are known before any
+// is read): the route is the one teach() records with `real` alone.
+TeachResult teach(const World& world, const Config& config, std::uint64_t seed, const DetectorInLoop& real,
+                  const std::vector<Detector*>& more);
 
 struct TrialResult {
   std::uint64_t seed = 0;

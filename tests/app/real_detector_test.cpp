@@ -12,6 +12,7 @@
 
 #include "experiment/detector_feed.hpp"
 #include "experiment/experiment.hpp"
+#include "experiment/frame_pool.hpp"
 #include "experiment/worlds.hpp"
 #include "semvtr/drone/teach_path.hpp"
 
@@ -33,6 +34,36 @@ class FrameCounter : public Detector {
   }
   std::string describe() const override { return "frame counter"; }
   int calls = 0;
+};
+
+// Detections that depend on the picture only (its mean colour), not on the order of the calls:
+// one or two chairs placed by the mean's blue and green.
+class PictureDigest : public Detector {
+ public:
+  std::vector<Detection> detect(const cv::Mat& bgr) override {
+    const cv::Scalar m = cv::mean(bgr);
+    Detection d;
+    d.class_id = 62, d.class_name = "chair", d.confidence = 0.9f;
+    d.box = {static_cast<float>(3 * m[0]), static_cast<float>(2 * m[1]), static_cast<float>(3 * m[0] + 60),
+             static_cast<float>(2 * m[1] + 80)};
+    std::vector<Detection> out{d};
+    if (static_cast<int>(m[2] * 10) % 2) d.box.x1 += 200, d.box.x2 += 200, out.push_back(d);
+    ++calls;
+    return out;
+  }
+  std::string describe() const override { return "picture digest"; }
+  std::atomic<int> calls{0};
+};
+
+// Fails on its third picture.
+class FailsOnThird : public Detector {
+ public:
+  std::vector<Detection> detect(const cv::Mat&) override {
+    if (++calls == 3) throw DetectorError("the network failed on a frame");
+    return {};
+  }
+  std::string describe() const override { return "fails on the third"; }
+  std::atomic<int> calls{0};
 };
 
 // Hovers 30 steps of `feed`, checking that each result reaches the mission `delay_s` after its
@@ -248,4 +279,39 @@ TEST_CASE("a camera latency comes on top of the detector's: the mission reads ea
   const int results = hover_30_steps(sim, feed, fake, 5.0 / 30);
   CHECK(fake.calls == 15);
   CHECK(results == 13);  // frames 13 and 14 are still on their way
+}
+
+TEST_CASE("a teach read by two detectors at once records the route one detector records", "[real_detector]") {
+  World world = short_arena();
+  world.camera.latency_ms = 100;
+  PictureDigest one, two;
+  const experiment::DetectorInLoop real{one, {0.050, 0.1}};
+  const auto serial = experiment::teach(world, Config{}, 1, &real);
+  const auto shared = experiment::teach(world, Config{}, 1, real, {&two});
+  REQUIRE(serial.route.keyframes.size() > 10);
+  CHECK(shared.route == serial.route);
+  CHECK(shared.path == serial.path);
+  CHECK(shared.duration_s == serial.duration_s);
+  CHECK(shared.detector_frames == serial.detector_frames);
+  CHECK(shared.detections == serial.detections);
+  CHECK(one.calls + two.calls == 2 * serial.detector_frames);  // each frame read once in each teach
+}
+
+TEST_CASE("a frame pool hands the results back in the order the pictures came", "[real_detector]") {
+  PictureDigest a, b;
+  std::vector<cv::Mat> pictures;
+  for (int k = 0; k < 12; ++k) pictures.emplace_back(20, 30, CV_8UC3, cv::Scalar(10 * k, 5 * k, k));
+  experiment::FramePool pool({&a, &b}, 2);
+  for (std::size_t k = 0; k < pictures.size(); ++k) CHECK(pool.submit(pictures[k]) == k);
+  const auto results = pool.results();
+  REQUIRE(results.size() == pictures.size());
+  PictureDigest alone;
+  for (std::size_t k = 0; k < pictures.size(); ++k) CHECK(results[k] == alone.detect(pictures[k]));
+}
+
+TEST_CASE("a frame pool whose detector fails gives its error, not a partial teach", "[real_detector]") {
+  FailsOnThird failing;
+  experiment::FramePool pool({&failing}, 1);
+  for (int k = 0; k < 6; ++k) pool.submit(cv::Mat(4, 4, CV_8UC3, cv::Scalar::all(0)));
+  CHECK_THROWS_WITH(pool.results(), "the network failed on a frame");
 }
