@@ -7,7 +7,9 @@
 namespace semvtr::experiment {
 
 FramePool::FramePool(const std::vector<Detector*>& detectors, std::size_t max_waiting)
-    : max_waiting_(std::max<std::size_t>(1, max_waiting)), one_thread_each_(detectors.size() > 1) {
+    : max_waiting_(std::max<std::size_t>(1, max_waiting)),
+      one_thread_each_(detectors.size() > 1),
+      opencv_threads_(cv::getNumThreads()) {
   for (Detector* d : detectors) threads_.emplace_back([this, d] { work(*d); });
 }
 
@@ -21,6 +23,7 @@ void FramePool::stop() {
   changed_.notify_all();
   for (auto& t : threads_)
     if (t.joinable()) t.join();
+  if (one_thread_each_) cv::setNumThreads(opencv_threads_);
 }
 
 std::size_t FramePool::submit(cv::Mat picture) {

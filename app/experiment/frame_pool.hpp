@@ -22,7 +22,7 @@ class FramePool {
   // One thread per detector (each used by its thread only); submit() waits while `max_waiting`
   // pictures (>= 1) wait to be read, so that memory stays bounded.
   FramePool(const std::vector<Detector*>& detectors, std::size_t max_waiting);
-  ~FramePool();  // stops the threads once the pictures handed in are read
+  ~FramePool();  // stops the threads once the pictures handed in are read; OpenCV's threads as before
   FramePool(const FramePool&) = delete;
   FramePool& operator=(const FramePool&) = delete;
 
@@ -38,6 +38,7 @@ class FramePool {
 
   std::size_t max_waiting_;
   bool one_thread_each_;
+  int opencv_threads_;  // OpenCV's thread count before, put back when the pool stops
   std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<std::pair<std::size_t, cv::Mat>> waiting_;

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 
 #include "experiment/detector_feed.hpp"
 #include "experiment/experiment.hpp"
@@ -286,6 +287,7 @@ TEST_CASE("a teach read by two detectors at once records the route one detector 
   world.camera.latency_ms = 100;
   PictureDigest one, two;
   const experiment::DetectorInLoop real{one, {0.050, 0.1}};
+  const int threads = cv::getNumThreads();
   const auto serial = experiment::teach(world, Config{}, 1, &real);
   const auto shared = experiment::teach(world, Config{}, 1, real, {&two});
   REQUIRE(serial.route.keyframes.size() > 10);
@@ -295,6 +297,7 @@ TEST_CASE("a teach read by two detectors at once records the route one detector 
   CHECK(shared.detector_frames == serial.detector_frames);
   CHECK(shared.detections == serial.detections);
   CHECK(one.calls + two.calls == 2 * serial.detector_frames);  // each frame read once in each teach
+  CHECK(cv::getNumThreads() == threads);                       // OpenCV's pool as it was
 }
 
 TEST_CASE("a frame pool hands the results back in the order the pictures came", "[real_detector]") {
