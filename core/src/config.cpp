@@ -256,7 +256,6 @@ Config paper_profile() {
   c.controller.search_yaw = -0.01;
   c.controller.lateral_control = false;
   c.controller.lateral_offset.trust_lone_object = false;
-  c.controller.lateral_offset.floor_placement = false;
   c.controller.lateral_reference_keyframes = 0;
   c.mission.search_hold_gain = 0.0;
   c.flicker.frames = 1;

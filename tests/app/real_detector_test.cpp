@@ -204,8 +204,8 @@ TEST_CASE("without a real detector the experiment's figures are those from befor
   // sfu-arena, 3 trials, seed 1, computed before the real detector was added (commit f6f2eb6),
   // with the method of that time: the mechanisms added since off. Computed again when the
   // simulator's reported speed got its per-flight scale error (session 13); the camera latency,
-  // the compass bias learning and the virtual lane's straight steps past the end, added since,
-  // are off too.
+  // the compass bias learning, the virtual lane's straight steps past the end and the lateral
+  // estimate's floor placement, added since, are off too.
   experiment::Options o;
   o.teach_world = o.repeat_world = load_world(SEMVTR_SHARED_DIR "/worlds/sfu-arena.json");
   o.teach_world.camera.latency_ms = o.repeat_world.camera.latency_ms = 0;
@@ -216,6 +216,7 @@ TEST_CASE("without a real detector the experiment's figures are those from befor
   o.config.matcher.prior_odometry = false;
   o.config.mission.compass_bias.max_deg = 0.0;
   o.config.controller.lookahead_straight_past_end = false;
+  o.config.controller.lateral_offset.floor_placement = false;
   o.trials = 3;
   o.jobs = 2;
   const auto result = experiment::run(o);

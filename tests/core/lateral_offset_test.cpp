@@ -192,6 +192,7 @@ TEST_CASE("objects standing on the floor are placed by their box's rows and the 
   // near: the answers fall short of the 0.3 m offset, the nearer the bench the more.
   const test::Pinhole cam;
   LateralOffsetConfig config;
+  config.floor_placement = true;
   const auto views = benches_on_floor(cam, 0.3, 1.7);
   const auto by_size = estimate_lateral_offset(views.now, views.taught, cam.size(), kTilted, 0.0, config);
   REQUIRE(by_size.valid);
@@ -207,6 +208,7 @@ TEST_CASE("on the floor a heading error's slope no longer depends on the sideway
   // against depth; placed on the floor only the 2 degrees the heading is off remain.
   const test::Pinhole cam;
   LateralOffsetConfig config;
+  config.floor_placement = true;
   const double off = deg_to_rad(2.0);
   const auto views = benches_on_floor(cam, 0.4, 1.5);
   const auto by_size = estimate_lateral_offset(views.now, views.taught, cam.size(), kTilted, off, config);
@@ -223,6 +225,7 @@ TEST_CASE("an object whose box does not stand on the floor is placed by its size
   // bottom rows would put them five times as far as their size says, so the estimate is the size's.
   const test::Pinhole cam;
   LateralOffsetConfig config;
+  config.floor_placement = true;
   const auto views = benches_on_floor(cam, 0.3, 0.3, 0.3);
   const auto by_size = estimate_lateral_offset(views.now, views.taught, cam.size(), kTilted, 0.0, config);
   const auto shelf = estimate_lateral_offset(views.now, views.taught, cam.size(), kTilted, 0.0, config,

@@ -28,8 +28,10 @@ struct LateralOffsetConfig {
   bool trust_lone_object = true;
   // Objects standing on the floor are placed by their box's rows and the cameras' heights (below)
   // when both views allow it: a box's height also spans the top surface seen from above, so the
-  // size prior alone puts near objects too close and reads a sideways offset short there.
-  bool floor_placement = true;
+  // size prior alone puts near objects too close and reads a sideways offset short there. Off: it
+  // makes the estimate and the compass learnt truer but the repeats no more successful
+  // (docs/experiments.md, session 17).
+  bool floor_placement = false;
 };
 
 struct LateralOffset {
