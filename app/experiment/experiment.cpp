@@ -203,6 +203,7 @@ TeachResult teach(const World& world, const Config& config, std::uint64_t seed, 
   TeachResult out;
   {
     FramePool pool(readers, 2 * readers.size());
+    pool.start();
     FrameTimeline<std::size_t> timeline(world, &real.timing);
     fly_teach(
         sim, timeline.step_s(), out,

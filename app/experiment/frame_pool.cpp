@@ -1,16 +1,27 @@
 #include "experiment/frame_pool.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include <opencv2/core/utility.hpp>
 
 namespace semvtr::experiment {
 
 FramePool::FramePool(const std::vector<Detector*>& detectors, std::size_t max_waiting)
-    : max_waiting_(std::max<std::size_t>(1, max_waiting)),
+    : detectors_(detectors),
+      max_waiting_(std::max<std::size_t>(1, max_waiting)),
       one_thread_each_(detectors.size() > 1),
-      opencv_threads_(cv::getNumThreads()) {
-  for (Detector* d : detectors) threads_.emplace_back([this, d] { work(*d); });
+      opencv_threads_(cv::getNumThreads()) {}
+
+void FramePool::start() {
+  if (started_) return;
+  started_ = true;
+  try {
+    for (Detector* d : detectors_) threads_.emplace_back([this, d] { work(*d); });
+  } catch (...) {
+    stop();
+    throw;
+  }
 }
 
 FramePool::~FramePool() { stop(); }
@@ -27,6 +38,7 @@ void FramePool::stop() {
 }
 
 std::size_t FramePool::submit(cv::Mat picture) {
+  if (!started_) throw std::logic_error("FramePool::submit before start()");
   std::unique_lock lock(mutex_);
   changed_.wait(lock, [&] { return waiting_.size() < max_waiting_ || failure_; });
   const std::size_t n = submitted_++;

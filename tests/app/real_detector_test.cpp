@@ -308,6 +308,7 @@ TEST_CASE("a frame pool hands the results back in the order the pictures came", 
   std::vector<cv::Mat> pictures;
   for (int k = 0; k < 12; ++k) pictures.emplace_back(20, 30, CV_8UC3, cv::Scalar(10 * k, 5 * k, k));
   experiment::FramePool pool({&a, &b}, 2);
+  pool.start();
   for (std::size_t k = 0; k < pictures.size(); ++k) CHECK(pool.submit(pictures[k]) == k);
   const auto results = pool.results();
   REQUIRE(results.size() == pictures.size());
@@ -318,6 +319,7 @@ TEST_CASE("a frame pool hands the results back in the order the pictures came", 
 TEST_CASE("a frame pool whose detector fails gives its error, not a partial teach", "[real_detector]") {
   FailsOnThird failing;
   experiment::FramePool pool({&failing}, 1);
+  pool.start();
   for (int k = 0; k < 6; ++k) pool.submit(cv::Mat(4, 4, CV_8UC3, cv::Scalar::all(0)));
   CHECK_THROWS_WITH(pool.results(), "the network failed on a frame");
 }
