@@ -173,6 +173,14 @@ FlightAt flight_at(const FlightStore& flights, const std::string& id, const Http
   return {std::move(summary), std::move(tl), t};
 }
 
+// The document of a route that reads a flight at ?t (flight_at): a bad t is a 400, an unknown
+// flight or nothing recorded a 404, a damaged record a 422.
+RouteDoc read_at_time(std::string summary) {
+  RouteDoc doc(std::move(summary));
+  doc.query_param("t", {{"type", "number"}}).error(400).error(404).error(422);
+  return doc;
+}
+
 json flight_changes_json(const std::string& id, const FlightSummary& summary, const FlightChanges& changes) {
   json j = to_json(changes.report);
   j["id"] = id;
@@ -282,13 +290,9 @@ void Api::add_flight_routes() {
         return json_response(200, timeline_json(summary, timeline_of(pipeline_.flights(), p[0])));
       });
   add("GET", "/api/flights/{id}/image", Role::observer,
-      RouteDoc(
+      read_at_time(
           "The flight's camera JPEG recorded nearest ?t (seconds on the ticks' clock); its own time in X-Image-Time")
-          .query_param("t", {{"type", "number"}})
-          .answers(200, "JPEG, 320 px wide", "image/jpeg")
-          .error(400)
-          .error(404)
-          .error(422),
+          .answers(200, "JPEG, 320 px wide", "image/jpeg"),
       [this](R r, P p, Role) {
         const FlightStore& flights = pipeline_.flights();
         const auto [summary, tl, t] = flight_at(flights, p[0], r);
@@ -305,12 +309,8 @@ void Api::add_flight_routes() {
         return out;
       });
   add("GET", "/api/flights/{id}/heatmap", Role::observer,
-      RouteDoc("A repeat's heatmap as the console showed it at ?t (seconds on the ticks' clock): the last one "
-               "recorded at or before t, with its tick")
-          .query_param("t", {{"type", "number"}})
-          .error(400)
-          .error(404)
-          .error(422),
+      read_at_time("A repeat's heatmap as the console showed it at ?t (seconds on the ticks' clock): the last one "
+                   "recorded at or before t, with its tick"),
       [this](R r, P p, Role) {
         const FlightStore& flights = pipeline_.flights();
         const auto [summary, tl, t] = flight_at(flights, p[0], r);
