@@ -111,28 +111,36 @@ std::shared_ptr<const Route> with_experiences(const Fixture& f, int count) {
 }
 
 // The experiences' cost as the matcher reads them: Args(experiences, experiences_followed; 0
-// every experience everywhere, experience_probe_every). Each iteration relocalizes untimed on 20 observations, then
-// times the 44 local updates after them; "update" is the time of one.
-void BM_ExperiencesFollowed(benchmark::State& state) {
+// every experience everywhere, experience_probe_every). Each iteration relocalizes untimed on
+// 20 observations, runs `warm` local updates untimed, then times the local updates after them
+// (44 - warm); "update" is the time of one.
+void time_followed(benchmark::State& state, std::size_t warm) {
   const Fixture& f = fixture(290);
   MatcherConfig m;
   m.experiences_followed = static_cast<int>(state.range(1));
   m.experience_probe_every = static_cast<int>(state.range(2));
   SequenceMatcher matcher(with_experiences(f, static_cast<int>(state.range(0))), m, SimilarityConfig{});
-  constexpr std::size_t kStart = 20;
+  const std::size_t start = 20 + warm;
   for (auto _ : state) {
     state.PauseTiming();
     matcher.reset();
-    for (std::size_t t = 0; t < kStart; ++t) matcher.add_observation(f.observations[t]);
+    for (std::size_t t = 0; t < start; ++t) matcher.add_observation(f.observations[t]);
     if (!matcher.last() || !matcher.last()->localized) state.SkipWithError("did not localize");
     state.ResumeTiming();
-    for (std::size_t t = kStart; t < f.observations.size(); ++t)
+    for (std::size_t t = start; t < f.observations.size(); ++t)
       benchmark::DoNotOptimize(matcher.add_observation(f.observations[t]));
   }
   state.counters["update"] =
-      benchmark::Counter(static_cast<double>(f.observations.size() - kStart),
+      benchmark::Counter(static_cast<double>(f.observations.size() - start),
                          benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
+
+// The 44 local updates right after the relocalization (a global search, which reads every
+// experience everywhere and so leaves little of the local search's data in the caches).
+void BM_ExperiencesFollowed(benchmark::State& state) { time_followed(state, 0); }
+
+// The last 22 of them: the local search's data back in the caches.
+void BM_ExperiencesWarm(benchmark::State& state) { time_followed(state, 22); }
 
 // The authors' method done the straightforward way: window 5, slopes -2..4 step 0.25, best-match
 // scene score against every keyframe for the new observation, every line summed.
@@ -179,6 +187,12 @@ BENCHMARK(BM_ExperiencesFollowed)
     ->Args({10, 1, 4})
     ->Args({10, 1, 8})
     ->Args({10, 0, 1})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ExperiencesWarm)
+    ->Args({0, 1, 1})
+    ->Args({1, 1, 1})
+    ->Args({10, 1, 4})
+    ->Args({10, 1, 1000000})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BruteForce)->Arg(290)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -30,6 +30,23 @@ ExperienceIndex::ExperienceIndex(const Route& route, SimilarityConfig similarity
       layers_(static_cast<int>(route.experiences.size()) + 1),
       index_(layers(route), similarity, floor) {}
 
+// The experiences `selection` reads, each once (followed wins over probed), in layer order.
+void ExperienceIndex::chosen(const ExperienceSelection& selection) const {
+  chosen_.clear();
+  if (selection.all()) {
+    for (int e = 0; e + 1 < layers_; ++e) chosen_.emplace_back(e, true);
+    return;
+  }
+  for (int e : selection.followed) chosen_.emplace_back(e, true);
+  for (int e : selection.probed) chosen_.emplace_back(e, false);
+  std::erase_if(chosen_, [&](const auto& c) { return c.first < 0 || c.first + 1 >= layers_; });
+  std::sort(chosen_.begin(), chosen_.end(),
+            [](const auto& a, const auto& b) { return a.first != b.first ? a.first < b.first : a.second > b.second; });
+  chosen_.erase(
+      std::unique(chosen_.begin(), chosen_.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
+      chosen_.end());
+}
+
 SparseColumn ExperienceIndex::score(const Scene& scene, int lo, int hi, std::optional<double> heading_rad,
                                     double max_heading_difference_deg, const ExperienceSelection& selection,
                                     std::vector<float>* probe_best) const {
@@ -38,19 +55,17 @@ SparseColumn ExperienceIndex::score(const Scene& scene, int lo, int hi, std::opt
   SparseColumn out;
   out.lo = lo, out.hi = hi;
   const int probe_lo = std::max(lo, selection.probe_lo), probe_hi = std::min(hi, selection.probe_hi);
-  const auto chosen = [](const std::vector<bool>& v, int e) { return static_cast<std::size_t>(e) < v.size() && v[e]; };
   if (probe_best) probe_best->assign(static_cast<std::size_t>(layers_ - 1), -1.0f);
   if (lo >= hi) return out;
+  chosen(selection);
   ranges_.assign(1, {lo, hi});
-  for (int e = 0; e + 1 < layers_; ++e) {
+  for (const auto& [e, everywhere] : chosen_) {
     const int base = (e + 1) * keyframes_;
-    const bool everywhere = selection.all() || chosen(selection.followed, e);
     if (everywhere)
       ranges_.emplace_back(base + lo, base + hi);
-    else if (chosen(selection.probed, e) && probe_lo < probe_hi)
+    else if (probe_lo < probe_hi)
       ranges_.emplace_back(base + probe_lo, base + probe_hi);
-    if (probe_best && (everywhere || chosen(selection.probed, e)) && probe_lo < probe_hi)
-      (*probe_best)[static_cast<std::size_t>(e)] = 0.0f;
+    if (probe_best && probe_lo < probe_hi) (*probe_best)[static_cast<std::size_t>(e)] = 0.0f;
   }
   const SparseColumn all = index_.score(scene, ranges_, heading_rad, max_heading_difference_deg);
   // Cells come layer after layer, teach first: a later layer takes a cell only by beating it.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <limits>
 #include <stdexcept>
 
 #include "detail/one_to_one.hpp"
@@ -35,10 +36,8 @@ SceneIndex::SceneIndex(std::vector<std::span<const Keyframe>> layers, Similarity
     Layer& layer = layers_.emplace_back();
     layer.keyframes = keyframes;
     layer.by_class.resize(80);
-    layer.object_count.resize(keyframes.size());
     for (int k = 0; k < per_layer_; ++k) {
       const auto& objects = keyframes[static_cast<std::size_t>(k)].scene.objects;
-      layer.object_count[static_cast<std::size_t>(k)] = static_cast<int>(objects.size());
       for (int j = 0; j < static_cast<int>(objects.size()); ++j) {
         const auto& o = objects[static_cast<std::size_t>(j)];
         if (o.class_id < 0) continue;
@@ -48,13 +47,34 @@ SceneIndex::SceneIndex(std::vector<std::span<const Keyframe>> layers, Similarity
       }
     }
   }
+  // After every layer's postings, each in one allocation: the postings stay as close together
+  // as without them (measured: interleaved, reading every layer everywhere took 4 % longer).
+  for (Layer& layer : layers_) add_objects(layer);
   rows_.resize(static_cast<std::size_t>(per_layer_));
   touched_.assign(static_cast<std::size_t>(per_layer_ / 64 + 1), 0);
 }
 
+// The layer's objects grown, keyframe after keyframe (add_keyframes reads them).
+void SceneIndex::add_objects(Layer& layer) const {
+  std::size_t count = 0;
+  for (const Keyframe& k : layer.keyframes) count += k.scene.objects.size();
+  layer.objects.reserve(count);
+  layer.first_object.reserve(layer.keyframes.size() + 1);
+  layer.first_object.push_back(0);
+  for (const Keyframe& k : layer.keyframes) {
+    layer.most_objects = std::max(layer.most_objects, static_cast<int>(k.scene.objects.size()));
+    for (const auto& o : k.scene.objects) {
+      const Box g = o.box.scaled(similarity_.alpha);
+      layer.objects.push_back({o.class_id < 0 ? -1 : o.class_id, g, g.area()});
+    }
+    layer.first_object.push_back(static_cast<int>(layer.objects.size()));
+  }
+}
+
 namespace {
 constexpr std::uint32_t kConflict = ~std::uint32_t{0};
-}
+constexpr std::int32_t kNoClass = std::numeric_limits<std::int32_t>::min();  // a current object's unknown class
+}  // namespace
 
 const Keyframe& SceneIndex::keyframe(int k) const {
   const int l = k / per_layer_;
@@ -103,27 +123,60 @@ void SceneIndex::add_object(const Layer& layer, const Detection& o, int lo, int 
 
 // The objects against keyframes [lo, hi) read keyframe by keyframe: for a few keyframes (the
 // probe of an experience not followed) cheaper than a search in each class's postings. Rows
-// get the same maxima in the same order as from add_object.
+// get the same maxima in the same order as from add_object. Branch-free but for the few pairs
+// of one class: a branch per (object, taught object) mispredicts as often as the classes meet.
 void SceneIndex::add_keyframes(const Layer& layer, const Scene& scene, int lo, int hi) const {
-  for (int k = lo; k < hi; ++k) {
-    const auto& taught = layer.keyframes[static_cast<std::size_t>(k)].scene.objects;
-    grown_.clear(), grown_area_.clear();
-    for (const auto& t : taught)
-      grown_.push_back(t.box.scaled(similarity_.alpha)), grown_area_.push_back(grown_.back().area());
-    for (const auto& o : scene.objects) {
-      if (o.class_id < 0) continue;
-      const Box g = o.box.scaled(similarity_.alpha);
-      const float ga = g.area();
-      int arg = -1;
-      float best = 0;
-      for (std::size_t j = 0; j < taught.size(); ++j) {
-        if (taught[j].class_id != o.class_id) continue;
-        const float s = grown_dice(g, ga, grown_[j], grown_area_[j]);
-        if (s > best) best = s, arg = static_cast<int>(j);
-      }
-      if (arg >= 0) add_max(k, best, arg);
-    }
+  const std::size_t m = scene.objects.size();
+  current_.clear();
+  for (const auto& o : scene.objects) {
+    const Box g = o.box.scaled(similarity_.alpha);
+    current_.push_back({o.class_id < 0 ? kNoClass : o.class_id, g, g.area()});  // kNoClass meets no taught class
   }
+  best_.resize(m), arg_.resize(m);
+  pairs_.resize(m * static_cast<std::size_t>(layer.most_objects));
+  for (int k = lo; k < hi; ++k) {
+    const int first = layer.first_object[static_cast<std::size_t>(k)];
+    const int last = layer.first_object[static_cast<std::size_t>(k) + 1];
+    std::size_t n = 0;  // pairs of one class, taught object after taught object
+    for (int j = first; j < last; ++j) {
+      const std::int32_t cls = layer.objects[static_cast<std::size_t>(j)].class_id;
+      for (std::size_t o = 0; o < m; ++o) {
+        pairs_[n] = {static_cast<std::int32_t>(o), j};
+        n += current_[o].class_id == cls ? 1 : 0;
+      }
+    }
+    std::fill(best_.begin(), best_.end(), 0.0f);
+    std::fill(arg_.begin(), arg_.end(), -1);
+    for (std::size_t p = 0; p < n; ++p) {  // for each object its taught ones in order: the first best wins
+      const auto [o, j] = pairs_[p];
+      const Grown& c = current_[static_cast<std::size_t>(o)];
+      const Grown& t = layer.objects[static_cast<std::size_t>(j)];
+      const float s = grown_dice(c.box, c.area, t.box, t.area);
+      const bool better = s > best_[static_cast<std::size_t>(o)];
+      best_[static_cast<std::size_t>(o)] = better ? s : best_[static_cast<std::size_t>(o)];
+      arg_[static_cast<std::size_t>(o)] = better ? j - first : arg_[static_cast<std::size_t>(o)];
+    }
+    set_row(k, best_, arg_);
+  }
+}
+
+// Row k from each current object's best overlap there (scene order; arg -1 and best 0 where
+// it has none): as add_max for each object that has one, in order (adding 0 changes no sum).
+void SceneIndex::set_row(int k, std::span<const float> best, std::span<const std::int32_t> arg) const {
+  Row row;
+  bool any = false;
+  for (std::size_t o = 0; o < best.size(); ++o) {
+    const std::int32_t a = arg[o];
+    const bool has = a >= 0;
+    const std::uint32_t bit = has && a < 32 ? std::uint32_t{1} << (a & 31) : 0;
+    const bool conflict = has && (bit == 0 || (row.used & bit) != 0);
+    row.used = conflict ? kConflict : row.used | bit;
+    row.sum += best[o];
+    any = any || has;
+  }
+  const auto kk = static_cast<std::size_t>(k);
+  rows_[kk] = row;
+  touched_[kk / 64] |= std::uint64_t{any} << (kk % 64);
 }
 
 // The cell of keyframe k from its row, 0 when under the floor.
@@ -131,7 +184,7 @@ float SceneIndex::cell(const Layer& layer, const Scene& scene, int k) const {
   const Row& row = rows_[static_cast<std::size_t>(k)];
   const int current = static_cast<int>(scene.objects.size());
   if (similarity_.scene_score != SceneScore::one_to_one) return row.sum / static_cast<float>(current);
-  const int taught = layer.object_count[static_cast<std::size_t>(k)];
+  const int taught = layer.object_count(k);
   const float bound = row.sum / static_cast<float>(std::max(current, taught));
   if (bound < floor_) return 0;  // the row maxima bound the exact score from above
   if (row.used != kConflict) return bound;

@@ -145,25 +145,26 @@ struct SequenceMatcher::Impl {
   // Else every experience everywhere.
   void select(bool local, const PriorBand& band) {
     const int followed = config.experiences_followed;
-    if (!local || followed <= 0 || static_cast<int>(merit.size()) <= followed) {
-      selection.followed.clear(), selection.probed.clear();
-      return;
-    }
+    selection.followed.clear(), selection.probed.clear();
+    selection.every = !local || followed <= 0 || static_cast<int>(merit.size()) <= followed;
+    if (selection.every) return;
     const auto value = [&](std::size_t e) { return measured[e] ? merit[e] : -1.0; };
-    selection.followed.assign(merit.size(), false);
-    selection.probed.assign(merit.size(), false);
+    const auto is_followed = [&](std::size_t e) {
+      return std::find(selection.followed.begin(), selection.followed.end(), static_cast<int>(e)) !=
+             selection.followed.end();
+    };
     selection.probe_lo = static_cast<int>(std::floor(band.center)) - config.experience_probe_radius;
     selection.probe_hi = static_cast<int>(std::ceil(band.center)) + config.experience_probe_radius + 1;
     for (int j = 0; j < followed; ++j) {
       std::size_t best = merit.size();
       for (std::size_t e = merit.size(); e-- > 0;)
-        if (!selection.followed[e] && (best == merit.size() || value(e) > value(best))) best = e;
-      selection.followed[best] = true;
+        if (!is_followed(e) && (best == merit.size() || value(e) > value(best))) best = e;
+      selection.followed.push_back(static_cast<int>(best));
     }
     if (++since_probe < config.experience_probe_every) return;  // no other this time: the followed are rated
     since_probe = 0;
-    while (selection.followed[next_probe % merit.size()]) ++next_probe;
-    selection.probed[next_probe++ % merit.size()] = true;
+    while (is_followed(next_probe % merit.size())) ++next_probe;
+    selection.probed.push_back(static_cast<int>(next_probe++ % merit.size()));
   }
 
   // Each experience scored near the prior centre (probe_best >= 0) updates its merit.

@@ -224,8 +224,8 @@ TEST_CASE("a selection reads followed experiences everywhere, probed ones only i
   const Scene seen_by_a = scene_of({chair(300, 0)});  // A's keyframe 0, the teach's keyframe 3 (none)
   const Scene seen_by_b_at_2 = scene_of({chair(800, 0)});
   detail::ExperienceSelection only_b_probed;
-  only_b_probed.followed = {false, false};
-  only_b_probed.probed = {false, true};
+  only_b_probed.every = false;
+  only_b_probed.probed = {1};
   only_b_probed.probe_lo = 2, only_b_probed.probe_hi = 3;
   std::vector<float> best;
   // A is neither followed nor probed: nothing scores its view.
@@ -241,10 +241,35 @@ TEST_CASE("a selection reads followed experiences everywhere, probed ones only i
   CHECK(index.score(seen_by_b_at_2, 0, 3, std::nullopt, 0, only_b_probed).index.empty());
   // A followed: its view scores at keyframe 0 wherever the probe is.
   detail::ExperienceSelection a_followed = only_b_probed;
-  a_followed.followed = {true, false};
+  a_followed.followed = {0};
   const detail::SparseColumn by_a = index.score(seen_by_a, 0, 3, std::nullopt, 0, a_followed);
   REQUIRE(by_a.index == std::vector<std::int32_t>{0});
   CHECK(by_a.experience_at(0) == 0);
+}
+
+TEST_CASE("an experience both followed and probed is read everywhere, and one the route has not is ignored",
+          "[experience]") {
+  // The chair 300 px right of the teach in experience A at keyframes 0-2; A is followed and
+  // probed (at keyframe 2 only), experience 7 does not exist: A's view at keyframe 0 scores.
+  Route route;
+  route.camera = {856, 480};
+  Experience a;
+  for (float x : {0.0f, 100.0f, 200.0f}) {
+    route.keyframes.push_back(keyframe_with({chair(x, 0)}));
+    a.keyframes.push_back(keyframe_with({chair(x + 300, 0)}));
+  }
+  route.experiences = {a};
+  const detail::ExperienceIndex index(route, similarity(), 0.1);
+  detail::ExperienceSelection both;
+  both.every = false;
+  both.followed = {0};
+  both.probed = {0, 7, -1};
+  both.probe_lo = 2, both.probe_hi = 3;
+  std::vector<float> best;
+  const detail::SparseColumn col = index.score(scene_of({chair(300, 0)}), 0, 3, std::nullopt, 0, both, &best);
+  REQUIRE(col.index == std::vector<std::int32_t>{0});
+  CHECK(col.experience_at(0) == 0);
+  CHECK(best == std::vector<float>{0.0f});  // scored in the probe (keyframe 2), nothing there
 }
 
 namespace {

@@ -52,6 +52,47 @@ TEST_CASE("a score column holds every keyframe's exact scene score over the floo
   CHECK(short_cells > 20);
 }
 
+TEST_CASE("an object of no class counts but pairs with nothing, in a short range as in a long one", "[matcher]") {
+  // 14 keyframes, every other one of 40 chairs (taught objects past the 32 the rows keep a bit
+  // for), the others a chair and an object of no class (-1); two views, each with an unknown
+  // object too. The index scores them as scene_similarity scores the same scenes with each
+  // unknown object of a class of its own, keyframe by keyframe (ranges of 1) as over the whole
+  // route (the postings).
+  const auto box = [](float x) { return Box{x, 100, x + 40, 180}; };
+  const auto chairs = [&](float shift) {
+    Scene s;
+    for (int j = 0; j < 40; ++j) s.objects.push_back({56, "chair", box(20.0f * j + shift), 0.9f});
+    return s;
+  };
+  const auto scenes = [&](int taught_unknown, int seen_unknown) {
+    Scene few, near_few = chairs(0), near_many = chairs(3);
+    few.objects = {{taught_unknown, "", box(100), 0.9f}, {56, "chair", box(300), 0.9f}};
+    near_few.objects = {
+        {seen_unknown, "", box(100), 0.9f}, {56, "chair", box(305), 0.9f}, {56, "chair", box(700), 0.9f}};
+    near_many.objects.push_back({seen_unknown, "", box(100), 0.9f});
+    Route route;
+    for (int k = 0; k < 14; ++k) route.keyframes.push_back(test::keyframe(k % 2 ? few : chairs(0), 0.2 * k));
+    return std::tuple{route, near_few, near_many};
+  };
+  const auto [route, near_few, near_many] = scenes(-1, -1);
+  const auto [reference, near_few_reference, near_many_reference] = scenes(70, 71);  // classes that meet nothing
+  const SimilarityConfig similarity;
+  const detail::SceneIndex index(route, similarity, 0.1);
+  for (auto [seen, seen_reference, kept] :
+       {std::tuple{near_few, near_few_reference, std::vector<std::int32_t>{1, 3, 5, 7, 9, 11, 13}},
+        std::tuple{near_many, near_many_reference, std::vector<std::int32_t>{0, 2, 4, 6, 8, 10, 12}}}) {
+    const detail::SparseColumn exact = exact_column(seen_reference, reference, 0, 14, similarity);
+    REQUIRE(exact.index == kept);  // the others under the floor
+    const detail::SparseColumn whole = index.score(seen, 0, 14);
+    CHECK(whole.index == exact.index);
+    CHECK(whole.score == exact.score);
+    std::vector<float> one_by_one;
+    for (int k = 0; k < 14; ++k)
+      for (float v : index.score(seen, k, k + 1).score) one_by_one.push_back(v);
+    CHECK(one_by_one == exact.score);
+  }
+}
+
 TEST_CASE("matching class by class scores as one assignment over all objects", "[similarity]") {
   std::mt19937_64 rng(12);
   std::uniform_real_distribution<float> u(0, 1);

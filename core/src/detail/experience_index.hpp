@@ -17,14 +17,16 @@
 
 namespace semvtr::detail {
 
-// Which experiences a column reads where: the followed ones over the whole range, the probed
-// ones only over keyframes [probe_lo, probe_hi), the others nowhere. Default: every experience
-// everywhere.
+// Which experiences a column reads where. Default: every experience everywhere; else the
+// followed ones over the whole range, the probed ones only over keyframes [probe_lo, probe_hi),
+// the others nowhere. Lists of experience indices (Route::experiences), so that a column costs
+// what the few it reads cost, not a flag per experience.
 struct ExperienceSelection {
-  std::vector<bool> followed;  // per experience; empty: all are
-  std::vector<bool> probed;    // per experience (may be empty: none)
+  bool every = true;
+  std::vector<int> followed;
+  std::vector<int> probed;  // none of them followed
   int probe_lo = 0, probe_hi = 0;
-  bool all() const { return followed.empty(); }
+  bool all() const { return every; }
 };
 
 class ExperienceIndex {
@@ -44,11 +46,14 @@ class ExperienceIndex {
   int experiences() const { return layers_ - 1; }
 
  private:
+  void chosen(const ExperienceSelection& selection) const;  // into chosen_
+
   int keyframes_ = 0;
   int layers_ = 1;  // the teach and each experience
   SceneIndex index_;
-  mutable std::vector<std::pair<int, int>> ranges_;  // scratch, as the cells below
-  mutable std::vector<float> best_;                  // the merged cells of [lo, hi)
+  mutable std::vector<std::pair<int, int>> ranges_;   // scratch, as the cells below
+  mutable std::vector<std::pair<int, bool>> chosen_;  // (experience, followed) in layer order
+  mutable std::vector<float> best_;                   // the merged cells of [lo, hi)
   mutable std::vector<std::int16_t> from_;
 };
 

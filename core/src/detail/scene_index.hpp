@@ -66,10 +66,21 @@ class SceneIndex {
     std::uint32_t used = 0;
     float sum = 0;
   };
+  // An object with its box grown by alpha (and that box's area).
+  struct Grown {
+    std::int32_t class_id;
+    Box box;
+    float area;
+  };
   struct Layer {
     std::span<const Keyframe> keyframes;
     std::vector<std::vector<Posting>> by_class;  // COCO class id -> postings by keyframe
-    std::vector<int> object_count;
+    std::vector<Grown> objects;                  // keyframe after keyframe, in scene order
+    std::vector<int> first_object;               // keyframe k's are [first_object[k], first_object[k + 1])
+    int most_objects = 0;                        // in one keyframe
+    int object_count(int k) const {
+      return first_object[static_cast<std::size_t>(k) + 1] - first_object[static_cast<std::size_t>(k)];
+    }
   };
   void add_object(const Layer& layer, const Detection& o, int lo, int hi) const;
   void add_max(int k, float best, int arg) const;
@@ -77,7 +88,9 @@ class SceneIndex {
   SparseColumn score_ranges(const Scene& scene, std::span<const std::pair<int, int>> ranges) const;
   void score_layer(const Scene& scene, int layer, int lo, int hi, bool& prepared, SparseColumn& out) const;
   static std::size_t first_posting(const Layer& layer, int cls, int k);
+  void add_objects(Layer& layer) const;
   void add_keyframes(const Layer& layer, const Scene& scene, int lo, int hi) const;
+  void set_row(int k, std::span<const float> best, std::span<const std::int32_t> arg) const;
   // Ranges of at most this many keyframes are read keyframe by keyframe (add_keyframes).
   static constexpr int kShortRange = 12;
   const Keyframe& keyframe(int k) const;  // by its number over the layers
@@ -92,8 +105,12 @@ class SceneIndex {
   mutable std::vector<Row> rows_;
   mutable std::vector<std::uint64_t> touched_;  // a bit per keyframe of the layer with a row
   mutable OneToOne one_to_one_;
-  mutable std::vector<Box> grown_;  // add_keyframes: one keyframe's objects grown, and their areas
-  mutable std::vector<float> grown_area_;
+  // add_keyframes: the current objects grown, each one's best taught object so far, and the
+  // (current, taught) pairs of one class in one keyframe.
+  mutable std::vector<Grown> current_;
+  mutable std::vector<float> best_;
+  mutable std::vector<std::int32_t> arg_;
+  mutable std::vector<std::pair<std::int32_t, std::int32_t>> pairs_;
 };
 
 }  // namespace semvtr::detail
