@@ -100,6 +100,7 @@ template <class Fn> void visit(MatcherConfig& c, Fn&& f) {
   f("max_heading_difference_deg", c.max_heading_difference_deg);
   f("relocalization_prior_sigma", c.relocalization_prior_sigma);
   f("prior_odometry", c.prior_odometry);
+  f("prior_odometry_gate_m", c.prior_odometry_gate_m, kOffAtZero);
 }
 template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("gain", c.gain);
@@ -162,6 +163,7 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("search_hold_gain", c.search_hold_gain);
   f("search_hold_position_gain", c.search_hold_position_gain);
   f("odometer_turn_m_per_rad", c.odometer_turn_m_per_rad, Range::at_least(0));
+  f("steer_max_lead_m", c.steer_max_lead_m, kOffAtZero);
   f("compass_bias_max_deg", c.compass_bias.max_deg, Range::within(0, 45));
   f("compass_bias_min_weight_m2", c.compass_bias.min_weight_m2, Range::at_least(0));
   f("compass_bias_memory_m2", c.compass_bias.memory_weight_m2, Range::above(0));

@@ -103,6 +103,12 @@ double Repeater::progress() const {
   return static_cast<double>(keyframe_->value) / static_cast<double>(route_->size() - 1);
 }
 
+// The keyframe the controller steers by: the match, held back to the path flown when it leads it.
+KeyframeIndex Repeater::steered() const {
+  const double lead = config_.mission.steer_max_lead_m;
+  return lead > 0 ? matcher_.held_to_path(*keyframe_, lead) : *keyframe_;
+}
+
 // Whether the end's objects look their taught size (the lower median of the matched pairs' size
 // ratios), counted in consecutive observations, once matched near the end and facing its way; a
 // view in which no object can tell (none matched, or all cut off by the image) does not.
@@ -307,7 +313,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
   track_search_drift(t_s, vehicle, localized);
   step.localized = localized;
   step.keyframe = keyframe_;
-  step.control = localized ? controller_.control(steady, *keyframe_, vehicle) : search_control(t_s, vehicle);
+  step.control = localized ? controller_.control(steady, steered(), vehicle) : search_control(t_s, vehicle);
   last_lateral_ = step.control.lateral;
   if (localized) compass_.add(step.control.lateral);
   step.command = step.control.command;

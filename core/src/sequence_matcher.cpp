@@ -36,6 +36,7 @@ struct SequenceMatcher::Impl {
   std::optional<double> odometer_m;  // the newest observation's
   std::optional<MatchResult> last;
   int misses = 0;
+  int gated = 0;       // fixes in a row that ran ahead of the path flown (prior_odometry_gate_m)
   int last_index = 0;  // the last localized keyframe since the reset (the route's start before)
   // Per experience, its own best cell near the prior centre, averaged over the observations
   // it was scored there (newest weighted most): experiences_followed follows the best ones.
@@ -114,6 +115,32 @@ struct SequenceMatcher::Impl {
     const double hi = *it, lo = *(it - 1);
     const double j = static_cast<double>(it - teach_path.begin());
     return hi > lo ? j - 1 + (path_m - lo) / (hi - lo) : j;
+  }
+
+  // The teach's odometer reading at a fractional keyframe.
+  double path_at(double k) const {
+    const auto i = static_cast<std::size_t>(std::clamp(std::floor(k), 0.0, static_cast<double>(teach_path.size() - 1)));
+    const std::size_t j = std::min(i + 1, teach_path.size() - 1);
+    return teach_path[i] + (k - static_cast<double>(i)) * (teach_path[j] - teach_path[i]);
+  }
+
+  KeyframeIndex held_to_path(KeyframeIndex k, double max_ahead_m) const {
+    const auto along = odometry_center();
+    if (!along) return k;
+    const double limit = keyframe_at_path(path_at(*along) + max_ahead_m);
+    return KeyframeIndex{std::min(k.value, static_cast<int>(std::floor(limit + 1e-9)))};
+  }
+
+  // Whether fix k lies farther ahead of where the path flown put the drone (`along`) than the gate
+  // allows: look-alike views ahead would drag the prior after them. Believed after a window of them.
+  bool runs_ahead_of_path(int k, std::optional<double> along) {
+    if (config.prior_odometry_gate_m <= 0 || !along || !odometry_on()) return false;
+    const double ahead = teach_path[static_cast<std::size_t>(k)] - path_at(*along);
+    if (ahead <= config.prior_odometry_gate_m || ++gated > config.window) {
+      gated = 0;
+      return false;
+    }
+    return true;
   }
 
   // Rows a column may be read at while it stays in the window and the search follows the route.
@@ -201,6 +228,7 @@ struct SequenceMatcher::Impl {
 
   MatchResult add(const Scene& scene, std::optional<double> heading_rad, std::optional<double> odometer) {
     odometer_m = odometer;
+    const auto along = odometry_center();  // before this observation's fix
     const PriorBand band = prior();
     const bool local = band.active && config.local_search && last && last->localized;
     int lo = 0, hi = size();
@@ -227,7 +255,8 @@ struct SequenceMatcher::Impl {
     if (r.localized) {
       misses = 0;
       last_index = r.index.value;
-      if (!odometry_on() || seen_where_matched(r.index.value)) history.push_back({r.index.value, odometer});
+      if ((!odometry_on() || seen_where_matched(r.index.value)) && !runs_ahead_of_path(r.index.value, along))
+        history.push_back({r.index.value, odometer});
       while (static_cast<int>(history.size()) > config.prior_history) history.pop_front();
     } else if (++misses >= config.window) {
       history.clear();  // lost for a whole window: the prior no longer means anything
@@ -280,6 +309,7 @@ void SequenceMatcher::reset() {
   impl_->history.clear();
   impl_->last.reset();
   impl_->misses = 0;
+  impl_->gated = 0;
   impl_->last_index = 0;
   impl_->since_probe = 0;
   impl_->odometer_m.reset();
@@ -289,6 +319,9 @@ void SequenceMatcher::reset() {
 std::optional<MatchResult> SequenceMatcher::last() const { return impl_->last; }
 PriorBand SequenceMatcher::prior() const { return impl_->prior(); }
 std::optional<double> SequenceMatcher::along_track() const { return impl_->odometry_center(); }
+KeyframeIndex SequenceMatcher::held_to_path(KeyframeIndex k, double max_ahead_m) const {
+  return impl_->held_to_path(k, max_ahead_m);
+}
 HeatmapWindow SequenceMatcher::heatmap(int max_rows) const { return impl_->heatmap(max_rows); }
 const Route& SequenceMatcher::route() const { return *impl_->route; }
 

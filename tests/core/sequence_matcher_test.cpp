@@ -360,3 +360,78 @@ TEST_CASE("an odometer reading off by a constant does not move the prior", "[mat
   const double truth = localize_then_fly_blind(matcher, corridor, 1.0);
   CHECK(matcher.prior().center == Approx(truth).margin(2.0));
 }
+
+namespace {
+
+// Localizes at 1 keyframe per observation from keyframe 50 with the odometer agreeing (3 m
+// ahead of the teach's reading), then keeps seeing the corridor advance 1 keyframe per
+// observation for `on` more observations while the odometer says the vehicle stands still:
+// the views ahead are look-alikes of where it is. Returns where it stopped.
+double localize_then_stand_seeing_ahead(SequenceMatcher& matcher, const test::Corridor& corridor, int on) {
+  std::mt19937_64 rng(7);
+  double s = 50;
+  for (int t = 0; t < 15; ++t, s += 1) matcher.add_observation(corridor.observe(s, rng, 2.0, 0.9), {}, 3.0 + 0.05 * s);
+  REQUIRE(matcher.last()->localized);
+  const double stopped = s - 1;
+  for (int t = 0; t < on; ++t, s += 1)
+    matcher.add_observation(corridor.observe(s, rng, 2.0, 0.9), {}, 3.0 + 0.05 * stopped);
+  return stopped;
+}
+
+// With prior_odometry_gate_m `gate_m`: where it stopped, the prior's centre by the path flown
+// and the last match after standing `on` observations seeing ahead.
+struct Standing {
+  double stopped, along;
+  int matched;
+};
+Standing stand_seeing_ahead(double gate_m, int on) {
+  const auto corridor = test::make_corridor(290, 7);
+  MatcherConfig m = config();
+  m.prior_odometry_gate_m = gate_m;
+  SequenceMatcher matcher(route_with_odometer(corridor, 290), m, SimilarityConfig{});
+  const double stopped = localize_then_stand_seeing_ahead(matcher, corridor, on);
+  return {stopped, matcher.along_track().value(), matcher.last()->index.value};
+}
+
+}  // namespace
+
+TEST_CASE("without the gate fixes ahead of the path flown drag the prior after them", "[matcher]") {
+  const Standing s = stand_seeing_ahead(0.0, 8);
+  // The five fixes kept are 4-8 keyframes past the stop, each counted from the stop's reading.
+  CHECK(s.matched == Approx(s.stopped + 8).margin(1));
+  CHECK(s.along == Approx(s.stopped + 6.0).margin(0.5));
+}
+
+TEST_CASE("a fix more than the gate ahead of the path flown does not move the prior", "[matcher]") {
+  const Standing s = stand_seeing_ahead(0.1, 8);
+  // 0.1 m is 2 keyframes: the fixes 1 and 2 past the stop were kept (0.05 and 0.09 m ahead of
+  // the prior then), the rest refused, so the prior sits (1 + 2) / 5 = 0.6 past the stop.
+  CHECK(s.matched == Approx(s.stopped + 8).margin(1));
+  CHECK(s.along == Approx(s.stopped + 0.6).margin(0.3));
+}
+
+TEST_CASE("after a window of refused fixes in a row the next is believed", "[matcher]") {
+  // Refused 10 in a row, the 11th (13 past the stop) and the 22nd (24 past) were kept: with
+  // 0, 1 and 2 past the stop the five fixes average (0 + 1 + 2 + 13 + 24) / 5 = 8 past it.
+  const Standing s = stand_seeing_ahead(0.1, 30);
+  CHECK(s.along == Approx(s.stopped + 8.0).margin(0.5));
+}
+
+TEST_CASE("the keyframe steered by is held to the path flown plus the allowed lead", "[matcher]") {
+  const auto corridor = test::make_corridor(290, 7);
+  SequenceMatcher matcher(route_with_odometer(corridor, 290), config(), SimilarityConfig{});
+  localize_then_fly_blind(matcher, corridor, 1.0);
+  const double along = matcher.along_track().value();
+  // 0.5 m at 0.05 m per keyframe: 10 keyframes past the path flown.
+  CHECK(matcher.held_to_path(KeyframeIndex{200}, 0.5).value == static_cast<int>(std::floor(along + 10.0)));
+  // A match behind that is steered by as it is.
+  const int behind = static_cast<int>(along) - 3;
+  CHECK(matcher.held_to_path(KeyframeIndex{behind}, 0.5).value == behind);
+}
+
+TEST_CASE("without odometer readings the keyframe steered by is the match", "[matcher]") {
+  const auto corridor = test::make_corridor(290, 7);
+  SequenceMatcher matcher(std::make_shared<const Route>(corridor.teach(290)), config(), SimilarityConfig{});
+  localize_then_fly_blind(matcher, corridor, 1.0);
+  CHECK(matcher.held_to_path(KeyframeIndex{200}, 0.5).value == 200);
+}

@@ -102,6 +102,9 @@ struct MatcherConfig {
   // ours: centre the bump where the vehicle's own path length since its matches puts it, on
   // routes taught with one (mission.odometer_turn_m_per_rad); else where the velocity puts it
   bool prior_odometry = true;
+  // ours: with prior_odometry, a fix more than this many metres of taught path ahead of where the
+  // path flown puts the drone does not move the prior, until `window` such fixes in a row (0: off)
+  double prior_odometry_gate_m = 0.0;
 };
 
 // Funnel lane + virtual funnel lane heading controller (Chen & Birchfield 2009, extended).
@@ -186,6 +189,9 @@ struct MissionConfig {
   double search_hold_gain = 1.0;
   double search_hold_position_gain = 3.0;  // ... and m/s per metre moved since the search began
   double odometer_turn_m_per_rad = 0.5;    // ours: metres of path a radian of turn counts as (odometer.hpp)
+  // ours: the keyframe steered by is the match held to at most this many metres of taught path
+  // ahead of where the path flown puts the drone (SequenceMatcher::held_to_path; 0: the match)
+  double steer_max_lead_m = 0.0;
   // ours: the compass's bias against the teach's, learnt from the lateral estimates and taken off
   // the vehicle's heading (compass_bias.hpp)
   CompassBiasConfig compass_bias;

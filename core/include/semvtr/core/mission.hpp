@@ -90,6 +90,7 @@ class Repeater {
   bool end_confirmed(const MatchResult& match);
   bool facing_as_taught(KeyframeIndex i, std::optional<double> heading_rad) const;
   bool beside_the_path() const;
+  KeyframeIndex steered() const;
   ControlOutput search_control(double t_s, const VehicleState& vehicle) const;
   bool turning_at_start(double t_s, const VehicleState& vehicle) const;
   void track_search_drift(double t_s, const VehicleState& vehicle, bool localized);

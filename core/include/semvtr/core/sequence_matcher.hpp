@@ -76,6 +76,10 @@ class SequenceMatcher {
   // Where the newest observation is by the path flown since the recent matches (a fractional
   // keyframe), with the odometer on a route taught with one (MatcherConfig::prior_odometry).
   std::optional<double> along_track() const;
+  // Keyframe k, or the last keyframe at most max_ahead_m of taught path ahead of along_track()
+  // when k lies farther ahead: look-alike views ahead must not steer the drone round a corner it
+  // has not reached. k itself without the odometer.
+  KeyframeIndex held_to_path(KeyframeIndex k, double max_ahead_m) const;
   // The matrix window around the last match (or the whole route if not localized), binned to
   // at most `max_rows` rows.
   HeatmapWindow heatmap(int max_rows = 120) const;
