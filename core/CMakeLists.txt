@@ -15,6 +15,7 @@ add_library(semvtr_core
   src/sequence_matcher.cpp
   src/camera_geometry.cpp
   src/lateral_offset.cpp
+  src/look_alikes.cpp
   src/funnel_controller.cpp
   src/odometer.cpp
   src/compass_bias.cpp

@@ -27,7 +27,7 @@ endfunction()
 semvtr_test(core_tests
   SOURCES core/json_reader_test.cpp core/config_test.cpp core/similarity_test.cpp core/sequence_matcher_test.cpp
           core/line_search_test.cpp core/scene_index_test.cpp
-          core/funnel_controller_test.cpp core/lateral_offset_test.cpp core/mission_test.cpp
+          core/funnel_controller_test.cpp core/lateral_offset_test.cpp core/look_alikes_test.cpp core/mission_test.cpp
           core/flicker_filter_test.cpp core/label_vote_test.cpp core/experience_test.cpp core/route_audit_test.cpp core/odometer_test.cpp core/compass_bias_test.cpp
           core/change_report_test.cpp
   LIBS semvtr_core)

@@ -126,6 +126,9 @@ template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("lateral_floor_placement", c.lateral_offset.floor_placement);
   f("lateral_reference_keyframes", c.lateral_reference_keyframes, Range::within(0, kMaxReferenceKeyframes));
   f("lateral_reference_max_turn_deg", c.lateral_reference_max_turn_deg);
+  f("lateral_lone_away_from_look_alikes", c.lateral_lone_away_from_look_alikes);
+  f("lateral_look_alike_reach_m", c.lateral_look_alikes.reach_m, Range::at_least(0));
+  f("lateral_look_alike_reach_keyframes", c.lateral_look_alikes.reach_keyframes, Range::within(0, kMaxKeyframes));
   f("altitude_hold", c.altitude_hold);
   f("altitude_hold_gain", c.altitude_hold_gain);
   f("altitude_control", c.altitude_control);
@@ -147,6 +150,7 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("end_hold", c.end_hold);
   f("end_hold_keyframes", c.end_hold_keyframes, kKeyframeCount);
   f("end_max_lateral_m", c.end_max_lateral_m, kOffAtZero);
+  f("end_lateral_at_look_alikes", c.end_lateral_at_look_alikes);
   f("max_heading_difference_deg", c.max_heading_difference_deg);
   f("lost_timeout_s", c.lost_timeout_s);
   f("bridge_factor", c.bridge_factor, kOffAtZero);

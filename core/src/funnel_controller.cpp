@@ -2,6 +2,7 @@
 
 #include "semvtr/core/angles.hpp"
 #include "semvtr/core/camera_geometry.hpp"
+#include "semvtr/core/look_alikes.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -94,6 +95,8 @@ FunnelController::FunnelController(std::shared_ptr<const Route> route, Controlle
   for (std::size_t i = 0; i < kf.size(); ++i)
     lateral_reference_.push_back(completed_scene(*route_, static_cast<int>(i), config_.lateral_reference_keyframes,
                                                  deg_to_rad(config_.lateral_reference_max_turn_deg)));
+  if (config_.lateral_lone_away_from_look_alikes)
+    look_alikes_ = look_alike_classes(*route_, config_.lateral_look_alikes);
 }
 
 bool FunnelController::faces_alike(const Keyframe& keyframe, std::optional<double> heading_rad) const {
@@ -181,10 +184,11 @@ LateralOffset FunnelController::lateral_offset(const Scene& current, KeyframeInd
                                                const VehicleState& vehicle) const {
   const Keyframe& keyframe = route_->at(matched);
   if (!vehicle.heading_rad || !keyframe.heading_rad) return {};  // a turn and a displacement look alike
-  const Scene& reference = lateral_reference_[static_cast<std::size_t>(matched.value)];
-  return estimate_lateral_offset(current, reference, route_->camera, lens_,
+  const auto i = static_cast<std::size_t>(matched.value);
+  return estimate_lateral_offset(current, lateral_reference_[i], route_->camera, lens_,
                                  *vehicle.heading_rad - *keyframe.heading_rad, config_.lateral_offset,
-                                 view_heights(lens_, vehicle.altitude_m, keyframe.altitude_m));
+                                 view_heights(lens_, vehicle.altitude_m, keyframe.altitude_m),
+                                 look_alikes_.empty() ? std::span<const int>{} : std::span<const int>{look_alikes_[i]});
 }
 
 ControlOutput FunnelController::search() const {

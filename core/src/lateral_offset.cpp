@@ -155,7 +155,7 @@ int count_class(const Scene& scene, int class_id) {
 
 LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, CameraSize camera, const CameraLens& lens,
                                       double heading_change_rad, const LateralOffsetConfig& config,
-                                      const std::optional<ViewHeights>& heights) {
+                                      const std::optional<ViewHeights>& heights, std::span<const int> look_alikes) {
   LateralOffset out;
   if (camera.width_px <= 0 || camera.height_px <= 0) return out;
   const double focal = focal_px(camera.width_px, lens);
@@ -198,9 +198,10 @@ LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, Cam
     return r.size == best.size && (candidates[r.end - 1].right < lo || candidates[r.begin].right > hi);
   });
   const auto& only = candidates.front();
-  const bool lone = config.trust_lone_object && candidates.size() == 1 &&
-                    count_class(now, now.objects[static_cast<std::size_t>(only.now)].class_id) == 1 &&
-                    count_class(taught, taught.objects[static_cast<std::size_t>(only.taught)].class_id) == 1;
+  const int only_class = now.objects[static_cast<std::size_t>(only.now)].class_id;
+  const bool lone = config.trust_lone_object && candidates.size() == 1 && count_class(now, only_class) == 1 &&
+                    count_class(taught, only_class) == 1 &&
+                    !std::binary_search(look_alikes.begin(), look_alikes.end(), only_class);
   if ((best.size < config.min_agreeing && !lone) || tie) return out;
   out.valid = true;
   out.right_m = best.mean;

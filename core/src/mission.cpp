@@ -5,6 +5,8 @@
 
 #include <stdexcept>
 
+#include "semvtr/core/look_alikes.hpp"
+
 namespace semvtr {
 
 std::string_view to_string(MissionState state) {
@@ -83,6 +85,12 @@ Scene end_scene(const Route& route, const Config& config) {
                       before(config.mission.end_keyframes));
 }
 
+// Whether the end counts only with a lateral estimate: the route saw look-alikes near its end.
+bool end_needs_lateral(const Route& route, const Config& config) {
+  if (!config.mission.end_lateral_at_look_alikes || config.mission.end_max_lateral_m <= 0) return false;
+  return !look_alike_classes(route, config.controller.lateral_look_alikes).back().empty();
+}
+
 }  // namespace
 
 Repeater::Repeater(std::shared_ptr<const Route> route, const Config& config)
@@ -90,6 +98,7 @@ Repeater::Repeater(std::shared_ptr<const Route> route, const Config& config)
       config_(config),
       blind_(blind_stretches(*route_, config.mission)),
       end_scene_(end_scene(*route_, config)),
+      end_needs_lateral_(end_needs_lateral(*route_, config)),
       matcher_(route_, config.matcher, config.similarity),
       controller_(route_, config.controller, config.similarity, config.lens),
       flicker_(config.flicker),
@@ -160,10 +169,12 @@ bool Repeater::facing_as_taught(KeyframeIndex i, std::optional<double> heading_r
   return faces_within(heading_rad, route_->at(i).heading_rad, config_.mission.max_heading_difference_deg);
 }
 
-// The last lateral offset the view gave puts the drone farther than allowed beside the taught path.
+// The last lateral offset the view gave puts the drone farther than allowed beside the taught path,
+// or gave none where the end has look-alikes (one of two look-alikes in view says nothing of it).
 bool Repeater::beside_the_path() const {
   const double limit = config_.mission.end_max_lateral_m;
-  return limit > 0 && last_lateral_.valid && std::abs(last_lateral_.right_m) > limit;
+  if (limit <= 0) return false;
+  return last_lateral_.valid ? std::abs(last_lateral_.right_m) > limit : end_needs_lateral_;
 }
 
 // While it searches the drone should stay where it is: with its own velocity estimate, command

@@ -177,6 +177,33 @@ TEST_CASE("one object alone strafes only when its class is seen once in both vie
   CHECK(two.command.lateral == 0.0);
 }
 
+TEST_CASE("one chair alone does not strafe near where the route saw two chairs", "[funnel]") {
+  // The route's first 10 keyframes saw two chairs 0.8 m apart 2 m ahead, its last 10 the left one
+  // only (0.05 m of path apart). Now 0.8 m right of the path, only the right chair is in view: it
+  // sits where the left one was taught, so it alone would say the drone is on the path.
+  const test::Pinhole cam;
+  const auto at = [&](double x) { return Detection{56, "chair", cam.project(x, 2.0, 56), 0.9f}; };
+  Route r;
+  r.camera = cam.size();
+  for (int i = 0; i < 20; ++i) {
+    r.keyframes.push_back(test::keyframe(i < 10 ? Scene{{at(-0.4), at(0.4)}} : Scene{{at(-0.4)}}, i * 0.2, 0.0));
+    r.keyframes.back().odometer_m = 0.05 * i;
+  }
+  const auto route = std::make_shared<const Route>(r);
+  const Scene now{{at(-0.4)}};
+  VehicleState vehicle;
+  vehicle.heading_rad = 0.0;
+  ControllerConfig c = cfg();
+  c.lateral_look_alikes.reach_m = 0.32;  // keyframe 9 (0.45 m) reaches keyframe 15 (0.75 m), not 16
+  const FunnelController fc(route, c, {}, cam.lens());
+  CHECK_FALSE(fc.control(now, KeyframeIndex{15}, vehicle).lateral.valid);
+  const ControlOutput away = fc.control(now, KeyframeIndex{16}, vehicle);
+  REQUIRE(away.lateral.valid);  // beyond the reach the chair answers alone again
+  CHECK(away.lateral.right_m == Approx(0.0).margin(1e-3));
+  c.lateral_lone_away_from_look_alikes = false;
+  CHECK(FunnelController(route, c, {}, cam.lens()).control(now, KeyframeIndex{15}, vehicle).lateral.valid);
+}
+
 TEST_CASE("with the vehicle's altitude the taught altitude is held", "[funnel]") {
   Route r = *still_route(500);
   for (auto& k : r.keyframes) k.altitude_m = 1.5;

@@ -87,6 +87,22 @@ TEST_CASE("lateral offset with the heading: one object of a class seen once in e
   CHECK_FALSE(estimate(views, cam, 0.0, config).valid);
 }
 
+TEST_CASE("lateral offset with the heading: a lone object of a class the route saw twice near by does not answer",
+          "[lateral]") {
+  const test::Pinhole cam;
+  const auto views = view(cam, -0.2, 0, 0, 1);  // one chair in each view
+  const std::vector<int> chairs{kBottle, kChair}, others{kBottle, kTv};
+  CHECK_FALSE(estimate_lateral_offset(views.now, views.taught, cam.size(), cam.lens(), 0.0, {}, {}, chairs).valid);
+  const auto est = estimate_lateral_offset(views.now, views.taught, cam.size(), cam.lens(), 0.0, {}, {}, others);
+  REQUIRE(est.valid);
+  CHECK(est.right_m == Approx(-0.2).margin(1e-3));
+  // Two objects that agree still answer, look-alikes or not.
+  const auto two = view(cam, -0.2, 0, 0, 2);
+  const std::vector<int> both{kChair, kTv};
+  CHECK(estimate_lateral_offset(two.now, two.taught, cam.size(), cam.lens(), 0.0, {}, {}, both).right_m ==
+        Approx(-0.2).margin(1e-3));
+}
+
 TEST_CASE("lateral offset with the heading: a foot cut off by the image is placed by its width", "[lateral]") {
   const test::Pinhole cam;
   LateralOffsetConfig config;

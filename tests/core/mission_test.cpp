@@ -419,6 +419,39 @@ TEST_CASE("the end does not count while the view puts the drone beside the path"
   CHECK(end_from(0.6).state == MissionState::finished);
 }
 
+TEST_CASE("where the end has look-alikes the end counts only with a lateral estimate", "[mission]") {
+  // The end's two chairs are look-alikes. A vehicle that reports no heading gets no lateral
+  // estimate; at the end's size it ends the route only with the option off, or with the right
+  // chair made a couch (no look-alikes).
+  const ChairsAhead chairs;
+  const auto couch_right = [&](std::vector<Detection> seen) {
+    for (auto& d : seen)
+      if (d.class_id == 56 && d.box.center_x() > chairs.cam.width_px / 2) d.class_id = 57;
+    return seen;
+  };
+  const auto state_at_end = [&](const Config& c, bool couch, std::optional<double> heading) {
+    Route route = chairs.route;
+    if (couch)
+      for (auto& k : route.keyframes) k.scene.objects = couch_right(k.scene.objects);
+    const auto view = [&](int i) { return couch ? couch_right(chairs.view(i, 0.0)) : chairs.view(i, 0.0); };
+    VehicleState vehicle;
+    vehicle.heading_rad = heading;
+    Mission m(c);
+    m.start_repeat(std::make_shared<const Route>(route));
+    int f = 0;
+    for (int i = 40; i < 59; ++i, ++f) m.observe(f * 0.2, view(i), vehicle);
+    for (int k = 0; k < 12 && m.state() == MissionState::repeating; ++k, ++f) m.observe(f * 0.2, view(59), vehicle);
+    return m.state();
+  };
+  Config c = chairs.config();
+  c.mission.end_lateral_at_look_alikes = true;
+  CHECK(state_at_end(c, false, std::nullopt) == MissionState::repeating);
+  CHECK(state_at_end(c, false, 0.0) == MissionState::finished);
+  CHECK(state_at_end(c, true, std::nullopt) == MissionState::finished);
+  c.mission.end_lateral_at_look_alikes = false;
+  CHECK(state_at_end(c, false, std::nullopt) == MissionState::finished);
+}
+
 TEST_CASE("a taught stretch with keyframes far apart is reported blind", "[mission]") {
   // Keyframes every 0.2 s, then 1, 2.5 and 1.5 s apart with one quick pair between (a false
   // detection), then every 0.2 s again: blind from 4 s to 9.2 s after keyframe 20.

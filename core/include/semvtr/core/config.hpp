@@ -13,6 +13,7 @@
 #include "semvtr/core/camera_geometry.hpp"
 #include "semvtr/core/compass_bias.hpp"
 #include "semvtr/core/lateral_offset.hpp"
+#include "semvtr/core/look_alikes.hpp"
 
 namespace semvtr {
 
@@ -135,6 +136,10 @@ struct ControllerConfig {
   // ours: neighbours either side completing the offset's reference (0: the match alone)
   int lateral_reference_keyframes = 3;
   double lateral_reference_max_turn_deg = 5.0;  // ... taught facing within this of the matched keyframe
+  // ours: a lone object answers only where the route saw no two of its class near the matched
+  // keyframe (look_alikes.hpp; false: wherever it is alone in both views)
+  bool lateral_lone_away_from_look_alikes = true;
+  LookAlikeConfig lateral_look_alikes;  // what "near" is
   // ours: fly at the matched keyframe's taught altitude (precedes altitude_control)
   bool altitude_hold = true;
   double altitude_hold_gain = 1.0;  // vertical command per metre of altitude error
@@ -164,6 +169,9 @@ struct MissionConfig {
   int end_hold_keyframes = 50;  // ... from this many keyframes short of the end, facing its way
   // ours: metres beside the path beyond which the end does not count (0: off)
   double end_max_lateral_m = 0.3;
+  // ours: ... and where the route saw look-alikes near its end (look_alikes.hpp, with the
+  // controller's lateral_look_alikes reach) the end counts only with such an estimate
+  bool end_lateral_at_look_alikes = false;
   // ours: an end match taught facing farther from the camera is a look-alike (0: off)
   double max_heading_difference_deg = 45.0;
   double lost_timeout_s = 1.0;  // repeating, not localized this long: stop and search

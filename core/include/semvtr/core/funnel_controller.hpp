@@ -52,7 +52,7 @@ class FunnelController {
  public:
   using Config = ControllerConfig;  // its section of semvtr::Config, "controller" in JSON
 
-  // Precomputes the taught path's own turning (the virtual lane) once per route.
+  // Precomputes the taught path's own turning (the virtual lane) and its look-alikes once per route.
   FunnelController(std::shared_ptr<const Route> route, ControllerConfig controller, SimilarityConfig similarity,
                    CameraLens lens);
 
@@ -82,9 +82,10 @@ class FunnelController {
   ControllerConfig config_;
   SimilarityConfig similarity_;
   CameraLens lens_;
-  std::vector<double> virtual_prefix_;    // prefix sums of theta_image(kf_i, kf_i+1)
-  std::vector<int> virtual_count_;        // prefix counts of steps that had matches
-  std::vector<Scene> lateral_reference_;  // per keyframe: it completed by its neighbours
+  std::vector<double> virtual_prefix_;         // prefix sums of theta_image(kf_i, kf_i+1)
+  std::vector<int> virtual_count_;             // prefix counts of steps that had matches
+  std::vector<Scene> lateral_reference_;       // per keyframe: it completed by its neighbours
+  std::vector<std::vector<int>> look_alikes_;  // per keyframe: classes seen twice near it (empty: off)
 };
 
 }  // namespace semvtr

@@ -12,6 +12,7 @@
 // so there is no estimate without it.
 
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "semvtr/core/camera_geometry.hpp"
@@ -24,7 +25,7 @@ struct LateralOffsetConfig {
   double agreement_m = 0.25;  // answers this close agree
   int min_agreeing = 2;       // ... and this many must agree (one object may have moved)
   // One placed object answers alone when its class is seen once in each view and nothing else can
-  // be placed (so the two boxes are the same object).
+  // be placed (so the two boxes are the same object), unless it is one of the look-alikes given.
   bool trust_lone_object = true;
   // Objects standing on the floor are placed by their box's rows and the cameras' heights (below)
   // when both views allow it: a box's height also spans the top surface seen from above, so the
@@ -55,8 +56,11 @@ struct LateralOffset {
 // the lens gives the bearings and the tilt. With both heights an object whose bottom row and
 // height agree with standing on the floor is placed by its near bottom edge (bottom row, camera
 // height) and its far top edge (top row, class height), at their middle; else by its size.
+// look_alikes: classes (ascending) the route saw two of near the keyframe (look_alikes.hpp),
+// which never answer alone.
 LateralOffset estimate_lateral_offset(const Scene& now, const Scene& taught, CameraSize camera, const CameraLens& lens,
                                       double heading_change_rad, const LateralOffsetConfig& config = {},
-                                      const std::optional<ViewHeights>& heights = std::nullopt);
+                                      const std::optional<ViewHeights>& heights = std::nullopt,
+                                      std::span<const int> look_alikes = {});
 
 }  // namespace semvtr

@@ -99,6 +99,7 @@ class Repeater {
   Config config_;
   std::vector<BlindStretch> blind_;  // where the teach saw too little
   Scene end_scene_;                  // the last keyframe completed by the end zone's others: the end's size reference
+  bool end_needs_lateral_;           // the end has look-alikes near it: no lateral estimate, no end
   SequenceMatcher matcher_;
   FunnelController controller_;
   FlickerFilter flicker_;
