@@ -18,6 +18,7 @@ add_library(semvtr_core
   src/funnel_controller.cpp
   src/odometer.cpp
   src/compass_bias.cpp
+  src/end_trend.cpp
   src/mission.cpp
   src/route_audit.cpp
   src/change_report.cpp

@@ -167,6 +167,14 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("compass_bias_max_deg", c.compass_bias.max_deg, Range::within(0, 45));
   f("compass_bias_min_weight_m2", c.compass_bias.min_weight_m2, Range::at_least(0));
   f("compass_bias_memory_m2", c.compass_bias.memory_weight_m2, Range::above(0));
+  f("end_trend", c.end_trend.enabled);
+  f("end_trend_min_points", c.end_trend.min_points, Range::within(2, 64));
+  f("end_trend_max_points", c.end_trend.max_points, Range::within(2, 64));
+  f("end_trend_min_ratio", c.end_trend.min_ratio, Range::above(0));
+  f("end_trend_max_residual", c.end_trend.max_residual, Range::above(0));
+  f("end_trend_min_span_m", c.end_trend.min_span_m, Range::at_least(0));
+  f("end_trend_min_slope_per_m", c.end_trend.min_slope_per_m, Range::at_least(0));
+  f("end_trend_max_ahead_m", c.end_trend.max_ahead_m, Range::at_least(0));
 }
 template <class Fn> void visit_sections(Config& c, Fn&& f) {
   f("lens", c.lens);

@@ -95,6 +95,8 @@ Repeater::Repeater(std::shared_ptr<const Route> route, const Config& config)
       flicker_(config.flicker),
       labels_(config.labels),
       odometer_(config.mission.odometer_turn_m_per_rad),
+      flown_(0.0),
+      end_trend_(config.mission.end_trend),
       compass_(config.mission.compass_bias) {}
 
 double Repeater::progress() const {
@@ -122,6 +124,8 @@ void Repeater::measure_end_size(const MatchResult& match, const Scene& scene, co
   if (!near || mission.end_min_scale <= 0) {
     scale_seen_ = 0;
     at_end_size_ = false;
+    // Matched elsewhere (or facing away) the trend is of another place; blind, it carries on.
+    if (match.localized) end_trend_.clear();
     return;
   }
   const auto heights = view_heights(config_.lens, vehicle.altitude_m, route_->keyframes.back().altitude_m);
@@ -131,6 +135,7 @@ void Repeater::measure_end_size(const MatchResult& match, const Scene& scene, co
   // A view that shows none of the end's objects says nothing of their size: a real network
   // misses them now and then, and dropping the hold then let the drone fly on past the end.
   if (!scale) return;
+  if (const auto flown = flown_.path_m()) end_trend_.add(*flown, *scale);
   at_end_size_ = *scale >= mission.end_min_scale;
   scale_seen_ = (scale_seen_ << 1) | (at_end_size_ ? 1u : 0u);  // one noisy frame can show the size
 }
@@ -138,7 +143,7 @@ void Repeater::measure_end_size(const MatchResult& match, const Scene& scene, co
 // The end counts only after several consecutive observations in the end zone, never going
 // back, reached from just before it (not by a jump to a look-alike place), and once the end's
 // objects have grown to their taught size.
-bool Repeater::end_confirmed(const MatchResult& match) {
+bool Repeater::end_confirmed(const MatchResult& match, bool trend_at_end) {
   const int zone = static_cast<int>(route_->size()) - config_.mission.end_keyframes;
   const int i = match.index.value;
   // By the path flown since the recent matches the drone may be in the zone while one match
@@ -157,7 +162,15 @@ bool Repeater::end_confirmed(const MatchResult& match) {
   const auto& mission = config_.mission;
   const int last = std::max(mission.end_scale_window, mission.end_scale_frames);
   const std::uint32_t window = last >= 32 ? ~0u : (1u << last) - 1u;
-  return mission.end_min_scale <= 0 || std::popcount(scale_seen_ & window) >= mission.end_scale_frames;
+  return mission.end_min_scale <= 0 || std::popcount(scale_seen_ & window) >= mission.end_scale_frames || trend_at_end;
+}
+
+// The path flown has reached where the end's size trend puts the end, facing its way and on the path.
+bool Repeater::trend_at_end(const VehicleState& vehicle) const {
+  const auto flown = flown_.path_m();
+  return flown && end_trend_.reached(*flown) &&
+         facing_as_taught(KeyframeIndex{static_cast<std::int32_t>(route_->size()) - 1}, vehicle.heading_rad) &&
+         !beside_the_path();
 }
 
 // The end is only where we are if the camera faces the way it was taught there (both headings
@@ -267,6 +280,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
   const Scene steady = flicker_.update(step.scene);
   if (!start_s_) start_s_ = t_s;
   odometer_.advance(t_s, reported);
+  flown_.advance(t_s, reported);
   if (state_ == MissionState::finished || state_ == MissionState::aborted) {
     step.state = state_;
     step.keyframe = keyframe_;
@@ -281,7 +295,11 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
     step.match = m;
     step.observation = true;
     measure_end_size(m, step.scene, vehicle, step.end_scale);
-    const bool end = end_confirmed(m) && facing_as_taught(m.index, vehicle.heading_rad) && !beside_the_path();
+    trend_end_ = trend_at_end(vehicle);
+    // Blind near the end (its objects out of the image), the trend still tells when it is reached.
+    const bool end =
+        (end_confirmed(m, trend_end_) && facing_as_taught(m.index, vehicle.heading_rad) && !beside_the_path()) ||
+        (!m.localized && trend_end_);
     if (m.localized) {
       keyframe_ = m.index;
       last_localized_s_ = t_s;
@@ -318,7 +336,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
   if (localized) compass_.add(step.control.lateral);
   step.command = step.control.command;
   // Near the end with its objects at their taught size: stay there while it confirms.
-  if (localized && at_end_size_ && config_.mission.end_hold) step.command.forward = 0.0;
+  if (localized && (at_end_size_ || trend_end_) && config_.mission.end_hold) step.command.forward = 0.0;
   step.state = state_;
   return step;
 }

@@ -541,3 +541,38 @@ TEST_CASE("each repeat step reports the compass bias it takes off the heading", 
   CHECK(first.repeat->compass_bias_rad == 0.0);  // nothing learnt before the first view
   CHECK(rad_to_deg(step.repeat->compass_bias_rad) == Approx(3.0).margin(0.1));
 }
+
+TEST_CASE("with the end's size trend, the path flown reaches the end after the views go blind", "[mission]") {
+  const auto corridor = test::make_corridor(120, 17);
+  // The last five keyframes taught alike, so that the end's size reference is the last one's boxes.
+  Route route = corridor.teach(120);
+  for (std::size_t i = 115; i < 119; ++i) route.keyframes[i].scene = route.keyframes[119].scene;
+  const auto taught = std::make_shared<const Route>(std::move(route));
+  const Scene& end = taught->keyframes.back().scene;
+  // Blind views flown until the route finishes (-1: not within 5).
+  const auto blind_views_to_the_end = [&](bool trend) {
+    Config c = fast_config();
+    c.mission.end_trend.enabled = trend;
+    Mission m(c);
+    m.start_repeat(taught);
+    std::mt19937_64 rng(5);
+    int f = approach_the_end(m, corridor, rng);
+    VehicleState v;
+    v.v_world = WorldVelocity{0.5, 0.0};  // 0.1 m a view
+    // The end's objects growing as 1/ratio = 1.32 - 0.5 * path (0.76 .. 0.89 of their taught
+    // size over 0.4 m): the line reaches 1 at 0.64 m.
+    for (int k = 0; k < 5; ++k, ++f) {
+      Scene s = end;
+      for (auto& d : s.objects) d.box = d.box.scaled(static_cast<float>(1.0 / (1.32 - 0.05 * k)));
+      const auto step = m.observe(f * 0.2, objects(s), v);
+      REQUIRE(step.repeat);
+      CHECK(step.repeat->end_scale.value_or(0) == Approx(1.0 / (1.32 - 0.05 * k)).epsilon(0.01));
+    }
+    REQUIRE(m.state() == MissionState::repeating);
+    for (int k = 1; k <= 5; ++k, ++f)
+      if (m.observe(f * 0.2, {}, v).state == MissionState::finished) return k;
+    return -1;
+  };
+  CHECK(blind_views_to_the_end(false) == -1);
+  CHECK(blind_views_to_the_end(true) == 3);  // blind at 0.5 and 0.6 m: short of it; at 0.7 m: past
+}

@@ -12,6 +12,7 @@
 
 #include "semvtr/core/camera_geometry.hpp"
 #include "semvtr/core/compass_bias.hpp"
+#include "semvtr/core/end_trend.hpp"
 #include "semvtr/core/lateral_offset.hpp"
 
 namespace semvtr {
@@ -195,6 +196,9 @@ struct MissionConfig {
   // ours: the compass's bias against the teach's, learnt from the lateral estimates and taken off
   // the vehicle's heading (compass_bias.hpp)
   CompassBiasConfig compass_bias;
+  // ours: the end also where the trend of its objects' size over the path flown puts it
+  // (end_trend.hpp), even once the views go blind near it
+  EndTrendConfig end_trend;
 };
 
 // One section per component; the matcher and the controller know theirs by a nested name too

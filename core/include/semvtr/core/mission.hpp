@@ -87,7 +87,8 @@ class Repeater {
   RepeatStep finish(RepeatStep step, std::string event);
   void measure_end_size(const MatchResult& match, const Scene& scene, const VehicleState& vehicle,
                         std::optional<double>& scale);
-  bool end_confirmed(const MatchResult& match);
+  bool end_confirmed(const MatchResult& match, bool trend_at_end);
+  bool trend_at_end(const VehicleState& vehicle) const;
   bool facing_as_taught(KeyframeIndex i, std::optional<double> heading_rad) const;
   bool beside_the_path() const;
   KeyframeIndex steered() const;
@@ -105,6 +106,8 @@ class Repeater {
   FlickerFilter flicker_;
   LabelVote labels_;
   Odometer odometer_;
+  Odometer flown_;       // metres flown, turns not counted: the end's size trend reads against it
+  EndTrend end_trend_;   // the end's size over the path flown near it
   CompassBias compass_;  // the heading's bias against the teach's, learnt from the lateral estimates
   MissionState state_ = MissionState::relocalizing;
   std::optional<double> start_s_, last_observation_s_, last_localized_s_, last_frame_s_;
@@ -114,6 +117,7 @@ class Repeater {
   int end_streak_ = 0;
   std::uint32_t scale_seen_ = 0;  // newest in bit 0: measuring observations near the end at its taught size
   bool at_end_size_ = false;      // the last observation was one of them
+  bool trend_end_ = false;        // the last observation had flown as far as the size trend puts the end
   int last_before_end_ = -1;      // the last localized index short of the end zone
   LateralOffset last_lateral_;    // the controller's last lateral offset estimate
 };
