@@ -24,7 +24,8 @@ EndTrend approach(std::initializer_list<double> paths, EndTrendConfig config = o
 }  // namespace
 
 TEST_CASE("exact readings on the approach put the end where 1 over the size ratio reaches 1", "[end_trend]") {
-  const std::vector<SizeReading> r{{0.5, ratio_at(0.5)}, {1.0, ratio_at(1.0)}, {1.5, ratio_at(1.5)}, {1.75, ratio_at(1.75)}};
+  const std::vector<SizeReading> r{
+      {0.5, ratio_at(0.5)}, {1.0, ratio_at(1.0)}, {1.5, ratio_at(1.5)}, {1.75, ratio_at(1.75)}};
   const auto line = fit_size_trend(r, on());
   REQUIRE(line);
   CHECK(line->intercept == Approx(2.0));  // 1/ratio = (4 - x) / 2

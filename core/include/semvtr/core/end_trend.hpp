@@ -13,14 +13,14 @@
 namespace semvtr {
 
 struct EndTrendConfig {
-  bool enabled = false;      // off: the end's size is counted frame by frame only (MissionConfig)
-  int min_points = 4;        // readings a line needs (after one is left out)
-  int max_points = 12;       // the most recent readings kept
-  double min_ratio = 0.5;    // readings of a smaller size ratio (objects twice as far) are ignored
-  double max_residual = 0.1;  // the reading farthest from the line, if this far (in 1/ratio), is left out
-  double min_span_m = 0.3;   // metres flown between the first and last readings of a line
+  bool enabled = false;           // off: the end's size is counted frame by frame only (MissionConfig)
+  int min_points = 4;             // readings a line needs (after one is left out)
+  int max_points = 12;            // the most recent readings kept
+  double min_ratio = 0.5;         // readings of a smaller size ratio (objects twice as far) are ignored
+  double max_residual = 0.1;      // the reading farthest from the line, if this far (in 1/ratio), is left out
+  double min_span_m = 0.3;        // metres flown between the first and last readings of a line
   double min_slope_per_m = 0.05;  // 1/ratio must fall at least this much per metre (approaching)
-  double max_ahead_m = 2.0;  // an end predicted farther than this past the last reading is not trusted
+  double max_ahead_m = 2.0;       // an end predicted farther than this past the last reading is not trusted
 };
 
 // One reading: the odometer (metres flown, turns not counted) and the size ratio seen / taught.
