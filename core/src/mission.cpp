@@ -295,7 +295,9 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
     step.match = m;
     step.observation = true;
     measure_end_size(m, step.scene, vehicle, step.end_scale);
-    trend_end_ = trend_at_end(vehicle);
+    // The trend stands in for the end's size only where the view cannot read it (the objects
+    // out of the image or unmatched); where it can, the frame-by-frame count decides.
+    trend_end_ = !step.end_scale && trend_at_end(vehicle);
     // Blind near the end (its objects out of the image), the trend still tells when it is reached.
     const bool end =
         (end_confirmed(m, trend_end_) && facing_as_taught(m.index, vehicle.heading_rad) && !beside_the_path()) ||
