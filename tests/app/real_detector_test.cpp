@@ -205,7 +205,7 @@ TEST_CASE("without a real detector the experiment's figures are those from befor
   // with the method of that time: the mechanisms added since off. Computed again when the
   // simulator's reported speed got its per-flight scale error (session 13); the camera latency,
   // the compass bias learning, the virtual lane's straight steps past the end and the lateral
-  // estimate's floor placement, added since, are off too.
+  // estimate's floor placement, and the end's size trend, added since, are off too.
   experiment::Options o;
   o.teach_world = o.repeat_world = load_world(SEMVTR_SHARED_DIR "/worlds/sfu-arena.json");
   o.teach_world.camera.latency_ms = o.repeat_world.camera.latency_ms = 0;
@@ -217,6 +217,7 @@ TEST_CASE("without a real detector the experiment's figures are those from befor
   o.config.mission.compass_bias.max_deg = 0.0;
   o.config.controller.lookahead_straight_past_end = false;
   o.config.controller.lateral_offset.floor_placement = false;
+  o.config.mission.end_trend.enabled = false;
   o.trials = 3;
   o.jobs = 2;
   const auto result = experiment::run(o);

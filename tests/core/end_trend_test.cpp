@@ -97,8 +97,10 @@ TEST_CASE("only the most recent readings make the end's trend", "[end_trend]") {
   CHECK(*trend.end_path_m() == Approx(2.0));
 }
 
-TEST_CASE("the end's trend is off by default", "[end_trend]") {
-  EndTrend trend(EndTrendConfig{});
+TEST_CASE("the end's trend switched off keeps no readings", "[end_trend]") {
+  EndTrendConfig config;
+  config.enabled = false;
+  EndTrend trend(config);
   trend.add(1.0, 0.9);
   CHECK(trend.readings().empty());
   CHECK_FALSE(trend.end_path_m());

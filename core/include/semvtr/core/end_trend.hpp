@@ -13,7 +13,7 @@
 namespace semvtr {
 
 struct EndTrendConfig {
-  bool enabled = false;           // off: the end's size is counted frame by frame only (MissionConfig)
+  bool enabled = true;            // off: the end's size is counted frame by frame only (MissionConfig)
   int min_points = 4;             // readings a line needs (after one is left out)
   int max_points = 12;            // the most recent readings kept
   double min_ratio = 0.5;         // readings of a smaller size ratio (objects twice as far) are ignored
