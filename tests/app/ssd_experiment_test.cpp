@@ -3,6 +3,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include "experiment/experiment.hpp"
 
 using namespace semvtr;
@@ -35,7 +37,9 @@ TEST_CASE("the SSD is timed on the world's frames and reads a teach's frames at 
   CHECK(measured.rate_hz * measured.latency_ms == Approx(1000));
   CHECK(measured.render_ms > 0);
 
-  const experiment::DetectorInLoop real{*detector, {measured.latency_ms / 1000, 0.25}};
+  // A period the measured latency fits in, also on a loaded machine (a period below it is refused).
+  const double period_s = std::max(0.25, 2 * measured.latency_ms / 1000);
+  const experiment::DetectorInLoop real{*detector, {measured.latency_ms / 1000, period_s}};
   const auto taught = experiment::teach(short_arena(), Config{}, 1, &real);
-  CHECK(static_cast<double>(taught.detector_frames) == Approx(taught.duration_s / 0.25).margin(1));
+  CHECK(static_cast<double>(taught.detector_frames) == Approx(taught.duration_s / period_s).margin(1));
 }
