@@ -106,6 +106,7 @@ template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("gain", c.gain);
   f("compare_window", c.compare_window, Range::within(1, kMaxKeyframes));
   f("compare_max_heading_difference_deg", c.compare_max_heading_difference_deg);
+  f("compare_max_turn_from_match_deg", c.compare_max_turn_from_match_deg, kOffAtZero);
   f("lookahead_window", c.lookahead_window, Range::within(1, kMaxKeyframes));
   f("lookahead_straight_past_end", c.lookahead_straight_past_end);
   f("funnel_weight", c.funnel_weight, Range::within(0, 1));
@@ -278,6 +279,7 @@ Config paper_profile() {
   c.controller.lookahead_straight_past_end = false;
   c.controller.pair_turned = false;
   c.controller.compare_max_heading_difference_deg = 0.0;
+  c.controller.compare_max_turn_from_match_deg = 0.0;
   c.controller.altitude_hold = false;
   c.mission.end_keyframes = 1;
   c.mission.end_confirm_frames = 1;  // the authors stopped on the first match of the last keyframe

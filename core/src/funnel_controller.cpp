@@ -99,8 +99,10 @@ FunnelController::FunnelController(std::shared_ptr<const Route> route, Controlle
     look_alikes_ = look_alike_classes(*route_, config_.lateral_look_alikes);
 }
 
-bool FunnelController::faces_alike(const Keyframe& keyframe, std::optional<double> heading_rad) const {
-  return faces_within(heading_rad, keyframe.heading_rad, config_.compare_max_heading_difference_deg);
+bool FunnelController::in_compare_window(const Keyframe& keyframe, std::optional<double> heading_rad,
+                                         const Keyframe& matched) const {
+  return faces_within(heading_rad, keyframe.heading_rad, config_.compare_max_heading_difference_deg) &&
+         faces_within(matched.heading_rad, keyframe.heading_rad, config_.compare_max_turn_from_match_deg);
 }
 
 double FunnelController::image_theta(const Scene& current, KeyframeIndex i, int* matched_objects,
@@ -136,7 +138,9 @@ ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matc
   double sum = 0, vertical = 0;
   int vertical_count = 0;
   for (int i = matched.value; i < std::min(n, matched.value + config_.compare_window); ++i) {
-    if (i != matched.value && !faces_alike(route_->at(KeyframeIndex{i}), vehicle.heading_rad)) continue;
+    if (i != matched.value &&
+        !in_compare_window(route_->at(KeyframeIndex{i}), vehicle.heading_rad, route_->at(matched)))
+      continue;
     int m = 0;
     auto* explain = i == matched.value ? &out.explanation : nullptr;
     // The matched keyframe was taught facing about as the drone faces now: paired as seen, so the

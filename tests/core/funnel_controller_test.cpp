@@ -251,6 +251,38 @@ TEST_CASE("past a corner, keyframes taught facing away do not steer the funnel",
   CHECK(fc.control(now, KeyframeIndex{0}).theta_funnel == Approx(before_corner / 3));  // no heading: all 30
 }
 
+TEST_CASE("a drone yawed early towards a corner leaves the corner's keyframes out of its funnel", "[funnel]") {
+  // Ten keyframes facing east show a chair at u = 350; the twenty after the corner face 60 deg to
+  // the right and show it at u = 300, where it is seen now. The drone has yawed 25 deg right
+  // ahead of the matched keyframe: all thirty face within 45 deg of it, the corner's twenty not
+  // within 45 deg of the matched keyframe (pairs as seen, to count only the window).
+  Route r;
+  r.camera = {1000, 500};
+  for (int i = 0; i < 30; ++i) {
+    const bool turned = i >= 10;
+    r.keyframes.push_back(
+        test::keyframe(Scene{{obj(turned ? 300.0f : 350.0f)}}, i * 0.2, turned ? -std::numbers::pi / 3 : 0.0));
+  }
+  ControllerConfig c = cfg();
+  c.pair_turned = false;
+  c.compare_max_turn_from_match_deg = 45.0;
+  const Scene now{{obj(300)}};
+  VehicleState yawed_early;
+  yawed_early.heading_rad = -deg_to_rad(25.0);
+  const FunnelController fc(std::make_shared<const Route>(r), c, SimilarityConfig{}, CameraLens{});
+  const double east = fc.image_theta(now, KeyframeIndex{0});
+  REQUIRE(east < 0);
+  REQUIRE(fc.image_theta(now, KeyframeIndex{10}) == 0.0);  // seen where the corner's keyframes saw it
+  const ControlOutput out = fc.control(now, KeyframeIndex{0}, yawed_early);
+  CHECK(out.funnel_keyframes == 10);
+  CHECK(out.theta_funnel == Approx(east));
+  c.compare_max_turn_from_match_deg = 0.0;  // off: the drone's heading alone admits all thirty
+  const ControlOutput off = FunnelController(std::make_shared<const Route>(r), c, SimilarityConfig{}, CameraLens{})
+                                .control(now, KeyframeIndex{0}, yawed_early);
+  CHECK(off.funnel_keyframes == 30);
+  CHECK(off.theta_funnel == Approx(east / 3));
+}
+
 TEST_CASE("a keyframe ahead taught facing another way pairs the view turned to its heading", "[funnel]") {
   // Both keyframes taught facing 30 deg left of the drone, a chair 120 px wide centred at u = 300
   // (856 px, f = 510 px). The chair seen now at u = 500 overlaps it as seen (boxes grown 3x), but

@@ -117,6 +117,9 @@ struct ControllerConfig {
   int compare_window = 30;  // keyframes from the matched one compared with the view (W_f)
   // ours: compare-window keyframes taught facing farther away are left out (0: off)
   double compare_max_heading_difference_deg = 45.0;
+  // ours: ... and those taught facing farther than this from the matched keyframe, so that the
+  // drone's own early yaw into a corner does not admit the corner's keyframes (0: off)
+  double compare_max_turn_from_match_deg = 0.0;
   int lookahead_window = 70;  // keyframes of the virtual funnel lane (W_v)
   // ours: the lane's steps past the route's end count as straight (false: the mean of those left)
   bool lookahead_straight_past_end = true;

@@ -74,8 +74,9 @@ class FunnelController {
                      std::optional<double> heading_rad = std::nullopt) const;
 
  private:
-  // Whether `keyframe` was taught facing within the compare window's heading limit of the camera.
-  bool faces_alike(const Keyframe& keyframe, std::optional<double> heading_rad) const;
+  // Whether `keyframe` was taught facing within the compare window's heading limits of the camera
+  // and of the matched keyframe.
+  bool in_compare_window(const Keyframe& keyframe, std::optional<double> heading_rad, const Keyframe& matched) const;
   LateralOffset lateral_offset(const Scene& current, KeyframeIndex matched, const VehicleState& vehicle) const;
 
   std::shared_ptr<const Route> route_;
