@@ -67,7 +67,8 @@ SparseColumn ExperienceIndex::score(const Scene& scene, int lo, int hi, std::opt
       ranges_.emplace_back(base + probe_lo, base + probe_hi);
     if (probe_best && probe_lo < probe_hi) (*probe_best)[static_cast<std::size_t>(e)] = 0.0f;
   }
-  const SparseColumn all = index_.score(scene, ranges_, heading_rad, max_heading_difference_deg);
+  index_.score(scene, ranges_, heading_rad, max_heading_difference_deg, all_);
+  const SparseColumn& all = all_;
   // Cells come layer after layer, teach first: a later layer takes a cell only by beating it.
   const auto n = static_cast<std::size_t>(hi - lo);
   best_.assign(n, 0.0f);
@@ -82,6 +83,9 @@ SparseColumn ExperienceIndex::score(const Scene& scene, int lo, int hi, std::opt
       b = std::max(b, all.score[j]);
     }
   }
+  // The window keeps the column: one allocation per vector, not a doubling series.
+  const auto cells = static_cast<std::size_t>(std::count_if(best_.begin(), best_.end(), [](float b) { return b > 0; }));
+  out.index.reserve(cells), out.score.reserve(cells), out.source.reserve(cells);
   for (std::size_t at = 0; at < n; ++at) {
     if (best_[at] <= 0) continue;
     out.index.push_back(lo + static_cast<std::int32_t>(at));

@@ -28,30 +28,61 @@ SceneIndex::SceneIndex(const Route& route, SimilarityConfig similarity, double f
 SceneIndex::SceneIndex(std::vector<std::span<const Keyframe>> layers, SimilarityConfig similarity, double floor)
     : similarity_(similarity), floor_(static_cast<float>(floor)) {
   per_layer_ = layers.empty() ? 0 : static_cast<int>(layers.front().size());
+  if (per_layer_ >= (1 << 24))
+    throw std::invalid_argument("a scene index's layers can hold at most 16777215 keyframes");
   keyframes_ = per_layer_ * static_cast<int>(layers.size());
   layers_.reserve(layers.size());
+  headings_.reserve(static_cast<std::size_t>(keyframes_));
   for (std::span<const Keyframe> keyframes : layers) {
     if (static_cast<int>(keyframes.size()) != per_layer_)
       throw std::invalid_argument("a scene index's layers need as many keyframes each");
-    Layer& layer = layers_.emplace_back();
-    layer.keyframes = keyframes;
-    layer.by_class.resize(80);
-    for (int k = 0; k < per_layer_; ++k) {
-      const auto& objects = keyframes[static_cast<std::size_t>(k)].scene.objects;
-      for (int j = 0; j < static_cast<int>(objects.size()); ++j) {
-        const auto& o = objects[static_cast<std::size_t>(j)];
-        if (o.class_id < 0) continue;
-        if (static_cast<std::size_t>(o.class_id) >= layer.by_class.size()) layer.by_class.resize(o.class_id + 1);
-        const Box g = o.box.scaled(similarity_.alpha);
-        layer.by_class[static_cast<std::size_t>(o.class_id)].push_back({k, j, g, g.area()});
-      }
+    layers_.emplace_back().keyframes = keyframes;
+    for (const Keyframe& k : keyframes) {
+      headings_.push_back(k.heading_rad);
+      for (const auto& o : k.scene.objects) classes_ = std::max(classes_, o.class_id + 1);
     }
   }
-  // After every layer's postings, each in one allocation: the postings stay as close together
-  // as without them (measured: interleaved, reading every layer everywhere took 4 % longer).
+  // After every layer's postings, in one allocation: the postings stay as close together as
+  // without them (measured: interleaved, reading every layer everywhere took 4 % longer).
+  for (Layer& layer : layers_) add_postings(layer);
   for (Layer& layer : layers_) add_objects(layer);
   rows_.resize(static_cast<std::size_t>(per_layer_));
   touched_.assign(static_cast<std::size_t>(per_layer_ / 64 + 1), 0);
+}
+
+// The layer's postings, class after class, at the end of postings_ (reserved by the first call).
+void SceneIndex::add_postings(Layer& layer) {
+  if (postings_.capacity() == 0) {
+    std::size_t total = 0;
+    for (const Layer& l : layers_)
+      for (const Keyframe& k : l.keyframes) total += k.scene.objects.size();
+    postings_.reserve(total);
+  }
+  layer.class_start.assign(static_cast<std::size_t>(classes_) + 1, 0);
+  for (const Keyframe& k : layer.keyframes)
+    for (const auto& o : k.scene.objects)
+      if (o.class_id >= 0) ++layer.class_start[static_cast<std::size_t>(o.class_id) + 1];
+  layer.class_start[0] = static_cast<std::uint32_t>(postings_.size());
+  for (std::size_t c = 0; c < static_cast<std::size_t>(classes_); ++c) layer.class_start[c + 1] += layer.class_start[c];
+  postings_.resize(layer.class_start.back());
+  std::vector<std::uint32_t> next(layer.class_start.begin(), layer.class_start.end() - 1);
+  for (int k = 0; k < per_layer_; ++k) {
+    const auto& objects = layer.keyframes[static_cast<std::size_t>(k)].scene.objects;
+    for (std::size_t j = 0; j < objects.size(); ++j) {
+      const auto& o = objects[j];
+      if (o.class_id < 0) continue;
+      const Box g = o.box.scaled(similarity_.alpha);
+      const auto object = static_cast<std::uint32_t>(std::min<std::size_t>(j, 255));
+      postings_[next[static_cast<std::size_t>(o.class_id)]++] = {static_cast<std::uint32_t>(k) << 8 | object, g,
+                                                                 g.area()};
+    }
+  }
+}
+
+std::span<const SceneIndex::Posting> SceneIndex::postings(const Layer& layer, int cls) const {
+  const auto c = static_cast<std::size_t>(cls);
+  return std::span<const Posting>(postings_).subspan(layer.class_start[c],
+                                                     layer.class_start[c + 1] - layer.class_start[c]);
 }
 
 // The layer's objects grown, keyframe after keyframe (add_keyframes reads them).
@@ -76,17 +107,12 @@ constexpr std::uint32_t kConflict = ~std::uint32_t{0};
 constexpr std::int32_t kNoClass = std::numeric_limits<std::int32_t>::min();  // a current object's unknown class
 }  // namespace
 
-const Keyframe& SceneIndex::keyframe(int k) const {
-  const int l = k / per_layer_;
-  return layers_[static_cast<std::size_t>(l)].keyframes[static_cast<std::size_t>(k - l * per_layer_)];
-}
-
-// The first posting of class cls (a valid one) in keyframe k or later.
-std::size_t SceneIndex::first_posting(const Layer& layer, int cls, int k) {
-  const auto& postings = layer.by_class[static_cast<std::size_t>(cls)];
-  return static_cast<std::size_t>(
-      std::lower_bound(postings.begin(), postings.end(), k, [](const Posting& p, int kk) { return p.keyframe < kk; }) -
-      postings.begin());
+// The first of `postings` (of one class) in keyframe k or later.
+std::size_t SceneIndex::first_posting(std::span<const Posting> postings, int k) {
+  const std::uint32_t at = static_cast<std::uint32_t>(k) << 8;
+  return static_cast<std::size_t>(std::lower_bound(postings.begin(), postings.end(), at,
+                                                   [](const Posting& p, std::uint32_t a) { return p.at < a; }) -
+                                  postings.begin());
 }
 
 // Adds one object's best overlap in keyframe k to its row.
@@ -103,20 +129,21 @@ void SceneIndex::add_max(int k, float best, int arg) const {
 // One current object against the postings of its class in [lo, hi): a keyframe's postings are
 // consecutive, so its best is the maximum of a run.
 void SceneIndex::add_object(const Layer& layer, const Detection& o, int lo, int hi) const {
-  if (o.class_id < 0 || static_cast<std::size_t>(o.class_id) >= layer.by_class.size()) return;
-  const auto& postings = layer.by_class[static_cast<std::size_t>(o.class_id)];
+  if (o.class_id < 0 || o.class_id >= classes_) return;
+  const std::span<const Posting> of_class = postings(layer, o.class_id);
   const Box g = o.box.scaled(similarity_.alpha);
   const float ga = g.area();
-  auto it = postings.begin() + static_cast<std::ptrdiff_t>(first_posting(layer, o.class_id, lo));
+  const std::uint32_t end = static_cast<std::uint32_t>(hi) << 8;  // the first posting of keyframe hi
   int run = -1, arg = -1;
   float best = 0;
-  for (; it != postings.end() && it->keyframe < hi; ++it) {
-    if (it->keyframe != run) {
+  for (auto it = of_class.begin() + static_cast<std::ptrdiff_t>(first_posting(of_class, lo));
+       it != of_class.end() && it->at < end; ++it) {
+    if (it->keyframe() != run) {
       if (arg >= 0) add_max(run, best, arg);
-      run = it->keyframe, best = 0, arg = -1;
+      run = it->keyframe(), best = 0, arg = -1;
     }
     const float s = grown_dice(g, ga, it->grown, it->grown_area);
-    if (s > best) best = s, arg = it->object;
+    if (s > best) best = s, arg = it->object();
   }
   if (arg >= 0) add_max(run, best, arg);
 }
@@ -188,12 +215,24 @@ float SceneIndex::cell(const Layer& layer, const Scene& scene, int k) const {
   const float bound = row.sum / static_cast<float>(std::max(current, taught));
   if (bound < floor_) return 0;  // the row maxima bound the exact score from above
   if (row.used != kConflict) return bound;
-  // The few keyframes with a conflict read their own objects: no posting cursors to keep.
-  const Scene& scene_k = layer.keyframes[static_cast<std::size_t>(k)].scene;
-  const auto columns_of = [&](std::size_t g, OneToOne& m) {
-    taught_of_class(scene_k, m.group_class[g], similarity_.alpha, m);
-  };
+  // The few keyframes with a conflict read their objects from the layer's compact array (no
+  // keyframe's scene to fetch: after a global search most are out of the cache).
+  const auto columns_of = [&](std::size_t g, OneToOne& m) { taught_objects(layer, k, m.group_class[g], m); };
   return match_grouped(current, taught, columns_of, one_to_one_);
+}
+
+// Keyframe k's objects of class cls as taught_of_class gives them (in scene order, grown);
+// objects of no class (any negative id, -1 in the compact array) from the keyframe's scene.
+void SceneIndex::taught_objects(const Layer& layer, int k, int cls, OneToOne& m) const {
+  if (cls < 0) return taught_of_class(layer.keyframes[static_cast<std::size_t>(k)].scene, cls, similarity_.alpha, m);
+  m.cols.clear(), m.grown_cols.clear(), m.area_cols.clear();
+  const int first = layer.first_object[static_cast<std::size_t>(k)];
+  const int last = layer.first_object[static_cast<std::size_t>(k) + 1];
+  for (int j = first; j < last; ++j) {
+    const Grown& o = layer.objects[static_cast<std::size_t>(j)];
+    if (o.class_id != cls) continue;
+    m.cols.push_back(j - first), m.grown_cols.push_back(o.box), m.area_cols.push_back(o.area);
+  }
 }
 
 // Row maxima per keyframe give the exact one-to-one score whenever no two current objects
@@ -201,11 +240,14 @@ float SceneIndex::cell(const Layer& layer, const Scene& scene, int k) const {
 // Objects are added in scene order, the order scene_similarity sums in, so the floats agree.
 SparseColumn SceneIndex::score(const Scene& scene, int lo, int hi) const {
   const std::pair<int, int> range{lo, hi};
-  return score_ranges(scene, {&range, 1});
+  SparseColumn out;
+  score_ranges(scene, {&range, 1}, out);
+  return out;
 }
 
-SparseColumn SceneIndex::score_ranges(const Scene& scene, std::span<const std::pair<int, int>> ranges) const {
-  SparseColumn out;
+void SceneIndex::score_ranges(const Scene& scene, std::span<const std::pair<int, int>> ranges,
+                              SparseColumn& out) const {
+  out.index.clear(), out.score.clear(), out.source.clear(), out.lo = out.hi = 0;
   bool any = false, prepared = false;
   for (auto [lo, hi] : ranges) {
     lo = std::max(lo, 0), hi = std::min(hi, keyframes_);
@@ -218,7 +260,6 @@ SparseColumn SceneIndex::score_ranges(const Scene& scene, std::span<const std::p
       lo = end;
     }
   }
-  return out;
 }
 
 // Keyframes [lo, hi) of one layer into `out` (numbered over the layers), the touched rows read
@@ -250,16 +291,22 @@ SparseColumn SceneIndex::score(const Scene& scene, int lo, int hi, std::optional
 
 SparseColumn SceneIndex::score(const Scene& scene, std::span<const std::pair<int, int>> ranges,
                                std::optional<double> heading_rad, double max_heading_difference_deg) const {
-  SparseColumn col = score_ranges(scene, ranges);
-  if (!heading_rad || max_heading_difference_deg <= 0) return col;
+  SparseColumn col;
+  score(scene, ranges, heading_rad, max_heading_difference_deg, col);
+  return col;
+}
+
+void SceneIndex::score(const Scene& scene, std::span<const std::pair<int, int>> ranges,
+                       std::optional<double> heading_rad, double max_heading_difference_deg, SparseColumn& col) const {
+  score_ranges(scene, ranges, col);
+  if (!heading_rad || max_heading_difference_deg <= 0) return;
   std::size_t kept = 0;
   for (std::size_t j = 0; j < col.index.size(); ++j) {
-    const auto& taught = keyframe(col.index[j]).heading_rad;
+    const auto& taught = headings_[static_cast<std::size_t>(col.index[j])];
     if (!faces_within(heading_rad, taught, max_heading_difference_deg)) continue;
     col.index[kept] = col.index[j], col.score[kept] = col.score[j], ++kept;
   }
   col.index.resize(kept), col.score.resize(kept);
-  return col;
 }
 
 }  // namespace semvtr::detail

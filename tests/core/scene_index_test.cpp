@@ -93,6 +93,38 @@ TEST_CASE("an object of no class counts but pairs with nothing, in a short range
   }
 }
 
+TEST_CASE("a keyframe of more than 255 objects scores exactly, its later objects in conflict", "[matcher]") {
+  // The postings keep an object's index in 8 bits: from the 256th on all share one. Two rows of
+  // 150 chairs and cups, each chair wanted by two seen chairs (a conflict: the assignment), and
+  // the best match of one seen cup the 290th object: the cells are scene_similarity's.
+  Scene many;
+  for (int j = 0; j < 300; ++j)
+    many.objects.push_back({j % 2 ? 41 : 56, j % 2 ? "cup" : "chair",
+                            Box{10.0f * (j / 2), j % 2 ? 200.0f : 100.0f, 10.0f * (j / 2) + 8, j % 2 ? 240.0f : 140.0f},
+                            0.9f});
+  Scene seen;
+  for (int j : {0, 0, 288, 289}) {
+    const Box b = many.objects[static_cast<std::size_t>(j)].box;
+    seen.objects.push_back(
+        {many.objects[static_cast<std::size_t>(j)].class_id, "", Box{b.x1 + 1, b.y1, b.x2 + 1, b.y2}, 0.9f});
+  }
+  Route route;
+  for (int k = 0; k < 3; ++k) route.keyframes.push_back(test::keyframe(k == 1 ? many : seen, 0.2 * k));
+  const SimilarityConfig similarity;
+  const detail::SceneIndex index(route, similarity, 0.01);
+  for (auto [lo, hi] : {std::pair{0, 3}, std::pair{1, 2}}) {  // the postings and keyframe by keyframe
+    const detail::SparseColumn col = index.score(seen, lo, hi);
+    detail::SparseColumn exact;
+    for (int k = lo; k < hi; ++k) {
+      const float v = scene_similarity(seen, route.keyframes[static_cast<std::size_t>(k)].scene, similarity);
+      if (v >= 0.01f) exact.index.push_back(k), exact.score.push_back(v);
+    }
+    REQUIRE(exact.index.size() == static_cast<std::size_t>(hi - lo));
+    CHECK(col.index == exact.index);
+    CHECK(col.score == exact.score);
+  }
+}
+
 TEST_CASE("matching class by class scores as one assignment over all objects", "[similarity]") {
   std::mt19937_64 rng(12);
   std::uniform_real_distribution<float> u(0, 1);

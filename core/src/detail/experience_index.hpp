@@ -52,6 +52,7 @@ class ExperienceIndex {
   int layers_ = 1;  // the teach and each experience
   SceneIndex index_;
   mutable std::vector<std::pair<int, int>> ranges_;   // scratch, as the cells below
+  mutable SparseColumn all_;                          // every range's cells, layer after layer
   mutable std::vector<std::pair<int, bool>> chosen_;  // (experience, followed) in layer order
   mutable std::vector<float> best_;                   // the merged cells of [lo, hi)
   mutable std::vector<std::int16_t> from_;

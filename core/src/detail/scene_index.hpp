@@ -49,14 +49,22 @@ class SceneIndex {
   // running into the next layer split there: the observation is prepared once.
   SparseColumn score(const Scene& scene, std::span<const std::pair<int, int>> ranges, std::optional<double> heading_rad,
                      double max_heading_difference_deg) const;
+  // The same into `out`, its buffers reused (ExperienceIndex scores every observation so).
+  void score(const Scene& scene, std::span<const std::pair<int, int>> ranges, std::optional<double> heading_rad,
+             double max_heading_difference_deg, SparseColumn& out) const;
   int size() const { return keyframes_; }  // keyframes of all layers
 
  private:
+  // One object of one class in one keyframe: the keyframe and the object's index in its scene
+  // packed (keyframe << 8 | object; objects from the 256th on are 255, past the 32 a row keeps
+  // a bit for, so they count as a conflict as before), its box grown by alpha and that box's
+  // area. 24 bytes: ten experiences' postings fit a core's L2 beside the local search's data.
   struct Posting {
-    std::int32_t keyframe;
-    std::int32_t object;  // index in that keyframe's scene
-    Box grown;            // the box scaled by alpha
+    std::uint32_t at;
+    Box grown;
     float grown_area;
+    int keyframe() const { return static_cast<int>(at >> 8); }
+    int object() const { return static_cast<int>(at & 255); }
   };
   // The row maxima summed so far for one keyframe: each current object's best taught object.
   // used has a bit per taught object taken; all bits set when two objects want the same one
@@ -74,32 +82,40 @@ class SceneIndex {
   };
   struct Layer {
     std::span<const Keyframe> keyframes;
-    std::vector<std::vector<Posting>> by_class;  // COCO class id -> postings by keyframe
-    std::vector<Grown> objects;                  // keyframe after keyframe, in scene order
-    std::vector<int> first_object;               // keyframe k's are [first_object[k], first_object[k + 1])
-    int most_objects = 0;                        // in one keyframe
+    std::vector<std::uint32_t> class_start;  // class c's postings are postings_[class_start[c], class_start[c + 1])
+    std::vector<Grown> objects;              // keyframe after keyframe, in scene order
+    std::vector<int> first_object;           // keyframe k's are [first_object[k], first_object[k + 1])
+    int most_objects = 0;                    // in one keyframe
     int object_count(int k) const {
       return first_object[static_cast<std::size_t>(k) + 1] - first_object[static_cast<std::size_t>(k)];
     }
   };
+  std::span<const Posting> postings(const Layer& layer, int cls) const;  // of a class in [0, classes_)
+  void add_postings(Layer& layer);
+  void taught_objects(const Layer& layer, int k, int cls, OneToOne& m) const;
   void add_object(const Layer& layer, const Detection& o, int lo, int hi) const;
   void add_max(int k, float best, int arg) const;
   float cell(const Layer& layer, const Scene& scene, int k) const;
-  SparseColumn score_ranges(const Scene& scene, std::span<const std::pair<int, int>> ranges) const;
+  void score_ranges(const Scene& scene, std::span<const std::pair<int, int>> ranges, SparseColumn& out) const;
   void score_layer(const Scene& scene, int layer, int lo, int hi, bool& prepared, SparseColumn& out) const;
-  static std::size_t first_posting(const Layer& layer, int cls, int k);
+  static std::size_t first_posting(std::span<const Posting> postings, int k);
   void add_objects(Layer& layer) const;
   void add_keyframes(const Layer& layer, const Scene& scene, int lo, int hi) const;
   void set_row(int k, std::span<const float> best, std::span<const std::int32_t> arg) const;
   // Ranges of at most this many keyframes are read keyframe by keyframe (add_keyframes).
   static constexpr int kShortRange = 12;
-  const Keyframe& keyframe(int k) const;  // by its number over the layers
 
   SimilarityConfig similarity_;
   float floor_ = 0;
   int per_layer_ = 0;  // keyframes of a layer
   int keyframes_ = 0;  // of all layers
+  int classes_ = 0;    // class ids with postings: [0, classes_)
   std::vector<Layer> layers_;
+  // Every layer's postings in one block, layer after layer, class after class, each class's by
+  // keyframe; and each keyframe's heading by its number over the layers (the heading gate reads
+  // these, not the keyframes).
+  std::vector<Posting> postings_;
+  std::vector<std::optional<double>> headings_;
   // Scratch reused across calls (score() is logically const), one layer's worth (layers are
   // scored one after another); touched_ is clear between calls.
   mutable std::vector<Row> rows_;
