@@ -101,6 +101,10 @@ template <class Fn> void visit(MatcherConfig& c, Fn&& f) {
   f("relocalization_prior_sigma", c.relocalization_prior_sigma);
   f("prior_odometry", c.prior_odometry);
   f("prior_odometry_gate_m", c.prior_odometry_gate_m, kOffAtZero);
+  f("prior_turn_gate_deg", c.prior_turn_gate_deg, Range::within(0, 180).because("0: off"));
+  f("prior_look_alike_fraction", c.prior_look_alike_fraction, kOffAtZero);
+  f("prior_look_alike_apart", c.prior_look_alike_apart, Range::within(1, kMaxKeyframes));
+  f("prior_look_alike_reach", c.prior_look_alike_reach, Range::within(1, kMaxKeyframes));
 }
 template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("gain", c.gain);
@@ -168,6 +172,7 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("search_hold_position_gain", c.search_hold_position_gain);
   f("odometer_turn_m_per_rad", c.odometer_turn_m_per_rad, Range::at_least(0));
   f("steer_max_lead_m", c.steer_max_lead_m, kOffAtZero);
+  f("steer_turn_gate_deg", c.steer_turn_gate_deg, Range::within(0, 180).because("0: off"));
   f("compass_bias_max_deg", c.compass_bias.max_deg, Range::within(0, 45));
   f("compass_bias_min_weight_m2", c.compass_bias.min_weight_m2, Range::at_least(0));
   f("compass_bias_memory_m2", c.compass_bias.memory_weight_m2, Range::above(0));

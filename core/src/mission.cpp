@@ -114,10 +114,12 @@ double Repeater::progress() const {
   return static_cast<double>(keyframe_->value) / static_cast<double>(route_->size() - 1);
 }
 
-// The keyframe the controller steers by: the match, held back to the path flown when it leads it.
+// The keyframe the controller steers by: the match, held back to the path flown when it leads it
+// (by distance, or round a turn the path flown has not reached).
 KeyframeIndex Repeater::steered() const {
   const double lead = config_.mission.steer_max_lead_m;
-  return lead > 0 ? matcher_.held_to_path(*keyframe_, lead) : *keyframe_;
+  const KeyframeIndex held = lead > 0 ? matcher_.held_to_path(*keyframe_, lead) : *keyframe_;
+  return matcher_.held_before_turn(held, config_.mission.steer_turn_gate_deg);
 }
 
 // Whether the end's objects look their taught size (the lower median of the matched pairs' size

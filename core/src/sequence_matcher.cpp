@@ -33,6 +33,7 @@ struct SequenceMatcher::Impl {
   };
   std::deque<Fix> history;           // last matches (localized only)
   std::vector<double> teach_path;    // each keyframe's odometer reading; empty unless all have one
+  std::vector<bool> look_alike;      // per keyframe: like a keyframe farther along (prior_look_alike_*)
   std::optional<double> odometer_m;  // the newest observation's
   std::optional<MatchResult> last;
   int misses = 0;
@@ -62,6 +63,31 @@ struct SequenceMatcher::Impl {
       }
       teach_path.push_back(*k.odometer_m);
     }
+    if (config.prior_look_alike_fraction > 0) look_alike = along_track_look_alikes();
+  }
+
+  // Keyframe i scores keyframe j's scene (both taught), 0 when they were taught facing apart.
+  float alike(int i, int j) const {
+    const Keyframe &a = route->at(KeyframeIndex{i}), &b = route->at(KeyframeIndex{j});
+    if (!faces_within(a.heading_rad, b.heading_rad, 20.0)) return 0.0f;
+    return scene_similarity(a.scene, b.scene, similarity);
+  }
+
+  // Per keyframe, whether a keyframe apart..reach away looks like it at least fraction of its
+  // nearest neighbours' best.
+  std::vector<bool> along_track_look_alikes() const {
+    std::vector<bool> out(route->size(), false);
+    for (int i = 0; i < size(); ++i) {
+      float near = 0, far = 0;
+      for (int d = 1; d <= config.prior_look_alike_reach; ++d)
+        for (int j : {i - d, i + d}) {
+          if (j < 0 || j >= size() || (d > 3 && d < config.prior_look_alike_apart)) continue;
+          float& best = d <= 3 ? near : far;
+          best = std::max(best, alike(i, j));
+        }
+      out[static_cast<std::size_t>(i)] = near > 0 && far >= config.prior_look_alike_fraction * near;
+    }
+    return out;
   }
 
   int size() const { return static_cast<int>(route->size()); }
@@ -131,12 +157,39 @@ struct SequenceMatcher::Impl {
     return KeyframeIndex{std::min(k.value, static_cast<int>(std::floor(limit + 1e-9)))};
   }
 
+  // The last keyframe from `along` up to k before the first at which the taught heading has turned
+  // more than max_turn_rad from its heading at `along`; k where the path between turns less.
+  int before_turn(int k, double along, double max_turn_rad) const {
+    const auto& kf = route->keyframes;
+    const int a = std::clamp(static_cast<int>(std::lround(along)), 0, size() - 1);
+    const auto& from = kf[static_cast<std::size_t>(a)].heading_rad;
+    if (!from) return k;
+    for (int j = a + 1; j <= k; ++j)
+      if (const auto& h = kf[static_cast<std::size_t>(j)].heading_rad;
+          h && std::abs(heading_turn(*h, *from)) > max_turn_rad)
+        return j - 1;
+    return k;
+  }
+
+  KeyframeIndex held_before_turn(KeyframeIndex k, double max_turn_deg) const {
+    const auto along = odometry_center();
+    if (!along || max_turn_deg <= 0) return k;
+    return KeyframeIndex{before_turn(k.value, *along, deg_to_rad(max_turn_deg))};
+  }
+
   // Whether fix k lies farther ahead of where the path flown put the drone (`along`) than the gate
-  // allows: look-alike views ahead would drag the prior after them. Believed after a window of them.
+  // allows, or past a turn of the taught path from there: look-alike views ahead (or the turn's
+  // views, seen yawing) would drag the prior after them. Believed after a window of them.
   bool runs_ahead_of_path(int k, std::optional<double> along) {
-    if (config.prior_odometry_gate_m <= 0 || !along || !odometry_on()) return false;
-    const double ahead = teach_path[static_cast<std::size_t>(k)] - path_at(*along);
-    if (ahead <= config.prior_odometry_gate_m || ++gated > config.window) {
+    if (!along || !odometry_on()) return false;
+    const bool far = config.prior_odometry_gate_m > 0 &&
+                     teach_path[static_cast<std::size_t>(k)] - path_at(*along) > config.prior_odometry_gate_m;
+    const bool turned =
+        config.prior_turn_gate_deg > 0 && before_turn(k, *along, deg_to_rad(config.prior_turn_gate_deg)) < k;
+    // (only once the prior stands on enough fixes: a repeat localized on the racks must get one)
+    const bool alike = !look_alike.empty() && look_alike[static_cast<std::size_t>(k)] &&
+                       static_cast<int>(history.size()) >= config.prior_min_matches;
+    if (!(far || turned || alike) || ++gated > config.window) {
       gated = 0;
       return false;
     }
@@ -322,6 +375,9 @@ PriorBand SequenceMatcher::prior() const { return impl_->prior(); }
 std::optional<double> SequenceMatcher::along_track() const { return impl_->odometry_center(); }
 KeyframeIndex SequenceMatcher::held_to_path(KeyframeIndex k, double max_ahead_m) const {
   return impl_->held_to_path(k, max_ahead_m);
+}
+KeyframeIndex SequenceMatcher::held_before_turn(KeyframeIndex k, double max_turn_deg) const {
+  return impl_->held_before_turn(k, max_turn_deg);
 }
 HeatmapWindow SequenceMatcher::heatmap(int max_rows) const { return impl_->heatmap(max_rows); }
 const Route& SequenceMatcher::route() const { return *impl_->route; }

@@ -435,3 +435,47 @@ TEST_CASE("without odometer readings the keyframe steered by is the match", "[ma
   localize_then_fly_blind(matcher, corridor, 1.0);
   CHECK(matcher.held_to_path(KeyframeIndex{200}, 0.5).value == 200);
 }
+
+namespace {
+
+// The corridor's route with odometer readings and a corner: facing 0 up to keyframe `first`, then
+// turning deg_per_keyframe per keyframe to 90 degrees.
+std::shared_ptr<const Route> route_with_corner(const test::Corridor& corridor, int first, double deg_per_keyframe) {
+  Route route = *route_with_odometer(corridor, 290);
+  for (std::size_t i = 0; i < route.keyframes.size(); ++i) {
+    const double turned = std::min(90.0, deg_per_keyframe * std::max(0.0, static_cast<double>(i) - first + 1));
+    route.keyframes[i].heading_rad = deg_to_rad(turned);
+  }
+  return std::make_shared<const Route>(std::move(route));
+}
+
+}  // namespace
+
+TEST_CASE("the keyframe steered by is held before a turn the path flown has not reached", "[matcher]") {
+  const auto corridor = test::make_corridor(290, 7);
+  // The turn starts at keyframe 80, 3 degrees a keyframe: 21 degrees at keyframe 86.
+  SequenceMatcher matcher(route_with_corner(corridor, 80, 3.0), config(), SimilarityConfig{});
+  localize_then_fly_blind(matcher, corridor, 1.0);
+  REQUIRE(matcher.along_track().value() == Approx(70).margin(2));
+  // With 20 degrees allowed the last keyframe held to is 85 (18 degrees from the path's heading at 70).
+  CHECK(matcher.held_before_turn(KeyframeIndex{200}, 20.0).value == 85);
+  CHECK(matcher.held_before_turn(KeyframeIndex{84}, 20.0).value == 84);
+  CHECK(matcher.held_before_turn(KeyframeIndex{200}, 0.0).value == 200);
+}
+
+TEST_CASE("standing at a corner's start the turn's views do not move the prior round it", "[matcher]") {
+  // It stops at keyframe 64; the corner turns 10 degrees a keyframe from keyframe 66 (10 degrees
+  // there, 20 at 67), and the views go on advancing for 8 observations.
+  const auto corridor = test::make_corridor(290, 7);
+  MatcherConfig m = config();
+  m.prior_turn_gate_deg = 15.0;
+  SequenceMatcher gated(route_with_corner(corridor, 66, 10.0), m, SimilarityConfig{});
+  const double stopped = localize_then_stand_seeing_ahead(gated, corridor, 8);
+  CHECK(gated.last()->index.value == Approx(stopped + 8).margin(1));
+  // Only the fixes at 65 and 66 are kept (within 15 degrees of the path's heading at the prior):
+  // the five fixes 62, 63, 64, 65, 66 put it (0 + 0 + 0 + 1 + 2) / 5 = 0.6 past the stop.
+  CHECK(gated.along_track().value() == Approx(stopped + 0.6).margin(0.5));
+  SequenceMatcher free(route_with_corner(corridor, 66, 10.0), config(), SimilarityConfig{});
+  localize_then_stand_seeing_ahead(free, corridor, 8);
+  CHECK(free.along_track().value() == Approx(stopped + 6.0).margin(0.5));
+}

@@ -107,6 +107,17 @@ struct MatcherConfig {
   // ours: with prior_odometry, a fix more than this many metres of taught path ahead of where the
   // path flown puts the drone does not move the prior, until `window` such fixes in a row (0: off)
   double prior_odometry_gate_m = 0.0;
+  // ours: with prior_odometry, nor does a fix past where the taught path, from where the path
+  // flown puts the drone, turns more than this (degrees): the views seen yawing at a corner's
+  // start are those of the turn's keyframes, taught farther on (0: off)
+  double prior_turn_gate_deg = 0.0;
+  // ours: with prior_odometry, nor does a fix at a keyframe the route shows to look like another
+  // taught between prior_look_alike_apart and prior_look_alike_reach keyframes from it (facing
+  // within 20 degrees) at least this fraction of how it looks like its 3 nearest either side: a
+  // run of look-alike racks says nothing of where along it the drone is (0: off)
+  double prior_look_alike_fraction = 0.0;
+  int prior_look_alike_apart = 12;  // keyframes
+  int prior_look_alike_reach = 40;  // keyframes
 };
 
 // Funnel lane + virtual funnel lane heading controller (Chen & Birchfield 2009, extended).
@@ -201,6 +212,9 @@ struct MissionConfig {
   // ours: the keyframe steered by is the match held to at most this many metres of taught path
   // ahead of where the path flown puts the drone (SequenceMatcher::held_to_path; 0: the match)
   double steer_max_lead_m = 0.0;
+  // ours: ... and held before the first keyframe past it at which the taught path has turned
+  // more than this (degrees) from its heading there: the turn waits for the path flown (0: off)
+  double steer_turn_gate_deg = 0.0;
   // ours: the compass's bias against the teach's, learnt from the lateral estimates and taken off
   // the vehicle's heading (compass_bias.hpp)
   CompassBiasConfig compass_bias;

@@ -80,6 +80,11 @@ class SequenceMatcher {
   // when k lies farther ahead: look-alike views ahead must not steer the drone round a corner it
   // has not reached. k itself without the odometer.
   KeyframeIndex held_to_path(KeyframeIndex k, double max_ahead_m) const;
+  // Keyframe k, or the last keyframe before the first past along_track() at which the taught
+  // heading has turned more than max_turn_deg from its heading at along_track(), when k lies past
+  // it: a drone yawing at a corner's start sees the turn's views, taught farther on. k itself
+  // without the odometer.
+  KeyframeIndex held_before_turn(KeyframeIndex k, double max_turn_deg) const;
   // The matrix window around the last match (or the whole route if not localized), binned to
   // at most `max_rows` rows.
   HeatmapWindow heatmap(int max_rows = 120) const;
