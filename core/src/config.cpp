@@ -102,9 +102,6 @@ template <class Fn> void visit(MatcherConfig& c, Fn&& f) {
   f("prior_odometry", c.prior_odometry);
   f("prior_odometry_gate_m", c.prior_odometry_gate_m, kOffAtZero);
   f("prior_turn_gate_deg", c.prior_turn_gate_deg, Range::within(0, 180).because("0: off"));
-  f("prior_look_alike_fraction", c.prior_look_alike_fraction, kOffAtZero);
-  f("prior_look_alike_apart", c.prior_look_alike_apart, Range::within(1, kMaxKeyframes));
-  f("prior_look_alike_reach", c.prior_look_alike_reach, Range::within(1, kMaxKeyframes));
 }
 template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("gain", c.gain);

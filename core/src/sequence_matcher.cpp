@@ -33,7 +33,6 @@ struct SequenceMatcher::Impl {
   };
   std::deque<Fix> history;           // last matches (localized only)
   std::vector<double> teach_path;    // each keyframe's odometer reading; empty unless all have one
-  std::vector<bool> look_alike;      // per keyframe: like a keyframe farther along (prior_look_alike_*)
   std::optional<double> odometer_m;  // the newest observation's
   std::optional<MatchResult> last;
   int misses = 0;
@@ -63,31 +62,6 @@ struct SequenceMatcher::Impl {
       }
       teach_path.push_back(*k.odometer_m);
     }
-    if (config.prior_look_alike_fraction > 0) look_alike = along_track_look_alikes();
-  }
-
-  // Keyframe i scores keyframe j's scene (both taught), 0 when they were taught facing apart.
-  float alike(int i, int j) const {
-    const Keyframe &a = route->at(KeyframeIndex{i}), &b = route->at(KeyframeIndex{j});
-    if (!faces_within(a.heading_rad, b.heading_rad, 20.0)) return 0.0f;
-    return scene_similarity(a.scene, b.scene, similarity);
-  }
-
-  // Per keyframe, whether a keyframe apart..reach away looks like it at least fraction of its
-  // nearest neighbours' best.
-  std::vector<bool> along_track_look_alikes() const {
-    std::vector<bool> out(route->size(), false);
-    for (int i = 0; i < size(); ++i) {
-      float near = 0, far = 0;
-      for (int d = 1; d <= config.prior_look_alike_reach; ++d)
-        for (int j : {i - d, i + d}) {
-          if (j < 0 || j >= size() || (d > 3 && d < config.prior_look_alike_apart)) continue;
-          float& best = d <= 3 ? near : far;
-          best = std::max(best, alike(i, j));
-        }
-      out[static_cast<std::size_t>(i)] = near > 0 && far >= config.prior_look_alike_fraction * near;
-    }
-    return out;
   }
 
   int size() const { return static_cast<int>(route->size()); }
@@ -186,10 +160,7 @@ struct SequenceMatcher::Impl {
                      teach_path[static_cast<std::size_t>(k)] - path_at(*along) > config.prior_odometry_gate_m;
     const bool turned =
         config.prior_turn_gate_deg > 0 && before_turn(k, *along, deg_to_rad(config.prior_turn_gate_deg)) < k;
-    // (only once the prior stands on enough fixes: a repeat localized on the racks must get one)
-    const bool alike = !look_alike.empty() && look_alike[static_cast<std::size_t>(k)] &&
-                       static_cast<int>(history.size()) >= config.prior_min_matches;
-    if (!(far || turned || alike) || ++gated > config.window) {
+    if (!(far || turned) || ++gated > config.window) {
       gated = 0;
       return false;
     }

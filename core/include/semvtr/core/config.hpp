@@ -111,13 +111,6 @@ struct MatcherConfig {
   // flown puts the drone, turns more than this (degrees): the views seen yawing at a corner's
   // start are those of the turn's keyframes, taught farther on (0: off)
   double prior_turn_gate_deg = 0.0;
-  // ours: with prior_odometry, nor does a fix at a keyframe the route shows to look like another
-  // taught between prior_look_alike_apart and prior_look_alike_reach keyframes from it (facing
-  // within 20 degrees) at least this fraction of how it looks like its 3 nearest either side: a
-  // run of look-alike racks says nothing of where along it the drone is (0: off)
-  double prior_look_alike_fraction = 0.0;
-  int prior_look_alike_apart = 12;  // keyframes
-  int prior_look_alike_reach = 40;  // keyframes
 };
 
 // Funnel lane + virtual funnel lane heading controller (Chen & Birchfield 2009, extended).
