@@ -146,9 +146,9 @@ struct SequenceMatcher::Impl {
   }
 
   KeyframeIndex held_before_turn(KeyframeIndex k, double max_turn_deg) const {
+    if (max_turn_deg <= 0) return k;
     const auto along = odometry_center();
-    if (!along || max_turn_deg <= 0) return k;
-    return KeyframeIndex{before_turn(k.value, *along, deg_to_rad(max_turn_deg))};
+    return along ? KeyframeIndex{before_turn(k.value, *along, deg_to_rad(max_turn_deg))} : k;
   }
 
   // Whether fix k lies farther ahead of where the path flown put the drone (`along`) than the gate
