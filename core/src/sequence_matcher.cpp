@@ -131,12 +131,36 @@ struct SequenceMatcher::Impl {
     return KeyframeIndex{std::min(k.value, static_cast<int>(std::floor(limit + 1e-9)))};
   }
 
+  // The last keyframe from `along` up to k before the first at which the taught heading has turned
+  // more than max_turn_rad from its heading at `along`; k where the path between turns less.
+  int before_turn(int k, double along, double max_turn_rad) const {
+    const auto& kf = route->keyframes;
+    const int a = std::clamp(static_cast<int>(std::lround(along)), 0, size() - 1);
+    const auto& from = kf[static_cast<std::size_t>(a)].heading_rad;
+    if (!from) return k;
+    for (int j = a + 1; j <= k; ++j)
+      if (const auto& h = kf[static_cast<std::size_t>(j)].heading_rad;
+          h && std::abs(heading_turn(*h, *from)) > max_turn_rad)
+        return j - 1;
+    return k;
+  }
+
+  KeyframeIndex held_before_turn(KeyframeIndex k, double max_turn_deg) const {
+    if (max_turn_deg <= 0) return k;
+    const auto along = odometry_center();
+    return along ? KeyframeIndex{before_turn(k.value, *along, deg_to_rad(max_turn_deg))} : k;
+  }
+
   // Whether fix k lies farther ahead of where the path flown put the drone (`along`) than the gate
-  // allows: look-alike views ahead would drag the prior after them. Believed after a window of them.
+  // allows, or past a turn of the taught path from there: look-alike views ahead (or the turn's
+  // views, seen yawing) would drag the prior after them. Believed after a window of them.
   bool runs_ahead_of_path(int k, std::optional<double> along) {
-    if (config.prior_odometry_gate_m <= 0 || !along || !odometry_on()) return false;
-    const double ahead = teach_path[static_cast<std::size_t>(k)] - path_at(*along);
-    if (ahead <= config.prior_odometry_gate_m || ++gated > config.window) {
+    if (!along || !odometry_on()) return false;
+    const bool far = config.prior_odometry_gate_m > 0 &&
+                     teach_path[static_cast<std::size_t>(k)] - path_at(*along) > config.prior_odometry_gate_m;
+    const bool turned =
+        config.prior_turn_gate_deg > 0 && before_turn(k, *along, deg_to_rad(config.prior_turn_gate_deg)) < k;
+    if (!(far || turned) || ++gated > config.window) {
       gated = 0;
       return false;
     }
@@ -322,6 +346,9 @@ PriorBand SequenceMatcher::prior() const { return impl_->prior(); }
 std::optional<double> SequenceMatcher::along_track() const { return impl_->odometry_center(); }
 KeyframeIndex SequenceMatcher::held_to_path(KeyframeIndex k, double max_ahead_m) const {
   return impl_->held_to_path(k, max_ahead_m);
+}
+KeyframeIndex SequenceMatcher::held_before_turn(KeyframeIndex k, double max_turn_deg) const {
+  return impl_->held_before_turn(k, max_turn_deg);
 }
 HeatmapWindow SequenceMatcher::heatmap(int max_rows) const { return impl_->heatmap(max_rows); }
 const Route& SequenceMatcher::route() const { return *impl_->route; }
