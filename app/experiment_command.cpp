@@ -20,6 +20,7 @@
 #include "experiment/sequence.hpp"
 #include "experiment/worlds.hpp"
 #include "options.hpp"
+#include "semvtr/detector/mission_filter.hpp"
 
 namespace semvtr::app {
 namespace {
@@ -72,17 +73,6 @@ constexpr const char* kTimingHelp =
     "                      frames rendered in the world, single-threaded)\n"
     "  --detector-rate-hz R  frames/s it sustains, at most 1000 / L (default: 1000 / L)\n";
 
-Config config_from(const std::string& profile, const std::string& file) {
-  if (file.empty()) return Config::named(profile);
-  nlohmann::json j = read_json_file(file);
-  if (!j.contains("profile")) j["profile"] = profile;
-  try {
-    return config_from_json(j);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(file + ": " + e.what());
-  }
-}
-
 int to_int(const std::string& flag, const std::string& v) {
   try {
     std::size_t used = 0;
@@ -118,6 +108,24 @@ struct Parsed {
   double latency_ms = 0, rate_hz = 0;
   std::optional<double> camera_latency_ms;
 };
+
+// The profile with --config on top; with --model the filter keeps what the detector calls a
+// landmark unless the file sets filter.min_confidence.
+Config config_from(const Parsed& p) {
+  Config c = Config::named(p.profile);
+  nlohmann::json file;
+  if (!p.config_file.empty()) {
+    file = read_json_file(p.config_file);
+    nlohmann::json j = file;
+    if (!j.contains("profile")) j["profile"] = p.profile;
+    try {
+      c = config_from_json(j);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(p.config_file + ": " + e.what());
+    }
+  }
+  return p.model ? with_landmark_floor(c, p.detector, file) : c;
+}
 
 // The world named by `name`, with the camera latency the command line asks for.
 World world_for(const Parsed& p, const std::string& name) {
@@ -246,7 +254,7 @@ int run_worlds_experiment(const Parsed& p) {
   o.trials = p.trials < 0 ? 10 : p.trials;
   o.seed = p.seed;
   o.jobs = p.jobs;
-  o.config = config_from(p.profile, p.config_file);
+  o.config = config_from(p);
   o.config_args =
       p.config_file.empty() ? (p.profile == "default" ? "" : " --profile " + p.profile) : " --config " + p.config_file;
   o.out_dir = p.out;
@@ -278,7 +286,7 @@ int run_sequence_experiment(const Parsed& p) {
   experiment::SequenceOptions o;
   o.world = world_for(p, p.teach);
   if (!p.repeat.empty()) o.repeat_world = world_for(p, p.repeat);
-  o.config = config_from(p.profile, p.config_file);
+  o.config = config_from(p);
   o.drift = p.drift;
   o.drift.days = p.days;
   o.trials = p.trials < 0 ? 10 : p.trials;
@@ -310,7 +318,7 @@ int run_one_experiment(const Parsed& p) {
   o.jobs = p.jobs;
   o.teach_world = world_for(p, p.teach);
   o.repeat_world = p.repeat.empty() ? o.teach_world : world_for(p, p.repeat);
-  o.config = config_from(p.profile, p.config_file);
+  o.config = config_from(p);
   o.out_dir = p.out;
   o.record_dir = p.record;
   o.detector = real_detector(p);

@@ -110,6 +110,8 @@ bool parse_detector_option(const Args& args, std::size_t& i, DetectorConfig& con
     parse_size(option_value(args, i), config);
   else if (a == "--threshold")
     config.confidence_threshold = float(number_value(args, i));
+  else if (a == "--landmark-confidence")
+    config.landmark_confidence = float(number_value(args, i));
   else if (a == "--tile")
     config.tile_px = int_value(args, i);
   else if (a == "--tiles")

@@ -17,6 +17,7 @@
 #include "semvtr/core/route_audit.hpp"
 #include "semvtr/core/sequence_matcher.hpp"
 #include "semvtr/core/similarity.hpp"
+#include "semvtr/detector/mission_filter.hpp"
 #include "semvtr/storage/data_dir_lock.hpp"
 #include "semvtr/storage/route_store.hpp"
 
@@ -89,12 +90,15 @@ RouteArgs parse_route_args(const Args& args) {
   return r;
 }
 
+// The profile with --config on top, keeping what the detector calls a landmark unless the file
+// sets filter.min_confidence.
 Config load_config(const RouteArgs& r) {
   const Config base = Config::named(r.profile);
-  if (r.config_file.empty()) return base;
+  if (r.config_file.empty()) return with_landmark_floor(base, r.detector, nullptr);
   std::ifstream in(r.config_file);
   if (!in) throw std::invalid_argument("cannot read configuration '" + r.config_file + "'");
-  return apply_config_patch(base, nlohmann::json::parse(in));
+  const nlohmann::json patch = nlohmann::json::parse(in);
+  return with_landmark_floor(apply_config_patch(base, patch), r.detector, patch);
 }
 
 // Each K-th frame of the source with its filtered scene.

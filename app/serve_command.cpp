@@ -15,6 +15,7 @@
 #include "options.hpp"
 #include "semvtr/core/config.hpp"
 #include "semvtr/detector/async_detector.hpp"
+#include "semvtr/detector/mission_filter.hpp"
 #include "semvtr/drone/bebop/bebop_link.hpp"
 #include "semvtr/drone/simulated_drone.hpp"
 #include "semvtr/server/server.hpp"
@@ -94,9 +95,9 @@ bebop::BebopConfig bebop_config_file(const std::string& file) {
 }
 
 // --config: the mission's sections on top of the profile, and the link's "bebop" section, each
-// with its strict reader (an unknown key or a wrong type names the key).
-void apply_config_file(ServeArgs& out) {
-  read_json_file("--config", out.config_file, [&](nlohmann::json j) {
+// with its strict reader (an unknown key or a wrong type names the key). Returns the mission's part.
+nlohmann::json apply_config_file(ServeArgs& out) {
+  return read_json_file("--config", out.config_file, [&](nlohmann::json j) {
     if (j.is_object() && j.contains("bebop")) {
       if (out.drone != "bebop") throw std::invalid_argument("the \"bebop\" section is for --drone bebop");
       if (out.bebop_config_given)
@@ -105,7 +106,7 @@ void apply_config_file(ServeArgs& out) {
       j.erase("bebop");
     }
     out.server.pipeline.mission = apply_config_patch(out.server.pipeline.mission, j);
-    return 0;
+    return j;
   });
 }
 
@@ -160,10 +161,13 @@ ServeArgs parse_serve_args(const Args& args) {
   if (out.drone == "sim" && !out.detector_option.empty() && !out.model_given)
     throw std::invalid_argument(out.detector_option + " is for a real detector: with --drone sim give --model too");
   out.server.pipeline.mission = Config::named(out.profile);
-  if (!out.config_file.empty()) apply_config_file(out);
+  const nlohmann::json mission_file = out.config_file.empty() ? nlohmann::json() : apply_config_file(out);
   if (out.bebop_address) out.bebop.address = *out.bebop_address;  // the flag wins over a file
   // The files are found before anything connects, and every error names where it looked.
-  if (out.drone == "bebop" || out.model_given) out.detector = checked_detector_config(out.detector);
+  if (out.drone == "bebop" || out.model_given) {
+    out.detector = checked_detector_config(out.detector);
+    out.server.pipeline.mission = with_landmark_floor(out.server.pipeline.mission, out.detector, mission_file);
+  }
   if (out.server.web_dir.empty())
     out.server.web_dir = server::default_web_dir();
   else if (!fs::exists(out.server.web_dir / "index.html"))  // used as given: the API still serves

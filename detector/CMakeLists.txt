@@ -1,6 +1,7 @@
 # Object detectors through OpenCV DNN. Only opencv_detector.cpp includes the DNN header.
 add_library(semvtr_detector
   src/detector_config.cpp
+  src/mission_filter.cpp
   src/labels.cpp
   src/decode.cpp
   src/tile.cpp

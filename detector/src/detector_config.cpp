@@ -34,6 +34,7 @@ template <class Config, class Fn> void visit(Config& c, Fn&& f) {
   f("input_width", c.input_width, kPixels);
   f("input_height", c.input_height, kPixels);
   f("confidence_threshold", c.confidence_threshold, Range::within(0, 1));
+  f("landmark_confidence", c.landmark_confidence, Range::within(0, 1).because("0: confidence_threshold"));
   f("nms_iou", c.nms_iou, Range::above(0, 1));
   f("max_detections", c.max_detections, Range::at_least(1));
   f("ignore_classes", c.ignore_classes);
@@ -79,8 +80,13 @@ DetectorConfig detector_defaults(DetectorKind kind) {
     c.labels_path.clear();
     c.input_width = c.input_height = 416;
     c.confidence_threshold = 0.3f;
+    c.landmark_confidence = 0;  // its scores run lower: what passes its threshold is a landmark
   }
   return c;
+}
+
+float landmark_floor(const DetectorConfig& config) {
+  return config.landmark_confidence > 0 ? config.landmark_confidence : config.confidence_threshold;
 }
 
 nlohmann::json to_json(const DetectorConfig& config) {

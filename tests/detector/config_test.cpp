@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "semvtr/detector/detector.hpp"
+#include "semvtr/detector/mission_filter.hpp"
 
 using namespace semvtr;
 using nlohmann::json;
@@ -49,6 +50,52 @@ TEST_CASE("kind nanodet_onnx brings NanoDet's defaults, and given keys still win
   CHECK(small.input_width == 320);
   CHECK(small.model_path == "models/nanodet.onnx");
   CHECK(detector_config_from_json(to_json(small)).input_height == 320);
+}
+
+TEST_CASE("the SSD's landmarks start at the paper's 0.55 whatever its threshold") {
+  DetectorConfig ssd = detector_defaults(DetectorKind::ssd_onnx);
+  CHECK(ssd.confidence_threshold == 0.4f);
+  CHECK(landmark_floor(ssd) == 0.55f);
+  ssd.confidence_threshold = 0.3f;
+  CHECK(landmark_floor(ssd) == 0.55f);
+}
+
+TEST_CASE("NanoDet's landmarks start at its own threshold and follow a threshold the user gives") {
+  DetectorConfig nanodet = detector_defaults(DetectorKind::nanodet_onnx);
+  CHECK(landmark_floor(nanodet) == 0.3f);
+  nanodet.confidence_threshold = 0.25f;
+  CHECK(landmark_floor(nanodet) == 0.25f);
+  nanodet.landmark_confidence = 0.45f;
+  CHECK(landmark_floor(nanodet) == 0.45f);
+}
+
+TEST_CASE("landmark_confidence survives a JSON round trip and a bad value names its key") {
+  const DetectorConfig nanodet = detector_config_from_json(json{{"kind", "nanodet_onnx"}});
+  CHECK(nanodet.landmark_confidence == 0);
+  DetectorConfig c;
+  c.landmark_confidence = 0.35f;
+  CHECK(detector_config_from_json(to_json(c)).landmark_confidence == 0.35f);
+  CHECK_THROWS_WITH(detector_config_from_json(json{{"landmark_confidence", 1.5}}),
+                    Catch::Contains("detector.landmark_confidence"));
+}
+
+TEST_CASE("the mission's filter keeps what the detector calls a landmark") {
+  const Config mission;
+  CHECK(mission.filter.min_confidence == 0.55f);
+  const DetectorConfig nanodet = detector_defaults(DetectorKind::nanodet_onnx);
+  CHECK(with_landmark_floor(mission, nanodet, nullptr).filter.min_confidence == 0.3f);
+  CHECK(with_landmark_floor(mission, detector_defaults(DetectorKind::ssd_onnx), nullptr).filter.min_confidence ==
+        0.55f);
+  // A configuration that sets other filter keys leaves the floor to the detector.
+  const json other = {{"filter", {{"ignore_classes", json::array()}}}};
+  CHECK(with_landmark_floor(apply_config_patch(mission, other), nanodet, other).filter.min_confidence == 0.3f);
+}
+
+TEST_CASE("a configuration that sets filter.min_confidence wins over the detector's floor") {
+  const json given = {{"filter", {{"min_confidence", 0.5}}}};
+  const Config mission = apply_config_patch(Config{}, given);
+  CHECK(with_landmark_floor(mission, detector_defaults(DetectorKind::nanodet_onnx), given).filter.min_confidence ==
+        0.5f);
 }
 
 TEST_CASE("NanoDet's input must be a multiple of its largest stride") {

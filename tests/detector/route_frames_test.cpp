@@ -15,6 +15,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "semvtr/storage/data_dir_lock.hpp"
+#include "semvtr/storage/route_store.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -24,10 +25,13 @@ namespace {
 const std::string kModels = SEMVTR_SOURCE_DIR "/models/";
 constexpr int kFrames = 30, kStep = 8;  // 30 crops 8 px apart
 
-// Runs the semvtr binary; returns its standard output as lines and sets `status`.
-std::vector<std::string> run_semvtr(const std::string& args, int& status) {
-  const std::string cmd = std::string(SEMVTR_BINARY) + " " + args + " --model " + kModels +
-                          "ssd_mobilenet_v2_coco.onnx --labels " + kModels + "coco_labels.txt";
+const std::string kSsdArgs =
+    " --model " + kModels + "ssd_mobilenet_v2_coco.onnx --labels " + kModels + "coco_labels.txt";
+
+// Runs the semvtr binary with the detector `model` (its options); returns its standard output
+// as lines and sets `status`.
+std::vector<std::string> run_semvtr(const std::string& args, int& status, const std::string& model = kSsdArgs) {
+  const std::string cmd = std::string(SEMVTR_BINARY) + " " + args + model;
   FILE* pipe = popen(cmd.c_str(), "r");
   REQUIRE(pipe != nullptr);
   std::vector<std::string> lines;
@@ -147,4 +151,24 @@ TEST_CASE("route teach-frames is refused while another process holds DATA, and l
   const auto lines = run_semvtr("route localize --route porch-pan" + frames, status);
   CHECK(status == 0);
   CHECK(lines.size() == std::size_t(kFrames / 10));
+}
+
+TEST_CASE("a route taught through NanoDet keeps its landmarks from NanoDet's own threshold") {
+  const std::string nanodet = kModels + "nanodet.onnx";
+  if (!fs::exists(nanodet) || !fs::exists(kModels + "ssd_mobilenet_v2_coco.onnx")) {
+    WARN("skipped: a model is absent; run `bash scripts/setup-models.sh`");
+    return;
+  }
+  PanFixture pan("landmarks");
+  const std::string frames =
+      " --every 10 --frames " + (pan.dir / "frames").string() + " --data " + (pan.dir / "data").string();
+  int status = -1;
+  run_semvtr("route teach-frames --name nano" + frames, status, " --model nanodet --model " + nanodet);
+  REQUIRE(status == 0);
+  run_semvtr("route teach-frames --name ssd" + frames, status);
+  REQUIRE(status == 0);
+  const semvtr::RouteStore store(pan.dir / "data");
+  // The filter floor recorded with each route: NanoDet's threshold 0.3, the SSD's 0.55.
+  CHECK(store.load("nano").manifest.config["filter"]["min_confidence"].get<double>() == Approx(0.3).margin(1e-6));
+  CHECK(store.load("ssd").manifest.config["filter"]["min_confidence"].get<double>() == Approx(0.55).margin(1e-6));
 }

@@ -55,7 +55,11 @@ struct DetectorConfig {
   std::string labels_path = "models/coco_labels.txt";
   int input_width = 300;  // network input, pixels (the SSD graph: 300)
   int input_height = 300;
-  float confidence_threshold = 0.4f;        // 0..1, weaker detections are dropped
+  float confidence_threshold = 0.4f;  // 0..1, weaker detections are dropped
+  // 0..1, weaker detections are not landmarks: the mission's filter.min_confidence while this
+  // detector runs (landmark_floor()); 0: confidence_threshold. A model's scores have their own
+  // scale: the SSD's 0.55 is the paper's figure, NanoDet's IoU-aware scores run lower.
+  float landmark_confidence = 0.55f;
   float nms_iou = 0.5f;                     // same-class boxes overlapping more are merged
   int max_detections = 100;                 // per frame, strongest first
   std::vector<std::string> ignore_classes;  // COCO names never reported
@@ -110,9 +114,13 @@ class Detector {
 };
 
 // The defaults of a kind: the SSD's are DetectorConfig{}; NanoDet's are models/nanodet.onnx,
-// the built-in COCO labels, 416x416 and a threshold of 0.3 (its scores are IoU-aware, lower
-// than the SSD's); YOLO's are the SSD's with the kind changed (users give the files).
+// the built-in COCO labels, 416x416, a threshold of 0.3 and landmarks from that threshold (its
+// scores are IoU-aware, lower than the SSD's); YOLO's are the SSD's with the kind changed (users
+// give the files).
 DetectorConfig detector_defaults(DetectorKind kind);
+// The confidence from which this detector's detections are landmarks: landmark_confidence, or
+// confidence_threshold where that is 0 (it follows a user's --threshold).
+float landmark_floor(const DetectorConfig& config);
 // "ssd_onnx", "nanodet_onnx" or "yolo_darknet", as in the JSON.
 const char* kind_name(DetectorKind kind);
 
