@@ -132,6 +132,7 @@ template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("lateral_lone_away_from_look_alikes", c.lateral_lone_away_from_look_alikes);
   f("lateral_look_alike_reach_m", c.lateral_look_alikes.reach_m, Range::at_least(0));
   f("lateral_look_alike_reach_keyframes", c.lateral_look_alikes.reach_keyframes, Range::within(0, kMaxKeyframes));
+  f("lateral_from_experience", c.lateral_from_experience);
   f("altitude_hold", c.altitude_hold);
   f("altitude_hold_gain", c.altitude_hold_gain);
   f("altitude_control", c.altitude_control);

@@ -60,9 +60,8 @@ double scene_theta(const Scene& a, const Scene& pairing, const Scene& b, const R
 }
 
 // Keyframe i's scene completed by the objects its neighbours (nearest first, up to `reach` either
-// side) saw and it missed, of those taught facing within max_turn of it.
-Scene completed_scene(const Route& route, int i, int reach, double max_turn_rad) {
-  const auto& kf = route.keyframes;
+// side) saw and it missed, of those taught (or seen, in an experience) facing within max_turn of it.
+Scene completed_scene(const std::vector<Keyframe>& kf, int i, int reach, double max_turn_rad) {
   const Keyframe& base = kf[static_cast<std::size_t>(i)];
   std::vector<const Scene*> others;
   for (int d = 1; d <= reach; ++d)
@@ -91,12 +90,27 @@ FunnelController::FunnelController(std::shared_ptr<const Route> route, Controlle
     virtual_prefix_[i + 1] = virtual_prefix_[i] + t;
     virtual_count_[i + 1] = virtual_count_[i] + (matched > 0 ? 1 : 0);
   }
-  lateral_reference_.reserve(kf.size());
-  for (std::size_t i = 0; i < kf.size(); ++i)
-    lateral_reference_.push_back(completed_scene(*route_, static_cast<int>(i), config_.lateral_reference_keyframes,
-                                                 deg_to_rad(config_.lateral_reference_max_turn_deg)));
+  lateral_reference_ = lateral_references(kf);
   if (config_.lateral_lone_away_from_look_alikes)
     look_alikes_ = look_alike_classes(*route_, config_.lateral_look_alikes);
+  if (!config_.lateral_from_experience) return;
+  for (const Experience& e : route_->experiences) {
+    Route seen;  // the experience as a route of its own, for its look-alikes
+    seen.keyframes = e.keyframes;
+    experience_reference_.push_back(
+        {lateral_references(e.keyframes), config_.lateral_lone_away_from_look_alikes
+                                              ? look_alike_classes(seen, config_.lateral_look_alikes)
+                                              : std::vector<std::vector<int>>{}});
+  }
+}
+
+std::vector<Scene> FunnelController::lateral_references(const std::vector<Keyframe>& keyframes) const {
+  std::vector<Scene> out;
+  out.reserve(keyframes.size());
+  for (std::size_t i = 0; i < keyframes.size(); ++i)
+    out.push_back(completed_scene(keyframes, static_cast<int>(i), config_.lateral_reference_keyframes,
+                                  deg_to_rad(config_.lateral_reference_max_turn_deg)));
+  return out;
 }
 
 bool FunnelController::in_compare_window(const Keyframe& keyframe, std::optional<double> heading_rad,
@@ -130,8 +144,8 @@ double FunnelController::virtual_theta(KeyframeIndex matched) const {
   return (virtual_prefix_[static_cast<std::size_t>(b)] - virtual_prefix_[static_cast<std::size_t>(a)]) / steps;
 }
 
-ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matched,
-                                        const VehicleState& vehicle) const {
+ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matched, const VehicleState& vehicle,
+                                        int experience) const {
   ControlOutput out;
   out.localized = true;
   const int n = static_cast<int>(route_->size());
@@ -172,7 +186,7 @@ ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matc
     out.command.forward = config_.forward_speed * slow;
     out.command.yaw_rate = yaw;
   }
-  out.lateral = lateral_offset(current, matched, vehicle);
+  out.lateral = lateral_offset(current, matched, vehicle, experience, out.lateral_experience);
   if (config_.lateral_control && out.lateral.valid)
     out.command.lateral =
         std::clamp(config_.lateral_gain * out.lateral.right_m, -config_.max_lateral, config_.max_lateral);
@@ -184,15 +198,36 @@ ControlOutput FunnelController::control(const Scene& current, KeyframeIndex matc
   return out;
 }
 
-LateralOffset FunnelController::lateral_offset(const Scene& current, KeyframeIndex matched,
-                                               const VehicleState& vehicle) const {
-  const Keyframe& keyframe = route_->at(matched);
+namespace {
+
+// The offset from one reference scene seen from `keyframe` (its heading and altitude).
+LateralOffset offset_from(const Scene& current, const Scene& reference, const Keyframe& keyframe,
+                          const std::vector<std::vector<int>>& look_alikes, std::size_t i, const VehicleState& vehicle,
+                          const Route& route, const CameraLens& lens, const ControllerConfig& config) {
   if (!vehicle.heading_rad || !keyframe.heading_rad) return {};  // a turn and a displacement look alike
+  return estimate_lateral_offset(current, reference, route.camera, lens, *vehicle.heading_rad - *keyframe.heading_rad,
+                                 config.lateral_offset, view_heights(lens, vehicle.altitude_m, keyframe.altitude_m),
+                                 look_alikes.empty() ? std::span<const int>{} : std::span<const int>{look_alikes[i]});
+}
+
+}  // namespace
+
+LateralOffset FunnelController::lateral_offset(const Scene& current, KeyframeIndex matched, const VehicleState& vehicle,
+                                               int experience, int& source) const {
   const auto i = static_cast<std::size_t>(matched.value);
-  return estimate_lateral_offset(current, lateral_reference_[i], route_->camera, lens_,
-                                 *vehicle.heading_rad - *keyframe.heading_rad, config_.lateral_offset,
-                                 view_heights(lens_, vehicle.altitude_m, keyframe.altitude_m),
-                                 look_alikes_.empty() ? std::span<const int>{} : std::span<const int>{look_alikes_[i]});
+  source = -1;
+  const LateralOffset taught = offset_from(current, lateral_reference_[i], route_->at(matched), look_alikes_, i,
+                                           vehicle, *route_, lens_, config_);
+  if (taught.valid || experience < 0 || static_cast<std::size_t>(experience) >= experience_reference_.size())
+    return taught;
+  const auto e = static_cast<std::size_t>(experience);
+  const ExperienceReference& ref = experience_reference_[e];
+  if (i >= ref.scenes.size()) return taught;  // an experience always has the route's keyframes; a damaged one may not
+  const LateralOffset seen = offset_from(current, ref.scenes[i], route_->experiences[e].keyframes[i], ref.look_alikes,
+                                         i, vehicle, *route_, lens_, config_);
+  if (!seen.valid) return taught;
+  source = experience;
+  return seen;
 }
 
 ControlOutput FunnelController::search() const {

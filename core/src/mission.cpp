@@ -346,9 +346,11 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
   track_search_drift(t_s, vehicle, localized);
   step.localized = localized;
   step.keyframe = keyframe_;
-  step.control = localized ? controller_.control(steady, steered(), vehicle) : search_control(t_s, vehicle);
+  const int followed = step.match ? step.match->experience : -1;
+  step.control = localized ? controller_.control(steady, steered(), vehicle, followed) : search_control(t_s, vehicle);
   last_lateral_ = step.control.lateral;
-  if (localized) compass_.add(step.control.lateral);
+  // An experience's headings are its own flight's compass, not the teach's: nothing to learn the bias from.
+  if (localized && step.control.lateral_experience < 0) compass_.add(step.control.lateral);
   step.command = step.control.command;
   // Near the end with its objects at their taught size: stay there while it confirms.
   if (localized && (at_end_size_ || trend_end_) && config_.mission.end_hold) step.command.forward = 0.0;

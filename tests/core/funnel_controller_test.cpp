@@ -3,6 +3,7 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <optional>
 
 #include "keyframes.hpp"
 #include "pinhole.hpp"
@@ -333,6 +334,93 @@ TEST_CASE("the lateral offset is measured against the keyframe completed by its 
   r.keyframes[0].heading_rad = r.keyframes[2].heading_rad = deg_to_rad(10);
   const auto turned = std::make_shared<const Route>(r);
   CHECK_FALSE(FunnelController(turned, cfg(), {}, cam.lens()).control(now, KeyframeIndex{1}, vehicle).lateral.valid);
+}
+
+namespace {
+
+// Ten keyframes 2 m short of two chairs 0.8 m apart (facing 0), and one experience of them that
+// saw the right chair alone from the taught path (the left one gone), facing `seen_heading`.
+std::shared_ptr<const Route> chairs_and_experience(const test::Pinhole& cam, std::optional<double> seen_heading) {
+  const auto at = [&](double x) { return Detection{56, "chair", cam.project(x, 2.0, 56), 0.9f}; };
+  Route r;
+  r.camera = cam.size();
+  Experience e;
+  for (int i = 0; i < 10; ++i) {
+    r.keyframes.push_back(test::keyframe(Scene{{at(-0.4), at(0.4)}}, i * 0.2, 0.0));
+    e.keyframes.push_back(test::keyframe(Scene{{at(0.4)}}, 100 + i * 0.2, seen_heading));
+  }
+  r.experiences.push_back(e);
+  return std::make_shared<const Route>(r);
+}
+
+// The answer at keyframe 5 facing as taught, the chair seen at (0.7, 2.0): 0.3 m left of the path.
+ControlOutput one_chair_now(const test::Pinhole& cam, std::shared_ptr<const Route> route, const ControllerConfig& c,
+                            int experience) {
+  const Scene now{{Detection{56, "chair", cam.project(0.7, 2.0, 56), 0.9f}}};
+  VehicleState vehicle;
+  vehicle.heading_rad = 0.0;
+  return FunnelController(std::move(route), c, {}, cam.lens()).control(now, KeyframeIndex{5}, vehicle, experience);
+}
+
+ControllerConfig from_experience() {
+  ControllerConfig c = cfg();
+  c.lateral_from_experience = true;  // the default, said here since these tests are about it
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("one chair where the teach saw two strafes by the experience that saw it alone", "[funnel]") {
+  // Taken for the left chair the view says 1.1 m left, for the right one 0.3 m: no answer from
+  // the teach. The experience saw one chair at 0.4: 0.4 - 0.7 = 0.3 m left of where it was.
+  const test::Pinhole cam;
+  const ControlOutput out = one_chair_now(cam, chairs_and_experience(cam, 0.0), from_experience(), 0);
+  REQUIRE(out.lateral.valid);
+  CHECK(out.lateral.right_m == Approx(-0.3).margin(1e-3));
+  CHECK(out.lateral_experience == 0);
+  CHECK(out.command.lateral == Approx(-0.3).margin(1e-3));  // left positive: right
+}
+
+TEST_CASE("without the key, or with the teach matched, one chair where the teach saw two does not strafe", "[funnel]") {
+  const test::Pinhole cam;
+  const auto route = chairs_and_experience(cam, 0.0);
+  ControllerConfig teach_only = cfg();
+  teach_only.lateral_from_experience = false;
+  const ControlOutput off = one_chair_now(cam, route, teach_only, 0);
+  CHECK_FALSE(off.lateral.valid);
+  CHECK(off.lateral_experience == -1);
+  CHECK(off.command.lateral == 0.0);
+  CHECK_FALSE(one_chair_now(cam, route, from_experience(), -1).lateral.valid);
+  CHECK_FALSE(one_chair_now(cam, route, from_experience(), 1).lateral.valid);  // no such experience
+}
+
+TEST_CASE("an experience keyframe seen with no heading gives no lateral offset", "[funnel]") {
+  const test::Pinhole cam;
+  CHECK_FALSE(one_chair_now(cam, chairs_and_experience(cam, std::nullopt), from_experience(), 0).lateral.valid);
+}
+
+TEST_CASE("the experience's offset is read against the heading it was seen with", "[funnel]") {
+  // The experience faced 0.1 rad left of the teach from the taught path: the chair at world
+  // (0.4, 2.0) sat at x = cos(0.1) 0.4 + sin(0.1) 2.0 in its camera. Now facing as taught, 0.3 m
+  // left of the path: -0.3 cos(0.1) m to the right in the experience camera's frame (read as if
+  // facing alike, -0.1 m).
+  const test::Pinhole cam;
+  const double b = 0.1;
+  const double seen_x = std::cos(b) * 0.4 + std::sin(b) * 2.0, seen_z = -std::sin(b) * 0.4 + std::cos(b) * 2.0;
+  auto r = *chairs_and_experience(cam, b);
+  for (Keyframe& k : r.experiences[0].keyframes)
+    k.scene = Scene{{Detection{56, "chair", cam.project(seen_x, seen_z, 56), 0.9f}}};
+  const ControlOutput out = one_chair_now(cam, std::make_shared<const Route>(r), from_experience(), 0);
+  REQUIRE(out.lateral.valid);
+  CHECK(out.lateral.right_m == Approx(-0.3 * std::cos(b)).margin(1e-4));
+}
+
+TEST_CASE("one chair does not strafe by an experience that saw two chairs near there", "[funnel]") {
+  // The experience's keyframe 0, within the look-alikes' reach (20 keyframes) of 5, saw both chairs.
+  const test::Pinhole cam;
+  auto r = *chairs_and_experience(cam, 0.0);
+  r.experiences[0].keyframes[0].scene.objects.push_back(Detection{56, "chair", cam.project(-0.4, 2.0, 56), 0.9f});
+  CHECK_FALSE(one_chair_now(cam, std::make_shared<const Route>(r), from_experience(), 0).lateral.valid);
 }
 
 TEST_CASE("a heading gate lets through headings within its limit, either way round", "[heading]") {

@@ -151,6 +151,11 @@ struct ControllerConfig {
   // keyframe (look_alikes.hpp; false: wherever it is alone in both views)
   bool lateral_lone_away_from_look_alikes = true;
   LookAlikeConfig lateral_look_alikes;  // what "near" is
+  // ours: where the taught keyframe gives no lateral estimate, the experience the matcher followed
+  // gives it from its observation there (what the place looks like now: one chair left of two),
+  // completed and screened for look-alikes by that experience's own keyframes (false: the teach
+  // alone; routes without experiences are unaffected)
+  bool lateral_from_experience = true;
   // ours: fly at the matched keyframe's taught altitude (precedes altitude_control)
   bool altitude_hold = true;
   double altitude_hold_gain = 1.0;  // vertical command per metre of altitude error

@@ -6,8 +6,8 @@
 // is what the place looked like on that repeat, keyframe by keyframe; aligned to the teach, each
 // observation first moves to the taught keyframe near its match that it resembles best. The sequence matcher then
 // scores each keyframe by its best scene of the teach and the route's experiences
-// (Route::experiences; MatchResult::experience says whose). The funnel lane still reads the
-// taught keyframes only.
+// (Route::experiences; MatchResult::experience says whose). The funnel lane reads the taught
+// keyframes, the lateral estimate the followed experience's where they give none.
 
 #include <cstddef>
 #include <cstdint>

@@ -33,12 +33,13 @@ struct ObjectContribution {
 
 struct ControlOutput {
   VelocityCommand command;
-  double theta_funnel = 0;    // funnel term over the compare window
-  double theta_virtual = 0;   // virtual funnel term over the look-ahead window
-  double theta_total = 0;     // a * funnel + (1 - a) * virtual
-  double vertical_error = 0;  // mean normalised vertical offset of matched objects
-  LateralOffset lateral;      // the camera's sideways offset from the matched keyframe's
-  int funnel_keyframes = 0;   // keyframes in the compare window that had a match
+  double theta_funnel = 0;      // funnel term over the compare window
+  double theta_virtual = 0;     // virtual funnel term over the look-ahead window
+  double theta_total = 0;       // a * funnel + (1 - a) * virtual
+  double vertical_error = 0;    // mean normalised vertical offset of matched objects
+  LateralOffset lateral;        // the camera's sideways offset from the matched keyframe's
+  int lateral_experience = -1;  // whose scene gave `lateral`: one of the route's experiences, -1 the teach
+  int funnel_keyframes = 0;     // keyframes in the compare window that had a match
   bool localized = false;
   std::vector<ObjectContribution> explanation;  // for the matched keyframe
 };
@@ -58,8 +59,11 @@ class FunnelController {
 
   // The command for the current (filtered) scene, localized at keyframe `matched`. With the
   // vehicle's heading (and the keyframe's), the lateral offset needs no depth spread; with its
-  // altitude (and the keyframe's), the taught altitude is held.
-  ControlOutput control(const Scene& current, KeyframeIndex matched, const VehicleState& vehicle = {}) const;
+  // altitude (and the keyframe's), the taught altitude is held. experience: the route's
+  // experience the matcher followed there (MatchResult::experience; -1 the teach), which gives
+  // the lateral offset where the teach gives none (ControllerConfig::lateral_from_experience).
+  ControlOutput control(const Scene& current, KeyframeIndex matched, const VehicleState& vehicle = {},
+                        int experience = -1) const;
   // Not localized: rotate on the spot, never fly forward blind.
   ControlOutput search() const;
 
@@ -77,7 +81,11 @@ class FunnelController {
   // Whether `keyframe` was taught facing within the compare window's heading limits of the camera
   // and of the matched keyframe.
   bool in_compare_window(const Keyframe& keyframe, std::optional<double> heading_rad, const Keyframe& matched) const;
-  LateralOffset lateral_offset(const Scene& current, KeyframeIndex matched, const VehicleState& vehicle) const;
+  // Each keyframe completed by its neighbours: the lateral offset's reference.
+  std::vector<Scene> lateral_references(const std::vector<Keyframe>& keyframes) const;
+  // The offset from the teach's reference, else from the experience's (its index in `source`).
+  LateralOffset lateral_offset(const Scene& current, KeyframeIndex matched, const VehicleState& vehicle, int experience,
+                               int& source) const;
 
   std::shared_ptr<const Route> route_;
   ControllerConfig config_;
@@ -87,6 +95,12 @@ class FunnelController {
   std::vector<int> virtual_count_;             // prefix counts of steps that had matches
   std::vector<Scene> lateral_reference_;       // per keyframe: it completed by its neighbours
   std::vector<std::vector<int>> look_alikes_;  // per keyframe: classes seen twice near it (empty: off)
+  // The same two per experience, from its own keyframes (empty unless lateral_from_experience).
+  struct ExperienceReference {
+    std::vector<Scene> scenes;
+    std::vector<std::vector<int>> look_alikes;
+  };
+  std::vector<ExperienceReference> experience_reference_;
 };
 
 }  // namespace semvtr
