@@ -94,14 +94,11 @@ FunnelController::FunnelController(std::shared_ptr<const Route> route, Controlle
   if (config_.lateral_lone_away_from_look_alikes)
     look_alikes_ = look_alike_classes(*route_, config_.lateral_look_alikes);
   if (!config_.lateral_from_experience) return;
-  for (const Experience& e : route_->experiences) {
-    Route seen;  // the experience as a route of its own, for its look-alikes
-    seen.keyframes = e.keyframes;
+  for (const Experience& e : route_->experiences)
     experience_reference_.push_back(
         {lateral_references(e.keyframes), config_.lateral_lone_away_from_look_alikes
-                                              ? look_alike_classes(seen, config_.lateral_look_alikes)
+                                              ? look_alike_classes(e.keyframes, config_.lateral_look_alikes)
                                               : std::vector<std::vector<int>>{}});
-  }
 }
 
 std::vector<Scene> FunnelController::lateral_references(const std::vector<Keyframe>& keyframes) const {

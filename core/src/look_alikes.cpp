@@ -18,9 +18,9 @@ std::vector<int> repeated_classes(const Scene& scene) {
   return out;
 }
 
-bool near(const Route& route, std::size_t a, std::size_t b, const LookAlikeConfig& config) {
-  const auto& ka = route.keyframes[a].odometer_m;
-  const auto& kb = route.keyframes[b].odometer_m;
+bool near(const std::vector<Keyframe>& keyframes, std::size_t a, std::size_t b, const LookAlikeConfig& config) {
+  const auto& ka = keyframes[a].odometer_m;
+  const auto& kb = keyframes[b].odometer_m;
   if (ka && kb) return std::abs(*ka - *kb) <= config.reach_m;
   return std::abs(static_cast<long>(a) - static_cast<long>(b)) <= config.reach_keyframes;
 }
@@ -28,16 +28,21 @@ bool near(const Route& route, std::size_t a, std::size_t b, const LookAlikeConfi
 }  // namespace
 
 std::vector<std::vector<int>> look_alike_classes(const Route& route, const LookAlikeConfig& config) {
-  const std::size_t n = route.keyframes.size();
+  return look_alike_classes(route.keyframes, config);
+}
+
+std::vector<std::vector<int>> look_alike_classes(const std::vector<Keyframe>& keyframes,
+                                                 const LookAlikeConfig& config) {
+  const std::size_t n = keyframes.size();
   std::vector<std::vector<int>> repeated(n), out(n);
-  for (std::size_t i = 0; i < n; ++i) repeated[i] = repeated_classes(route.keyframes[i].scene);
+  for (std::size_t i = 0; i < n; ++i) repeated[i] = repeated_classes(keyframes[i].scene);
   // Outwards from each keyframe until one is not near: path length and index only grow along it.
   const auto add = [](std::vector<int>& to, const std::vector<int>& from) {
     to.insert(to.end(), from.begin(), from.end());
   };
   for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i; j < n && near(route, i, j, config); ++j) add(out[i], repeated[j]);
-    for (std::size_t j = i; j > 0 && near(route, i, j - 1, config); --j) add(out[i], repeated[j - 1]);
+    for (std::size_t j = i; j < n && near(keyframes, i, j, config); ++j) add(out[i], repeated[j]);
+    for (std::size_t j = i; j > 0 && near(keyframes, i, j - 1, config); --j) add(out[i], repeated[j - 1]);
     std::sort(out[i].begin(), out[i].end());
     out[i].erase(std::unique(out[i].begin(), out[i].end()), out[i].end());
   }

@@ -231,16 +231,27 @@ TEST_CASE("with both headings the drone turns towards the heading taught ahead",
   CHECK(fc.control(Scene{{obj(500)}}, KeyframeIndex{0}).theta_total == 0.0);
 }
 
-TEST_CASE("past a corner, keyframes taught facing away do not steer the funnel", "[funnel]") {
-  // Ten keyframes facing east show a chair at u = 350; the twenty after the corner face 60 deg
-  // to the right and show another chair at u = 200, which the one seen now (u = 300) pairs with.
+namespace {
+
+// Ten keyframes facing east with a chair at u = east_u, then twenty turned 60 deg right with it
+// at u = turned_u (a 1000 x 500 image).
+Route corner_route(float east_u, float turned_u) {
   Route r;
   r.camera = {1000, 500};
   for (int i = 0; i < 30; ++i) {
     const bool turned = i >= 10;
     r.keyframes.push_back(
-        test::keyframe(Scene{{obj(turned ? 200.0f : 350.0f)}}, i * 0.2, turned ? -std::numbers::pi / 3 : 0.0));
+        test::keyframe(Scene{{obj(turned ? turned_u : east_u)}}, i * 0.2, turned ? -std::numbers::pi / 3 : 0.0));
   }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("past a corner, keyframes taught facing away do not steer the funnel", "[funnel]") {
+  // Ten keyframes facing east show a chair at u = 350; the twenty after the corner face 60 deg
+  // to the right and show another chair at u = 200, which the one seen now (u = 300) pairs with.
+  const Route r = corner_route(350.0f, 200.0f);
   FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{}, CameraLens{});
   const Scene now{{obj(300)}};
   const double before_corner = fc.image_theta(now, KeyframeIndex{0});
@@ -257,13 +268,7 @@ TEST_CASE("a drone yawed early towards a corner leaves the corner's keyframes ou
   // the right and show it at u = 300, where it is seen now. The drone has yawed 25 deg right
   // ahead of the matched keyframe: all thirty face within 45 deg of it, the corner's twenty not
   // within 45 deg of the matched keyframe (pairs as seen, to count only the window).
-  Route r;
-  r.camera = {1000, 500};
-  for (int i = 0; i < 30; ++i) {
-    const bool turned = i >= 10;
-    r.keyframes.push_back(
-        test::keyframe(Scene{{obj(turned ? 300.0f : 350.0f)}}, i * 0.2, turned ? -std::numbers::pi / 3 : 0.0));
-  }
+  const Route r = corner_route(350.0f, 300.0f);
   ControllerConfig c = cfg();
   c.pair_turned = false;
   c.compare_max_turn_from_match_deg = 45.0;

@@ -22,5 +22,8 @@ struct LookAlikeConfig {
 // Per keyframe of the route, the classes (COCO ids, ascending) of which some keyframe near it
 // holds two or more objects; empty where none does.
 std::vector<std::vector<int>> look_alike_classes(const Route& route, const LookAlikeConfig& config = {});
+// The same over any keyframes in route order (an experience's own, say).
+std::vector<std::vector<int>> look_alike_classes(const std::vector<Keyframe>& keyframes,
+                                                 const LookAlikeConfig& config = {});
 
 }  // namespace semvtr
