@@ -170,7 +170,7 @@ int localize(const RouteArgs& r) {
   // a record being appended reads as a torn tail, a removed route as not found).
   const LoadedRoute loaded = RouteStore(r.data).load(r.route);
   for (const auto& w : loaded.warnings) std::cerr << "semvtr route localize: " << w << "\n";
-  SequenceMatcher matcher(std::make_shared<const Route>(loaded.route), config.matcher, config.similarity);
+  SequenceMatcher matcher(std::make_shared<const Route>(loaded.route), config.matcher, config.similarity, config.lens);
   for_each_scene(r, config, [&](const Frame& f, const Scene& scene) {
     const MatchResult m = matcher.add_observation(scene);
     std::cout << nlohmann::json{{"frame", f.index},

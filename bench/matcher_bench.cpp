@@ -4,11 +4,15 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <random>
 
 #include "detail/line_search.hpp"
+#include "semvtr/core/angles.hpp"
 #include "semvtr/core/route_audit.hpp"
 #include "semvtr/core/sequence_matcher.hpp"
 #include "semvtr/core/similarity.hpp"
@@ -53,15 +57,18 @@ void BM_Global(benchmark::State& state) {
 // Localizes on the first 20 observations (untimed), then times updates as the flight goes on:
 // every update stays local (the corridor is flown at the taught pace); at the flight's end the
 // matcher starts again from the first observation, untimed.
-void time_local_updates(benchmark::State& state, SequenceMatcher& matcher, const std::vector<Scene>& observations) {
+// `heading` gives the camera's heading at observation t (none by default).
+void time_local_updates(benchmark::State& state, SequenceMatcher& matcher, const std::vector<Scene>& observations,
+                        const std::function<std::optional<double>(std::size_t)>& heading = {}) {
   std::size_t t = 0;
+  const auto at = [&](std::size_t i) { return heading ? heading(i) : std::nullopt; };
   const auto localize = [&] {
-    for (t = 0; t < 20; ++t) matcher.add_observation(observations[t]);
+    for (t = 0; t < 20; ++t) matcher.add_observation(observations[t], at(t));
   };
   localize();
   if (!matcher.last() || !matcher.last()->localized) state.SkipWithError("did not localize");
   for (auto _ : state) {
-    const auto r = matcher.add_observation(observations[t % observations.size()]);
+    const auto r = matcher.add_observation(observations[t % observations.size()], at(t % observations.size()));
     if (++t % observations.size() == 0) {
       state.PauseTiming();
       matcher.reset();
@@ -76,6 +83,25 @@ void BM_Local(benchmark::State& state) {
   const Fixture& f = fixture(static_cast<int>(state.range(0)));
   SequenceMatcher matcher(f.route, MatcherConfig{}, SimilarityConfig{});
   time_local_updates(state, matcher, f.observations);
+}
+
+// Local updates with the turned scoring (MatcherConfig::score_turned_min_deg): Args(threshold
+// in degrees, 0 off; the route). Route 0: taught facing 0 throughout, the drone yawed 10 deg (one
+// bucket turned everywhere). Route 1: a corner turning 3 deg a keyframe from keyframe 150 to
+// 90 deg, the drone 8 deg ahead of the taught heading where it is (a bucket per keyframe there).
+void BM_LocalTurned(benchmark::State& state) {
+  const Fixture& f = fixture(290);
+  Route route = *f.route;
+  const bool corner = state.range(1) == 1;
+  const auto taught_deg = [corner](double k) { return corner ? std::clamp(3.0 * (k - 150.0), 0.0, 90.0) : 0.0; };
+  for (std::size_t k = 0; k < route.size(); ++k)
+    route.keyframes[k].heading_rad = deg_to_rad(taught_deg(static_cast<double>(k)));
+  MatcherConfig m;
+  m.score_turned_min_deg = static_cast<double>(state.range(0));
+  SequenceMatcher matcher(std::make_shared<const Route>(std::move(route)), m, SimilarityConfig{});
+  time_local_updates(state, matcher, f.observations, [&](std::size_t t) -> std::optional<double> {
+    return deg_to_rad(taught_deg(290 / 2.0 + 0.9 * static_cast<double>(t)) + (corner ? 8.0 : 10.0));
+  });
 }
 
 // Local updates on a route carrying N experiences (each the teach seen again, boxes jittered):
@@ -179,6 +205,7 @@ void BM_Audit(benchmark::State& state) {
 BENCHMARK(BM_Audit)->Args({290, 50})->Args({3000, 50})->Args({3000, 3})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Global)->Arg(290)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Local)->Arg(290)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LocalTurned)->Args({0, 0})->Args({5, 0})->Args({0, 1})->Args({5, 1})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LocalExperiences)->Args({290, 0})->Args({290, 1})->Args({290, 10})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ExperiencesFollowed)
     ->Args({0, 1, 1})

@@ -102,6 +102,8 @@ template <class Fn> void visit(MatcherConfig& c, Fn&& f) {
   f("prior_odometry", c.prior_odometry);
   f("prior_odometry_gate_m", c.prior_odometry_gate_m, kOffAtZero);
   f("prior_turn_gate_deg", c.prior_turn_gate_deg, Range::within(0, 180).because("0: off"));
+  f("score_turned_min_deg", c.score_turned_min_deg, Range::within(0, 180).because("0: off"));
+  f("score_turned_bucket_deg", c.score_turned_bucket_deg, Range::above(0, 90));
 }
 template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("gain", c.gain);

@@ -99,7 +99,7 @@ Repeater::Repeater(std::shared_ptr<const Route> route, const Config& config)
       blind_(blind_stretches(*route_, config.mission)),
       end_scene_(end_scene(*route_, config)),
       end_needs_lateral_(end_needs_lateral(*route_, config)),
-      matcher_(route_, config.matcher, config.similarity),
+      matcher_(route_, config.matcher, config.similarity, config.lens),
       controller_(route_, config.controller, config.similarity, config.lens),
       flicker_(config.flicker),
       labels_(config.labels),

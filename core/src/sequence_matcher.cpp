@@ -47,14 +47,21 @@ struct SequenceMatcher::Impl {
   detail::ExperienceSelection selection;  // what columns scored now read
   std::vector<float> probe_best;          // scratch: each experience's best cell in the probe
 
-  Impl(std::shared_ptr<const Route> r, MatcherConfig m, SimilarityConfig s)
+  CameraLens lens;
+  // Each keyframe's taught heading as a unit vector (0, 0 when unknown), for the turned scoring.
+  std::vector<std::pair<double, double>> facing;
+  double turned_cos = 1, gate_cos = -2;               // cos of score_turned_min_deg and of the heading gate
+  mutable std::vector<std::pair<int, Scene>> turned;  // scratch: the view turned per bucket
+
+  Impl(std::shared_ptr<const Route> r, MatcherConfig m, SimilarityConfig s, CameraLens l)
       : route(std::move(r)),
         config(m),
         similarity(s),
         index(*route, s, m.cell_floor),
         search(static_cast<int>(route->size()), m),
         merit(route->experiences.size(), 0.0),
-        measured(route->experiences.size(), false) {
+        measured(route->experiences.size(), false),
+        lens(l) {
     for (const Keyframe& k : route->keyframes) {
       if (!k.odometer_m) {
         teach_path.clear();
@@ -62,6 +69,12 @@ struct SequenceMatcher::Impl {
       }
       teach_path.push_back(*k.odometer_m);
     }
+    turned_cos = std::cos(deg_to_rad(config.score_turned_min_deg));
+    if (config.max_heading_difference_deg > 0) gate_cos = std::cos(deg_to_rad(config.max_heading_difference_deg));
+    if (config.score_turned_min_deg > 0)
+      for (const Keyframe& k : route->keyframes)
+        facing.push_back(k.heading_rad ? std::pair{std::cos(*k.heading_rad), std::sin(*k.heading_rad)}
+                                       : std::pair{0.0, 0.0});
   }
 
   int size() const { return static_cast<int>(route->size()); }
@@ -187,7 +200,58 @@ struct SequenceMatcher::Impl {
   }
 
   SparseColumn score(const Observation& obs, int lo, int hi, std::vector<float>* probe_best = nullptr) const {
-    return index.score(obs.scene, lo, hi, obs.heading_rad, config.max_heading_difference_deg, selection, probe_best);
+    return score_scene(obs.scene, obs.heading_rad, lo, hi, selection, probe_best);
+  }
+
+  // The bucket of the turn from `heading` to keyframe k's taught heading (0: scored as seen): the
+  // turn is small, unknown or past the heading gate (which scores the keyframe 0 anyway).
+  int turn_bucket(int k, double c, double s) const {
+    const auto [kc, ks] = facing[static_cast<std::size_t>(k)];
+    const double dot = kc * c + ks * s;  // cos of the turn
+    if ((kc == 0 && ks == 0) || dot >= turned_cos || dot < gate_cos) return 0;
+    const double turn = std::atan2(c * ks - s * kc, dot);  // to the keyframe's heading, ccw positive
+    return static_cast<int>(std::lround(rad_to_deg(turn) / config.score_turned_bucket_deg));
+  }
+
+  // `scene` turned by `bucket` multiples of score_turned_bucket_deg, turned once per call.
+  const Scene& turned_scene(const Scene& scene, int bucket) const {
+    for (const auto& [b, t] : turned)
+      if (b == bucket) return t;
+    const double turn = deg_to_rad(bucket * config.score_turned_bucket_deg);
+    return turned.emplace_back(bucket, turned_view(scene, turn, route->camera, lens)).second;
+  }
+
+  // The cells of `scene` over [lo, hi): each run of keyframes in one turn bucket against the view
+  // turned by it (score_turned_min_deg), the columns joined; one call as seen when no run turns.
+  SparseColumn score_scene(const Scene& scene, std::optional<double> heading, int lo, int hi,
+                           const detail::ExperienceSelection& chosen, std::vector<float>* probe_best) const {
+    const auto as_seen = [&](const Scene& view, int a, int b, std::vector<float>* best) {
+      return index.score(view, a, b, heading, config.max_heading_difference_deg, chosen, best);
+    };
+    lo = std::max(lo, 0), hi = std::min(hi, size());
+    if (facing.empty() || !heading || lo >= hi) return as_seen(scene, lo, hi, probe_best);
+    const double c = std::cos(*heading), s = std::sin(*heading);
+    std::vector<std::pair<int, int>> runs;  // (first keyframe, bucket)
+    for (int k = lo; k < hi; ++k)
+      if (const int b = turn_bucket(k, c, s); runs.empty() || runs.back().second != b) runs.emplace_back(k, b);
+    if (runs.size() == 1 && runs[0].second == 0) return as_seen(scene, lo, hi, probe_best);
+    turned.clear();
+    SparseColumn out;
+    out.lo = lo, out.hi = hi;
+    std::vector<float> best;
+    for (std::size_t r = 0; r < runs.size(); ++r) {
+      const auto [a, b] = runs[r];
+      const int end = r + 1 < runs.size() ? runs[r + 1].first : hi;
+      const SparseColumn part = as_seen(b == 0 ? scene : turned_scene(scene, b), a, end, probe_best ? &best : nullptr);
+      out.index.insert(out.index.end(), part.index.begin(), part.index.end());
+      out.score.insert(out.score.end(), part.score.begin(), part.score.end());
+      out.source.insert(out.source.end(), part.source.begin(), part.source.end());
+      if (!probe_best) continue;
+      if (r == 0) *probe_best = best;
+      for (std::size_t e = 0; e < best.size() && e < probe_best->size(); ++e)
+        (*probe_best)[e] = std::max((*probe_best)[e], best[e]);
+    }
+    return out;
   }
 
   // Localized on a route with more experiences than are followed: the best merits (the newer on
@@ -233,8 +297,7 @@ struct SequenceMatcher::Impl {
     detail::ExperienceSelection s;
     s.probe_lo = k - config.experience_probe_radius, s.probe_hi = k + config.experience_probe_radius + 1;
     const Observation& newest = window.back();
-    index.score(newest.scene, s.probe_lo, s.probe_hi, newest.heading_rad, config.max_heading_difference_deg, s,
-                &probe_best);
+    score_scene(newest.scene, newest.heading_rad, s.probe_lo, s.probe_hi, s, &probe_best);
     rate(probe_best);
   }
 
@@ -318,8 +381,9 @@ struct SequenceMatcher::Impl {
   }
 };
 
-SequenceMatcher::SequenceMatcher(std::shared_ptr<const Route> route, MatcherConfig matcher, SimilarityConfig similarity)
-    : impl_(std::make_unique<Impl>(std::move(route), matcher, similarity)) {}
+SequenceMatcher::SequenceMatcher(std::shared_ptr<const Route> route, MatcherConfig matcher, SimilarityConfig similarity,
+                                 CameraLens lens)
+    : impl_(std::make_unique<Impl>(std::move(route), matcher, similarity, lens)) {}
 SequenceMatcher::~SequenceMatcher() = default;
 SequenceMatcher::SequenceMatcher(SequenceMatcher&&) noexcept = default;
 SequenceMatcher& SequenceMatcher::operator=(SequenceMatcher&&) noexcept = default;

@@ -479,3 +479,53 @@ TEST_CASE("standing at a corner's start the turn's views do not move the prior r
   localize_then_stand_seeing_ahead(free, corridor, 8);
   CHECK(free.along_track().value() == Approx(stopped + 6.0).margin(0.5));
 }
+
+namespace {
+
+// One object of class 1 between image columns x1 and x2 (rows 200-260).
+Scene one_box(double x1, double x2) {
+  Scene s;
+  s.objects.push_back({1, "chair", Box{static_cast<float>(x1), 200.0f, static_cast<float>(x2), 260.0f}, 0.9f});
+  return s;
+}
+
+// The first observation's cells at keyframes 0, 1, 2 of a hand-built corner. A 640-px camera of
+// 90 deg (focal 320 px): an object seen at bearings 0..16 deg right of the axis spans
+// 320..320 + 320 tan 16 deg. Keyframe 0, taught facing 0, saw it at -16..0 deg (the view from
+// there facing 16 deg left); keyframe 1, taught facing 16 deg as the drone does, 20 % of its
+// width farther right (overlap 0.8: Dice 0.8 with alpha 1); keyframe 2, taught facing 13 deg,
+// where keyframe 0 saw it (touching the view's box: Dice 0).
+std::vector<float> corner_cells(double min_deg) {
+  const double w = 320.0 * std::tan(deg_to_rad(16.0));
+  Route route;
+  route.camera = {640, 480};
+  route.keyframes = {test::keyframe(one_box(320.0 - w, 320.0), 0.0, 0.0),
+                     test::keyframe(one_box(320.0 + 0.2 * w, 320.0 + 1.2 * w), 0.2, deg_to_rad(16.0)),
+                     test::keyframe(one_box(320.0 - w, 320.0), 0.4, deg_to_rad(13.0))};
+  MatcherConfig m = config();
+  m.score_turned_min_deg = min_deg;
+  m.score_turned_bucket_deg = 2.0;
+  SequenceMatcher matcher(std::make_shared<const Route>(std::move(route)), m, SimilarityConfig{1.0f},
+                          CameraLens{90.0, 0.0});
+  matcher.add_observation(one_box(320.0, 320.0 + w), deg_to_rad(16.0));
+  return matcher.heatmap().values;
+}
+
+}  // namespace
+
+TEST_CASE("a keyframe taught facing another way scores the view turned to its heading", "[matcher]") {
+  // Turned 16 deg back to keyframe 0's heading the view's box is keyframe 0's: Dice 1.
+  const auto cells = corner_cells(5.0);
+  REQUIRE(cells.size() == 3);
+  CHECK(cells[0] == Approx(1.0).margin(1e-4));
+  CHECK(cells[1] == Approx(0.8).margin(1e-4));  // taught facing as the drone: scored as seen
+  CHECK(cells[2] == 0.0f);                      // 3 deg off, under the 5 deg threshold: as seen
+}
+
+TEST_CASE("with the turned scoring off every keyframe scores the view as seen", "[matcher]") {
+  const auto cells = corner_cells(0.0);
+  REQUIRE(cells.size() == 3);
+  CHECK(cells[0] == 0.0f);  // the boxes only touch
+  CHECK(cells[1] == Approx(0.8).margin(1e-4));
+  CHECK(cells[2] == 0.0f);
+}

@@ -111,6 +111,13 @@ struct MatcherConfig {
   // flown puts the drone, turns more than this (degrees): the views seen yawing at a corner's
   // start are those of the turn's keyframes, taught farther on (0: off)
   double prior_turn_gate_deg = 0.0;
+  // ours: a keyframe taught facing more than this (degrees) from the camera, both headings known,
+  // scores the view turned to its heading (turned_view, with Config::lens), not as seen: a view
+  // yawed at a corner's start then scores the corner's start with its objects turned back, not
+  // the turn's keyframe it happens to face as (0: off, every keyframe against the view as seen)
+  double score_turned_min_deg = 0.0;
+  // ... the turn rounded to a multiple of this (degrees), the view turned once per multiple
+  double score_turned_bucket_deg = 2.0;
 };
 
 // Funnel lane + virtual funnel lane heading controller (Chen & Birchfield 2009, extended).

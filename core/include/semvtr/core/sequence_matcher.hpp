@@ -13,6 +13,7 @@
 #include <optional>
 #include <vector>
 
+#include "semvtr/core/camera_geometry.hpp"
 #include "semvtr/core/config.hpp"
 #include "semvtr/core/types.hpp"
 
@@ -55,7 +56,9 @@ class SequenceMatcher {
  public:
   using Config = MatcherConfig;  // its section of semvtr::Config, "matcher" in JSON
 
-  SequenceMatcher(std::shared_ptr<const Route> route, MatcherConfig matcher, SimilarityConfig similarity);
+  // `lens` turns a view to a keyframe's heading (MatcherConfig::score_turned_min_deg).
+  SequenceMatcher(std::shared_ptr<const Route> route, MatcherConfig matcher, SimilarityConfig similarity,
+                  CameraLens lens = {});
   ~SequenceMatcher();
   SequenceMatcher(SequenceMatcher&&) noexcept;
   SequenceMatcher& operator=(SequenceMatcher&&) noexcept;
@@ -65,7 +68,8 @@ class SequenceMatcher {
   // heading, keyframes taught facing another way (MatcherConfig::max_heading_difference_deg)
   // score nothing for this observation. With the vehicle's odometer reading (odometer.hpp) on
   // a route taught with one, the prior is centred where the path flown since the last matches
-  // puts it (MatcherConfig::prior_odometry), not where the matched velocity does.
+  // puts it (MatcherConfig::prior_odometry), not where the matched velocity does. With
+  // score_turned_min_deg, keyframes taught facing another way score the view turned to them.
   MatchResult add_observation(const Scene& scene, std::optional<double> heading_rad = {},
                               std::optional<double> odometer_m = {});
   // Forgets observations and the prior (e.g. after a kidnap is detected or a new repeat).
