@@ -29,7 +29,7 @@ inline constexpr const char* kDetectorOptionsHelp =
     "  --tile PX           also read a PX x PX square of the frame's middle at the input size,\n"
     "                      for far objects (default 0: off; costs a second pass per frame)\n"
     "  --tiles N           N such tiles in a row, each overlapping the next by half (default 1)\n"
-    "  --tile-center-y F   the tile's centre, 0 top .. 1 bottom of the frame (default 0.5)\n"
+    "  --tile-center-y F   the tile's centre, 0 top .. 1 bottom of the frame (default 0.7)\n"
     "  corrections before the network (all off by default; for frames taken in other light):\n"
     "  --white-balance off|gray_world|percentile\n"
     "                      make the channels' means (or --white-percentile P levels, default 99)\n"

@@ -10,13 +10,16 @@ namespace {
 // Step times are products of a step count and a step, so an exact multiple may land a rounding
 // error either side of it: this much of a step counts as on it.
 constexpr double kOnStep = 1e-6;
+// A period given as 1 / (1000 / latency_ms) may come out one rounding under the latency.
+constexpr double kSameTimeS = 1e-12;
 
 }  // namespace
 
 DetectorSchedule::DetectorSchedule(DetectorTiming timing, double step_s) : timing_(timing), step_s_(step_s) {
   if (!(step_s > 0)) throw std::invalid_argument("the simulation step must be positive");
-  if (!(timing.latency_s >= 0) || timing.period_s < timing.latency_s)
+  if (!(timing.latency_s >= 0) || timing.period_s < timing.latency_s - kSameTimeS)
     throw std::invalid_argument("the detector's period must be at least its latency (and the latency >= 0)");
+  timing_.period_s = std::max(timing.period_s, timing.latency_s);
 }
 
 DetectorSchedule::Step DetectorSchedule::next() {

@@ -73,3 +73,14 @@ TEST_CASE("a period shorter than the latency is refused", "[detector_schedule]")
   CHECK_THROWS_AS(DetectorSchedule({0.050, 0.040}, 1.0 / 30), std::invalid_argument);
   CHECK_THROWS_AS(DetectorSchedule({0.050, 0.050}, 0), std::invalid_argument);
 }
+
+TEST_CASE("a measured latency whose rate rounds its period one ulp under it is taken as period = latency",
+          "[detector_schedule]") {
+  // 6.6 ms: 1 / (1000 / 6.6) s is one rounding below 0.0066 s, as the experiment derives it.
+  const double latency_s = 6.6 / 1000.0;
+  const double period_s = 1.0 / (1000.0 / 6.6);
+  REQUIRE(period_s < latency_s);
+  const auto t = run({latency_s, period_s}, 1.0 / 30, 3);
+  CHECK(t.reads == std::vector<long>{0, 1, 2});
+  CHECK(t.results == std::vector<std::pair<long, long>>{{1, 0}, {2, 1}});
+}

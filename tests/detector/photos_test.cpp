@@ -194,6 +194,7 @@ TEST_CASE("the far-field tile finds a far object the whole frame at 300x300 miss
   DetectorConfig c = *source;
   const auto whole = make_detector(c);
   c.tile_px = 300;
+  c.tile_center_y = 0.5f;  // on the giraffe, which sits in the frame's middle
   const auto tiled = make_detector(c);
   const Photo& p = kPhotosSeen[2];  // giraffe.jpg
   const double s = 0.28;            // the giraffe about 80x115 px of the frame, 28x40 of the network's input

@@ -70,7 +70,7 @@ struct DetectorConfig {
   // the middle when flying towards them and are a few pixels of a 300x300 input; the tile
   // gives them frame_width / tile_px times more. Costs a second forward pass per frame.
   int tile_px = 0;
-  float tile_center_y = 0.5f;  // 0 top .. 1 bottom of the frame
+  float tile_center_y = 0.7f;  // 0 top .. 1 bottom; below the middle, where a level camera sees the floor's far objects
   // Tiles in a row about the middle, each overlapping the next by half its side (1..4): a wider
   // band at full resolution, one more forward pass each.
   int tile_count = 1;
