@@ -104,6 +104,11 @@ template <class Fn> void visit(MatcherConfig& c, Fn&& f) {
   f("prior_turn_gate_deg", c.prior_turn_gate_deg, Range::within(0, 180).because("0: off"));
   f("score_turned_min_deg", c.score_turned_min_deg, Range::within(0, 180).because("0: off"));
   f("score_turned_bucket_deg", c.score_turned_bucket_deg, Range::above(0, 90));
+  f("turn_translation_gate_deg", c.turn_translation_gate_deg, Range::within(0, 180).because("0: off"));
+  f("turn_translation_slack_m", c.turn_translation_slack_m, Range::at_least(0));
+  f("turn_translation_slack_fraction", c.turn_translation_slack_fraction, Range::at_least(0));
+  f("turn_translation_straight_keyframes", c.turn_translation_straight_keyframes, Range::within(0, kMaxKeyframes));
+  f("turn_translation_prior", c.turn_translation_prior);
 }
 template <class Fn> void visit(ControllerConfig& c, Fn&& f) {
   f("gain", c.gain);

@@ -99,7 +99,7 @@ Repeater::Repeater(std::shared_ptr<const Route> route, const Config& config)
       blind_(blind_stretches(*route_, config.mission)),
       end_scene_(end_scene(*route_, config)),
       end_needs_lateral_(end_needs_lateral(*route_, config)),
-      matcher_(route_, config.matcher, config.similarity, config.lens),
+      matcher_(route_, config.matcher, config.similarity, config.lens, config.mission.odometer_turn_m_per_rad),
       controller_(route_, config.controller, config.similarity, config.lens),
       flicker_(config.flicker),
       labels_(config.labels),
@@ -115,11 +115,11 @@ double Repeater::progress() const {
 }
 
 // The keyframe the controller steers by: the match, held back to the path flown when it leads it
-// (by distance, or round a turn the path flown has not reached).
+// (by distance, or round a turn the path flown, or the translation flown, has not reached).
 KeyframeIndex Repeater::steered() const {
   const double lead = config_.mission.steer_max_lead_m;
   const KeyframeIndex held = lead > 0 ? matcher_.held_to_path(*keyframe_, lead) : *keyframe_;
-  return matcher_.held_before_turn(held, config_.mission.steer_turn_gate_deg);
+  return matcher_.held_in_turn(matcher_.held_before_turn(held, config_.mission.steer_turn_gate_deg));
 }
 
 // Whether the end's objects look their taught size (the lower median of the matched pairs' size
@@ -304,7 +304,7 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
       !turning_at_start(t_s, vehicle);
   if (observe_now) {
     last_observation_s_ = t_s;
-    MatchResult m = matcher_.add_observation(step.scene, vehicle.heading_rad, odometer_.path_m());
+    MatchResult m = matcher_.add_observation(step.scene, vehicle.heading_rad, odometer_.path_m(), flown_.path_m());
     step.match = m;
     step.observation = true;
     measure_end_size(m, step.scene, vehicle, step.end_scale);

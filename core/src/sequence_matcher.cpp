@@ -34,6 +34,16 @@ struct SequenceMatcher::Impl {
   std::deque<Fix> history;           // last matches (localized only)
   std::vector<double> teach_path;    // each keyframe's odometer reading; empty unless all have one
   std::optional<double> odometer_m;  // the newest observation's
+  // turn_translation_gate_deg: each keyframe's teach translation (its odometer less the turn
+  // credit; empty when off or without readings or headings) and whether it lies on a straight leg
+  std::vector<double> teach_translation;
+  std::vector<bool> straight;
+  std::optional<double> translation_m;  // the newest observation's
+  struct Anchor {
+    int index;             // the last fix on a straight leg
+    double translation_m;  // the vehicle's translation then
+  };
+  std::optional<Anchor> anchor;
   std::optional<MatchResult> last;
   int misses = 0;
   int gated = 0;       // fixes in a row that ran ahead of the path flown (prior_odometry_gate_m)
@@ -53,7 +63,7 @@ struct SequenceMatcher::Impl {
   double turned_cos = 1, gate_cos = -2;               // cos of score_turned_min_deg and of the heading gate
   mutable std::vector<std::pair<int, Scene>> turned;  // scratch: the view turned per bucket
 
-  Impl(std::shared_ptr<const Route> r, MatcherConfig m, SimilarityConfig s, CameraLens l)
+  Impl(std::shared_ptr<const Route> r, MatcherConfig m, SimilarityConfig s, CameraLens l, double turn_m_per_rad)
       : route(std::move(r)),
         config(m),
         similarity(s),
@@ -69,6 +79,7 @@ struct SequenceMatcher::Impl {
       }
       teach_path.push_back(*k.odometer_m);
     }
+    if (config.turn_translation_gate_deg > 0) translation_per_keyframe(turn_m_per_rad);
     turned_cos = std::cos(deg_to_rad(config.score_turned_min_deg));
     if (config.max_heading_difference_deg > 0) gate_cos = std::cos(deg_to_rad(config.max_heading_difference_deg));
     if (config.score_turned_min_deg > 0)
@@ -78,6 +89,29 @@ struct SequenceMatcher::Impl {
   }
 
   int size() const { return static_cast<int>(route->size()); }
+
+  // The teach's translation at each keyframe: its odometer's steps less their turn credit (the
+  // headings' change between keyframes), and the keyframes on straight legs.
+  void translation_per_keyframe(double turn_m_per_rad) {
+    const auto& kf = route->keyframes;
+    if (teach_path.empty() ||
+        std::any_of(kf.begin(), kf.end(), [](const Keyframe& k) { return !k.heading_rad.has_value(); }))
+      return;
+    teach_translation.assign(kf.size(), 0.0);
+    for (std::size_t i = 1; i < kf.size(); ++i) {
+      const double turn = std::abs(heading_turn(*kf[i].heading_rad, *kf[i - 1].heading_rad));
+      teach_translation[i] =
+          teach_translation[i - 1] + std::max(0.0, teach_path[i] - teach_path[i - 1] - turn_m_per_rad * turn);
+    }
+    const int reach = config.turn_translation_straight_keyframes;
+    const double half = deg_to_rad(config.turn_translation_gate_deg) / 2;
+    straight.assign(kf.size(), true);
+    for (int k = 0; k < size(); ++k)
+      for (int j = std::max(0, k - reach); j <= std::min(size() - 1, k + reach); ++j)
+        if (std::abs(heading_turn(*kf[static_cast<std::size_t>(j)].heading_rad,
+                                  *kf[static_cast<std::size_t>(k)].heading_rad)) > half)
+          straight[static_cast<std::size_t>(k)] = false;
+  }
 
   PriorBand prior() const {
     PriorBand band;
@@ -162,6 +196,32 @@ struct SequenceMatcher::Impl {
     if (max_turn_deg <= 0) return k;
     const auto along = odometry_center();
     return along ? KeyframeIndex{before_turn(k.value, *along, deg_to_rad(max_turn_deg))} : k;
+  }
+
+  // The last keyframe whose teach translation the translation flown since the anchor covers,
+  // with the slack (a share of it for the two odometers' scale errors).
+  int translation_reach() const {
+    const double flown = std::max(0.0, *translation_m - anchor->translation_m);
+    const double covered = teach_translation[static_cast<std::size_t>(anchor->index)] + flown +
+                           config.turn_translation_slack_m + config.turn_translation_slack_fraction * flown;
+    const auto it = std::upper_bound(teach_translation.begin(), teach_translation.end(), covered);
+    return static_cast<int>(it - teach_translation.begin()) - 1;
+  }
+
+  int held_in_turn(int k) const {
+    if (teach_translation.empty() || !anchor || !translation_m || k <= anchor->index) return k;
+    const int turn = before_turn(k, anchor->index, deg_to_rad(config.turn_translation_gate_deg));
+    return turn >= k ? k : std::min(k, std::max(turn, translation_reach()));
+  }
+
+  // The fix the prior counts: the match, held in a turn by the translation flown; a fix on a
+  // straight leg that was not held is the next anchor (a global fix starts anew).
+  int fix_in_turn(const MatchResult& r) {
+    if (teach_translation.empty()) return r.index.value;
+    if (!r.local) anchor.reset();
+    const int k = r.index.value, held = held_in_turn(k);
+    if (held == k && straight[static_cast<std::size_t>(k)] && translation_m) anchor = Anchor{k, *translation_m};
+    return config.turn_translation_prior ? held : k;
   }
 
   // Whether fix k lies farther ahead of where the path flown put the drone (`along`) than the gate
@@ -314,8 +374,10 @@ struct SequenceMatcher::Impl {
     return r;
   }
 
-  MatchResult add(const Scene& scene, std::optional<double> heading_rad, std::optional<double> odometer) {
+  MatchResult add(const Scene& scene, std::optional<double> heading_rad, std::optional<double> odometer,
+                  std::optional<double> translation) {
     odometer_m = odometer;
+    translation_m = translation;
     const auto along = odometry_center();  // before this observation's fix
     const PriorBand band = prior();
     const bool local = band.active && config.local_search && last && last->localized;
@@ -343,11 +405,13 @@ struct SequenceMatcher::Impl {
     if (r.localized) {
       misses = 0;
       last_index = r.index.value;
-      if ((!odometry_on() || seen_where_matched(r.index.value)) && !runs_ahead_of_path(r.index.value, along))
-        history.push_back({r.index.value, odometer});
+      const int fix = fix_in_turn(r);
+      if ((!odometry_on() || seen_where_matched(r.index.value)) && !runs_ahead_of_path(fix, along))
+        history.push_back({fix, odometer});
       while (static_cast<int>(history.size()) > config.prior_history) history.pop_front();
     } else if (++misses >= config.window) {
       history.clear();  // lost for a whole window: the prior no longer means anything
+      anchor.reset();
     }
     r.experience = window.back().column.experience_at(r.index.value);
     last = r;
@@ -382,15 +446,15 @@ struct SequenceMatcher::Impl {
 };
 
 SequenceMatcher::SequenceMatcher(std::shared_ptr<const Route> route, MatcherConfig matcher, SimilarityConfig similarity,
-                                 CameraLens lens)
-    : impl_(std::make_unique<Impl>(std::move(route), matcher, similarity, lens)) {}
+                                 CameraLens lens, double teach_turn_m_per_rad)
+    : impl_(std::make_unique<Impl>(std::move(route), matcher, similarity, lens, teach_turn_m_per_rad)) {}
 SequenceMatcher::~SequenceMatcher() = default;
 SequenceMatcher::SequenceMatcher(SequenceMatcher&&) noexcept = default;
 SequenceMatcher& SequenceMatcher::operator=(SequenceMatcher&&) noexcept = default;
 
 MatchResult SequenceMatcher::add_observation(const Scene& scene, std::optional<double> heading_rad,
-                                             std::optional<double> odometer_m) {
-  return impl_->add(scene, heading_rad, odometer_m);
+                                             std::optional<double> odometer_m, std::optional<double> translation_m) {
+  return impl_->add(scene, heading_rad, odometer_m, translation_m);
 }
 
 void SequenceMatcher::reset() {
@@ -402,6 +466,8 @@ void SequenceMatcher::reset() {
   impl_->last_index = 0;
   impl_->since_probe = 0;
   impl_->odometer_m.reset();
+  impl_->translation_m.reset();
+  impl_->anchor.reset();
   std::fill(impl_->measured.begin(), impl_->measured.end(), false);
 }
 
@@ -413,6 +479,9 @@ KeyframeIndex SequenceMatcher::held_to_path(KeyframeIndex k, double max_ahead_m)
 }
 KeyframeIndex SequenceMatcher::held_before_turn(KeyframeIndex k, double max_turn_deg) const {
   return impl_->held_before_turn(k, max_turn_deg);
+}
+KeyframeIndex SequenceMatcher::held_in_turn(KeyframeIndex k) const {
+  return KeyframeIndex{impl_->held_in_turn(k.value)};
 }
 HeatmapWindow SequenceMatcher::heatmap(int max_rows) const { return impl_->heatmap(max_rows); }
 const Route& SequenceMatcher::route() const { return *impl_->route; }

@@ -482,6 +482,98 @@ TEST_CASE("standing at a corner's start the turn's views do not move the prior r
 
 namespace {
 
+// The corridor's route turning 10 degrees a keyframe from keyframe 66 (10 there, 90 at 74), its
+// teach having flown 0.05 m a keyframe all along: its odometer reads that plus 0.5 m a radian.
+std::shared_ptr<const Route> route_with_flown_corner(const test::Corridor& corridor) {
+  Route route = *route_with_corner(corridor, 66, 10.0);
+  for (std::size_t i = 0; i < route.keyframes.size(); ++i)
+    route.keyframes[i].odometer_m = 0.05 * static_cast<double>(i) + 0.5 * *route.keyframes[i].heading_rad;
+  return std::make_shared<const Route>(std::move(route));
+}
+
+// Localizes at 1 keyframe per observation from keyframe 50 (odometer and translation 3 m ahead of
+// the teach's, no turn counted), then sees the views advance 1 keyframe per observation `on`
+// more times while it flies `flying` keyframes per observation. Returns where it is.
+double localize_then_see_ahead(SequenceMatcher& matcher, const test::Corridor& corridor, int on, double flying) {
+  std::mt19937_64 rng(7);
+  double s = 50;
+  for (int t = 0; t < 15; ++t, s += 1) {
+    const double flown = 3.0 + 0.05 * s;
+    matcher.add_observation(corridor.observe(s, rng, 2.0, 0.9), {}, flown, flown);
+  }
+  REQUIRE(matcher.last()->localized);
+  double at = s - 1;
+  for (int t = 0; t < on; ++t, s += 1) {
+    at += flying;
+    const double flown = 3.0 + 0.05 * at;
+    matcher.add_observation(corridor.observe(s, rng, 2.0, 0.9), {}, flown, flown);
+  }
+  return at;
+}
+
+MatcherConfig turn_translation(double gate_deg, bool prior = true) {
+  MatcherConfig m = config();
+  m.turn_translation_gate_deg = gate_deg;
+  m.turn_translation_prior = prior;
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("the teach's translation is its odometer less the turn credit", "[matcher]") {
+  // Standing at 64 it has flown 0.1 m since the straight leg's last fix at 62 (the next ones lie
+  // within 3 keyframes of the turn): 0.1 + 0.1 m slack + 15 % of 0.1 reach keyframe 62 + 4.3.
+  // Without the credit taken off the turn's first keyframe would read 0.087 m farther.
+  const auto corridor = test::make_corridor(290, 7);
+  SequenceMatcher matcher(route_with_flown_corner(corridor), turn_translation(5.0), SimilarityConfig{});
+  const double stopped = localize_then_see_ahead(matcher, corridor, 0, 0.0);
+  REQUIRE(stopped == 64);
+  // 5 degrees: the turn starts at 66 (10 degrees), straight keyframes end at 62.
+  CHECK(matcher.held_in_turn(KeyframeIndex{80}).value == 66);
+}
+
+TEST_CASE("yawing at a corner's start the keyframe steered by waits for the translation to the turn", "[matcher]") {
+  // It stops at 64 while the views go on into the turn for 8 observations (to 72, 60 degrees):
+  // the views round the corner are seen yawing, not flown to.
+  const auto corridor = test::make_corridor(290, 7);
+  SequenceMatcher matcher(route_with_flown_corner(corridor), turn_translation(10.0), SimilarityConfig{});
+  const double stopped = localize_then_see_ahead(matcher, corridor, 8, 0.0);
+  CHECK(matcher.last()->index.value == Approx(stopped + 8).margin(1));
+  // 10 degrees from the anchor at 62 the turn starts past 66 (20 degrees at 67); the translation
+  // reaches 66: held there.
+  CHECK(matcher.held_in_turn(matcher.last()->index).value == 66);
+}
+
+TEST_CASE("flown through the corner the keyframe steered by is the match", "[matcher]") {
+  const auto corridor = test::make_corridor(290, 7);
+  SequenceMatcher matcher(route_with_flown_corner(corridor), turn_translation(10.0), SimilarityConfig{});
+  const double at = localize_then_see_ahead(matcher, corridor, 25, 1.0);
+  const KeyframeIndex matched = matcher.last()->index;
+  CHECK(matched.value == Approx(at).margin(1));
+  CHECK(matcher.held_in_turn(matched).value == matched.value);
+}
+
+TEST_CASE("with the turn's translation gate off the keyframe steered by is the match", "[matcher]") {
+  const auto corridor = test::make_corridor(290, 7);
+  SequenceMatcher matcher(route_with_flown_corner(corridor), turn_translation(0.0), SimilarityConfig{});
+  localize_then_see_ahead(matcher, corridor, 8, 0.0);
+  CHECK(matcher.held_in_turn(KeyframeIndex{72}).value == 72);
+}
+
+TEST_CASE("yawing at a corner's start the held fixes keep the prior short of the turn", "[matcher]") {
+  const auto corridor = test::make_corridor(290, 7);
+  SequenceMatcher held(route_with_flown_corner(corridor), turn_translation(10.0), SimilarityConfig{});
+  const double stopped = localize_then_see_ahead(held, corridor, 8, 0.0);
+  SequenceMatcher free(route_with_flown_corner(corridor), turn_translation(10.0, false), SimilarityConfig{});
+  localize_then_see_ahead(free, corridor, 8, 0.0);
+  // The last five fixes (68-72) held to 66 put the prior there by the path flown (standing: no
+  // more path), counted as matched they put it at their mean, 70.
+  CHECK(held.along_track().value() == Approx(66).margin(0.5));
+  CHECK(free.along_track().value() == Approx(stopped + 6).margin(0.5));
+}
+
+namespace {
+
 // One object of class 1 between image columns x1 and x2 (rows 200-260).
 Scene one_box(double x1, double x2) {
   Scene s;

@@ -118,6 +118,18 @@ struct MatcherConfig {
   double score_turned_min_deg = 0.0;
   // ... the turn rounded to a multiple of this (degrees), the view turned once per multiple
   double score_turned_bucket_deg = 2.0;
+  // ours: a fix past where the taught path, from the last fix on a straight leg (the anchor),
+  // turns more than this (degrees) counts only as far as the translation flown since the anchor
+  // (the vehicle's own, turns not counted) covers the teach's translation to it (its odometer
+  // less the turn credit), for the prior and the keyframe steered by: a drone yawing early at a
+  // corner sees the turn's views wherever it is, but it has not flown there (0: off)
+  double turn_translation_gate_deg = 0.0;
+  double turn_translation_slack_m = 0.1;          // ... metres of translation allowed beyond it
+  double turn_translation_slack_fraction = 0.15;  // ... and this share of the translation flown since the anchor
+  // ... a straight leg's keyframe: the taught heading within half the gate of its own this many
+  // keyframes either side
+  int turn_translation_straight_keyframes = 3;
+  bool turn_translation_prior = true;  // ... the prior counts the fix held so (false: the steered keyframe only)
 };
 
 // Funnel lane + virtual funnel lane heading controller (Chen & Birchfield 2009, extended).

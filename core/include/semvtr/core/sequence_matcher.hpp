@@ -56,9 +56,11 @@ class SequenceMatcher {
  public:
   using Config = MatcherConfig;  // its section of semvtr::Config, "matcher" in JSON
 
-  // `lens` turns a view to a keyframe's heading (MatcherConfig::score_turned_min_deg).
+  // `lens` turns a view to a keyframe's heading (MatcherConfig::score_turned_min_deg);
+  // teach_turn_m_per_rad is the turn credit in the teach's odometer readings, taken off them for
+  // the teach's translation (MatcherConfig::turn_translation_gate_deg).
   SequenceMatcher(std::shared_ptr<const Route> route, MatcherConfig matcher, SimilarityConfig similarity,
-                  CameraLens lens = {});
+                  CameraLens lens = {}, double teach_turn_m_per_rad = MissionConfig{}.odometer_turn_m_per_rad);
   ~SequenceMatcher();
   SequenceMatcher(SequenceMatcher&&) noexcept;
   SequenceMatcher& operator=(SequenceMatcher&&) noexcept;
@@ -70,8 +72,9 @@ class SequenceMatcher {
   // a route taught with one, the prior is centred where the path flown since the last matches
   // puts it (MatcherConfig::prior_odometry), not where the matched velocity does. With
   // score_turned_min_deg, keyframes taught facing another way score the view turned to them.
+  // translation_m: the metres it has flown, turns not counted (turn_translation_gate_deg).
   MatchResult add_observation(const Scene& scene, std::optional<double> heading_rad = {},
-                              std::optional<double> odometer_m = {});
+                              std::optional<double> odometer_m = {}, std::optional<double> translation_m = {});
   // Forgets observations and the prior (e.g. after a kidnap is detected or a new repeat).
   void reset();
 
@@ -89,6 +92,11 @@ class SequenceMatcher {
   // it: a drone yawing at a corner's start sees the turn's views, taught farther on. k itself
   // without the odometer.
   KeyframeIndex held_before_turn(KeyframeIndex k, double max_turn_deg) const;
+  // Keyframe k, or, when k lies past where the taught path turns more than
+  // turn_translation_gate_deg from the last fix on a straight leg, the last keyframe the
+  // translation flown since that fix reaches (not before the turn): the turn's keyframes are
+  // reached by flying there, not by yawing. k itself with the gate off or without a straight fix.
+  KeyframeIndex held_in_turn(KeyframeIndex k) const;
   // The matrix window around the last match (or the whole route if not localized), binned to
   // at most `max_rows` rows.
   HeatmapWindow heatmap(int max_rows = 120) const;
