@@ -41,7 +41,7 @@ constexpr const char* kUsage =
     "\n"
     "       semvtr experiment --teach WORLD --days D [--repeat WORLD] [--trials T] [--seed S] [--profile P]\n"
     "                         [--config FILE] [--jobs J] [--drift-step M] [--drift-move F]\n"
-    "                         [--drift-remove F] --out DIR\n"
+    "                         [--drift-remove F] [--logs] --out DIR\n"
     "Sequence mode (multi-experience repeat): teaches once in WORLD, then repeats T trials\n"
     "(default 10) on each of days 0..D of a drifting copy of it (objects moved and removed a\n"
     "little more each day, lights changing; drawn from S), with the taught route alone and with\n"
@@ -50,6 +50,7 @@ constexpr const char* kUsage =
     "DIR/store/ (the route and its experiences). With --repeat WORLD every day after day 0 is\n"
     "WORLD (day 2: its repeat after one experience of it was kept). The drift: each mover drifts M metres a day\n"
     "(default 0.08), a share F of the objects moves (0.5), a share F is gone by day D (0.3).\n"
+    "--logs: each trial's per-tick log in DIR/days/DD-single|with/trials/NNN.jsonl.\n"
     "\n"
     "       semvtr experiment --worlds KIND[,KIND...] [--count K] [--trials T] [--seed S]\n"
     "                         [--profile P] [--config FILE] [--jobs J] [--logs]\n"
@@ -293,6 +294,7 @@ int run_sequence_experiment(const Parsed& p) {
   o.seed = p.seed;
   o.jobs = p.jobs;
   o.out_dir = p.out;
+  o.logs = p.logs;
   std::filesystem::create_directories(o.out_dir);
   std::cerr << "teaching in " << o.world.name << ", then " << o.trials << " trials x 2 conditions on each of days 0.."
             << o.drift.days << " (" << o.jobs << " jobs)\n";

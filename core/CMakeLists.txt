@@ -21,6 +21,7 @@ add_library(semvtr_core
   src/compass_bias.cpp
   src/end_trend.cpp
   src/mission.cpp
+  src/mission_blind_end.cpp
   src/route_audit.cpp
   src/change_report.cpp
 )

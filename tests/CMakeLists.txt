@@ -30,6 +30,7 @@ semvtr_test(core_tests
           core/funnel_controller_test.cpp core/lateral_offset_test.cpp core/look_alikes_test.cpp core/mission_test.cpp
           core/flicker_filter_test.cpp core/label_vote_test.cpp core/experience_test.cpp core/route_audit_test.cpp core/odometer_test.cpp core/compass_bias_test.cpp
           core/change_report_test.cpp core/end_trend_test.cpp
+          core/blind_end_test.cpp
   LIBS semvtr_core)
 target_include_directories(core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 

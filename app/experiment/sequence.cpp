@@ -15,9 +15,14 @@ namespace {
 
 constexpr const char* kRouteId = "route";
 
-std::vector<TrialResult> repeat_day(const SequenceOptions& options, const World& world, const Route& route, bool record,
-                                    const Progress& trial_progress) {
+std::vector<TrialResult> repeat_day(const SequenceOptions& options, int day, const World& world, const Route& route,
+                                    bool record, const Progress& trial_progress) {
   Options o;
+  if (options.logs) {
+    char dir[32];
+    std::snprintf(dir, sizeof dir, "/days/%02d-%s", day, record ? "with" : "single");
+    o.out_dir = options.out_dir + dir;
+  }
   o.teach_world = o.repeat_world = world;
   o.config = options.config;
   o.trials = options.trials;
@@ -70,13 +75,13 @@ SequenceResult run_sequence(const SequenceOptions& options, const DayProgress& p
     d.world = world.name;
     d.light = options.drift.lights && !options.repeat_world ? drift_light_level(day, options.seed) : 0.0;
     d.objects = static_cast<int>(world.objects.size());
-    d.single = repeat_day(options, world, result.teach.route, false, trial_progress);
+    d.single = repeat_day(options, day, world, result.teach.route, false, trial_progress);
     LoadedExperiences loaded = store.load_experiences(kRouteId);
     d.problems = loaded.problems;
     d.experiences = static_cast<int>(loaded.experiences.size());
     Route route = result.teach.route;
     route.experiences = std::move(loaded.experiences);
-    d.with = repeat_day(options, world, route, true, trial_progress);
+    d.with = repeat_day(options, day, world, route, true, trial_progress);
     std::vector<std::string> ids;
     for (const auto& info : loaded.info) ids.push_back(info.id);
     for (const TrialResult& t : d.with) {

@@ -33,6 +33,8 @@ struct SequenceOptions {
   // Set: every day after day 0 is this world instead of a drift of `world` (e.g. Experiment II's
   // moved or spotlight world: day 2 is its repeat after one experience of it was kept).
   std::optional<World> repeat_world;
+  // Each trial's per-tick log in out_dir/days/DAY-single|with/trials/NNN.jsonl (as a one-world run's).
+  bool logs = false;
 };
 
 struct DayRun {

@@ -185,6 +185,7 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("end_trend_min_span_m", c.end_trend.min_span_m, Range::at_least(0));
   f("end_trend_min_slope_per_m", c.end_trend.min_slope_per_m, Range::at_least(0));
   f("end_trend_max_ahead_m", c.end_trend.max_ahead_m, Range::at_least(0));
+  f("end_blind_max_m", c.end_blind_max_m, kOffAtZero);
 }
 template <class Fn> void visit_sections(Config& c, Fn&& f) {
   f("lens", c.lens);

@@ -106,7 +106,9 @@ Repeater::Repeater(std::shared_ptr<const Route> route, const Config& config)
       odometer_(config.mission.odometer_turn_m_per_rad),
       flown_(0.0),
       end_trend_(config.mission.end_trend),
-      compass_(config.mission.compass_bias) {}
+      compass_(config.mission.compass_bias),
+      to_end_m_(config.mission.end_blind_max_m > 0 ? taught_path_to_end(*route_, config.mission.odometer_turn_m_per_rad)
+                                                   : std::vector<double>{}) {}
 
 double Repeater::progress() const {
   if (!keyframe_ || route_->size() < 2) return state_ == MissionState::finished ? 1.0 : 0.0;
@@ -308,13 +310,14 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
     step.match = m;
     step.observation = true;
     measure_end_size(m, step.scene, vehicle, step.end_scale);
+    note_blind_end(t_s, m, step.scene, vehicle, step.end_scale.has_value());
     // The trend stands in for the end's size only where the view cannot read it (the objects
     // out of the image or unmatched); where it can, the frame-by-frame count decides.
     trend_end_ = !step.end_scale && trend_at_end(vehicle);
     // Blind near the end (its objects out of the image), the trend still tells when it is reached.
     const bool end =
         (end_confirmed(m, trend_end_) && facing_as_taught(m.index, vehicle.heading_rad) && !beside_the_path()) ||
-        (!m.localized && trend_end_);
+        (!m.localized && trend_end_) || (!step.end_scale && blind_end_reached(vehicle));
     if (m.localized) {
       keyframe_ = m.index;
       last_localized_s_ = t_s;
@@ -332,7 +335,8 @@ RepeatStep Repeater::observe(double t_s, const std::vector<Detection>& detection
   }
   if (!observe_now) step.match = matcher_.last();
   // Localized, or lost only briefly: keep following what the camera sees against the last match.
-  const bool localized = last_localized_s_ && keyframe_ && t_s - *last_localized_s_ <= lost_allowance_s();
+  const bool localized =
+      last_localized_s_ && keyframe_ && (t_s - *last_localized_s_ <= lost_allowance_s() || flying_blind_to_end(t_s));
   if (!localized && state_ == MissionState::repeating) {
     state_ = MissionState::relocalizing;
     step.event = "lost";

@@ -229,6 +229,11 @@ struct MissionConfig {
   // ours: the end also where the trend of its objects' size over the path flown puts it
   // (end_trend.hpp), even once the views go blind near it
   EndTrendConfig end_trend;
+  // ours: where no view reads the end's objects' size after a match on the path at most this many
+  // metres of taught path short of the end (the end zone emptied since the teach), the drone flies
+  // on from the match that puts the end nearest and the end is where the path flown (no turns
+  // counted) has covered the taught path from it, after end_confirm_frames such views (0: off)
+  double end_blind_max_m = 0.0;
 };
 
 // One section per component; the matcher and the controller know theirs by a nested name too

@@ -53,6 +53,11 @@ struct BlindStretch {
 // quick pair, often a false detection) lasting at least blind_min_s.
 std::vector<BlindStretch> blind_stretches(const Route& route, const MissionConfig& config);
 
+// Per keyframe, the taught path from it to the route's end with no turn counted (the keyframes'
+// odometer less turn_m_per_rad per radian the taught heading turned between them): what a repeat's
+// path flown must cover from there. Empty when a keyframe has no odometer reading.
+std::vector<double> taught_path_to_end(const Route& route, double turn_m_per_rad);
+
 // What one repeat step decided and why, for the vehicle, the log and the operator.
 struct RepeatStep {
   MissionState state = MissionState::relocalizing;
@@ -96,6 +101,12 @@ class Repeater {
   bool turning_at_start(double t_s, const VehicleState& vehicle) const;
   void track_search_drift(double t_s, const VehicleState& vehicle, bool localized);
   double lost_allowance_s() const;
+  // The end by the path flown where the end zone stays blind (MissionConfig::end_blind_max_m,
+  // mission_blind_end.cpp).
+  void note_blind_end(double t_s, const MatchResult& match, const Scene& scene, const VehicleState& vehicle,
+                      bool end_sized);
+  bool blind_end_reached(const VehicleState& vehicle) const;
+  bool flying_blind_to_end(double t_s) const;
 
   std::shared_ptr<const Route> route_;
   Config config_;
@@ -121,6 +132,14 @@ class Repeater {
   bool trend_end_ = false;        // the last observation had flown as far as the size trend puts the end
   int last_before_end_ = -1;      // the last localized index short of the end zone
   LateralOffset last_lateral_;    // the controller's last lateral offset estimate
+  // The last match on the path near the end, for the end by the path flown from it.
+  struct BlindEndFix {
+    double t_s = 0, flown_m = 0, to_end_m = 0;
+  };
+  std::vector<double> to_end_m_;  // taught_path_to_end (empty: off)
+  std::optional<BlindEndFix> blind_fix_;
+  int unsized_views_ = 0;  // observations in a row that read no size of the end's objects
+  bool end_seen_ = false;  // ... and whether one did since the last match far from the end
 };
 
 // The whole mission: commands in, commands to the vehicle out.
