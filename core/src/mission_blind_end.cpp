@@ -10,17 +10,10 @@
 namespace semvtr {
 
 std::vector<double> taught_path_to_end(const Route& route, double turn_m_per_rad) {
-  const auto& kf = route.keyframes;
-  if (kf.empty()) return {};
-  std::vector<double> to_end(kf.size(), 0.0);
-  for (const Keyframe& k : kf)
-    if (!k.odometer_m) return {};
-  for (std::size_t i = kf.size() - 1; i-- > 0;) {
-    double step = *kf[i + 1].odometer_m - *kf[i].odometer_m;
-    if (kf[i].heading_rad && kf[i + 1].heading_rad)
-      step -= turn_m_per_rad * std::abs(heading_turn(*kf[i + 1].heading_rad, *kf[i].heading_rad));
-    to_end[i] = to_end[i + 1] + std::max(0.0, step);
-  }
+  std::vector<double> to_end = taught_translation(route, turn_m_per_rad);
+  if (to_end.empty()) return {};
+  const double end = to_end.back();
+  for (double& d : to_end) d = end - d;
   return to_end;
 }
 

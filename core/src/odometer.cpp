@@ -5,6 +5,19 @@
 
 namespace semvtr {
 
+std::vector<double> taught_translation(const Route& route, double turn_m_per_rad) {
+  const auto& kf = route.keyframes;
+  if (std::any_of(kf.begin(), kf.end(), [](const Keyframe& k) { return !k.odometer_m.has_value(); })) return {};
+  std::vector<double> out(kf.size(), 0.0);
+  for (std::size_t i = 1; i < kf.size(); ++i) {
+    double step = *kf[i].odometer_m - *kf[i - 1].odometer_m;
+    if (kf[i].heading_rad && kf[i - 1].heading_rad)
+      step -= turn_m_per_rad * std::abs(heading_turn(*kf[i].heading_rad, *kf[i - 1].heading_rad));
+    out[i] = out[i - 1] + std::max(0.0, step);
+  }
+  return out;
+}
+
 void Odometer::advance(double t_s, const VehicleState& vehicle) {
   if (vehicle.v_world) {
     if (!path_m_)

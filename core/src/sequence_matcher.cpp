@@ -9,6 +9,7 @@
 #include "detail/experience_index.hpp"
 #include "detail/line_search.hpp"
 #include "detail/scene_index.hpp"
+#include "semvtr/core/odometer.hpp"
 #include "semvtr/core/similarity.hpp"
 
 namespace semvtr {
@@ -97,12 +98,7 @@ struct SequenceMatcher::Impl {
     if (teach_path.empty() ||
         std::any_of(kf.begin(), kf.end(), [](const Keyframe& k) { return !k.heading_rad.has_value(); }))
       return;
-    teach_translation.assign(kf.size(), 0.0);
-    for (std::size_t i = 1; i < kf.size(); ++i) {
-      const double turn = std::abs(heading_turn(*kf[i].heading_rad, *kf[i - 1].heading_rad));
-      teach_translation[i] =
-          teach_translation[i - 1] + std::max(0.0, teach_path[i] - teach_path[i - 1] - turn_m_per_rad * turn);
-    }
+    teach_translation = taught_translation(*route, turn_m_per_rad);
     const int reach = config.turn_translation_straight_keyframes;
     const double half = deg_to_rad(config.turn_translation_gate_deg) / 2;
     straight.assign(kf.size(), true);

@@ -2,6 +2,7 @@
 
 #include <numbers>
 
+#include "keyframes.hpp"
 #include "semvtr/core/odometer.hpp"
 
 using namespace semvtr;
@@ -52,4 +53,26 @@ TEST_CASE("frames without a velocity add nothing and the reading waits for the f
   odo.advance(0.3, VehicleState{});  // a lost estimate: the reading holds
   odo.advance(0.4, moving(1, 0));
   CHECK(*odo.path_m() == Approx(0.1).margin(1e-12));
+}
+
+TEST_CASE("the teach's translation is its odometer steps less the turn credit between keyframes", "[odometer]") {
+  // 1 m straight, then 1 m more with a quarter turn credited 0.5 m/rad (0.785 m), then a turn in
+  // place credited more than its step (clamped at 0), then a keyframe with no heading (no credit).
+  Route route;
+  const double half_pi = std::numbers::pi / 2;
+  const double odometer[] = {0.0, 1.0, 2.0 + 0.5 * half_pi, 2.5 + 0.5 * half_pi, 3.0 + 0.5 * half_pi};
+  const std::optional<double> heading[] = {0.0, 0.0, half_pi, 2 * half_pi, std::nullopt};
+  for (int i = 0; i < 5; ++i) {
+    route.keyframes.push_back(test::keyframe({}, i * 0.2, heading[i]));
+    route.keyframes.back().odometer_m = odometer[i];
+  }
+  const auto t = taught_translation(route, 0.5);
+  REQUIRE(t.size() == 5);
+  CHECK(t[0] == 0.0);
+  CHECK(t[1] == Approx(1.0));
+  CHECK(t[2] == Approx(2.0));
+  CHECK(t[3] == Approx(2.0));  // 0.5 m flown against 0.785 m of turn credit: nothing
+  CHECK(t[4] == Approx(2.5));
+  route.keyframes[3].odometer_m.reset();
+  CHECK(taught_translation(route, 0.5).empty());
 }

@@ -6,6 +6,7 @@
 // difference says how many keyframes the vehicle has passed, whatever the scenes look like.
 
 #include <optional>
+#include <vector>
 
 #include "semvtr/core/types.hpp"
 
@@ -25,5 +26,10 @@ class Odometer {
   double turn_m_per_rad_;
   std::optional<double> path_m_, last_t_s_, last_heading_rad_;
 };
+
+// Each keyframe's translation along the teach from the first: its odometer readings' steps less
+// their turn credit (turn_m_per_rad per radian between neighbours' headings, where both are known),
+// never negative; empty when a keyframe has no reading.
+std::vector<double> taught_translation(const Route& route, double turn_m_per_rad);
 
 }  // namespace semvtr
