@@ -151,6 +151,7 @@ template <class Fn> void visit(MissionConfig& c, Fn&& f) {
   f("end_min_scale", c.end_min_scale);
   f("end_scale_frames", c.end_scale_frames, kObservationCount);
   f("end_scale_window", c.end_scale_window, Range::within(1, 32));
+  f("end_look_alike_extra_frames", c.end_look_alike_extra_frames, Range::within(0, 16));
   f("end_scale_position_fraction", c.end_scale_position_fraction, Range::within(0, 1));
   f("end_reference_keyframes", c.end_reference_keyframes, Range::within(1, kMaxKeyframes));
   f("end_hold", c.end_hold);
@@ -219,6 +220,8 @@ void check(const JsonReader& r, const MatcherConfig& m) {
 }
 void check(const JsonReader& r, const MissionConfig& m) {
   r.check(m.end_scale_frames <= 32, "end_scale_frames", "must be at most 32 (observations remembered)");
+  r.check(m.end_scale_frames + m.end_look_alike_extra_frames <= 32, "end_look_alike_extra_frames",
+          "end_scale_frames + end_look_alike_extra_frames must be at most 32 (observations remembered)");
 }
 template <class Section> void check(const JsonReader&, const Section&) {}
 

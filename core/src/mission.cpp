@@ -85,10 +85,14 @@ Scene end_scene(const Route& route, const Config& config) {
                       before(config.mission.end_keyframes));
 }
 
-// Whether the end counts only with a lateral estimate: the route saw look-alikes near its end.
-bool end_needs_lateral(const Route& route, const Config& config) {
-  if (!config.mission.end_lateral_at_look_alikes || config.mission.end_max_lateral_m <= 0) return false;
+// Whether the route saw look-alikes near its end: two objects of one class in a keyframe there.
+bool end_has_look_alikes(const Route& route, const Config& config) {
   return !look_alike_classes(route, config.controller.lateral_look_alikes).back().empty();
+}
+
+// Whether the end counts only with a lateral estimate: the route saw look-alikes near its end.
+bool end_needs_lateral(bool look_alikes, const MissionConfig& mission) {
+  return look_alikes && mission.end_lateral_at_look_alikes && mission.end_max_lateral_m > 0;
 }
 
 }  // namespace
@@ -98,7 +102,8 @@ Repeater::Repeater(std::shared_ptr<const Route> route, const Config& config)
       config_(config),
       blind_(blind_stretches(*route_, config.mission)),
       end_scene_(end_scene(*route_, config)),
-      end_needs_lateral_(end_needs_lateral(*route_, config)),
+      end_look_alikes_(end_has_look_alikes(*route_, config)),
+      end_needs_lateral_(end_needs_lateral(end_look_alikes_, config.mission)),
       matcher_(route_, config.matcher, config.similarity, config.lens),
       controller_(route_, config.controller, config.similarity, config.lens),
       flicker_(config.flicker),
@@ -171,9 +176,13 @@ bool Repeater::end_confirmed(const MatchResult& match, bool trend_at_end) {
   ++end_streak_;
   if (end_streak_ < config_.mission.end_confirm_frames) return false;
   const auto& mission = config_.mission;
-  const int last = std::max(mission.end_scale_window, mission.end_scale_frames);
+  // Look-alikes at the end pair with the end's objects short of it and read its size there now
+  // and then: more readings must agree.
+  const int extra = end_look_alikes_ ? mission.end_look_alike_extra_frames : 0;
+  const int frames = mission.end_scale_frames + extra;
+  const int last = std::max(mission.end_scale_window + extra, frames);
   const std::uint32_t window = last >= 32 ? ~0u : (1u << last) - 1u;
-  return mission.end_min_scale <= 0 || std::popcount(scale_seen_ & window) >= mission.end_scale_frames || trend_at_end;
+  return mission.end_min_scale <= 0 || std::popcount(scale_seen_ & window) >= frames || trend_at_end;
 }
 
 // The path flown has reached where the end's size trend puts the end, facing its way and on the path.

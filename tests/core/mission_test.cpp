@@ -452,6 +452,54 @@ TEST_CASE("where the end has look-alikes the end counts only with a lateral esti
   CHECK(state_at_end(c, false, std::nullopt) == MissionState::finished);
 }
 
+TEST_CASE("where the end has look-alikes its size must show in more observations", "[mission]") {
+  // The end's two chairs are look-alikes (two of one class in its keyframes). At the end the views
+  // read the size alternately as taught and at 0.8 (a look-alike pair short of it): 3 of the last
+  // 5 readings end the route, 5 of the last 7 (two more of a window two longer) never do, and 5 at
+  // the taught size in a row do. With the right chair a couch (no look-alikes) the extra is not asked.
+  const ChairsAhead chairs;
+  const auto couch_right = [&](std::vector<Detection> seen) {
+    for (auto& d : seen)
+      if (d.class_id == 56 && d.box.center_x() > chairs.cam.width_px / 2) d.class_id = 57;
+    return seen;
+  };
+  const auto smaller = [](std::vector<Detection> seen) {
+    for (auto& d : seen) d.box = d.box.scaled(0.8f);
+    return seen;
+  };
+  // Observations at the end until the route finishes (-1: not within 12); `at_size(k)` says
+  // whether the k-th view shows the end's size.
+  const auto views_to_the_end = [&](int extra, bool couch, auto at_size) {
+    Route route = chairs.route;
+    if (couch)
+      for (auto& k : route.keyframes) k.scene.objects = couch_right(k.scene.objects);
+    const auto view = [&](int i) { return couch ? couch_right(chairs.view(i, 0.0)) : chairs.view(i, 0.0); };
+    Config c = chairs.config();
+    c.mission.end_look_alike_extra_frames = extra;
+    c.mission.end_reference_keyframes = 1;  // the last keyframe's boxes: view 56 reads 2 / 2.15, short of 0.95
+    VehicleState vehicle;
+    vehicle.heading_rad = 0.0;
+    Mission m(c);
+    m.start_repeat(std::make_shared<const Route>(route));
+    int f = 0;
+    for (int i = 40; i < 57; ++i, ++f) m.observe(f * 0.2, view(i), vehicle);
+    REQUIRE(m.state() == MissionState::repeating);
+    for (int k = 0; k < 12; ++k, ++f) {
+      const auto step = m.observe(f * 0.2, at_size(k) ? view(59) : smaller(view(59)), vehicle);
+      REQUIRE(step.repeat);
+      if (step.repeat->end_scale) CHECK(*step.repeat->end_scale == Approx(at_size(k) ? 1.0 : 0.8).margin(0.01));
+      if (step.state == MissionState::finished) return k + 1;
+    }
+    return -1;
+  };
+  const auto alternating = [](int k) { return k % 2 == 0; };
+  const auto always = [](int) { return true; };
+  CHECK(views_to_the_end(0, false, alternating) == 5);   // at size in views 1, 3, 5: 3 of 5
+  CHECK(views_to_the_end(2, false, alternating) == -1);  // at most 4 of any 7
+  CHECK(views_to_the_end(2, false, always) == 5);        // 5 of 5 (and 5 in the end zone)
+  CHECK(views_to_the_end(2, true, alternating) == 5);    // no look-alikes: 3 of 5 as before
+}
+
 TEST_CASE("a taught stretch with keyframes far apart is reported blind", "[mission]") {
   // Keyframes every 0.2 s, then 1, 2.5 and 1.5 s apart with one quick pair between (a false
   // detection), then every 0.2 s again: blind from 4 s to 9.2 s after keyframe 20.

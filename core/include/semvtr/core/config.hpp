@@ -184,6 +184,10 @@ struct MissionConfig {
   double end_min_scale = 0.95;
   int end_scale_frames = 3;  // ... in this many measuring observations ...
   int end_scale_window = 5;  // ... of the last this many (end_scale_frames: in a row)
+  // ours: where the end's objects have look-alikes near the end (look_alikes.hpp, with the
+  // controller's lateral_look_alikes reach), this many more of a window this much longer (0: as
+  // elsewhere; at most 32 observations in all)
+  int end_look_alike_extra_frames = 0;
   // ... of pairs sitting as their size says, within this of the image width (0: all)
   double end_scale_position_fraction = 0.1;
   // ours: the end's size reference is each box's median over the last N keyframes (1: the last)

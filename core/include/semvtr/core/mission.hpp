@@ -101,7 +101,8 @@ class Repeater {
   Config config_;
   std::vector<BlindStretch> blind_;  // where the teach saw too little
   Scene end_scene_;                  // the last keyframe completed by the end zone's others: the end's size reference
-  bool end_needs_lateral_;           // the end has look-alikes near it: no lateral estimate, no end
+  bool end_look_alikes_;             // the route saw look-alikes near its end (look_alikes.hpp)
+  bool end_needs_lateral_;           // ... and they need a lateral estimate there: none, no end
   SequenceMatcher matcher_;
   FunnelController controller_;
   FlickerFilter flicker_;
