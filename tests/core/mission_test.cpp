@@ -386,6 +386,19 @@ struct ChairsAhead {
     c.lens = cam.lens();
     return c;
   }
+  // With couch, the right chair made a couch in the teach and the views: no look-alikes.
+  std::vector<Detection> couch_right(std::vector<Detection> seen) const {
+    for (auto& d : seen)
+      if (d.class_id == 56 && d.box.center_x() > cam.width_px / 2) d.class_id = 57;
+    return seen;
+  }
+  Route taught(bool couch) const {
+    Route r = route;
+    if (couch)
+      for (auto& k : r.keyframes) k.scene.objects = couch_right(k.scene.objects);
+    return r;
+  }
+  std::vector<Detection> seen(int i, bool couch) const { return couch ? couch_right(view(i, 0.0)) : view(i, 0.0); }
 };
 
 }  // namespace
@@ -424,16 +437,9 @@ TEST_CASE("where the end has look-alikes the end counts only with a lateral esti
   // estimate; at the end's size it ends the route only with the option off, or with the right
   // chair made a couch (no look-alikes).
   const ChairsAhead chairs;
-  const auto couch_right = [&](std::vector<Detection> seen) {
-    for (auto& d : seen)
-      if (d.class_id == 56 && d.box.center_x() > chairs.cam.width_px / 2) d.class_id = 57;
-    return seen;
-  };
   const auto state_at_end = [&](const Config& c, bool couch, std::optional<double> heading) {
-    Route route = chairs.route;
-    if (couch)
-      for (auto& k : route.keyframes) k.scene.objects = couch_right(k.scene.objects);
-    const auto view = [&](int i) { return couch ? couch_right(chairs.view(i, 0.0)) : chairs.view(i, 0.0); };
+    const Route route = chairs.taught(couch);
+    const auto view = [&](int i) { return chairs.seen(i, couch); };
     VehicleState vehicle;
     vehicle.heading_rad = heading;
     Mission m(c);
@@ -458,11 +464,6 @@ TEST_CASE("where the end has look-alikes its size must show in more observations
   // 5 readings end the route, 5 of the last 7 (two more of a window two longer) never do, and 5 at
   // the taught size in a row do. With the right chair a couch (no look-alikes) the extra is not asked.
   const ChairsAhead chairs;
-  const auto couch_right = [&](std::vector<Detection> seen) {
-    for (auto& d : seen)
-      if (d.class_id == 56 && d.box.center_x() > chairs.cam.width_px / 2) d.class_id = 57;
-    return seen;
-  };
   const auto smaller = [](std::vector<Detection> seen) {
     for (auto& d : seen) d.box = d.box.scaled(0.8f);
     return seen;
@@ -470,10 +471,8 @@ TEST_CASE("where the end has look-alikes its size must show in more observations
   // Observations at the end until the route finishes (-1: not within 12); `at_size(k)` says
   // whether the k-th view shows the end's size.
   const auto views_to_the_end = [&](int extra, bool couch, auto at_size) {
-    Route route = chairs.route;
-    if (couch)
-      for (auto& k : route.keyframes) k.scene.objects = couch_right(k.scene.objects);
-    const auto view = [&](int i) { return couch ? couch_right(chairs.view(i, 0.0)) : chairs.view(i, 0.0); };
+    const Route route = chairs.taught(couch);
+    const auto view = [&](int i) { return chairs.seen(i, couch); };
     Config c = chairs.config();
     c.mission.end_look_alike_extra_frames = extra;
     c.mission.end_reference_keyframes = 1;  // the last keyframe's boxes: view 56 reads 2 / 2.15, short of 0.95
