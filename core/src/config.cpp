@@ -277,6 +277,7 @@ Config paper_profile() {
   c.matcher.prior_odometry = false;
   c.matcher.plateau_radius = 0;
   c.matcher.relocalize_min_objects = 0;
+  c.matcher.turn_translation_gate_deg = 0.0;
   c.controller.gain = 7.0;
   c.controller.funnel_weight = 0.55;
   c.controller.yaw_deadband = 0.05;

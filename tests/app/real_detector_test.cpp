@@ -205,7 +205,8 @@ TEST_CASE("without a real detector the experiment's figures are those from befor
   // with the method of that time: the mechanisms added since off. Computed again when the
   // simulator's reported speed got its per-flight scale error (session 13); the camera latency,
   // the compass bias learning, the virtual lane's straight steps past the end and the lateral
-  // estimate's floor placement, and the end's size trend, added since, are off too.
+  // estimate's floor placement, the end's size trend and the corners held to the translation
+  // flown and the match's heading, added since, are off too.
   experiment::Options o;
   o.teach_world = o.repeat_world = load_world(SEMVTR_SHARED_DIR "/worlds/sfu-arena.json");
   o.teach_world.camera.latency_ms = o.repeat_world.camera.latency_ms = 0;
@@ -218,6 +219,8 @@ TEST_CASE("without a real detector the experiment's figures are those from befor
   o.config.controller.lookahead_straight_past_end = false;
   o.config.controller.lateral_offset.floor_placement = false;
   o.config.mission.end_trend.enabled = false;
+  o.config.matcher.turn_translation_gate_deg = 0.0;
+  o.config.controller.compare_max_turn_from_match_deg = 0.0;
   o.trials = 3;
   o.jobs = 2;
   const auto result = experiment::run(o);

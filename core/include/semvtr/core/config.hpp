@@ -123,7 +123,7 @@ struct MatcherConfig {
   // (the vehicle's own, turns not counted) covers the teach's translation to it (its odometer
   // less the turn credit), for the prior and the keyframe steered by: a drone yawing early at a
   // corner sees the turn's views wherever it is, but it has not flown there (0: off)
-  double turn_translation_gate_deg = 0.0;
+  double turn_translation_gate_deg = 10.0;
   double turn_translation_slack_m = 0.1;          // ... metres of translation allowed beyond it
   double turn_translation_slack_fraction = 0.15;  // ... and this share of the translation flown since the anchor
   // ... a straight leg's keyframe: the taught heading within half the gate of its own this many
@@ -142,7 +142,7 @@ struct ControllerConfig {
   double compare_max_heading_difference_deg = 45.0;
   // ours: ... and those taught facing farther than this from the matched keyframe, so that the
   // drone's own early yaw into a corner does not admit the corner's keyframes (0: off)
-  double compare_max_turn_from_match_deg = 0.0;
+  double compare_max_turn_from_match_deg = 10.0;
   int lookahead_window = 70;  // keyframes of the virtual funnel lane (W_v)
   // ours: the lane's steps past the route's end count as straight (false: the mean of those left)
   bool lookahead_straight_past_end = true;
