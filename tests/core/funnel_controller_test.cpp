@@ -252,7 +252,9 @@ TEST_CASE("past a corner, keyframes taught facing away do not steer the funnel",
   // Ten keyframes facing east show a chair at u = 350; the twenty after the corner face 60 deg
   // to the right and show another chair at u = 200, which the one seen now (u = 300) pairs with.
   const Route r = corner_route(350.0f, 200.0f);
-  FunnelController fc(std::make_shared<const Route>(r), cfg(), SimilarityConfig{}, CameraLens{});
+  ControllerConfig c = cfg();
+  c.compare_max_turn_from_match_deg = 0.0;  // the drone's heading alone (the match's: the next case)
+  FunnelController fc(std::make_shared<const Route>(r), c, SimilarityConfig{}, CameraLens{});
   const Scene now{{obj(300)}};
   const double before_corner = fc.image_theta(now, KeyframeIndex{0});
   REQUIRE(before_corner < 0);                              // c = -0.2 < d = -0.15: turn left
